@@ -1,0 +1,51 @@
+# swarmform: swarm column-formation simulator (see README.md).
+cmake_minimum_required(VERSION 3.22)
+project(swarmform VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(SWARMFORM_WERROR "Treat warnings as errors" OFF)
+option(SWARMFORM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(SWARMFORM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SWARMFORM_BUILD_BENCH "Build the Google Benchmark binary" ON)
+
+# Warnings and floating-point rules live on an INTERFACE target, not global flags (STYLE.md 10).
+# -ffp-contract=off: no fused multiply-add, so results do not depend on instruction selection.
+add_library(swarmform_build_flags INTERFACE)
+target_compile_options(swarmform_build_flags INTERFACE
+  -Wall -Wextra -Wpedantic -ffp-contract=off
+  $<$<BOOL:${SWARMFORM_WERROR}>:-Werror>)
+if(SWARMFORM_SANITIZE)
+  target_compile_options(swarmform_build_flags INTERFACE
+    -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(swarmform_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
+find_library(GLPK_LIBRARY glpk REQUIRED)
+add_library(GLPK::GLPK UNKNOWN IMPORTED)
+set_target_properties(GLPK::GLPK PROPERTIES
+  IMPORTED_LOCATION ${GLPK_LIBRARY} INTERFACE_INCLUDE_DIRECTORIES ${GLPK_INCLUDE_DIR})
+
+add_subdirectory(core)
+add_subdirectory(solvers)
+add_subdirectory(reports)
+add_subdirectory(experiments)
+
+if(SWARMFORM_BUILD_TESTS OR SWARMFORM_BUILD_BENCH)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
