@@ -1,0 +1,40 @@
+#pragma once
+/// \file drive.hpp
+/// Preferred velocity (thesis Eq. 2.10) and the non-holonomic controls of a differential-drive
+/// robot tracking a holonomic velocity (Eq. 2.11; J. Alonso-Mora, A. Breitenmoser, M. Rufli,
+/// P. Beardsley, R. Siegwart, "Optimal reciprocal collision avoidance for multiple
+/// non-holonomic robots", DARS 2010).
+#include "swarmform/core/vec2.hpp"
+
+namespace swarmform {
+
+/// Drive parameters (Table 2.1), thesis values as defaults.
+struct DriveParams {
+  double preferred_speed_mps = 1.0;  ///< V: default preferred speed [m/s], (0, v_max]
+  double slowdown_distance_m = 0.2;  ///< K: distance below which speed falls linearly [m], > 0
+  double orientation_time_s = 0.2;   ///< T: time to achieve the orientation [s], > 0
+  double max_angular_speed_rps = 3.96;  ///< omega_max [rad/s], > 0
+  /// Throws std::invalid_argument naming the field and range when invalid (or NaN).
+  void validate(double max_speed_mps) const;
+};
+
+/// Eq. 2.10: V min(1, |g - p| / K) (g - p)/|g - p|; zero when p == g.
+Vec2 preferred_velocity(Vec2 position, Vec2 goal, const DriveParams& params);
+
+/// Linear speed along the heading [m/s] and angular speed [rad/s] of a differential drive.
+struct DriveControls {
+  double linear_mps = 0.0;
+  double angular_rps = 0.0;
+};
+
+/// Eq. 2.11: controls tracking the holonomic velocity `v_holonomic` from `heading_rad`.
+/// theta = signed heading error in (-pi, pi]; omega = sign(theta) min(|theta|/T, omega_max).
+/// If |theta|/T > omega_max the error cannot be closed in T: turn in place (v = 0,
+/// omega = +-omega_max). Otherwise v = |v_H| theta sin(theta) / (2 (1 - cos theta)), whose
+/// theta -> 0 limit |v_H| is used for |theta| < 1e-6 (series error < 1e-13 relative).
+DriveControls nonholonomic_controls(Vec2 v_holonomic, double heading_rad, const DriveParams& params);
+
+/// Wraps an angle to (-pi, pi].
+double wrap_angle(double a);
+
+}  // namespace swarmform

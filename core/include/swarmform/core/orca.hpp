@@ -1,0 +1,54 @@
+#pragma once
+/// \file orca.hpp
+/// Optimal Reciprocal Collision Avoidance for discs (thesis Eq. 2.12-2.13; J. van den Berg,
+/// S. J. Guy, M. Lin, D. Manocha, "Reciprocal n-body collision avoidance", ISRR 2009 /
+/// STAR 70, 2011). For one robot: one half-plane per neighbour (half the responsibility),
+/// the velocity closest to v_pref inside all of them and inside the v_max disc, found with the
+/// paper's randomized-free incremental 2-D linear program; when the half-planes have no
+/// common point, the velocity that minimises the largest violation (a 3-D LP projected to 2-D).
+/// The semantics match the RVO2 reference library to float rounding (oracle test).
+#include <span>
+#include <vector>
+
+#include "swarmform/core/vec2.hpp"
+
+namespace swarmform {
+
+/// ORCA parameters (Table 2.1 and the RVO2 conventions).
+struct OrcaParams {
+  double time_horizon_s = 1.0;     ///< tau: horizon of agent-agent constraints [s], > 0
+  double max_speed_mps = 1.1;      ///< v_max: radius of the allowed velocity disc [m/s], > 0
+  double time_step_s = 1.0 / 120;  ///< Delta t: used only for pairs that already overlap [s], > 0
+  /// Throws std::invalid_argument naming the field and range when invalid (or NaN).
+  void validate() const;
+};
+
+/// What a robot sees of one neighbour.
+struct OrcaNeighbour {
+  Vec2 position;     ///< p_B [m]
+  Vec2 velocity;     ///< v_B, its current velocity [m/s]
+  double radius_m;   ///< r_B [m]
+};
+
+/// A half-plane: the allowed side is to the LEFT of `direction` through `point` (velocity space).
+struct OrcaLine {
+  Vec2 point;      ///< a velocity on the boundary [m/s]
+  Vec2 direction;  ///< unit direction of the boundary
+};
+
+/// Reusable scratch for orca_velocity(); reserve once, then no allocation per call.
+struct OrcaScratch {
+  std::vector<OrcaLine> lines;      ///< the agent half-planes of the current call
+  std::vector<OrcaLine> projected;  ///< fallback's projected lines
+  /// Reserves room for `max_neighbours` constraints.
+  void reserve(std::size_t max_neighbours);
+};
+
+/// The new velocity of an agent at `position` with `velocity`, `radius_m` and preferred velocity
+/// `preferred` [m/s], given its neighbours. Cost O(k) expected for k neighbours (O(k^2) in the
+/// fallback). Allocates nothing when `scratch` has room for all neighbours.
+Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred,
+                   std::span<const OrcaNeighbour> neighbours, const OrcaParams& params,
+                   OrcaScratch& scratch);
+
+}  // namespace swarmform

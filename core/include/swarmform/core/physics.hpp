@@ -1,0 +1,54 @@
+#pragma once
+/// \file physics.hpp
+/// Rigid-disc physics of the robots: exact unicycle integration and overlap resolution.
+///
+/// The thesis's engine (Unreal Engine 4 / PhysX) kept the robot bodies from passing through
+/// each other and separated touching bodies by pushing them apart. Here every physics step,
+/// after integration, overlapping pairs are separated by moving both discs apart along the
+/// line of centres, half the overlap each (equal masses), in Gauss-Seidel sweeps over the
+/// pairs in (i, j) order until no pair overlaps more than `overlap_tolerance_m` or
+/// `max_iterations` sweeps are done. Deterministic: fixed pair order.
+#include <span>
+#include <vector>
+
+#include "swarmform/core/vec2.hpp"
+
+namespace swarmform {
+
+/// Physics parameters.
+struct PhysicsParams {
+  double overlap_tolerance_m = 1e-4;  ///< stop resolving below this overlap [m], (0, 0.01]
+  int max_iterations = 16;            ///< Gauss-Seidel sweeps per step, [1, 1000]
+  /// Throws std::invalid_argument naming the field and range.
+  void validate() const;
+};
+
+/// Pose after moving for `dt` with constant linear speed v and angular speed w from (p, h):
+/// the exact arc x += v/w (sin(h + w dt) - sin h), y -= v/w (cos(h + w dt) - cos h); a straight
+/// line when |w dt| < 1e-9 (with the second-order correction), and h += w dt.
+struct Pose {
+  Vec2 position;
+  double heading;
+};
+Pose integrate_unicycle(Pose start, double linear_mps, double angular_rps, double dt_s);
+
+/// A pair of robots (i < j) that may touch, from the neighbour lists.
+struct CandidatePair {
+  int i;
+  int j;
+};
+
+/// Result of one overlap resolution.
+struct OverlapStats {
+  double deepest_before_m = 0.0;  ///< largest overlap before resolution [m]
+  double deepest_after_m = 0.0;   ///< largest overlap after resolution [m]
+  int touching_pairs = 0;         ///< pairs overlapping before resolution
+};
+
+/// Separates overlapping discs among `pairs` in place (xs, ys, radii are robot columns).
+/// Coincident centres are split along +x / -x (lower id to -x) so the result stays defined.
+OverlapStats resolve_overlaps(std::span<double> xs, std::span<double> ys,
+                              std::span<const double> radii, std::span<const CandidatePair> pairs,
+                              const PhysicsParams& params);
+
+}  // namespace swarmform

@@ -1,0 +1,172 @@
+#pragma once
+/// \file simulation.hpp
+/// The simulation loop shared by every goal policy (thesis section 2.4).
+///
+/// Time advances in fixed physics steps (default 120 Hz). Each step:
+///   1. robots whose sensing/update instant has come (own 10 Hz schedule, seeded random
+///      phase per robot) are handed to the goal policy in order of (instant, id): first
+///      GoalPolicy::sense(), then GoalPolicy::update() for each of them;
+///   2. movement for every robot: preferred velocity toward its goal (Eq. 2.10), ORCA against
+///      its nearest neighbours (Eq. 2.12-2.13), non-holonomic controls (Eq. 2.11);
+///   3. physics: exact unicycle-arc integration, then disc-overlap resolution;
+///   4. convergence bookkeeping (ConvergenceDetector).
+/// Neighbour lists are Verlet lists: built with the chosen spatial index for radius
+/// max(ORCA distance, policy sensing radius) + skin on the sensing schedule, and rebuilt early
+/// when any robot has moved more than skin/2 since the last build, so every query is exact.
+/// A run is a pure function of (initial configuration, parameters, policy, seed).
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "swarmform/core/convergence.hpp"
+#include "swarmform/core/drive.hpp"
+#include "swarmform/core/formation.hpp"
+#include "swarmform/core/neighbours.hpp"
+#include "swarmform/core/orca.hpp"
+#include "swarmform/core/physics.hpp"
+#include "swarmform/core/swarm_state.hpp"
+
+namespace swarmform {
+
+/// Robot, movement and schedule parameters of one run (Table 2.1 defaults).
+struct SimulationParams {
+  double physics_rate_hz = 120.0;     ///< physics frames per second [1/s], [10, 10000]
+  double update_period_s = 0.1;       ///< 1/f_update: period of the goal update [s], > 0
+  double sensing_period_s = 0.1;      ///< 1/f_sensing: period of sensing [s], > 0
+  double robot_radius_m = 0.3;        ///< r: half the 60 cm diameter [m], > 0
+  double time_limit_s = 600.0;        ///< simulated time after which a run stops [s], > 0
+  double orca_neighbour_distance_m = 3.0;  ///< ORCA considers neighbours within this [m], > 0
+  int orca_max_neighbours = 10;       ///< ... and at most this many, nearest first, [1, 1000]
+  double verlet_skin_m = 0.3;         ///< Verlet-list safety margin [m], > 0
+  NeighbourBackend neighbour_backend = NeighbourBackend::Grid;  ///< spatial index
+  OrcaParams orca;                    ///< tau, v_max (time_step is set from physics_rate_hz)
+  DriveParams drive;                  ///< V, K, T, omega_max
+  PhysicsParams physics;              ///< overlap resolution
+  ConvergenceParams convergence;      ///< epsilon, hold time, failure labels
+  /// Throws std::invalid_argument naming the field and the allowed range.
+  void validate() const;
+};
+
+class Simulation;
+
+/// What a goal policy may read during sense() / update(). Valid only during the call.
+class PolicyContext {
+ public:
+  PolicyContext(const Simulation& sim) : sim_(sim) {}
+  /// Current simulated time [s].
+  double time() const;
+  /// The formation.
+  const FormationSpace& formation() const;
+  /// The swarm's current columns.
+  const SwarmState& state() const;
+  /// Ids of the robots other than r within `radius_m` of robot r (|d|^2 <= r^2), sorted by
+  /// (distance, id). radius_m must not exceed the policy's sensing_radius(). Exact.
+  void neighbours_within(int r, double radius_m, std::vector<int>& out) const;
+
+ private:
+  const Simulation& sim_;
+};
+
+/// A goal policy decides every robot's desired place; solvers/ implement it.
+class GoalPolicy {
+ public:
+  virtual ~GoalPolicy() = default;
+  /// Largest radius the policy will query in neighbours_within() [m] (0 = none).
+  virtual double sensing_radius() const = 0;
+  /// Called once at t = 0, after placement: set every robot's first desired place with
+  /// state.set_goal().
+  virtual void initialise(const PolicyContext& ctx, SwarmState& state) = 0;
+  /// Robot r's sensing instant (f_sensing schedule).
+  virtual void sense(int r, const PolicyContext& ctx) { (void)r; (void)ctx; }
+  /// Robot r's goal-update instant (f_update schedule); may call state.set_goal(r, ...).
+  virtual void update(int r, const PolicyContext& ctx, SwarmState& state) = 0;
+  /// Called at the end of every physics step in which at least one robot updated.
+  virtual void end_of_updates(const PolicyContext& ctx) { (void)ctx; }
+};
+
+/// A policy that never changes the desired places given to it (tests the loop).
+class FixedGoalPolicy final : public GoalPolicy {
+ public:
+  explicit FixedGoalPolicy(std::vector<Place> goals) : goals_(std::move(goals)) {}
+  double sensing_radius() const override { return 0.0; }
+  void initialise(const PolicyContext& ctx, SwarmState& state) override;
+  void update(int, const PolicyContext&, SwarmState&) override {}
+
+ private:
+  std::vector<Place> goals_;
+};
+
+/// One sample of the optional trajectory recorder.
+struct TrajectoryFrame {
+  double time_s = 0.0;
+  std::vector<Vec2> positions;  ///< (robots) [m]
+  std::vector<double> headings; ///< (robots) [rad]
+  std::vector<Place> goals;     ///< (robots)
+};
+
+/// Per-run outcome.
+struct SimulationResult {
+  RunOutcome outcome;             ///< converged / label and convergence time
+  double end_time_s = 0.0;        ///< simulated time when the run stopped [s]
+  long steps = 0;                 ///< physics steps taken
+  long contacts = 0;              ///< new contacts (pairs starting to touch) over the run
+  double deepest_penetration_m = 0.0;  ///< largest overlap seen before resolution [m]
+  double residual_penetration_m = 0.0; ///< largest overlap left after resolution [m]
+  double longest_path_m = 0.0;    ///< longest distance travelled by one robot [m]
+  long goal_changes = 0;          ///< number of desired-place changes after t = 0
+  std::vector<TrajectoryFrame> trajectory;  ///< samples if recording was on
+};
+
+/// One run: owns its SwarmState and scratch; the definitions are shared read-only.
+class Simulation {
+ public:
+  /// Places the robots, validates parameters, draws per-robot schedule phases from `seed`.
+  Simulation(const FormationSpace& formation, const SimulationParams& params,
+             const InitialConfiguration& initial, GoalPolicy& policy, std::uint64_t seed);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Records a frame every `period_s` (and the first and last) into the result.
+  void record_trajectory(double period_s);
+  /// Records a frame exactly at these times (e.g. the optimal convergence time).
+  void record_at(std::vector<double> times_s);
+  /// Advances one physics step.
+  void step();
+  /// Runs until converged or stopped by the detector, or until time_limit_s.
+  SimulationResult run();
+  /// Result so far (outcome is final only after run()).
+  SimulationResult result() const;
+
+  double time() const { return static_cast<double>(step_count_) * dt_; }
+  double dt() const { return dt_; }
+  const SwarmState& state() const { return state_; }
+  SwarmState& mutable_state() { return state_; }
+  const FormationSpace& formation() const { return formation_; }
+  const SimulationParams& params() const { return params_; }
+  /// See PolicyContext::neighbours_within.
+  void neighbours_within(int r, double radius_m, std::vector<int>& out) const;
+  /// Heap bytes reserved by the run's scratch (for the no-allocation check).
+  std::size_t scratch_capacity_bytes() const;
+  /// A 64-bit hash of every column of the state (bitwise), for determinism tests.
+  std::uint64_t state_hash() const;
+
+ private:
+  struct Impl;
+  void rebuild_neighbour_lists();
+  void run_policy_instants();
+  void move_robots();
+  void capture_frame();
+
+  FormationSpace formation_;
+  SimulationParams params_;
+  GoalPolicy& policy_;
+  SwarmState state_;
+  double dt_;
+  long step_count_ = 0;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace swarmform

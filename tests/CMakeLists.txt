@@ -1,0 +1,32 @@
+# Tests mirror the source folders: tests/core, tests/solvers, tests/experiments, tests/reports.
+# tests/cli/*.cmake add end-to-end tests of the swarmform binary; tests/bench is the benchmark.
+set(SWARMFORM_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+if(SWARMFORM_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  foreach(suite core solvers experiments reports)
+    file(GLOB suite_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/*.cpp)
+    if(suite_sources)
+      add_executable(swarmform_${suite}_tests ${suite_sources})
+      target_link_libraries(swarmform_${suite}_tests PRIVATE swarmform_experiments
+                            GTest::gtest GTest::gtest_main TBB::tbb CGAL::CGAL GLPK::GLPK)
+      target_compile_definitions(swarmform_${suite}_tests PRIVATE
+                                 SWARMFORM_TEST_DATA_DIR="${SWARMFORM_TEST_DATA_DIR}")
+      gtest_discover_tests(swarmform_${suite}_tests DISCOVERY_TIMEOUT 60
+                           PROPERTIES LABELS ${suite})
+    endif()
+  endforeach()
+  file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cmake)
+  foreach(f ${cli_tests})
+    include(${f})
+  endforeach()
+endif()
+if(SWARMFORM_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  if(bench_sources)
+    add_executable(swarmform-bench ${bench_sources})
+    target_link_libraries(swarmform-bench PRIVATE swarmform_experiments benchmark::benchmark
+                          benchmark::benchmark_main TBB::tbb CGAL::CGAL GLPK::GLPK)
+  endif()
+endif()
