@@ -40,6 +40,22 @@ add_library(GLPK::GLPK UNKNOWN IMPORTED)
 set_target_properties(GLPK::GLPK PROPERTIES
   IMPORTED_LOCATION ${GLPK_LIBRARY} INTERFACE_INCLUDE_DIRECTORIES ${GLPK_INCLUDE_DIR})
 
+# swarmform_module(<target> <folder> PUBLIC <libs...> PRIVATE <libs...>): one library per
+# folder, public headers in <folder>/include, sources in <folder>/src.
+function(swarmform_module target folder)
+  cmake_parse_arguments(M "" "" "PUBLIC;PRIVATE" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${folder}/src/*.cpp)
+  if(sources)
+    add_library(${target} STATIC ${sources})
+    target_include_directories(${target} PUBLIC ${folder}/include PRIVATE ${folder}/src)
+    target_link_libraries(${target} PUBLIC ${M_PUBLIC} swarmform_build_flags PRIVATE ${M_PRIVATE})
+  else()  # a module whose sources have not landed yet: headers only
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE ${folder}/include)
+    target_link_libraries(${target} INTERFACE ${M_PUBLIC} ${M_PRIVATE})
+  endif()
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(solvers)
 add_subdirectory(reports)

@@ -70,9 +70,10 @@ class ConvergenceDetector {
   double window_start_ = 0.0;
   double window_start_distance_ = -1.0;
   bool goals_changed_in_window_ = false;
+  bool pending_hash_ = false;
+  std::vector<std::uint8_t> used_scratch_;
   std::vector<std::uint64_t> recent_goal_hashes_;
   std::vector<double> recent_goal_times_;
-  std::vector<std::uint8_t> seen_scratch_;
 };
 
 }  // namespace swarmform

@@ -50,12 +50,12 @@ class Rng {
   constexpr double uniform01() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
   /// Uniform double in [lo, hi).
   constexpr double uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
-  /// Uniform integer in [0, n) (n > 0), unbiased (Lemire's multiply-shift with rejection).
+  /// Uniform integer in [0, n) (n > 0), unbiased (rejection of the top partial range).
   constexpr std::uint64_t below(std::uint64_t n) {
+    const std::uint64_t limit = ~std::uint64_t{0} - (~std::uint64_t{0} % n);
     while (true) {
-      const unsigned __int128 m = static_cast<unsigned __int128>(next_u64()) * n;
-      const auto low = static_cast<std::uint64_t>(m);
-      if (low >= n || low >= (-n) % n) return static_cast<std::uint64_t>(m >> 64);
+      const std::uint64_t v = next_u64();
+      if (v < limit) return v % n;
     }
   }
 

@@ -1,0 +1,81 @@
+#include "swarmform/core/physics.hpp"
+
+#include <cmath>
+
+#include "validate.hpp"
+
+namespace swarmform {
+
+void PhysicsParams::validate() const {
+  detail::require_range("physics.overlap_tolerance_m", overlap_tolerance_m, 0.0, 0.01, true);
+  if (max_iterations < 1 || max_iterations > 1000)
+    detail::reject("physics.max_iterations", "integers [1, 1000]", max_iterations);
+}
+
+Pose integrate_unicycle(Pose start, double v, double w, double dt) {
+  const double h0 = start.heading;
+  const double dh = w * dt;
+  Pose end{start.position, h0 + dh};
+  if (std::fabs(dh) < 1e-9) {
+    // Straight-line limit of the arc, with the first-order heading change:
+    // the chord direction is h0 + dh/2 (exact to O(dh^3)).
+    const double hm = h0 + 0.5 * dh;
+    end.position.x += v * dt * std::cos(hm);
+    end.position.y += v * dt * std::sin(hm);
+  } else {
+    const double rho = v / w;  // signed turning radius [m]
+    end.position.x += rho * (std::sin(h0 + dh) - std::sin(h0));
+    end.position.y -= rho * (std::cos(h0 + dh) - std::cos(h0));
+  }
+  return end;
+}
+
+OverlapStats resolve_overlaps(std::span<double> xs, std::span<double> ys,
+                              std::span<const double> radii, std::span<const CandidatePair> pairs,
+                              const PhysicsParams& params) {
+  OverlapStats stats;
+  for (int sweep = 0; sweep < params.max_iterations; ++sweep) {
+    double deepest = 0.0;
+    for (const CandidatePair& p : pairs) {
+      const auto i = static_cast<std::size_t>(p.i), j = static_cast<std::size_t>(p.j);
+      const double rsum = radii[i] + radii[j];
+      double dx = xs[j] - xs[i], dy = ys[j] - ys[i];
+      const double d2 = dx * dx + dy * dy;
+      if (d2 >= rsum * rsum) continue;
+      const double dist = std::sqrt(d2);
+      const double overlap = rsum - dist;
+      if (sweep == 0) ++stats.touching_pairs;
+      if (sweep == 0 && overlap > stats.deepest_before_m) stats.deepest_before_m = overlap;
+      if (overlap > deepest) deepest = overlap;
+      if (overlap <= params.overlap_tolerance_m * 0.5) continue;
+      double nx, ny;
+      if (dist > 1e-12) {
+        nx = dx / dist;
+        ny = dy / dist;
+      } else {  // coincident centres: split along x, lower id to -x
+        nx = 1.0;
+        ny = 0.0;
+      }
+      const double push = 0.5 * overlap;  // equal masses share the correction
+      xs[i] -= push * nx;
+      ys[i] -= push * ny;
+      xs[j] += push * nx;
+      ys[j] += push * ny;
+    }
+    if (deepest <= params.overlap_tolerance_m) break;
+  }
+  // Final measurement after resolution.
+  for (const CandidatePair& p : pairs) {
+    const auto i = static_cast<std::size_t>(p.i), j = static_cast<std::size_t>(p.j);
+    const double rsum = radii[i] + radii[j];
+    const double dx = xs[j] - xs[i], dy = ys[j] - ys[i];
+    const double d2 = dx * dx + dy * dy;
+    if (d2 < rsum * rsum) {
+      const double overlap = rsum - std::sqrt(d2);
+      if (overlap > stats.deepest_after_m) stats.deepest_after_m = overlap;
+    }
+  }
+  return stats;
+}
+
+}  // namespace swarmform

@@ -1,0 +1,452 @@
+// The simulation loop (see simulation.hpp for the step order and the Verlet-list contract).
+#include "swarmform/core/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "swarmform/core/rng.hpp"
+#include "validate.hpp"
+
+namespace swarmform {
+
+void SimulationParams::validate() const {
+  using detail::require_positive;
+  using detail::require_range;
+  require_range("sim.physics_rate_hz", physics_rate_hz, 10.0, 10000.0, false);
+  require_range("sim.update_period_s (1/f_update)", update_period_s, 0.0, 3600.0, true);
+  require_range("sim.sensing_period_s (1/f_sensing)", sensing_period_s, 0.0, 3600.0, true);
+  require_range("sim.robot_radius_m (r)", robot_radius_m, 0.0, 100.0, true);
+  require_range("sim.time_limit_s", time_limit_s, 0.0, 1e7, true);
+  require_range("sim.orca_neighbour_distance_m", orca_neighbour_distance_m, 0.0, 1e6, true);
+  if (orca_max_neighbours < 1 || orca_max_neighbours > 1000)
+    detail::reject("sim.orca_max_neighbours", "integers [1, 1000]", orca_max_neighbours);
+  require_range("sim.verlet_skin_m", verlet_skin_m, 0.0, 100.0, true);
+  orca.validate();
+  drive.validate(orca.max_speed_mps);
+  physics.validate();
+  convergence.validate();
+}
+
+// ---- PolicyContext ---------------------------------------------------------------------
+
+double PolicyContext::time() const { return sim_.time(); }
+const FormationSpace& PolicyContext::formation() const { return sim_.formation(); }
+const SwarmState& PolicyContext::state() const { return sim_.state(); }
+void PolicyContext::neighbours_within(int r, double radius_m, std::vector<int>& out) const {
+  sim_.neighbours_within(r, radius_m, out);
+}
+
+void FixedGoalPolicy::initialise(const PolicyContext& ctx, SwarmState& state) {
+  if (goals_.size() != state.size())
+    throw std::invalid_argument("FixedGoalPolicy: " + std::to_string(goals_.size()) +
+                                " goals for " + std::to_string(state.size()) + " robots");
+  for (std::size_t r = 0; r < goals_.size(); ++r) state.set_goal(r, goals_[r], ctx.formation());
+}
+
+// ---- Simulation::Impl --------------------------------------------------------------------
+
+namespace {
+struct PolicyEvent {
+  double instant;
+  int kind;  // 0 = sense, 1 = update (sense first at equal instants)
+  int robot;
+};
+struct Candidate {
+  double d2;
+  int id;
+};
+}  // namespace
+
+struct Simulation::Impl {
+  Impl(const SimulationParams& p, std::size_t n)
+      : index(make_neighbour_index(p.neighbour_backend)), detector(p.convergence, 0, n) {}
+
+  std::unique_ptr<NeighbourIndex> index;
+  // Verlet lists in CSR form: robot r's candidates are ids[start[r] .. start[r+1]), by id.
+  std::vector<std::uint32_t> verlet_start;
+  std::vector<int> verlet_ids;
+  std::vector<double> anchor_x, anchor_y;  // positions at the last rebuild
+  double verlet_radius = 0.0;              // query radius used (reach + skin)
+  double reach = 0.0;                      // largest exact query radius allowed
+  long rebuilds = 0;
+  std::vector<int> query;                  // scratch for index queries
+
+  // Movement scratch (reused every step).
+  std::vector<Candidate> candidates;
+  std::vector<OrcaNeighbour> orca_neighbours;
+  OrcaScratch orca_scratch;
+  std::vector<double> next_speed, next_turn;
+  std::vector<CandidatePair> pairs;
+  std::vector<std::uint64_t> touching, touching_prev;
+
+  // Schedules.
+  std::vector<double> next_sense_s;
+  std::vector<PolicyEvent> events;
+  std::vector<std::pair<int, int>> goal_before;
+
+  ConvergenceDetector detector;
+  bool initialised = false;
+  bool finished = false;
+
+  // Metrics.
+  long contacts = 0;
+  long goal_changes = 0;
+  double deepest = 0.0;
+  double residual = 0.0;
+
+  // Recorder.
+  double record_period = 0.0;
+  double next_record = 0.0;
+  std::vector<double> record_times;
+  std::size_t next_record_time = 0;
+  std::vector<TrajectoryFrame> frames;
+};
+
+Simulation::Simulation(const FormationSpace& formation, const SimulationParams& params,
+                       const InitialConfiguration& initial, GoalPolicy& policy, std::uint64_t seed)
+    : formation_(formation), params_(params), policy_(policy) {
+  params_.orca.time_step_s = 1.0 / params_.physics_rate_hz;
+  params_.validate();
+  dt_ = 1.0 / params_.physics_rate_hz;
+  const std::size_t n = initial.positions.size();
+  if (!initial.headings.empty() && initial.headings.size() != n)
+    throw std::invalid_argument("initial configuration: " + std::to_string(initial.headings.size()) +
+                                " headings for " + std::to_string(n) + " robots");
+  state_.resize(n);
+  for (std::size_t r = 0; r < n; ++r) {
+    const Vec2 p = initial.positions[r];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
+      throw std::invalid_argument("initial configuration: robot " + std::to_string(r) +
+                                  " has a non-finite position");
+    state_.x[r] = p.x;
+    state_.y[r] = p.y;
+    state_.heading[r] = initial.headings.empty() ? 0.0 : initial.headings[r];
+    state_.radius[r] = params_.robot_radius_m;
+  }
+  impl_ = std::make_unique<Impl>(params_, n);
+  impl_->detector = ConvergenceDetector(params_.convergence, formation_.columns(), n);
+  Impl& m = *impl_;
+  const double sensing = policy_.sensing_radius();
+  if (!(sensing >= 0.0) || !std::isfinite(sensing))
+    throw std::invalid_argument("policy sensing radius must be finite and >= 0");
+  m.reach = std::max(params_.orca_neighbour_distance_m, sensing);
+  m.verlet_radius = m.reach + params_.verlet_skin_m;
+  // Per-robot schedule phases: the thesis's run-to-run noise came from the timing of each
+  // robot's update; here it is a seeded, per-robot uniform phase in [0, period).
+  m.next_sense_s.resize(n);
+  for (std::size_t r = 0; r < n; ++r) {
+    Rng rng(derive_seed(seed, r, 0x5C4ED));
+    const double phase = rng.uniform01();
+    state_.next_update_s[r] = phase * params_.update_period_s;
+    m.next_sense_s[r] = phase * params_.sensing_period_s;
+  }
+  // Size every scratch once.
+  m.next_speed.resize(n);
+  m.next_turn.resize(n);
+  m.anchor_x.resize(n);
+  m.anchor_y.resize(n);
+  m.verlet_start.resize(n + 1);
+  const auto k = static_cast<std::size_t>(params_.orca_max_neighbours);
+  m.orca_neighbours.reserve(k);
+  m.orca_scratch.reserve(k);
+  m.events.reserve(2 * n);
+  m.goal_before.reserve(n);
+  rebuild_neighbour_lists();
+  PolicyContext ctx(*this);
+  policy_.initialise(ctx, state_);
+  m.detector.goals_changed(state_);
+  m.initialised = true;
+  capture_frame();
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::record_trajectory(double period_s) {
+  impl_->record_period = period_s;
+  impl_->next_record = time() + period_s;
+}
+
+void Simulation::record_at(std::vector<double> times_s) {
+  std::sort(times_s.begin(), times_s.end());
+  impl_->record_times = std::move(times_s);
+  impl_->next_record_time = 0;
+  while (impl_->next_record_time < impl_->record_times.size() &&
+         impl_->record_times[impl_->next_record_time] <= time())
+    ++impl_->next_record_time;
+}
+
+void Simulation::capture_frame() {
+  TrajectoryFrame f;
+  f.time_s = time();
+  const std::size_t n = state_.size();
+  f.positions.resize(n);
+  f.goals.resize(n);
+  f.headings = state_.heading;
+  for (std::size_t r = 0; r < n; ++r) {
+    f.positions[r] = state_.position(r);
+    f.goals[r] = state_.goal(r);
+  }
+  impl_->frames.push_back(std::move(f));
+}
+
+void Simulation::rebuild_neighbour_lists() {
+  Impl& m = *impl_;
+  const std::size_t n = state_.size();
+  m.index->build(state_.x, state_.y, m.verlet_radius);
+  m.verlet_ids.clear();
+  for (std::size_t r = 0; r < n; ++r) {
+    m.verlet_start[r] = static_cast<std::uint32_t>(m.verlet_ids.size());
+    m.index->query_radius(state_.position(r), m.verlet_radius, m.query);
+    for (int id : m.query)
+      if (id != static_cast<int>(r)) m.verlet_ids.push_back(id);
+    m.anchor_x[r] = state_.x[r];
+    m.anchor_y[r] = state_.y[r];
+  }
+  m.verlet_start[n] = static_cast<std::uint32_t>(m.verlet_ids.size());
+  ++m.rebuilds;
+}
+
+void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out) const {
+  const Impl& m = *impl_;
+  if (radius_m > m.reach * (1.0 + 1e-12))
+    throw std::invalid_argument("neighbours_within: radius " + std::to_string(radius_m) +
+                                " m exceeds the policy's sensing radius " +
+                                std::to_string(m.reach) + " m");
+  out.clear();
+  const auto rr = static_cast<std::size_t>(r);
+  const double r2 = radius_m * radius_m;
+  const double px = state_.x[rr], py = state_.y[rr];
+  for (std::uint32_t s = m.verlet_start[rr]; s < m.verlet_start[rr + 1]; ++s) {
+    const int id = m.verlet_ids[s];
+    const double dx = state_.x[static_cast<std::size_t>(id)] - px;
+    const double dy = state_.y[static_cast<std::size_t>(id)] - py;
+    if (dx * dx + dy * dy <= r2) out.push_back(id);
+  }
+  auto d2 = [&](int id) {
+    const double dx = state_.x[static_cast<std::size_t>(id)] - px;
+    const double dy = state_.y[static_cast<std::size_t>(id)] - py;
+    return dx * dx + dy * dy;
+  };
+  std::sort(out.begin(), out.end(), [&](int a, int b) {
+    const double da = d2(a), db = d2(b);
+    return da < db || (da == db && a < b);
+  });
+}
+
+void Simulation::run_policy_instants() {
+  Impl& m = *impl_;
+  const double t = time();
+  const double due = t + 1e-9 * dt_;
+  const std::size_t n = state_.size();
+  m.events.clear();
+  for (std::size_t r = 0; r < n; ++r) {
+    if (m.next_sense_s[r] <= due) {
+      m.events.push_back({m.next_sense_s[r], 0, static_cast<int>(r)});
+      m.next_sense_s[r] += params_.sensing_period_s;
+    }
+    if (state_.next_update_s[r] <= due) {
+      m.events.push_back({state_.next_update_s[r], 1, static_cast<int>(r)});
+      state_.next_update_s[r] += params_.update_period_s;
+    }
+  }
+  if (m.events.empty()) return;
+  std::sort(m.events.begin(), m.events.end(), [](const PolicyEvent& a, const PolicyEvent& b) {
+    if (a.instant != b.instant) return a.instant < b.instant;
+    if (a.kind != b.kind) return a.kind < b.kind;
+    return a.robot < b.robot;
+  });
+  PolicyContext ctx(*this);
+  bool changed = false;
+  bool any_update = false;
+  for (const PolicyEvent& e : m.events) {
+    if (e.kind == 0) {
+      policy_.sense(e.robot, ctx);
+    } else {
+      any_update = true;
+      const auto r = static_cast<std::size_t>(e.robot);
+      const int gi = state_.goal_i[r], gj = state_.goal_j[r];
+      policy_.update(e.robot, ctx, state_);
+      if (state_.goal_i[r] != gi || state_.goal_j[r] != gj) {
+        changed = true;
+        ++m.goal_changes;
+      }
+    }
+  }
+  if (any_update) policy_.end_of_updates(ctx);
+  if (changed) m.detector.goals_changed(state_);
+}
+
+void Simulation::move_robots() {
+  Impl& m = *impl_;
+  const std::size_t n = state_.size();
+  const double orca_d2 = params_.orca_neighbour_distance_m * params_.orca_neighbour_distance_m;
+  const auto max_k = static_cast<std::size_t>(params_.orca_max_neighbours);
+  // Compute: every robot reads the current columns ...
+  for (std::size_t r = 0; r < n; ++r) {
+    const Vec2 p = state_.position(r);
+    const Vec2 goal{state_.goal_x[r], state_.goal_y[r]};
+    const Vec2 v_pref = preferred_velocity(p, goal, params_.drive);
+    m.candidates.clear();
+    for (std::uint32_t s = m.verlet_start[r]; s < m.verlet_start[r + 1]; ++s) {
+      const int id = m.verlet_ids[s];
+      const double dx = state_.x[static_cast<std::size_t>(id)] - p.x;
+      const double dy = state_.y[static_cast<std::size_t>(id)] - p.y;
+      const double d2 = dx * dx + dy * dy;
+      if (d2 <= orca_d2) m.candidates.push_back({d2, id});
+    }
+    auto closer = [](const Candidate& a, const Candidate& b) {
+      return a.d2 < b.d2 || (a.d2 == b.d2 && a.id < b.id);
+    };
+    if (m.candidates.size() > max_k) {
+      std::nth_element(m.candidates.begin(), m.candidates.begin() + static_cast<long>(max_k),
+                       m.candidates.end(), closer);
+      m.candidates.resize(max_k);
+    }
+    std::sort(m.candidates.begin(), m.candidates.end(), closer);
+    m.orca_neighbours.clear();
+    for (const Candidate& c : m.candidates) {
+      const auto j = static_cast<std::size_t>(c.id);
+      m.orca_neighbours.push_back({state_.position(j), state_.velocity(j), state_.radius[j]});
+    }
+    const Vec2 v_cf = orca_velocity(p, state_.velocity(r), state_.radius[r], v_pref,
+                                    m.orca_neighbours, params_.orca, m.orca_scratch);
+    const DriveControls c = nonholonomic_controls(v_cf, state_.heading[r], params_.drive);
+    m.next_speed[r] = c.linear_mps;
+    m.next_turn[r] = c.angular_rps;
+  }
+  // ... then commits: integrate every robot over the step.
+  for (std::size_t r = 0; r < n; ++r) {
+    const Pose end =
+        integrate_unicycle({state_.position(r), state_.heading[r]}, m.next_speed[r], m.next_turn[r], dt_);
+    state_.x[r] = end.position.x;
+    state_.y[r] = end.position.y;
+    state_.heading[r] = wrap_angle(end.heading);
+    state_.speed[r] = m.next_speed[r];
+    state_.turn_rate[r] = m.next_turn[r];
+    state_.vx[r] = m.next_speed[r] * std::cos(state_.heading[r]);
+    state_.vy[r] = m.next_speed[r] * std::sin(state_.heading[r]);
+    state_.path_length[r] += std::fabs(m.next_speed[r]) * dt_;
+  }
+}
+
+void Simulation::step() {
+  Impl& m = *impl_;
+  if (m.finished) return;
+  run_policy_instants();
+  move_robots();
+  // Physics: separate overlapping discs among Verlet pairs near contact.
+  const std::size_t n = state_.size();
+  m.pairs.clear();
+  constexpr double margin = 0.05;  // also resolve pairs the pushes may bring into contact [m]
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t s = m.verlet_start[i]; s < m.verlet_start[i + 1]; ++s) {
+      const int j = m.verlet_ids[s];
+      if (j <= static_cast<int>(i)) continue;
+      const auto jj = static_cast<std::size_t>(j);
+      const double reach = state_.radius[i] + state_.radius[jj] + margin;
+      const double dx = state_.x[jj] - state_.x[i], dy = state_.y[jj] - state_.y[i];
+      if (dx * dx + dy * dy < reach * reach) m.pairs.push_back({static_cast<int>(i), j});
+    }
+  }
+  const OverlapStats stats =
+      resolve_overlaps(state_.x, state_.y, state_.radius, m.pairs, params_.physics);
+  m.deepest = std::max(m.deepest, stats.deepest_before_m);
+  m.residual = std::max(m.residual, stats.deepest_after_m);
+  // Contacts: pairs touching now that did not touch in the previous step.
+  m.touching.clear();
+  for (const CandidatePair& p : m.pairs) {
+    const auto i = static_cast<std::size_t>(p.i), j = static_cast<std::size_t>(p.j);
+    const double rs = state_.radius[i] + state_.radius[j];
+    const double dx = state_.x[j] - state_.x[i], dy = state_.y[j] - state_.y[i];
+    if (dx * dx + dy * dy < (rs + 1e-6) * (rs + 1e-6))
+      m.touching.push_back((static_cast<std::uint64_t>(p.i) << 32) | static_cast<std::uint32_t>(p.j));
+  }
+  // Both lists are generated in (i, j) order, so a merge walk counts the new ones.
+  std::size_t a = 0;
+  for (std::uint64_t key : m.touching) {
+    while (a < m.touching_prev.size() && m.touching_prev[a] < key) ++a;
+    if (a == m.touching_prev.size() || m.touching_prev[a] != key) ++m.contacts;
+  }
+  std::swap(m.touching, m.touching_prev);
+  ++step_count_;
+  // Verlet lists stay exact while every robot has moved at most skin/2 since the last build.
+  const double half_skin2 = 0.25 * params_.verlet_skin_m * params_.verlet_skin_m;
+  for (std::size_t r = 0; r < n; ++r) {
+    const double dx = state_.x[r] - m.anchor_x[r], dy = state_.y[r] - m.anchor_y[r];
+    if (dx * dx + dy * dy > half_skin2) {
+      rebuild_neighbour_lists();
+      break;
+    }
+  }
+  const double t = time();
+  if (m.detector.observe(state_, t)) m.finished = true;
+  if (m.record_period > 0.0 && t >= m.next_record - 1e-9 * dt_) {
+    capture_frame();
+    m.next_record += m.record_period;
+  }
+  while (m.next_record_time < m.record_times.size() &&
+         m.record_times[m.next_record_time] <= t + 0.5 * dt_) {
+    capture_frame();
+    ++m.next_record_time;
+  }
+}
+
+SimulationResult Simulation::run() {
+  Impl& m = *impl_;
+  const auto max_steps = static_cast<long>(std::ceil(params_.time_limit_s / dt_ - 1e-9));
+  while (!m.finished && step_count_ < max_steps) step();
+  if (!m.finished) {
+    m.detector.finish_at_limit(time());
+    m.finished = true;
+  }
+  if (m.record_period > 0.0 || !m.record_times.empty()) capture_frame();
+  return result();
+}
+
+SimulationResult Simulation::result() const {
+  const Impl& m = *impl_;
+  SimulationResult res;
+  res.outcome = m.detector.outcome();
+  res.end_time_s = time();
+  res.steps = step_count_;
+  res.contacts = m.contacts;
+  res.deepest_penetration_m = m.deepest;
+  res.residual_penetration_m = m.residual;
+  res.goal_changes = m.goal_changes;
+  for (double len : state_.path_length) res.longest_path_m = std::max(res.longest_path_m, len);
+  res.trajectory = m.frames;
+  return res;
+}
+
+std::size_t Simulation::scratch_capacity_bytes() const {
+  const Impl& m = *impl_;
+  return m.verlet_start.capacity() * 4 + m.verlet_ids.capacity() * 4 + m.query.capacity() * 4 +
+         m.candidates.capacity() * sizeof(Candidate) +
+         m.orca_neighbours.capacity() * sizeof(OrcaNeighbour) +
+         m.orca_scratch.lines.capacity() * sizeof(OrcaLine) +
+         m.orca_scratch.projected.capacity() * sizeof(OrcaLine) +
+         m.pairs.capacity() * sizeof(CandidatePair) + m.touching.capacity() * 8 +
+         m.touching_prev.capacity() * 8 + m.events.capacity() * sizeof(PolicyEvent);
+}
+
+std::uint64_t Simulation::state_hash() const {
+  std::uint64_t h = 0xCBF29CE484222325ull;
+  auto mix = [&](const void* data, std::size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t k = 0; k < bytes; ++k) h = (h ^ p[k]) * 0x100000001B3ull;
+  };
+  for (const auto* c : {&state_.x, &state_.y, &state_.heading, &state_.speed, &state_.turn_rate,
+                        &state_.vx, &state_.vy, &state_.goal_x, &state_.goal_y, &state_.path_length})
+    mix(c->data(), c->size() * sizeof(double));
+  mix(state_.goal_i.data(), state_.goal_i.size() * sizeof(int));
+  mix(state_.goal_j.data(), state_.goal_j.size() * sizeof(int));
+  mix(&step_count_, sizeof step_count_);
+  return h;
+}
+
+}  // namespace swarmform
