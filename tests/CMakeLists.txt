@@ -4,12 +4,17 @@ set(SWARMFORM_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 if(SWARMFORM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
+  # Each suite links only the modules it tests, so a suite builds as soon as its module does.
+  set(libs_core swarmform_core)
+  set(libs_solvers swarmform_assignment swarmform_local)
+  set(libs_experiments swarmform_experiments)
+  set(libs_reports swarmform_reports)
   foreach(suite core solvers experiments reports)
     file(GLOB suite_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/*.cpp)
     if(suite_sources)
       add_executable(swarmform_${suite}_tests ${suite_sources})
-      target_link_libraries(swarmform_${suite}_tests PRIVATE swarmform_experiments
-                            GTest::gtest GTest::gtest_main TBB::tbb CGAL::CGAL GLPK::GLPK)
+      target_link_libraries(swarmform_${suite}_tests PRIVATE ${libs_${suite}} swarmform_build_flags
+                            GTest::gtest GTest::gtest_main TBB::tbb)
       target_compile_definitions(swarmform_${suite}_tests PRIVATE
                                  SWARMFORM_TEST_DATA_DIR="${SWARMFORM_TEST_DATA_DIR}")
       gtest_discover_tests(swarmform_${suite}_tests DISCOVERY_TIMEOUT 60

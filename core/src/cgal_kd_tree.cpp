@@ -1,7 +1,6 @@
 // CGAL backend of NeighbourIndex: CGAL::Kd_tree over (point, id) pairs with Fuzzy_sphere range
 // queries (CGAL User Manual, "dD Spatial Searching"). The sphere is queried with a tiny
-// positive epsilon so that no point at distance exactly r can be missed by CGAL's own
-// rounding, and every reported point is then re-checked with the exact double predicate used
+// margin so that no point at distance exactly r can be missed by CGAL's own rounding, and every reported point is then re-checked with the exact double predicate used
 // by the grid backend, so both backends return identical lists.
 #include <CGAL/Fuzzy_sphere.h>
 #include <CGAL/Kd_tree.h>
@@ -63,8 +62,9 @@ class CgalKdTreeIndex final : public NeighbourIndex {
     out.clear();
     if (!tree_ || points_.empty() || !(r >= 0.0)) return;
     const double r2 = r * r;
-    const double eps = 1e-9 * (1.0 + r);
-    const Sphere sphere(PointAndId(Point(q.x, q.y), -1), r, eps);
+    // Slightly enlarged exact sphere (epsilon 0): CGAL's own rounding can then only report
+    // extra points, which the exact filter drops.
+    const Sphere sphere(PointAndId(Point(q.x, q.y), -1), r * (1.0 + 1e-9) + 1e-12, 0.0);
     tree_->search(boost::make_function_output_iterator(ExactFilter{&xs_, &ys_, q, r2, &out}), sphere);
     std::sort(out.begin(), out.end());
   }

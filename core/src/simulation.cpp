@@ -155,6 +155,19 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   m.orca_neighbours.reserve(k);
   m.orca_scratch.reserve(k);
   m.events.reserve(2 * n);
+  // Non-overlapping discs of radius r: at most (R + r)^2 / r^2 centres lie within R of a robot,
+  // so these capacities are never exceeded while the physics keeps overlaps small; reserving
+  // them now keeps the step loop free of heap allocation from the first step on.
+  const double rad = params_.robot_radius_m;
+  const auto per_robot = [&](double reach) {
+    return std::min<std::size_t>(n, static_cast<std::size_t>(std::ceil((reach + rad) * (reach + rad) / (rad * rad))) + 1);
+  };
+  m.verlet_ids.reserve(n * per_robot(m.verlet_radius));
+  m.query.reserve(per_robot(m.verlet_radius) + 1);
+  m.candidates.reserve(per_robot(m.verlet_radius));
+  m.pairs.reserve(n * per_robot(2.0 * rad + 0.05));
+  m.touching.reserve(n * per_robot(2.0 * rad + 0.05));
+  m.touching_prev.reserve(n * per_robot(2.0 * rad + 0.05));
   m.goal_before.reserve(n);
   rebuild_neighbour_lists();
   PolicyContext ctx(*this);

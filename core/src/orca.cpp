@@ -1,0 +1,269 @@
+/// \file orca.cpp
+/// ORCA for discs: one half-plane per neighbour, then a small linear program.
+///
+/// Design note
+/// -----------
+/// Problem. Thesis Eq. 2.12-2.13: v_cf = argmin |v - v_pref| over P ∩ (∩_j ORCA_{i|j}), P the
+/// v_max disc. Everything here follows J. van den Berg, S. J. Guy, M. Lin, D. Manocha,
+/// "Reciprocal n-body collision avoidance" (STAR 70, 2011), called [vdB] below, section by
+/// section; where the paper leaves a choice open we take the one the RVO2 reference library
+/// makes, so our velocities agree with its recorded outputs (tests/data/oracles, 2e-5 m/s).
+///
+/// 1. Half-plane per neighbour ([vdB] Sec. 4, Eq. 4-5). In relative terms p = p_B - p_A,
+///    v = v_A - v_B, R = r_A + r_B. The velocity obstacle VO^tau is the cone from the origin
+///    tangent to the disc D(p, R), truncated by the cut-off disc D(p/tau, R/tau). u is the
+///    smallest change of v onto the boundary of VO^tau, n its outward normal, and A takes half:
+///    ORCA_A|B = { v' : (v' - (v_A + u/2)) . n >= 0 }. The boundary piece nearest to v is found
+///    from w = v - p/tau (cut-off centre to v): the arc is nearest when w points into the
+///    angular sector that the arc subtends, i.e. angle(w, -p) < acos(R/|p|), which without
+///    trigonometry is  w.p < 0  and  (w.p)^2 > R^2 |w|^2.  Otherwise the nearest piece is a leg,
+///    the one on w's side of p. The same formulas serve v inside and outside the cone.
+/// 2. Overlapping pairs (|p| <= R). The cone is undefined; [vdB] Sec. 5.2 (and RVO2) replace
+///    tau by the time step Delta t, projecting v out of D(p/dt, R/dt): the relative velocity
+///    that separates the pair within one step.
+/// 3. 2-D LP ([vdB] Sec. 5.2; de Berg et al., "Computational Geometry", Sec. 4.4). Incremental:
+///    keep the optimum of the first i-1 constraints; if it violates constraint i, the new
+///    optimum lies on line i, found by clipping that line against the disc and lines 0..i-1
+///    (a 1-D LP). We add constraints in the caller's order, without the paper's random
+///    shuffle: expected O(k) becomes O(k^2) worst case, but results are reproducible and the
+///    oracle notes that the result does not depend on the order beyond 3e-14 m/s. When v_pref
+///    satisfies everything it is returned bit for bit; when it is only outside the disc the
+///    start point is v_pref scaled to v_max.
+/// 4. Infeasible set ([vdB] Sec. 5.3; not in the thesis, which assumes a non-empty set). Find
+///    the velocity in the disc minimising the largest signed distance d by which it violates
+///    any half-plane: a 3-D LP in (v, d). As in the paper, each time a constraint i is still
+///    violated by more than the current d we solve the 2-D problem restricted to "line i's
+///    violation is the largest": the bisectors between line i and each earlier line j become
+///    half-planes, and we optimise in the direction of line i's inward normal.
+///
+/// Choices where the paper is vague (all as in RVO2, checked against its outputs):
+///  - A point exactly on a line counts as satisfying it (violation test is "> 0").
+///  - Ties on the leg choice (w exactly along p) go to the right leg.
+///  - Two lines are parallel when |det(d_i, d_j)| <= 1e-5 (unit directions, so this is the sine
+///    of the angle). RVO2 uses this value in float; we keep it in double so that near-parallel
+///    pairs are classified the same way as in the reference.
+///  - In the fallback, a same-direction parallel earlier line is skipped (its violation differs
+///    from line i's by a constant), an opposite one yields the mid line, and if the projected
+///    LP fails through rounding the previous result is kept.
+///
+/// Precision and cost. Double throughout; no allocation once scratch is reserved; one sqrt
+/// and one division per neighbour plus a few per active constraint; no exceptions, virtual
+/// calls or std::function on this path.
+#include "swarmform/core/orca.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+namespace swarmform {
+
+namespace {
+
+/// |det| of two unit directions below which they are treated as parallel (sine of the angle).
+constexpr double kParallelSine = 1e-5;
+
+/// Signed distance by which `v` lies on the forbidden (right) side of `line`; <= 0 is allowed.
+constexpr double violation(const OrcaLine& line, Vec2 v) {
+  return det(line.direction, line.point - v);
+}
+
+/// `a` rotated counter-clockwise by the angle whose cosine and sine are c and s.
+constexpr Vec2 rotate(Vec2 a, double c, double s) { return {a.x * c - a.y * s, a.x * s + a.y * c}; }
+
+/// Outward normal `unit` of a disc boundary and the correction `u` that moves relative
+/// velocity `w_from_centre` (measured from the disc centre) onto a circle of `radius`.
+struct Projection {
+  Vec2 direction;  // boundary direction (allowed side to the left), unit
+  Vec2 u;          // smallest change of the relative velocity onto the boundary [m/s]
+};
+
+/// Projection of a relative velocity at `w` from a disc centre onto that disc's circle of
+/// `radius`: the boundary runs clockwise of the outward normal w/|w|, so the allowed side
+/// (outside the disc) is on its left. |w| = 0 has no nearest boundary point; we then push
+/// along `fallback_normal` (unit) rather than produce NaN.
+inline Projection onto_circle(Vec2 w, double radius, Vec2 fallback_normal) {
+  const double w_len = abs(w);
+  const Vec2 normal = w_len > 0.0 ? w / w_len : fallback_normal;
+  return {{normal.y, -normal.x}, (radius - w_len) * normal};
+}
+
+/// ORCA half-plane of agent A against one neighbour ([vdB] Sec. 4; design note items 1-2).
+/// p = p_B - p_A, v = v_A - v_B, R = r_A + r_B; `own_velocity` is v_A.
+inline OrcaLine half_plane(Vec2 p, Vec2 v, double R, Vec2 own_velocity, double inv_tau,
+                           double inv_dt) {
+  const double dist_sq = abs_sq(p);
+  const double R_sq = R * R;
+  Projection pr;
+  if (dist_sq > R_sq) {
+    const Vec2 w = v - inv_tau * p;  // from the cut-off centre p/tau to v
+    const double w_sq = abs_sq(w);
+    const double w_dot_p = dot(w, p);
+    if (w_dot_p < 0.0 && w_dot_p * w_dot_p > R_sq * w_sq) {
+      // Nearest boundary point is on the cut-off arc (w != 0 is implied by the test).
+      pr = onto_circle(w, R * inv_tau, Vec2{});
+    } else {
+      // Nearest boundary point is on a leg. The legs are p rotated by +-beta, where
+      // sin(beta) = R/|p| and cos(beta) = leg/|p|; dividing by |p|^2 makes them unit.
+      const double leg = std::sqrt(dist_sq - R_sq);
+      Vec2 dir;
+      if (det(p, w) > 0.0) {
+        dir = rotate(p, leg, R) / dist_sq;  // left leg, pointing away from the apex
+      } else {
+        dir = -(rotate(p, leg, -R) / dist_sq);  // right leg, reversed so "outside" is left
+      }
+      // The leg passes through the origin (the cone apex): project v onto it.
+      pr = {dir, dot(v, dir) * dir - v};
+    }
+  } else {
+    // Already overlapping: leave D(p/dt, R/dt) within one step. If v sits exactly at the
+    // centre, separate straight away from the neighbour (or along -x if they coincide).
+    const Vec2 w = v - inv_dt * p;
+    const double p_len = std::sqrt(dist_sq);
+    const Vec2 away = p_len > 0.0 ? -(p / p_len) : Vec2{-1.0, 0.0};
+    pr = onto_circle(w, R * inv_dt, away);
+  }
+  return {own_velocity + 0.5 * pr.u, pr.direction};
+}
+
+/// 1-D LP on line `lines[k]`: the point on it inside the disc |x| <= radius and on the allowed
+/// side of lines[0..k). With `along_direction`, the extreme point furthest along the unit
+/// vector `target`; otherwise the point nearest to `target`. Returns false when empty.
+inline bool solve_on_line(const OrcaLine* lines, std::size_t k, double radius, Vec2 target,
+                          bool along_direction, Vec2& result) {
+  const OrcaLine& line = lines[k];
+  // |point + t dir|^2 <= radius^2  <=>  t^2 + 2 t (point.dir) + |point|^2 - radius^2 <= 0.
+  const double b = dot(line.point, line.direction);
+  const double disc = b * b + radius * radius - abs_sq(line.point);
+  if (disc < 0.0) return false;  // the line misses the speed disc entirely
+  const double root = std::sqrt(disc);
+  double t_lo = -b - root;
+  double t_hi = -b + root;
+
+  for (std::size_t j = 0; j < k; ++j) {
+    // point + t dir is allowed by line j  <=>  num - t * den >= 0.
+    const double den = det(line.direction, lines[j].direction);
+    const double num = det(lines[j].direction, line.point - lines[j].point);
+    if (std::fabs(den) <= kParallelSine) {
+      if (num < 0.0) return false;  // parallel and entirely on j's forbidden side
+      continue;
+    }
+    const double t = num / den;
+    if (den >= 0.0) {
+      t_hi = std::min(t_hi, t);
+    } else {
+      t_lo = std::max(t_lo, t);
+    }
+    if (t_lo > t_hi) return false;
+  }
+
+  if (along_direction) {
+    result = line.point + (dot(target, line.direction) > 0.0 ? t_hi : t_lo) * line.direction;
+  } else {
+    const double t = std::clamp(dot(line.direction, target - line.point), t_lo, t_hi);
+    result = line.point + t * line.direction;
+  }
+  return true;
+}
+
+/// Incremental 2-D LP over lines[0..n) and the disc |x| <= radius (design note item 3).
+/// Returns n on success, else the index of the first line that cannot be satisfied together
+/// with its predecessors; `result` then holds the optimum of lines[0..index).
+inline std::size_t solve_2d(const OrcaLine* lines, std::size_t n, double radius, Vec2 target,
+                            bool along_direction, Vec2& result) {
+  if (along_direction) {
+    result = radius * target;  // `target` is a unit direction here
+  } else if (abs_sq(target) > radius * radius) {
+    result = radius * normalize(target);
+  } else {
+    result = target;  // bit for bit when no line objects
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (violation(lines[i], result) > 0.0) {
+      const Vec2 previous = result;
+      if (!solve_on_line(lines, i, radius, target, along_direction, result)) {
+        result = previous;
+        return i;
+      }
+    }
+  }
+  return n;
+}
+
+/// Least-violation fallback from line `first_failed` on (design note item 4). `result` enters
+/// as the 2-D LP's partial optimum and leaves as the velocity minimising the largest violation.
+inline void solve_least_violation(const OrcaLine* lines, std::size_t n, std::size_t first_failed,
+                                  double radius, std::vector<OrcaLine>& projected, Vec2& result) {
+  double worst = 0.0;  // largest violation of the current result over lines[0..i)
+  for (std::size_t i = first_failed; i < n; ++i) {
+    const OrcaLine& li = lines[i];
+    if (violation(li, result) <= worst) continue;
+    // Half-planes "line j is violated no more than line i", for every earlier line j.
+    projected.clear();
+    for (std::size_t j = 0; j < i; ++j) {
+      const OrcaLine& lj = lines[j];
+      const double d = det(li.direction, lj.direction);
+      Vec2 point;
+      if (std::fabs(d) <= kParallelSine) {
+        if (dot(li.direction, lj.direction) > 0.0) continue;  // same way: constant offset
+        point = 0.5 * (li.point + lj.point);                 // opposite: the mid line
+      } else {
+        point = li.point + (det(lj.direction, li.point - lj.point) / d) * li.direction;
+      }
+      projected.push_back({point, normalize(lj.direction - li.direction)});
+    }
+    const Vec2 previous = result;
+    const Vec2 inward{-li.direction.y, li.direction.x};  // decreases line i's violation
+    if (solve_2d(projected.data(), projected.size(), radius, inward, true, result) <
+        projected.size()) {
+      result = previous;  // only through rounding: the previous result is feasible here
+    }
+    worst = violation(li, result);
+  }
+}
+
+/// Throws std::invalid_argument unless `value` is finite and > 0.
+void require_positive(double value, const char* field, const char* unit) {
+  if (std::isfinite(value) && value > 0.0) return;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "OrcaParams.%s must be finite and > 0 [%s], got %g", field, unit,
+                value);
+  throw std::invalid_argument(buf);
+}
+
+}  // namespace
+
+void OrcaParams::validate() const {
+  require_positive(time_horizon_s, "time_horizon_s", "s");
+  require_positive(max_speed_mps, "max_speed_mps", "m/s");
+  require_positive(time_step_s, "time_step_s", "s");
+}
+
+void OrcaScratch::reserve(std::size_t max_neighbours) {
+  lines.reserve(max_neighbours);
+  projected.reserve(max_neighbours);
+}
+
+Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred,
+                   std::span<const OrcaNeighbour> neighbours, const OrcaParams& params,
+                   OrcaScratch& scratch) {
+  const double inv_tau = 1.0 / params.time_horizon_s;
+  const double inv_dt = 1.0 / params.time_step_s;
+  const double v_max = params.max_speed_mps;
+
+  scratch.lines.clear();
+  for (const OrcaNeighbour& nb : neighbours) {
+    scratch.lines.push_back(half_plane(nb.position - position, velocity - nb.velocity,
+                                       radius_m + nb.radius_m, velocity, inv_tau, inv_dt));
+  }
+
+  const OrcaLine* lines = scratch.lines.data();
+  const std::size_t n = scratch.lines.size();
+  Vec2 result;
+  const std::size_t failed = solve_2d(lines, n, v_max, preferred, false, result);
+  if (failed < n) solve_least_violation(lines, n, failed, v_max, scratch.projected, result);
+  return result;
+}
+
+}  // namespace swarmform

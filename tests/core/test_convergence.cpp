@@ -1,0 +1,115 @@
+// The shared convergence detector: valid end configurations, hold time, failure labels.
+#include <gtest/gtest.h>
+
+#include "swarmform/core/convergence.hpp"
+#include "swarmform/core/swarm_state.hpp"
+
+using namespace swarmform;
+
+TEST(Convergence, ValidEndConfigurations) {
+  // n = 13, n_c = 5: rows 0, 1 full, 3 robots anywhere in row 2.
+  std::vector<int> gi, gj;
+  for (int k = 0; k < 10; ++k) gi.push_back(k / 5), gj.push_back(k % 5);
+  gi.insert(gi.end(), {2, 2, 2});
+  gj.insert(gj.end(), {0, 4, 2});
+  EXPECT_TRUE(is_valid_end_configuration(gi, gj, 5));
+  gj[12] = 4;  // duplicate place
+  EXPECT_FALSE(is_valid_end_configuration(gi, gj, 5));
+  gj[12] = 3;
+  gi[3] = 2;   // hole in row 0, four robots in row 2
+  gj[3] = 1;
+  EXPECT_FALSE(is_valid_end_configuration(gi, gj, 5));
+  // A robot below the last row.
+  std::vector<int> a{0, 0, 1}, b{0, 1, 0};
+  EXPECT_TRUE(is_valid_end_configuration(a, b, 2));
+  a[2] = 2;
+  EXPECT_FALSE(is_valid_end_configuration(a, b, 2));
+  // Full last row; invalid column.
+  std::vector<int> c{0, 0}, d{0, 1};
+  EXPECT_TRUE(is_valid_end_configuration(c, d, 2));
+  d[1] = 2;
+  EXPECT_FALSE(is_valid_end_configuration(c, d, 2));
+}
+
+namespace {
+SwarmState two_robots_on_places() {
+  SwarmState s;
+  s.resize(2);
+  s.goal_i = {0, 0};
+  s.goal_j = {0, 1};
+  s.goal_x = {0.0, 1.4};
+  s.goal_y = {0.0, 0.0};
+  s.x = {0.0, 1.4};
+  s.y = {0.05, 0.0};
+  return s;
+}
+}  // namespace
+
+TEST(Convergence, ReportsStartOfHold) {
+  ConvergenceParams p;
+  p.hold_s = 2.0;
+  ConvergenceDetector det(p, 2, 2);
+  SwarmState s = two_robots_on_places();
+  s.x[0] = 5.0;  // not yet there
+  det.goals_changed(s);
+  EXPECT_FALSE(det.observe(s, 0.5));
+  s.x[0] = 0.0;
+  bool done = false;
+  double t = 1.0;
+  for (; t < 10.0 && !done; t += 0.25) done = det.observe(s, t);
+  ASSERT_TRUE(done);
+  EXPECT_EQ(det.outcome().label, RunLabel::Converged);
+  EXPECT_DOUBLE_EQ(det.outcome().convergence_time_s, 1.0);
+}
+
+TEST(Convergence, HoldIsBrokenByLeaving) {
+  ConvergenceParams p;
+  ConvergenceDetector det(p, 2, 2);
+  SwarmState s = two_robots_on_places();
+  det.goals_changed(s);
+  EXPECT_FALSE(det.observe(s, 0.0));
+  EXPECT_FALSE(det.observe(s, 1.5));
+  s.y[1] = 0.2;  // leaves epsilon
+  EXPECT_FALSE(det.observe(s, 1.9));
+  s.y[1] = 0.0;
+  EXPECT_FALSE(det.observe(s, 2.5));
+  EXPECT_FALSE(det.observe(s, 4.0));
+  EXPECT_TRUE(det.observe(s, 4.5));
+  EXPECT_DOUBLE_EQ(det.outcome().convergence_time_s, 2.5);
+}
+
+TEST(Convergence, InvalidGoalsNeverConverge) {
+  ConvergenceParams p;
+  p.stall_window_s = 5.0;
+  ConvergenceDetector det(p, 2, 2);
+  SwarmState s = two_robots_on_places();
+  s.goal_j[1] = 0;  // both claim (0, 0)
+  s.goal_x[1] = 0.0;
+  s.x[1] = 0.0;
+  det.goals_changed(s);
+  bool done = false;
+  for (double t = 0; t < 20 && !done; t += 0.1) done = det.observe(s, t);
+  ASSERT_TRUE(done);
+  EXPECT_EQ(det.outcome().label, RunLabel::Deadlock);  // nothing moves, nothing changes
+}
+
+TEST(Convergence, TimeoutAndOscillationLabels) {
+  ConvergenceParams p;
+  p.oscillation_repeats = 3;
+  ConvergenceDetector det(p, 2, 2);
+  SwarmState s = two_robots_on_places();
+  s.x[0] = 9.0;
+  bool done = false;
+  for (int k = 0; k < 10 && !done; ++k) {
+    s.goal_j[0] = k % 2 ? 1 : 0;  // A, B, A, B, ...
+    s.goal_j[1] = k % 2 ? 0 : 1;
+    det.goals_changed(s);
+    done = det.observe(s, 0.1 * k);
+  }
+  EXPECT_TRUE(done);
+  EXPECT_EQ(det.outcome().label, RunLabel::Oscillation);
+  ConvergenceDetector det2(p, 2, 2);
+  det2.finish_at_limit(600.0);
+  EXPECT_EQ(det2.outcome().label, RunLabel::Timeout);
+  EXPECT_EQ(to_string(RunLabel::Timeout), "timeout");
+}

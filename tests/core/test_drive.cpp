@@ -1,0 +1,89 @@
+// Preferred velocity (Eq. 2.10) and non-holonomic controls (Eq. 2.11).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "swarmform/core/drive.hpp"
+
+using namespace swarmform;
+constexpr double pi = std::numbers::pi;
+
+TEST(Drive, PreferredVelocityClosedForm) {
+  const DriveParams p;  // V = 1 m/s, K = 0.2 m
+  Vec2 v = preferred_velocity({0, 0}, {3, 4}, p);
+  EXPECT_NEAR(v.x, 0.6, 1e-15);
+  EXPECT_NEAR(v.y, 0.8, 1e-15);
+  v = preferred_velocity({0, 0}, {0.1, 0}, p);  // inside K: V |g - p| / K = 0.5
+  EXPECT_NEAR(v.x, 0.5, 1e-15);
+  EXPECT_EQ(preferred_velocity({1, 1}, {1, 1}, p), (Vec2{0, 0}));
+}
+
+TEST(Drive, ZeroHeadingErrorKeepsFullSpeed) {
+  const DriveParams p;
+  const DriveControls c = nonholonomic_controls({0.7, 0.0}, 0.0, p);
+  EXPECT_DOUBLE_EQ(c.linear_mps, 0.7);
+  EXPECT_DOUBLE_EQ(c.angular_rps, 0.0);
+}
+
+TEST(Drive, SmallAngleLimitIsContinuous) {
+  const DriveParams p;
+  for (double theta : {1e-9, 1e-7, 1e-6, 1.0001e-6, 1e-5, 1e-3}) {
+    const DriveControls c = nonholonomic_controls({std::cos(theta), std::sin(theta)}, 0.0, p);
+    // Series of theta sin(theta) / (2 (1 - cos theta)) to fourth order (a closed-form truth
+    // free of the cancellation in 1 - cos theta).
+    const double series = 1.0 - theta * theta / 12.0 - theta * theta * theta * theta / 720.0;
+    EXPECT_NEAR(c.linear_mps, series, 1e-14) << theta;
+    EXPECT_NEAR(c.angular_rps, theta / p.orientation_time_s, 1e-12);
+  }
+}
+
+TEST(Drive, Eq211FactorInsideReachableRange) {
+  const DriveParams p;  // omega_max T = 0.792 rad
+  const double theta = 0.7;
+  const DriveControls c = nonholonomic_controls({2.0 * std::cos(theta), 2.0 * std::sin(theta)}, 0.0, p);
+  EXPECT_NEAR(c.linear_mps, 2.0 * theta * std::sin(theta) / (2.0 * (1.0 - std::cos(theta))), 1e-12);
+  EXPECT_NEAR(c.angular_rps, theta / 0.2, 1e-12);
+}
+
+TEST(Drive, TurnsInPlaceWhenErrorCannotBeClosed) {
+  const DriveParams p;
+  DriveControls c = nonholonomic_controls({-1.0, 0.0}, 0.0, p);  // theta = pi
+  EXPECT_EQ(c.linear_mps, 0.0);
+  EXPECT_DOUBLE_EQ(std::fabs(c.angular_rps), p.max_angular_speed_rps);
+  c = nonholonomic_controls({std::cos(0.8), std::sin(0.8)}, 0.0, p);  // just beyond 0.792
+  EXPECT_EQ(c.linear_mps, 0.0);
+  EXPECT_DOUBLE_EQ(c.angular_rps, p.max_angular_speed_rps);
+}
+
+TEST(Drive, SignSymmetry) {
+  const DriveParams p;
+  for (double theta : {0.1, 0.5, 0.79, 1.5, 3.0}) {
+    const DriveControls a = nonholonomic_controls({std::cos(theta), std::sin(theta)}, 0.0, p);
+    const DriveControls b = nonholonomic_controls({std::cos(-theta), std::sin(-theta)}, 0.0, p);
+    EXPECT_DOUBLE_EQ(a.linear_mps, b.linear_mps);
+    EXPECT_DOUBLE_EQ(a.angular_rps, -b.angular_rps);
+    EXPECT_GT(a.angular_rps, 0.0);
+  }
+}
+
+TEST(Drive, HeadingWrapsAcrossPi) {
+  const DriveParams p;
+  // Heading 179 deg, desired -179 deg: error +2 deg, not -358 deg.
+  const double h = 179.0 * pi / 180.0, g = -179.0 * pi / 180.0;
+  const DriveControls c = nonholonomic_controls({std::cos(g), std::sin(g)}, h, p);
+  EXPECT_NEAR(c.angular_rps, (2.0 * pi / 180.0) / 0.2, 1e-9);
+  EXPECT_NEAR(wrap_angle(3 * pi), pi, 1e-12);
+  EXPECT_NEAR(wrap_angle(-pi), pi, 1e-12);
+}
+
+TEST(Drive, ValidateRejectsOutOfRange) {
+  DriveParams p;
+  p.preferred_speed_mps = 2.0;  // above v_max
+  EXPECT_THROW(p.validate(1.1), std::invalid_argument);
+  p = {};
+  p.orientation_time_s = NAN;
+  EXPECT_THROW(p.validate(1.1), std::invalid_argument);
+  p = {};
+  EXPECT_NO_THROW(p.validate(1.1));
+}

@@ -1,0 +1,82 @@
+// Unicycle integration (closed form) and overlap resolution (invariants).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "swarmform/core/physics.hpp"
+#include "swarmform/core/rng.hpp"
+
+using namespace swarmform;
+
+TEST(Physics, StraightLine) {
+  const Pose p = integrate_unicycle({{1, 2}, 0.5}, 2.0, 0.0, 0.25);
+  EXPECT_NEAR(p.position.x, 1 + 0.5 * std::cos(0.5), 1e-15);
+  EXPECT_NEAR(p.position.y, 2 + 0.5 * std::sin(0.5), 1e-15);
+  EXPECT_DOUBLE_EQ(p.heading, 0.5);
+}
+
+TEST(Physics, ArcStaysOnTurningCircle) {
+  // v = 1, w = 2: radius 0.5, centre at p + 0.5 (-sin h, cos h).
+  const Pose s{{0, 0}, 0.3};
+  const Vec2 centre{-0.5 * std::sin(0.3), 0.5 * std::cos(0.3)};
+  Pose p = s;
+  for (int k = 0; k < 1000; ++k) {
+    p = integrate_unicycle(p, 1.0, 2.0, 1.0 / 120);
+    EXPECT_NEAR(abs(p.position - centre), 0.5, 1e-12);
+  }
+  // One full turn in pi seconds brings the robot back.
+  const Pose q = integrate_unicycle(s, 1.0, 2.0, std::numbers::pi);
+  EXPECT_NEAR(q.position.x, 0.0, 1e-12);
+  EXPECT_NEAR(q.position.y, 0.0, 1e-12);
+}
+
+TEST(Physics, ArcAndLineAgreeAtTheSwitch) {
+  const Pose a = integrate_unicycle({{0, 0}, 1.0}, 1.0, 1.2e-7, 1.0 / 120);  // arc branch
+  const Pose b = integrate_unicycle({{0, 0}, 1.0}, 1.0, 1.1e-7, 1.0 / 120);  // line branch
+  EXPECT_NEAR(a.position.x, b.position.x, 1e-12);
+  EXPECT_NEAR(a.position.y, b.position.y, 1e-12);
+}
+
+TEST(Physics, ResolvesDenseOverlapsBelowTolerance) {
+  Rng rng(5);
+  const int n = 60;
+  std::vector<double> xs(n), ys(n), radii(n, 0.3);
+  for (int k = 0; k < n; ++k) xs[k] = rng.uniform(0, 4), ys[k] = rng.uniform(0, 4);
+  xs[1] = xs[0];  // coincident centres
+  ys[1] = ys[0];
+  std::vector<CandidatePair> pairs;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) pairs.push_back({i, j});
+  PhysicsParams p;
+  p.max_iterations = 1000;
+  double cx = 0, cy = 0;
+  for (int k = 0; k < n; ++k) cx += xs[k], cy += ys[k];
+  const OverlapStats s = resolve_overlaps(xs, ys, radii, pairs, p);
+  EXPECT_GT(s.deepest_before_m, 0.5);  // the coincident pair
+  EXPECT_LE(s.deepest_after_m, 1e-3);
+  for (const auto& pr : pairs)
+    EXPECT_GE(std::hypot(xs[pr.j] - xs[pr.i], ys[pr.j] - ys[pr.i]), 0.6 - 1e-3);
+  // Equal and opposite pushes keep the centroid.
+  double cx2 = 0, cy2 = 0;
+  for (int k = 0; k < n; ++k) cx2 += xs[k], cy2 += ys[k];
+  EXPECT_NEAR(cx, cx2, 1e-9);
+  EXPECT_NEAR(cy, cy2, 1e-9);
+}
+
+TEST(Physics, SeparatedPairsAreUntouched) {
+  std::vector<double> xs{0, 0.61}, ys{0, 0}, radii{0.3, 0.3};
+  const std::vector<CandidatePair> pairs{{0, 1}};
+  const OverlapStats s = resolve_overlaps(xs, ys, radii, pairs, PhysicsParams{});
+  EXPECT_EQ(s.touching_pairs, 0);
+  EXPECT_EQ(xs[1], 0.61);
+}
+
+TEST(Physics, ValidateRejects) {
+  PhysicsParams p;
+  p.overlap_tolerance_m = 0.0;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = {};
+  p.max_iterations = 0;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+}

@@ -1,0 +1,197 @@
+// The simulation loop: reaches fixed goals, determinism (twice, and inside a TBB task),
+// backend independence, exact Verlet queries, no heap allocation per step, overlap bounds.
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "swarmform/core/movement_scenarios.hpp"
+#include "swarmform/core/neighbours.hpp"
+#include "swarmform/core/rng.hpp"
+#include "swarmform/core/simulation.hpp"
+
+using namespace swarmform;
+
+// Counts heap allocations made by this thread while armed (the no-allocation test).
+namespace {
+thread_local bool g_count_allocations = false;
+std::atomic<long> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t size) {
+  if (g_count_allocations) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+FormationSpace default_formation() { return FormationSpace(FormationDef{}); }
+
+// Robots spread in a disc below the formation; goals = the first n places (row-major).
+struct FixedRun {
+  InitialConfiguration initial;
+  std::vector<Place> goals;
+};
+FixedRun fixed_run(int n, std::uint64_t seed) {
+  FixedRun f;
+  Rng rng(seed);
+  const FormationSpace fs = default_formation();
+  while (static_cast<int>(f.initial.positions.size()) < n) {
+    const Vec2 p = uniform_in_disc(rng, fs.to_world(1.0, 4.5), 8.0);
+    bool ok = true;
+    for (const Vec2& q : f.initial.positions) ok = ok && abs_sq(p - q) >= 0.65 * 0.65;
+    if (ok) f.initial.positions.push_back(p);
+  }
+  // Give each robot the place nearest in row-major order of its start (a plausible assignment).
+  for (int k = 0; k < n; ++k) f.goals.push_back(fs.place_of_index(k));
+  return f;
+}
+
+std::uint64_t run_hash(int n, std::uint64_t seed, NeighbourBackend backend, long steps,
+                       SimulationResult* out = nullptr) {
+  const FormationSpace fs = default_formation();
+  FixedRun f = fixed_run(n, seed);
+  FixedGoalPolicy policy(f.goals);
+  SimulationParams p;
+  p.neighbour_backend = backend;
+  Simulation sim(fs, p, f.initial, policy, seed);
+  for (long s = 0; s < steps; ++s) sim.step();
+  if (out) *out = sim.result();
+  return sim.state_hash();
+}
+}  // namespace
+
+TEST(Simulation, FixedGoalsConvergeWithoutDeepOverlap) {
+  const FormationSpace fs = default_formation();
+  FixedRun f = fixed_run(23, 3);
+  FixedGoalPolicy policy(f.goals);
+  Simulation sim(fs, SimulationParams{}, f.initial, policy, 3);
+  const SimulationResult r = sim.run();
+  ASSERT_EQ(r.outcome.label, RunLabel::Converged) << to_string(r.outcome.label);
+  EXPECT_GT(r.outcome.convergence_time_s, 1.0);
+  EXPECT_LT(r.outcome.convergence_time_s, 120.0);
+  EXPECT_LE(r.residual_penetration_m, 1e-3);
+  for (std::size_t k = 0; k < sim.state().size(); ++k)
+    EXPECT_LE(abs(sim.state().position(k) - Vec2{sim.state().goal_x[k], sim.state().goal_y[k]}),
+              SimulationParams{}.convergence.epsilon_m);
+}
+
+TEST(Simulation, SameSeedSameBits) {
+  EXPECT_EQ(run_hash(41, 9, NeighbourBackend::Grid, 1200),
+            run_hash(41, 9, NeighbourBackend::Grid, 1200));
+  EXPECT_NE(run_hash(41, 9, NeighbourBackend::Grid, 1200),
+            run_hash(41, 10, NeighbourBackend::Grid, 1200));
+}
+
+TEST(Simulation, BackendsGiveIdenticalRuns) {
+  EXPECT_EQ(run_hash(60, 4, NeighbourBackend::Grid, 900),
+            run_hash(60, 4, NeighbourBackend::CgalKdTree, 900));
+}
+
+TEST(Simulation, TbbTaskEqualsMainThread) {
+  const std::uint64_t main_hash = run_hash(30, 21, NeighbourBackend::Grid, 1000);
+  std::uint64_t task_hashes[4] = {};
+  tbb::task_arena arena(2);
+  arena.execute([&] {
+    tbb::task_group g;
+    for (int k = 0; k < 4; ++k)
+      g.run([&, k] { task_hashes[k] = run_hash(30, 21, NeighbourBackend::Grid, 1000); });
+    g.wait();
+  });
+  for (std::uint64_t h : task_hashes) EXPECT_EQ(h, main_hash);
+}
+
+// A policy that checks every neighbours_within() answer against brute force while running.
+class CheckingPolicy final : public GoalPolicy {
+ public:
+  explicit CheckingPolicy(std::vector<Place> goals) : fixed_(std::move(goals)) {}
+  double sensing_radius() const override { return 2.66; }
+  void initialise(const PolicyContext& ctx, SwarmState& s) override { fixed_.initialise(ctx, s); }
+  void update(int r, const PolicyContext& ctx, SwarmState&) override {
+    ctx.neighbours_within(r, 2.66, got_);
+    const SwarmState& s = ctx.state();
+    brute_force_radius(s.x, s.y, s.position(static_cast<std::size_t>(r)), 2.66, want_);
+    std::erase(want_, r);
+    std::vector<int> sorted = got_;
+    std::sort(sorted.begin(), sorted.end());
+    if (sorted != want_) ++mismatches;
+    for (std::size_t k = 1; k < got_.size(); ++k)  // sorted by distance
+      if (abs_sq(s.position(got_[k]) - s.position(r)) < abs_sq(s.position(got_[k - 1]) - s.position(r)))
+        ++mismatches;
+    ++queries;
+  }
+  int mismatches = 0;
+  long queries = 0;
+
+ private:
+  FixedGoalPolicy fixed_;
+  std::vector<int> got_, want_;
+};
+
+TEST(Simulation, VerletQueriesAreExact) {
+  const FormationSpace fs = default_formation();
+  FixedRun f = fixed_run(80, 17);
+  CheckingPolicy policy(f.goals);
+  Simulation sim(fs, SimulationParams{}, f.initial, policy, 17);
+  for (int s = 0; s < 2400; ++s) sim.step();
+  EXPECT_EQ(policy.mismatches, 0);
+  EXPECT_GT(policy.queries, 80 * 19);
+}
+
+TEST(Simulation, ScheduleIsTenHertzPerRobot) {
+  struct Counter final : GoalPolicy {
+    double sensing_radius() const override { return 0; }
+    void initialise(const PolicyContext&, SwarmState&) override {}
+    void update(int r, const PolicyContext&, SwarmState&) override { ++counts[r]; }
+    std::vector<int> counts = std::vector<int>(10, 0);
+  } policy;
+  InitialConfiguration init;
+  for (int k = 0; k < 10; ++k) init.positions.push_back({3.0 * k, 50.0});
+  Simulation sim(default_formation(), SimulationParams{}, init, policy, 1);
+  for (int s = 0; s < 1200; ++s) sim.step();  // 10 s
+  for (int c : policy.counts) EXPECT_EQ(c, 100);
+}
+
+TEST(Simulation, NoHeapAllocationPerStepAfterWarmUp) {
+  const MovementScenario sc = formation_scenario(200, 1);
+  WorldGoalPolicy policy(sc.goals);
+  Simulation sim(default_formation(), SimulationParams{}, sc.initial, policy, 1);
+  for (int s = 0; s < 600; ++s) sim.step();  // warm-up: scratch grows to its working size
+  g_allocations = 0;
+  g_count_allocations = true;
+  for (int s = 0; s < 1200; ++s) sim.step();
+  g_count_allocations = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
+TEST(Simulation, RejectsBadParameters) {
+  SimulationParams p;
+  p.orca_max_neighbours = 0;
+  InitialConfiguration init{{{0, 0}}, {}};
+  FixedGoalPolicy policy({Place{0, 0}});
+  EXPECT_THROW(Simulation(default_formation(), p, init, policy, 1), std::invalid_argument);
+  p = {};
+  p.physics_rate_hz = NAN;
+  EXPECT_THROW(Simulation(default_formation(), p, init, policy, 1), std::invalid_argument);
+  init.positions[0].x = INFINITY;
+  EXPECT_THROW(Simulation(default_formation(), SimulationParams{}, init, policy, 1),
+               std::invalid_argument);
+}
+
+TEST(Simulation, RecorderCapturesRequestedTimes) {
+  const FormationSpace fs = default_formation();
+  FixedRun f = fixed_run(10, 2);
+  FixedGoalPolicy policy(f.goals);
+  Simulation sim(fs, SimulationParams{}, f.initial, policy, 2);
+  sim.record_at({1.0, 2.5});
+  const SimulationResult r = sim.run();
+  ASSERT_EQ(r.trajectory.size(), 4u);  // initial, 1.0, 2.5, end
+  EXPECT_DOUBLE_EQ(r.trajectory[0].time_s, 0.0);
+  EXPECT_NEAR(r.trajectory[1].time_s, 1.0, 1e-9);
+  EXPECT_NEAR(r.trajectory[2].time_s, 2.5, 1e-9);
+  EXPECT_EQ(r.trajectory[3].positions.size(), 10u);
+}
