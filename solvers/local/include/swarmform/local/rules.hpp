@@ -1,0 +1,209 @@
+#pragma once
+/// \file rules.hpp
+/// The rule engine of the local method (thesis section 2.3.1): pure functions over one
+/// robot's own variables and a view of what it sensed of its neighbours, testable without a
+/// simulation. Every function is named after the thesis concept it implements.
+///
+/// Design note. A robot R owns `RobotVars` (p_des, S, M, the four links, B_left, B_right,
+/// B_top and the delay timers). What R knows of a neighbour R_k is a `Neighbour`: where R saw
+/// it (formation coordinates, distance) and what R_k had *published* (its p_des, S, links and
+/// indicators) when R sensed it. The simulation wiring (local_policy.hpp) double-buffers the
+/// published state, so nothing here reads another robot's live variables.
+/// All geometry is in formation coordinates (i = row, j = column, Eq. 2.1); since T is d
+/// times a rotation, a world distance is d times the formation-space distance.
+/// Where the thesis is vague the choice is the one documented in solvers/local/README.md
+/// (each is marked "Interpretation" below).
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "swarmform/core/formation.hpp"
+#include "swarmform/core/vec2.hpp"
+#include "swarmform/local/local_params.hpp"
+
+namespace swarmform::local {
+
+/// Robot id meaning "no robot" (an empty link).
+inline constexpr int kNoRobot = -1;
+
+/// Status S (section "Status"): eight values, numbered as in the thesis.
+enum class Status : std::uint8_t {
+  Moving = 0,  ///< not reached p_des yet
+  Full = 1,    ///< full row
+  CLeft = 2,   ///< row has free space to the left
+  CRight = 3,  ///< row has free space to the right
+  CBoth = 4,   ///< row has free space on both sides
+  ULeft = 5,   ///< unsure if free space on the left
+  URight = 6,  ///< unsure if free space on the right
+  UBoth = 7,   ///< unsure if free space on both sides
+};
+/// True for CLeft, CRight, CBoth.
+constexpr bool is_c(Status s) { return s == Status::CLeft || s == Status::CRight || s == Status::CBoth; }
+/// True for ULeft, URight, UBoth.
+constexpr bool is_u(Status s) { return s == Status::ULeft || s == Status::URight || s == Status::UBoth; }
+/// "MOVING", "FULL", "C_LEFT", ... for logs and test messages.
+std::string_view to_string(Status s);
+
+/// Quartile of a neighbour, equal to the link it may become (Figure 2.1). Values index links.
+enum class Quartile : std::uint8_t { Top = 0, Left = 1, Down = 2, Right = 3 };
+/// The symmetric link o of l (Algorithm 1): Top <-> Down, Left <-> Right.
+constexpr Quartile opposite(Quartile q) { return static_cast<Quartile>((static_cast<int>(q) + 2) % 4); }
+
+/// Movement strategy M (section "Movement Strategy").
+enum class Strategy : std::int8_t { Left = -1, Default = 0, Right = 1 };
+
+/// What a robot shows its neighbours (Algorithm 3, "external from each robot R_k").
+struct Published {
+  bool has_desired = false;  ///< false while the robot has not joined the formation
+  Place desired{};           ///< p_f^des (valid only when has_desired)
+  Status status = Status::Moving;  ///< S
+  std::array<int, 4> links{kNoRobot, kNoRobot, kNoRobot, kNoRobot};  ///< ids, indexed by Quartile
+  bool b_left = false;       ///< B_left
+  bool b_right = false;      ///< B_right
+  bool b_top = false;        ///< B_top
+};
+
+/// One sensed neighbour as seen by robot R at its sensing instant.
+struct Neighbour {
+  int id = kNoRobot;      ///< robot id
+  double distance_m = 0;  ///< distance from R at sensing [m], <= V_l
+  Vec2 f{};               ///< its position in formation coordinates {i, j} (continuous)
+  Place clos{};           ///< its closest place p_f^clos
+  Published pub;          ///< its last published state as captured at sensing
+};
+
+/// Robot R's own position at its update instant.
+struct SelfView {
+  Vec2 f{};     ///< position in formation coordinates {i, j} (continuous)
+  Place clos{}; ///< closest place p_f^clos (clamped, see README)
+};
+
+/// The formation facts the rules need.
+struct Geometry {
+  int columns = 10;        ///< n_c, >= 1
+  double spacing_m = 1.4;  ///< d [m], > 0
+  /// floor((n_c - 1) / 2), the dominance split of Eq. 2.5.
+  int middle() const { return (columns - 1) / 2; }
+};
+
+/// Sentinel start time of a delay timer that is not running.
+inline constexpr double kTimerOff = -1.0e300;
+
+/// Robot R's own variables (Algorithm 3, "internal variables") and delay timers.
+struct RobotVars {
+  int id = kNoRobot;          ///< R's id (for the mutual-link checks of Algorithm 1)
+  bool has_desired = false;   ///< false until R first runs Algorithm 3
+  Place desired{};            ///< p_f^des
+  Status status = Status::Moving;   ///< S
+  Strategy strategy = Strategy::Default;  ///< M
+  std::array<int, 4> links{kNoRobot, kNoRobot, kNoRobot, kNoRobot};  ///< Top/Left/Down/Right ids
+  bool b_left = false;        ///< B_left
+  bool b_right = false;       ///< B_right
+  bool b_top = false;         ///< B_top
+  double full_change_since = kTimerOff;  ///< d_F timer: since when FULL saw another status [s]
+  double unsure_since = kTimerOff;       ///< d_U timer: when the current U status began [s]
+  double strategy_since = kTimerOff;     ///< d_M timer: since when a move against M is wished [s]
+  double left_since = kTimerOff;         ///< d_B timer for B_left false -> true [s]
+  double right_since = kTimerOff;        ///< d_B timer for B_right false -> true [s]
+  int last_row = -1;          ///< row of p_f^clos at the previous update (d_B, see README)
+
+  /// The state R publishes after its update.
+  Published publish() const;
+};
+
+/// Per-neighbour outcome of the link pass (Algorithm 3, lines 3-9).
+struct Classified {
+  Quartile link = Quartile::Down;  ///< potential link l (after the border-column rule)
+  bool dominant = false;           ///< R_k dominates R (Eq. 2.5)
+  bool eq26 = false;               ///< Eq. 2.6 holds for l (implies inside V_s)
+};
+
+/// Scratch of one update: reused, so no allocation after warm-up.
+struct Workspace {
+  std::vector<Classified> classified;  ///< parallel to the sensed span
+  std::vector<int> dominant;           ///< D: indices into the sensed span
+  std::array<bool, 4> potential{};     ///< a neighbour inside V_s satisfies Eq. 2.6 for l
+};
+
+/// Quartile of a robot at `to` as seen from `from` (formation coordinates, Figure 2.1):
+/// 90-degree sectors centred on -f1 (Top), -f2 (Left), +f1 (Down), +f2 (Right). With
+/// a = atan2(dj, di): Down for |a| <= 45 deg (and for coincident points), Right for
+/// 45 < a <= 135, Top for |a| > 135, Left for -135 <= a < -45 (the thesis engine's bounds).
+Quartile quartile(Vec2 from, Vec2 to);
+
+/// Eq. 2.5: does a robot in quartile q of R dominate R, given the column j of R's p_f^clos?
+/// Top always; Left if j <= middle; Right if j >= middle; Down never.
+bool dominates(Quartile q, int own_clos_column, const Geometry& g);
+
+/// Quartile, dominance and Eq. 2.6 of neighbour k for R, with the border-column rule:
+/// a Left/Right neighbour whose implied place (the dominant robot's p_des shifted one column
+/// towards the other robot) is outside the formation, or whose dominant robot has no p_des,
+/// is a Top link if above R, else a Down link.
+Classified classify(const RobotVars& self, const SelfView& me, const Neighbour& k,
+                    const Geometry& g, const LocalParams& p);
+
+/// Algorithm 1: may R set k as its l-link? `sensed` gives the distance of R's current l-link.
+/// Clears R's l-link in the last branch (R_l = R_2, R_o != R_1). Does not set the link.
+bool try_link(RobotVars& self, Quartile l, const Neighbour& k, std::span<const Neighbour> sensed);
+
+/// Algorithm 3, lines 1-9: clears links outside V_s, classifies every sensed neighbour, fills
+/// D and the potential-link flags, and updates links with Algorithm 1 (nearest first).
+void update_links(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
+                  const Geometry& g, const LocalParams& p, Workspace& ws);
+
+/// True when R is within `reached_m` of p_des (Algorithm 2, "R reached p_f^des").
+bool reached(const RobotVars& self, const SelfView& me, const Geometry& g, const LocalParams& p);
+
+/// Algorithm 2 without delays: the status S_new R would take now (a missing Left/Right link
+/// on a non-border side counts as free space, i.e. C).
+Status target_status(const RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
+                     const Geometry& g, const LocalParams& p);
+
+/// Algorithm 2: updates S with the delays d_F (FULL -> C/U only after S_new differed from FULL
+/// for d_F uninterrupted) and d_U (U -> C only after d_U on U status).
+void update_status(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
+                   const Geometry& g, const LocalParams& p, double t);
+
+/// Eq. 2.7: updates B_left, B_right (false -> true only after d_B, unless R changed rows)
+/// and B_top (needs ws.potential[Top] from update_links).
+void update_indicators(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
+                       const Workspace& ws, const Geometry& g, const LocalParams& p, double t);
+
+/// Candidates of Eq. 2.8.
+struct Improvement {
+  bool has_vertical = false;    ///< p_top proposed (B_top)
+  Place vertical{};             ///< p_f^top
+  bool has_horizontal = false;  ///< p_left or p_right proposed
+  Place horizontal{};           ///< the chosen side place
+  Strategy direction = Strategy::Default;  ///< Left or Right for the horizontal candidate
+};
+
+/// Eq. 2.8 and its rules: when |p_f - p_des| < D_I, p_top if B_top; and, unless S = FULL, a
+/// side place: side X is allowed if B_X and (the Down-link has a C status, or X is R's
+/// dominating side and a robot sits in R's non-dominating side quartile). Sides are tried in
+/// the order of M (Default: towards the outside); choosing against M needs d_M.
+Improvement improve(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
+                    const Workspace& ws, const Geometry& g, const LocalParams& p, double t);
+
+/// Eq. 2.9: side place among those with B_X in the order of M (sets M), else p_down.
+Place backup(RobotVars& self, const SelfView& me, const Geometry& g);
+
+/// Algorithm 4: is place q contested? (a robot in D desires q; or q is at or above the
+/// Top-link's row; or a dominant Left/Right link desires a column beyond q). A link without
+/// p_des imposes nothing.
+bool is_contested(Place q, const RobotVars& self, std::span<const Neighbour> sensed,
+                  const Workspace& ws);
+
+/// Which branch of Algorithm 3 chose p_des.
+enum class Decision : std::uint8_t { ImproveVertical, ImproveHorizontal, Keep, Closest, Backup };
+
+/// Algorithm 3: the complete goal update at time t [s]. R must have p_des (has_desired).
+Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
+                     const Geometry& g, const LocalParams& p, double t, Workspace& ws);
+
+/// The sensed neighbour with id `id`, or nullptr (linear scan; neighbourhoods are small).
+const Neighbour* find_neighbour(std::span<const Neighbour> sensed, int id);
+
+}  // namespace swarmform::local
