@@ -1,0 +1,108 @@
+// Integration tests of the local method in the full simulation: small swarms converge to a
+// valid end configuration from several seeded random-disc starts (thesis section 3), runs
+// are deterministic, and the published state is double-buffered.
+#include <gtest/gtest.h>
+
+#include <tuple>
+
+#include "swarmform/core/convergence.hpp"
+#include "swarmform/core/rng.hpp"
+#include "swarmform/local/local_policy.hpp"
+#include "swarmform/local/local_run.hpp"
+
+namespace {
+
+using namespace swarmform;
+using namespace swarmform::local;
+
+LocalRunSpec spec_for(int robots, int columns, std::uint64_t seed) {
+  LocalRunSpec s;
+  s.robots = robots;
+  s.columns = columns;
+  s.seed = seed;
+  Rng rng(derive_seed(seed, 77));
+  const double lo = disc_radius_floor(robots, s.min_separation_m);
+  s.radius_m = rng.uniform(lo, 20.0);
+  s.time_limit_s = 300.0;
+  return s;
+}
+
+class LocalConverges : public ::testing::TestWithParam<std::tuple<int, int>> {};
+
+TEST_P(LocalConverges, FromSeededDiscStarts) {
+  const auto [robots, columns] = GetParam();
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const LocalRunSpec spec = spec_for(robots, columns, seed);
+    const LocalRunReport rep = run_local(spec);
+    EXPECT_TRUE(rep.result.outcome.converged())
+        << to_string(rep.result.outcome.label) << " for " << spec.describe();
+    EXPECT_GT(rep.result.outcome.convergence_time_s, 0.0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Swarms, LocalConverges,
+                         ::testing::Combine(::testing::Values(4, 10, 23, 41), ::testing::Values(4, 10)),
+                         [](const auto& info) {
+                           return "n" + std::to_string(std::get<0>(info.param)) + "_nc" +
+                                  std::to_string(std::get<1>(info.param));
+                         });
+
+TEST(LocalDeterminism, SameSeedSameStateHash) {
+  const LocalRunSpec spec = spec_for(23, 10, 42);
+  const LocalRunReport a = run_local(spec);
+  const LocalRunReport b = run_local(spec);
+  EXPECT_EQ(a.state_hash, b.state_hash);
+  EXPECT_EQ(a.result.steps, b.result.steps);
+  EXPECT_EQ(a.result.outcome.convergence_time_s, b.result.outcome.convergence_time_s);
+  LocalRunSpec other = spec;
+  other.seed = 43;
+  EXPECT_NE(run_local(other).state_hash, a.state_hash);
+}
+
+TEST(LocalPolicyWiring, EndConfigurationAndPublishedStateAgree) {
+  const LocalRunSpec spec = spec_for(10, 4, 5);
+  const FormationSpace fs(formation_of(spec));
+  SimulationParams sim;
+  sim.time_limit_s = spec.time_limit_s;
+  LocalPolicy policy(spec.local, spec.spacing_m);
+  EXPECT_DOUBLE_EQ(policy.sensing_radius(), 1.9 * 1.4);
+  Simulation s(fs, sim, disc_start(fs, spec), policy, derive_seed(spec.seed, 0x5157));
+  const SimulationResult res = s.run();
+  ASSERT_TRUE(res.outcome.converged());
+  EXPECT_TRUE(is_valid_end_configuration(s.state().goal_i, s.state().goal_j, spec.columns));
+  for (int r = 0; r < spec.robots; ++r) {
+    // After end_of_updates the front buffer holds what the robot itself decided.
+    EXPECT_TRUE(policy.published(r).has_desired);
+    EXPECT_EQ(policy.published(r).desired, s.state().goal(static_cast<std::size_t>(r)));
+    EXPECT_EQ(policy.vars(r).desired, s.state().goal(static_cast<std::size_t>(r)));
+  }
+}
+
+TEST(LocalPolicyWiring, PublicationsBecomeVisibleOnlyAtEndOfStep) {
+  // Two robots side by side in row 0; update robot 0 by hand: its new state stays invisible
+  // until end_of_updates().
+  const FormationSpace fs(FormationDef{{0, 0}, {0, 1}, 1.4, 4});
+  InitialConfiguration init;
+  init.positions = {fs.to_world(Place{0, 1}), fs.to_world(Place{0, 2})};
+  LocalPolicy policy(LocalParams{}, 1.4);
+  SimulationParams sim;
+  Simulation s(fs, sim, init, policy, 9);
+  const PolicyContext ctx(s);
+  const Published before = policy.published(0);
+  policy.sense(0, ctx);
+  policy.update(0, ctx, s.mutable_state());
+  EXPECT_EQ(policy.published(0).links, before.links);  // still the old publication
+  EXPECT_NE(policy.vars(0).links[static_cast<int>(Quartile::Right)], kNoRobot);
+  policy.end_of_updates(ctx);
+  EXPECT_EQ(policy.published(0).links, policy.vars(0).links);
+}
+
+TEST(LocalPolicyWiring, RejectsMismatchedSpacing) {
+  const FormationSpace fs(FormationDef{{0, 0}, {0, 1}, 2.0, 4});
+  InitialConfiguration init;
+  init.positions = {{0, 0}};
+  LocalPolicy policy(LocalParams{}, 1.4);
+  EXPECT_THROW(Simulation(fs, SimulationParams{}, init, policy, 1), std::invalid_argument);
+}
+
+}  // namespace

@@ -1,0 +1,639 @@
+// Unit tests of the local method's rule engine on hand-built neighbourhoods: one test group per
+// rule of the thesis (Eq. 2.4-2.9, Algorithms 1-4). Positions are in formation coordinates
+// {i, j}; distances follow as d |delta|.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "swarmform/local/local_params.hpp"
+#include "swarmform/local/rules.hpp"
+
+namespace {
+
+using namespace swarmform;
+using namespace swarmform::local;
+
+const Geometry kG10{10, 1.4};  // middle column 4
+const Geometry kG4{4, 1.4};    // middle column 1
+const LocalParams kP{};
+
+Place clamp_place(Vec2 f, const Geometry& g) {
+  int i = static_cast<int>(std::lround(f.x));
+  int j = static_cast<int>(std::lround(f.y));
+  if (i < 0) i = 0;
+  if (j < 0) j = 0;
+  if (j > g.columns - 1) j = g.columns - 1;
+  return {i, j};
+}
+
+SelfView self_at(Vec2 f, const Geometry& g = kG10) { return {f, clamp_place(f, g)}; }
+
+Published pub_at(Place p, Status s = Status::Full) {
+  Published x;
+  x.has_desired = true;
+  x.desired = p;
+  x.status = s;
+  return x;
+}
+
+Neighbour nb(int id, const SelfView& me, Vec2 f, Published pub, const Geometry& g = kG10) {
+  Neighbour n;
+  n.id = id;
+  n.f = f;
+  n.clos = clamp_place(f, g);
+  n.distance_m = g.spacing_m * std::hypot(f.x - me.f.x, f.y - me.f.y);
+  n.pub = pub;
+  return n;
+}
+
+RobotVars robot(int id, Place desired) {
+  RobotVars v;
+  v.id = id;
+  v.has_desired = true;
+  v.desired = desired;
+  return v;
+}
+
+
+// ---------------------------------------------------------------------------- Eq. 2.4, Table 2.1
+TEST(LocalParams, DefaultsAreTable21AndValid) {
+  const LocalParams p;
+  EXPECT_DOUBLE_EQ(p.vision_short_d, 1.4);
+  EXPECT_DOUBLE_EQ(p.vision_large_d, 1.9);
+  EXPECT_DOUBLE_EQ(p.improve_distance_d, 0.9);
+  EXPECT_DOUBLE_EQ(p.delay_full_s, 2.8);
+  EXPECT_DOUBLE_EQ(p.delay_unsure_s, 1.2);
+  EXPECT_DOUBLE_EQ(p.delay_strategy_s, 0.1);
+  EXPECT_DOUBLE_EQ(p.delay_indicator_s, 0.2);
+  EXPECT_NO_THROW(p.validate(1.4));
+  EXPECT_DOUBLE_EQ(p.vision_short_m(1.4), 1.4 * 1.4);
+}
+
+void expect_rejected(LocalParams p, const std::string& field) {
+  try {
+    p.validate(1.4);
+    ADD_FAILURE() << field << " accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("allowed"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LocalParams, ValidateRejectsOutsideEq24AndNegativeDelays) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  LocalParams p;
+  p.vision_short_d = 1.0; expect_rejected(p, "vision_short_d");   // d < V_s
+  p.vision_short_d = 1.5; expect_rejected(p, "vision_short_d");   // V_s < 1.5 d
+  p.vision_short_d = nan; expect_rejected(p, "vision_short_d");
+  p = {}; p.vision_large_d = 1.39; expect_rejected(p, "vision_large_d");  // V_s <= V_l
+  p = {}; p.vision_large_d = 2.0; expect_rejected(p, "vision_large_d");   // V_l < 2 d
+  p = {}; p.vision_large_d = 1.4; EXPECT_NO_THROW(p.validate(1.4));       // V_l = V_s allowed
+  p = {}; p.delay_full_s = -0.1; expect_rejected(p, "delay_full_s");
+  p = {}; p.delay_unsure_s = nan; expect_rejected(p, "delay_unsure_s");
+  p = {}; p.delay_strategy_s = -1; expect_rejected(p, "delay_strategy_s");
+  p = {}; p.delay_indicator_s = -1; expect_rejected(p, "delay_indicator_s");
+  p = {}; p.improve_distance_d = 0; expect_rejected(p, "improve_distance_d");
+  p = {}; p.reached_m = 0.8; expect_rejected(p, "reached_m");
+}
+
+// ------------------------------------------------------------------------------ quartiles (Fig 2.1)
+TEST(LocalQuartile, SectorsAndExactBoundaries) {
+  const Vec2 o{3, 3};
+  EXPECT_EQ(quartile(o, {2, 3}), Quartile::Top);
+  EXPECT_EQ(quartile(o, {4, 3}), Quartile::Down);
+  EXPECT_EQ(quartile(o, {3, 2}), Quartile::Left);
+  EXPECT_EQ(quartile(o, {3, 4}), Quartile::Right);
+  // Diagonals: +-45 deg belong to Down, +135 to Right, -135 to Left (the engine's atan2 bounds).
+  EXPECT_EQ(quartile(o, {4, 4}), Quartile::Down);
+  EXPECT_EQ(quartile(o, {4, 2}), Quartile::Down);
+  EXPECT_EQ(quartile(o, {2, 4}), Quartile::Right);
+  EXPECT_EQ(quartile(o, {2, 2}), Quartile::Left);
+  EXPECT_EQ(quartile(o, o), Quartile::Down);
+  EXPECT_EQ(quartile(o, {2.0, 3.99}), Quartile::Top);
+  EXPECT_EQ(opposite(Quartile::Top), Quartile::Down);
+  EXPECT_EQ(opposite(Quartile::Left), Quartile::Right);
+}
+
+// ------------------------------------------------------------------------------------ Eq. 2.5
+TEST(LocalDominance, LeftHalf) {
+  EXPECT_TRUE(dominates(Quartile::Top, 2, kG10));
+  EXPECT_TRUE(dominates(Quartile::Left, 2, kG10));
+  EXPECT_FALSE(dominates(Quartile::Right, 2, kG10));
+  EXPECT_FALSE(dominates(Quartile::Down, 2, kG10));
+}
+
+TEST(LocalDominance, RightHalf) {
+  EXPECT_TRUE(dominates(Quartile::Top, 7, kG10));
+  EXPECT_FALSE(dominates(Quartile::Left, 7, kG10));
+  EXPECT_TRUE(dominates(Quartile::Right, 7, kG10));
+  EXPECT_FALSE(dominates(Quartile::Down, 7, kG10));
+}
+
+TEST(LocalDominance, MiddleColumn) {
+  EXPECT_EQ(kG10.middle(), 4);
+  EXPECT_EQ(kG4.middle(), 1);
+  EXPECT_TRUE(dominates(Quartile::Top, 4, kG10));
+  EXPECT_TRUE(dominates(Quartile::Left, 4, kG10));
+  EXPECT_TRUE(dominates(Quartile::Right, 4, kG10));
+  EXPECT_FALSE(dominates(Quartile::Down, 4, kG10));
+}
+
+TEST(LocalDominance, AntisymmetricAcrossTheMiddle) {
+  // Middle robot at (2,4) and right-half robot at (2,5): exactly one dominates the other.
+  const SelfView a = self_at({2, 4}), b = self_at({2, 5});
+  const Classified ab = classify(robot(0, {2, 4}), a, nb(1, a, b.f, pub_at({2, 5})), kG10, kP);
+  const Classified ba = classify(robot(1, {2, 5}), b, nb(0, b, a.f, pub_at({2, 4})), kG10, kP);
+  EXPECT_TRUE(ab.dominant);  // the right robot dominates the middle one
+  EXPECT_FALSE(ba.dominant);
+}
+
+// ------------------------------------------------------------------------------------ Eq. 2.6
+TEST(LocalEq26, LeftRightNeedDominantDesiredRowEqualOtherClosestRow) {
+  const SelfView me = self_at({3, 2});  // left half: Left dominates
+  const RobotVars self = robot(0, {3, 2});
+  // Dominant Left neighbour desiring row 3 = my closest row: holds.
+  EXPECT_TRUE(classify(self, me, nb(1, me, {3, 1}, pub_at({3, 1})), kG10, kP).eq26);
+  // Dominant Left neighbour desiring row 2: fails.
+  EXPECT_FALSE(classify(self, me, nb(1, me, {3, 1}, pub_at({2, 1})), kG10, kP).eq26);
+  // Non-dominant Right neighbour: my desired row (3) against its closest row.
+  EXPECT_TRUE(classify(self, me, nb(2, me, {3.2, 3}, pub_at({9, 9})), kG10, kP).eq26);
+  RobotVars moved = robot(0, {2, 2});
+  EXPECT_FALSE(classify(moved, me, nb(2, me, {3.2, 3}, pub_at({9, 9})), kG10, kP).eq26);
+}
+
+TEST(LocalEq26, TopNeedsColumnDownOnlyVs) {
+  const SelfView me = self_at({3, 2});
+  const RobotVars self = robot(0, {3, 2});
+  const Classified top = classify(self, me, nb(1, me, {2, 2}, pub_at({2, 2})), kG10, kP);
+  EXPECT_EQ(top.link, Quartile::Top);
+  EXPECT_TRUE(top.dominant);
+  EXPECT_TRUE(top.eq26);
+  EXPECT_FALSE(classify(self, me, nb(1, me, {2, 2}, pub_at({2, 3})), kG10, kP).eq26);
+  const Classified down = classify(self, me, nb(2, me, {4, 2}, Published{}), kG10, kP);
+  EXPECT_EQ(down.link, Quartile::Down);
+  EXPECT_FALSE(down.dominant);
+  EXPECT_TRUE(down.eq26);
+  // Outside V_s (1.4 d) but inside V_l: no link.
+  EXPECT_FALSE(classify(self, me, nb(2, me, {4.5, 2}, Published{}), kG10, kP).eq26);
+}
+
+TEST(LocalEq26, BorderColumnOutsideNeighbourIsTopOrDown) {
+  // A robot beside a border robot without a p_des (not yet in the formation) cannot be a
+  // Left-link: it becomes Top (above) or Down (below).
+  const SelfView me = self_at({3, 0});
+  const RobotVars self = robot(0, {3, 0});
+  Published outside;  // has_desired = false
+  const Classified above = classify(self, me, nb(1, me, {2.6, -1.0}, outside), kG10, kP);
+  EXPECT_EQ(above.link, Quartile::Top);
+  EXPECT_TRUE(above.dominant);
+  const Classified below = classify(self, me, nb(1, me, {3.3, -1.0}, outside), kG10, kP);
+  EXPECT_EQ(below.link, Quartile::Down);
+  EXPECT_FALSE(below.dominant);
+  // Single column: every side neighbour is vertical.
+  const Geometry g1{1, 1.4};
+  const SelfView m1 = self_at({3, 0}, g1);
+  const Classified side = classify(self, m1, nb(1, m1, {3.2, 0.9}, pub_at({3, 0}), g1), g1, kP);
+  EXPECT_EQ(side.link, Quartile::Down);
+}
+
+// -------------------------------------------------------------------------------- Algorithm 1
+struct Alg1 : ::testing::Test {
+  SelfView me = self_at({3, 2});
+  RobotVars self = robot(0, {3, 2});
+  std::vector<Neighbour> sensed;
+  Neighbour near_r = nb(1, me, {3, 1.1}, pub_at({3, 1}));  // 0.9 d on the left
+  Neighbour far_r = nb(2, me, {3, 1.0}, pub_at({3, 1}));   // 1.0 d on the left
+  void SetUp() override { sensed = {near_r, far_r}; }
+};
+
+TEST_F(Alg1, NeitherLinkExistsApproves) { EXPECT_TRUE(try_link(self, Quartile::Left, near_r, sensed)); }
+
+TEST_F(Alg1, OnlyOtherLinkExistsApprovedIfItIsMe) {
+  near_r.pub.links[static_cast<int>(Quartile::Right)] = 0;
+  EXPECT_TRUE(try_link(self, Quartile::Left, near_r, sensed));
+  near_r.pub.links[static_cast<int>(Quartile::Right)] = 7;
+  EXPECT_FALSE(try_link(self, Quartile::Left, near_r, sensed));
+}
+
+TEST_F(Alg1, OnlyOwnLinkExistsApprovedIfSameOrCloser) {
+  self.links[static_cast<int>(Quartile::Left)] = 2;
+  EXPECT_TRUE(try_link(self, Quartile::Left, far_r, sensed));   // R_l = R_2
+  EXPECT_TRUE(try_link(self, Quartile::Left, near_r, sensed));  // closer than R_l
+  self.links[static_cast<int>(Quartile::Left)] = 1;
+  EXPECT_FALSE(try_link(self, Quartile::Left, far_r, sensed));  // farther than R_l
+}
+
+TEST_F(Alg1, BothExistBranches) {
+  // R_l = R_2 and R_o = R_1: approved.
+  self.links[static_cast<int>(Quartile::Left)] = 1;
+  near_r.pub.links[static_cast<int>(Quartile::Right)] = 0;
+  EXPECT_TRUE(try_link(self, Quartile::Left, near_r, sensed));
+  // R_l != R_2 and R_2 closer than R_l: approved (even though R_2's o-link is another robot).
+  self.links[static_cast<int>(Quartile::Left)] = 2;
+  near_r.pub.links[static_cast<int>(Quartile::Right)] = 9;
+  EXPECT_TRUE(try_link(self, Quartile::Left, near_r, sensed));
+  // R_l != R_2 and R_2 farther: rejected, link kept.
+  self.links[static_cast<int>(Quartile::Left)] = 1;
+  far_r.pub.links[static_cast<int>(Quartile::Right)] = 9;
+  EXPECT_FALSE(try_link(self, Quartile::Left, far_r, sensed));
+  EXPECT_EQ(self.links[static_cast<int>(Quartile::Left)], 1);
+  // R_l = R_2 and R_o != R_1: cleared.
+  near_r.pub.links[static_cast<int>(Quartile::Right)] = 9;
+  EXPECT_FALSE(try_link(self, Quartile::Left, near_r, sensed));
+  EXPECT_EQ(self.links[static_cast<int>(Quartile::Left)], kNoRobot);
+}
+
+TEST(LocalLinks, UpdateLinksClearsOutsideVsAndWrongQuartileAndFillsD) {
+  const SelfView me = self_at({3, 2});
+  RobotVars self = robot(0, {3, 2});
+  self.links = {5, 6, 7, 8};  // 5 gone, 6 moved out of V_s, 7 now in another quartile
+  std::vector<Neighbour> sensed = {
+      nb(7, me, {3, 1.05}, pub_at({3, 1})),       // now on the left (was Down)
+      nb(1, me, {2.0, 2.0}, pub_at({2, 2})),      // Top, dominant
+      nb(8, me, {3.0, 3.05}, pub_at({3, 3})),     // Right (non-dominant in the left half)
+      nb(6, me, {3.0, 0.4}, pub_at({3, 0})),      // 1.6 d: outside V_s, inside V_l
+  };
+  Workspace ws;
+  update_links(self, me, sensed, kG10, kP, ws);
+  EXPECT_EQ(self.links[static_cast<int>(Quartile::Left)], 7);
+  EXPECT_EQ(self.links[static_cast<int>(Quartile::Top)], 1);
+  EXPECT_EQ(self.links[static_cast<int>(Quartile::Down)], kNoRobot);
+  EXPECT_EQ(self.links[static_cast<int>(Quartile::Right)], 8);
+  // D: the Top robot and both Left-quartile robots (left half).
+  ASSERT_EQ(ws.dominant.size(), 3u);
+  EXPECT_TRUE(ws.potential[static_cast<int>(Quartile::Top)]);
+  EXPECT_TRUE(ws.potential[static_cast<int>(Quartile::Right)]);
+  EXPECT_FALSE(ws.potential[static_cast<int>(Quartile::Down)]);
+}
+
+// -------------------------------------------------------------------------------- Algorithm 2
+TEST(LocalStatus, MovingUntilReached) {
+  RobotVars self = robot(0, {3, 2});
+  EXPECT_EQ(target_status(self, self_at({3.0, 2.1}), {}, kG10, kP), Status::Moving);  // 0.14 m
+  EXPECT_EQ(target_status(self, self_at({3.0, 2.05}), {}, kG10, kP), Status::CBoth);  // 0.07 m
+}
+
+TEST(LocalStatus, LinkStatusesGiveCUAndFull) {
+  const SelfView me = self_at({3, 2});
+  RobotVars self = robot(0, {3, 2});
+  self.links[static_cast<int>(Quartile::Left)] = 1;
+  self.links[static_cast<int>(Quartile::Right)] = 2;
+  auto with = [&](Status l, Status r) {
+    std::vector<Neighbour> s = {nb(1, me, {3, 1}, pub_at({3, 1}, l)), nb(2, me, {3, 3}, pub_at({3, 3}, r))};
+    return target_status(self, me, s, kG10, kP);
+  };
+  EXPECT_EQ(with(Status::Full, Status::Full), Status::Full);
+  EXPECT_EQ(with(Status::CLeft, Status::Full), Status::CLeft);
+  EXPECT_EQ(with(Status::CBoth, Status::CRight), Status::CBoth);
+  EXPECT_EQ(with(Status::Full, Status::CBoth), Status::CRight);
+  EXPECT_EQ(with(Status::CRight, Status::Full), Status::Full);  // C_RIGHT on the left says nothing
+  EXPECT_EQ(with(Status::Moving, Status::Full), Status::ULeft);
+  EXPECT_EQ(with(Status::UBoth, Status::URight), Status::UBoth);
+  EXPECT_EQ(with(Status::Full, Status::Moving), Status::URight);
+  EXPECT_EQ(with(Status::CLeft, Status::Moving), Status::CLeft);  // C before U
+}
+
+TEST(LocalStatus, BorderColumnsIgnoreTheOutside) {
+  const SelfView me = self_at({3, 0});
+  RobotVars self = robot(0, {3, 0});
+  EXPECT_EQ(target_status(self, me, {}, kG10, kP), Status::CRight);  // no Right-link: free
+  self.links[static_cast<int>(Quartile::Right)] = 2;
+  std::vector<Neighbour> s = {nb(2, me, {3, 1}, pub_at({3, 1}, Status::Full))};
+  EXPECT_EQ(target_status(self, me, s, kG10, kP), Status::Full);
+  const SelfView m9 = self_at({3, 9});
+  RobotVars r9 = robot(0, {3, 9});
+  r9.links[static_cast<int>(Quartile::Left)] = 2;
+  std::vector<Neighbour> s9 = {nb(2, m9, {3, 8}, pub_at({3, 8}, Status::Moving))};
+  EXPECT_EQ(target_status(r9, m9, s9, kG10, kP), Status::ULeft);
+}
+
+struct Alg2Delays : ::testing::Test {
+  SelfView me = self_at({3, 2});
+  RobotVars self = robot(0, {3, 2});
+  std::vector<Neighbour> s;
+  void links(Status l, Status r) {
+    self.links[static_cast<int>(Quartile::Left)] = 1;
+    self.links[static_cast<int>(Quartile::Right)] = 2;
+    s = {nb(1, me, {3, 1}, pub_at({3, 1}, l)), nb(2, me, {3, 3}, pub_at({3, 3}, r))};
+  }
+};
+
+TEST_F(Alg2Delays, FullChangesOnlyAfterDfUninterrupted) {
+  self.status = Status::Full;
+  links(Status::CLeft, Status::Full);
+  double t = 10.0;
+  update_status(self, me, s, kG10, kP, t);
+  EXPECT_EQ(self.status, Status::Full);
+  for (; t < 12.75; t += 0.1) update_status(self, me, s, kG10, kP, t);
+  EXPECT_EQ(self.status, Status::Full);  // 2.7 s
+  update_status(self, me, s, kG10, kP, 12.8);
+  EXPECT_EQ(self.status, Status::CLeft);  // 2.8 s
+  // Interruption restarts the delay.
+  self.status = Status::Full;
+  self.full_change_since = kTimerOff;
+  update_status(self, me, s, kG10, kP, 20.0);
+  links(Status::Full, Status::Full);
+  update_status(self, me, s, kG10, kP, 21.0);  // S_new = FULL: timer reset
+  links(Status::CLeft, Status::Full);
+  update_status(self, me, s, kG10, kP, 22.0);
+  update_status(self, me, s, kG10, kP, 24.0);
+  EXPECT_EQ(self.status, Status::Full);  // only 2.0 s since the restart
+  update_status(self, me, s, kG10, kP, 24.8);
+  EXPECT_EQ(self.status, Status::CLeft);
+}
+
+TEST_F(Alg2Delays, FullToMovingIsImmediate) {
+  self.status = Status::Full;
+  update_status(self, self_at({3.5, 2}), s, kG10, kP, 1.0);
+  EXPECT_EQ(self.status, Status::Moving);
+}
+
+TEST_F(Alg2Delays, UnsureHeldDuBeforeC) {
+  links(Status::Moving, Status::Full);
+  update_status(self, me, s, kG10, kP, 5.0);
+  EXPECT_EQ(self.status, Status::ULeft);
+  links(Status::CLeft, Status::Full);
+  update_status(self, me, s, kG10, kP, 5.5);
+  EXPECT_EQ(self.status, Status::ULeft);
+  update_status(self, me, s, kG10, kP, 6.1);
+  EXPECT_EQ(self.status, Status::ULeft);  // 1.1 s on U
+  update_status(self, me, s, kG10, kP, 6.2);
+  EXPECT_EQ(self.status, Status::CLeft);  // 1.2 s on U
+}
+
+TEST_F(Alg2Delays, UnsureToFullIsImmediate) {
+  links(Status::Moving, Status::Full);
+  update_status(self, me, s, kG10, kP, 5.0);
+  links(Status::Full, Status::Full);
+  update_status(self, me, s, kG10, kP, 5.1);
+  EXPECT_EQ(self.status, Status::Full);
+}
+
+// ------------------------------------------------------------------------------------ Eq. 2.7
+TEST(LocalIndicators, BorderAndChain) {
+  Workspace ws;
+  // Leftmost column: B_left false; no one around: B_right true.
+  RobotVars a = robot(0, {3, 0});
+  update_indicators(a, self_at({3, 0}), {}, ws, kG10, kP, 1.0);  // first update: no d_B
+  EXPECT_FALSE(a.b_left);
+  EXPECT_TRUE(a.b_right);
+  RobotVars b = robot(0, {3, 9});
+  update_indicators(b, self_at({3, 9}), {}, ws, kG10, kP, 1.0);
+  EXPECT_TRUE(b.b_left);
+  EXPECT_FALSE(b.b_right);
+}
+
+TEST(LocalIndicators, LeftChainThroughVs) {
+  Workspace ws;
+  const SelfView me = self_at({3, 1});
+  RobotVars self = robot(0, {3, 1});
+  self.last_row = -1;  // first update: no delay
+  Published left = pub_at({3, 0});
+  left.b_left = false;
+  std::vector<Neighbour> s = {nb(1, me, {3, 0}, left)};
+  update_indicators(self, me, s, ws, kG10, kP, 1.0);
+  EXPECT_FALSE(self.b_left);
+  EXPECT_TRUE(self.b_right);
+  self.last_row = 3;  // as update_goal records it
+  // The left neighbour claims free space: B_left false -> true waits d_B in the same row.
+  s[0].pub.b_left = true;
+  update_indicators(self, me, s, ws, kG10, kP, 1.1);
+  EXPECT_FALSE(self.b_left);
+  update_indicators(self, me, s, ws, kG10, kP, 1.2);
+  EXPECT_FALSE(self.b_left);
+  update_indicators(self, me, s, ws, kG10, kP, 1.3);
+  EXPECT_TRUE(self.b_left);  // 0.2 s
+}
+
+TEST(LocalIndicators, NeighbourhoodIsSameRowVsPlusMovingInVl) {
+  Workspace ws;
+  const SelfView me = self_at({3, 5});
+  RobotVars self = robot(0, {3, 5});
+  Published blocked = pub_at({3, 3}, Status::Full);  // b_left = b_right = false
+  // Same row, 2 d away (outside V_s, inside V_l), not moving: ignored.
+  std::vector<Neighbour> s = {nb(1, me, {3, 3.3}, blocked)};  // 1.7 d
+  update_indicators(self, me, s, ws, kG10, kP, 1.0);
+  EXPECT_TRUE(self.b_left);
+  // The same robot moving: counts.
+  s[0].pub.status = Status::Moving;
+  self.last_row = -1;
+  update_indicators(self, me, s, ws, kG10, kP, 1.1);
+  EXPECT_FALSE(self.b_left);
+  // Another row: ignored. A robot at j >= mine counts for B_right.
+  self.last_row = -1;
+  s = {nb(1, me, {2, 5}, blocked), nb(2, me, {3.0, 5.0}, blocked)};
+  update_indicators(self, me, s, ws, kG10, kP, 1.2);
+  EXPECT_TRUE(self.b_left);
+  EXPECT_FALSE(self.b_right);
+}
+
+TEST(LocalIndicators, RowChangeSkipsDb) {
+  Workspace ws;
+  RobotVars self = robot(0, {3, 5});
+  self.last_row = 4;  // came from row 4
+  update_indicators(self, self_at({3, 5}), {}, ws, kG10, kP, 1.0);
+  EXPECT_TRUE(self.b_left);
+  EXPECT_TRUE(self.b_right);
+}
+
+TEST(LocalIndicators, BTop) {
+  Workspace ws;
+  RobotVars self = robot(0, {0, 5});
+  update_indicators(self, self_at({0, 5}), {}, ws, kG10, kP, 1.0);
+  EXPECT_FALSE(self.b_top);  // first row
+  RobotVars low = robot(0, {3, 5});
+  update_indicators(low, self_at({3, 5}), {}, ws, kG10, kP, 1.0);
+  EXPECT_TRUE(low.b_top);  // nobody in the Top quartile
+  ws.potential[static_cast<int>(Quartile::Top)] = true;
+  update_indicators(low, self_at({3, 5}), {}, ws, kG10, kP, 1.1);
+  EXPECT_FALSE(low.b_top);  // a robot in the Top quartile but no Top-link
+  const SelfView me = self_at({3, 5});
+  Published top = pub_at({2, 5});
+  top.b_top = true;
+  low.links[static_cast<int>(Quartile::Top)] = 1;
+  update_indicators(low, me, std::vector<Neighbour>{nb(1, me, {2, 5}, top)}, ws, kG10, kP, 1.2);
+  EXPECT_TRUE(low.b_top);  // inherited from the Top-link
+}
+
+// ------------------------------------------------------------------------------------ Eq. 2.8
+TEST(LocalImprove, OnlyCloseToDesiredPlace) {
+  Workspace ws;
+  RobotVars self = robot(0, {3, 5});
+  self.b_top = true;
+  EXPECT_FALSE(improve(self, self_at({3.95, 5}), {}, ws, kG10, kP, 1.0).has_vertical);  // 0.95 d
+  // 0.6 d below p_des: p_clos is (4,5), so p_top is (3,5) (Eq. 2.8 is relative to p_clos).
+  const Improvement up = improve(self, self_at({3.6, 5}), {}, ws, kG10, kP, 1.0);
+  ASSERT_TRUE(up.has_vertical);
+  EXPECT_EQ(up.vertical, (Place{3, 5}));
+}
+
+TEST(LocalImprove, VerticalFromClosestPlace) {
+  Workspace ws;
+  RobotVars self = robot(0, {3, 5});
+  self.b_top = true;
+  const Improvement up = improve(self, self_at({3.2, 5}), {}, ws, kG10, kP, 1.0);
+  ASSERT_TRUE(up.has_vertical);
+  EXPECT_EQ(up.vertical, (Place{2, 5}));
+  EXPECT_FALSE(up.has_horizontal);
+}
+
+TEST(LocalImprove, HorizontalNeedsDownLinkWithC) {
+  const SelfView me = self_at({3, 6});  // right half
+  RobotVars self = robot(0, {3, 6});
+  self.status = Status::CBoth;
+  self.b_left = true;
+  self.b_right = true;
+  Workspace ws;
+  EXPECT_FALSE(improve(self, me, {}, ws, kG10, kP, 1.0).has_horizontal);
+  self.links[static_cast<int>(Quartile::Down)] = 1;
+  std::vector<Neighbour> s = {nb(1, me, {4, 6}, pub_at({4, 6}, Status::Full))};
+  EXPECT_FALSE(improve(self, me, s, ws, kG10, kP, 1.0).has_horizontal);  // Down-link FULL
+  s[0].pub.status = Status::CLeft;
+  const Improvement h = improve(self, me, s, ws, kG10, kP, 1.0);
+  ASSERT_TRUE(h.has_horizontal);
+  EXPECT_EQ(h.direction, Strategy::Right);  // Default: towards the outside (right half)
+  EXPECT_EQ(h.horizontal, (Place{3, 7}));
+  // A FULL row never moves sideways.
+  self.status = Status::Full;
+  EXPECT_FALSE(improve(self, me, s, ws, kG10, kP, 1.0).has_horizontal);
+}
+
+TEST(LocalImprove, DominatingSideRule) {
+  // Left half: a robot in the (non-dominating) Right quartile and B_left: move left.
+  const SelfView me = self_at({3, 2});
+  RobotVars self = robot(0, {3, 2});
+  self.status = Status::CLeft;
+  self.b_left = true;
+  Workspace ws;
+  EXPECT_FALSE(improve(self, me, {}, ws, kG10, kP, 1.0).has_horizontal);
+  ws.potential[static_cast<int>(Quartile::Right)] = true;
+  const Improvement h = improve(self, me, {}, ws, kG10, kP, 1.0);
+  ASSERT_TRUE(h.has_horizontal);
+  EXPECT_EQ(h.horizontal, (Place{3, 1}));
+  // Not towards the non-dominating side: B_right alone with a Left-quartile robot does nothing.
+  RobotVars r = robot(0, {3, 2});
+  r.status = Status::CRight;
+  r.b_right = true;
+  Workspace w2;
+  w2.potential[static_cast<int>(Quartile::Left)] = true;
+  EXPECT_FALSE(improve(r, me, {}, w2, kG10, kP, 1.0).has_horizontal);
+  // Right half mirrored.
+  const SelfView m7 = self_at({3, 7});
+  RobotVars r7 = robot(0, {3, 7});
+  r7.status = Status::CRight;
+  r7.b_right = true;
+  const Improvement h7 = improve(r7, m7, {}, w2, kG10, kP, 1.0);
+  ASSERT_TRUE(h7.has_horizontal);
+  EXPECT_EQ(h7.horizontal, (Place{3, 8}));
+}
+
+TEST(LocalImprove, AgainstStrategyWaitsDm) {
+  const SelfView me = self_at({3, 2});
+  RobotVars self = robot(0, {3, 2});
+  self.status = Status::CLeft;
+  self.b_left = true;
+  self.strategy = Strategy::Right;
+  Workspace ws;
+  ws.potential[static_cast<int>(Quartile::Right)] = true;
+  EXPECT_FALSE(improve(self, me, {}, ws, kG10, kP, 1.0).has_horizontal);  // wish starts
+  const Improvement h = improve(self, me, {}, ws, kG10, kP, 1.1);         // d_M = 0.1 s later
+  ASSERT_TRUE(h.has_horizontal);
+  EXPECT_EQ(h.direction, Strategy::Left);
+}
+
+// ------------------------------------------------------------------------------------ Eq. 2.9
+TEST(LocalBackup, SidesByStrategyElseDown) {
+  const SelfView me = self_at({3, 2});
+  RobotVars self = robot(0, {3, 2});
+  EXPECT_EQ(backup(self, me, kG10), (Place{4, 2}));  // both false: down
+  self.b_right = true;
+  EXPECT_EQ(backup(self, me, kG10), (Place{3, 3}));
+  EXPECT_EQ(self.strategy, Strategy::Right);
+  self.b_left = true;
+  EXPECT_EQ(backup(self, me, kG10), (Place{3, 3}));  // M = Right now
+  self.strategy = Strategy::Default;
+  EXPECT_EQ(backup(self, me, kG10), (Place{3, 1}));  // Default, left half: outside first
+  EXPECT_EQ(self.strategy, Strategy::Left);
+}
+
+// -------------------------------------------------------------------------------- Algorithm 4
+TEST(LocalContested, DominantClaimsAndLinkCrossings) {
+  const SelfView me = self_at({3, 2});
+  RobotVars self = robot(0, {3, 2});
+  std::vector<Neighbour> s = {
+      nb(1, me, {3, 1}, pub_at({3, 2})),  // Left (dominant) wants my place
+      nb(2, me, {3, 3}, pub_at({3, 1})),  // Right (non-dominant) wants (3,1)
+  };
+  Workspace ws;
+  update_links(self, me, s, kG10, kP, ws);
+  EXPECT_TRUE(is_contested({3, 2}, self, s, ws));
+  // (3,1) is wanted only by the non-dominant robot 2, but it lies left of where the dominant
+  // Left-link wants to go (j_left = 2 > 1): crossing it is contested.
+  EXPECT_TRUE(is_contested({3, 1}, self, s, ws));
+  // Non-dominant claims never contest.
+  EXPECT_FALSE(is_contested({4, 2}, self, s, ws));
+}
+
+TEST(LocalContested, TopLinkRow) {
+  const SelfView me = self_at({3, 2});
+  RobotVars self = robot(0, {3, 2});
+  std::vector<Neighbour> s = {nb(1, me, {2, 2}, pub_at({2, 2}))};
+  Workspace ws;
+  update_links(self, me, s, kG10, kP, ws);
+  ASSERT_EQ(self.links[static_cast<int>(Quartile::Top)], 1);
+  EXPECT_FALSE(is_contested({3, 2}, self, s, ws));
+  EXPECT_TRUE(is_contested({2, 1}, self, s, ws));  // at the Top-link's row: i_top >= i
+  EXPECT_TRUE(is_contested({1, 2}, self, s, ws));
+  // Top-link without p_des imposes nothing.
+  s[0].pub.has_desired = false;
+  EXPECT_FALSE(is_contested({2, 1}, self, s, ws));
+}
+
+TEST(LocalContested, DominantSideLinkCrossing) {
+  const SelfView me = self_at({3, 2});  // left half: Left-link in D, Right-link not
+  RobotVars self = robot(0, {3, 2});
+  std::vector<Neighbour> s = {nb(1, me, {3, 1}, pub_at({3, 1})), nb(2, me, {3, 3}, pub_at({3, 3}))};
+  Workspace ws;
+  update_links(self, me, s, kG10, kP, ws);
+  ASSERT_EQ(self.links[static_cast<int>(Quartile::Left)], 1);
+  ASSERT_EQ(self.links[static_cast<int>(Quartile::Right)], 2);
+  EXPECT_FALSE(is_contested({3, 2}, self, s, ws));
+  EXPECT_TRUE(is_contested({3, 0}, self, s, ws));   // crosses the Left-link (j_left = 1 > 0)
+  EXPECT_FALSE(is_contested({3, 4}, self, s, ws));  // Right-link not dominant: no crossing rule
+}
+
+// -------------------------------------------------------------------------------- Algorithm 3
+TEST(LocalUpdateGoal, BackupWhenDesiredAndClosestContested) {
+  const SelfView me = self_at({3, 2});
+  RobotVars self = robot(0, {3, 2});
+  self.last_row = 3;
+  Published top = pub_at({3, 2});  // dominant robot above wants my place
+  std::vector<Neighbour> s = {nb(1, me, {2.3, 2}, top)};
+  Workspace ws;
+  EXPECT_EQ(update_goal(self, me, s, kG10, kP, 1.0, ws), Decision::Backup);
+  EXPECT_EQ(self.desired, (Place{4, 2}));  // no side indicator yet (d_B): down
+}
+
+TEST(LocalUpdateGoal, ImprovesUpIntoFreeTop) {
+  const SelfView me = self_at({3, 2});
+  RobotVars self = robot(0, {3, 2});
+  Workspace ws;
+  EXPECT_EQ(update_goal(self, me, {}, kG10, kP, 1.0, ws), Decision::ImproveVertical);
+  EXPECT_EQ(self.desired, (Place{2, 2}));
+}
+
+TEST(LocalUpdateGoal, ClosestWhenDesiredContested) {
+  // R wants (2,2) (moving up), a dominant Top robot claims it: fall back to p_clos.
+  const SelfView me = self_at({3, 2});
+  RobotVars self = robot(0, {2, 2});
+  std::vector<Neighbour> s = {nb(1, me, {2.1, 2.0}, pub_at({2, 2}))};
+  Workspace ws;
+  EXPECT_EQ(update_goal(self, me, s, kG10, kP, 1.0, ws), Decision::Closest);
+  EXPECT_EQ(self.desired, (Place{3, 2}));
+}
+
+}  // namespace
