@@ -18,9 +18,10 @@ option(SWARMFORM_BUILD_BENCH "Build the Google Benchmark binary" ON)
 
 # Warnings and floating-point rules live on an INTERFACE target, not global flags (STYLE.md 10).
 # -ffp-contract=off: no fused multiply-add, so results do not depend on instruction selection.
+# -fno-math-errno: sqrt becomes one instruction (errno is never read; results are unchanged).
 add_library(swarmform_build_flags INTERFACE)
 target_compile_options(swarmform_build_flags INTERFACE
-  -Wall -Wextra -Wpedantic -ffp-contract=off
+  -Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno
   $<$<BOOL:${SWARMFORM_WERROR}>:-Werror>)
 if(SWARMFORM_SANITIZE)
   target_compile_options(swarmform_build_flags INTERFACE

@@ -31,24 +31,31 @@ double wrap_angle(double a) {
 
 DriveControls nonholonomic_controls(Vec2 v_holonomic, double heading_rad,
                                     const DriveParams& params) {
+  return nonholonomic_controls(v_holonomic, Vec2{std::cos(heading_rad), std::sin(heading_rad)},
+                               params);
+}
+
+DriveControls nonholonomic_controls(Vec2 v_holonomic, Vec2 heading_dir, const DriveParams& params) {
   const double speed = abs(v_holonomic);
   if (speed == 0.0) return {0.0, 0.0};
-  const double theta = wrap_angle(std::atan2(v_holonomic.y, v_holonomic.x) - heading_rad);
+  const double c = dot(heading_dir, v_holonomic);  // |v| cos(theta)
+  const double s = det(heading_dir, v_holonomic);  // |v| sin(theta)
+  const double theta = std::atan2(s, c);           // signed heading error in [-pi, pi]
   const double abs_theta = std::fabs(theta);
-  const double sign = theta < 0.0 ? -1.0 : 1.0;
   if (abs_theta > params.max_angular_speed_rps * params.orientation_time_s) {
     // The heading error cannot be closed within T: turn in place at full rate (Eq. 2.11 text).
-    return {0.0, sign * params.max_angular_speed_rps};
+    return {0.0, theta < 0.0 ? -params.max_angular_speed_rps : params.max_angular_speed_rps};
   }
   const double omega = theta / params.orientation_time_s;
-  // theta sin(theta) / (2 (1 - cos theta)) -> 1 as theta -> 0; series 1 - theta^2/12 below 1e-6.
+  // Eq. 2.11 factor theta sin(theta) / (2 (1 - cos theta)) -> 1 as theta -> 0.
   double factor;
-  if (abs_theta < 1e-6) {
-    factor = 1.0 - theta * theta / 12.0;
+  if (abs_theta < 1e-4) {
+    const double t2 = theta * theta;
+    factor = 1.0 - t2 / 12.0 - t2 * t2 / 720.0;  // series, error < 1e-20
   } else {
-    // 1 - cos(theta) = 2 sin^2(theta / 2), without the cancellation near 0.
-    const double s = std::sin(0.5 * theta);
-    factor = theta * std::sin(theta) / (4.0 * s * s);
+    const double sin_t = s / speed, cos_t = c / speed;
+    const double one_minus_cos = sin_t * sin_t / (1.0 + cos_t);  // no cancellation near 0
+    factor = theta * sin_t / (2.0 * one_minus_cos);
   }
   return {speed * factor, omega};
 }

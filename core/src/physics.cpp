@@ -30,6 +30,28 @@ Pose integrate_unicycle(Pose start, double v, double w, double dt) {
   return end;
 }
 
+DirectedPose integrate_unicycle_directed(const DirectedPose& start, double v, double w, double dt) {
+  constexpr double pi = 3.14159265358979323846;
+  const double dh = w * dt;
+  double h1 = start.heading + dh;
+  if (h1 > pi) h1 -= 2.0 * pi;
+  if (h1 <= -pi) h1 += 2.0 * pi;
+  DirectedPose end{start.position, h1, {std::cos(h1), std::sin(h1)}};
+  if (dh == 0.0) {
+    end.position.x += v * dt * start.direction.x;
+    end.position.y += v * dt * start.direction.y;
+  } else if (std::fabs(dh) < 1e-9) {
+    const double hm = start.heading + 0.5 * dh;
+    end.position.x += v * dt * std::cos(hm);
+    end.position.y += v * dt * std::sin(hm);
+  } else {
+    const double rho = v / w;
+    end.position.x += rho * (end.direction.y - start.direction.y);
+    end.position.y -= rho * (end.direction.x - start.direction.x);
+  }
+  return end;
+}
+
 OverlapStats resolve_overlaps(std::span<double> xs, std::span<double> ys,
                               std::span<const double> radii, std::span<const CandidatePair> pairs,
                               const PhysicsParams& params) {

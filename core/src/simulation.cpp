@@ -51,14 +51,14 @@ void FixedGoalPolicy::initialise(const PolicyContext& ctx, SwarmState& state) {
 // ---- Simulation::Impl --------------------------------------------------------------------
 
 namespace {
+struct Near {
+  double d2;  // squared distance [m^2]
+  int id;
+};
 struct PolicyEvent {
   double instant;
   int kind;  // 0 = sense, 1 = update (sense first at equal instants)
   int robot;
-};
-struct Candidate {
-  double d2;
-  int id;
 };
 }  // namespace
 
@@ -67,7 +67,8 @@ struct Simulation::Impl {
       : index(make_neighbour_index(p.neighbour_backend)), detector(p.convergence, 0, n) {}
 
   std::unique_ptr<NeighbourIndex> index;
-  // Verlet lists in CSR form: robot r's candidates are ids[start[r] .. start[r+1]), by id.
+  // Verlet lists in CSR form: robot r's candidates are ids[start[r] .. start[r+1]), by id
+  // after a rebuild and by (distance, id) at the last step after every step.
   std::vector<std::uint32_t> verlet_start;
   std::vector<int> verlet_ids;
   std::vector<double> anchor_x, anchor_y;  // positions at the last rebuild
@@ -77,7 +78,9 @@ struct Simulation::Impl {
   std::vector<int> query;                  // scratch for index queries
 
   // Movement scratch (reused every step).
-  std::vector<Candidate> candidates;
+  double max_radius = 0.0;  // largest robot radius [m]
+  double max_step = 0.0;    // largest displacement of one robot in the last integration [m]
+  std::vector<Near> near;  // one robot's Verlet candidates with distances (longest list)
   std::vector<OrcaNeighbour> orca_neighbours;
   OrcaScratch orca_scratch;
   std::vector<double> next_speed, next_turn;
@@ -125,12 +128,18 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
                                   " has a non-finite position");
     state_.x[r] = p.x;
     state_.y[r] = p.y;
-    state_.heading[r] = initial.headings.empty() ? 0.0 : initial.headings[r];
+    state_.heading[r] = wrap_angle(initial.headings.empty() ? 0.0 : initial.headings[r]);
+    if (!std::isfinite(state_.heading[r]))
+      throw std::invalid_argument("initial configuration: robot " + std::to_string(r) +
+                                  " has a non-finite heading");
+    state_.heading_cos[r] = std::cos(state_.heading[r]);
+    state_.heading_sin[r] = std::sin(state_.heading[r]);
     state_.radius[r] = params_.robot_radius_m;
   }
   impl_ = std::make_unique<Impl>(params_, n);
   impl_->detector = ConvergenceDetector(params_.convergence, formation_.columns(), n);
   Impl& m = *impl_;
+  for (double rad : state_.radius) m.max_radius = std::max(m.max_radius, rad);
   const double sensing = policy_.sensing_radius();
   if (!(sensing >= 0.0) || !std::isfinite(sensing))
     throw std::invalid_argument("policy sensing radius must be finite and >= 0");
@@ -164,7 +173,7 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   };
   m.verlet_ids.reserve(n * per_robot(m.verlet_radius));
   m.query.reserve(per_robot(m.verlet_radius) + 1);
-  m.candidates.reserve(per_robot(m.verlet_radius));
+  m.near.resize(per_robot(m.verlet_radius));
   m.pairs.reserve(n * per_robot(2.0 * rad + 0.05));
   m.touching.reserve(n * per_robot(2.0 * rad + 0.05));
   m.touching_prev.reserve(n * per_robot(2.0 * rad + 0.05));
@@ -221,6 +230,10 @@ void Simulation::rebuild_neighbour_lists() {
     m.anchor_y[r] = state_.y[r];
   }
   m.verlet_start[n] = static_cast<std::uint32_t>(m.verlet_ids.size());
+  std::size_t longest = 0;
+  for (std::size_t r = 0; r < n; ++r)
+    longest = std::max<std::size_t>(longest, m.verlet_start[r + 1] - m.verlet_start[r]);
+  if (longest > m.near.size()) m.near.resize(longest);  // only beyond the packing bound
   ++m.rebuilds;
 }
 
@@ -299,52 +312,78 @@ void Simulation::move_robots() {
   const std::size_t n = state_.size();
   const double orca_d2 = params_.orca_neighbour_distance_m * params_.orca_neighbour_distance_m;
   const auto max_k = static_cast<std::size_t>(params_.orca_max_neighbours);
+  // Raw column pointers: the compiler cannot prove the scratch writes below leave the
+  // columns alone, and would otherwise reload every vector's data pointer in the inner loop.
+  const double* const xs = state_.x.data();
+  const double* const ys = state_.y.data();
+  int* const ids = m.verlet_ids.data();
+  const std::uint32_t* const start = m.verlet_start.data();
+  // Scratch as long as the longest Verlet list (sized at rebuild).
+  Near* const near = m.near.data();
   // Compute: every robot reads the current columns ...
   for (std::size_t r = 0; r < n; ++r) {
-    const Vec2 p = state_.position(r);
+    const Vec2 p{xs[r], ys[r]};
     const Vec2 goal{state_.goal_x[r], state_.goal_y[r]};
     const Vec2 v_pref = preferred_velocity(p, goal, params_.drive);
-    m.candidates.clear();
-    for (std::uint32_t s = m.verlet_start[r]; s < m.verlet_start[r + 1]; ++s) {
-      const int id = m.verlet_ids[s];
-      const double dx = state_.x[static_cast<std::size_t>(id)] - p.x;
-      const double dy = state_.y[static_cast<std::size_t>(id)] - p.y;
-      const double d2 = dx * dx + dy * dy;
-      if (d2 <= orca_d2) m.candidates.push_back({d2, id});
+    // The ORCA neighbourhood: the k nearest within the ORCA distance, ties by smaller id, in
+    // order of (distance, id). Each robot's Verlet segment is kept sorted by (distance, id)
+    // from the previous step; robots move little per step, so re-sorting it by insertion is
+    // close to linear and nearly branch-predictable. The strict order makes the result
+    // independent of the previous order (determinism).
+    const std::uint32_t seg = start[r];
+    const std::size_t len = start[r + 1] - seg;
+    for (std::size_t c = 0; c < len; ++c) {
+      const int id = ids[seg + c];
+      const double dx = xs[id] - p.x;
+      const double dy = ys[id] - p.y;
+      near[c] = {dx * dx + dy * dy, id};
     }
-    auto closer = [](const Candidate& a, const Candidate& b) {
-      return a.d2 < b.d2 || (a.d2 == b.d2 && a.id < b.id);
-    };
-    if (m.candidates.size() > max_k) {
-      std::nth_element(m.candidates.begin(), m.candidates.begin() + static_cast<long>(max_k),
-                       m.candidates.end(), closer);
-      m.candidates.resize(max_k);
+    for (std::size_t c = 1; c < len; ++c) {
+      const Near e = near[c];
+      std::size_t q = c;
+      while (q > 0 && (e.d2 < near[q - 1].d2 || (e.d2 == near[q - 1].d2 && e.id < near[q - 1].id))) {
+        near[q] = near[q - 1];
+        --q;
+      }
+      near[q] = e;
     }
-    std::sort(m.candidates.begin(), m.candidates.end(), closer);
+    std::size_t found = 0;
+    for (std::size_t c = 0; c < len; ++c) {
+      ids[seg + c] = near[c].id;
+      found += (near[c].d2 <= orca_d2 && found < max_k) ? 1 : 0;
+    }
     m.orca_neighbours.clear();
-    for (const Candidate& c : m.candidates) {
-      const auto j = static_cast<std::size_t>(c.id);
+    for (std::size_t c = 0; c < found; ++c) {
+      const auto j = static_cast<std::size_t>(near[c].id);
       m.orca_neighbours.push_back({state_.position(j), state_.velocity(j), state_.radius[j]});
     }
     const Vec2 v_cf = orca_velocity(p, state_.velocity(r), state_.radius[r], v_pref,
                                     m.orca_neighbours, params_.orca, m.orca_scratch);
-    const DriveControls c = nonholonomic_controls(v_cf, state_.heading[r], params_.drive);
+    const DriveControls c = nonholonomic_controls(
+        v_cf, Vec2{state_.heading_cos[r], state_.heading_sin[r]}, params_.drive);
     m.next_speed[r] = c.linear_mps;
     m.next_turn[r] = c.angular_rps;
   }
   // ... then commits: integrate every robot over the step.
+  double max_step2 = 0.0;
   for (std::size_t r = 0; r < n; ++r) {
-    const Pose end =
-        integrate_unicycle({state_.position(r), state_.heading[r]}, m.next_speed[r], m.next_turn[r], dt_);
+    const DirectedPose end = integrate_unicycle_directed(
+        DirectedPose{state_.position(r), state_.heading[r], {state_.heading_cos[r], state_.heading_sin[r]}},
+        m.next_speed[r], m.next_turn[r], dt_);
+    const double step_dx = end.position.x - state_.x[r], step_dy = end.position.y - state_.y[r];
+    max_step2 = std::max(max_step2, step_dx * step_dx + step_dy * step_dy);
     state_.x[r] = end.position.x;
     state_.y[r] = end.position.y;
-    state_.heading[r] = wrap_angle(end.heading);
+    state_.heading[r] = end.heading;
+    state_.heading_cos[r] = end.direction.x;
+    state_.heading_sin[r] = end.direction.y;
     state_.speed[r] = m.next_speed[r];
     state_.turn_rate[r] = m.next_turn[r];
-    state_.vx[r] = m.next_speed[r] * std::cos(state_.heading[r]);
-    state_.vy[r] = m.next_speed[r] * std::sin(state_.heading[r]);
+    state_.vx[r] = m.next_speed[r] * end.direction.x;
+    state_.vy[r] = m.next_speed[r] * end.direction.y;
     state_.path_length[r] += std::fabs(m.next_speed[r]) * dt_;
   }
+  m.max_step = std::sqrt(max_step2);
 }
 
 void Simulation::step() {
@@ -356,14 +395,22 @@ void Simulation::step() {
   const std::size_t n = state_.size();
   m.pairs.clear();
   constexpr double margin = 0.05;  // also resolve pairs the pushes may bring into contact [m]
+  // Segments are sorted by (distance before the move, id); a robot's distance to a neighbour
+  // changed by at most 2 max_step since, so once an entry is beyond reach + 4 max_step every
+  // later entry is beyond reach and the scan can stop (exact).
+  const double slack = 4.0 * m.max_step;
   for (std::size_t i = 0; i < n; ++i) {
+    const double stop = state_.radius[i] + m.max_radius + margin + slack;
+    const double stop2 = stop * stop;
     for (std::uint32_t s = m.verlet_start[i]; s < m.verlet_start[i + 1]; ++s) {
       const int j = m.verlet_ids[s];
-      if (j <= static_cast<int>(i)) continue;
       const auto jj = static_cast<std::size_t>(j);
-      const double reach = state_.radius[i] + state_.radius[jj] + margin;
       const double dx = state_.x[jj] - state_.x[i], dy = state_.y[jj] - state_.y[i];
-      if (dx * dx + dy * dy < reach * reach) m.pairs.push_back({static_cast<int>(i), j});
+      const double d2 = dx * dx + dy * dy;
+      if (d2 > stop2) break;
+      if (j <= static_cast<int>(i)) continue;
+      const double reach = state_.radius[i] + state_.radius[jj] + margin;
+      if (d2 < reach * reach) m.pairs.push_back({static_cast<int>(i), j});
     }
   }
   const OverlapStats stats =
@@ -379,7 +426,8 @@ void Simulation::step() {
     if (dx * dx + dy * dy < (rs + 1e-6) * (rs + 1e-6))
       m.touching.push_back((static_cast<std::uint64_t>(p.i) << 32) | static_cast<std::uint32_t>(p.j));
   }
-  // Both lists are generated in (i, j) order, so a merge walk counts the new ones.
+  // Sorted pair keys: a merge walk with the previous step's list counts the new ones.
+  std::sort(m.touching.begin(), m.touching.end());
   std::size_t a = 0;
   for (std::uint64_t key : m.touching) {
     while (a < m.touching_prev.size() && m.touching_prev[a] < key) ++a;
@@ -439,7 +487,7 @@ SimulationResult Simulation::result() const {
 std::size_t Simulation::scratch_capacity_bytes() const {
   const Impl& m = *impl_;
   return m.verlet_start.capacity() * 4 + m.verlet_ids.capacity() * 4 + m.query.capacity() * 4 +
-         m.candidates.capacity() * sizeof(Candidate) +
+         m.near.capacity() * sizeof(Near) +
          m.orca_neighbours.capacity() * sizeof(OrcaNeighbour) +
          m.orca_scratch.lines.capacity() * sizeof(OrcaLine) +
          m.orca_scratch.projected.capacity() * sizeof(OrcaLine) +
@@ -453,7 +501,7 @@ std::uint64_t Simulation::state_hash() const {
     const auto* p = static_cast<const unsigned char*>(data);
     for (std::size_t k = 0; k < bytes; ++k) h = (h ^ p[k]) * 0x100000001B3ull;
   };
-  for (const auto* c : {&state_.x, &state_.y, &state_.heading, &state_.speed, &state_.turn_rate,
+  for (const auto* c : {&state_.x, &state_.y, &state_.heading, &state_.heading_cos, &state_.heading_sin, &state_.speed, &state_.turn_rate,
                         &state_.vx, &state_.vy, &state_.goal_x, &state_.goal_y, &state_.path_length})
     mix(c->data(), c->size() * sizeof(double));
   mix(state_.goal_i.data(), state_.goal_i.size() * sizeof(int));

@@ -87,3 +87,20 @@ TEST(Drive, ValidateRejectsOutOfRange) {
   p = {};
   EXPECT_NO_THROW(p.validate(1.1));
 }
+
+TEST(Drive, DirectionFormMatchesHeadingForm) {
+  const DriveParams p;
+  for (int k = 0; k < 2000; ++k) {
+    const double h = -3.1 + 0.0031 * k, a = 0.5 - 0.0007 * k;
+    const Vec2 v{0.9 * std::cos(a), 0.9 * std::sin(a)};
+    const DriveControls x = nonholonomic_controls(v, h, p);
+    const DriveControls y = nonholonomic_controls(v, Vec2{std::cos(h), std::sin(h)}, p);
+    EXPECT_NEAR(x.linear_mps, y.linear_mps, 1e-12);
+    EXPECT_NEAR(x.angular_rps, y.angular_rps, 1e-12);
+    // Eq. 2.11 directly, where the robot can turn in time.
+    const double theta = wrap_angle(a - h);
+    if (std::fabs(theta) < 0.79 && std::fabs(theta) > 1e-3) {
+      EXPECT_NEAR(y.linear_mps, 0.9 * theta * std::sin(theta) / (2 * (1 - std::cos(theta))), 1e-9);
+    }
+  }
+}

@@ -80,3 +80,20 @@ TEST(Physics, ValidateRejects) {
   p.max_iterations = 0;
   EXPECT_THROW(p.validate(), std::invalid_argument);
 }
+
+TEST(Physics, DirectedFormMatchesAngleForm) {
+  Rng rng(8);
+  for (int k = 0; k < 1000; ++k) {
+    const double h = rng.uniform(-3.14159, 3.14159), v = rng.uniform(0, 1.1);
+    const double w = rng.below(4) == 0 ? 0.0 : rng.uniform(-3.96, 3.96);
+    const Pose a = integrate_unicycle({{1, 2}, h}, v, w, 1.0 / 120);
+    const DirectedPose b =
+        integrate_unicycle_directed({{1, 2}, h, {std::cos(h), std::sin(h)}}, v, w, 1.0 / 120);
+    EXPECT_NEAR(a.position.x, b.position.x, 1e-13);
+    EXPECT_NEAR(a.position.y, b.position.y, 1e-13);
+    EXPECT_NEAR(std::remainder(a.heading - b.heading, 2 * std::numbers::pi), 0.0, 1e-13);
+    EXPECT_GT(b.heading, -std::numbers::pi);
+    EXPECT_LE(b.heading, std::numbers::pi);
+    EXPECT_NEAR(b.direction.x, std::cos(b.heading), 1e-15);
+  }
+}

@@ -34,6 +34,12 @@ struct DriveControls {
 /// theta -> 0 limit |v_H| is used for |theta| < 1e-6 (series error < 1e-13 relative).
 DriveControls nonholonomic_controls(Vec2 v_holonomic, double heading_rad, const DriveParams& params);
 
+/// The same with the heading given as its unit direction (cos h, sin h): the hot-loop form,
+/// one atan2 and no other transcendental call. theta = atan2(det(h, v), dot(h, v)), and
+/// sin(theta), 1 - cos(theta) = sin^2(theta) / (1 + cos(theta)) come from the same products
+/// (|theta| <= omega_max T < pi there, so 1 + cos(theta) > 0).
+DriveControls nonholonomic_controls(Vec2 v_holonomic, Vec2 heading_dir, const DriveParams& params);
+
 /// Wraps an angle to (-pi, pi].
 double wrap_angle(double a);
 

@@ -32,6 +32,17 @@ struct Pose {
 };
 Pose integrate_unicycle(Pose start, double linear_mps, double angular_rps, double dt_s);
 
+/// Hot-loop form of integrate_unicycle: the heading also travels as its unit direction
+/// (cos h, sin h), so one sincos per step suffices. Heading stays wrapped to (-pi, pi].
+struct DirectedPose {
+  Vec2 position;
+  double heading;  ///< [rad], in (-pi, pi]
+  Vec2 direction;  ///< (cos heading, sin heading)
+};
+DirectedPose integrate_unicycle_directed(const DirectedPose& start, double linear_mps,
+                                         double angular_rps,
+                                         double dt_s);
+
 /// A pair of robots (i < j) that may touch, from the neighbour lists.
 struct CandidatePair {
   int i;

@@ -16,6 +16,8 @@ struct SwarmState {
   std::vector<double> x;            ///< position x [m] (physics step)
   std::vector<double> y;            ///< position y [m] (physics step)
   std::vector<double> heading;      ///< heading angle from +x towards +y [rad] (physics step)
+  std::vector<double> heading_cos;  ///< cos(heading), kept with heading (physics step)
+  std::vector<double> heading_sin;  ///< sin(heading) (physics step)
   std::vector<double> speed;        ///< linear speed along the heading [m/s] (drive)
   std::vector<double> turn_rate;    ///< angular speed [rad/s] (drive)
   std::vector<double> vx;           ///< actual velocity x = speed cos(heading) [m/s] (physics)

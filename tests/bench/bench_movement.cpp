@@ -1,0 +1,90 @@
+// Movement-step and neighbour-search benchmarks on the reference scenarios of
+// shared/bench/reference-scenarios.md (same builders as tests and CLI: movement_scenarios.hpp).
+//
+// BM_MovementStep/<scenario>/<N>: one iteration runs the scenario's reference number of steps
+// from a fresh start (set-up excluded) and reports ns_per_robot_step = CPU time / (N x steps),
+// single thread. BM_MovementStep20/...: the same with at most 20 ORCA neighbours.
+// BM_NeighbourBuildQuery/<grid|cgal>/<scenario>/<N>: build the index over the start positions
+// and answer one radius query (3.3 m: ORCA distance + skin) per robot.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "swarmform/core/movement_scenarios.hpp"
+#include "swarmform/core/neighbours.hpp"
+
+using namespace swarmform;
+
+namespace {
+
+void movement_step(benchmark::State& state, const std::string& scenario, int robots,
+                   int max_neighbours) {
+  const MovementScenario sc = movement_scenario(scenario, robots, 1);
+  const FormationSpace fs{FormationDef{}};
+  SimulationParams p;
+  p.orca_max_neighbours = max_neighbours;
+  p.time_limit_s = 1e6;
+  long robot_steps = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    WorldGoalPolicy policy(sc.goals);
+    auto sim = std::make_unique<Simulation>(fs, p, sc.initial, policy, 1);
+    state.ResumeTiming();
+    for (long s = 0; s < sc.steps; ++s) sim->step();
+    benchmark::DoNotOptimize(sim->state().x.data());
+    state.PauseTiming();
+    sim.reset();
+    state.ResumeTiming();
+    robot_steps += sc.steps * robots;
+  }
+  state.counters["ns_per_robot_step"] = benchmark::Counter(
+      static_cast<double>(robot_steps) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["steps"] = static_cast<double>(sc.steps);
+}
+
+void neighbour_build_query(benchmark::State& state, NeighbourBackend backend,
+                           const std::string& scenario, int robots) {
+  const MovementScenario sc = movement_scenario(scenario, robots, 1);
+  std::vector<double> xs, ys;
+  for (const Vec2& p : sc.initial.positions) xs.push_back(p.x), ys.push_back(p.y);
+  auto index = make_neighbour_index(backend);
+  std::vector<int> out;
+  out.reserve(256);
+  long found = 0;
+  for (auto _ : state) {
+    index->build(xs, ys, 3.3);
+    for (int r = 0; r < robots; ++r) {
+      index->query_radius({xs[r], ys[r]}, 3.3, out);
+      found += static_cast<long>(out.size());
+    }
+  }
+  benchmark::DoNotOptimize(found);
+  state.counters["ns_per_robot"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * robots * 1e-9,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+const int kSizes[] = {50, 200, 1000, 5000, 10000};
+
+int register_all() {
+  for (const char* sc : {"formation", "circle"}) {
+    for (int n : kSizes) {
+      const std::string s = sc;
+      benchmark::RegisterBenchmark(("BM_MovementStep/" + s + "/" + std::to_string(n)).c_str(),
+                                   [=](benchmark::State& st) { movement_step(st, s, n, 10); })
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_MovementStep20/" + s + "/" + std::to_string(n)).c_str(),
+                                   [=](benchmark::State& st) { movement_step(st, s, n, 20); })
+          ->Unit(benchmark::kMillisecond);
+      for (NeighbourBackend b : {NeighbourBackend::Grid, NeighbourBackend::CgalKdTree})
+        benchmark::RegisterBenchmark(
+            ("BM_NeighbourBuildQuery/" + std::string(to_string(b)) + "/" + s + "/" + std::to_string(n)).c_str(),
+            [=](benchmark::State& st) { neighbour_build_query(st, b, s, n); })
+            ->Unit(benchmark::kMicrosecond);
+    }
+  }
+  return 0;
+}
+const int registered = register_all();
+
+}  // namespace
