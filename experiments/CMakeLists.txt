@@ -3,6 +3,22 @@ swarmform_module(swarmform_experiments ${CMAKE_CURRENT_SOURCE_DIR}
   PUBLIC swarmform_core swarmform_assignment swarmform_local swarmform_reports
   PRIVATE TBB::tbb tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
+# Built-in scenarios: experiments/scenarios/*.toml embedded as C++ raw string literals in a
+# generated include (src/builtin.cpp); editing a .toml re-runs the configure step.
+file(GLOB scenario_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/*.toml)
+list(SORT scenario_files)
+set(builtin_inc "")
+foreach(f ${scenario_files})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${f})
+  file(READ ${f} content)
+  get_filename_component(stem ${f} NAME_WLE)
+  string(APPEND builtin_inc "{\"${stem}\", R\"swarmform_toml(${content})swarmform_toml\"},\n")
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_scenarios.inc.tmp "${builtin_inc}")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_scenarios.inc.tmp
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_scenarios.inc COPYONLY)
+target_include_directories(swarmform_experiments PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(swarmform ${cli_sources})
 target_include_directories(swarmform PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)

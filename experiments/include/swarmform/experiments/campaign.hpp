@@ -1,0 +1,108 @@
+#pragma once
+/// \file campaign.hpp
+/// The batch runner: a campaign is a list of scenarios expanded into independent tasks, run in
+/// parallel with TBB and recorded as each finishes (records_io.hpp).
+///
+/// Determinism contract (tested in tests/experiments/campaign_test.cpp): every record is a
+/// pure function of (scenario, run index, campaign seed); wall_time_s is the only exception.
+/// The run seed is derive_seed(derive_seed(campaign_seed, fnv1a(name), scenario.seed), run);
+/// the policies, the schedule phases and the Disc generator all draw from streams derived from
+/// it, so records are bit-identical for any --jobs, any completion order, any sharding and
+/// after --resume. The final files are rewritten in the canonical order (scenario, policy, run).
+///
+/// Scheduling: phase 1 runs the optimal reference runs of "reference"-paired scenarios (their
+/// times are needed by the local runs' records), phase 2 everything else; within a phase a
+/// shared cursor hands out tasks longest-first (estimated cost ~ robots x distance), which
+/// keeps both cores busy to the end (LPT scheduling).
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "swarmform/core/simulation.hpp"
+#include "swarmform/experiments/scenario.hpp"
+#include "swarmform/reports/run_record.hpp"
+
+namespace swarmform::experiments {
+
+/// The default campaign seed (the thesis's submission year and month, 2017-06).
+inline constexpr std::uint64_t kDefaultCampaignSeed = 201706;
+
+/// Shard K of N (1 <= K <= N): the tasks whose canonical index i has i % N == K - 1.
+struct Shard {
+  int index = 1;  ///< K, 1-based
+  int count = 1;  ///< N, >= 1
+};
+/// Parses "K/N"; throws std::invalid_argument with the allowed form otherwise.
+Shard parse_shard(const std::string& text);
+
+/// Options of one campaign.
+struct CampaignOptions {
+  std::filesystem::path out = "results";  ///< output folder (created if missing)
+  std::uint64_t seed = kDefaultCampaignSeed;  ///< campaign seed
+  int jobs = 0;            ///< worker threads, 0 = all cores
+  bool quick = false;      ///< run only Scenario::quick_run_indices()
+  bool resume = false;     ///< keep the records already in `out` and skip their runs
+  bool overwrite = false;  ///< discard records already in `out` (else it is an error)
+  bool quiet = false;      ///< no progress on stderr
+  Shard shard;             ///< this process's share of the tasks
+  /// Test hook: behave as if killed after committing this many new records (< 0: off). The
+  /// files are left exactly as a kill would leave them (no final rewrite).
+  long stop_after_records = -1;
+};
+
+/// One unit of work.
+struct Task {
+  std::size_t scenario = 0;  ///< index into the campaign's scenarios
+  long run = 0;              ///< run index
+  bool reference = false;    ///< the optimal reference run of a "reference"-paired scenario
+  double cost = 0.0;         ///< estimated cost (for longest-first scheduling only)
+  std::size_t index = 0;     ///< canonical index (for sharding)
+};
+
+/// Expands the scenarios into tasks in canonical order (scenario order; its reference task
+/// first, then runs in index order). Throws std::invalid_argument on duplicate names.
+std::vector<Task> plan_tasks(std::span<const Scenario> scenarios, bool quick);
+
+/// The seed of run `run` of `scenario` (see the determinism contract above).
+std::uint64_t run_seed(const Scenario& scenario, long run, std::uint64_t campaign_seed);
+
+/// FNV-1a 64 of a string (stable across platforms).
+std::uint64_t fnv1a(const std::string& s);
+
+/// What one simulation of a task produced.
+struct SimulationOutput {
+  SimulationResult result;  ///< the core's result
+  int n = 0;                ///< robot count
+  std::vector<Vec2> final_positions;  ///< (robots) positions when the run stopped [m]
+};
+
+/// Simulates run `run` of `scenario` under `policy`. `record_times` (optional) are recorded as
+/// trajectory frames (for the Figure 3.1 snapshots). Pure function of its arguments.
+SimulationOutput simulate_run(const Scenario& scenario, long run, PolicyKind policy,
+                              std::uint64_t campaign_seed, std::vector<double> record_times = {});
+
+/// Executes one task into its record. `reference_optimal_s` is the scenario's reference time
+/// (NaN if none / not converged) for "reference"-paired local runs.
+reports::RunRecord execute_task(const Scenario& scenario, const Task& task, std::uint64_t campaign_seed,
+                                double reference_optimal_s);
+
+/// The outcome of run_campaign().
+struct CampaignResult {
+  std::vector<reports::RunRecord> records;  ///< every record in `out` (old and new), canonical order
+  long computed = 0;      ///< records computed by this call
+  long reused = 0;        ///< records kept from an earlier (resumed) campaign
+  bool stopped = false;   ///< the stop_after_records hook fired
+  double wall_s = 0.0;    ///< wall time of the call [s]
+};
+
+/// Runs (this shard of) the campaign into options.out. Throws std::runtime_error with a clear
+/// message when the folder cannot be created/written, or when it already holds records and
+/// neither resume nor overwrite is set.
+CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignOptions& options);
+
+/// Number of worker threads for `jobs` (0 = hardware concurrency, at least 1).
+int effective_jobs(int jobs);
+
+}  // namespace swarmform::experiments

@@ -1,0 +1,57 @@
+#pragma once
+/// \file driver.hpp
+/// What the campaign commands (reproduce, run, sweep, merge) share: the options common to
+/// them, their CLI binding, and "run the campaign, write the reports, print the tables".
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "swarmform/experiments/campaign.hpp"
+#include "swarmform/experiments/reporting.hpp"
+#include "swarmform/experiments/scenario.hpp"
+
+namespace swarmform::experiments {
+
+/// Options shared by the campaign commands.
+struct DriverOptions {
+  CampaignOptions campaign;   ///< --out, --seed, --jobs, --quick, --resume, --overwrite, --quiet, --shard
+  std::string shard_text;     ///< raw --shard K/N (parsed by drive())
+  bool figures = true;        ///< --no-figures turns the SVG figures off
+};
+
+/// Binds the shared options to a CLI11 (sub)command `app` (a template so this header does not
+/// need CLI11; call it from experiments/cli).
+template <class App>
+void add_campaign_options(App& app, DriverOptions& o, bool with_quick = true) {
+  app.add_option("--out", o.campaign.out, "output folder (created if missing)")->capture_default_str();
+  app.add_option("--jobs", o.campaign.jobs, "worker threads (default: all cores)")->check([](const std::string& s) {
+    try {
+      return std::stoi(s) >= 1 ? std::string() : std::string("--jobs must be >= 1");
+    } catch (...) {
+      return std::string("--jobs must be an integer >= 1");
+    }
+  });
+  app.add_option("--seed", o.campaign.seed, "campaign seed")->capture_default_str();
+  app.add_option("--shard", o.shard_text, "run only shard K of N (K/N, 1 <= K <= N); combine with `merge`");
+  app.add_flag("--resume", o.campaign.resume, "continue an interrupted campaign in --out (skip its recorded runs)");
+  app.add_flag("--overwrite", o.campaign.overwrite, "discard records already in --out");
+  app.add_flag("--quiet", o.campaign.quiet, "no progress on stderr");
+  app.add_flag("--no-figures", [&o](std::int64_t) { o.figures = false; }, "do not write the SVG figures");
+  if (with_quick) app.add_flag("--quick", o.campaign.quick, "run a small subset (smoke test, seconds)");
+}
+
+/// Runs the campaign over `scenarios`, writes the reports (unless sharded: then only records)
+/// and prints the tables / summary to `out`. Returns the process exit status (0 ok, 1 when
+/// some run did not converge is NOT an error: status 0; 3 when stopped by the test hook).
+int drive(std::span<const Scenario> scenarios, DriverOptions options, std::ostream& out);
+
+/// Merges shard folders into `options.campaign.out`: reads every DIR/runs.jsonl, checks
+/// that overlapping records agree, writes the canonical runs.csv/runs.jsonl and the reports.
+/// `scenarios` supplies the report definitions (built-ins plus any --scenario files).
+int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Scenario> scenarios,
+                 const DriverOptions& options, std::ostream& out);
+
+}  // namespace swarmform::experiments

@@ -1,0 +1,64 @@
+#pragma once
+/// \file records_io.hpp
+/// runs.csv and runs.jsonl: one record (reports/run_record.hpp) per line, appended and flushed
+/// as each run finishes so a killed campaign loses at most the runs in flight.
+///
+/// runs.jsonl is the source of truth for --resume and merge (it is self-describing and a
+/// truncated last line is detectable); runs.csv carries the same records for spreadsheets and
+/// is rewritten from the JSONL on resume. Doubles are written in the shortest form that reads
+/// back to the same bits (std::to_chars), so a record round-trips exactly; an undefined time
+/// or ratio is an empty CSV field and a JSON null.
+#include <filesystem>
+#include <fstream>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "swarmform/reports/run_record.hpp"
+
+namespace swarmform::experiments {
+
+using reports::RunRecord;
+
+/// The CSV header line (no newline): the field names in order.
+std::string csv_header();
+/// One CSV line (no newline).
+std::string to_csv_line(const RunRecord& r);
+/// One JSON object on one line (no newline), fields in the CSV order.
+std::string to_json_line(const RunRecord& r);
+/// Parses one JSON line; throws std::runtime_error naming the missing or mistyped field.
+RunRecord parse_json_line(const std::string& line);
+
+/// What read_records() found.
+struct RecordsFile {
+  std::vector<RunRecord> records;  ///< complete records in file order
+  bool dropped_truncated_tail = false;  ///< the last line was incomplete (a kill mid-write)
+};
+/// Reads `path` (runs.jsonl). A missing file gives no records. An unterminated or unparsable
+/// LAST line is dropped (reported in the result); an unparsable earlier line is an error
+/// (std::runtime_error naming file and line): nothing is dropped silently.
+RecordsFile read_records(const std::filesystem::path& path);
+
+/// Sorts records into the canonical order (scenario, policy, run) and throws
+/// std::runtime_error if two records share a key but differ (same_result); exact duplicates
+/// are collapsed.
+std::vector<RunRecord> canonical(std::vector<RunRecord> records);
+
+/// Atomically (write to a temporary, then rename) replaces DIR/runs.csv and DIR/runs.jsonl with
+/// `records` in the given order. Throws std::runtime_error naming the file on I/O failure.
+void write_records(const std::filesystem::path& dir, std::span<const RunRecord> records);
+
+/// Appends records to DIR/runs.csv and DIR/runs.jsonl, flushing after each.
+class RecordAppender {
+ public:
+  /// Opens both files for appending (they must exist, see write_records).
+  explicit RecordAppender(const std::filesystem::path& dir);
+  /// Appends one record to both files and flushes. Throws std::runtime_error on I/O failure.
+  void append(const RunRecord& r);
+
+ private:
+  std::filesystem::path dir_;
+  std::ofstream csv_, jsonl_;
+};
+
+}  // namespace swarmform::experiments

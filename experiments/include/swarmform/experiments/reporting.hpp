@@ -1,0 +1,47 @@
+#pragma once
+/// \file reporting.hpp
+/// From records to the output folder: Table 3.1 and Table 3.2 (table-3-1.{md,csv,tex},
+/// table-3-2.{md,csv,tex}) for the scenarios that feed them, a per-scenario summary
+/// (summary.md) for any campaign, and the SVG figures:
+///  - fig-3-1-LEVEL.svg: initial / at the optimal convergence time / end of the local method's
+///    run 0 of each test level (re-simulated deterministically, so identical to its record);
+///  - fig-3-2-ratio-SERIES.svg: box plot of the ratio per bin;
+///  - fig-time-vs-robots-SERIES.svg: convergence time against robot count, both policies.
+/// Tables depend only on the set of records (not their order), so a merged sharded campaign
+/// gives byte-identical tables.
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "swarmform/experiments/scenario.hpp"
+#include "swarmform/reports/run_record.hpp"
+
+namespace swarmform::experiments {
+
+/// Options of write_reports().
+struct ReportOptions {
+  std::filesystem::path out = "results";  ///< output folder (must exist)
+  std::uint64_t campaign_seed = 0;        ///< for re-simulating the snapshot runs
+  bool figures = true;                    ///< write the SVG figures
+  int jobs = 0;                           ///< threads for the snapshot simulations (0 = all)
+};
+
+/// What write_reports() produced.
+struct ReportOutputs {
+  std::string table31_markdown;  ///< empty when no scenario feeds Table 3.1
+  std::string table32_markdown;  ///< empty when no scenario feeds Table 3.2
+  std::string summary_markdown;  ///< per-scenario summary (every campaign)
+  std::vector<std::filesystem::path> files;  ///< files written, in order
+};
+
+/// Per-scenario summary: runs, converged, mean (SD) of the measured time, mean optimal time,
+/// mean ratio; as a Markdown table.
+std::string summary_markdown(std::span<const Scenario> scenarios, std::span<const reports::RunRecord> records);
+
+/// Writes tables, summary and figures for `scenarios` from `records` into options.out.
+/// Throws std::runtime_error naming the file when one cannot be written.
+ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const reports::RunRecord> records,
+                            const ReportOptions& options);
+
+}  // namespace swarmform::experiments

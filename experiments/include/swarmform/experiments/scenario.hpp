@@ -1,0 +1,138 @@
+#pragma once
+/// \file scenario.hpp
+/// A scenario: the immutable definition of a set of runs (formation, robots and their initial
+/// configuration generator, parameter overrides of Table 2.1, policy and baseline, number of
+/// runs, seeds, and how the runs are reported). Parsed strictly from TOML (see
+/// experiments/README.md for the full format): an unknown key, a wrong type or an
+/// out-of-range value is a ScenarioError naming file, line, key and the allowed range.
+/// A Scenario is shared read-only by every run of a campaign; each run owns its state.
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "swarmform/core/formation.hpp"
+#include "swarmform/core/simulation.hpp"
+#include "swarmform/core/vec2.hpp"
+#include "swarmform/local/local_params.hpp"
+#include "swarmform/reports/tables.hpp"
+
+namespace swarmform::experiments {
+
+/// A bad scenario file: what() is "FILE:LINE: key 'a.b': message (allowed ...)".
+struct ScenarioError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// How the initial positions are generated.
+enum class GeneratorKind {
+  Explicit,  ///< `robots.positions`: the same list for every run
+  Disc,      ///< uniform in a disc, radius uniform in [radius_min, radius_max], per run (Table 3.2)
+  Regions,   ///< `robots.region`s filled uniformly with a fixed layout seed (the test levels)
+};
+
+/// A region of the Regions generator.
+struct Region {
+  bool disc = false;       ///< shape: false = axis-aligned rectangle, true = disc
+  int count = 0;           ///< robots in this region, >= 1
+  Vec2 centre;             ///< centre [m] (world frame, y down, formation.hpp)
+  Vec2 size{1.0, 1.0};     ///< rectangle width and height [m], > 0
+  double radius_m = 1.0;   ///< disc radius [m], > 0
+};
+
+/// A stratum of the Disc generator: `runs` runs with a robot count uniform in [min, max].
+struct CountStratum {
+  int min_robots = 1;  ///< inclusive, >= 1
+  int max_robots = 1;  ///< inclusive, >= min_robots
+  int runs = 1;        ///< runs in this stratum, >= 1
+  int quick_runs = 1;  ///< of which the first quick_runs are run by --quick, [0, runs]
+};
+
+/// The robots and their initial configuration.
+struct RobotsSpec {
+  GeneratorKind generator = GeneratorKind::Disc;  ///< which generator
+  int count = 0;                    ///< robot count (Explicit, Regions, Disc without strata)
+  double min_separation_m = 0.8;    ///< minimum centre distance between robots [m], >= 2 r
+  std::optional<double> heading_rad;///< fixed heading [rad]; empty = uniform in [-pi, pi) per robot
+  std::uint64_t layout_seed = 1;    ///< Regions: seed of the layout (the same for every run)
+  std::vector<Vec2> positions;      ///< Explicit: the positions [m]
+  std::vector<Region> regions;      ///< Regions: the regions, counts summing to `count`
+  double radius_min_m = 5.0;        ///< Disc: smallest disc radius [m], > 0
+  double radius_max_m = 20.0;       ///< Disc: largest disc radius [m], >= radius_min_m
+  std::optional<Vec2> disc_centre;  ///< Disc: centre [m]; empty = middle of the second row
+  std::vector<CountStratum> strata; ///< Disc: robot-count strata (empty = always `count`)
+};
+
+/// Which goal policy a run measures.
+enum class PolicyKind { Local, Optimal };
+/// "local" / "optimal".
+const char* to_string(PolicyKind kind);
+
+/// How the optimal baseline is paired with the measured runs.
+enum class Pairing {
+  None,       ///< no baseline: optimal_time and ratio stay undefined
+  Reference,  ///< one optimal reference run (run 0's configuration and seed) per scenario (Table 3.1)
+  Paired,     ///< every run also runs the optimal baseline on the same configuration and seed (Table 3.2)
+};
+/// "none" / "reference" / "paired".
+const char* to_string(Pairing pairing);
+
+/// Which thesis table a scenario feeds.
+enum class ReportTable { None, Table31, Table32 };
+
+/// The report section: thesis values for the tables.
+struct ReportSpec {
+  ReportTable table = ReportTable::None;  ///< "none", "3.1", "3.2"
+  reports::ThesisLevel thesis_level;      ///< Table 3.1 row of the thesis
+  std::vector<reports::BinSpec> bins;     ///< Table 3.2 bins (cumulative, as the thesis)
+  int order = 0;                          ///< position in its table (ascending)
+};
+
+/// Calibration record of a test level (documentation; checked by a test when present).
+struct Calibration {
+  double thesis_optimal_s = reports::kUndefined;    ///< the thesis's optimal time [s]
+  double measured_optimal_s = reports::kUndefined;  ///< ours when calibrated [s]
+  double tolerance = 0.15;                          ///< allowed relative deviation
+  std::string note;                                 ///< how it was calibrated
+};
+
+/// The immutable definition of a scenario.
+struct Scenario {
+  std::string name;                 ///< identifier, [a-z0-9_-]+, unique in a campaign
+  std::string description;          ///< one line
+  std::string source;               ///< file name (or "builtin:NAME") for messages
+  std::string text;                 ///< the TOML text it was parsed from
+  FormationDef formation;           ///< (o, b1, d, n_c)
+  RobotsSpec robots;                ///< robot count and initial configuration generator
+  SimulationParams simulation;      ///< movement / robot / schedule parameters (Table 2.1)
+  local::LocalParams local;         ///< parameters of the local method (Table 2.1)
+  PolicyKind policy = PolicyKind::Local;    ///< the measured policy
+  std::string baseline = "row-major";       ///< variant of the optimal baseline
+  Pairing pairing = Pairing::Paired;        ///< how the baseline is run
+  int runs = 1;                     ///< number of runs (sum of strata runs for stratified Disc)
+  int quick_runs = 1;               ///< runs executed by --quick (first ones / per stratum)
+  std::uint64_t seed = 0;           ///< scenario seed, mixed into every run seed
+  ReportSpec report;                ///< table and thesis values
+  Calibration calibration;          ///< calibration record (test levels)
+  bool in_reproduce = false;        ///< part of `swarmform reproduce`'s default campaign
+
+  /// Robot count of run `run` (strata draw it from the run seed).
+  int robot_count(long run, std::uint64_t run_seed) const;
+  /// Indices of the runs executed by --quick (sorted).
+  std::vector<long> quick_run_indices() const;
+};
+
+/// Parses a scenario from TOML text; `source` names the file in messages.
+/// Throws ScenarioError (syntax errors included, with line and column).
+Scenario parse_scenario(const std::string& text, const std::string& source);
+/// Reads and parses a file. Throws ScenarioError when unreadable or invalid.
+Scenario load_scenario_file(const std::string& path);
+/// Returns `text` with the TOML value at `dotted_key` (e.g. "robots.count",
+/// "simulation.time_limit_s") set to `value` (an integer if the key is integral), with the
+/// alias "n" meaning robots.count (and dropping robots.strata). The scenario name gets the
+/// suffix "-KEY-VALUE". Throws ScenarioError when the key is unknown to the format.
+std::string with_override(const std::string& text, const std::string& source,
+                          const std::string& dotted_key, double value);
+
+}  // namespace swarmform::experiments

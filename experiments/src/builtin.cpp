@@ -1,0 +1,59 @@
+// The embedded scenario table (see builtin.hpp).
+#include "swarmform/experiments/builtin.hpp"
+
+#include <algorithm>
+#include <array>
+#include <filesystem>
+
+namespace swarmform::experiments {
+namespace {
+
+// Generated from experiments/scenarios/*.toml: lines {"name", R"delim(text)delim"},
+constexpr BuiltinScenario kBuiltins[] = {
+#include "builtin_scenarios.inc"
+};
+
+}  // namespace
+
+std::span<const BuiltinScenario> builtin_scenarios() { return kBuiltins; }
+
+const BuiltinScenario* find_builtin(std::string_view name) {
+  for (const BuiltinScenario& b : kBuiltins)
+    if (b.name == name) return &b;
+  return nullptr;
+}
+
+Scenario load_builtin(std::string_view name) {
+  const BuiltinScenario* b = find_builtin(name);
+  if (!b) {
+    std::string list;
+    for (const BuiltinScenario& s : kBuiltins) list += (list.empty() ? "" : ", ") + std::string(s.name);
+    throw ScenarioError("no scenario file or built-in scenario named '" + std::string(name) +
+                        "' (built-ins: " + list + ")");
+  }
+  return parse_scenario(std::string(b->text), "builtin:" + std::string(b->name));
+}
+
+std::vector<Scenario> reproduce_scenarios() {
+  std::vector<Scenario> out;
+  for (const BuiltinScenario& b : kBuiltins) {
+    Scenario sc = load_builtin(b.name);
+    if (sc.in_reproduce) out.push_back(std::move(sc));
+  }
+  std::stable_sort(out.begin(), out.end(), [](const Scenario& a, const Scenario& b) {
+    if (a.report.table != b.report.table) return a.report.table < b.report.table;
+    if (a.report.order != b.report.order) return a.report.order < b.report.order;
+    return a.name < b.name;
+  });
+  return out;
+}
+
+Scenario resolve_scenario(const std::string& name_or_path) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(name_or_path, ec) || name_or_path.find('/') != std::string::npos ||
+      name_or_path.ends_with(".toml"))
+    return load_scenario_file(name_or_path);
+  return load_builtin(name_or_path);
+}
+
+}  // namespace swarmform::experiments

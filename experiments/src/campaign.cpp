@@ -1,0 +1,330 @@
+// The batch runner (see campaign.hpp for the determinism contract and the scheduling).
+#include "swarmform/experiments/campaign.hpp"
+
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <thread>
+#include <unistd.h>
+
+#include "swarmform/core/rng.hpp"
+#include "swarmform/experiments/initial_configuration.hpp"
+#include "swarmform/experiments/policies.hpp"
+#include "swarmform/experiments/records_io.hpp"
+
+namespace swarmform::experiments {
+
+using reports::RunRecord;
+using Clock = std::chrono::steady_clock;
+
+Shard parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  auto bad = [&] {
+    return std::invalid_argument("--shard '" + text + "': expected K/N with integers 1 <= K <= N (e.g. 2/8)");
+  };
+  if (slash == std::string::npos) throw bad();
+  Shard s;
+  try {
+    std::size_t a = 0, b = 0;
+    s.index = std::stoi(text.substr(0, slash), &a);
+    s.count = std::stoi(text.substr(slash + 1), &b);
+    if (a != slash || b != text.size() - slash - 1) throw bad();
+  } catch (const std::logic_error&) {
+    throw bad();
+  }
+  if (s.count < 1 || s.index < 1 || s.index > s.count) throw bad();
+  return s;
+}
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+std::uint64_t run_seed(const Scenario& sc, long run, std::uint64_t campaign_seed) {
+  const std::uint64_t stream = derive_seed(campaign_seed, fnv1a(sc.name), sc.seed);
+  return derive_seed(stream, static_cast<std::uint64_t>(run));
+}
+
+int effective_jobs(int jobs) {
+  if (jobs > 0) return jobs;
+  const unsigned hc = std::thread::hardware_concurrency();
+  return hc == 0 ? 1 : static_cast<int>(hc);
+}
+
+namespace {
+
+double estimated_cost(const Scenario& sc, long run, std::uint64_t seed) {
+  const int n = sc.robot_count(run, seed);
+  double reach = 10.0;
+  if (sc.robots.generator == GeneratorKind::Disc) reach = 0.5 * (sc.robots.radius_min_m + sc.robots.radius_max_m);
+  const double rows = std::ceil(static_cast<double>(n) / sc.formation.columns) * sc.formation.spacing_m;
+  const double sims = sc.pairing == Pairing::Paired ? 2.0 : 1.0;
+  return sims * n * (reach + rows);
+}
+
+/// Progress line on stderr: runs done / total, rate, ETA.
+class Progress {
+ public:
+  Progress(long total, bool quiet) : total_(total), quiet_(quiet || total == 0), tty_(isatty(2) != 0) {
+    start_ = last_ = Clock::now();
+  }
+  void tick(long done) {
+    if (quiet_) return;
+    const auto now = Clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (done < total_ && since < (tty_ ? 0.25 : 5.0)) return;
+    last_ = now;
+    const double el = std::chrono::duration<double>(now - start_).count();
+    const double rate = el > 0 ? done / el : 0.0;
+    const double eta = rate > 0 ? (total_ - done) / rate : 0.0;
+    std::fprintf(stderr, "%sswarmform: %ld/%ld runs (%.0f%%), %.2f runs/s, elapsed %.0f s, ETA %.0f s%s",
+                 tty_ ? "\r" : "", done, total_, 100.0 * done / total_, rate, el, eta,
+                 tty_ ? "   " : "\n");
+    if (tty_ && done >= total_) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  long total_;
+  bool quiet_, tty_;
+  Clock::time_point start_, last_;
+};
+
+/// Runs tasks[k] for k in `order` on `jobs` workers, longest first, via `body` (returns false
+/// to stop handing out work).
+template <class Body>
+void run_parallel(int jobs, const std::vector<std::size_t>& order, Body&& body) {
+  std::atomic<std::size_t> cursor{0};
+  std::atomic<bool> stop{false};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  tbb::task_arena arena(jobs);
+  arena.execute([&] {
+    tbb::task_group group;
+    for (int w = 0; w < jobs; ++w)
+      group.run([&] {
+        while (!stop.load()) {
+          const std::size_t k = cursor.fetch_add(1);
+          if (k >= order.size()) return;
+          try {
+            if (!body(order[k])) stop = true;
+          } catch (...) {
+            std::lock_guard lock(error_mutex);
+            if (!error) error = std::current_exception();
+            stop = true;
+          }
+        }
+      });
+    group.wait();
+  });
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace
+
+std::vector<Task> plan_tasks(std::span<const Scenario> scenarios, bool quick) {
+  std::set<std::string> names;
+  std::vector<Task> tasks;
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    const Scenario& sc = scenarios[s];
+    if (!names.insert(sc.name).second)
+      throw std::invalid_argument("scenario name '" + sc.name + "' appears twice in the campaign");
+    std::vector<long> runs;
+    if (quick) runs = sc.quick_run_indices();
+    else
+      for (long r = 0; r < sc.runs; ++r) runs.push_back(r);
+    if (sc.pairing == Pairing::Reference && !runs.empty()) {
+      Task t{s, 0, true, 0.0, tasks.size()};
+      t.cost = estimated_cost(sc, 0, run_seed(sc, 0, 0)) * 0.5;
+      tasks.push_back(t);
+    }
+    for (long r : runs) {
+      Task t{s, r, false, 0.0, tasks.size()};
+      t.cost = estimated_cost(sc, r, run_seed(sc, r, 0));
+      tasks.push_back(t);
+    }
+  }
+  return tasks;
+}
+
+SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_kind,
+                              std::uint64_t campaign_seed, std::vector<double> record_times) {
+  const std::uint64_t seed = run_seed(sc, run, campaign_seed);
+  const int n = sc.robot_count(run, seed);
+  const GeneratedConfiguration config = make_initial_configuration(sc, n, seed);
+  const FormationSpace space(sc.formation);
+  std::unique_ptr<GoalPolicy> policy = make_policy(policy_kind, sc, seed);
+  Simulation sim(space, sc.simulation, config.initial, *policy, derive_seed(seed, 0x51A));
+  if (!record_times.empty()) sim.record_at(std::move(record_times));
+  SimulationOutput out;
+  out.n = static_cast<int>(config.initial.positions.size());
+  out.result = sim.run();
+  const SwarmState& st = sim.state();
+  for (std::size_t r = 0; r < st.size(); ++r) out.final_positions.push_back(st.position(r));
+  return out;
+}
+
+RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campaign_seed,
+                       double reference_optimal_s) {
+  const auto t0 = Clock::now();
+  RunRecord r;
+  r.scenario = sc.name;
+  r.run = task.run;
+  r.seed = run_seed(sc, task.run, campaign_seed);
+  r.columns = sc.formation.columns;
+  r.baseline = sc.pairing == Pairing::None && sc.policy == PolicyKind::Local ? "" : sc.baseline;
+  const PolicyKind measured = task.reference ? PolicyKind::Optimal : sc.policy;
+  r.policy = to_string(measured);
+  const SimulationOutput main = simulate_run(sc, task.run, measured, campaign_seed);
+  r.n = main.n;
+  r.converged = main.result.outcome.converged();
+  r.label = std::string(swarmform::to_string(main.result.outcome.label));
+  r.convergence_time_s = r.converged ? main.result.outcome.convergence_time_s : reports::kUndefined;
+  r.contacts = main.result.contacts;
+  r.deepest_penetration_m = main.result.deepest_penetration_m;
+  if (task.reference || measured == PolicyKind::Optimal) {
+    r.optimal_time_s = r.convergence_time_s;
+  } else if (sc.pairing == Pairing::Reference) {
+    r.optimal_time_s = reference_optimal_s;
+  } else if (sc.pairing == Pairing::Paired) {
+    const SimulationOutput opt = simulate_run(sc, task.run, PolicyKind::Optimal, campaign_seed);
+    r.optimal_time_s = opt.result.outcome.converged() ? opt.result.outcome.convergence_time_s : reports::kUndefined;
+  }
+  r.ratio = reports::defined(r.convergence_time_s) && reports::defined(r.optimal_time_s) && r.optimal_time_s > 0
+                ? r.convergence_time_s / r.optimal_time_s
+                : reports::kUndefined;
+  r.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return r;
+}
+
+CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignOptions& opt) {
+  const auto t0 = Clock::now();
+  CampaignResult result;
+  const std::vector<Task> tasks = plan_tasks(scenarios, opt.quick);
+  const int jobs = effective_jobs(opt.jobs);
+
+  // Output folder and earlier records.
+  std::error_code ec;
+  std::filesystem::create_directories(opt.out, ec);
+  if (ec || !std::filesystem::is_directory(opt.out))
+    throw std::runtime_error("cannot create the output folder '" + opt.out.string() + "': " +
+                             (ec ? ec.message() : "not a directory"));
+  const std::filesystem::path jsonl = opt.out / "runs.jsonl";
+  std::vector<RunRecord> existing;
+  if (std::filesystem::exists(jsonl) && std::filesystem::file_size(jsonl) > 0 && !opt.overwrite) {
+    if (!opt.resume)
+      throw std::runtime_error("'" + jsonl.string() +
+                               "' already holds records: pass --resume to continue that campaign "
+                               "or --overwrite to start again (or choose another --out)");
+    RecordsFile file = read_records(jsonl);
+    if (file.dropped_truncated_tail && !opt.quiet)
+      std::fprintf(stderr, "swarmform: %s: dropped an incomplete last line (interrupted write); that run is redone\n",
+                   jsonl.string().c_str());
+    existing = canonical(std::move(file.records));
+  }
+  write_records(opt.out, existing);  // canonical files; repairs a CSV/JSONL mismatch after a kill
+  std::map<std::tuple<std::string, std::string, long>, const RunRecord*> done;
+  for (const RunRecord& r : existing) done[{r.scenario, r.policy, r.run}] = &r;
+  result.reused = static_cast<long>(existing.size());
+
+  auto key_of = [&](const Task& t) {
+    const Scenario& sc = scenarios[t.scenario];
+    return std::tuple<std::string, std::string, long>{
+        sc.name, to_string(t.reference ? PolicyKind::Optimal : sc.policy), t.run};
+  };
+  auto mine = [&](const Task& t) { return static_cast<int>(t.index % opt.shard.count) == opt.shard.index - 1; };
+
+  // Which tasks to run, which references are needed.
+  std::vector<std::size_t> phase1, phase2;
+  std::vector<double> reference(scenarios.size(), reports::kUndefined);
+  std::vector<char> reference_needed(scenarios.size(), 0), reference_known(scenarios.size(), 0);
+  for (const Task& t : tasks) {
+    if (t.reference) {
+      auto it = done.find(key_of(t));
+      if (it != done.end()) {
+        reference[t.scenario] = it->second->convergence_time_s;
+        reference_known[t.scenario] = 1;
+      }
+    }
+  }
+  for (const Task& t : tasks) {
+    if (done.count(key_of(t))) continue;
+    if (t.reference) {
+      if (mine(t)) reference_needed[t.scenario] = 1;
+      continue;
+    }
+    if (!mine(t)) continue;
+    phase2.push_back(t.index);
+    if (scenarios[t.scenario].pairing == Pairing::Reference && !reference_known[t.scenario])
+      reference_needed[t.scenario] = 1;
+  }
+  for (const Task& t : tasks)
+    if (t.reference && reference_needed[t.scenario] && !reference_known[t.scenario]) phase1.push_back(t.index);
+  auto longest_first = [&](std::vector<std::size_t>& v) {
+    std::stable_sort(v.begin(), v.end(), [&](std::size_t a, std::size_t b) {
+      if (tasks[a].cost != tasks[b].cost) return tasks[a].cost > tasks[b].cost;
+      return a < b;
+    });
+  };
+  longest_first(phase1);
+  longest_first(phase2);
+  long total = static_cast<long>(phase2.size());
+  for (std::size_t k : phase1) total += mine(tasks[k]) ? 1 : 0;
+
+  RecordAppender appender(opt.out);
+  std::mutex commit_mutex;
+  std::vector<RunRecord> fresh;
+  Progress progress(total, opt.quiet);
+  long committed = 0;
+  bool stopped = false;
+  auto commit = [&](const Task& t, RunRecord r, bool record) -> bool {
+    std::lock_guard lock(commit_mutex);
+    if (stopped) return false;  // "killed": in-flight results are lost
+    if (t.reference) reference[t.scenario] = r.convergence_time_s;
+    if (record) {
+      appender.append(r);
+      fresh.push_back(std::move(r));
+      ++committed;
+      progress.tick(committed);
+      if (opt.stop_after_records >= 0 && committed >= opt.stop_after_records) {
+        stopped = true;
+        return false;
+      }
+    }
+    return true;
+  };
+  run_parallel(jobs, phase1, [&](std::size_t k) {
+    const Task& t = tasks[k];
+    return commit(t, execute_task(scenarios[t.scenario], t, opt.seed, reports::kUndefined), mine(t));
+  });
+  if (!stopped)
+    run_parallel(jobs, phase2, [&](std::size_t k) {
+      const Task& t = tasks[k];
+      return commit(t, execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario]), true);
+    });
+  result.computed = committed;
+  result.stopped = stopped;
+  std::vector<RunRecord> all = existing;
+  all.insert(all.end(), fresh.begin(), fresh.end());
+  result.records = canonical(std::move(all));
+  if (!stopped) write_records(opt.out, result.records);
+  result.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace swarmform::experiments

@@ -1,0 +1,99 @@
+// The campaign commands' shared flow (see driver.hpp).
+#include "swarmform/experiments/driver.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <ostream>
+#include <set>
+
+#include "swarmform/experiments/policies.hpp"
+#include "swarmform/experiments/records_io.hpp"
+
+namespace swarmform::experiments {
+
+namespace {
+
+void print_reports(const ReportOutputs& rep, std::ostream& out) {
+  if (!rep.table31_markdown.empty()) out << rep.table31_markdown << '\n';
+  if (!rep.table32_markdown.empty()) out << rep.table32_markdown << '\n';
+  if (rep.table31_markdown.empty() && rep.table32_markdown.empty()) out << rep.summary_markdown << '\n';
+}
+
+void warn_stand_ins(bool quiet) {
+  if (quiet) return;
+  for (PolicyKind k : {PolicyKind::Local, PolicyKind::Optimal}) {
+    const std::string b = policy_backend(k);
+    if (b.rfind("stand-in", 0) == 0)
+      std::fprintf(stderr, "swarmform: warning: %s policy is a %s\n", to_string(k), b.c_str());
+  }
+}
+
+}  // namespace
+
+int drive(std::span<const Scenario> scenarios, DriverOptions o, std::ostream& out) {
+  if (!o.shard_text.empty()) o.campaign.shard = parse_shard(o.shard_text);
+  if (o.campaign.resume && o.campaign.overwrite) throw std::invalid_argument("--resume and --overwrite exclude each other");
+  warn_stand_ins(o.campaign.quiet);
+  const CampaignResult res = run_campaign(scenarios, o.campaign);
+  if (res.stopped) return 3;
+  if (!o.campaign.quiet)
+    std::fprintf(stderr, "swarmform: %ld runs computed, %ld reused, %.2f s wall, records in %s\n", res.computed,
+                 res.reused, res.wall_s, (o.campaign.out / "runs.jsonl").string().c_str());
+  if (o.campaign.shard.count > 1) {
+    out << "shard " << o.campaign.shard.index << "/" << o.campaign.shard.count << ": " << res.records.size()
+        << " records in " << o.campaign.out.string() << " (combine the shards with `swarmform merge`)\n";
+    return 0;
+  }
+  ReportOptions ro;
+  ro.out = o.campaign.out;
+  ro.campaign_seed = o.campaign.seed;
+  ro.figures = o.figures;
+  ro.jobs = o.campaign.jobs;
+  // Report only the scenarios of this campaign (a resumed folder may hold more).
+  const ReportOutputs rep = write_reports(scenarios, res.records, ro);
+  print_reports(rep, out);
+  return 0;
+}
+
+int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Scenario> scenarios,
+                 const DriverOptions& o, std::ostream& out) {
+  std::vector<reports::RunRecord> all;
+  for (const auto& d : dirs) {
+    const auto path = d / "runs.jsonl";
+    if (!std::filesystem::exists(path)) throw std::runtime_error(path.string() + ": no such file (not a shard output folder?)");
+    RecordsFile f = read_records(path);
+    if (f.dropped_truncated_tail)
+      throw std::runtime_error(path.string() + ": the last record is incomplete (shard interrupted?): "
+                               "finish it with --resume before merging");
+    all.insert(all.end(), f.records.begin(), f.records.end());
+  }
+  const std::vector<reports::RunRecord> records = canonical(std::move(all));
+  std::error_code ec;
+  std::filesystem::create_directories(o.campaign.out, ec);
+  if (ec || !std::filesystem::is_directory(o.campaign.out))
+    throw std::runtime_error("cannot create the output folder '" + o.campaign.out.string() + "'");
+  write_records(o.campaign.out, records);
+  // Report the scenarios present in the records.
+  std::set<std::string> names;
+  for (const auto& r : records) names.insert(r.scenario);
+  std::vector<Scenario> used;
+  for (const Scenario& s : scenarios)
+    if (names.count(s.name)) used.push_back(s);
+  for (const std::string& n : names)
+    if (std::none_of(used.begin(), used.end(), [&](const Scenario& s) { return s.name == n; }) && !o.campaign.quiet)
+      std::fprintf(stderr, "swarmform: warning: scenario '%s' is not a built-in: pass --scenario FILE to report it\n",
+                   n.c_str());
+  ReportOptions ro;
+  ro.out = o.campaign.out;
+  ro.campaign_seed = o.campaign.seed;
+  ro.figures = o.figures;
+  ro.jobs = o.campaign.jobs;
+  const ReportOutputs rep = write_reports(used, records, ro);
+  if (!o.campaign.quiet)
+    std::fprintf(stderr, "swarmform: merged %zu records from %zu folders into %s\n", records.size(), dirs.size(),
+                 o.campaign.out.string().c_str());
+  print_reports(rep, out);
+  return 0;
+}
+
+}  // namespace swarmform::experiments

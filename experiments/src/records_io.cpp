@@ -1,0 +1,192 @@
+// runs.csv / runs.jsonl reading and writing (see records_io.hpp).
+#include "swarmform/experiments/records_io.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+namespace swarmform::experiments {
+namespace {
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+std::string json_num(double v) { return std::isfinite(v) ? num(v) : "null"; }
+
+std::string quote(const std::string& s) { return nlohmann::json(s).dump(); }
+
+std::string csv_text(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"') o += '"';
+    o += c;
+  }
+  return o + "\"";
+}
+
+double get_double(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end()) throw std::runtime_error(std::string("missing field '") + key + "'");
+  if (it->is_null()) return reports::kUndefined;
+  if (!it->is_number()) throw std::runtime_error(std::string("field '") + key + "' is not a number");
+  return it->get<double>();
+}
+
+template <class T>
+T get(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end()) throw std::runtime_error(std::string("missing field '") + key + "'");
+  try {
+    return it->get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw std::runtime_error(std::string("field '") + key + "' has the wrong type");
+  }
+}
+
+}  // namespace
+
+std::string csv_header() {
+  return "scenario,run,seed,n,n_c,policy,baseline,converged,label,convergence_time_s,optimal_time_s,"
+         "ratio,contacts,deepest_penetration_m,wall_time_s";
+}
+
+std::string to_csv_line(const RunRecord& r) {
+  std::ostringstream s;
+  s << csv_text(r.scenario) << ',' << r.run << ',' << r.seed << ',' << r.n << ',' << r.columns << ','
+    << csv_text(r.policy) << ',' << csv_text(r.baseline) << ',' << (r.converged ? "true" : "false") << ','
+    << csv_text(r.label) << ',' << num(r.convergence_time_s) << ',' << num(r.optimal_time_s) << ','
+    << num(r.ratio) << ',' << r.contacts << ',' << num(r.deepest_penetration_m) << ','
+    << num(r.wall_time_s);
+  return s.str();
+}
+
+std::string to_json_line(const RunRecord& r) {
+  std::ostringstream s;
+  s << "{\"scenario\":" << quote(r.scenario) << ",\"run\":" << r.run << ",\"seed\":" << r.seed
+    << ",\"n\":" << r.n << ",\"n_c\":" << r.columns << ",\"policy\":" << quote(r.policy)
+    << ",\"baseline\":" << quote(r.baseline) << ",\"converged\":" << (r.converged ? "true" : "false")
+    << ",\"label\":" << quote(r.label) << ",\"convergence_time_s\":" << json_num(r.convergence_time_s)
+    << ",\"optimal_time_s\":" << json_num(r.optimal_time_s) << ",\"ratio\":" << json_num(r.ratio)
+    << ",\"contacts\":" << r.contacts << ",\"deepest_penetration_m\":" << json_num(r.deepest_penetration_m)
+    << ",\"wall_time_s\":" << json_num(r.wall_time_s) << "}";
+  return s.str();
+}
+
+RunRecord parse_json_line(const std::string& line) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(line);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(std::string("not a JSON record: ") + e.what());
+  }
+  if (!j.is_object()) throw std::runtime_error("not a JSON object");
+  RunRecord r;
+  r.scenario = get<std::string>(j, "scenario");
+  r.run = get<long>(j, "run");
+  r.seed = get<std::uint64_t>(j, "seed");
+  r.n = get<int>(j, "n");
+  r.columns = get<int>(j, "n_c");
+  r.policy = get<std::string>(j, "policy");
+  r.baseline = get<std::string>(j, "baseline");
+  r.converged = get<bool>(j, "converged");
+  r.label = get<std::string>(j, "label");
+  r.convergence_time_s = get_double(j, "convergence_time_s");
+  r.optimal_time_s = get_double(j, "optimal_time_s");
+  r.ratio = get_double(j, "ratio");
+  r.contacts = get<long>(j, "contacts");
+  r.deepest_penetration_m = get_double(j, "deepest_penetration_m");
+  r.wall_time_s = get_double(j, "wall_time_s");
+  return r;
+}
+
+RecordsFile read_records(const std::filesystem::path& path) {
+  RecordsFile out;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    if (std::filesystem::exists(path)) throw std::runtime_error(path.string() + ": cannot be read");
+    return out;
+  }
+  std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t pos = 0;
+  long line_no = 0;
+  while (pos < content.size()) {
+    const std::size_t nl = content.find('\n', pos);
+    const bool terminated = nl != std::string::npos;
+    const std::string line = content.substr(pos, terminated ? nl - pos : std::string::npos);
+    pos = terminated ? nl + 1 : content.size();
+    ++line_no;
+    const bool last = pos >= content.size();
+    if (line.empty()) continue;
+    try {
+      if (!terminated) throw std::runtime_error("unterminated line");
+      out.records.push_back(parse_json_line(line));
+    } catch (const std::runtime_error& e) {
+      if (last) {
+        out.dropped_truncated_tail = true;  // a kill mid-write: the run is simply redone
+        break;
+      }
+      throw std::runtime_error(path.string() + ":" + std::to_string(line_no) + ": bad record: " + e.what());
+    }
+  }
+  return out;
+}
+
+std::vector<RunRecord> canonical(std::vector<RunRecord> records) {
+  std::stable_sort(records.begin(), records.end(),
+                   [](const RunRecord& a, const RunRecord& b) { return a.key() < b.key(); });
+  std::vector<RunRecord> out;
+  for (RunRecord& r : records) {
+    if (!out.empty() && out.back().key() == r.key()) {
+      if (!reports::same_result(out.back(), r))
+        throw std::runtime_error("conflicting records for scenario '" + r.scenario + "', policy '" + r.policy +
+                                 "', run " + std::to_string(r.run) +
+                                 " (different campaign seeds or versions mixed?)");
+      continue;
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+void write_records(const std::filesystem::path& dir, std::span<const RunRecord> records) {
+  auto write = [&](const std::string& name, bool csv) {
+    const std::filesystem::path final_path = dir / name, tmp = dir / (name + ".tmp");
+    {
+      std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+      if (!f) throw std::runtime_error(tmp.string() + ": cannot be written (is the output folder writable?)");
+      if (csv) f << csv_header() << '\n';
+      for (const RunRecord& r : records) f << (csv ? to_csv_line(r) : to_json_line(r)) << '\n';
+      f.flush();
+      if (!f) throw std::runtime_error(tmp.string() + ": write failed (disk full?)");
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, final_path, ec);
+    if (ec) throw std::runtime_error(final_path.string() + ": cannot be replaced: " + ec.message());
+  };
+  write("runs.csv", true);
+  write("runs.jsonl", false);  // last: the source of truth is replaced only once the CSV is
+}
+
+RecordAppender::RecordAppender(const std::filesystem::path& dir)
+    : dir_(dir), csv_(dir / "runs.csv", std::ios::binary | std::ios::app),
+      jsonl_(dir / "runs.jsonl", std::ios::binary | std::ios::app) {
+  if (!csv_ || !jsonl_) throw std::runtime_error((dir / "runs.jsonl").string() + ": cannot be opened for appending");
+}
+
+void RecordAppender::append(const RunRecord& r) {
+  jsonl_ << to_json_line(r) << '\n';
+  jsonl_.flush();
+  csv_ << to_csv_line(r) << '\n';
+  csv_.flush();
+  if (!csv_ || !jsonl_) throw std::runtime_error((dir_ / "runs.jsonl").string() + ": write failed (disk full?)");
+}
+
+}  // namespace swarmform::experiments

@@ -1,0 +1,187 @@
+// Tables, summary and figures of a campaign (see reporting.hpp).
+#include "swarmform/experiments/reporting.hpp"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "swarmform/experiments/campaign.hpp"
+#include "swarmform/experiments/initial_configuration.hpp"
+#include "swarmform/reports/statistics.hpp"
+#include "swarmform/reports/svg.hpp"
+#include "swarmform/reports/tables.hpp"
+
+namespace swarmform::experiments {
+
+using reports::RunRecord;
+
+namespace {
+
+void write_file(const std::filesystem::path& path, const std::string& text, ReportOutputs& out) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) throw std::runtime_error(path.string() + ": cannot be written (is the output folder writable?)");
+  f << text;
+  f.flush();
+  if (!f) throw std::runtime_error(path.string() + ": write failed");
+  out.files.push_back(path);
+}
+
+std::vector<const Scenario*> feeding(std::span<const Scenario> scenarios, ReportTable table) {
+  std::vector<const Scenario*> v;
+  for (const Scenario& s : scenarios)
+    if (s.report.table == table) v.push_back(&s);
+  std::stable_sort(v.begin(), v.end(), [](const Scenario* a, const Scenario* b) {
+    return a->report.order != b->report.order ? a->report.order < b->report.order : a->name < b->name;
+  });
+  return v;
+}
+
+}  // namespace
+
+std::string summary_markdown(std::span<const Scenario> scenarios, std::span<const RunRecord> records) {
+  std::ostringstream s;
+  s << "| Scenario | Policy | Runs | Converged | Time avg (SD) [s] | Optimal avg [s] | Ratio avg | Description |\n";
+  s << "|---|---|---:|---:|---:|---:|---:|---|\n";
+  for (const Scenario& sc : scenarios) {
+    for (const char* policy : {"optimal", "local"}) {
+      std::vector<double> times, opt, ratio;
+      int runs = 0, conv = 0;
+      for (const RunRecord& r : records) {
+        if (r.scenario != sc.name || r.policy != policy) continue;
+        ++runs;
+        if (r.converged) {
+          ++conv;
+          times.push_back(r.convergence_time_s);
+        }
+        if (reports::defined(r.optimal_time_s)) opt.push_back(r.optimal_time_s);
+        if (reports::defined(r.ratio)) ratio.push_back(r.ratio);
+      }
+      if (runs == 0) continue;
+      for (auto* v : {&times, &opt, &ratio}) std::sort(v->begin(), v->end());
+      s << "| " << sc.name << " | " << policy << " | " << runs << " | " << conv << " | "
+        << reports::fixed(reports::mean(times), 2) << " (± " << reports::fixed(reports::sample_sd(times), 2)
+        << ") | " << reports::fixed(reports::mean(opt), 2) << " | " << reports::fixed(reports::mean(ratio), 2)
+        << " | " << sc.description << " |\n";
+    }
+  }
+  return s.str();
+}
+
+ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const RunRecord> records,
+                            const ReportOptions& opt) {
+  ReportOutputs out;
+  out.summary_markdown = summary_markdown(scenarios, records);
+  write_file(opt.out / "summary.md", out.summary_markdown, out);
+
+  // Table 3.1.
+  const auto levels = feeding(scenarios, ReportTable::Table31);
+  std::vector<reports::LevelRow> level_rows;
+  for (const Scenario* sc : levels)
+    level_rows.push_back(reports::summarise_level(sc->name, sc->description, sc->report.thesis_level, records));
+  if (!level_rows.empty()) {
+    out.table31_markdown = reports::table31_markdown(level_rows);
+    write_file(opt.out / "table-3-1.md", out.table31_markdown, out);
+    write_file(opt.out / "table-3-1.csv", reports::table31_csv(level_rows), out);
+    write_file(opt.out / "table-3-1.tex", reports::table31_latex(level_rows), out);
+  }
+  // Table 3.2.
+  const auto series = feeding(scenarios, ReportTable::Table32);
+  std::vector<reports::SeriesBlock> blocks;
+  for (const Scenario* sc : series)
+    blocks.push_back(reports::summarise_series(sc->name, sc->formation.columns, sc->report.bins, records));
+  if (!blocks.empty()) {
+    out.table32_markdown = reports::table32_markdown(blocks);
+    write_file(opt.out / "table-3-2.md", out.table32_markdown, out);
+    write_file(opt.out / "table-3-2.csv", reports::table32_csv(blocks), out);
+    write_file(opt.out / "table-3-2.tex", reports::table32_latex(blocks), out);
+  }
+  if (!opt.figures) return out;
+
+  // Box plots and time-vs-robots per series.
+  for (const Scenario* sc : series) {
+    std::vector<reports::BoxGroup> groups;
+    for (const reports::BinSpec& bin : sc->report.bins) {
+      reports::BoxGroup g{bin.label, {}};
+      for (const RunRecord& r : records)
+        if (r.scenario == sc->name && r.policy == "local" && r.n >= bin.min_robots && r.n <= bin.max_robots &&
+            reports::defined(r.ratio))
+          g.values.push_back(r.ratio);
+      std::sort(g.values.begin(), g.values.end());
+      groups.push_back(std::move(g));
+    }
+    write_file(opt.out / ("fig-3-2-ratio-" + sc->name + ".svg"),
+               reports::box_plot_svg("Ratio local / optimal per bin, " + sc->name +
+                                         " (box p25-p75, whiskers p10-p90, x = mean)",
+                                     "ratio local / optimal", groups),
+               out);
+  }
+  for (const Scenario& sc : scenarios) {
+    reports::ScatterSeries local{"local method", "#d62728", {}}, optimal{"optimal baseline", "#1f77b4", {}};
+    for (const RunRecord& r : records) {
+      if (r.scenario != sc.name) continue;
+      if (r.policy == "local") {
+        local.points.emplace_back(r.n, r.convergence_time_s);
+        if (sc.pairing == Pairing::Paired) optimal.points.emplace_back(r.n, r.optimal_time_s);
+      } else {
+        optimal.points.emplace_back(r.n, r.convergence_time_s);
+      }
+    }
+    if (sc.robots.generator != GeneratorKind::Disc || (local.points.empty() && optimal.points.empty())) continue;
+    std::sort(local.points.begin(), local.points.end());
+    std::sort(optimal.points.begin(), optimal.points.end());
+    const std::vector<reports::ScatterSeries> both{optimal, local};
+    write_file(opt.out / ("fig-time-vs-robots-" + sc.name + ".svg"),
+               reports::scatter_svg("Convergence time against robot count, " + sc.name, "robots n",
+                                    "convergence time [s]", both),
+               out);
+  }
+  // Figure 3.1 snapshots: local run 0 of every level, at t = 0, t = optimal, end.
+  struct Strip {
+    const Scenario* sc;
+    double optimal_s;
+    std::string svg;
+  };
+  std::vector<Strip> strips;
+  for (const Scenario* sc : levels) {
+    const reports::LevelRow row = reports::summarise_level(sc->name, sc->description, sc->report.thesis_level, records);
+    bool have_run0 = false;
+    for (const RunRecord& r : records) have_run0 |= r.scenario == sc->name && r.policy == "local" && r.run == 0;
+    if (have_run0) strips.push_back({sc, row.optimal_s, ""});
+  }
+  tbb::task_arena arena(effective_jobs(opt.jobs));
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, strips.size(), [&](std::size_t k) {
+      Strip& st = strips[k];
+      const Scenario& sc = *st.sc;
+      std::vector<double> at{0.0};
+      if (reports::defined(st.optimal_s)) at.push_back(st.optimal_s);
+      const SimulationOutput sim = simulate_run(sc, 0, sc.policy, opt.campaign_seed, at);
+      std::vector<reports::Snapshot> panels;
+      const auto& frames = sim.result.trajectory;
+      auto positions_at = [&](double t) -> std::vector<Vec2> {
+        for (const TrajectoryFrame& f : frames)
+          if (std::abs(f.time_s - t) < 0.5 / sc.simulation.physics_rate_hz + 1e-9) return f.positions;
+        return {};
+      };
+      const std::uint64_t seed = run_seed(sc, 0, opt.campaign_seed);
+      panels.push_back({"initial (t = 0 s)", make_initial_configuration(sc, sc.robot_count(0, seed), seed).initial.positions});
+      if (reports::defined(st.optimal_s)) {
+        auto p = positions_at(st.optimal_s);
+        if (p.empty()) p = sim.final_positions;  // the run ended before the optimal time
+        panels.push_back({"local at optimal time t = " + reports::fixed(st.optimal_s, 2) + " s", p});
+      }
+      panels.push_back({"end (t = " + reports::fixed(sim.result.end_time_s, 2) + " s)", sim.final_positions});
+      const int rows = (sim.n + sc.formation.columns - 1) / sc.formation.columns;
+      st.svg = reports::snapshots_svg(sc.name + ": " + sc.description, FormationSpace(sc.formation), rows,
+                                      sc.simulation.robot_radius_m, panels);
+    });
+  });
+  for (const Strip& st : strips) write_file(opt.out / ("fig-3-1-" + st.sc->name + ".svg"), st.svg, out);
+  return out;
+}
+
+}  // namespace swarmform::experiments

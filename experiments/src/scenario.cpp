@@ -1,0 +1,559 @@
+// Strict TOML parsing of scenario files (scenario.hpp, format reference in
+// experiments/README.md). Design: every table is read through a `Reader` that first rejects
+// keys it does not know (naming the allowed ones), then reads each value with its type and
+// range; every message starts with "FILE:LINE: key 'table.key':". toml++ is used only here.
+#include "swarmform/experiments/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "swarmform/core/rng.hpp"
+
+namespace swarmform::experiments {
+
+const char* to_string(PolicyKind kind) { return kind == PolicyKind::Local ? "local" : "optimal"; }
+
+const char* to_string(Pairing pairing) {
+  switch (pairing) {
+    case Pairing::None: return "none";
+    case Pairing::Reference: return "reference";
+    case Pairing::Paired: return "paired";
+  }
+  return "none";
+}
+
+int Scenario::robot_count(long run, std::uint64_t run_seed) const {
+  if (robots.generator == GeneratorKind::Explicit) return static_cast<int>(robots.positions.size());
+  if (robots.generator != GeneratorKind::Disc || robots.strata.empty()) return robots.count;
+  long first = 0;
+  for (const CountStratum& s : robots.strata) {
+    if (run < first + s.runs) {
+      Rng rng(derive_seed(run_seed, 0xC0C0));  // own stream: the count draw
+      return s.min_robots + static_cast<int>(rng.below(static_cast<std::uint64_t>(s.max_robots - s.min_robots + 1)));
+    }
+    first += s.runs;
+  }
+  return robots.strata.back().max_robots;
+}
+
+std::vector<long> Scenario::quick_run_indices() const {
+  std::vector<long> out;
+  if (robots.generator == GeneratorKind::Disc && !robots.strata.empty()) {
+    long first = 0;
+    for (const CountStratum& s : robots.strata) {
+      for (long k = 0; k < s.quick_runs; ++k) out.push_back(first + k);
+      first += s.runs;
+    }
+    return out;
+  }
+  for (long k = 0; k < quick_runs; ++k) out.push_back(k);
+  return out;
+}
+
+namespace {
+
+std::string range_text(double lo, double hi, bool lo_open, bool hi_open) {
+  std::ostringstream s;
+  s.precision(10);
+  s << (lo_open ? "(" : "[") << lo << ", " << hi << (hi_open ? ")" : "]");
+  return s.str();
+}
+
+std::string type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    default: return "a date/time";
+  }
+}
+
+/// Reads one TOML table strictly.
+class Reader {
+ public:
+  Reader(const toml::table& t, std::string prefix, const std::string& file,
+         std::vector<std::string> allowed)
+      : t_(t), prefix_(std::move(prefix)), file_(file) {
+    for (auto&& [k, v] : t_) {
+      const std::string key(k.str());
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(v, key, "unknown key (allowed in " + where() + ": " + list + ")");
+      }
+    }
+  }
+
+  [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& msg) const {
+    fail_at(n.source().begin.line, key, msg);
+  }
+  [[noreturn]] void fail_at(unsigned line, const std::string& key, const std::string& msg) const {
+    std::ostringstream s;
+    s << file_ << ':' << line << ": key '" << full(key) << "': " << msg;
+    throw ScenarioError(s.str());
+  }
+  [[noreturn]] void fail_missing(const std::string& key, const std::string& what) const {
+    fail_at(t_.source().begin.line, key, "required key missing (" + what + ")");
+  }
+
+  const toml::node* node(const std::string& key) const { return t_.get(key); }
+  bool has(const std::string& key) const { return t_.contains(key); }
+  std::string full(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  std::string where() const { return prefix_.empty() ? "the top level" : "[" + prefix_ + "]"; }
+  unsigned line() const { return t_.source().begin.line; }
+  const std::string& file() const { return file_; }
+
+  std::optional<double> number(const std::string& key, double lo, double hi, bool lo_open = false,
+                               bool hi_open = false) const {
+    const toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    const std::string range = range_text(lo, hi, lo_open, hi_open);
+    double v = 0;
+    if (auto i = n->as_integer()) v = static_cast<double>(i->get());
+    else if (auto f = n->as_floating_point()) v = f->get();
+    else fail(*n, key, "must be a number in " + range + ", got " + type_name(*n));
+    const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    if (!ok) {
+      std::ostringstream s;
+      s.precision(17);
+      s << "value " << v << " is out of range, allowed " << range;
+      fail(*n, key, s.str());
+    }
+    return v;
+  }
+  double number_or(const std::string& key, double def, double lo, double hi, bool lo_open = false,
+                   bool hi_open = false) const {
+    return number(key, lo, hi, lo_open, hi_open).value_or(def);
+  }
+
+  std::optional<long long> integer(const std::string& key, long long lo, long long hi) const {
+    const toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    auto i = n->as_integer();
+    if (!i) fail(*n, key, "must be an integer in " + range + ", got " + type_name(*n));
+    if (i->get() < lo || i->get() > hi)
+      fail(*n, key, "value " + std::to_string(i->get()) + " is out of range, allowed " + range);
+    return i->get();
+  }
+
+  std::optional<std::string> string(const std::string& key, const std::vector<std::string>& choices = {}) const {
+    const toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    std::string list;
+    for (const auto& c : choices) list += (list.empty() ? "" : ", ") + ("\"" + c + "\"");
+    auto s = n->as_string();
+    if (!s) fail(*n, key, choices.empty() ? "must be a string, got " + type_name(*n)
+                                          : "must be one of " + list + ", got " + type_name(*n));
+    const std::string v = s->get();
+    if (!choices.empty() && std::find(choices.begin(), choices.end(), v) == choices.end())
+      fail(*n, key, "value \"" + v + "\" is not allowed, allowed: " + list);
+    return v;
+  }
+
+  std::optional<bool> boolean(const std::string& key) const {
+    const toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    auto b = n->as_boolean();
+    if (!b) fail(*n, key, "must be a boolean (true or false), got " + type_name(*n));
+    return b->get();
+  }
+
+  Vec2 vec2_of(const toml::node& n, const std::string& key, double bound) const {
+    auto a = n.as_array();
+    const std::string what = "must be an array of two numbers [x, y] in [" + std::to_string(-bound) +
+                             ", " + std::to_string(bound) + "] m";
+    if (!a || a->size() != 2) fail(n, key, what);
+    double xy[2];
+    for (int k = 0; k < 2; ++k) {
+      const toml::node& e = *a->get(static_cast<std::size_t>(k));
+      if (auto i = e.as_integer()) xy[k] = static_cast<double>(i->get());
+      else if (auto f = e.as_floating_point()) xy[k] = f->get();
+      else fail(n, key, what);
+      if (!std::isfinite(xy[k]) || std::abs(xy[k]) > bound) fail(n, key, what);
+    }
+    return {xy[0], xy[1]};
+  }
+  std::optional<Vec2> vec2(const std::string& key, double bound = 1e6) const {
+    const toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    return vec2_of(*n, key, bound);
+  }
+
+  const toml::table* table(const std::string& key) const {
+    const toml::node* n = node(key);
+    if (!n) return nullptr;
+    if (!n->as_table()) fail(*n, key, "must be a table ([" + full(key) + "]), got " + type_name(*n));
+    return n->as_table();
+  }
+  const toml::array* array(const std::string& key) const {
+    const toml::node* n = node(key);
+    if (!n) return nullptr;
+    if (!n->as_array()) fail(*n, key, "must be an array, got " + type_name(*n));
+    return n->as_array();
+  }
+  /// Array of tables ([[prefix.key]]).
+  std::vector<const toml::table*> tables(const std::string& key) const {
+    std::vector<const toml::table*> out;
+    const toml::array* a = array(key);
+    if (!a) return out;
+    for (const toml::node& e : *a) {
+      if (!e.as_table()) fail(e, key, "must be an array of tables ([[" + full(key) + "]])");
+      out.push_back(e.as_table());
+    }
+    return out;
+  }
+
+ private:
+  const toml::table& t_;
+  std::string prefix_;
+  const std::string& file_;
+};
+
+void read_formation(const Reader& r, FormationDef& f) {
+  f.origin = r.vec2("origin").value_or(f.origin);
+  if (auto b = r.vec2("column_dir")) {
+    if (b->x == 0.0 && b->y == 0.0) r.fail(*r.node("column_dir"), "column_dir", "must be a non-zero vector");
+    f.column_dir = *b;
+  }
+  f.spacing_m = r.number_or("spacing_m", f.spacing_m, 0.0, 100.0, true);
+  f.columns = static_cast<int>(r.integer("columns", 1, 1000).value_or(f.columns));
+}
+
+void read_simulation(const Reader& r, SimulationParams& p) {
+  p.physics_rate_hz = r.number_or("physics_rate_hz", p.physics_rate_hz, 10, 10000);
+  p.update_period_s = r.number_or("update_period_s", p.update_period_s, 0, 10, true);
+  p.sensing_period_s = r.number_or("sensing_period_s", p.sensing_period_s, 0, 10, true);
+  p.robot_radius_m = r.number_or("robot_radius_m", p.robot_radius_m, 0, 10, true);
+  p.time_limit_s = r.number_or("time_limit_s", p.time_limit_s, 0, 1e5, true);
+  p.orca_neighbour_distance_m = r.number_or("orca_neighbour_distance_m", p.orca_neighbour_distance_m, 0, 100, true);
+  p.orca_max_neighbours = static_cast<int>(r.integer("orca_max_neighbours", 1, 1000).value_or(p.orca_max_neighbours));
+  p.verlet_skin_m = r.number_or("verlet_skin_m", p.verlet_skin_m, 0, 10, true);
+  if (auto b = r.string("neighbour_backend", {"grid", "cgal"})) p.neighbour_backend = parse_neighbour_backend(*b);
+  p.orca.time_horizon_s = r.number_or("time_horizon_s", p.orca.time_horizon_s, 0, 100, true);
+  p.orca.max_speed_mps = r.number_or("max_speed_mps", p.orca.max_speed_mps, 0, 100, true);
+  p.drive.preferred_speed_mps = r.number_or("preferred_speed_mps", p.drive.preferred_speed_mps, 0, 100, true);
+  p.drive.slowdown_distance_m = r.number_or("slowdown_distance_m", p.drive.slowdown_distance_m, 0, 100, true);
+  p.drive.orientation_time_s = r.number_or("orientation_time_s", p.drive.orientation_time_s, 0, 100, true);
+  p.drive.max_angular_speed_rps = r.number_or("max_angular_speed_rps", p.drive.max_angular_speed_rps, 0, 100, true);
+  p.convergence.epsilon_m = r.number_or("convergence_epsilon_m", p.convergence.epsilon_m, 0, 1, true);
+  p.convergence.hold_s = r.number_or("convergence_hold_s", p.convergence.hold_s, 0, 100);
+  p.convergence.stall_window_s = r.number_or("stall_window_s", p.convergence.stall_window_s, 0, 1e5, true);
+  if (p.drive.preferred_speed_mps > p.orca.max_speed_mps)
+    r.fail_at(r.line(), "preferred_speed_mps", "must not exceed max_speed_mps (V <= v_max)");
+}
+
+void read_local(const Reader& r, local::LocalParams& p) {
+  p.vision_short_d = r.number_or("vision_short_d", p.vision_short_d, 1.0, 1.5, true, true);
+  p.vision_large_d = r.number_or("vision_large_d", p.vision_large_d, 1.0, 2.0, true, true);
+  if (p.vision_large_d < p.vision_short_d)
+    r.fail_at(r.line(), "vision_large_d", "must be >= vision_short_d (Eq. 2.4: V_s <= V_l < 2 d)");
+  p.improve_distance_d = r.number_or("improve_distance_d", p.improve_distance_d, 0, 10, true);
+  p.delay_full_s = r.number_or("delay_full_s", p.delay_full_s, 0, 100);
+  p.delay_unsure_s = r.number_or("delay_unsure_s", p.delay_unsure_s, 0, 100);
+  p.delay_strategy_s = r.number_or("delay_strategy_s", p.delay_strategy_s, 0, 100);
+  p.delay_indicator_s = r.number_or("delay_indicator_s", p.delay_indicator_s, 0, 100);
+  p.reached_m = r.number_or("reached_m", p.reached_m, 0, 10, true);
+}
+
+void read_robots(const Reader& r, Scenario& sc) {
+  RobotsSpec& rb = sc.robots;
+  const auto gen = r.string("generator", {"explicit", "disc", "regions"});
+  if (!gen) r.fail_missing("generator", "\"explicit\", \"disc\" or \"regions\"");
+  rb.generator = *gen == "explicit" ? GeneratorKind::Explicit
+               : *gen == "disc"     ? GeneratorKind::Disc
+                                    : GeneratorKind::Regions;
+  auto only = [&](const std::string& key, GeneratorKind kind, const char* name) {
+    if (r.has(key) && rb.generator != kind)
+      r.fail(*r.node(key), key, std::string("only allowed with generator = \"") + name + "\"");
+  };
+  only("positions", GeneratorKind::Explicit, "explicit");
+  only("region", GeneratorKind::Regions, "regions");
+  only("layout_seed", GeneratorKind::Regions, "regions");
+  for (const char* k : {"radius_min_m", "radius_max_m", "centre", "strata"}) only(k, GeneratorKind::Disc, "disc");
+
+  const double radius = sc.simulation.robot_radius_m;
+  rb.min_separation_m = r.number_or("min_separation_m", std::max(rb.min_separation_m, 2 * radius), 2 * radius, 100);
+  rb.heading_rad = r.number("heading_rad", -10, 10);
+  if (auto c = r.integer("count", 1, 100000)) rb.count = static_cast<int>(*c);
+
+  if (rb.generator == GeneratorKind::Explicit) {
+    const toml::array* a = r.array("positions");
+    if (!a || a->empty()) r.fail_missing("positions", "array of [x, y] positions, at least one");
+    for (const toml::node& e : *a) rb.positions.push_back(r.vec2_of(e, "positions", 1e6));
+    if (rb.count != 0 && rb.count != static_cast<int>(rb.positions.size()))
+      r.fail(*r.node("count"), "count", "must equal the number of positions (" + std::to_string(rb.positions.size()) + ")");
+    rb.count = static_cast<int>(rb.positions.size());
+  } else if (rb.generator == GeneratorKind::Regions) {
+    rb.layout_seed = static_cast<std::uint64_t>(r.integer("layout_seed", 0, INT64_MAX).value_or(1));
+    int total = 0;
+    for (const toml::table* t : r.tables("region")) {
+      Reader rr(*t, r.full("region"), r.file(), {"shape", "count", "centre", "size", "radius_m"});
+      Region g;
+      g.disc = rr.string("shape", {"rect", "disc"}).value_or("rect") == "disc";
+      const auto c = rr.integer("count", 1, 100000);
+      if (!c) rr.fail_missing("count", "integer in [1, 100000]");
+      g.count = static_cast<int>(*c);
+      const auto centre = rr.vec2("centre");
+      if (!centre) rr.fail_missing("centre", "[x, y] in m");
+      g.centre = *centre;
+      if (g.disc) {
+        if (rr.has("size")) rr.fail(*rr.node("size"), "size", "only allowed with shape = \"rect\"");
+        g.radius_m = rr.number_or("radius_m", 1.0, 0, 1000, true);
+      } else {
+        if (rr.has("radius_m")) rr.fail(*rr.node("radius_m"), "radius_m", "only allowed with shape = \"disc\"");
+        g.size = rr.vec2("size", 1000).value_or(Vec2{1.0, 1.0});
+        if (g.size.x <= 0 || g.size.y <= 0) rr.fail(*rr.node("size"), "size", "width and height must be > 0 m");
+      }
+      total += g.count;
+      rb.regions.push_back(g);
+    }
+    if (rb.regions.empty()) r.fail_missing("region", "at least one [[robots.region]]");
+    if (rb.count != 0 && rb.count != total)
+      r.fail(*r.node("count"), "count", "must equal the sum of the region counts (" + std::to_string(total) + ")");
+    rb.count = total;
+  } else {
+    rb.radius_min_m = r.number_or("radius_min_m", rb.radius_min_m, 0, 1e4, true);
+    rb.radius_max_m = r.number_or("radius_max_m", rb.radius_max_m, 0, 1e4, true);
+    if (rb.radius_max_m < rb.radius_min_m)
+      r.fail(*r.node(r.has("radius_max_m") ? "radius_max_m" : "radius_min_m"), "radius_max_m", "must be >= radius_min_m");
+    rb.disc_centre = r.vec2("centre");
+    for (const toml::table* t : r.tables("strata")) {
+      Reader rr(*t, r.full("strata"), r.file(), {"min", "max", "runs", "quick"});
+      CountStratum s;
+      const auto mn = rr.integer("min", 1, 100000), mx = rr.integer("max", 1, 100000);
+      if (!mn) rr.fail_missing("min", "integer in [1, 100000]");
+      if (!mx) rr.fail_missing("max", "integer in [min, 100000]");
+      if (*mx < *mn) rr.fail(*rr.node("max"), "max", "must be >= min (" + std::to_string(*mn) + ")");
+      s.min_robots = static_cast<int>(*mn);
+      s.max_robots = static_cast<int>(*mx);
+      s.runs = static_cast<int>(rr.integer("runs", 1, 1000000).value_or(1));
+      s.quick_runs = static_cast<int>(rr.integer("quick", 0, s.runs).value_or(std::min(1, s.runs)));
+      rb.strata.push_back(s);
+    }
+    if (rb.strata.empty() && rb.count == 0) r.fail_missing("count", "integer in [1, 100000], or [[robots.strata]]");
+    if (!rb.strata.empty() && r.has("count"))
+      r.fail(*r.node("count"), "count", "not allowed together with [[robots.strata]] (the strata draw the count)");
+  }
+}
+
+ReportSpec read_report(const Reader& r) {
+  ReportSpec rep;
+  const std::string table = r.string("table", {"none", "3.1", "3.2"}).value_or("none");
+  rep.table = table == "3.1" ? ReportTable::Table31 : table == "3.2" ? ReportTable::Table32 : ReportTable::None;
+  rep.order = static_cast<int>(r.integer("order", -1000000, 1000000).value_or(0));
+  for (const char* k : {"thesis_optimal_s", "thesis_avg_s", "thesis_sd_s", "thesis_ratio"})
+    if (r.has(k) && rep.table != ReportTable::Table31)
+      r.fail(*r.node(k), k, "only allowed with table = \"3.1\"");
+  if (r.has("bins") && rep.table != ReportTable::Table32)
+    r.fail(*r.node("bins"), "bins", "only allowed with table = \"3.2\"");
+  rep.thesis_level.optimal_s = r.number_or("thesis_optimal_s", reports::kUndefined, 0, 1e5);
+  rep.thesis_level.avg_s = r.number_or("thesis_avg_s", reports::kUndefined, 0, 1e5);
+  rep.thesis_level.sd_s = r.number_or("thesis_sd_s", reports::kUndefined, 0, 1e5);
+  rep.thesis_level.ratio = r.number_or("thesis_ratio", reports::kUndefined, 0, 1e5);
+  for (const toml::table* t : r.tables("bins")) {
+    Reader rr(*t, r.full("bins"), r.file(),
+              {"label", "min", "max", "thesis_tests", "thesis_p10", "thesis_p25", "thesis_median",
+               "thesis_p75", "thesis_p90", "thesis_avg"});
+    reports::BinSpec b;
+    const auto label = rr.string("label");
+    if (!label) rr.fail_missing("label", "string, e.g. \"up to 40\"");
+    b.label = *label;
+    const auto mn = rr.integer("min", 1, 100000), mx = rr.integer("max", 1, 100000);
+    if (!mn || !mx) rr.fail_missing(!mn ? "min" : "max", "integer robot count in [1, 100000]");
+    if (*mx < *mn) rr.fail(*rr.node("max"), "max", "must be >= min");
+    b.min_robots = static_cast<int>(*mn);
+    b.max_robots = static_cast<int>(*mx);
+    b.thesis.tests = static_cast<int>(rr.integer("thesis_tests", 0, 1000000).value_or(-1));
+    b.thesis.p10 = rr.number_or("thesis_p10", reports::kUndefined, 0, 1e5);
+    b.thesis.p25 = rr.number_or("thesis_p25", reports::kUndefined, 0, 1e5);
+    b.thesis.median = rr.number_or("thesis_median", reports::kUndefined, 0, 1e5);
+    b.thesis.p75 = rr.number_or("thesis_p75", reports::kUndefined, 0, 1e5);
+    b.thesis.p90 = rr.number_or("thesis_p90", reports::kUndefined, 0, 1e5);
+    b.thesis.avg = rr.number_or("thesis_avg", reports::kUndefined, 0, 1e5);
+    rep.bins.push_back(b);
+  }
+  return rep;
+}
+
+Scenario parse_table(const toml::table& root, const std::string& text, const std::string& source) {
+  Scenario sc;
+  sc.source = source;
+  sc.text = text;
+  Reader top(root, "", source,
+             {"name", "description", "reproduce", "formation", "robots", "policy", "local", "simulation",
+              "runs", "report", "calibration"});
+  const auto name = top.string("name");
+  if (!name) top.fail_missing("name", "string of [a-z0-9_-]");
+  if (name->empty() || !std::all_of(name->begin(), name->end(), [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_' || c == '.';
+      }))
+    top.fail(*top.node("name"), "name", "must be non-empty and use only [a-z0-9_.-]");
+  sc.name = *name;
+  sc.description = top.string("description").value_or("");
+  sc.in_reproduce = top.boolean("reproduce").value_or(false);
+
+  if (const toml::table* t = top.table("formation"))
+    read_formation(Reader(*t, "formation", source, {"origin", "column_dir", "spacing_m", "columns"}), sc.formation);
+  if (const toml::table* t = top.table("simulation"))
+    read_simulation(Reader(*t, "simulation", source,
+                           {"physics_rate_hz", "update_period_s", "sensing_period_s", "robot_radius_m",
+                            "time_limit_s", "orca_neighbour_distance_m", "orca_max_neighbours",
+                            "verlet_skin_m", "neighbour_backend", "time_horizon_s", "max_speed_mps",
+                            "preferred_speed_mps", "slowdown_distance_m", "orientation_time_s",
+                            "max_angular_speed_rps", "convergence_epsilon_m", "convergence_hold_s",
+                            "stall_window_s"}),
+                    sc.simulation);
+  if (const toml::table* t = top.table("local"))
+    read_local(Reader(*t, "local", source,
+                      {"vision_short_d", "vision_large_d", "improve_distance_d", "delay_full_s",
+                       "delay_unsure_s", "delay_strategy_s", "delay_indicator_s", "reached_m"}),
+               sc.local);
+  const toml::table* robots = top.table("robots");
+  if (!robots) top.fail_missing("robots", "[robots] table");
+  read_robots(Reader(*robots, "robots", source,
+                     {"generator", "count", "min_separation_m", "heading_rad", "layout_seed", "positions",
+                      "region", "radius_min_m", "radius_max_m", "centre", "strata"}),
+              sc);
+  if (const toml::table* t = top.table("policy")) {
+    Reader r(*t, "policy", source, {"kind", "baseline", "pairing"});
+    sc.policy = r.string("kind", {"local", "optimal"}).value_or("local") == "local" ? PolicyKind::Local
+                                                                                     : PolicyKind::Optimal;
+    sc.baseline = r.string("baseline", {"row-major", "last-row-free", "bottleneck"}).value_or("row-major");
+    const std::string p = r.string("pairing", {"none", "reference", "paired"}).value_or("paired");
+    sc.pairing = p == "none" ? Pairing::None : p == "reference" ? Pairing::Reference : Pairing::Paired;
+    if (sc.policy == PolicyKind::Optimal && sc.pairing != Pairing::None && r.has("pairing"))
+      r.fail(*r.node("pairing"), "pairing", "must be \"none\" when kind = \"optimal\"");
+  }
+  if (sc.policy == PolicyKind::Optimal) sc.pairing = Pairing::None;
+
+  const int strata_runs = [&] {
+    int s = 0;
+    for (const auto& st : sc.robots.strata) s += st.runs;
+    return s;
+  }();
+  if (const toml::table* t = top.table("runs")) {
+    Reader r(*t, "runs", source, {"count", "quick", "seed"});
+    if (auto c = r.integer("count", 1, 10000000)) {
+      if (strata_runs > 0 && *c != strata_runs)
+        r.fail(*r.node("count"), "count", "must equal the sum of robots.strata runs (" + std::to_string(strata_runs) + ")");
+      sc.runs = static_cast<int>(*c);
+    }
+    if (strata_runs > 0) sc.runs = strata_runs;
+    if (strata_runs > 0 && r.has("quick"))
+      r.fail(*r.node("quick"), "quick", "not allowed with robots.strata (set quick per stratum)");
+    sc.quick_runs = static_cast<int>(r.integer("quick", 0, sc.runs).value_or(std::min(sc.runs, 1)));
+    sc.seed = static_cast<std::uint64_t>(r.integer("seed", 0, INT64_MAX).value_or(0));
+  } else if (strata_runs > 0) {
+    sc.runs = strata_runs;
+  }
+  if (const toml::table* t = top.table("report"))
+    sc.report = read_report(Reader(*t, "report", source,
+                                   {"table", "order", "thesis_optimal_s", "thesis_avg_s", "thesis_sd_s",
+                                    "thesis_ratio", "bins"}));
+  if (const toml::table* t = top.table("calibration")) {
+    Reader r(*t, "calibration", source, {"thesis_optimal_s", "measured_optimal_s", "tolerance", "note"});
+    sc.calibration.thesis_optimal_s = r.number_or("thesis_optimal_s", reports::kUndefined, 0, 1e5, true);
+    sc.calibration.measured_optimal_s = r.number_or("measured_optimal_s", reports::kUndefined, 0, 1e5, true);
+    sc.calibration.tolerance = r.number_or("tolerance", 0.15, 0, 1, true);
+    sc.calibration.note = r.string("note").value_or("");
+  }
+  // Cross-checks of the core validators, re-labelled with this file.
+  try {
+    sc.formation.validate();
+  } catch (const std::invalid_argument& e) {
+    top.fail_at(top.line(), "formation", e.what());
+  }
+  try {
+    sc.simulation.validate();
+  } catch (const std::invalid_argument& e) {
+    top.fail_at(top.line(), "simulation", e.what());
+  }
+  return sc;
+}
+
+toml::table parse_toml(const std::string& text, const std::string& source) {
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream s;
+    s << source << ':' << e.source().begin.line << ':' << e.source().begin.column
+      << ": TOML syntax error: " << e.description();
+    throw ScenarioError(s.str());
+  }
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& text, const std::string& source) {
+  const toml::table root = parse_toml(text, source);
+  return parse_table(root, text, source);
+}
+
+Scenario load_scenario_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path + ": cannot read the scenario file (does it exist and is it readable?)");
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw ScenarioError(path + ": read error");
+  return parse_scenario(s.str(), path);
+}
+
+std::string with_override(const std::string& text, const std::string& source,
+                          const std::string& dotted_key, double value) {
+  toml::table root = parse_toml(text, source);
+  std::string key = dotted_key;
+  if (key == "n") {
+    key = "robots.count";
+    if (auto* robots = root["robots"].as_table()) robots->erase("strata");
+  }
+  // Walk to the parent table, creating tables that do not exist yet.
+  toml::table* t = &root;
+  std::size_t start = 0;
+  std::string leaf;
+  while (true) {
+    const std::size_t dot = key.find('.', start);
+    const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (part.empty()) throw ScenarioError(source + ": bad --set key '" + dotted_key + "'");
+    if (dot == std::string::npos) {
+      leaf = part;
+      break;
+    }
+    if (!t->contains(part)) t->insert(part, toml::table{});
+    toml::node* child = t->get(part);
+    if (!child->is_table())
+      throw ScenarioError(source + ": --set key '" + dotted_key + "': '" + part + "' is not a table");
+    t = child->as_table();
+    start = dot + 1;
+  }
+  const toml::node* old = t->get(leaf);
+  const bool integral = (old && old->is_integer()) || leaf == "count" || leaf == "columns" ||
+                        leaf == "orca_max_neighbours" || leaf == "seed" || leaf == "quick";
+  std::ostringstream value_text;
+  value_text.precision(12);
+  if (integral) {
+    if (value != std::floor(value)) throw ScenarioError(source + ": --set " + dotted_key + " needs integer values");
+    t->insert_or_assign(leaf, static_cast<std::int64_t>(value));
+    value_text << static_cast<long long>(value);
+  } else {
+    t->insert_or_assign(leaf, value);
+    value_text << value;
+  }
+  const std::string base_name = root["name"].value_or(std::string("scenario"));
+  std::string short_key = dotted_key.substr(dotted_key.rfind('.') == std::string::npos ? 0 : dotted_key.rfind('.') + 1);
+  root.insert_or_assign("name", base_name + "-" + short_key + "-" + value_text.str());
+  std::ostringstream out;
+  out << root << '\n';
+  const std::string new_text = out.str();
+  // Re-validate with the strict parser so an unknown key fails here.
+  parse_scenario(new_text, source + " (--set " + dotted_key + "=" + value_text.str() + ")");
+  return new_text;
+}
+
+}  // namespace swarmform::experiments

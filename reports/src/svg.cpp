@@ -1,0 +1,203 @@
+// SVG figures (see svg.hpp). Hand-written SVG 1.1 with fixed-precision coordinates.
+#include "swarmform/reports/svg.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "swarmform/reports/statistics.hpp"
+
+namespace swarmform::reports {
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  return buf;
+}
+
+std::string escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string header(double w, double h) {
+  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
+         "width=\"" + num(w) + "\" height=\"" + num(h) + "\" viewBox=\"0 0 " + num(w) + " " + num(h) +
+         "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" "
+         "fill=\"white\"/>\n";
+}
+
+std::string text(double x, double y, const std::string& s, const char* anchor = "middle",
+                 int size = 12) {
+  return "<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" text-anchor=\"" + anchor +
+         "\" font-size=\"" + std::to_string(size) + "\">" + escape(s) + "</text>\n";
+}
+
+/// A "nice" axis maximum >= v (1, 2, 2.5, 5 x 10^k).
+double nice_ceiling(double v) {
+  if (!(v > 0)) return 1.0;
+  const double p = std::pow(10.0, std::floor(std::log10(v)));
+  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
+    if (m * p >= v) return m * p;
+  return 10 * p;
+}
+
+std::string fixed_label(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", std::round(v * 1000.0) / 1000.0);
+  return buf;
+}
+
+}  // namespace
+
+std::string snapshots_svg(const std::string& title, const FormationSpace& space, int rows,
+                          double robot_radius_m, std::span<const Snapshot> panels) {
+  // Common world window over all panels and the places.
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  auto grow = [&](Vec2 p, double m) {
+    x0 = std::min(x0, p.x - m); y0 = std::min(y0, p.y - m);
+    x1 = std::max(x1, p.x + m); y1 = std::max(y1, p.y + m);
+  };
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < space.columns(); ++j) grow(space.to_world(Place{i, j}), 0.5);
+  for (const Snapshot& s : panels)
+    for (Vec2 p : s.positions) grow(p, robot_radius_m + 0.5);
+  const double ww = x1 - x0, wh = y1 - y0;
+  const double panel_w = 360.0;
+  const double scale = panel_w / ww;
+  const double panel_h = wh * scale;
+  const double gap = 16, top = 46;
+  const double width = panels.size() * panel_w + (panels.size() + 1) * gap;
+  const double height = panel_h + top + gap;
+  std::ostringstream s;
+  s << header(width, height) << text(width / 2, 20, title, "middle", 15);
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    const double ox = gap + k * (panel_w + gap);
+    s << "<g>\n" << text(ox + panel_w / 2, top - 8, panels[k].title);
+    s << "<rect x=\"" << num(ox) << "\" y=\"" << num(top) << "\" width=\"" << num(panel_w)
+      << "\" height=\"" << num(panel_h) << "\" fill=\"#3a3a3a\"/>\n";
+    auto px = [&](Vec2 p) { return std::make_pair(ox + (p.x - x0) * scale, top + (p.y - y0) * scale); };
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j < space.columns(); ++j) {
+        auto [cx, cy] = px(space.to_world(Place{i, j}));
+        s << "<circle cx=\"" << num(cx) << "\" cy=\"" << num(cy) << "\" r=\"1.5\" fill=\"#e8e050\"/>\n";
+      }
+    for (Vec2 p : panels[k].positions) {
+      auto [cx, cy] = px(p);
+      s << "<circle cx=\"" << num(cx) << "\" cy=\"" << num(cy) << "\" r=\""
+        << num(robot_radius_m * scale) << "\" fill=\"#c8c8c8\" stroke=\"#202020\" stroke-width=\"0.5\"/>\n";
+    }
+    s << "</g>\n";
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+std::string box_plot_svg(const std::string& title, const std::string& y_label,
+                         std::span<const BoxGroup> groups) {
+  const double left = 60, right = 20, top = 40, bottom = 50, plot_h = 300;
+  const double group_w = 90;
+  const double width = left + right + group_w * std::max<std::size_t>(groups.size(), 1);
+  const double height = top + plot_h + bottom;
+  double vmax = 0.0;
+  for (const BoxGroup& g : groups)
+    for (double v : g.values) vmax = std::max(vmax, v);
+  const double ymax = nice_ceiling(vmax);
+  auto Y = [&](double v) { return top + plot_h * (1.0 - v / ymax); };
+  std::ostringstream s;
+  s << header(width, height) << text(width / 2, 20, title, "middle", 14);
+  // Axis and grid.
+  for (int k = 0; k <= 5; ++k) {
+    const double v = ymax * k / 5.0;
+    s << "<line x1=\"" << num(left) << "\" x2=\"" << num(width - right) << "\" y1=\"" << num(Y(v))
+      << "\" y2=\"" << num(Y(v)) << "\" stroke=\"#dddddd\"/>\n"
+      << text(left - 6, Y(v) + 4, fixed_label(v), "end");
+  }
+  s << "<line x1=\"" << num(left) << "\" x2=\"" << num(left) << "\" y1=\"" << num(top) << "\" y2=\""
+    << num(top + plot_h) << "\" stroke=\"black\"/>\n";
+  s << "<text x=\"16\" y=\"" << num(top + plot_h / 2) << "\" text-anchor=\"middle\" transform=\"rotate(-90 16 "
+    << num(top + plot_h / 2) << ")\">" << escape(y_label) << "</text>\n";
+  // Reference line at ratio 1.
+  if (ymax >= 1.0)
+    s << "<line x1=\"" << num(left) << "\" x2=\"" << num(width - right) << "\" y1=\"" << num(Y(1.0))
+      << "\" y2=\"" << num(Y(1.0)) << "\" stroke=\"#888888\" stroke-dasharray=\"4 3\"/>\n";
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    const double cx = left + group_w * (k + 0.5);
+    s << text(cx, top + plot_h + 18, groups[k].label);
+    s << text(cx, top + plot_h + 34, "n = " + std::to_string(groups[k].values.size()), "middle", 10);
+    if (groups[k].values.empty()) continue;
+    const Summary m = summarise(groups[k].values);
+    const double bw = 40;
+    s << "<line x1=\"" << num(cx) << "\" x2=\"" << num(cx) << "\" y1=\"" << num(Y(m.p10)) << "\" y2=\""
+      << num(Y(m.p90)) << "\" stroke=\"black\"/>\n";
+    for (double w : {m.p10, m.p90})
+      s << "<line x1=\"" << num(cx - bw / 4) << "\" x2=\"" << num(cx + bw / 4) << "\" y1=\"" << num(Y(w))
+        << "\" y2=\"" << num(Y(w)) << "\" stroke=\"black\"/>\n";
+    s << "<rect x=\"" << num(cx - bw / 2) << "\" y=\"" << num(Y(m.p75)) << "\" width=\"" << num(bw)
+      << "\" height=\"" << num(Y(m.p25) - Y(m.p75)) << "\" fill=\"#9ecae1\" stroke=\"black\"/>\n";
+    s << "<line x1=\"" << num(cx - bw / 2) << "\" x2=\"" << num(cx + bw / 2) << "\" y1=\""
+      << num(Y(m.median)) << "\" y2=\"" << num(Y(m.median)) << "\" stroke=\"black\" stroke-width=\"2\"/>\n";
+    s << text(cx, Y(m.mean) + 4, "x", "middle", 11);
+    for (double v : groups[k].values)
+      if (v < m.p10 || v > m.p90)
+        s << "<circle cx=\"" << num(cx) << "\" cy=\"" << num(Y(v)) << "\" r=\"2\" fill=\"none\" stroke=\"#444444\"/>\n";
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+std::string scatter_svg(const std::string& title, const std::string& x_label,
+                        const std::string& y_label, std::span<const ScatterSeries> series) {
+  const double left = 60, right = 130, top = 40, bottom = 50, plot_w = 480, plot_h = 320;
+  const double width = left + plot_w + right, height = top + plot_h + bottom;
+  double xm = 0, ym = 0;
+  for (const ScatterSeries& se : series)
+    for (auto [x, y] : se.points) {
+      if (std::isfinite(x)) xm = std::max(xm, x);
+      if (std::isfinite(y)) ym = std::max(ym, y);
+    }
+  xm = nice_ceiling(xm);
+  ym = nice_ceiling(ym);
+  auto X = [&](double v) { return left + plot_w * v / xm; };
+  auto Y = [&](double v) { return top + plot_h * (1.0 - v / ym); };
+  std::ostringstream s;
+  s << header(width, height) << text(left + plot_w / 2, 20, title, "middle", 14);
+  for (int k = 0; k <= 5; ++k) {
+    const double vy = ym * k / 5.0, vx = xm * k / 5.0;
+    s << "<line x1=\"" << num(left) << "\" x2=\"" << num(left + plot_w) << "\" y1=\"" << num(Y(vy))
+      << "\" y2=\"" << num(Y(vy)) << "\" stroke=\"#dddddd\"/>\n"
+      << text(left - 6, Y(vy) + 4, fixed_label(vy), "end")
+      << text(X(vx), top + plot_h + 16, fixed_label(vx));
+  }
+  s << "<rect x=\"" << num(left) << "\" y=\"" << num(top) << "\" width=\"" << num(plot_w)
+    << "\" height=\"" << num(plot_h) << "\" fill=\"none\" stroke=\"black\"/>\n";
+  s << text(left + plot_w / 2, top + plot_h + 38, x_label);
+  s << "<text x=\"16\" y=\"" << num(top + plot_h / 2) << "\" text-anchor=\"middle\" transform=\"rotate(-90 16 "
+    << num(top + plot_h / 2) << ")\">" << escape(y_label) << "</text>\n";
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const ScatterSeries& se = series[k];
+    for (auto [x, y] : se.points) {
+      if (!std::isfinite(x) || !std::isfinite(y)) continue;
+      s << "<circle cx=\"" << num(X(x)) << "\" cy=\"" << num(Y(y)) << "\" r=\"2.5\" fill=\""
+        << escape(se.colour) << "\" fill-opacity=\"0.7\"/>\n";
+    }
+    const double ly = top + 14 + 18 * k;
+    s << "<circle cx=\"" << num(left + plot_w + 14) << "\" cy=\"" << num(ly - 4) << "\" r=\"4\" fill=\""
+      << escape(se.colour) << "\"/>\n" << text(left + plot_w + 24, ly, se.name, "start");
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+}  // namespace swarmform::reports
