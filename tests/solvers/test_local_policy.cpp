@@ -78,13 +78,30 @@ TEST(LocalPolicyWiring, EndConfigurationAndPublishedStateAgree) {
   }
 }
 
-TEST(LocalPolicyWiring, PublicationsBecomeVisibleOnlyAtEndOfStep) {
+TEST(LocalPolicyWiring, AfterUpdatePublishesImmediately) {
+  const FormationSpace fs(FormationDef{{0, 0}, {0, 1}, 1.4, 4});
+  InitialConfiguration init;
+  init.positions = {fs.to_world(Place{0, 1}), fs.to_world(Place{0, 2})};
+  LocalPolicy policy(LocalParams{}, 1.4);
+  Simulation s(fs, SimulationParams{}, init, policy, 9);
+  const PolicyContext ctx(s);
+  policy.sense(0, ctx);
+  policy.update(0, ctx, s.mutable_state());
+  EXPECT_NE(policy.vars(0).links[static_cast<int>(Quartile::Right)], kNoRobot);
+  EXPECT_EQ(policy.published(0).links, policy.vars(0).links);  // visible to later instants
+  // Robot 1 sensing now captures robot 0's new links: Algorithm 1 sees R_o = robot 1.
+  policy.sense(1, ctx);
+  policy.update(1, ctx, s.mutable_state());
+  EXPECT_EQ(policy.vars(1).links[static_cast<int>(Quartile::Left)], 0);
+}
+
+TEST(LocalPolicyWiring, EndOfStepPublicationsBecomeVisibleOnlyAtEndOfStep) {
   // Two robots side by side in row 0; update robot 0 by hand: its new state stays invisible
   // until end_of_updates().
   const FormationSpace fs(FormationDef{{0, 0}, {0, 1}, 1.4, 4});
   InitialConfiguration init;
   init.positions = {fs.to_world(Place{0, 1}), fs.to_world(Place{0, 2})};
-  LocalPolicy policy(LocalParams{}, 1.4);
+  LocalPolicy policy(LocalParams{}, 1.4, Visibility::EndOfStep);
   SimulationParams sim;
   Simulation s(fs, sim, init, policy, 9);
   const PolicyContext ctx(s);
@@ -95,6 +112,47 @@ TEST(LocalPolicyWiring, PublicationsBecomeVisibleOnlyAtEndOfStep) {
   EXPECT_NE(policy.vars(0).links[static_cast<int>(Quartile::Right)], kNoRobot);
   policy.end_of_updates(ctx);
   EXPECT_EQ(policy.published(0).links, policy.vars(0).links);
+}
+
+// Regression: runs of the first 1000-run sweep that ended "oscillation" with end-of-step
+// visibility. Two robots side by side in the middle column dominate each other (Eq. 2.5);
+// when due in the same physics step each saw the other's previous p_des and they swapped
+// (1,1) <-> (2,1) in lockstep forever. With the thesis engine's visibility they converge.
+struct Replay {
+  std::uint64_t seed;
+  int robots;
+  int columns;
+  double radius_m;
+};
+class LocalRegression : public ::testing::TestWithParam<Replay> {};
+
+TEST_P(LocalRegression, MiddleColumnLockstepConverges) {
+  LocalRunSpec spec;
+  spec.seed = GetParam().seed;
+  spec.robots = GetParam().robots;
+  spec.columns = GetParam().columns;
+  spec.radius_m = GetParam().radius_m;
+  const LocalRunReport rep = run_local(spec);
+  EXPECT_TRUE(rep.result.outcome.converged())
+      << to_string(rep.result.outcome.label) << " for " << spec.describe();
+}
+
+INSTANTIATE_TEST_SUITE_P(Sweep2024, LocalRegression,
+                         ::testing::Values(Replay{7179055508695899834ull, 31, 4, 19.094528792040851},
+                                           Replay{5672831066804109696ull, 77, 4, 19.529941109136139},
+                                           Replay{9813851543386147555ull, 51, 4, 11.479929449439506},
+                                           Replay{10035706376419086035ull, 53, 4, 13.076312137519542},
+                                           Replay{52921639107545287ull, 26, 4, 9.725176814194409}));
+
+TEST(LocalRegressionEndOfStep, LockstepOscillationIsReproducible) {
+  // The failure itself, kept replayable: same spec with end-of-step visibility oscillates.
+  LocalRunSpec spec;
+  spec.seed = 52921639107545287ull;
+  spec.robots = 26;
+  spec.columns = 4;
+  spec.radius_m = 9.725176814194409;
+  spec.visibility = Visibility::EndOfStep;
+  EXPECT_EQ(run_local(spec).result.outcome.label, RunLabel::Oscillation) << spec.describe();
 }
 
 TEST(LocalPolicyWiring, RejectsMismatchedSpacing) {

@@ -24,8 +24,8 @@ bool joined(const SelfView& me, double spacing_m, double vs_m) {
 
 }  // namespace
 
-LocalPolicy::LocalPolicy(const LocalParams& params, double spacing_m)
-    : params_(params), spacing_m_(spacing_m) {
+LocalPolicy::LocalPolicy(const LocalParams& params, double spacing_m, Visibility visibility)
+    : params_(params), spacing_m_(spacing_m), visibility_(visibility) {
   params_.validate(spacing_m);
   geometry_.spacing_m = spacing_m;
 }
@@ -108,8 +108,12 @@ void LocalPolicy::update(int r, const PolicyContext& ctx, SwarmState& state) {
     case Decision::Backup: ++counts_.backup; break;
   }
   if (state.goal(rr) != v.desired) state.set_goal(rr, v.desired, fs);
-  back_[rr] = v.publish();
-  dirty_.push_back(r);
+  if (visibility_ == Visibility::AfterUpdate) {
+    front_[rr] = v.publish();
+  } else {
+    back_[rr] = v.publish();
+    dirty_.push_back(r);
+  }
 }
 
 void LocalPolicy::end_of_updates(const PolicyContext& ctx) {

@@ -15,7 +15,8 @@ std::string LocalRunSpec::describe() const {
   std::ostringstream os;
   os.precision(17);
   os << "n=" << robots << " n_c=" << columns << " d=" << spacing_m << " radius=" << radius_m
-     << " sep=" << min_separation_m << " seed=" << seed << " limit=" << time_limit_s;
+     << " sep=" << min_separation_m << " seed=" << seed << " limit=" << time_limit_s
+     << (visibility == Visibility::EndOfStep ? " visibility=end-of-step" : "");
   return os.str();
 }
 
@@ -65,7 +66,7 @@ LocalRunReport run_local(const LocalRunSpec& spec) {
   SimulationParams sim;
   sim.time_limit_s = spec.time_limit_s;
   const InitialConfiguration init = disc_start(formation, spec);
-  LocalPolicy policy(spec.local, spec.spacing_m);
+  LocalPolicy policy(spec.local, spec.spacing_m, spec.visibility);
   Simulation s(formation, sim, init, policy, derive_seed(spec.seed, 0x5157));
   LocalRunReport rep;
   rep.result = s.run();

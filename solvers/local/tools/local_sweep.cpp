@@ -3,7 +3,8 @@
 // and a summary: convergence rate and convergence-time quantiles per (n_c, robot-count bin).
 //
 //   local_sweep [--runs N] [--seed S] [--first I] [--max-rows R] [--max-robots M]
-//               [--limit T] [--columns C] [--robots n] [--replay-seed X --robots n --columns C --radius R]
+//               [--limit T] [--columns C] [--robots n] [--end-of-step]
+//               [--replay-seed X --robots n --columns C --radius R]
 //
 // Run i uses seed derive_seed(S, i); n_c alternates 10, 4 (or --columns); n is uniform in
 // [4, min(M, R n_c)] (thesis: at most 20 rows); the radius uniform in [floor(n), 20] m with
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 2024;
   int max_rows = 20, max_robots = 200, columns = 0, robots = 0;
   double limit = 300.0, radius = 0.0;
-  bool replay = false;
+  bool replay = false, end_of_step = false;
   std::uint64_t replay_seed = 0;
   for (int a = 1; a < argc; ++a) {
     auto next = [&] { return a + 1 < argc ? argv[++a] : (std::fprintf(stderr, "missing value\n"), std::exit(2), argv[0]); };
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[a], "--columns")) columns = std::atoi(next());
     else if (!std::strcmp(argv[a], "--robots")) robots = std::atoi(next());
     else if (!std::strcmp(argv[a], "--radius")) radius = std::atof(next());
+    else if (!std::strcmp(argv[a], "--end-of-step")) end_of_step = true;
     else if (!std::strcmp(argv[a], "--replay-seed")) { replay = true; replay_seed = std::strtoull(next(), nullptr, 10); }
     else { std::fprintf(stderr, "unknown argument %s\n", argv[a]); return 2; }
   }
@@ -67,6 +69,7 @@ int main(int argc, char** argv) {
   for (long i = first; i < first + count; ++i) {
     LocalRunSpec spec;
     spec.time_limit_s = limit;
+    if (end_of_step) spec.visibility = Visibility::EndOfStep;
     if (replay) {
       spec.seed = replay_seed;
       spec.robots = robots;
@@ -91,9 +94,10 @@ int main(int argc, char** argv) {
                 d.improve_vertical, d.improve_horizontal, d.keep, d.closest, d.backup);
     std::fflush(stdout);
     if (!row.rep.result.outcome.converged())
-      std::fprintf(stderr, "NOT CONVERGED (%s): replay with --replay-seed %llu --robots %d --columns %d --radius %.17g --limit %g\n",
+      std::fprintf(stderr, "NOT CONVERGED (%s): replay with --replay-seed %llu --robots %d --columns %d --radius %.17g --limit %g%s\n",
                    std::string(to_string(row.rep.result.outcome.label)).c_str(),
-                   static_cast<unsigned long long>(spec.seed), spec.robots, spec.columns, spec.radius_m, limit);
+                   static_cast<unsigned long long>(spec.seed), spec.robots, spec.columns, spec.radius_m, limit,
+                   end_of_step ? " --end-of-step" : "");
     rows.push_back(std::move(row));
   }
   // Summary per n_c and robot-count bin.

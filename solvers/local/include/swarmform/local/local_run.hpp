@@ -23,6 +23,7 @@ struct LocalRunSpec {
   std::uint64_t seed = 1;         ///< placement, headings and the core's schedule phases
   double time_limit_s = 300.0;    ///< simulated time limit [s]
   LocalParams local;              ///< parameters of the method
+  Visibility visibility = Visibility::AfterUpdate;  ///< information-exchange model
   /// One line "n=.. n_c=.. d=.. radius=.. sep=.. seed=.. limit=.." for logs and replay.
   std::string describe() const;
 };

@@ -1,0 +1,47 @@
+// BM_LocalUpdate/<N>: cost of one robot's goal update of the local method (Algorithm 3,
+// including the V_l sensing capture), in ns per robot-update, on the random-disc scenario of
+// solvers/local/local_run.hpp (n_c = 10, d = 1.4 m). The swarm is first simulated for 5 s so
+// that links, statuses and indicators are those of a running formation, then every robot is
+// sensed and updated once per iteration.
+#include <benchmark/benchmark.h>
+
+#include "swarmform/core/rng.hpp"
+#include "swarmform/core/simulation.hpp"
+#include "swarmform/local/local_policy.hpp"
+#include "swarmform/local/local_run.hpp"
+
+namespace {
+
+using namespace swarmform;
+using namespace swarmform::local;
+
+void BM_LocalUpdate(benchmark::State& bench) {
+  LocalRunSpec spec;
+  spec.robots = static_cast<int>(bench.range(0));
+  spec.columns = 10;
+  spec.seed = 7;
+  spec.radius_m = std::max(disc_radius_floor(spec.robots, spec.min_separation_m), 12.0);
+  const FormationSpace fs(formation_of(spec));
+  SimulationParams sim;
+  LocalPolicy policy(spec.local, spec.spacing_m);
+  Simulation s(fs, sim, disc_start(fs, spec), policy, derive_seed(spec.seed, 0x5157));
+  while (s.time() < 5.0) s.step();
+  const PolicyContext ctx(s);
+  for (auto _ : bench) {
+    for (int r = 0; r < spec.robots; ++r) {
+      policy.sense(r, ctx);
+      policy.update(r, ctx, s.mutable_state());
+    }
+    policy.end_of_updates(ctx);
+    benchmark::ClobberMemory();
+  }
+  bench.SetItemsProcessed(bench.iterations() * spec.robots);
+  // Seconds per robot-update (printed with an SI prefix, e.g. "850n" = 850 ns).
+  bench.counters["s_per_robot_update"] = benchmark::Counter(
+      static_cast<double>(bench.iterations()) * spec.robots,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+}  // namespace
+
+BENCHMARK(BM_LocalUpdate)->Arg(200)->Arg(1000)->Unit(benchmark::kMicrosecond);
