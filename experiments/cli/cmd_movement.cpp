@@ -1,0 +1,67 @@
+/// `swarmform movement`: runs one reference movement scenario (shared/bench/
+/// reference-scenarios.md: formation-N or circle-N) with the core's movement (ORCA + drive +
+/// physics) and prints its metrics. A quick check of the simulation core on its own.
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "command.hpp"
+#include "swarmform/core/movement_scenarios.hpp"
+
+namespace swarmform::cli {
+namespace {
+
+struct MovementOptions {
+  std::string scenario = "formation";
+  int robots = 200;
+  long steps = 0;
+  std::uint64_t seed = 1;
+  std::string backend = "grid";
+};
+
+void run_movement(const MovementOptions& o) {
+  if (o.robots < 1 || o.robots > 1000000)
+    throw UsageError("--robots = " + std::to_string(o.robots) + " is out of range: allowed [1, 1000000]");
+  if (o.steps < 0) throw UsageError("--steps must be >= 0 (0 = the scenario's reference length)");
+  const MovementScenario sc = movement_scenario(o.scenario, o.robots, o.seed);
+  const long steps = o.steps > 0 ? o.steps : sc.steps;
+  SimulationParams params;
+  params.neighbour_backend = parse_neighbour_backend(o.backend);
+  params.time_limit_s = 1e7;
+  WorldGoalPolicy policy(sc.goals);
+  const FormationSpace formation{FormationDef{}};
+  Simulation sim(formation, params, sc.initial, policy, o.seed);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long s = 0; s < steps; ++s) sim.step();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const SimulationResult r = sim.result();
+  double mean_goal_distance = 0.0;
+  for (std::size_t k = 0; k < sim.state().size(); ++k)
+    mean_goal_distance += abs(sim.state().position(k) - sc.goals[k]);
+  mean_goal_distance /= static_cast<double>(sim.state().size());
+  std::printf("scenario             %s-%d (seed %llu, backend %s)\n", o.scenario.c_str(), o.robots,
+              static_cast<unsigned long long>(o.seed), o.backend.c_str());
+  std::printf("simulated            %ld steps = %.3f s\n", r.steps, r.end_time_s);
+  std::printf("mean goal distance   %.4f m\n", mean_goal_distance);
+  std::printf("longest path         %.4f m\n", r.longest_path_m);
+  std::printf("contacts             %ld\n", r.contacts);
+  std::printf("deepest penetration  %.6f m (after resolution %.6f m)\n", r.deepest_penetration_m,
+              r.residual_penetration_m);
+  std::printf("wall time            %.3f s = %.1f ns per robot-step\n", wall,
+              wall * 1e9 / (static_cast<double>(steps) * o.robots));
+}
+
+const CommandRegistration registration{"movement", [](CLI::App& app) {
+  auto opts = std::make_shared<MovementOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "movement", "Run a reference movement scenario (formation-N / circle-N) and print its metrics");
+  sub->add_option("--scenario", opts->scenario, "formation or circle")->capture_default_str();
+  sub->add_option("--robots", opts->robots, "number of robots N")->capture_default_str();
+  sub->add_option("--steps", opts->steps, "physics steps (0 = reference length)")->capture_default_str();
+  sub->add_option("--seed", opts->seed, "seed of the start positions and schedules")->capture_default_str();
+  sub->add_option("--neighbours", opts->backend, "spatial index: grid or cgal")->capture_default_str();
+  sub->callback([opts] { run_movement(*opts); });
+}};
+
+}  // namespace
+}  // namespace swarmform::cli
