@@ -201,7 +201,7 @@ TEST(LocalEq26, BorderColumnOutsideNeighbourIsTopOrDown) {
 }
 
 // -------------------------------------------------------------------------------- Algorithm 1
-struct Alg1 : ::testing::Test {
+struct LocalAlg1 : ::testing::Test {
   SelfView me = self_at({3, 2});
   RobotVars self = robot(0, {3, 2});
   std::vector<Neighbour> sensed;
@@ -210,16 +210,16 @@ struct Alg1 : ::testing::Test {
   void SetUp() override { sensed = {near_r, far_r}; }
 };
 
-TEST_F(Alg1, NeitherLinkExistsApproves) { EXPECT_TRUE(try_link(self, Quartile::Left, near_r, sensed)); }
+TEST_F(LocalAlg1, NeitherLinkExistsApproves) { EXPECT_TRUE(try_link(self, Quartile::Left, near_r, sensed)); }
 
-TEST_F(Alg1, OnlyOtherLinkExistsApprovedIfItIsMe) {
+TEST_F(LocalAlg1, OnlyOtherLinkExistsApprovedIfItIsMe) {
   near_r.pub.links[static_cast<int>(Quartile::Right)] = 0;
   EXPECT_TRUE(try_link(self, Quartile::Left, near_r, sensed));
   near_r.pub.links[static_cast<int>(Quartile::Right)] = 7;
   EXPECT_FALSE(try_link(self, Quartile::Left, near_r, sensed));
 }
 
-TEST_F(Alg1, OnlyOwnLinkExistsApprovedIfSameOrCloser) {
+TEST_F(LocalAlg1, OnlyOwnLinkExistsApprovedIfSameOrCloser) {
   self.links[static_cast<int>(Quartile::Left)] = 2;
   EXPECT_TRUE(try_link(self, Quartile::Left, far_r, sensed));   // R_l = R_2
   EXPECT_TRUE(try_link(self, Quartile::Left, near_r, sensed));  // closer than R_l
@@ -227,7 +227,7 @@ TEST_F(Alg1, OnlyOwnLinkExistsApprovedIfSameOrCloser) {
   EXPECT_FALSE(try_link(self, Quartile::Left, far_r, sensed));  // farther than R_l
 }
 
-TEST_F(Alg1, BothExistBranches) {
+TEST_F(LocalAlg1, BothExistBranches) {
   // R_l = R_2 and R_o = R_1: approved.
   self.links[static_cast<int>(Quartile::Left)] = 1;
   near_r.pub.links[static_cast<int>(Quartile::Right)] = 0;
@@ -311,7 +311,7 @@ TEST(LocalStatus, BorderColumnsIgnoreTheOutside) {
   EXPECT_EQ(target_status(r9, m9, s9, kG10, kP), Status::ULeft);
 }
 
-struct Alg2Delays : ::testing::Test {
+struct LocalAlg2Delays : ::testing::Test {
   SelfView me = self_at({3, 2});
   RobotVars self = robot(0, {3, 2});
   std::vector<Neighbour> s;
@@ -322,7 +322,7 @@ struct Alg2Delays : ::testing::Test {
   }
 };
 
-TEST_F(Alg2Delays, FullChangesOnlyAfterDfUninterrupted) {
+TEST_F(LocalAlg2Delays, FullChangesOnlyAfterDfUninterrupted) {
   self.status = Status::Full;
   links(Status::CLeft, Status::Full);
   double t = 10.0;
@@ -346,13 +346,13 @@ TEST_F(Alg2Delays, FullChangesOnlyAfterDfUninterrupted) {
   EXPECT_EQ(self.status, Status::CLeft);
 }
 
-TEST_F(Alg2Delays, FullToMovingIsImmediate) {
+TEST_F(LocalAlg2Delays, FullToMovingIsImmediate) {
   self.status = Status::Full;
   update_status(self, self_at({3.5, 2}), s, kG10, kP, 1.0);
   EXPECT_EQ(self.status, Status::Moving);
 }
 
-TEST_F(Alg2Delays, UnsureHeldDuBeforeC) {
+TEST_F(LocalAlg2Delays, UnsureHeldDuBeforeC) {
   links(Status::Moving, Status::Full);
   update_status(self, me, s, kG10, kP, 5.0);
   EXPECT_EQ(self.status, Status::ULeft);
@@ -365,7 +365,7 @@ TEST_F(Alg2Delays, UnsureHeldDuBeforeC) {
   EXPECT_EQ(self.status, Status::CLeft);  // 1.2 s on U
 }
 
-TEST_F(Alg2Delays, UnsureToFullIsImmediate) {
+TEST_F(LocalAlg2Delays, UnsureToFullIsImmediate) {
   links(Status::Moving, Status::Full);
   update_status(self, me, s, kG10, kP, 5.0);
   links(Status::Full, Status::Full);
