@@ -1,0 +1,25 @@
+#pragma once
+/// \file engine.hpp
+/// Engine selection by name, the single entry point the baselines and the CLI use.
+#include <string_view>
+
+#include "swarmform/assignment/cost_matrix.hpp"
+
+namespace swarmform::assignment {
+
+/// An assignment engine. All three return an optimal assignment (costs agree to 1e-9).
+enum class Engine {
+  Glpk,       ///< "glpk": GLPK simplex with column generation (glpk_lp.hpp), the thesis's LP
+  Exact,      ///< "exact": Jonker-Volgenant shortest augmenting paths (jonker_volgenant.hpp)
+  GlpkDense,  ///< "glpk-dense": GLPK simplex on all n^2 columns (slow, comparison only)
+};
+
+/// Parses "glpk", "exact" or "glpk-dense"; throws std::invalid_argument naming the choices.
+Engine parse_engine(std::string_view name);
+/// The name parse_engine() accepts.
+std::string_view to_string(Engine engine);
+
+/// Solves `costs` with `engine` (default options). Throws as the engine does.
+Assignment solve(const CostMatrix& costs, Engine engine);
+
+}  // namespace swarmform::assignment

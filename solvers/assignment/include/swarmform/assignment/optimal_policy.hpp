@@ -1,0 +1,43 @@
+#pragma once
+/// \file optimal_policy.hpp
+/// The optimal baseline as a goal policy (thesis section 2.2): at t = 0 every robot gets its
+/// place from one global assignment of the initial positions (baseline.hpp, engine.hpp), then
+/// drives there with the core's movement (ORCA, drive, physics); the goals never change.
+/// The core's convergence detector decides when the run has converged.
+#include "swarmform/assignment/baseline.hpp"
+#include "swarmform/assignment/engine.hpp"
+#include "swarmform/core/simulation.hpp"
+
+namespace swarmform::assignment {
+
+/// GoalPolicy that assigns once in initialise() and never updates. One instance per run.
+class OptimalPolicy final : public GoalPolicy {
+ public:
+  /// `baseline`: which places may be used; `engine`: who solves (both engines are exact).
+  explicit OptimalPolicy(Baseline baseline = Baseline::RowMajor, Engine engine = Engine::Glpk)
+      : baseline_(baseline), engine_(engine) {}
+
+  /// No sensing: the assignment is global and made once.
+  double sensing_radius() const override { return 0.0; }
+  /// Solves the assignment from the current (initial) positions and sets every goal.
+  /// Throws what assign_formation() throws. Cost: one assignment (about 1-10 ms at n = 200).
+  void initialise(const PolicyContext& ctx, SwarmState& state) override;
+  /// Does nothing: goals are fixed after t = 0.
+  void update(int, const PolicyContext&, SwarmState&) override {}
+
+  /// The assignment made at t = 0 (empty before initialise()).
+  const FormationAssignment& assignment() const { return assignment_; }
+  /// Sum of squared robot-to-place distances of the assignment [m^2].
+  double assignment_cost_m2() const { return assignment_.cost_m2; }
+  /// Wall time of the assignment, cost matrix included [s] (not deterministic: a measurement).
+  double solve_time_s() const { return assignment_.seconds; }
+  Baseline baseline() const { return baseline_; }  ///< places allowed
+  Engine engine() const { return engine_; }        ///< solver used
+
+ private:
+  Baseline baseline_;
+  Engine engine_;
+  FormationAssignment assignment_;
+};
+
+}  // namespace swarmform::assignment

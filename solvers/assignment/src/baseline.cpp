@@ -1,0 +1,174 @@
+#include "swarmform/assignment/baseline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "matching.hpp"
+
+namespace swarmform::assignment {
+
+Baseline parse_baseline(std::string_view name) {
+  if (name == "row-major") return Baseline::RowMajor;
+  if (name == "last-row-free") return Baseline::LastRowFree;
+  if (name == "bottleneck") return Baseline::Bottleneck;
+  throw std::invalid_argument("unknown baseline '" + std::string(name) +
+                              "': expected row-major, last-row-free or bottleneck");
+}
+
+std::string_view to_string(Baseline baseline) {
+  switch (baseline) {
+    case Baseline::RowMajor: return "row-major";
+    case Baseline::LastRowFree: return "last-row-free";
+    case Baseline::Bottleneck: return "bottleneck";
+  }
+  return "?";
+}
+
+AssignmentProblem build_problem(std::span<const Vec2> robots, const FormationSpace& space,
+                                Baseline baseline) {
+  const std::size_t n = robots.size();
+  const auto nc = static_cast<std::size_t>(space.columns());
+  for (std::size_t r = 0; r < n; ++r)
+    if (!std::isfinite(robots[r].x) || !std::isfinite(robots[r].y))
+      throw std::invalid_argument("robot " + std::to_string(r) + " has a non-finite position");
+  const std::size_t rows = (n + nc - 1) / nc;  // n_r
+  const std::size_t m = baseline == Baseline::RowMajor ? n : rows * nc;
+  const std::size_t last_row_start = rows == 0 ? 0 : (rows - 1) * nc;
+
+  AssignmentProblem prob;
+  prob.robots.assign(robots.begin(), robots.end());
+  prob.places.reserve(m);
+  prob.place_positions.reserve(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const Place p = space.place_of_index(static_cast<long>(k));
+    prob.places.push_back(p);
+    prob.place_positions.push_back(space.to_world(p));
+  }
+  prob.costs = CostMatrix(m);
+  for (std::size_t r = 0; r < m; ++r) {
+    double* row = prob.costs.row(r).data();
+    if (r < n) {
+      const Vec2 q = robots[r];
+      for (std::size_t k = 0; k < m; ++k) {
+        const double dx = prob.place_positions[k].x - q.x;
+        const double dy = prob.place_positions[k].y - q.y;
+        row[k] = dx * dx + dy * dy;
+      }
+    } else {  // dummy robot: takes one of the last row's left-over places
+      for (std::size_t k = 0; k < m; ++k) row[k] = k >= last_row_start ? 0.0 : kForbidden;
+    }
+  }
+  return prob;
+}
+
+namespace {
+
+// Smallest squared distance t such that a last-row-free configuration exists with every real
+// robot within sqrt(t) of its place. Binary search over the sorted distinct real-robot costs
+// from a lower bound (every robot needs some place, every full-row place some robot); each
+// test is a Hopcroft-Karp perfect matching on {c <= t} plus the dummy pairs, warm-started from
+// the last failed test's matching (its pairs stay allowed at every larger t).
+double bottleneck_threshold(const CostMatrix& costs, std::size_t n) {
+  const std::size_t m = costs.size();
+  std::vector<double> values;
+  values.reserve(n * m);
+  double lower = 0.0;
+  for (std::size_t r = 0; r < n; ++r) {
+    double best = kForbidden;
+    for (std::size_t p = 0; p < m; ++p) {
+      values.push_back(costs(r, p));
+      best = std::min(best, costs(r, p));
+    }
+    lower = std::max(lower, best);
+  }
+  for (std::size_t p = 0; p < m; ++p) {
+    if (costs(m - 1, p) != kForbidden && m > n) continue;  // a dummy may take it
+    double best = kForbidden;
+    for (std::size_t r = 0; r < n; ++r) best = std::min(best, costs(r, p));
+    lower = std::max(lower, best);
+  }
+  std::sort(values.begin(), values.end());
+  values.erase(std::unique(values.begin(), values.end()), values.end());
+
+  const int mi = static_cast<int>(m);
+  std::vector<int> warm_cor(m, -1), warm_roc(m, -1);
+  auto feasible = [&](double t, std::vector<int>& cor, std::vector<int>& roc) {
+    auto neighbours = [&costs, n, mi, t](int r, auto&& visit) {
+      const double* row = costs.row(static_cast<std::size_t>(r)).data();
+      if (static_cast<std::size_t>(r) < n) {
+        for (int p = 0; p < mi; ++p)
+          if (row[p] <= t) visit(p);
+      } else {
+        for (int p = 0; p < mi; ++p)
+          if (row[p] != kForbidden) visit(p);
+      }
+    };
+    return detail::maximum_matching(mi, neighbours, cor, roc) == mi;
+  };
+  std::size_t lo = static_cast<std::size_t>(
+      std::lower_bound(values.begin(), values.end(), lower) - values.begin());
+  std::size_t hi = values.size() - 1;  // every pair allowed: feasible
+  while (lo < hi) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    std::vector<int> cor = warm_cor, roc = warm_roc;
+    if (feasible(values[mid], cor, roc)) {
+      hi = mid;
+    } else {
+      warm_cor.swap(cor);
+      warm_roc.swap(roc);
+      lo = mid + 1;
+    }
+  }
+  return values[lo];
+}
+
+}  // namespace
+
+FormationAssignment assign_formation(std::span<const Vec2> robots, const FormationSpace& space,
+                                     Baseline baseline, Engine engine) {
+  const auto start = std::chrono::steady_clock::now();
+  FormationAssignment out;
+  out.baseline = baseline;
+  out.engine = engine;
+  const std::size_t n = robots.size();
+  if (n == 0) return out;
+  AssignmentProblem prob = build_problem(robots, space, baseline);
+  CostMatrix costs = prob.costs;
+  if (baseline == Baseline::Bottleneck) {
+    const double t = bottleneck_threshold(prob.costs, n);
+    for (std::size_t r = 0; r < n; ++r)
+      for (double& c : costs.row(r))
+        if (c > t) c = kForbidden;
+  }
+  const Assignment a = solve(costs, engine);
+  out.stats = a.stats;
+  out.goals.resize(n);
+  double longest_sq = 0.0;
+  for (std::size_t r = 0; r < n; ++r) {
+    const auto k = static_cast<std::size_t>(a.column_of_row[r]);
+    out.goals[r] = prob.places[k];
+    const double c = prob.costs(r, k);
+    out.cost_m2 += c;
+    longest_sq = std::max(longest_sq, c);
+  }
+  out.longest_m = std::sqrt(longest_sq);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+double sum_of_squares(std::span<const Vec2> robots, std::span<const Place> goals,
+                      const FormationSpace& space) {
+  double sum = 0.0;
+  for (std::size_t r = 0; r < robots.size(); ++r) {
+    const Vec2 g = space.to_world(goals[r]);
+    const double dx = g.x - robots[r].x;
+    const double dy = g.y - robots[r].y;
+    sum += dx * dx + dy * dy;
+  }
+  return sum;
+}
+
+}  // namespace swarmform::assignment
