@@ -1,0 +1,22 @@
+# End-to-end tests of the campaign commands (issue 5): list/show, reproduce --quick, run FILE,
+# sweep, and bad input (non-zero exit status with a message naming file, line and key).
+set(swarmform_campaign_out ${CMAKE_BINARY_DIR}/test-campaign)
+add_test(NAME cli.campaign.list COMMAND swarmform list)
+set_tests_properties(cli.campaign.list PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "level-5.*random-nc4")
+add_test(NAME cli.campaign.show COMMAND swarmform show level-1)
+set_tests_properties(cli.campaign.show PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "name = \"level-1\"")
+add_test(NAME cli.campaign.reproduce_quick
+         COMMAND swarmform reproduce --quick --quiet --overwrite --out ${swarmform_campaign_out}/quick)
+set_tests_properties(cli.campaign.reproduce_quick PROPERTIES LABELS cli
+                     PASS_REGULAR_EXPRESSION "Table 3.1.*level-1.*Table 3.2.*up to 40")
+add_test(NAME cli.campaign.run_builtin
+         COMMAND swarmform run example-explicit --quick --quiet --overwrite --out ${swarmform_campaign_out}/run)
+set_tests_properties(cli.campaign.run_builtin PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "example-explicit")
+add_test(NAME cli.campaign.sweep
+         COMMAND swarmform sweep random-nc4 --set n=4:8:4 --runs 1 --quiet --overwrite --no-figures
+                 --out ${swarmform_campaign_out}/sweep)
+set_tests_properties(cli.campaign.sweep PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "random-nc4-n-8")
+add_test(NAME cli.campaign.bad_file COMMAND swarmform run /nonexistent/scenario.toml)
+set_tests_properties(cli.campaign.bad_file PROPERTIES LABELS cli WILL_FAIL TRUE)
+add_test(NAME cli.campaign.bad_shard COMMAND swarmform reproduce --quick --shard 3/2 --out ${swarmform_campaign_out}/bad)
+set_tests_properties(cli.campaign.bad_shard PROPERTIES LABELS cli WILL_FAIL TRUE)

@@ -1,0 +1,279 @@
+// The batch runner's contract: determinism across --jobs and across shards + merge, resume
+// after a kill (stop hook and truncated files) without losing or duplicating a run, records
+// round-trip exactly, and clear errors for unusable output folders.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "swarmform/experiments/campaign.hpp"
+#include "swarmform/experiments/driver.hpp"
+#include "swarmform/experiments/records_io.hpp"
+#include "swarmform/experiments/scenario.hpp"
+
+using namespace swarmform::experiments;
+namespace reports = swarmform::reports;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kLevel = R"(name = "mini-level"
+description = "12 robots from the sides"
+[formation]
+columns = 4
+[robots]
+generator = "regions"
+layout_seed = 7
+[[robots.region]]
+count = 6
+centre = [-6.0, 1.0]
+size = [3.0, 3.0]
+[[robots.region]]
+count = 6
+centre = [6.0, 1.0]
+size = [3.0, 3.0]
+[policy]
+pairing = "reference"
+[simulation]
+time_limit_s = 120.0
+[runs]
+count = 5
+quick = 2
+[report]
+table = "3.1"
+thesis_optimal_s = 5.0
+)";
+
+const char* kSeries = R"(name = "mini-series"
+description = "4 to 12 robots in a disc"
+[formation]
+columns = 4
+[robots]
+generator = "disc"
+radius_min_m = 3.0
+radius_max_m = 6.0
+[[robots.strata]]
+min = 4
+max = 8
+runs = 5
+[[robots.strata]]
+min = 9
+max = 12
+runs = 3
+[policy]
+pairing = "paired"
+[simulation]
+time_limit_s = 120.0
+[report]
+table = "3.2"
+[[report.bins]]
+label = "up to 8"
+min = 4
+max = 8
+[[report.bins]]
+label = "up to 12"
+min = 4
+max = 12
+)";
+
+std::vector<Scenario> scenarios() { return {parse_scenario(kLevel, "mini-level.toml"), parse_scenario(kSeries, "mini-series.toml")}; }
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("swarmform-campaign-test-" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+CampaignOptions options(const fs::path& out, int jobs) {
+  CampaignOptions o;
+  o.out = out;
+  o.jobs = jobs;
+  o.quiet = true;
+  return o;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+/// runs.jsonl without the wall_time_s field (the one non-deterministic field).
+std::string deterministic_jsonl(const fs::path& dir) {
+  std::string out;
+  for (const auto& r : read_records(dir / "runs.jsonl").records) {
+    auto c = r;
+    c.wall_time_s = 0;
+    out += to_json_line(c) + "\n";
+  }
+  return out;
+}
+
+void expect_same(const std::vector<reports::RunRecord>& a, const std::vector<reports::RunRecord>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k)
+    EXPECT_TRUE(reports::same_result(a[k], b[k])) << to_json_line(a[k]) << "\n" << to_json_line(b[k]);
+}
+
+long line_count(const fs::path& p) {
+  const std::string s = read(p);
+  return static_cast<long>(std::count(s.begin(), s.end(), '\n'));
+}
+
+int drive_into(const fs::path& out, int jobs, const std::string& shard = "") {
+  DriverOptions d;
+  d.campaign = options(out, jobs);
+  d.shard_text = shard;
+  d.figures = false;
+  std::ostringstream sink;
+  return drive(scenarios(), d, sink);
+}
+
+}  // namespace
+
+TEST(Campaign, PlanIsCanonicalAndQuickIsASubset) {
+  const auto sc = scenarios();
+  const auto all = plan_tasks(sc, false), quick = plan_tasks(sc, true);
+  ASSERT_EQ(all.size(), 1u + 5u + 8u);  // reference + 5 level runs + 8 series runs
+  EXPECT_TRUE(all[0].reference);
+  for (std::size_t k = 0; k < all.size(); ++k) EXPECT_EQ(all[k].index, k);
+  EXPECT_EQ(quick.size(), 1u + 2u + 2u);  // quick: 2 level runs, 1 per stratum
+  EXPECT_NE(run_seed(sc[0], 0, 1), run_seed(sc[0], 1, 1));
+  EXPECT_NE(run_seed(sc[0], 0, 1), run_seed(sc[1], 0, 1));
+  EXPECT_NE(run_seed(sc[0], 0, 1), run_seed(sc[0], 0, 2));
+}
+
+TEST(Campaign, RecordsBitIdenticalAcrossJobs) {
+  const fs::path a = fresh_dir("jobs1"), b = fresh_dir("jobs2");
+  ASSERT_EQ(drive_into(a, 1), 0);
+  ASSERT_EQ(drive_into(b, 2), 0);
+  expect_same(read_records(a / "runs.jsonl").records, read_records(b / "runs.jsonl").records);
+  EXPECT_EQ(deterministic_jsonl(a), deterministic_jsonl(b));
+  for (const char* f : {"table-3-1.md", "table-3-1.csv", "table-3-1.tex", "table-3-2.md", "table-3-2.csv",
+                        "table-3-2.tex", "summary.md"})
+    EXPECT_EQ(read(a / f), read(b / f)) << f;
+  EXPECT_EQ(read_records(a / "runs.jsonl").records.size(), 14u);
+}
+
+TEST(Campaign, ShardsPlusMergeEqualOneProcess) {
+  const fs::path single = fresh_dir("single"), merged = fresh_dir("merged");
+  ASSERT_EQ(drive_into(single, 2), 0);
+  std::vector<fs::path> shards;
+  for (int k = 1; k <= 3; ++k) {
+    shards.push_back(fresh_dir("shard" + std::to_string(k)));
+    ASSERT_EQ(drive_into(shards.back(), 1, std::to_string(k) + "/3"), 0);
+  }
+  // Shards are disjoint and cover the campaign.
+  std::size_t total = 0;
+  for (const auto& s : shards) total += read_records(s / "runs.jsonl").records.size();
+  EXPECT_EQ(total, 14u);
+  DriverOptions d;
+  d.campaign = options(merged, 2);
+  d.figures = false;
+  std::ostringstream sink;
+  ASSERT_EQ(merge_shards(shards, scenarios(), d, sink), 0);
+  EXPECT_EQ(deterministic_jsonl(single), deterministic_jsonl(merged));
+  for (const char* f : {"table-3-1.md", "table-3-1.csv", "table-3-1.tex", "table-3-2.md", "table-3-2.csv",
+                        "table-3-2.tex"})
+    EXPECT_EQ(read(single / f), read(merged / f)) << f;
+}
+
+TEST(Campaign, ResumeAfterKillLosesAndDuplicatesNothing) {
+  const fs::path full = fresh_dir("full"), killed = fresh_dir("killed");
+  const auto sc = scenarios();
+  const CampaignResult ref = run_campaign(sc, options(full, 2));
+  ASSERT_EQ(ref.records.size(), 14u);
+
+  CampaignOptions o = options(killed, 2);
+  o.stop_after_records = 4;  // "killed" after 4 records were written
+  const CampaignResult part = run_campaign(sc, o);
+  EXPECT_TRUE(part.stopped);
+  EXPECT_EQ(read_records(killed / "runs.jsonl").records.size(), 4u);
+  EXPECT_EQ(line_count(killed / "runs.csv"), 5);  // header + 4
+
+  o.stop_after_records = -1;
+  EXPECT_THROW(run_campaign(sc, o), std::runtime_error);  // records exist: --resume required
+  o.resume = true;
+  const CampaignResult resumed = run_campaign(sc, o);
+  EXPECT_EQ(resumed.reused, 4);
+  EXPECT_EQ(resumed.computed, 10);
+  expect_same(ref.records, resumed.records);
+  EXPECT_EQ(line_count(killed / "runs.jsonl"), 14);  // no duplicates
+  EXPECT_EQ(line_count(killed / "runs.csv"), 15);
+  EXPECT_EQ(deterministic_jsonl(full), deterministic_jsonl(killed));
+
+  // Resuming a complete campaign computes nothing.
+  const CampaignResult again = run_campaign(sc, o);
+  EXPECT_EQ(again.computed, 0);
+  expect_same(ref.records, again.records);
+}
+
+TEST(Campaign, ResumeToleratesATruncatedLastLine) {
+  const fs::path full = fresh_dir("trunc-full"), cut = fresh_dir("trunc-cut");
+  const auto sc = scenarios();
+  const CampaignResult ref = run_campaign(sc, options(full, 1));
+  fs::create_directories(cut);
+  // A kill in the middle of writing record 7: 6 complete lines and half of the 7th, and a
+  // CSV that got one line further than the JSONL.
+  const std::string jsonl = read(full / "runs.jsonl"), csv = read(full / "runs.csv");
+  std::size_t pos = 0;
+  for (int k = 0; k < 6; ++k) pos = jsonl.find('\n', pos) + 1;
+  const std::size_t next = jsonl.find('\n', pos);
+  std::ofstream(cut / "runs.jsonl", std::ios::binary) << jsonl.substr(0, pos + (next - pos) / 2);
+  std::ofstream(cut / "runs.csv", std::ios::binary) << csv;
+  CampaignOptions o = options(cut, 2);
+  o.resume = true;
+  const CampaignResult resumed = run_campaign(sc, o);
+  EXPECT_EQ(resumed.reused, 6);
+  EXPECT_EQ(resumed.computed, 8);
+  expect_same(ref.records, resumed.records);
+  EXPECT_EQ(line_count(cut / "runs.jsonl"), 14);
+  EXPECT_EQ(line_count(cut / "runs.csv"), 15);
+}
+
+TEST(Campaign, CorruptRecordInTheMiddleIsAnError) {
+  const fs::path d = fresh_dir("corrupt");
+  fs::create_directories(d);
+  std::ofstream(d / "runs.jsonl") << "{\"scenario\": 1}\n{}\n";
+  try {
+    read_records(d / "runs.jsonl");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("runs.jsonl:1: bad record"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Campaign, UnwritableOutputFolder) {
+  const fs::path file = fresh_dir("not-a-dir");
+  std::ofstream(file) << "x";
+  try {
+    run_campaign(scenarios(), options(file / "out", 1));
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot create the output folder"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Records, JsonRoundTripIsExact) {
+  reports::RunRecord r;
+  r.scenario = "a,b\"c";
+  r.run = 3;
+  r.seed = 18446744073709551615ull;
+  r.n = 7;
+  r.columns = 4;
+  r.policy = "local";
+  r.baseline = "row-major";
+  r.converged = false;
+  r.label = "timeout";
+  r.optimal_time_s = 0.1 + 0.2;
+  r.deepest_penetration_m = 1e-300;
+  const reports::RunRecord back = parse_json_line(to_json_line(r));
+  EXPECT_TRUE(reports::same_result(r, back));
+  EXPECT_NE(to_json_line(r).find("\"ratio\":null"), std::string::npos);
+  EXPECT_NE(to_csv_line(r).find("\"a,b\"\"c\""), std::string::npos);
+}

@@ -1,0 +1,146 @@
+// Scenario parsing: every built-in parses; bad input names file, line, key and allowed range.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "swarmform/experiments/builtin.hpp"
+#include "swarmform/experiments/initial_configuration.hpp"
+#include "swarmform/experiments/scenario.hpp"
+
+using namespace swarmform::experiments;
+
+namespace {
+
+const std::string kMinimal = R"(name = "t"
+[robots]
+generator = "disc"
+count = 12
+)";
+
+/// The ScenarioError message of parsing `text`, or "" if it parses.
+std::string error_of(const std::string& text) {
+  try {
+    parse_scenario(text, "bad.toml");
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST(Scenario, BuiltinsParseAndMatchTheirFileNames) {
+  ASSERT_GE(builtin_scenarios().size(), 7u);
+  for (const BuiltinScenario& b : builtin_scenarios()) {
+    const Scenario sc = load_builtin(b.name);
+    EXPECT_EQ(sc.name, b.name);
+    EXPECT_FALSE(sc.description.empty()) << b.name;
+  }
+  EXPECT_THROW(load_builtin("no-such"), ScenarioError);
+}
+
+TEST(Scenario, TestLevelsAndSeriesFollowTheThesis) {
+  const int counts[] = {41, 50, 60, 20, 150};
+  const double optimal[] = {8.08, 5.83, 5.68, 12.92, 15.02};
+  for (int k = 0; k < 5; ++k) {
+    const Scenario sc = load_builtin("level-" + std::to_string(k + 1));
+    EXPECT_EQ(sc.robots.count, counts[k]);
+    EXPECT_EQ(sc.formation.columns, 10);
+    EXPECT_DOUBLE_EQ(sc.formation.spacing_m, 1.4);
+    EXPECT_EQ(sc.runs, 30);
+    EXPECT_EQ(sc.pairing, Pairing::Reference);
+    EXPECT_DOUBLE_EQ(sc.report.thesis_level.optimal_s, optimal[k]);
+    EXPECT_EQ(make_initial_configuration(sc, sc.robots.count, 1).initial.positions.size(),
+              static_cast<std::size_t>(counts[k]));
+  }
+  const Scenario s10 = load_builtin("random-nc10"), s4 = load_builtin("random-nc4");
+  EXPECT_EQ(s10.runs, 304);
+  EXPECT_EQ(s4.runs, 191);
+  EXPECT_EQ(s10.pairing, Pairing::Paired);
+  for (long r = 0; r < s10.runs; ++r) {
+    const int n = s10.robot_count(r, 1000 + r);
+    EXPECT_GE(n, 10);
+    EXPECT_LE(n, 200);
+  }
+  EXPECT_EQ(reproduce_scenarios().size(), 7u);
+}
+
+TEST(Scenario, UnknownKeyNamesFileLineKeyAndAllowedKeys) {
+  const std::string e = error_of(kMinimal + "\n[formation]\nspacing_m = 1.4\nspacng = 2\n");
+  EXPECT_TRUE(contains(e, "bad.toml:8:")) << e;
+  EXPECT_TRUE(contains(e, "formation.spacng")) << e;
+  EXPECT_TRUE(contains(e, "spacing_m")) << e;  // the allowed keys are listed
+  const std::string top = error_of("colour = 1\n" + kMinimal);
+  EXPECT_TRUE(contains(top, "bad.toml:1:")) << top;
+  EXPECT_TRUE(contains(top, "'colour'")) << top;
+}
+
+TEST(Scenario, WrongTypeNamesTheExpectedType) {
+  const std::string e = error_of(kMinimal + "[formation]\ncolumns = \"ten\"\n");
+  EXPECT_TRUE(contains(e, "bad.toml:6:")) << e;
+  EXPECT_TRUE(contains(e, "formation.columns")) << e;
+  EXPECT_TRUE(contains(e, "must be an integer in [1, 1000], got a string")) << e;
+  const std::string f = error_of(kMinimal + "[formation]\ncolumns = 2.5\n");
+  EXPECT_TRUE(contains(f, "got a float")) << f;
+}
+
+TEST(Scenario, OutOfRangeNamesTheAllowedRange) {
+  const std::string e = error_of(kMinimal + "[formation]\nspacing_m = -1.0\n");
+  EXPECT_TRUE(contains(e, "bad.toml:6: key 'formation.spacing_m'")) << e;
+  EXPECT_TRUE(contains(e, "allowed (0, 100]")) << e;
+  const std::string v = error_of(kMinimal + "[local]\nvision_short_d = 1.6\n");
+  EXPECT_TRUE(contains(v, "local.vision_short_d")) << v;
+  EXPECT_TRUE(contains(v, "(1, 1.5)")) << v;
+  const std::string c = error_of(kMinimal + "[policy]\nkind = \"greedy\"\n");
+  EXPECT_TRUE(contains(c, "\"local\", \"optimal\"")) << c;
+}
+
+TEST(Scenario, StructuralErrors) {
+  EXPECT_TRUE(contains(error_of("name = \"t\"\n"), "key 'robots': required key missing"));
+  EXPECT_TRUE(contains(error_of("name = \"t\"\n[robots]\ngenerator = \"disc\"\npositions = [[0, 0]]\n"),
+                       "only allowed with generator = \"explicit\""));
+  EXPECT_TRUE(contains(error_of("name = \"t\"\n[robots]\ngenerator = \"regions\"\ncount = 3\n"
+                                "[[robots.region]]\ncount = 2\ncentre = [0, 0]\n"),
+                       "must equal the sum of the region counts (2)"));
+  const std::string syntax = error_of("name = \"t\"\n[robots\n");
+  EXPECT_TRUE(contains(syntax, "bad.toml:2:")) << syntax;
+  EXPECT_TRUE(contains(syntax, "TOML syntax error")) << syntax;
+}
+
+TEST(Scenario, UnreadableFile) {
+  try {
+    load_scenario_file("/nonexistent/dir/x.toml");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_TRUE(contains(e.what(), "/nonexistent/dir/x.toml: cannot read")) << e.what();
+  }
+}
+
+TEST(Scenario, OverrideForSweeps) {
+  const Scenario base = load_builtin("random-nc10");
+  const Scenario v = parse_scenario(with_override(base.text, "x", "n", 30), "x");
+  EXPECT_EQ(v.name, "random-nc10-n-30");
+  EXPECT_EQ(v.robots.count, 30);
+  EXPECT_TRUE(v.robots.strata.empty());
+  const Scenario w = parse_scenario(with_override(base.text, "x", "simulation.time_limit_s", 60), "x");
+  EXPECT_DOUBLE_EQ(w.simulation.time_limit_s, 60.0);
+  EXPECT_THROW(with_override(base.text, "x", "simulation.no_such_key", 1), ScenarioError);
+}
+
+TEST(InitialConfiguration, DiscIsPureAndSeparated) {
+  const Scenario sc = load_builtin("random-nc10");
+  const auto a = make_initial_configuration(sc, 200, 42), b = make_initial_configuration(sc, 200, 42);
+  ASSERT_EQ(a.initial.positions.size(), 200u);
+  for (std::size_t k = 0; k < 200; ++k) {
+    EXPECT_EQ(a.initial.positions[k], b.initial.positions[k]);
+    EXPECT_EQ(a.initial.headings[k], b.initial.headings[k]);
+  }
+  for (std::size_t i = 0; i < 200; ++i)
+    for (std::size_t j = i + 1; j < 200; ++j)
+      ASSERT_GE(swarmform::abs(a.initial.positions[i] - a.initial.positions[j]), sc.robots.min_separation_m);
+  EXPECT_GE(a.disc_radius_m, 5.0);
+}
