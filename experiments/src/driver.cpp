@@ -6,7 +6,6 @@
 #include <ostream>
 #include <set>
 
-#include "swarmform/experiments/policies.hpp"
 #include "swarmform/experiments/records_io.hpp"
 
 namespace swarmform::experiments {
@@ -19,21 +18,11 @@ void print_reports(const ReportOutputs& rep, std::ostream& out) {
   if (rep.table31_markdown.empty() && rep.table32_markdown.empty()) out << rep.summary_markdown << '\n';
 }
 
-void warn_stand_ins(bool quiet) {
-  if (quiet) return;
-  for (PolicyKind k : {PolicyKind::Local, PolicyKind::Optimal}) {
-    const std::string b = policy_backend(k);
-    if (b.rfind("stand-in", 0) == 0)
-      std::fprintf(stderr, "swarmform: warning: %s policy is a %s\n", to_string(k), b.c_str());
-  }
-}
-
 }  // namespace
 
 int drive(std::span<const Scenario> scenarios, DriverOptions o, std::ostream& out) {
   if (!o.shard_text.empty()) o.campaign.shard = parse_shard(o.shard_text);
   if (o.campaign.resume && o.campaign.overwrite) throw std::invalid_argument("--resume and --overwrite exclude each other");
-  warn_stand_ins(o.campaign.quiet);
   const CampaignResult res = run_campaign(scenarios, o.campaign);
   if (res.stopped) return 3;
   if (!o.campaign.quiet)

@@ -422,10 +422,11 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
                       "region", "radius_min_m", "radius_max_m", "centre", "strata"}),
               sc);
   if (const toml::table* t = top.table("policy")) {
-    Reader r(*t, "policy", source, {"kind", "baseline", "pairing"});
+    Reader r(*t, "policy", source, {"kind", "baseline", "pairing", "engine"});
     sc.policy = r.string("kind", {"local", "optimal"}).value_or("local") == "local" ? PolicyKind::Local
                                                                                      : PolicyKind::Optimal;
     sc.baseline = r.string("baseline", {"row-major", "last-row-free", "bottleneck"}).value_or("row-major");
+    sc.engine = r.string("engine", {"exact", "glpk"}).value_or("exact");
     const std::string p = r.string("pairing", {"none", "reference", "paired"}).value_or("paired");
     sc.pairing = p == "none" ? Pairing::None : p == "reference" ? Pairing::Reference : Pairing::Paired;
     if (sc.policy == PolicyKind::Optimal && sc.pairing != Pairing::None && r.has("pairing"))

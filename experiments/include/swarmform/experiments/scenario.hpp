@@ -108,7 +108,8 @@ struct Scenario {
   SimulationParams simulation;      ///< movement / robot / schedule parameters (Table 2.1)
   local::LocalParams local;         ///< parameters of the local method (Table 2.1)
   PolicyKind policy = PolicyKind::Local;    ///< the measured policy
-  std::string baseline = "row-major";       ///< variant of the optimal baseline
+  std::string baseline = "row-major";       ///< variant of the optimal baseline (assignment/baseline.hpp)
+  std::string engine = "exact";             ///< assignment engine: "exact" (JV) or "glpk" (the thesis's LP)
   Pairing pairing = Pairing::Paired;        ///< how the baseline is run
   int runs = 1;                     ///< number of runs (sum of strata runs for stratified Disc)
   int quick_runs = 1;               ///< runs executed by --quick (first ones / per stratum)
