@@ -8,6 +8,7 @@
 // and answer one radius query (3.3 m: ORCA distance + skin) per robot.
 #include <benchmark/benchmark.h>
 
+#include <ctime>
 #include <string>
 
 #include "swarmform/core/movement_scenarios.hpp"
@@ -17,6 +18,13 @@ using namespace swarmform;
 
 namespace {
 
+// Thread CPU time [s] (the reference protocol measures CPU time of the loop).
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 void movement_step(benchmark::State& state, const std::string& scenario, int robots,
                    int max_neighbours) {
   const MovementScenario sc = movement_scenario(scenario, robots, 1);
@@ -25,20 +33,23 @@ void movement_step(benchmark::State& state, const std::string& scenario, int rob
   p.orca_max_neighbours = max_neighbours;
   p.time_limit_s = 1e6;
   long robot_steps = 0;
+  double loop_cpu_s = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
     WorldGoalPolicy policy(sc.goals);
     auto sim = std::make_unique<Simulation>(fs, p, sc.initial, policy, 1);
     state.ResumeTiming();
+    const double t0 = thread_cpu_s();
     for (long s = 0; s < sc.steps; ++s) sim->step();
+    loop_cpu_s += thread_cpu_s() - t0;
     benchmark::DoNotOptimize(sim->state().x.data());
     state.PauseTiming();
     sim.reset();
     state.ResumeTiming();
     robot_steps += sc.steps * robots;
   }
-  state.counters["ns_per_robot_step"] = benchmark::Counter(
-      static_cast<double>(robot_steps) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  // Plain number in ns (not a rate), so the JSON and console values read the same.
+  state.counters["ns_per_robot_step"] = loop_cpu_s * 1e9 / static_cast<double>(robot_steps);
   state.counters["steps"] = static_cast<double>(sc.steps);
 }
 
@@ -51,17 +62,19 @@ void neighbour_build_query(benchmark::State& state, NeighbourBackend backend,
   std::vector<int> out;
   out.reserve(256);
   long found = 0;
+  double cpu_s = 0.0;
   for (auto _ : state) {
+    const double t0 = thread_cpu_s();
     index->build(xs, ys, 3.3);
     for (int r = 0; r < robots; ++r) {
       index->query_radius({xs[r], ys[r]}, 3.3, out);
       found += static_cast<long>(out.size());
     }
+    cpu_s += thread_cpu_s() - t0;
   }
   benchmark::DoNotOptimize(found);
-  state.counters["ns_per_robot"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * robots * 1e-9,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_robot"] =
+      cpu_s * 1e9 / (static_cast<double>(state.iterations()) * robots);
 }
 
 const int kSizes[] = {50, 200, 1000, 5000, 10000};
