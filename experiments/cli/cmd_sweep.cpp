@@ -67,6 +67,7 @@ const swarmform::cli::CommandRegistration registration{"sweep", [](CLI::App& app
         sc.name = sc.name.substr(0, sc.name.rfind("-count-"));
       }
       sc.in_reproduce = false;
+      sc.report = ReportSpec{};  // variants are compared in summary.md, not in the thesis tables
       variants.push_back(std::move(sc));
     }
     const int status = drive(variants, *opts, std::cout);
