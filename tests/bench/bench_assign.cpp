@@ -1,0 +1,73 @@
+// BM_Assign/<glpk|exact>/<n>: one optimal assignment (thesis Eq. 2.2-2.3) as the optimal policy
+// makes it at t = 0 (assign_formation: squared-distance matrix + engine, row-major baseline) on
+// the random-series geometry of issue 3 (random_series_instance: robots uniform in a disc of
+// radius 5-20 m around the middle of row 1, >= 0.6 m apart; 10 columns, d = 1.4 m).
+// BM_AssignDenseLP/<n>: the same with GLPK on all n^2 LP columns, for the comparison table.
+// Counters: engine_ms = the engine alone (without the cost matrix), and the engine's work
+// (pricing rounds and simplex iterations of GLPK, bids and augmenting paths of the exact one).
+// Times in ms; the slow cases run few iterations.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "swarmform/assignment/baseline.hpp"
+#include "swarmform/assignment/random_series.hpp"
+
+namespace {
+
+using namespace swarmform;
+using namespace swarmform::assignment;
+
+void run(benchmark::State& bench, Engine engine, int n) {
+  const RandomSeriesInstance inst = random_series_instance(n, 1);
+  const FormationSpace space(inst.formation);
+  double engine_s = 0.0;
+  FormationAssignment a;
+  for (auto _ : bench) {
+    a = assign_formation(inst.robots, space, Baseline::RowMajor, engine);
+    engine_s += a.stats.seconds;
+    // Through a const reference: benchmark 1.7's non-const DoNotOptimize ("+r,m") can write
+    // garbage back into a double kept in a general register.
+    const double& cost = a.cost_m2;
+    benchmark::DoNotOptimize(cost);
+  }
+  const auto iters = static_cast<double>(bench.iterations());
+  bench.counters["engine_ms"] = 1e3 * engine_s / iters;
+  bench.counters["cost_m2"] = a.cost_m2;
+  if (engine == Engine::Exact) {
+    bench.counters["bids"] = static_cast<double>(a.stats.auction_bids);
+    bench.counters["paths"] = static_cast<double>(a.stats.augmentations);
+  } else {
+    bench.counters["rounds"] = static_cast<double>(a.stats.pricing_rounds);
+    bench.counters["simplex_it"] = static_cast<double>(a.stats.simplex_iterations);
+    bench.counters["lp_cols"] = static_cast<double>(a.stats.lp_columns);
+  }
+}
+
+// Iterations for the slow cases (the rest let the library decide).
+int fixed_iterations(Engine engine, int n) {
+  if (engine == Engine::GlpkDense) return n >= 500 ? 1 : (n >= 200 ? 2 : 0);
+  if (engine == Engine::Glpk) return n >= 2000 ? 2 : (n >= 1000 ? 3 : 0);
+  return n >= 2000 ? 5 : 0;
+}
+
+const bool registered = [] {
+  for (const Engine engine : {Engine::Glpk, Engine::Exact})
+    for (const int n : {10, 50, 200, 500, 1000, 2000}) {
+      const std::string name = "BM_Assign/" + std::string(to_string(engine)) + "/" + std::to_string(n);
+      auto* b = benchmark::RegisterBenchmark(
+          name.c_str(), [engine, n](benchmark::State& s) { run(s, engine, n); });
+      b->Unit(benchmark::kMillisecond);
+      if (const int it = fixed_iterations(engine, n)) b->Iterations(it);
+    }
+  for (const int n : {10, 50, 200, 500}) {
+    auto* b = benchmark::RegisterBenchmark(
+        ("BM_AssignDenseLP/" + std::to_string(n)).c_str(),
+        [n](benchmark::State& s) { run(s, Engine::GlpkDense, n); });
+    b->Unit(benchmark::kMillisecond);
+    if (const int it = fixed_iterations(Engine::GlpkDense, n)) b->Iterations(it);
+  }
+  return true;
+}();
+
+}  // namespace

@@ -1,0 +1,86 @@
+// Integration tests of the optimal baseline in the full simulation (thesis section 2.2): one
+// assignment at t = 0, then the core's movement until the shared detector reports convergence.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "swarmform/assignment/optimal_policy.hpp"
+#include "swarmform/assignment/random_series.hpp"
+#include "swarmform/core/convergence.hpp"
+#include "swarmform/core/simulation.hpp"
+
+namespace {
+
+using namespace swarmform;
+using namespace swarmform::assignment;
+
+struct OptimalRun {
+  SimulationResult result;
+  std::vector<Vec2> final_positions;
+  std::vector<Place> final_goals;
+  FormationAssignment assignment;
+};
+
+OptimalRun run_optimal(int n, std::uint64_t seed, Baseline baseline, Engine engine) {
+  const RandomSeriesInstance inst = random_series_instance(n, seed);
+  const FormationSpace space(inst.formation);
+  SimulationParams params;  // Table 2.1 defaults
+  InitialConfiguration initial;
+  initial.positions = inst.robots;
+  OptimalPolicy policy(baseline, engine);
+  Simulation sim(space, params, initial, policy, seed);
+  OptimalRun out;
+  out.result = sim.run();
+  for (std::size_t r = 0; r < sim.state().size(); ++r) {
+    out.final_positions.push_back(sim.state().position(r));
+    out.final_goals.push_back(sim.state().goal(r));
+  }
+  out.assignment = policy.assignment();
+  EXPECT_EQ(policy.assignment_cost_m2(), out.assignment.cost_m2);
+  EXPECT_GE(policy.solve_time_s(), 0.0);
+  // The goals in the state are the assignment's, and nothing changed them after t = 0.
+  EXPECT_EQ(out.final_goals.size(), out.assignment.goals.size());
+  for (std::size_t r = 0; r < out.final_goals.size(); ++r)
+    EXPECT_EQ(out.final_goals[r], out.assignment.goals[r]) << "robot " << r;
+  EXPECT_EQ(out.result.goal_changes, 0);
+  // Every robot within epsilon of its place at the end.
+  for (std::size_t r = 0; r < out.final_positions.size(); ++r)
+    EXPECT_LE(abs(out.final_positions[r] - space.to_world(out.final_goals[r])),
+              params.convergence.epsilon_m)
+        << "robot " << r;
+  return out;
+}
+
+TEST(OptimalPolicy, FortyOneRobotsConvergeWithoutPenetration) {
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    const OptimalRun run = run_optimal(41, seed, Baseline::RowMajor, Engine::Glpk);
+    EXPECT_TRUE(run.result.outcome.converged())
+        << to_string(run.result.outcome.label) << " seed " << seed;
+    EXPECT_GT(run.result.outcome.convergence_time_s, 0.0);
+    EXPECT_LE(run.result.deepest_penetration_m, 0.002) << "seed " << seed;
+    EXPECT_LE(run.result.residual_penetration_m, 0.002) << "seed " << seed;
+    EXPECT_GT(run.result.longest_path_m, 0.0);
+    std::vector<int> gi, gj;
+    for (const Place p : run.final_goals) {
+      gi.push_back(p.i);
+      gj.push_back(p.j);
+    }
+    EXPECT_TRUE(is_valid_end_configuration(gi, gj, 10));
+  }
+}
+
+TEST(OptimalPolicy, EnginesGiveTheSameRunAndBaselinesConverge) {
+  // Both engines are exact; on a generic instance the optimum is unique, so the runs coincide.
+  const OptimalRun glpk = run_optimal(41, 7, Baseline::RowMajor, Engine::Glpk);
+  const OptimalRun exact = run_optimal(41, 7, Baseline::RowMajor, Engine::Exact);
+  EXPECT_EQ(glpk.final_goals, exact.final_goals);
+  EXPECT_EQ(glpk.result.outcome.convergence_time_s, exact.result.outcome.convergence_time_s);
+  for (const Baseline b : {Baseline::LastRowFree, Baseline::Bottleneck}) {
+    const OptimalRun run = run_optimal(41, 7, b, Engine::Exact);
+    EXPECT_TRUE(run.result.outcome.converged()) << to_string(b);
+    EXPECT_LE(run.result.deepest_penetration_m, 0.002) << to_string(b);
+  }
+}
+
+}  // namespace
