@@ -5,15 +5,22 @@
 // bound only saves GLPK the bound flips). Forbidden pairs never become columns.
 //
 // Column generation (the default): the dense LP has n^2 columns but an optimal assignment
-// sends a robot to one of its nearer places, so we start from
-//   - the k = initial_neighbours nearest places of every robot and nearest robots of every
-//     place (the second set covers deep rows that no robot has among its own nearest), and
-//   - a seed perfect matching (greedy on those pairs by cost, completed by Hopcroft-Karp over
-//     all allowed pairs), which makes the restricted LP feasible.
+// uses few of them, so the restricted LP starts from
+//   - a seed perfect matching, which makes the restricted LP feasible, and
+//   - for every robot its k = initial_neighbours best places and for every place its k best
+//     robots (the second set covers deep rows that no robot ranks among its own best).
+// "Best" is by reduced cost c - v_p - u_r at some prices v. With LpStart::Auction (default)
+// v and the seed come from a coarse epsilon-scaling auction (auction.hpp, epsilon down to
+// auction_last_epsilon of the largest cost): the restricted LP then nearly always contains the
+// optimum and one pricing round certifies it. With LpStart::Nearest, v = 0 (each robot's
+// nearest places, each place's nearest robots) and the seed is greedy by cost, completed by
+// Hopcroft-Karp; on the formation geometry that start needs ~20 n simplex iterations and ~15
+// pricing rounds at n = 200 (175 ms) instead of ~2 n and 1 (10 ms).
 // The first basis is built by hand from the seed matching: its n columns plus the slacks of
 // the n place rows. The basis matrix is then a permutation on the robot rows, so it is
 // non-singular and primal feasible (x = 1 on the seed, slacks at their fixed value), and the
-// primal simplex needs no phase 1. After each solve every omitted pair is priced with the
+// primal simplex needs no phase 1 (with LpMethod::Dual the all-slack basis is used instead:
+// costs >= 0 make it dual feasible). After each solve every omitted pair is priced with the
 // row duals u (robots), v (places): d = c - u_r - v_p. Up to columns_per_robot most negative
 // pairs per robot are added as non-basic columns (the basis stays primal feasible) and the
 // primal simplex continues warm. When no pair is violated, (u, v) is dual feasible for the

@@ -3,8 +3,9 @@
 /// The LP engine: thesis Eq. 2.3 (the assignment LP) solved with GLPK's simplex
 /// (glp_simplex; A. Makhorin, GNU Linear Programming Kit 5.0) and the optimal basis read back
 /// as an assignment. Two formulations:
-///  - ColumnGeneration (default, engine "glpk"): a restricted LP over each robot's nearest
-///    places and each place's nearest robots plus a feasible seed matching; the omitted pairs
+///  - ColumnGeneration (default, engine "glpk"): a restricted LP over each robot's best places
+///    and each place's best robots (by reduced cost at the prices of a coarse auction, or
+///    nearest first with LpStart::Nearest) plus a feasible seed matching; the omitted pairs
 ///    are priced with the LP duals (reduced cost c - u_r - v_p), the violated ones are added
 ///    and the LP is re-solved warm with the primal simplex, until no pair has a negative reduced
 ///    cost, so the duals certify optimality over the full n x n LP (Dantzig-Wolfe / delayed

@@ -12,7 +12,7 @@ namespace swarmform::assignment {
 
 /// How the shortest-augmenting-path phase is started (the result is optimal either way).
 enum class ExactStart {
-  Auction,         ///< epsilon-scaling auction prices (default; 10-30x faster at n >= 500 here)
+  Auction,         ///< epsilon-scaling auction prices (default; 5-15x faster at n >= 500 here)
   JonkerVolgenant, ///< the paper's column reduction, reduction transfer, augmenting row reduction
 };
 
@@ -28,8 +28,8 @@ struct ExactOptions {
 
 /// Minimum-cost perfect matching of `costs` (forbidden entries never used).
 /// Throws std::invalid_argument when the costs or options are invalid or no perfect matching of
-/// allowed pairs exists. Cost O(n^3) worst case; on the formation geometry about 0.2 ms at
-/// n = 200 and 0.1-0.2 s at n = 2000 (solvers/README.md); memory O(n) beyond the matrix.
+/// allowed pairs exists. Cost O(n^3) worst case; on the formation geometry about 1.5 ms at
+/// n = 200 and 0.25 s at n = 2000 (solvers/README.md); memory O(n) beyond the matrix.
 /// stats.lower_bound is the dual bound of the final column duals (equal to the cost up to
 /// rounding). Deterministic: ties are broken by the lowest index.
 Assignment solve_jonker_volgenant(const CostMatrix& costs, const ExactOptions& options = {});
