@@ -54,6 +54,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -63,6 +64,7 @@ namespace {
 
 /// |det| of two unit directions below which they are treated as parallel (sine of the angle).
 constexpr double kParallelSine = 1e-5;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Signed distance by which `v` lies on the forbidden (right) side of `line`; <= 0 is allowed.
 constexpr double violation(const OrcaLine& line, Vec2 v) {
@@ -72,57 +74,63 @@ constexpr double violation(const OrcaLine& line, Vec2 v) {
 /// `a` rotated counter-clockwise by the angle whose cosine and sine are c and s.
 constexpr Vec2 rotate(Vec2 a, double c, double s) { return {a.x * c - a.y * s, a.x * s + a.y * c}; }
 
-/// Outward normal `unit` of a disc boundary and the correction `u` that moves relative
-/// velocity `w_from_centre` (measured from the disc centre) onto a circle of `radius`.
+/// A boundary line through the relative-velocity plane and the correction onto it.
 struct Projection {
   Vec2 direction;  // boundary direction (allowed side to the left), unit
   Vec2 u;          // smallest change of the relative velocity onto the boundary [m/s]
 };
 
-/// Projection of a relative velocity at `w` from a disc centre onto that disc's circle of
-/// `radius`: the boundary runs clockwise of the outward normal w/|w|, so the allowed side
-/// (outside the disc) is on its left. |w| = 0 has no nearest boundary point; we then push
-/// along `fallback_normal` (unit) rather than produce NaN.
-inline Projection onto_circle(Vec2 w, double radius, Vec2 fallback_normal) {
-  const double w_len = abs(w);
-  const Vec2 normal = w_len > 0.0 ? w / w_len : fallback_normal;
+/// Projection onto the circle of `radius` of a relative velocity at `w` from the circle's
+/// centre, w != 0. The outward normal is w/|w|; the boundary runs clockwise of it, so the
+/// outside of the disc (the allowed side) is on its left.
+inline Projection onto_circle(Vec2 w, double w_len, double radius) {
+  const double inv_len = 1.0 / w_len;
+  const Vec2 normal{w.x * inv_len, w.y * inv_len};
   return {{normal.y, -normal.x}, (radius - w_len) * normal};
 }
 
 /// ORCA half-plane of agent A against one neighbour ([vdB] Sec. 4; design note items 1-2).
 /// p = p_B - p_A, v = v_A - v_B, R = r_A + r_B; `own_velocity` is v_A.
 inline OrcaLine half_plane(Vec2 p, Vec2 v, double R, Vec2 own_velocity, double inv_tau,
-                           double inv_dt) {
+                           double time_step) {
   const double dist_sq = abs_sq(p);
   const double R_sq = R * R;
   Projection pr;
-  if (dist_sq > R_sq) {
+  if (dist_sq > R_sq) [[likely]] {
     const Vec2 w = v - inv_tau * p;  // from the cut-off centre p/tau to v
     const double w_sq = abs_sq(w);
     const double w_dot_p = dot(w, p);
     if (w_dot_p < 0.0 && w_dot_p * w_dot_p > R_sq * w_sq) {
-      // Nearest boundary point is on the cut-off arc (w != 0 is implied by the test).
-      pr = onto_circle(w, R * inv_tau, Vec2{});
+      // Nearest boundary point is on the cut-off arc (the test implies w != 0).
+      pr = onto_circle(w, std::sqrt(w_sq), R * inv_tau);
     } else {
       // Nearest boundary point is on a leg. The legs are p rotated by +-beta, where
       // sin(beta) = R/|p| and cos(beta) = leg/|p|; dividing by |p|^2 makes them unit.
       const double leg = std::sqrt(dist_sq - R_sq);
+      const double inv_dist_sq = 1.0 / dist_sq;
       Vec2 dir;
       if (det(p, w) > 0.0) {
-        dir = rotate(p, leg, R) / dist_sq;  // left leg, pointing away from the apex
+        dir = inv_dist_sq * rotate(p, leg, R);  // left leg, pointing away from the apex
       } else {
-        dir = -(rotate(p, leg, -R) / dist_sq);  // right leg, reversed so "outside" is left
+        dir = -inv_dist_sq * rotate(p, leg, -R);  // right leg, reversed: "outside" is left
       }
       // The leg passes through the origin (the cone apex): project v onto it.
       pr = {dir, dot(v, dir) * dir - v};
     }
   } else {
-    // Already overlapping: leave D(p/dt, R/dt) within one step. If v sits exactly at the
-    // centre, separate straight away from the neighbour (or along -x if they coincide).
+    // Already overlapping: leave D(p/dt, R/dt) within one step. Degenerate inputs get a
+    // finite answer instead of NaN: if v sits exactly at the disc centre, push straight away
+    // from the neighbour, or along -x if the two centres coincide.
+    const double inv_dt = 1.0 / time_step;
     const Vec2 w = v - inv_dt * p;
-    const double p_len = std::sqrt(dist_sq);
-    const Vec2 away = p_len > 0.0 ? -(p / p_len) : Vec2{-1.0, 0.0};
-    pr = onto_circle(w, R * inv_dt, away);
+    const double w_len = abs(w);
+    if (w_len > 0.0) {
+      pr = onto_circle(w, w_len, R * inv_dt);
+    } else {
+      const double p_len = std::sqrt(dist_sq);
+      const Vec2 away = p_len > 0.0 ? -(p / p_len) : Vec2{-1.0, 0.0};
+      pr = {{away.y, -away.x}, R * inv_dt * away};
+    }
   }
   return {own_velocity + 0.5 * pr.u, pr.direction};
 }
@@ -149,12 +157,12 @@ inline bool solve_on_line(const OrcaLine* lines, std::size_t k, double radius, V
       if (num < 0.0) return false;  // parallel and entirely on j's forbidden side
       continue;
     }
+    // Written as selects, not an if/else: which side bounds is a coin flip per line, and a
+    // mispredicted branch here costs more than the two min/max.
     const double t = num / den;
-    if (den >= 0.0) {
-      t_hi = std::min(t_hi, t);
-    } else {
-      t_lo = std::max(t_lo, t);
-    }
+    const bool bounds_above = den >= 0.0;
+    t_hi = std::min(t_hi, bounds_above ? t : kInf);
+    t_lo = std::max(t_lo, bounds_above ? -kInf : t);
     if (t_lo > t_hi) return false;
   }
 
@@ -249,13 +257,12 @@ Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred
                    std::span<const OrcaNeighbour> neighbours, const OrcaParams& params,
                    OrcaScratch& scratch) {
   const double inv_tau = 1.0 / params.time_horizon_s;
-  const double inv_dt = 1.0 / params.time_step_s;
   const double v_max = params.max_speed_mps;
 
   scratch.lines.clear();
   for (const OrcaNeighbour& nb : neighbours) {
     scratch.lines.push_back(half_plane(nb.position - position, velocity - nb.velocity,
-                                       radius_m + nb.radius_m, velocity, inv_tau, inv_dt));
+                                       radius_m + nb.radius_m, velocity, inv_tau, params.time_step_s));
   }
 
   const OrcaLine* lines = scratch.lines.data();

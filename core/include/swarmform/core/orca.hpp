@@ -46,7 +46,11 @@ struct OrcaScratch {
 
 /// The new velocity of an agent at `position` with `velocity`, `radius_m` and preferred velocity
 /// `preferred` [m/s], given its neighbours. Cost O(k) expected for k neighbours (O(k^2) in the
-/// fallback). Allocates nothing when `scratch` has room for all neighbours.
+/// fallback); about 0.1 us for k = 10 (tests/bench/bench_orca.cpp). Allocates nothing when
+/// `scratch` has room for all neighbours. Expects params.validate() to have passed and finite
+/// inputs (not re-checked: hot path, no exceptions); `neighbours` must not contain the agent
+/// itself. The result lies in the disc |v| <= max_speed_mps (up to rounding); after the call
+/// scratch.lines holds the agent's half-planes, in neighbour order.
 Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred,
                    std::span<const OrcaNeighbour> neighbours, const OrcaParams& params,
                    OrcaScratch& scratch);

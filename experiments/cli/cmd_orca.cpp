@@ -1,0 +1,117 @@
+/// \file cmd_orca.cpp
+/// `swarmform orca --input FILE`: one ORCA step (core/orca.hpp) for every agent of a table in
+/// the oracle format (tests/data/oracles/README.md), printed as `scene,agent,new_vx,new_vy`.
+///
+/// Semantics are exactly those of the oracle test (tests/core/test_orca.cpp): rows with the
+/// same `scene` cell form one scene; each agent sees every other agent of its scene as a
+/// neighbour, in input order; radius, max speed, time horizon and time step are read per
+/// row (the agent's own row sets its parameters, a neighbour's row its radius). Output rows
+/// follow input order and use `%.17g`, so doubles round-trip exactly.
+///
+/// Input columns (by name, any order, extra columns such as new_vx/new_vy ignored):
+///   scene, agent (text ids), px, py [m], vx, vy, pref_vx, pref_vy [m/s], radius [m] (>= 0),
+///   max_speed [m/s], time_horizon [s], time_step [s] (each finite and > 0).
+/// Any error (missing file or column, malformed number, bad range) is reported with the
+/// file, line and column before anything is printed; exit status 2.
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "command.hpp"
+#include "swarmform/core/orca.hpp"
+#include "swarmform/experiments/csv.hpp"
+
+namespace swarmform::cli {
+namespace {
+
+using experiments::CsvTable;
+
+/// One input row, parsed and range-checked.
+struct AgentRow {
+  OrcaNeighbour self;  // position, velocity, radius
+  Vec2 preferred;      // [m/s]
+  OrcaParams params;   // from this row
+};
+
+/// Reads the cell as a number and requires value > 0 (or >= 0 when `allow_zero`).
+double positive(const CsvTable& t, std::size_t row, std::size_t col, bool allow_zero = false) {
+  const double x = t.number(row, col);
+  if (allow_zero ? x >= 0.0 : x > 0.0) return x;
+  throw UsageError(t.cell_error(row, col, std::string("must be ") + (allow_zero ? ">= 0" : "> 0") +
+                                              ", got " + std::string(t.cell(row, col))));
+}
+
+void run_orca(const std::string& input) {
+  const CsvTable t = experiments::read_csv(input);
+  // Look every column up first, so a missing one is reported before any cell error.
+  const std::size_t c_scene = t.column("scene"), c_agent = t.column("agent"),
+                    c_px = t.column("px"), c_py = t.column("py"), c_vx = t.column("vx"),
+                    c_vy = t.column("vy"), c_pvx = t.column("pref_vx"),
+                    c_pvy = t.column("pref_vy"), c_radius = t.column("radius"),
+                    c_vmax = t.column("max_speed"), c_tau = t.column("time_horizon"),
+                    c_dt = t.column("time_step");
+
+  std::vector<AgentRow> rows(t.rows());
+  std::map<std::string_view, std::vector<std::size_t>> scenes;  // scene id -> rows, input order
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    AgentRow& a = rows[r];
+    a.self.position = {t.number(r, c_px), t.number(r, c_py)};
+    a.self.velocity = {t.number(r, c_vx), t.number(r, c_vy)};
+    a.self.radius_m = positive(t, r, c_radius, true);
+    a.preferred = {t.number(r, c_pvx), t.number(r, c_pvy)};
+    a.params.max_speed_mps = positive(t, r, c_vmax);
+    a.params.time_horizon_s = positive(t, r, c_tau);
+    a.params.time_step_s = positive(t, r, c_dt);
+    a.params.validate();  // cannot fail after the checks above; kept as the single source of truth
+    scenes[t.cell(r, c_scene)].push_back(r);
+  }
+
+  std::vector<Vec2> result(t.rows());
+  OrcaScratch scratch;
+  std::vector<OrcaNeighbour> neighbours;
+  for (const auto& [scene, members] : scenes) {
+    scratch.reserve(members.size());
+    neighbours.reserve(members.size());
+    for (const std::size_t r : members) {
+      neighbours.clear();
+      for (const std::size_t k : members) {
+        if (k != r) neighbours.push_back(rows[k].self);
+      }
+      const AgentRow& a = rows[r];
+      result[r] = orca_velocity(a.self.position, a.self.velocity, a.self.radius_m, a.preferred,
+                                neighbours, a.params, scratch);
+    }
+  }
+
+  std::string out = "scene,agent,new_vx,new_vy\n";
+  char buf[64];
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    out += t.cell(r, c_scene);
+    out += ',';
+    out += t.cell(r, c_agent);
+    std::snprintf(buf, sizeof buf, ",%.17g,%.17g\n", result[r].x, result[r].y);
+    out += buf;
+  }
+  if (std::fwrite(out.data(), 1, out.size(), stdout) != out.size() || std::fflush(stdout) != 0) {
+    throw std::runtime_error("cannot write the output");
+  }
+}
+
+const CommandRegistration reg{"orca", [](CLI::App& app) {
+  auto* sub = app.add_subcommand(
+      "orca", "One ORCA step for every agent of a scene table (oracle CSV format); prints "
+              "scene,agent,new_vx,new_vy");
+  auto input = std::make_shared<std::string>();
+  sub->add_option("--input", *input,
+                  "CSV with columns scene,agent,px,py,vx,vy,pref_vx,pref_vy,radius,max_speed,"
+                  "time_horizon,time_step (others ignored)")
+      ->required()
+      ->type_name("FILE");
+  sub->callback([input] { run_orca(*input); });
+}};
+
+}  // namespace
+}  // namespace swarmform::cli

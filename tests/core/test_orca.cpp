@@ -1,0 +1,348 @@
+/// \file test_orca.cpp
+/// ORCA (core/src/orca.cpp) against the RVO2 reference outputs (tests/data/oracles/README.md)
+/// plus closed-form cases and the parameter validator.
+///
+/// The oracle test recomputes every one of the 1338 recorded rows: each agent sees all other
+/// agents of its scene, and each velocity component must agree within 2e-5 m/s (the README's
+/// tolerance: float reference vs double implementation). The worst row is reported by name.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "swarmform/core/orca.hpp"
+
+namespace swarmform {
+namespace {
+
+constexpr double kOracleTol = 2e-5;  // [m/s] per component, oracles/README.md
+
+/// One row of orca_rvo2_vectors.csv.
+struct OracleRow {
+  int scene = 0;
+  int agent = 0;
+  Vec2 p, v, pref;
+  double radius = 0, max_speed = 0, time_horizon = 0, time_step = 0;
+  Vec2 expected;
+  int line = 0;  // 1-based line in the file
+};
+
+std::vector<std::string_view> split(std::string_view s) {
+  std::vector<std::string_view> out;
+  while (true) {
+    const auto comma = s.find(',');
+    out.push_back(s.substr(0, comma));
+    if (comma == std::string_view::npos) return out;
+    s.remove_prefix(comma + 1);
+  }
+}
+
+double parse(std::string_view cell, int line) {
+  double x = 0;
+  const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), x);
+  if (ec != std::errc{} || end != cell.data() + cell.size() || !std::isfinite(x)) {
+    throw std::runtime_error("oracle line " + std::to_string(line) + ": bad number '" +
+                             std::string(cell) + "'");
+  }
+  return x;
+}
+
+/// Reads the oracle by header name (column order is not assumed).
+std::vector<OracleRow> load_oracle() {
+  const std::string path = SWARMFORM_TEST_DATA_DIR "/oracles/orca_rvo2_vectors.csv";
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  std::string text;
+  std::getline(in, text);
+  const auto header = split(text);
+  std::map<std::string, std::size_t, std::less<>> col;
+  for (std::size_t i = 0; i < header.size(); ++i) col[std::string(header[i])] = i;
+  const auto at = [&](std::string_view name) {
+    const auto it = col.find(name);
+    if (it == col.end()) throw std::runtime_error("oracle lacks column " + std::string(name));
+    return it->second;
+  };
+  const std::size_t c_scene = at("scene"), c_agent = at("agent"), c_px = at("px"),
+                    c_py = at("py"), c_vx = at("vx"), c_vy = at("vy"), c_pvx = at("pref_vx"),
+                    c_pvy = at("pref_vy"), c_r = at("radius"), c_vmax = at("max_speed"),
+                    c_tau = at("time_horizon"), c_dt = at("time_step"), c_nvx = at("new_vx"),
+                    c_nvy = at("new_vy");
+  std::vector<OracleRow> rows;
+  int line = 1;
+  while (std::getline(in, text)) {
+    ++line;
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (text.empty()) continue;
+    const auto cells = split(text);
+    if (cells.size() != header.size()) {
+      throw std::runtime_error("oracle line " + std::to_string(line) + ": wrong cell count");
+    }
+    const auto num = [&](std::size_t c) { return parse(cells[c], line); };
+    OracleRow r;
+    r.scene = static_cast<int>(num(c_scene));
+    r.agent = static_cast<int>(num(c_agent));
+    r.p = {num(c_px), num(c_py)};
+    r.v = {num(c_vx), num(c_vy)};
+    r.pref = {num(c_pvx), num(c_pvy)};
+    r.radius = num(c_r);
+    r.max_speed = num(c_vmax);
+    r.time_horizon = num(c_tau);
+    r.time_step = num(c_dt);
+    r.expected = {num(c_nvx), num(c_nvy)};
+    r.line = line;
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+const std::vector<OracleRow>& oracle() {
+  static const std::vector<OracleRow> rows = load_oracle();
+  return rows;
+}
+
+/// Row indices grouped by scene, each group in file order.
+std::map<int, std::vector<std::size_t>> scenes(const std::vector<OracleRow>& rows) {
+  std::map<int, std::vector<std::size_t>> out;
+  for (std::size_t i = 0; i < rows.size(); ++i) out[rows[i].scene].push_back(i);
+  return out;
+}
+
+OrcaParams params_of(const OracleRow& r) {
+  OrcaParams p;
+  p.time_horizon_s = r.time_horizon;
+  p.max_speed_mps = r.max_speed;
+  p.time_step_s = r.time_step;
+  return p;
+}
+
+/// Velocity of row `self` with every other row of `group` as a neighbour, in `group` order
+/// (or reversed).
+Vec2 solve_row(const std::vector<OracleRow>& rows, const std::vector<std::size_t>& group,
+               std::size_t self, OrcaScratch& scratch, bool reversed = false) {
+  std::vector<OrcaNeighbour> nbs;
+  for (std::size_t k : group) {
+    if (k != self) nbs.push_back({rows[k].p, rows[k].v, rows[k].radius});
+  }
+  if (reversed) std::reverse(nbs.begin(), nbs.end());
+  const OracleRow& r = rows[self];
+  return orca_velocity(r.p, r.v, r.radius, r.pref, nbs, params_of(r), scratch);
+}
+
+TEST(OrcaOracle, MatchesRvo2OnEveryRow) {
+  const auto& rows = oracle();
+  ASSERT_EQ(rows.size(), 1338u);
+  OrcaScratch scratch;
+  double worst = -1;
+  std::size_t worst_row = 0;
+  Vec2 worst_got;
+  int bad = 0;
+  int over_speed = 0;
+  for (const auto& [scene, group] : scenes(rows)) {
+    for (std::size_t i : group) {
+      const Vec2 got = solve_row(rows, group, i, scratch);
+      const double err = std::max(std::fabs(got.x - rows[i].expected.x),
+                                  std::fabs(got.y - rows[i].expected.y));
+      if (!(err <= kOracleTol)) ++bad;  // also counts NaN
+      if (!(err <= worst)) {
+        worst = err;
+        worst_row = i;
+        worst_got = got;
+      }
+      if (!(abs(got) <= rows[i].max_speed + kOracleTol)) ++over_speed;
+    }
+  }
+  const OracleRow& w = rows[worst_row];
+  char msg[256];
+  std::snprintf(msg, sizeof msg,
+                "worst row: scene %d agent %d (line %d): got (%.17g, %.17g), expected (%.17g, "
+                "%.17g), max |dv| = %.3g m/s",
+                w.scene, w.agent, w.line, worst_got.x, worst_got.y, w.expected.x, w.expected.y,
+                worst);
+  EXPECT_EQ(bad, 0) << bad << " rows off by more than " << kOracleTol << "; " << msg;
+  EXPECT_LE(worst, kOracleTol) << msg;
+  EXPECT_EQ(over_speed, 0) << over_speed << " rows faster than max_speed + tolerance";
+  std::printf("[ oracle   ] %zu rows, %s\n", rows.size(), msg);
+}
+
+// Where RVO2 returned the preferred velocity unchanged (feasible, inside the disc), so must we,
+// bit for bit.
+TEST(OrcaOracle, FeasiblePreferredVelocityIsReturnedExactly) {
+  const auto& rows = oracle();
+  OrcaScratch scratch;
+  int unchanged = 0;
+  for (const auto& [scene, group] : scenes(rows)) {
+    for (std::size_t i : group) {
+      if (!(rows[i].expected == rows[i].pref)) continue;
+      ++unchanged;
+      const Vec2 got = solve_row(rows, group, i, scratch);
+      EXPECT_TRUE(got == rows[i].pref) << "scene " << rows[i].scene << " agent " << rows[i].agent;
+    }
+  }
+  EXPECT_GT(unchanged, 200);  // the README counts 229
+}
+
+// The reference sorts neighbours by distance; the README notes the result does not depend on
+// the order. Reversing ours must change nothing beyond rounding (fallback rows included).
+TEST(OrcaOracle, NeighbourOrderDoesNotMatter) {
+  const auto& rows = oracle();
+  OrcaScratch scratch;
+  double worst = 0;
+  for (const auto& [scene, group] : scenes(rows)) {
+    for (std::size_t i : group) {
+      const Vec2 a = solve_row(rows, group, i, scratch);
+      const Vec2 b = solve_row(rows, group, i, scratch, true);
+      worst = std::max({worst, std::fabs(a.x - b.x), std::fabs(a.y - b.y)});
+    }
+  }
+  EXPECT_LE(worst, 1e-9);
+}
+
+TEST(Orca, DoesNotReallocateReservedScratch) {
+  const auto& rows = oracle();
+  const auto groups = scenes(rows);
+  std::size_t largest = 0;
+  for (const auto& [scene, group] : groups) largest = std::max(largest, group.size());
+  OrcaScratch scratch;
+  scratch.reserve(largest);
+  const auto* lines = scratch.lines.data();
+  const auto* projected = scratch.projected.data();
+  for (const auto& [scene, group] : groups) {
+    for (std::size_t i : group) solve_row(rows, group, i, scratch);
+  }
+  EXPECT_EQ(scratch.lines.data(), lines);
+  EXPECT_EQ(scratch.projected.data(), projected);
+}
+
+TEST(Orca, NoNeighboursReturnsPreferredExactly) {
+  OrcaScratch scratch;
+  const OrcaParams params;
+  const Vec2 pref{0.3, -0.7};  // |pref| < 1.1
+  const Vec2 got = orca_velocity({1, 2}, {0.5, 0.5}, 0.3, pref, {}, params, scratch);
+  EXPECT_EQ(got.x, pref.x);
+  EXPECT_EQ(got.y, pref.y);
+}
+
+TEST(Orca, TooFastPreferredIsScaledToMaxSpeed) {
+  OrcaScratch scratch;
+  OrcaParams params;
+  params.max_speed_mps = 1.0;
+  const Vec2 got = orca_velocity({0, 0}, {0, 0}, 0.3, {3.0, 4.0}, {}, params, scratch);
+  EXPECT_NEAR(got.x, 0.6, 1e-15);
+  EXPECT_NEAR(got.y, 0.8, 1e-15);
+  // A far, slow neighbour imposes no active constraint: still just scaled.
+  const OrcaNeighbour far{{-50, -50}, {0, 0}, 0.3};
+  const Vec2 got2 = orca_velocity({0, 0}, {0, 0}, 0.3, {3.0, 4.0}, {&far, 1}, params, scratch);
+  EXPECT_EQ(got2.x, got.x);
+  EXPECT_EQ(got2.y, got.y);
+}
+
+// Two robots flying straight at each other: the problem is point-symmetric, so the answers
+// must be exact negatives; both dodge to their own right (the tie rule), and the new relative
+// velocity just grazes the velocity obstacle (each took half of u).
+TEST(Orca, HeadOnPairIsSymmetricAndGrazes) {
+  OrcaScratch scratch;
+  const OrcaParams params;  // tau 1 s, v_max 1.1
+  const double r = 0.3;
+  const Vec2 pa{-1, 0}, pb{1, 0}, va{1, 0}, vb{-1, 0};
+  const OrcaNeighbour b_seen_by_a{pb, vb, r}, a_seen_by_b{pa, va, r};
+  const Vec2 a = orca_velocity(pa, va, r, va, {&b_seen_by_a, 1}, params, scratch);
+  const Vec2 b = orca_velocity(pb, vb, r, vb, {&a_seen_by_b, 1}, params, scratch);
+  EXPECT_EQ(a.x, -b.x);
+  EXPECT_EQ(a.y, -b.y);
+  EXPECT_LT(a.y, 0.0);  // A heads +x, its right is -y
+  EXPECT_GT(b.y, 0.0);
+  // Closest approach of the relative motion over [0, tau] is the combined radius.
+  const Vec2 p = pb - pa, v = a - b;
+  const double t = std::clamp(dot(p, v) / abs_sq(v), 0.0, params.time_horizon_s);
+  EXPECT_NEAR(abs(p - t * v), 2 * r, 1e-9);
+}
+
+// Overlapping pair (|p| <= R): the disc of radius R/dt at p/dt. A at 0, B at (0.4, 0), both
+// at rest, R = 0.6, dt = 0.1: u = (-2, 0), A's half-plane is x <= -1, and the velocity
+// nearest to v_pref = 0 is (-1, 0), which restores the contact distance in one step.
+TEST(Orca, OverlappingPairSeparatesWithinOneStep) {
+  OrcaScratch scratch;
+  OrcaParams params;
+  params.max_speed_mps = 2.0;
+  params.time_step_s = 0.1;
+  const OrcaNeighbour b{{0.4, 0}, {0, 0}, 0.3};
+  const Vec2 got = orca_velocity({0, 0}, {0, 0}, 0.3, {0, 0}, {&b, 1}, params, scratch);
+  EXPECT_NEAR(got.x, -1.0, 1e-12);
+  EXPECT_NEAR(got.y, 0.0, 1e-12);
+}
+
+// Degenerate inputs must not produce NaN: coincident robots, and a relative velocity exactly
+// at the centre of the overlap disc.
+TEST(Orca, DegenerateOverlapIsFinite) {
+  OrcaScratch scratch;
+  OrcaParams params;
+  params.time_step_s = 0.5;
+  const OrcaNeighbour same{{0, 0}, {0, 0}, 0.3};
+  const Vec2 a = orca_velocity({0, 0}, {0, 0}, 0.3, {0.2, 0}, {&same, 1}, params, scratch);
+  EXPECT_TRUE(std::isfinite(a.x) && std::isfinite(a.y));
+  // v - p/dt = 0: v_A = (0.2, 0), B at (0.1, 0) at rest.
+  const OrcaNeighbour centre{{0.1, 0}, {0, 0}, 0.3};
+  const Vec2 c = orca_velocity({0, 0}, {0.2, 0}, 0.3, {0.2, 0}, {&centre, 1}, params, scratch);
+  EXPECT_TRUE(std::isfinite(c.x) && std::isfinite(c.y));
+  EXPECT_LT(c.x, 0.2);  // pushed away from the neighbour
+}
+
+// Boxed in by four neighbours closing from all sides: no velocity satisfies every half-plane,
+// so the least-violation fallback runs; its answer is finite and inside the speed disc.
+TEST(Orca, InfeasibleFallsBackInsideSpeedDisc) {
+  OrcaScratch scratch;
+  const OrcaParams params;
+  const double r = 0.3, d = 0.7, s = 1.0;
+  const OrcaNeighbour box[] = {{{d, 0}, {-s, 0}, r},
+                               {{-d, 0}, {s, 0}, r},
+                               {{0, d}, {0, -s}, r},
+                               {{0, -d}, {0, s}, r}};
+  const Vec2 got = orca_velocity({0, 0}, {0, 0}, r, {0.5, 0.1}, box, params, scratch);
+  ASSERT_EQ(scratch.lines.size(), 4u);
+  double worst = 0;
+  for (const OrcaLine& l : scratch.lines) worst = std::max(worst, det(l.direction, l.point - got));
+  EXPECT_GT(worst, 0.0);  // really infeasible
+  EXPECT_LE(abs(got), params.max_speed_mps + 1e-12);
+  // By symmetry the least-violation velocity is (near) rest.
+  EXPECT_NEAR(got.x, 0.0, 1e-9);
+  EXPECT_NEAR(got.y, 0.0, 1e-9);
+}
+
+TEST(OrcaParams, DefaultsAreValid) { EXPECT_NO_THROW(OrcaParams{}.validate()); }
+
+TEST(OrcaParams, ValidateNamesTheField) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto expect_rejects = [](OrcaParams p, const char* field) {
+    try {
+      p.validate();
+      ADD_FAILURE() << "accepted bad " << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("> 0"), std::string::npos) << e.what();
+    }
+  };
+  for (double bad : {nan, -1.0, 0.0, inf}) {
+    OrcaParams p;
+    p.time_horizon_s = bad;
+    expect_rejects(p, "time_horizon_s");
+    p = {};
+    p.max_speed_mps = bad;
+    expect_rejects(p, "max_speed_mps");
+    p = {};
+    p.time_step_s = bad;
+    expect_rejects(p, "time_step_s");
+  }
+}
+
+}  // namespace
+}  // namespace swarmform
