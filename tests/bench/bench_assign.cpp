@@ -47,7 +47,7 @@ void run(benchmark::State& bench, Engine engine, int n) {
 // Iterations for the slow cases (the rest let the library decide).
 int fixed_iterations(Engine engine, int n) {
   if (engine == Engine::GlpkDense) return n >= 500 ? 1 : (n >= 200 ? 2 : 0);
-  if (engine == Engine::Glpk) return n >= 2000 ? 2 : (n >= 1000 ? 3 : 0);
+  if (engine == Engine::Glpk) return n >= 2000 ? 1 : (n >= 1000 ? 3 : 0);
   return n >= 2000 ? 5 : 0;
 }
 

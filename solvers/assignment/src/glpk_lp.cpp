@@ -108,8 +108,9 @@ struct Pair {
 
 class LpBuilder {
  public:
-  LpBuilder(const CostMatrix& costs, glp_prob* lp)
-      : costs_(costs), lp_(lp), n_(static_cast<int>(costs.size())),
+  // `scale_exponent`: GLPK sees every cost multiplied by 2^scale_exponent (exact).
+  LpBuilder(const CostMatrix& costs, int scale_exponent, glp_prob* lp)
+      : costs_(costs), scale_exponent_(scale_exponent), lp_(lp), n_(static_cast<int>(costs.size())),
         in_lp_(costs.size() * costs.size(), 0) {
     glp_set_obj_dir(lp_, GLP_MIN);
     glp_add_rows(lp_, 2 * n_);
@@ -135,7 +136,9 @@ class LpBuilder {
       const int col = first + static_cast<int>(k);
       const Pair e = fresh[k];
       glp_set_col_bnds(lp_, col, GLP_LO, 0.0, 0.0);
-      glp_set_obj_coef(lp_, col, costs_(static_cast<std::size_t>(e.r), static_cast<std::size_t>(e.p)));
+      glp_set_obj_coef(lp_, col,
+                       std::ldexp(costs_(static_cast<std::size_t>(e.r), static_cast<std::size_t>(e.p)),
+                                  scale_exponent_));
       ind[1] = e.r + 1;
       ind[2] = n_ + e.p + 1;
       glp_set_mat_col(lp_, col, 2, ind, val);
@@ -151,6 +154,7 @@ class LpBuilder {
     return static_cast<std::size_t>(r) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(p);
   }
   const CostMatrix& costs_;
+  int scale_exponent_;
   glp_prob* lp_;
   int n_;
   std::vector<unsigned char> in_lp_;  // (n^2) pair (r, p) is a column
@@ -324,7 +328,14 @@ Assignment solve_glpk(const CostMatrix& costs, const GlpkOptions& options) {
   }
 
   Problem lp(glp_create_prob());
-  LpBuilder builder(costs, lp.get());
+  // GLPK's tolerances are absolute, so the costs are scaled by a power of two (exact) that
+  // brings the largest allowed cost into [1, 2); duals are scaled back the same way.
+  double cmax = 0.0;
+  for (const double c : costs.data())
+    if (c != kForbidden) cmax = std::max(cmax, c);
+  const int scale_exponent = cmax > 0.0 ? -std::ilogb(cmax) : 0;
+  const double scale = std::ldexp(1.0, scale_exponent);
+  LpBuilder builder(costs, scale_exponent, lp.get());
 
   // Seed matching and first columns.
   const bool dense = options.formulation == LpFormulation::Dense;
@@ -396,7 +407,7 @@ Assignment solve_glpk(const CostMatrix& costs, const GlpkOptions& options) {
         const double* row = costs.row(static_cast<std::size_t>(r)).data();
         const double ur = u[r];
         for (int p = 0; p < n; ++p) {
-          const double c = row[p];
+          const double c = row[p] * scale;  // a power of two: exact
           if (c == kForbidden) continue;
           const double d = c - ur - v[p];
           if (!(d < -options.pricing_tolerance * (1.0 + std::abs(c) + std::abs(ur) + std::abs(v[p]))))
@@ -424,6 +435,7 @@ Assignment solve_glpk(const CostMatrix& costs, const GlpkOptions& options) {
   result.column_of_row = read_assignment(lp.get(), builder, n, interior, result.stats);
   result.cost = assignment_cost(costs, result.column_of_row);
   result.stats.lp_columns = static_cast<long>(builder.columns().size());
+  for (double& x : v) x = std::ldexp(x, -scale_exponent);
   result.stats.lower_bound = dual_lower_bound(costs, v);
   lp.reset();
   result.stats.seconds =

@@ -64,7 +64,10 @@ struct GlpkOptions {
   void validate() const;
 };
 
-/// Minimum-cost perfect matching of `costs` through GLPK. Throws std::invalid_argument for
+/// Minimum-cost perfect matching of `costs` through GLPK. Costs are scaled by a power of two
+/// (exact) so the largest is in [1, 2): GLPK's absolute tolerances then resolve reduced costs
+/// to ~1e-11 of the largest cost, which is exact for formation geometry but not for matrices
+/// whose optimum is a vanishing fraction of their largest entry (use the exact engine there). Throws std::invalid_argument for
 /// invalid costs, options, or when no perfect matching of allowed pairs exists, and
 /// std::runtime_error if GLPK fails. stats counts LP solves, simplex iterations, pricing
 /// rounds, LP columns and fractional repairs; stats.lower_bound is the dual bound of the
