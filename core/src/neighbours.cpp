@@ -90,6 +90,11 @@ void UniformGridIndex::build(std::span<const double> xs, std::span<const double>
 }
 
 void UniformGridIndex::query_radius(Vec2 q, double r, std::vector<int>& out) const {
+  query_radius_unordered(q, r, out);
+  std::sort(out.begin(), out.end());
+}
+
+void UniformGridIndex::query_radius_unordered(Vec2 q, double r, std::vector<int>& out) const {
   out.clear();
   if (sorted_.empty() || !(r >= 0.0)) return;
   const double r2 = r * r;
@@ -106,7 +111,6 @@ void UniformGridIndex::query_radius(Vec2 q, double r, std::vector<int>& out) con
       if (dx * dx + dy * dy <= r2) out.push_back(sorted_[s].id);
     }
   }
-  std::sort(out.begin(), out.end());
 }
 
 void UniformGridIndex::query_k_nearest(Vec2 q, std::size_t k, std::vector<int>& out) const {

@@ -67,8 +67,8 @@ struct Simulation::Impl {
       : index(make_neighbour_index(p.neighbour_backend)), detector(p.convergence, 0, n) {}
 
   std::unique_ptr<NeighbourIndex> index;
-  // Verlet lists in CSR form: robot r's candidates are ids[start[r] .. start[r+1]), by id
-  // after a rebuild and by (distance, id) at the last step after every step.
+  // Verlet lists in CSR form: robot r's candidates are ids[start[r] .. start[r+1]), in the
+  // index's order after a rebuild and by (distance, id) after every movement step.
   std::vector<std::uint32_t> verlet_start;
   std::vector<int> verlet_ids;
   std::vector<double> anchor_x, anchor_y;  // positions at the last rebuild
@@ -223,7 +223,8 @@ void Simulation::rebuild_neighbour_lists() {
   m.verlet_ids.clear();
   for (std::size_t r = 0; r < n; ++r) {
     m.verlet_start[r] = static_cast<std::uint32_t>(m.verlet_ids.size());
-    m.index->query_radius(state_.position(r), m.verlet_radius, m.query);
+    // Unordered: the movement step sorts each segment by (distance, id) before any use.
+    m.index->query_radius_unordered(state_.position(r), m.verlet_radius, m.query);
     for (int id : m.query)
       if (id != static_cast<int>(r)) m.verlet_ids.push_back(id);
     m.anchor_x[r] = state_.x[r];

@@ -14,6 +14,7 @@ class UniformGridIndex final : public NeighbourIndex {
  public:
   void build(std::span<const double> xs, std::span<const double> ys, double cell_hint_m) override;
   void query_radius(Vec2 q, double r, std::vector<int>& out) const override;
+  void query_radius_unordered(Vec2 q, double r, std::vector<int>& out) const override;
   void query_k_nearest(Vec2 q, std::size_t k, std::vector<int>& out) const override;
   std::string_view name() const override { return "grid"; }
 

@@ -20,6 +20,9 @@ namespace {
 thread_local bool g_count_allocations = false;
 std::atomic<long> g_allocations{0};
 }  // namespace
+// The replacements forward to malloc/free; GCC cannot see that the pair matches.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t size) {
   if (g_count_allocations) g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size ? size : 1)) return p;
@@ -27,6 +30,7 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace {
 FormationSpace default_formation() { return FormationSpace(FormationDef{}); }

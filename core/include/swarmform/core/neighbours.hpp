@@ -35,6 +35,11 @@ class NeighbourIndex {
   virtual void build(std::span<const double> xs, std::span<const double> ys, double cell_hint_m) = 0;
   /// Appends to `out` the ids k with |p_k - q|^2 <= r^2, sorted by id. `out` is cleared first.
   virtual void query_radius(Vec2 q, double r, std::vector<int>& out) const = 0;
+  /// The same set as query_radius() in the backend's own (deterministic) order, without the
+  /// sort: for callers that order the result themselves (the Verlet-list build).
+  virtual void query_radius_unordered(Vec2 q, double r, std::vector<int>& out) const {
+    query_radius(q, r, out);
+  }
   /// Appends to `out` the ids of the k nearest points to q (ties by smaller id), sorted by
   /// (distance, id). `out` is cleared first. Returns fewer if fewer points exist.
   virtual void query_k_nearest(Vec2 q, std::size_t k, std::vector<int>& out) const = 0;
