@@ -10,20 +10,19 @@
 //   - for every robot its k = initial_neighbours best places and for every place its k best
 //     robots (the second set covers deep rows that no robot ranks among its own best).
 // "Best" is by reduced cost c - v_p - u_r at some prices v. With LpStart::Auction (default)
-// v and the seed come from a coarse epsilon-scaling auction (auction.hpp, epsilon down to
-// auction_last_epsilon of the largest cost): the restricted LP then nearly always contains the
-// optimum and one pricing round certifies it. With LpStart::Nearest, v = 0 (each robot's
-// nearest places, each place's nearest robots) and the seed is greedy by cost, completed by
-// Hopcroft-Karp; on the formation geometry that start needs ~20 n simplex iterations and ~15
-// pricing rounds at n = 200 (175 ms) instead of ~2 n and 1 (10 ms).
-// The first basis is built by hand from the seed matching: its n columns plus the slacks of
-// the n place rows. The basis matrix is then a permutation on the robot rows, so it is
-// non-singular and primal feasible (x = 1 on the seed, slacks at their fixed value), and the
-// primal simplex needs no phase 1 (with LpMethod::Dual the all-slack basis is used instead:
-// costs >= 0 make it dual feasible). After each solve every omitted pair is priced with the
-// row duals u (robots), v (places): d = c - u_r - v_p. Up to columns_per_robot most negative
-// pairs per robot are added as non-basic columns (the basis stays primal feasible) and the
-// primal simplex continues warm. When no pair is violated, (u, v) is dual feasible for the
+// v and the seed come from an epsilon-scaling auction (auction.hpp, epsilon down to
+// auction_last_epsilon of the largest cost), and the first basis is a network basis near v
+// (tree_basis below): the simplex then starts at a nearly optimal vertex, usually needs tens
+// of pivots, and one pricing round certifies it (3 ms at n = 200). With LpStart::Nearest,
+// v = 0 (each robot's nearest places, each place's nearest robots), the seed is greedy by
+// cost and completed by Hopcroft-Karp, and the basis is the seed's n columns plus the slacks
+// of the n place rows: the basis matrix is a permutation on the robot rows, so it is
+// non-singular and primal feasible. That start needs ~20 n simplex iterations and ~15
+// pricing rounds at n = 200 (165 ms). Either way no phase 1 is needed (with LpMethod::Dual
+// the all-slack basis is used instead: costs >= 0 make it dual feasible).
+// After each solve every omitted pair is priced with the row duals u (robots), v (places):
+// d = c - u_r - v_p. Up to columns_per_robot most negative pairs per robot are added as
+// non-basic columns (the basis stays primal feasible) and the primal simplex continues warm. When no pair is violated, (u, v) is dual feasible for the
 // full LP, so the restricted optimum is the optimum of Eq. 2.3 (weak duality).
 // The certificate stats.lower_bound = sum v + sum_r min_p (c - v) uses every pair, so a
 // tolerance slip anywhere would show up as cost - lower_bound > 0.
@@ -44,6 +43,7 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -230,6 +230,57 @@ std::vector<int> seed_matching(const CostMatrix& costs, const std::vector<Pair>&
   return col_of_row;
 }
 
+// A primal feasible network basis near the dual optimum: the seed matching's columns, joined
+// into a spanning forest by the columns of least reduced cost at the start prices v (Kruskal
+// over robots + places), plus one row slack per tree of the forest. The forest's incidence
+// columns with one unit column per tree are non-singular; x = 1 on the seed and 0 elsewhere
+// is feasible. The basis duals then solve u_r + v_p = c on near-tight columns, i.e. they are
+// close to the start prices, and the primal simplex has little left to do.
+void tree_basis(glp_prob* lp, const std::vector<Pair>& columns, const CostMatrix& costs,
+                const std::vector<int>& seed, const std::vector<double>& v) {
+  const int n = static_cast<int>(costs.size());
+  std::vector<int> parent(static_cast<std::size_t>(2 * n));
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&parent](int a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  std::vector<double> u(static_cast<std::size_t>(n), kForbidden);
+  for (int r = 0; r < n; ++r) {
+    const double* row = costs.row(static_cast<std::size_t>(r)).data();
+    for (int p = 0; p < n; ++p) u[r] = std::min(u[r], row[p] - v[p]);
+  }
+  std::vector<int> basic(columns.size(), 0);
+  std::vector<std::pair<double, std::size_t>> order;
+  order.reserve(columns.size());
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    const Pair e = columns[k];
+    if (seed[static_cast<std::size_t>(e.r)] == e.p) {
+      basic[k] = 1;
+      parent[find(e.r)] = find(n + e.p);
+    } else {
+      const double c = costs(static_cast<std::size_t>(e.r), static_cast<std::size_t>(e.p));
+      order.push_back({c - v[e.p] - u[e.r], k});
+    }
+  }
+  std::sort(order.begin(), order.end());
+  for (const auto& [d, k] : order) {
+    const int a = find(columns[k].r), b = find(n + columns[k].p);
+    if (a == b) continue;
+    parent[a] = b;
+    basic[k] = 1;
+  }
+  std::vector<unsigned char> root_has_slack(static_cast<std::size_t>(2 * n), 0);
+  for (int node = 0; node < 2 * n; ++node) {  // rows: robots 1..n, places n+1..2n
+    const int root = find(node);
+    const bool slack = !root_has_slack[root];
+    root_has_slack[root] = 1;
+    glp_set_row_stat(lp, node + 1, slack ? GLP_BS : GLP_NS);
+  }
+  for (std::size_t k = 0; k < columns.size(); ++k)
+    glp_set_col_stat(lp, static_cast<int>(k) + 1, basic[k] ? GLP_BS : GLP_NL);
+}
+
 int method_code(LpMethod m) { return m == LpMethod::Dual ? GLP_DUALP : GLP_PRIMAL; }
 
 void run_simplex(glp_prob* lp, LpMethod method, const GlpkOptions& options, SolveStats& stats) {
@@ -341,6 +392,7 @@ Assignment solve_glpk(const CostMatrix& costs, const GlpkOptions& options) {
   const bool dense = options.formulation == LpFormulation::Dense;
   std::vector<Pair> first;
   std::vector<int> seed;
+  std::vector<double> start_v;  // the auction's column prices, if any
   if (!dense && options.start == LpStart::Auction) {
     detail::AuctionSchedule schedule;
     schedule.last_epsilon = options.auction_last_epsilon;
@@ -349,6 +401,7 @@ Assignment solve_glpk(const CostMatrix& costs, const GlpkOptions& options) {
     if (a.completed) {
       first = best_pairs(costs, a.v, options.initial_neighbours);
       seed = std::move(a.col_of_row);
+      start_v = std::move(a.v);
     }
   }
   if (seed.empty()) {
@@ -369,6 +422,8 @@ Assignment solve_glpk(const CostMatrix& costs, const GlpkOptions& options) {
   if (options.method == LpMethod::Dual) {
     // All-slack basis: costs >= 0 make it dual feasible (every reduced cost is c >= 0).
     glp_std_basis(lp.get());
+  } else if (!start_v.empty()) {
+    tree_basis(lp.get(), builder.columns(), costs, seed, start_v);
   } else {
     // Hand-made feasible basis: the seed columns and the slacks of the place rows.
     for (int i = 1; i <= n; ++i) glp_set_row_stat(lp.get(), i, GLP_NS);

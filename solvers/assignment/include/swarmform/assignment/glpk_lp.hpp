@@ -49,7 +49,7 @@ struct GlpkOptions {
   LpFormulation formulation = LpFormulation::ColumnGeneration;  ///< see LpFormulation
   LpMethod method = LpMethod::Primal;  ///< first solve; warm re-solves always use primal
   LpStart start = LpStart::Auction;    ///< ColumnGeneration only; see LpStart
-  double auction_last_epsilon = 1e-3;  ///< Auction start: last epsilon / max cost, (0, 0.125]
+  double auction_last_epsilon = 1e-5;  ///< Auction start: last epsilon / max cost, (0, 0.125]
   int initial_neighbours = 6;   ///< k nearest places per robot and robots per place [1, 10^6]
   int columns_per_robot = 2;    ///< most negative pairs added per robot per round [1, 10^6]
   /// A pair is added when c - u - v < -pricing_tolerance (1 + |c| + |u| + |v|); (0, 1e-3].
@@ -71,8 +71,8 @@ struct GlpkOptions {
 /// invalid costs, options, or when no perfect matching of allowed pairs exists, and
 /// std::runtime_error if GLPK fails. stats counts LP solves, simplex iterations, pricing
 /// rounds, LP columns and fractional repairs; stats.lower_bound is the dual bound of the
-/// final LP duals over all n^2 pairs. Cost: about 10 ms at n = 200 (ColumnGeneration) and
-/// seconds (Dense); see solvers/README.md.
+/// final LP duals over all n^2 pairs. Cost: about 3 ms at n = 200 and 0.6 s at n = 2000
+/// (ColumnGeneration), 0.5 s at n = 200 (Dense); see solvers/README.md.
 Assignment solve_glpk(const CostMatrix& costs, const GlpkOptions& options = {});
 
 /// True when the linked GLPK keeps its state per thread (glp_config("TLS") is set); false
