@@ -54,6 +54,10 @@ class CgalKdTreeIndex final : public NeighbourIndex {
     points_.reserve(xs.size());
     for (std::size_t k = 0; k < xs.size(); ++k)
       points_.emplace_back(Point(xs[k], ys[k]), static_cast<int>(k));
+    if (points_.empty()) {  // CGAL's Kd_tree binds a reference to the first point: no empty trees
+      tree_.reset();
+      return;
+    }
     tree_ = std::make_unique<Tree>(points_.begin(), points_.end());
     tree_->build();  // build now, not lazily at the first (const) query
   }

@@ -98,10 +98,15 @@ void UniformGridIndex::query_radius_unordered(Vec2 q, double r, std::vector<int>
   out.clear();
   if (sorted_.empty() || !(r >= 0.0)) return;
   const double r2 = r * r;
-  const int cx0 = std::max(0, static_cast<int>(std::floor((q.x - r - min_x_) * inv_cell_)));
-  const int cy0 = std::max(0, static_cast<int>(std::floor((q.y - r - min_y_) * inv_cell_)));
-  const int cx1 = std::min(nx_ - 1, static_cast<int>(std::floor((q.x + r - min_x_) * inv_cell_)));
-  const int cy1 = std::min(ny_ - 1, static_cast<int>(std::floor((q.y + r - min_y_) * inv_cell_)));
+  // Cell range of the query box, clamped in double first (no int overflow for far queries).
+  auto cell_index = [](double v, int cells) {
+    return static_cast<int>(std::clamp(std::floor(v), -1.0, static_cast<double>(cells)));
+  };
+  const int cx0 = std::max(0, cell_index((q.x - r - min_x_) * inv_cell_, nx_));
+  const int cy0 = std::max(0, cell_index((q.y - r - min_y_) * inv_cell_, ny_));
+  const int cx1 = std::min(nx_ - 1, cell_index((q.x + r - min_x_) * inv_cell_, nx_));
+  const int cy1 = std::min(ny_ - 1, cell_index((q.y + r - min_y_) * inv_cell_, ny_));
+  if (cx0 > cx1 || cy0 > cy1) return;  // the query box misses the grid
   for (int cy = cy0; cy <= cy1; ++cy) {
     const std::size_t row = static_cast<std::size_t>(cy) * static_cast<std::size_t>(nx_);
     const std::uint32_t begin = cell_start_[row + static_cast<std::size_t>(cx0)];
