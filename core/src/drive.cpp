@@ -15,14 +15,6 @@ void DriveParams::validate(double max_speed_mps) const {
   detail::require_positive("drive.max_angular_speed_rps (omega_max)", max_angular_speed_rps);
 }
 
-Vec2 preferred_velocity(Vec2 position, Vec2 goal, const DriveParams& params) {
-  const Vec2 to_goal = goal - position;
-  const double dist = abs(to_goal);
-  if (dist == 0.0) return {0.0, 0.0};
-  const double scale = dist < params.slowdown_distance_m ? dist / params.slowdown_distance_m : 1.0;
-  return (params.preferred_speed_mps * scale / dist) * to_goal;
-}
-
 double wrap_angle(double a) {
   constexpr double pi = std::numbers::pi;
   a = std::remainder(a, 2.0 * pi);  // in [-pi, pi]

@@ -51,6 +51,9 @@ void FixedGoalPolicy::initialise(const PolicyContext& ctx, SwarmState& state) {
 // ---- Simulation::Impl --------------------------------------------------------------------
 
 namespace {
+/// Pairs closer than r_i + r_j + this after a move are handed to the overlap resolution, so
+/// pairs that the pushes bring into contact are resolved in the same step [m].
+constexpr double kContactMargin = 0.05;
 struct Near {
   double d2;  // squared distance [m^2]
   int id;
@@ -79,6 +82,7 @@ struct Simulation::Impl {
 
   // Movement scratch (reused every step).
   double max_radius = 0.0;  // largest robot radius [m]
+  std::size_t pair_count = 0;  // contact candidates in pairs[0 .. pair_count)
   double max_step = 0.0;    // largest displacement of one robot in the last integration [m]
   std::vector<Near> near;  // one robot's Verlet candidates with distances (longest list)
   std::vector<OrcaNeighbour> orca_neighbours;
@@ -161,7 +165,7 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   m.anchor_y.resize(n);
   m.verlet_start.resize(n + 1);
   const auto k = static_cast<std::size_t>(params_.orca_max_neighbours);
-  m.orca_neighbours.reserve(k);
+  m.orca_neighbours.resize(k);
   m.orca_scratch.reserve(k);
   m.events.reserve(2 * n);
   // Non-overlapping discs of radius r: at most (R + r)^2 / r^2 centres lie within R of a robot,
@@ -174,7 +178,7 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   m.verlet_ids.reserve(n * per_robot(m.verlet_radius));
   m.query.reserve(per_robot(m.verlet_radius) + 1);
   m.near.resize(per_robot(m.verlet_radius));
-  m.pairs.reserve(n * per_robot(2.0 * rad + 0.05));
+  m.pairs.resize(m.verlet_ids.capacity() + 1);
   m.touching.reserve(n * per_robot(2.0 * rad + 0.05));
   m.touching_prev.reserve(n * per_robot(2.0 * rad + 0.05));
   m.goal_before.reserve(n);
@@ -235,6 +239,7 @@ void Simulation::rebuild_neighbour_lists() {
   for (std::size_t r = 0; r < n; ++r)
     longest = std::max<std::size_t>(longest, m.verlet_start[r + 1] - m.verlet_start[r]);
   if (longest > m.near.size()) m.near.resize(longest);  // only beyond the packing bound
+  if (m.verlet_ids.size() + 1 > m.pairs.size()) m.pairs.resize(m.verlet_ids.size() + 1);
   ++m.rebuilds;
 }
 
@@ -317,6 +322,15 @@ void Simulation::move_robots() {
   // columns alone, and would otherwise reload every vector's data pointer in the inner loop.
   const double* const xs = state_.x.data();
   const double* const ys = state_.y.data();
+  const double* const vxs = state_.vx.data();
+  const double* const vys = state_.vy.data();
+  const double* const radii = state_.radius.data();
+  m.orca_neighbours.resize(max_k);
+  // Room for every Verlet entry (at most one pair each), sized at rebuild.
+  CandidatePair* const pairs = m.pairs.data();
+  std::size_t pair_count = 0;
+  const double contact_margin =
+      kContactMargin + 2.0 * params_.orca.max_speed_mps * dt_ * (1.0 + 1e-9) + 1e-12;
   int* const ids = m.verlet_ids.data();
   const std::uint32_t* const start = m.verlet_start.data();
   // Scratch as long as the longest Verlet list (sized at rebuild).
@@ -331,13 +345,22 @@ void Simulation::move_robots() {
     // from the previous step; robots move little per step, so re-sorting it by insertion is
     // close to linear and nearly branch-predictable. The strict order makes the result
     // independent of the previous order (determinism).
+    //
+    // The first pass also collects the contact candidates of the physics: pairs (r, j > r)
+    // whose distance before the move is below r_r + r_j + margin + 2 v_max dt. No robot moves
+    // more than v_max dt in a step (|v_NH| <= |v_cf| <= v_max), so every pair that is within
+    // the margin after the move is among them.
     const std::uint32_t seg = start[r];
     const std::size_t len = start[r + 1] - seg;
     for (std::size_t c = 0; c < len; ++c) {
       const int id = ids[seg + c];
       const double dx = xs[id] - p.x;
       const double dy = ys[id] - p.y;
-      near[c] = {dx * dx + dy * dy, id};
+      const double d2 = dx * dx + dy * dy;
+      near[c] = {d2, id};
+      const double reach = radii[r] + radii[id] + contact_margin;
+      pairs[pair_count] = {static_cast<int>(r), id};  // branch-free: "id > r" is a coin flip
+      pair_count += (id > static_cast<int>(r)) & (d2 < reach * reach);
     }
     for (std::size_t c = 1; c < len; ++c) {
       const Near e = near[c];
@@ -348,18 +371,21 @@ void Simulation::move_robots() {
       }
       near[q] = e;
     }
-    std::size_t found = 0;
+    // Sorted, so the entries within the ORCA distance are a prefix: count them, cap at k.
+    std::size_t within = 0;
     for (std::size_t c = 0; c < len; ++c) {
       ids[seg + c] = near[c].id;
-      found += (near[c].d2 <= orca_d2 && found < max_k) ? 1 : 0;
+      within += near[c].d2 <= orca_d2 ? 1 : 0;
     }
-    m.orca_neighbours.clear();
+    const std::size_t found = std::min(within, max_k);
+    OrcaNeighbour* const nb = m.orca_neighbours.data();
     for (std::size_t c = 0; c < found; ++c) {
       const auto j = static_cast<std::size_t>(near[c].id);
-      m.orca_neighbours.push_back({state_.position(j), state_.velocity(j), state_.radius[j]});
+      nb[c] = {{xs[j], ys[j]}, {vxs[j], vys[j]}, radii[j]};
     }
     const Vec2 v_cf = orca_velocity(p, state_.velocity(r), state_.radius[r], v_pref,
-                                    m.orca_neighbours, params_.orca, m.orca_scratch);
+                                    std::span<const OrcaNeighbour>(nb, found), params_.orca,
+                                    m.orca_scratch);
     const DriveControls c = nonholonomic_controls(
         v_cf, Vec2{state_.heading_cos[r], state_.heading_sin[r]}, params_.drive);
     m.next_speed[r] = c.linear_mps;
@@ -385,6 +411,7 @@ void Simulation::move_robots() {
     state_.path_length[r] += std::fabs(m.next_speed[r]) * dt_;
   }
   m.max_step = std::sqrt(max_step2);
+  m.pair_count = pair_count;
 }
 
 void Simulation::step() {
@@ -394,33 +421,15 @@ void Simulation::step() {
   move_robots();
   // Physics: separate overlapping discs among Verlet pairs near contact.
   const std::size_t n = state_.size();
-  m.pairs.clear();
-  constexpr double margin = 0.05;  // also resolve pairs the pushes may bring into contact [m]
-  // Segments are sorted by (distance before the move, id); a robot's distance to a neighbour
-  // changed by at most 2 max_step since, so once an entry is beyond reach + 4 max_step every
-  // later entry is beyond reach and the scan can stop (exact).
-  const double slack = 4.0 * m.max_step;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double stop = state_.radius[i] + m.max_radius + margin + slack;
-    const double stop2 = stop * stop;
-    for (std::uint32_t s = m.verlet_start[i]; s < m.verlet_start[i + 1]; ++s) {
-      const int j = m.verlet_ids[s];
-      const auto jj = static_cast<std::size_t>(j);
-      const double dx = state_.x[jj] - state_.x[i], dy = state_.y[jj] - state_.y[i];
-      const double d2 = dx * dx + dy * dy;
-      if (d2 > stop2) break;
-      if (j <= static_cast<int>(i)) continue;
-      const double reach = state_.radius[i] + state_.radius[jj] + margin;
-      if (d2 < reach * reach) m.pairs.push_back({static_cast<int>(i), j});
-    }
-  }
+  // Physics: separate overlapping discs among the contact candidates of move_robots().
+  const std::span<const CandidatePair> contact_pairs(m.pairs.data(), m.pair_count);
   const OverlapStats stats =
-      resolve_overlaps(state_.x, state_.y, state_.radius, m.pairs, params_.physics);
+      resolve_overlaps(state_.x, state_.y, state_.radius, contact_pairs, params_.physics);
   m.deepest = std::max(m.deepest, stats.deepest_before_m);
   m.residual = std::max(m.residual, stats.deepest_after_m);
   // Contacts: pairs touching now that did not touch in the previous step.
   m.touching.clear();
-  for (const CandidatePair& p : m.pairs) {
+  for (const CandidatePair& p : contact_pairs) {
     const auto i = static_cast<std::size_t>(p.i), j = static_cast<std::size_t>(p.j);
     const double rs = state_.radius[i] + state_.radius[j];
     const double dx = state_.x[j] - state_.x[i], dy = state_.y[j] - state_.y[i];

@@ -18,8 +18,15 @@ struct DriveParams {
   void validate(double max_speed_mps) const;
 };
 
-/// Eq. 2.10: V min(1, |g - p| / K) (g - p)/|g - p|; zero when p == g.
-Vec2 preferred_velocity(Vec2 position, Vec2 goal, const DriveParams& params);
+/// Eq. 2.10: V min(1, |g - p| / K) (g - p)/|g - p|; zero when p == g. Inline: it runs for
+/// every robot every physics step.
+inline Vec2 preferred_velocity(Vec2 position, Vec2 goal, const DriveParams& params) {
+  const Vec2 to_goal = goal - position;
+  const double dist = abs(to_goal);
+  if (dist == 0.0) return {0.0, 0.0};
+  const double scale = dist < params.slowdown_distance_m ? dist / params.slowdown_distance_m : 1.0;
+  return (params.preferred_speed_mps * scale / dist) * to_goal;
+}
 
 /// Linear speed along the heading [m/s] and angular speed [rad/s] of a differential drive.
 struct DriveControls {
