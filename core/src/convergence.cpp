@@ -29,6 +29,9 @@ std::string_view to_string(RunLabel label) {
 }
 
 namespace {
+/// Goal-set changes remembered for the oscillation test.
+constexpr std::size_t kGoalLog = 256;
+
 // Validity check with caller-owned scratch (no allocation once `used` has grown).
 bool valid_end_configuration(const std::vector<int>& goal_i, const std::vector<int>& goal_j,
                              int columns, std::vector<std::uint8_t>& used) {
@@ -62,8 +65,8 @@ ConvergenceDetector::ConvergenceDetector(const ConvergenceParams& params, int co
                                          std::size_t robots)
     : params_(params), columns_(columns) {
   used_scratch_.reserve(robots + static_cast<std::size_t>(columns));
-  recent_goal_hashes_.reserve(64);
-  recent_goal_times_.reserve(64);
+  recent_goal_hashes_.reserve(kGoalLog + 1);  // bounded log: never grows past this
+  recent_goal_times_.reserve(kGoalLog + 1);
 }
 
 namespace {
@@ -118,7 +121,7 @@ bool ConvergenceDetector::observe(const SwarmState& state, double t) {
       recent_goal_hashes_.erase(recent_goal_hashes_.begin());
     }
     const auto repeats = std::count(recent_goal_hashes_.begin(), recent_goal_hashes_.end(), h);
-    if (recent_goal_hashes_.size() >= 256) {  // bounded memory
+    if (recent_goal_hashes_.size() >= kGoalLog) {  // bounded memory
       recent_goal_times_.erase(recent_goal_times_.begin());
       recent_goal_hashes_.erase(recent_goal_hashes_.begin());
     }

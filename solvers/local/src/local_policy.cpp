@@ -2,6 +2,7 @@
 // double-buffered published state described in local_policy.hpp.
 #include "swarmform/local/local_policy.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -45,7 +46,20 @@ void LocalPolicy::initialise(const PolicyContext& ctx, SwarmState& state) {
   dirty_.clear();
   dirty_.reserve(n);
   sensed_.resize(n);
-  for (auto& s : sensed_) s.clear();
+  // Room for as many neighbours as non-overlapping discs allow inside V_l ((V_l + r)^2 / r^2),
+  // reserved now so that sensing and Algorithm 3 never allocate once the run has started.
+  double min_radius = INFINITY;
+  for (double rad : state.radius) min_radius = std::min(min_radius, rad);
+  const double reach = sensing_radius() + min_radius;
+  const auto bound = static_cast<std::size_t>(
+      std::min(static_cast<double>(n), std::ceil(reach * reach / (min_radius * min_radius)) + 1.0));
+  for (auto& s : sensed_) {
+    s.clear();
+    s.reserve(bound);
+  }
+  ids_.reserve(bound);
+  ws_.classified.reserve(bound);
+  ws_.dominant.reserve(bound);
   counts_ = DecisionCounts{};
   const double vs = params_.vision_short_m(spacing_m_);
   for (std::size_t r = 0; r < n; ++r) {
