@@ -111,10 +111,17 @@ void UniformGridIndex::query_radius_unordered(Vec2 q, double r, std::vector<int>
     const std::size_t row = static_cast<std::size_t>(cy) * static_cast<std::size_t>(nx_);
     const std::uint32_t begin = cell_start_[row + static_cast<std::size_t>(cx0)];
     const std::uint32_t end = cell_start_[row + static_cast<std::size_t>(cx1) + 1];
-    for (std::uint32_t s = begin; s < end; ++s) {  // cells of one row are contiguous
+    // Cells of one row are contiguous. Branch-free append: whether a point is inside is a
+    // coin flip (about a third are), so a branch would mispredict on every few points.
+    std::size_t count = out.size();
+    out.resize(count + (end - begin));
+    int* const dst = out.data();
+    for (std::uint32_t s = begin; s < end; ++s) {
       const double dx = sorted_[s].x - q.x, dy = sorted_[s].y - q.y;
-      if (dx * dx + dy * dy <= r2) out.push_back(sorted_[s].id);
+      dst[count] = sorted_[s].id;
+      count += dx * dx + dy * dy <= r2 ? 1 : 0;
     }
+    out.resize(count);
   }
 }
 
