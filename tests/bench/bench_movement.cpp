@@ -3,7 +3,8 @@
 //
 // BM_MovementStep/<scenario>/<N>: one iteration runs the scenario's reference number of steps
 // from a fresh start (set-up excluded) and reports ns_per_robot_step = CPU time / (N x steps),
-// single thread. BM_MovementStep20/...: the same with at most 20 ORCA neighbours.
+// single thread. BM_MovementStep20/...: the same with at most 20 ORCA neighbours;
+// BM_MovementStepCgal/...: the same with the CGAL kd-tree building the Verlet lists.
 // BM_NeighbourBuildQuery/<grid|cgal>/<scenario>/<N>: build the index over the start positions
 // and answer one radius query (3.3 m: ORCA distance + skin) per robot.
 #include <benchmark/benchmark.h>
@@ -26,11 +27,12 @@ double thread_cpu_s() {
 }
 
 void movement_step(benchmark::State& state, const std::string& scenario, int robots,
-                   int max_neighbours) {
+                   int max_neighbours, NeighbourBackend backend = NeighbourBackend::Grid) {
   const MovementScenario sc = movement_scenario(scenario, robots, 1);
   const FormationSpace fs{FormationDef{}};
   SimulationParams p;
   p.orca_max_neighbours = max_neighbours;
+  p.neighbour_backend = backend;
   p.time_limit_s = 1e6;
   long robot_steps = 0;
   double loop_cpu_s = 0.0;
@@ -85,6 +87,11 @@ int register_all() {
       const std::string s = sc;
       benchmark::RegisterBenchmark(("BM_MovementStep/" + s + "/" + std::to_string(n)).c_str(),
                                    [=](benchmark::State& st) { movement_step(st, s, n, 10); })
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_MovementStepCgal/" + s + "/" + std::to_string(n)).c_str(),
+                                   [=](benchmark::State& st) {
+                                     movement_step(st, s, n, 10, NeighbourBackend::CgalKdTree);
+                                   })
           ->Unit(benchmark::kMillisecond);
       benchmark::RegisterBenchmark(("BM_MovementStep20/" + s + "/" + std::to_string(n)).c_str(),
                                    [=](benchmark::State& st) { movement_step(st, s, n, 20); })
