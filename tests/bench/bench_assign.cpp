@@ -44,13 +44,9 @@ void run(benchmark::State& bench, Engine engine, int n) {
   }
 }
 
-// Iterations for the slow cases (the rest let the library decide).
-int fixed_iterations(Engine engine, int n) {
-  if (engine == Engine::GlpkDense) return n >= 500 ? 1 : (n >= 200 ? 2 : 0);
-  if (engine == Engine::Glpk) return n >= 2000 ? 1 : (n >= 1000 ? 3 : 0);
-  return n >= 2000 ? 5 : 0;
-}
-
+// No ->Iterations(): it would append "/iterations:N" to the names, which scripts rely on
+// (BM_Assign/<engine>/<n>). Slow cases stop after one iteration by Google Benchmark's own
+// minimum-time rule.
 const bool registered = [] {
   for (const Engine engine : {Engine::Glpk, Engine::Exact})
     for (const int n : {10, 50, 200, 500, 1000, 2000}) {
@@ -58,14 +54,12 @@ const bool registered = [] {
       auto* b = benchmark::RegisterBenchmark(
           name.c_str(), [engine, n](benchmark::State& s) { run(s, engine, n); });
       b->Unit(benchmark::kMillisecond);
-      if (const int it = fixed_iterations(engine, n)) b->Iterations(it);
     }
   for (const int n : {10, 50, 200, 500}) {
     auto* b = benchmark::RegisterBenchmark(
         ("BM_AssignDenseLP/" + std::to_string(n)).c_str(),
         [n](benchmark::State& s) { run(s, Engine::GlpkDense, n); });
     b->Unit(benchmark::kMillisecond);
-    if (const int it = fixed_iterations(Engine::GlpkDense, n)) b->Iterations(it);
   }
   return true;
 }();
