@@ -23,8 +23,9 @@ using Kernel = CGAL::Simple_cartesian<double>;
 using Point = Kernel::Point_2;
 using PointAndId = boost::tuple<Point, int>;
 using BaseTraits = CGAL::Search_traits_2<Kernel>;
-using Traits = CGAL::Search_traits_adapter<PointAndId, CGAL::Nth_of_tuple_property_map<0, PointAndId>,
-                                           BaseTraits>;
+using Traits =
+    CGAL::Search_traits_adapter<PointAndId, CGAL::Nth_of_tuple_property_map<0, PointAndId>,
+                                BaseTraits>;
 using Tree = CGAL::Kd_tree<Traits>;
 using Sphere = CGAL::Fuzzy_sphere<Traits>;
 
@@ -69,7 +70,8 @@ class CgalKdTreeIndex final : public NeighbourIndex {
     // Slightly enlarged exact sphere (epsilon 0): CGAL's own rounding can then only report
     // extra points, which the exact filter drops.
     const Sphere sphere(PointAndId(Point(q.x, q.y), -1), r * (1.0 + 1e-9) + 1e-12, 0.0);
-    tree_->search(boost::make_function_output_iterator(ExactFilter{&xs_, &ys_, q, r2, &out}), sphere);
+    tree_->search(boost::make_function_output_iterator(ExactFilter{&xs_, &ys_, q, r2, &out}),
+                  sphere);
     std::sort(out.begin(), out.end());
   }
 

@@ -19,11 +19,16 @@ void ConvergenceParams::validate() const {
 
 std::string_view to_string(RunLabel label) {
   switch (label) {
-    case RunLabel::Converged: return "converged";
-    case RunLabel::Timeout: return "timeout";
-    case RunLabel::Deadlock: return "deadlock";
-    case RunLabel::Oscillation: return "oscillation";
-    case RunLabel::Running: break;
+    case RunLabel::Converged:
+      return "converged";
+    case RunLabel::Timeout:
+      return "timeout";
+    case RunLabel::Deadlock:
+      return "deadlock";
+    case RunLabel::Oscillation:
+      return "oscillation";
+    case RunLabel::Running:
+      break;
   }
   return "running";
 }

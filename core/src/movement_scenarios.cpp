@@ -45,8 +45,7 @@ MovementScenario formation_scenario(int robots, std::uint64_t seed) {
     buckets[static_cast<std::size_t>(by) * side + bx].push_back(static_cast<int>(pos.size()));
     pos.push_back(p);
   }
-  for (int k = 0; k < robots; ++k)
-    s.goals.push_back({(k % 10 - 4.5) * 1.4, -(k / 10) * 1.4});
+  for (int k = 0; k < robots; ++k) s.goals.push_back({(k % 10 - 4.5) * 1.4, -(k / 10) * 1.4});
   s.steps = robots <= 200 ? 3600 : robots <= 1000 ? 1600 : 240;
   return s;
 }

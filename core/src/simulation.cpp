@@ -78,13 +78,13 @@ struct Simulation::Impl {
   double verlet_radius = 0.0;              // query radius used (reach + skin)
   double reach = 0.0;                      // largest exact query radius allowed
   long rebuilds = 0;
-  std::vector<int> query;                  // scratch for index queries
+  std::vector<int> query;  // scratch for index queries
 
   // Movement scratch (reused every step).
-  double max_radius = 0.0;  // largest robot radius [m]
+  double max_radius = 0.0;     // largest robot radius [m]
   std::size_t pair_count = 0;  // contact candidates in pairs[0 .. pair_count)
-  double max_step = 0.0;    // largest displacement of one robot in the last integration [m]
-  std::vector<Near> near;  // one robot's Verlet candidates with distances (longest list)
+  double max_step = 0.0;       // largest displacement of one robot in the last integration [m]
+  std::vector<Near> near;      // one robot's Verlet candidates with distances (longest list)
   std::vector<OrcaNeighbour> orca_neighbours;
   OrcaScratch orca_scratch;
   std::vector<double> next_speed, next_turn;
@@ -122,8 +122,9 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   dt_ = 1.0 / params_.physics_rate_hz;
   const std::size_t n = initial.positions.size();
   if (!initial.headings.empty() && initial.headings.size() != n)
-    throw std::invalid_argument("initial configuration: " + std::to_string(initial.headings.size()) +
-                                " headings for " + std::to_string(n) + " robots");
+    throw std::invalid_argument(
+        "initial configuration: " + std::to_string(initial.headings.size()) + " headings for " +
+        std::to_string(n) + " robots");
   state_.resize(n);
   for (std::size_t r = 0; r < n; ++r) {
     const Vec2 p = initial.positions[r];
@@ -173,7 +174,8 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   // them now keeps the step loop free of heap allocation from the first step on.
   const double rad = params_.robot_radius_m;
   const auto per_robot = [&](double reach) {
-    return std::min<std::size_t>(n, static_cast<std::size_t>(std::ceil((reach + rad) * (reach + rad) / (rad * rad))) + 1);
+    return std::min<std::size_t>(
+        n, static_cast<std::size_t>(std::ceil((reach + rad) * (reach + rad) / (rad * rad))) + 1);
   };
   m.verlet_ids.reserve(n * per_robot(m.verlet_radius));
   m.query.reserve(per_robot(m.verlet_radius) + 1);
@@ -365,7 +367,8 @@ void Simulation::move_robots() {
     for (std::size_t c = 1; c < len; ++c) {
       const Near e = near[c];
       std::size_t q = c;
-      while (q > 0 && (e.d2 < near[q - 1].d2 || (e.d2 == near[q - 1].d2 && e.id < near[q - 1].id))) {
+      while (q > 0 &&
+             (e.d2 < near[q - 1].d2 || (e.d2 == near[q - 1].d2 && e.id < near[q - 1].id))) {
         near[q] = near[q - 1];
         --q;
       }
@@ -383,9 +386,9 @@ void Simulation::move_robots() {
       const auto j = static_cast<std::size_t>(near[c].id);
       nb[c] = {{xs[j], ys[j]}, {vxs[j], vys[j]}, radii[j]};
     }
-    const Vec2 v_cf = orca_velocity(p, state_.velocity(r), state_.radius[r], v_pref,
-                                    std::span<const OrcaNeighbour>(nb, found), params_.orca,
-                                    m.orca_scratch);
+    const Vec2 v_cf =
+        orca_velocity(p, state_.velocity(r), state_.radius[r], v_pref,
+                      std::span<const OrcaNeighbour>(nb, found), params_.orca, m.orca_scratch);
     const DriveControls c = nonholonomic_controls(
         v_cf, Vec2{state_.heading_cos[r], state_.heading_sin[r]}, params_.drive);
     m.next_speed[r] = c.linear_mps;
@@ -395,7 +398,8 @@ void Simulation::move_robots() {
   double max_step2 = 0.0;
   for (std::size_t r = 0; r < n; ++r) {
     const DirectedPose end = integrate_unicycle_directed(
-        DirectedPose{state_.position(r), state_.heading[r], {state_.heading_cos[r], state_.heading_sin[r]}},
+        DirectedPose{
+            state_.position(r), state_.heading[r], {state_.heading_cos[r], state_.heading_sin[r]}},
         m.next_speed[r], m.next_turn[r], dt_);
     const double step_dx = end.position.x - state_.x[r], step_dy = end.position.y - state_.y[r];
     max_step2 = std::max(max_step2, step_dx * step_dx + step_dy * step_dy);
@@ -434,7 +438,8 @@ void Simulation::step() {
     const double rs = state_.radius[i] + state_.radius[j];
     const double dx = state_.x[j] - state_.x[i], dy = state_.y[j] - state_.y[i];
     if (dx * dx + dy * dy < (rs + 1e-6) * (rs + 1e-6))
-      m.touching.push_back((static_cast<std::uint64_t>(p.i) << 32) | static_cast<std::uint32_t>(p.j));
+      m.touching.push_back((static_cast<std::uint64_t>(p.i) << 32) |
+                           static_cast<std::uint32_t>(p.j));
   }
   // Sorted pair keys: a merge walk with the previous step's list counts the new ones.
   std::sort(m.touching.begin(), m.touching.end());
@@ -497,8 +502,7 @@ SimulationResult Simulation::result() const {
 std::size_t Simulation::scratch_capacity_bytes() const {
   const Impl& m = *impl_;
   return m.verlet_start.capacity() * 4 + m.verlet_ids.capacity() * 4 + m.query.capacity() * 4 +
-         m.near.capacity() * sizeof(Near) +
-         m.orca_neighbours.capacity() * sizeof(OrcaNeighbour) +
+         m.near.capacity() * sizeof(Near) + m.orca_neighbours.capacity() * sizeof(OrcaNeighbour) +
          m.orca_scratch.lines.capacity() * sizeof(OrcaLine) +
          m.orca_scratch.projected.capacity() * sizeof(OrcaLine) +
          m.pairs.capacity() * sizeof(CandidatePair) + m.touching.capacity() * 8 +
@@ -511,8 +515,9 @@ std::uint64_t Simulation::state_hash() const {
     const auto* p = static_cast<const unsigned char*>(data);
     for (std::size_t k = 0; k < bytes; ++k) h = (h ^ p[k]) * 0x100000001B3ull;
   };
-  for (const auto* c : {&state_.x, &state_.y, &state_.heading, &state_.heading_cos, &state_.heading_sin, &state_.speed, &state_.turn_rate,
-                        &state_.vx, &state_.vy, &state_.goal_x, &state_.goal_y, &state_.path_length})
+  for (const auto* c : {&state_.x, &state_.y, &state_.heading, &state_.heading_cos,
+                        &state_.heading_sin, &state_.speed, &state_.turn_rate, &state_.vx,
+                        &state_.vy, &state_.goal_x, &state_.goal_y, &state_.path_length})
     mix(c->data(), c->size() * sizeof(double));
   mix(state_.goal_i.data(), state_.goal_i.size() * sizeof(int));
   mix(state_.goal_j.data(), state_.goal_j.size() * sizeof(int));

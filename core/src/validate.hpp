@@ -16,14 +16,17 @@ namespace swarmform::detail {
 }
 
 /// Requires lo < v (open) or lo <= v (closed) and v <= hi, and v finite.
-inline void require_range(const std::string& field, double v, double lo, double hi,
-                          bool lo_open, bool hi_open = false) {
+inline void require_range(const std::string& field, double v, double lo, double hi, bool lo_open,
+                          bool hi_open = false) {
   const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
   if (!ok) {
     std::ostringstream r;
     r.precision(17);
     r << (lo_open ? "(" : "[") << lo << ", ";
-    if (std::isinf(hi)) r << "inf)"; else r << hi << (hi_open ? ")" : "]");
+    if (std::isinf(hi))
+      r << "inf)";
+    else
+      r << hi << (hi_open ? ")" : "]");
     reject(field, r.str(), v);
   }
 }

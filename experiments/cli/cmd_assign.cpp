@@ -50,7 +50,7 @@ struct Instance {
   long n = 0;
   long columns = 0;
   double spacing = 0.0;
-  std::vector<Vec2> robots;           // by robot id, already mirrored (px -> -px)
+  std::vector<Vec2> robots;             // by robot id, already mirrored (px -> -px)
   std::vector<std::size_t> robot_line;  // line of each robot id, 0 = not seen yet
   std::size_t rows = 0;
 };
@@ -83,9 +83,9 @@ std::string read_text_checked(const std::string& path) {
     if (header_cells == 0) {
       header_cells = cells;
     } else if (cells != header_cells) {
-      throw UsageError(at(path, line, row.substr(0, row.find(','))) + "truncated or malformed row: " +
-                       std::to_string(cells) + " cells, the header has " +
-                       std::to_string(header_cells));
+      throw UsageError(at(path, line, row.substr(0, row.find(','))) +
+                       "truncated or malformed row: " + std::to_string(cells) +
+                       " cells, the header has " + std::to_string(header_cells));
     }
   }
   return text;
@@ -199,31 +199,34 @@ void run_assign(const std::string& input, const std::string& baseline_name,
     throw std::runtime_error("cannot write the output");
 }
 
-const CommandRegistration reg{"assign", [](CLI::App& app) {
-  auto* sub = app.add_subcommand(
-      "assign", "Optimal robot-to-place assignment (thesis Eq. 2.2-2.3) of every instance of an "
-                "assignment table (oracle CSV format); prints instance,opt_cost");
-  auto input = std::make_shared<std::string>();
-  auto baseline = std::make_shared<std::string>("row-major");
-  auto engine = std::make_shared<std::string>("glpk");
-  sub->add_option("--input", *input, "CSV with columns instance,n,n_c,d,robot,px,py (others ignored)")
-      ->required()
-      ->type_name("FILE");
-  sub->add_option("--baseline", *baseline,
-                  "places allowed: row-major (thesis, default), last-row-free, bottleneck")
-      ->type_name("NAME");
-  sub->add_option("--engine", *engine,
-                  "solver: glpk (default, GLPK LP with column generation), exact "
-                  "(Jonker-Volgenant), glpk-dense (all n^2 LP columns; slow)")
-      ->type_name("NAME");
-  sub->callback([input, baseline, engine] {
-    try {
-      run_assign(*input, *baseline, *engine);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(e.what());
-    }
-  });
-}};
+const CommandRegistration reg{
+    "assign", [](CLI::App& app) {
+      auto* sub = app.add_subcommand(
+          "assign",
+          "Optimal robot-to-place assignment (thesis Eq. 2.2-2.3) of every instance of an "
+          "assignment table (oracle CSV format); prints instance,opt_cost");
+      auto input = std::make_shared<std::string>();
+      auto baseline = std::make_shared<std::string>("row-major");
+      auto engine = std::make_shared<std::string>("glpk");
+      sub->add_option("--input", *input,
+                      "CSV with columns instance,n,n_c,d,robot,px,py (others ignored)")
+          ->required()
+          ->type_name("FILE");
+      sub->add_option("--baseline", *baseline,
+                      "places allowed: row-major (thesis, default), last-row-free, bottleneck")
+          ->type_name("NAME");
+      sub->add_option("--engine", *engine,
+                      "solver: glpk (default, GLPK LP with column generation), exact "
+                      "(Jonker-Volgenant), glpk-dense (all n^2 LP columns; slow)")
+          ->type_name("NAME");
+      sub->callback([input, baseline, engine] {
+        try {
+          run_assign(*input, *baseline, *engine);
+        } catch (const std::invalid_argument& e) {
+          throw UsageError(e.what());
+        }
+      });
+    }};
 
 }  // namespace
 }  // namespace swarmform::cli

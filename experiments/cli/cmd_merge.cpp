@@ -9,25 +9,32 @@
 namespace {
 using namespace swarmform::experiments;
 
-const swarmform::cli::CommandRegistration registration{"merge", [](CLI::App& app) {
-  auto* cmd = app.add_subcommand("merge", "combine shard output folders into one (records, tables, figures)");
-  auto opts = std::make_shared<DriverOptions>();
-  auto dirs = std::make_shared<std::vector<std::string>>();
-  auto files = std::make_shared<std::vector<std::string>>();
-  cmd->add_option("DIR", *dirs, "shard output folders (each with runs.jsonl)")->required();
-  cmd->add_option("--scenario", *files, "scenario files of non-built-in scenarios in the records");
-  cmd->add_option("--out", opts->campaign.out, "output folder")->capture_default_str();
-  cmd->add_option("--seed", opts->campaign.seed, "campaign seed of the shards (for the snapshot figures)")
-      ->capture_default_str();
-  cmd->add_option("--jobs", opts->campaign.jobs, "threads for the snapshot figures");
-  cmd->add_flag("--quiet", opts->campaign.quiet, "no messages on stderr");
-  cmd->add_flag("--no-figures", [opts](std::int64_t) { opts->figures = false; }, "do not write the SVG figures");
-  cmd->callback([opts, dirs, files] {
-    std::vector<Scenario> scenarios;
-    for (const BuiltinScenario& b : builtin_scenarios()) scenarios.push_back(load_builtin(b.name));
-    for (const std::string& f : *files) scenarios.push_back(load_scenario_file(f));
-    std::vector<std::filesystem::path> paths(dirs->begin(), dirs->end());
-    merge_shards(paths, scenarios, *opts, std::cout);
-  });
-}};
+const swarmform::cli::CommandRegistration registration{
+    "merge", [](CLI::App& app) {
+      auto* cmd = app.add_subcommand(
+          "merge", "combine shard output folders into one (records, tables, figures)");
+      auto opts = std::make_shared<DriverOptions>();
+      auto dirs = std::make_shared<std::vector<std::string>>();
+      auto files = std::make_shared<std::vector<std::string>>();
+      cmd->add_option("DIR", *dirs, "shard output folders (each with runs.jsonl)")->required();
+      cmd->add_option("--scenario", *files,
+                      "scenario files of non-built-in scenarios in the records");
+      cmd->add_option("--out", opts->campaign.out, "output folder")->capture_default_str();
+      cmd->add_option("--seed", opts->campaign.seed,
+                      "campaign seed of the shards (for the snapshot figures)")
+          ->capture_default_str();
+      cmd->add_option("--jobs", opts->campaign.jobs, "threads for the snapshot figures");
+      cmd->add_flag("--quiet", opts->campaign.quiet, "no messages on stderr");
+      cmd->add_flag(
+          "--no-figures", [opts](std::int64_t) { opts->figures = false; },
+          "do not write the SVG figures");
+      cmd->callback([opts, dirs, files] {
+        std::vector<Scenario> scenarios;
+        for (const BuiltinScenario& b : builtin_scenarios())
+          scenarios.push_back(load_builtin(b.name));
+        for (const std::string& f : *files) scenarios.push_back(load_scenario_file(f));
+        std::vector<std::filesystem::path> paths(dirs->begin(), dirs->end());
+        merge_shards(paths, scenarios, *opts, std::cout);
+      });
+    }};
 }  // namespace

@@ -21,7 +21,8 @@ struct MovementOptions {
 
 void run_movement(const MovementOptions& o) {
   if (o.robots < 1 || o.robots > 1000000)
-    throw UsageError("--robots = " + std::to_string(o.robots) + " is out of range: allowed [1, 1000000]");
+    throw UsageError("--robots = " + std::to_string(o.robots) +
+                     " is out of range: allowed [1, 1000000]");
   if (o.steps < 0) throw UsageError("--steps must be >= 0 (0 = the scenario's reference length)");
   const MovementScenario sc = movement_scenario(o.scenario, o.robots, o.seed);
   const long steps = o.steps > 0 ? o.steps : sc.steps;
@@ -51,17 +52,22 @@ void run_movement(const MovementOptions& o) {
               wall * 1e9 / (static_cast<double>(steps) * o.robots));
 }
 
-const CommandRegistration registration{"movement", [](CLI::App& app) {
-  auto opts = std::make_shared<MovementOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "movement", "Run a reference movement scenario (formation-N / circle-N) and print its metrics");
-  sub->add_option("--scenario", opts->scenario, "formation or circle")->capture_default_str();
-  sub->add_option("--robots", opts->robots, "number of robots N")->capture_default_str();
-  sub->add_option("--steps", opts->steps, "physics steps (0 = reference length)")->capture_default_str();
-  sub->add_option("--seed", opts->seed, "seed of the start positions and schedules")->capture_default_str();
-  sub->add_option("--neighbours", opts->backend, "spatial index: grid or cgal")->capture_default_str();
-  sub->callback([opts] { run_movement(*opts); });
-}};
+const CommandRegistration registration{
+    "movement", [](CLI::App& app) {
+      auto opts = std::make_shared<MovementOptions>();
+      CLI::App* sub = app.add_subcommand(
+          "movement",
+          "Run a reference movement scenario (formation-N / circle-N) and print its metrics");
+      sub->add_option("--scenario", opts->scenario, "formation or circle")->capture_default_str();
+      sub->add_option("--robots", opts->robots, "number of robots N")->capture_default_str();
+      sub->add_option("--steps", opts->steps, "physics steps (0 = reference length)")
+          ->capture_default_str();
+      sub->add_option("--seed", opts->seed, "seed of the start positions and schedules")
+          ->capture_default_str();
+      sub->add_option("--neighbours", opts->backend, "spatial index: grid or cgal")
+          ->capture_default_str();
+      sub->callback([opts] { run_movement(*opts); });
+    }};
 
 }  // namespace
 }  // namespace swarmform::cli

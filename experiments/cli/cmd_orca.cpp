@@ -40,19 +40,19 @@ struct AgentRow {
 double positive(const CsvTable& t, std::size_t row, std::size_t col, bool allow_zero = false) {
   const double x = t.number(row, col);
   if (allow_zero ? x >= 0.0 : x > 0.0) return x;
-  throw UsageError(t.cell_error(row, col, std::string("must be ") + (allow_zero ? ">= 0" : "> 0") +
-                                              ", got " + std::string(t.cell(row, col))));
+  throw UsageError(t.cell_error(row, col,
+                                std::string("must be ") + (allow_zero ? ">= 0" : "> 0") + ", got " +
+                                    std::string(t.cell(row, col))));
 }
 
 void run_orca(const std::string& input) {
   const CsvTable t = experiments::read_csv(input);
   // Look every column up first, so a missing one is reported before any cell error.
-  const std::size_t c_scene = t.column("scene"), c_agent = t.column("agent"),
-                    c_px = t.column("px"), c_py = t.column("py"), c_vx = t.column("vx"),
-                    c_vy = t.column("vy"), c_pvx = t.column("pref_vx"),
-                    c_pvy = t.column("pref_vy"), c_radius = t.column("radius"),
-                    c_vmax = t.column("max_speed"), c_tau = t.column("time_horizon"),
-                    c_dt = t.column("time_step");
+  const std::size_t c_scene = t.column("scene"), c_agent = t.column("agent"), c_px = t.column("px"),
+                    c_py = t.column("py"), c_vx = t.column("vx"), c_vy = t.column("vy"),
+                    c_pvx = t.column("pref_vx"), c_pvy = t.column("pref_vy"),
+                    c_radius = t.column("radius"), c_vmax = t.column("max_speed"),
+                    c_tau = t.column("time_horizon"), c_dt = t.column("time_step");
 
   std::vector<AgentRow> rows(t.rows());
   std::map<std::string_view, std::vector<std::size_t>> scenes;  // scene id -> rows, input order
@@ -100,18 +100,20 @@ void run_orca(const std::string& input) {
   }
 }
 
-const CommandRegistration reg{"orca", [](CLI::App& app) {
-  auto* sub = app.add_subcommand(
-      "orca", "One ORCA step for every agent of a scene table (oracle CSV format); prints "
-              "scene,agent,new_vx,new_vy");
-  auto input = std::make_shared<std::string>();
-  sub->add_option("--input", *input,
-                  "CSV with columns scene,agent,px,py,vx,vy,pref_vx,pref_vy,radius,max_speed,"
-                  "time_horizon,time_step (others ignored)")
-      ->required()
-      ->type_name("FILE");
-  sub->callback([input] { run_orca(*input); });
-}};
+const CommandRegistration reg{
+    "orca", [](CLI::App& app) {
+      auto* sub = app.add_subcommand(
+          "orca",
+          "One ORCA step for every agent of a scene table (oracle CSV format); prints "
+          "scene,agent,new_vx,new_vy");
+      auto input = std::make_shared<std::string>();
+      sub->add_option("--input", *input,
+                      "CSV with columns scene,agent,px,py,vx,vy,pref_vx,pref_vy,radius,max_speed,"
+                      "time_horizon,time_step (others ignored)")
+          ->required()
+          ->type_name("FILE");
+      sub->callback([input] { run_orca(*input); });
+    }};
 
 }  // namespace
 }  // namespace swarmform::cli

@@ -9,16 +9,18 @@
 namespace {
 using namespace swarmform::experiments;
 
-const swarmform::cli::CommandRegistration registration{"reproduce", [](CLI::App& app) {
-  auto* cmd = app.add_subcommand("reproduce",
-                                 "run the default campaign (5 test levels x 30 runs + the random series + "
-                                 "their optimal baselines) and print Tables 3.1 and 3.2");
-  auto opts = std::make_shared<DriverOptions>();
-  add_campaign_options(*cmd, *opts);
-  cmd->callback([opts] {
-    const std::vector<Scenario> scenarios = reproduce_scenarios();
-    const int status = drive(scenarios, *opts, std::cout);
-    if (status != 0) throw swarmform::cli::UsageError("campaign stopped early");
-  });
-}};
+const swarmform::cli::CommandRegistration registration{
+    "reproduce", [](CLI::App& app) {
+      auto* cmd = app.add_subcommand(
+          "reproduce",
+          "run the default campaign (5 test levels x 30 runs + the random series + "
+          "their optimal baselines) and print Tables 3.1 and 3.2");
+      auto opts = std::make_shared<DriverOptions>();
+      add_campaign_options(*cmd, *opts);
+      cmd->callback([opts] {
+        const std::vector<Scenario> scenarios = reproduce_scenarios();
+        const int status = drive(scenarios, *opts, std::cout);
+        if (status != 0) throw swarmform::cli::UsageError("campaign stopped early");
+      });
+    }};
 }  // namespace

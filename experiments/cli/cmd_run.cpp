@@ -8,17 +8,20 @@
 namespace {
 using namespace swarmform::experiments;
 
-const swarmform::cli::CommandRegistration registration{"run", [](CLI::App& app) {
-  auto* cmd = app.add_subcommand("run", "run one scenario file (or built-in scenario name)");
-  auto opts = std::make_shared<DriverOptions>();
-  auto files = std::make_shared<std::vector<std::string>>();
-  cmd->add_option("FILE", *files, "scenario file(s) (.toml) or built-in names (see `swarmform list`)")->required();
-  add_campaign_options(*cmd, *opts);
-  cmd->callback([opts, files] {
-    std::vector<Scenario> scenarios;
-    for (const std::string& f : *files) scenarios.push_back(resolve_scenario(f));
-    const int status = drive(scenarios, *opts, std::cout);
-    if (status != 0) throw swarmform::cli::UsageError("campaign stopped early");
-  });
-}};
+const swarmform::cli::CommandRegistration registration{
+    "run", [](CLI::App& app) {
+      auto* cmd = app.add_subcommand("run", "run one scenario file (or built-in scenario name)");
+      auto opts = std::make_shared<DriverOptions>();
+      auto files = std::make_shared<std::vector<std::string>>();
+      cmd->add_option("FILE", *files,
+                      "scenario file(s) (.toml) or built-in names (see `swarmform list`)")
+          ->required();
+      add_campaign_options(*cmd, *opts);
+      cmd->callback([opts, files] {
+        std::vector<Scenario> scenarios;
+        for (const std::string& f : *files) scenarios.push_back(resolve_scenario(f));
+        const int status = drive(scenarios, *opts, std::cout);
+        if (status != 0) throw swarmform::cli::UsageError("campaign stopped early");
+      });
+    }};
 }  // namespace

@@ -27,7 +27,8 @@ Scenario load_builtin(std::string_view name) {
   const BuiltinScenario* b = find_builtin(name);
   if (!b) {
     std::string list;
-    for (const BuiltinScenario& s : kBuiltins) list += (list.empty() ? "" : ", ") + std::string(s.name);
+    for (const BuiltinScenario& s : kBuiltins)
+      list += (list.empty() ? "" : ", ") + std::string(s.name);
     throw ScenarioError("no scenario file or built-in scenario named '" + std::string(name) +
                         "' (built-ins: " + list + ")");
   }
@@ -50,8 +51,8 @@ std::vector<Scenario> reproduce_scenarios() {
 
 Scenario resolve_scenario(const std::string& name_or_path) {
   std::error_code ec;
-  if (std::filesystem::is_regular_file(name_or_path, ec) || name_or_path.find('/') != std::string::npos ||
-      name_or_path.ends_with(".toml"))
+  if (std::filesystem::is_regular_file(name_or_path, ec) ||
+      name_or_path.find('/') != std::string::npos || name_or_path.ends_with(".toml"))
     return load_scenario_file(name_or_path);
   return load_builtin(name_or_path);
 }

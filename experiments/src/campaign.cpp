@@ -4,6 +4,7 @@
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -15,7 +16,6 @@
 #include <set>
 #include <stdexcept>
 #include <thread>
-#include <unistd.h>
 
 #include "swarmform/core/rng.hpp"
 #include "swarmform/experiments/initial_configuration.hpp"
@@ -30,7 +30,8 @@ using Clock = std::chrono::steady_clock;
 Shard parse_shard(const std::string& text) {
   const auto slash = text.find('/');
   auto bad = [&] {
-    return std::invalid_argument("--shard '" + text + "': expected K/N with integers 1 <= K <= N (e.g. 2/8)");
+    return std::invalid_argument("--shard '" + text +
+                                 "': expected K/N with integers 1 <= K <= N (e.g. 2/8)");
   };
   if (slash == std::string::npos) throw bad();
   Shard s;
@@ -71,8 +72,10 @@ namespace {
 double estimated_cost(const Scenario& sc, long run, std::uint64_t seed) {
   const int n = sc.robot_count(run, seed);
   double reach = 10.0;
-  if (sc.robots.generator == GeneratorKind::Disc) reach = 0.5 * (sc.robots.radius_min_m + sc.robots.radius_max_m);
-  const double rows = std::ceil(static_cast<double>(n) / sc.formation.columns) * sc.formation.spacing_m;
+  if (sc.robots.generator == GeneratorKind::Disc)
+    reach = 0.5 * (sc.robots.radius_min_m + sc.robots.radius_max_m);
+  const double rows =
+      std::ceil(static_cast<double>(n) / sc.formation.columns) * sc.formation.spacing_m;
   const double sims = sc.pairing == Pairing::Paired ? 2.0 : 1.0;
   return sims * n * (reach + rows);
 }
@@ -80,7 +83,8 @@ double estimated_cost(const Scenario& sc, long run, std::uint64_t seed) {
 /// Progress line on stderr: runs done / total, rate, ETA.
 class Progress {
  public:
-  Progress(long total, bool quiet) : total_(total), quiet_(quiet || total == 0), tty_(isatty(2) != 0) {
+  Progress(long total, bool quiet)
+      : total_(total), quiet_(quiet || total == 0), tty_(isatty(2) != 0) {
     start_ = last_ = Clock::now();
   }
   void tick(long done) {
@@ -92,9 +96,9 @@ class Progress {
     const double el = std::chrono::duration<double>(now - start_).count();
     const double rate = el > 0 ? done / el : 0.0;
     const double eta = rate > 0 ? (total_ - done) / rate : 0.0;
-    std::fprintf(stderr, "%sswarmform: %ld/%ld runs (%.0f%%), %.2f runs/s, elapsed %.0f s, ETA %.0f s%s",
-                 tty_ ? "\r" : "", done, total_, 100.0 * done / total_, rate, el, eta,
-                 tty_ ? "   " : "\n");
+    std::fprintf(
+        stderr, "%sswarmform: %ld/%ld runs (%.0f%%), %.2f runs/s, elapsed %.0f s, ETA %.0f s%s",
+        tty_ ? "\r" : "", done, total_, 100.0 * done / total_, rate, el, eta, tty_ ? "   " : "\n");
     if (tty_ && done >= total_) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   }
@@ -145,7 +149,8 @@ std::vector<Task> plan_tasks(std::span<const Scenario> scenarios, bool quick) {
     if (!names.insert(sc.name).second)
       throw std::invalid_argument("scenario name '" + sc.name + "' appears twice in the campaign");
     std::vector<long> runs;
-    if (quick) runs = sc.quick_run_indices();
+    if (quick)
+      runs = sc.quick_run_indices();
     else
       for (long r = 0; r < sc.runs; ++r) runs.push_back(r);
     if (sc.pairing == Pairing::Reference && !runs.empty()) {
@@ -203,9 +208,11 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
     r.optimal_time_s = reference_optimal_s;
   } else if (sc.pairing == Pairing::Paired) {
     const SimulationOutput opt = simulate_run(sc, task.run, PolicyKind::Optimal, campaign_seed);
-    r.optimal_time_s = opt.result.outcome.converged() ? opt.result.outcome.convergence_time_s : reports::kUndefined;
+    r.optimal_time_s = opt.result.outcome.converged() ? opt.result.outcome.convergence_time_s
+                                                      : reports::kUndefined;
   }
-  r.ratio = reports::defined(r.convergence_time_s) && reports::defined(r.optimal_time_s) && r.optimal_time_s > 0
+  r.ratio = reports::defined(r.convergence_time_s) && reports::defined(r.optimal_time_s) &&
+                    r.optimal_time_s > 0
                 ? r.convergence_time_s / r.optimal_time_s
                 : reports::kUndefined;
   r.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -222,8 +229,8 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
   std::error_code ec;
   std::filesystem::create_directories(opt.out, ec);
   if (ec || !std::filesystem::is_directory(opt.out))
-    throw std::runtime_error("cannot create the output folder '" + opt.out.string() + "': " +
-                             (ec ? ec.message() : "not a directory"));
+    throw std::runtime_error("cannot create the output folder '" + opt.out.string() +
+                             "': " + (ec ? ec.message() : "not a directory"));
   const std::filesystem::path jsonl = opt.out / "runs.jsonl";
   std::vector<RunRecord> existing;
   if (std::filesystem::exists(jsonl) && std::filesystem::file_size(jsonl) > 0 && !opt.overwrite) {
@@ -233,7 +240,9 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
                                "or --overwrite to start again (or choose another --out)");
     RecordsFile file = read_records(jsonl);
     if (file.dropped_truncated_tail && !opt.quiet)
-      std::fprintf(stderr, "swarmform: %s: dropped an incomplete last line (interrupted write); that run is redone\n",
+      std::fprintf(stderr,
+                   "swarmform: %s: dropped an incomplete last line (interrupted write); that run "
+                   "is redone\n",
                    jsonl.string().c_str());
     existing = canonical(std::move(file.records));
   }
@@ -247,7 +256,9 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
     return std::tuple<std::string, std::string, long>{
         sc.name, to_string(t.reference ? PolicyKind::Optimal : sc.policy), t.run};
   };
-  auto mine = [&](const Task& t) { return static_cast<int>(t.index % opt.shard.count) == opt.shard.index - 1; };
+  auto mine = [&](const Task& t) {
+    return static_cast<int>(t.index % opt.shard.count) == opt.shard.index - 1;
+  };
 
   // Which tasks to run, which references are needed.
   std::vector<std::size_t> phase1, phase2;
@@ -274,7 +285,8 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
       reference_needed[t.scenario] = 1;
   }
   for (const Task& t : tasks)
-    if (t.reference && reference_needed[t.scenario] && !reference_known[t.scenario]) phase1.push_back(t.index);
+    if (t.reference && reference_needed[t.scenario] && !reference_known[t.scenario])
+      phase1.push_back(t.index);
   auto longest_first = [&](std::vector<std::size_t>& v) {
     std::stable_sort(v.begin(), v.end(), [&](std::size_t a, std::size_t b) {
       if (tasks[a].cost != tasks[b].cost) return tasks[a].cost > tasks[b].cost;
@@ -310,12 +322,14 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
   };
   run_parallel(jobs, phase1, [&](std::size_t k) {
     const Task& t = tasks[k];
-    return commit(t, execute_task(scenarios[t.scenario], t, opt.seed, reports::kUndefined), mine(t));
+    return commit(t, execute_task(scenarios[t.scenario], t, opt.seed, reports::kUndefined),
+                  mine(t));
   });
   if (!stopped)
     run_parallel(jobs, phase2, [&](std::size_t k) {
       const Task& t = tasks[k];
-      return commit(t, execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario]), true);
+      return commit(t, execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario]),
+                    true);
     });
   result.computed = committed;
   result.stopped = stopped;

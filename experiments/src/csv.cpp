@@ -80,8 +80,8 @@ CsvTable CsvTable::parse(std::string text, std::string source) {
     }
     if (row.size() != t.header_.size()) {
       throw std::runtime_error(at_line(t.source_, line_no) + "expected " +
-                               std::to_string(t.header_.size()) + " cells (as in the header), found " +
-                               std::to_string(row.size()));
+                               std::to_string(t.header_.size()) +
+                               " cells (as in the header), found " + std::to_string(row.size()));
     }
     t.cells_.insert(t.cells_.end(), row.begin(), row.end());
     t.lines_.push_back(line_no);
@@ -125,7 +125,8 @@ double CsvTable::number(std::size_t row, std::size_t col) const {
   double x = 0.0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
   if (ec == std::errc::result_out_of_range) {
-    throw std::runtime_error(cell_error(row, col, in_quotes(text) + " is out of range for a double"));
+    throw std::runtime_error(
+        cell_error(row, col, in_quotes(text) + " is out of range for a double"));
   }
   if (ec != std::errc{} || end != text.data() + text.size() || !std::isfinite(x)) {
     throw std::runtime_error(cell_error(row, col, in_quotes(text) + " is not a finite number"));
@@ -153,7 +154,8 @@ CsvTable read_csv(const std::filesystem::path& path) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw std::runtime_error("cannot open " + in_quotes(path.string()) + ": " + std::strerror(errno));
+    throw std::runtime_error("cannot open " + in_quotes(path.string()) + ": " +
+                             std::strerror(errno));
   }
   std::ostringstream buf;
   buf << in.rdbuf();

@@ -15,22 +15,26 @@ namespace {
 void print_reports(const ReportOutputs& rep, std::ostream& out) {
   if (!rep.table31_markdown.empty()) out << rep.table31_markdown << '\n';
   if (!rep.table32_markdown.empty()) out << rep.table32_markdown << '\n';
-  if (rep.table31_markdown.empty() && rep.table32_markdown.empty()) out << rep.summary_markdown << '\n';
+  if (rep.table31_markdown.empty() && rep.table32_markdown.empty())
+    out << rep.summary_markdown << '\n';
 }
 
 }  // namespace
 
 int drive(std::span<const Scenario> scenarios, DriverOptions o, std::ostream& out) {
   if (!o.shard_text.empty()) o.campaign.shard = parse_shard(o.shard_text);
-  if (o.campaign.resume && o.campaign.overwrite) throw std::invalid_argument("--resume and --overwrite exclude each other");
+  if (o.campaign.resume && o.campaign.overwrite)
+    throw std::invalid_argument("--resume and --overwrite exclude each other");
   const CampaignResult res = run_campaign(scenarios, o.campaign);
   if (res.stopped) return 3;
   if (!o.campaign.quiet)
-    std::fprintf(stderr, "swarmform: %ld runs computed, %ld reused, %.2f s wall, records in %s\n", res.computed,
-                 res.reused, res.wall_s, (o.campaign.out / "runs.jsonl").string().c_str());
+    std::fprintf(stderr, "swarmform: %ld runs computed, %ld reused, %.2f s wall, records in %s\n",
+                 res.computed, res.reused, res.wall_s,
+                 (o.campaign.out / "runs.jsonl").string().c_str());
   if (o.campaign.shard.count > 1) {
-    out << "shard " << o.campaign.shard.index << "/" << o.campaign.shard.count << ": " << res.records.size()
-        << " records in " << o.campaign.out.string() << " (combine the shards with `swarmform merge`)\n";
+    out << "shard " << o.campaign.shard.index << "/" << o.campaign.shard.count << ": "
+        << res.records.size() << " records in " << o.campaign.out.string()
+        << " (combine the shards with `swarmform merge`)\n";
     return 0;
   }
   ReportOptions ro;
@@ -49,10 +53,12 @@ int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Sc
   std::vector<reports::RunRecord> all;
   for (const auto& d : dirs) {
     const auto path = d / "runs.jsonl";
-    if (!std::filesystem::exists(path)) throw std::runtime_error(path.string() + ": no such file (not a shard output folder?)");
+    if (!std::filesystem::exists(path))
+      throw std::runtime_error(path.string() + ": no such file (not a shard output folder?)");
     RecordsFile f = read_records(path);
     if (f.dropped_truncated_tail)
-      throw std::runtime_error(path.string() + ": the last record is incomplete (shard interrupted?): "
+      throw std::runtime_error(path.string() +
+                               ": the last record is incomplete (shard interrupted?): "
                                "finish it with --resume before merging");
     all.insert(all.end(), f.records.begin(), f.records.end());
   }
@@ -69,8 +75,11 @@ int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Sc
   for (const Scenario& s : scenarios)
     if (names.count(s.name)) used.push_back(s);
   for (const std::string& n : names)
-    if (std::none_of(used.begin(), used.end(), [&](const Scenario& s) { return s.name == n; }) && !o.campaign.quiet)
-      std::fprintf(stderr, "swarmform: warning: scenario '%s' is not a built-in: pass --scenario FILE to report it\n",
+    if (std::none_of(used.begin(), used.end(), [&](const Scenario& s) { return s.name == n; }) &&
+        !o.campaign.quiet)
+      std::fprintf(stderr,
+                   "swarmform: warning: scenario '%s' is not a built-in: pass --scenario FILE to "
+                   "report it\n",
                    n.c_str());
   ReportOptions ro;
   ro.out = o.campaign.out;
@@ -79,8 +88,8 @@ int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Sc
   ro.jobs = o.campaign.jobs;
   const ReportOutputs rep = write_reports(used, records, ro);
   if (!o.campaign.quiet)
-    std::fprintf(stderr, "swarmform: merged %zu records from %zu folders into %s\n", records.size(), dirs.size(),
-                 o.campaign.out.string().c_str());
+    std::fprintf(stderr, "swarmform: merged %zu records from %zu folders into %s\n", records.size(),
+                 dirs.size(), o.campaign.out.string().c_str());
   print_reports(rep, out);
   return 0;
 }

@@ -63,7 +63,8 @@ std::vector<double> headings(const RobotsSpec& spec, std::size_t n, Rng& rng) {
 
 }  // namespace
 
-GeneratedConfiguration make_initial_configuration(const Scenario& sc, int n, std::uint64_t run_seed) {
+GeneratedConfiguration make_initial_configuration(const Scenario& sc, int n,
+                                                  std::uint64_t run_seed) {
   const RobotsSpec& spec = sc.robots;
   GeneratedConfiguration out;
   Placer placer(spec.min_separation_m);
@@ -90,9 +91,10 @@ GeneratedConfiguration make_initial_configuration(const Scenario& sc, int n, std
             }
           }
           if (!placed)
-            throw ScenarioError(sc.source + ": robots.region " + std::to_string(g + 1) + " cannot hold " +
-                                std::to_string(reg.count) + " robots at min_separation_m = " +
-                                std::to_string(spec.min_separation_m) + " (enlarge it or lower the count)");
+            throw ScenarioError(
+                sc.source + ": robots.region " + std::to_string(g + 1) + " cannot hold " +
+                std::to_string(reg.count) + " robots at min_separation_m = " +
+                std::to_string(spec.min_separation_m) + " (enlarge it or lower the count)");
         }
       }
       out.initial.positions = placer.points();

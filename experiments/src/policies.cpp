@@ -6,7 +6,8 @@
 
 namespace swarmform::experiments {
 
-std::unique_ptr<GoalPolicy> make_policy(PolicyKind kind, const Scenario& scenario, std::uint64_t run_seed) {
+std::unique_ptr<GoalPolicy> make_policy(PolicyKind kind, const Scenario& scenario,
+                                        std::uint64_t run_seed) {
   (void)run_seed;  // both policies are deterministic given the core's seeded schedule
   if (kind == PolicyKind::Local)
     return std::make_unique<local::LocalPolicy>(scenario.local, scenario.formation.spacing_m);

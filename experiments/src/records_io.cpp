@@ -36,7 +36,8 @@ double get_double(const nlohmann::json& j, const char* key) {
   const auto it = j.find(key);
   if (it == j.end()) throw std::runtime_error(std::string("missing field '") + key + "'");
   if (it->is_null()) return reports::kUndefined;
-  if (!it->is_number()) throw std::runtime_error(std::string("field '") + key + "' is not a number");
+  if (!it->is_number())
+    throw std::runtime_error(std::string("field '") + key + "' is not a number");
   return it->get<double>();
 }
 
@@ -54,17 +55,18 @@ T get(const nlohmann::json& j, const char* key) {
 }  // namespace
 
 std::string csv_header() {
-  return "scenario,run,seed,n,n_c,policy,baseline,converged,label,convergence_time_s,optimal_time_s,"
+  return "scenario,run,seed,n,n_c,policy,baseline,converged,label,convergence_time_s,optimal_time_"
+         "s,"
          "ratio,contacts,deepest_penetration_m,wall_time_s";
 }
 
 std::string to_csv_line(const RunRecord& r) {
   std::ostringstream s;
-  s << csv_text(r.scenario) << ',' << r.run << ',' << r.seed << ',' << r.n << ',' << r.columns << ','
-    << csv_text(r.policy) << ',' << csv_text(r.baseline) << ',' << (r.converged ? "true" : "false") << ','
-    << csv_text(r.label) << ',' << num(r.convergence_time_s) << ',' << num(r.optimal_time_s) << ','
-    << num(r.ratio) << ',' << r.contacts << ',' << num(r.deepest_penetration_m) << ','
-    << num(r.wall_time_s);
+  s << csv_text(r.scenario) << ',' << r.run << ',' << r.seed << ',' << r.n << ',' << r.columns
+    << ',' << csv_text(r.policy) << ',' << csv_text(r.baseline) << ','
+    << (r.converged ? "true" : "false") << ',' << csv_text(r.label) << ','
+    << num(r.convergence_time_s) << ',' << num(r.optimal_time_s) << ',' << num(r.ratio) << ','
+    << r.contacts << ',' << num(r.deepest_penetration_m) << ',' << num(r.wall_time_s);
   return s.str();
 }
 
@@ -72,10 +74,12 @@ std::string to_json_line(const RunRecord& r) {
   std::ostringstream s;
   s << "{\"scenario\":" << quote(r.scenario) << ",\"run\":" << r.run << ",\"seed\":" << r.seed
     << ",\"n\":" << r.n << ",\"n_c\":" << r.columns << ",\"policy\":" << quote(r.policy)
-    << ",\"baseline\":" << quote(r.baseline) << ",\"converged\":" << (r.converged ? "true" : "false")
-    << ",\"label\":" << quote(r.label) << ",\"convergence_time_s\":" << json_num(r.convergence_time_s)
+    << ",\"baseline\":" << quote(r.baseline)
+    << ",\"converged\":" << (r.converged ? "true" : "false") << ",\"label\":" << quote(r.label)
+    << ",\"convergence_time_s\":" << json_num(r.convergence_time_s)
     << ",\"optimal_time_s\":" << json_num(r.optimal_time_s) << ",\"ratio\":" << json_num(r.ratio)
-    << ",\"contacts\":" << r.contacts << ",\"deepest_penetration_m\":" << json_num(r.deepest_penetration_m)
+    << ",\"contacts\":" << r.contacts
+    << ",\"deepest_penetration_m\":" << json_num(r.deepest_penetration_m)
     << ",\"wall_time_s\":" << json_num(r.wall_time_s) << "}";
   return s.str();
 }
@@ -133,7 +137,8 @@ RecordsFile read_records(const std::filesystem::path& path) {
         out.dropped_truncated_tail = true;  // a kill mid-write: the run is simply redone
         break;
       }
-      throw std::runtime_error(path.string() + ":" + std::to_string(line_no) + ": bad record: " + e.what());
+      throw std::runtime_error(path.string() + ":" + std::to_string(line_no) +
+                               ": bad record: " + e.what());
     }
   }
   return out;
@@ -146,8 +151,8 @@ std::vector<RunRecord> canonical(std::vector<RunRecord> records) {
   for (RunRecord& r : records) {
     if (!out.empty() && out.back().key() == r.key()) {
       if (!reports::same_result(out.back(), r))
-        throw std::runtime_error("conflicting records for scenario '" + r.scenario + "', policy '" + r.policy +
-                                 "', run " + std::to_string(r.run) +
+        throw std::runtime_error("conflicting records for scenario '" + r.scenario + "', policy '" +
+                                 r.policy + "', run " + std::to_string(r.run) +
                                  " (different campaign seeds or versions mixed?)");
       continue;
     }
@@ -161,7 +166,9 @@ void write_records(const std::filesystem::path& dir, std::span<const RunRecord> 
     const std::filesystem::path final_path = dir / name, tmp = dir / (name + ".tmp");
     {
       std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-      if (!f) throw std::runtime_error(tmp.string() + ": cannot be written (is the output folder writable?)");
+      if (!f)
+        throw std::runtime_error(tmp.string() +
+                                 ": cannot be written (is the output folder writable?)");
       if (csv) f << csv_header() << '\n';
       for (const RunRecord& r : records) f << (csv ? to_csv_line(r) : to_json_line(r)) << '\n';
       f.flush();
@@ -176,9 +183,11 @@ void write_records(const std::filesystem::path& dir, std::span<const RunRecord> 
 }
 
 RecordAppender::RecordAppender(const std::filesystem::path& dir)
-    : dir_(dir), csv_(dir / "runs.csv", std::ios::binary | std::ios::app),
+    : dir_(dir),
+      csv_(dir / "runs.csv", std::ios::binary | std::ios::app),
       jsonl_(dir / "runs.jsonl", std::ios::binary | std::ios::app) {
-  if (!csv_ || !jsonl_) throw std::runtime_error((dir / "runs.jsonl").string() + ": cannot be opened for appending");
+  if (!csv_ || !jsonl_)
+    throw std::runtime_error((dir / "runs.jsonl").string() + ": cannot be opened for appending");
 }
 
 void RecordAppender::append(const RunRecord& r) {
@@ -186,7 +195,8 @@ void RecordAppender::append(const RunRecord& r) {
   jsonl_.flush();
   csv_ << to_csv_line(r) << '\n';
   csv_.flush();
-  if (!csv_ || !jsonl_) throw std::runtime_error((dir_ / "runs.jsonl").string() + ": write failed (disk full?)");
+  if (!csv_ || !jsonl_)
+    throw std::runtime_error((dir_ / "runs.jsonl").string() + ": write failed (disk full?)");
 }
 
 }  // namespace swarmform::experiments

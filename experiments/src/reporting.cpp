@@ -23,7 +23,9 @@ namespace {
 
 void write_file(const std::filesystem::path& path, const std::string& text, ReportOutputs& out) {
   std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw std::runtime_error(path.string() + ": cannot be written (is the output folder writable?)");
+  if (!f)
+    throw std::runtime_error(path.string() +
+                             ": cannot be written (is the output folder writable?)");
   f << text;
   f.flush();
   if (!f) throw std::runtime_error(path.string() + ": write failed");
@@ -35,16 +37,19 @@ std::vector<const Scenario*> feeding(std::span<const Scenario> scenarios, Report
   for (const Scenario& s : scenarios)
     if (s.report.table == table) v.push_back(&s);
   std::stable_sort(v.begin(), v.end(), [](const Scenario* a, const Scenario* b) {
-    return a->report.order != b->report.order ? a->report.order < b->report.order : a->name < b->name;
+    return a->report.order != b->report.order ? a->report.order < b->report.order
+                                              : a->name < b->name;
   });
   return v;
 }
 
 }  // namespace
 
-std::string summary_markdown(std::span<const Scenario> scenarios, std::span<const RunRecord> records) {
+std::string summary_markdown(std::span<const Scenario> scenarios,
+                             std::span<const RunRecord> records) {
   std::ostringstream s;
-  s << "| Scenario | Policy | Runs | Converged | Time avg (SD) [s] | Optimal avg [s] | Ratio avg | Description |\n";
+  s << "| Scenario | Policy | Runs | Converged | Time avg (SD) [s] | Optimal avg [s] | Ratio avg | "
+       "Description |\n";
   s << "|---|---|---:|---:|---:|---:|---:|---|\n";
   for (const Scenario& sc : scenarios) {
     for (const char* policy : {"optimal", "local"}) {
@@ -63,8 +68,9 @@ std::string summary_markdown(std::span<const Scenario> scenarios, std::span<cons
       if (runs == 0) continue;
       for (auto* v : {&times, &opt, &ratio}) std::sort(v->begin(), v->end());
       s << "| " << sc.name << " | " << policy << " | " << runs << " | " << conv << " | "
-        << reports::fixed(reports::mean(times), 2) << " (± " << reports::fixed(reports::sample_sd(times), 2)
-        << ") | " << reports::fixed(reports::mean(opt), 2) << " | " << reports::fixed(reports::mean(ratio), 2)
+        << reports::fixed(reports::mean(times), 2) << " (± "
+        << reports::fixed(reports::sample_sd(times), 2) << ") | "
+        << reports::fixed(reports::mean(opt), 2) << " | " << reports::fixed(reports::mean(ratio), 2)
         << " | " << sc.description << " |\n";
     }
   }
@@ -81,7 +87,8 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
   const auto levels = feeding(scenarios, ReportTable::Table31);
   std::vector<reports::LevelRow> level_rows;
   for (const Scenario* sc : levels)
-    level_rows.push_back(reports::summarise_level(sc->name, sc->description, sc->report.thesis_level, records));
+    level_rows.push_back(
+        reports::summarise_level(sc->name, sc->description, sc->report.thesis_level, records));
   if (!level_rows.empty()) {
     out.table31_markdown = reports::table31_markdown(level_rows);
     write_file(opt.out / "table-3-1.md", out.table31_markdown, out);
@@ -92,7 +99,8 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
   const auto series = feeding(scenarios, ReportTable::Table32);
   std::vector<reports::SeriesBlock> blocks;
   for (const Scenario* sc : series)
-    blocks.push_back(reports::summarise_series(sc->name, sc->formation.columns, sc->report.bins, records));
+    blocks.push_back(
+        reports::summarise_series(sc->name, sc->formation.columns, sc->report.bins, records));
   if (!blocks.empty()) {
     out.table32_markdown = reports::table32_markdown(blocks);
     write_file(opt.out / "table-3-2.md", out.table32_markdown, out);
@@ -107,8 +115,8 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
     for (const reports::BinSpec& bin : sc->report.bins) {
       reports::BoxGroup g{bin.label, {}};
       for (const RunRecord& r : records)
-        if (r.scenario == sc->name && r.policy == "local" && r.n >= bin.min_robots && r.n <= bin.max_robots &&
-            reports::defined(r.ratio))
+        if (r.scenario == sc->name && r.policy == "local" && r.n >= bin.min_robots &&
+            r.n <= bin.max_robots && reports::defined(r.ratio))
           g.values.push_back(r.ratio);
       std::sort(g.values.begin(), g.values.end());
       groups.push_back(std::move(g));
@@ -120,7 +128,8 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
                out);
   }
   for (const Scenario& sc : scenarios) {
-    reports::ScatterSeries local{"local method", "#d62728", {}}, optimal{"optimal baseline", "#1f77b4", {}};
+    reports::ScatterSeries local{"local method", "#d62728", {}},
+        optimal{"optimal baseline", "#1f77b4", {}};
     for (const RunRecord& r : records) {
       if (r.scenario != sc.name) continue;
       if (r.policy == "local") {
@@ -130,7 +139,9 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
         optimal.points.emplace_back(r.n, r.convergence_time_s);
       }
     }
-    if (sc.robots.generator != GeneratorKind::Disc || (local.points.empty() && optimal.points.empty())) continue;
+    if (sc.robots.generator != GeneratorKind::Disc ||
+        (local.points.empty() && optimal.points.empty()))
+      continue;
     std::sort(local.points.begin(), local.points.end());
     std::sort(optimal.points.begin(), optimal.points.end());
     const std::vector<reports::ScatterSeries> both{optimal, local};
@@ -147,9 +158,11 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
   };
   std::vector<Strip> strips;
   for (const Scenario* sc : levels) {
-    const reports::LevelRow row = reports::summarise_level(sc->name, sc->description, sc->report.thesis_level, records);
+    const reports::LevelRow row =
+        reports::summarise_level(sc->name, sc->description, sc->report.thesis_level, records);
     bool have_run0 = false;
-    for (const RunRecord& r : records) have_run0 |= r.scenario == sc->name && r.policy == "local" && r.run == 0;
+    for (const RunRecord& r : records)
+      have_run0 |= r.scenario == sc->name && r.policy == "local" && r.run == 0;
     if (have_run0) strips.push_back({sc, row.optimal_s, ""});
   }
   tbb::task_arena arena(effective_jobs(opt.jobs));
@@ -164,23 +177,29 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
       const auto& frames = sim.result.trajectory;
       auto positions_at = [&](double t) -> std::vector<Vec2> {
         for (const TrajectoryFrame& f : frames)
-          if (std::abs(f.time_s - t) < 0.5 / sc.simulation.physics_rate_hz + 1e-9) return f.positions;
+          if (std::abs(f.time_s - t) < 0.5 / sc.simulation.physics_rate_hz + 1e-9)
+            return f.positions;
         return {};
       };
       const std::uint64_t seed = run_seed(sc, 0, opt.campaign_seed);
-      panels.push_back({"initial (t = 0 s)", make_initial_configuration(sc, sc.robot_count(0, seed), seed).initial.positions});
+      panels.push_back(
+          {"initial (t = 0 s)",
+           make_initial_configuration(sc, sc.robot_count(0, seed), seed).initial.positions});
       if (reports::defined(st.optimal_s)) {
         auto p = positions_at(st.optimal_s);
         if (p.empty()) p = sim.final_positions;  // the run ended before the optimal time
-        panels.push_back({"local at optimal time t = " + reports::fixed(st.optimal_s, 2) + " s", p});
+        panels.push_back(
+            {"local at optimal time t = " + reports::fixed(st.optimal_s, 2) + " s", p});
       }
-      panels.push_back({"end (t = " + reports::fixed(sim.result.end_time_s, 2) + " s)", sim.final_positions});
+      panels.push_back(
+          {"end (t = " + reports::fixed(sim.result.end_time_s, 2) + " s)", sim.final_positions});
       const int rows = (sim.n + sc.formation.columns - 1) / sc.formation.columns;
-      st.svg = reports::snapshots_svg(sc.name + ": " + sc.description, FormationSpace(sc.formation), rows,
-                                      sc.simulation.robot_radius_m, panels);
+      st.svg = reports::snapshots_svg(sc.name + ": " + sc.description, FormationSpace(sc.formation),
+                                      rows, sc.simulation.robot_radius_m, panels);
     });
   });
-  for (const Strip& st : strips) write_file(opt.out / ("fig-3-1-" + st.sc->name + ".svg"), st.svg, out);
+  for (const Strip& st : strips)
+    write_file(opt.out / ("fig-3-1-" + st.sc->name + ".svg"), st.svg, out);
   return out;
 }
 

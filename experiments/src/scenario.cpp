@@ -4,11 +4,11 @@
 // range; every message starts with "FILE:LINE: key 'table.key':". toml++ is used only here.
 #include "swarmform/experiments/scenario.hpp"
 
+#include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "swarmform/core/rng.hpp"
 
@@ -18,9 +18,12 @@ const char* to_string(PolicyKind kind) { return kind == PolicyKind::Local ? "loc
 
 const char* to_string(Pairing pairing) {
   switch (pairing) {
-    case Pairing::None: return "none";
-    case Pairing::Reference: return "reference";
-    case Pairing::Paired: return "paired";
+    case Pairing::None:
+      return "none";
+    case Pairing::Reference:
+      return "reference";
+    case Pairing::Paired:
+      return "paired";
   }
   return "none";
 }
@@ -32,7 +35,8 @@ int Scenario::robot_count(long run, std::uint64_t run_seed) const {
   for (const CountStratum& s : robots.strata) {
     if (run < first + s.runs) {
       Rng rng(derive_seed(run_seed, 0xC0C0));  // own stream: the count draw
-      return s.min_robots + static_cast<int>(rng.below(static_cast<std::uint64_t>(s.max_robots - s.min_robots + 1)));
+      return s.min_robots + static_cast<int>(rng.below(
+                                static_cast<std::uint64_t>(s.max_robots - s.min_robots + 1)));
     }
     first += s.runs;
   }
@@ -64,13 +68,20 @@ std::string range_text(double lo, double hi, bool lo_open, bool hi_open) {
 
 std::string type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    default: return "a date/time";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    default:
+      return "a date/time";
   }
 }
 
@@ -90,7 +101,8 @@ class Reader {
     }
   }
 
-  [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& msg) const {
+  [[noreturn]] void fail(const toml::node& n, const std::string& key,
+                         const std::string& msg) const {
     fail_at(n.source().begin.line, key, msg);
   }
   [[noreturn]] void fail_at(unsigned line, const std::string& key, const std::string& msg) const {
@@ -104,7 +116,9 @@ class Reader {
 
   const toml::node* node(const std::string& key) const { return t_.get(key); }
   bool has(const std::string& key) const { return t_.contains(key); }
-  std::string full(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  std::string full(const std::string& key) const {
+    return prefix_.empty() ? key : prefix_ + "." + key;
+  }
   std::string where() const { return prefix_.empty() ? "the top level" : "[" + prefix_ + "]"; }
   unsigned line() const { return t_.source().begin.line; }
   const std::string& file() const { return file_; }
@@ -115,10 +129,14 @@ class Reader {
     if (!n) return std::nullopt;
     const std::string range = range_text(lo, hi, lo_open, hi_open);
     double v = 0;
-    if (auto i = n->as_integer()) v = static_cast<double>(i->get());
-    else if (auto f = n->as_floating_point()) v = f->get();
-    else fail(*n, key, "must be a number in " + range + ", got " + type_name(*n));
-    const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    if (auto i = n->as_integer())
+      v = static_cast<double>(i->get());
+    else if (auto f = n->as_floating_point())
+      v = f->get();
+    else
+      fail(*n, key, "must be a number in " + range + ", got " + type_name(*n));
+    const bool ok =
+        std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
     if (!ok) {
       std::ostringstream s;
       s.precision(17);
@@ -143,14 +161,17 @@ class Reader {
     return i->get();
   }
 
-  std::optional<std::string> string(const std::string& key, const std::vector<std::string>& choices = {}) const {
+  std::optional<std::string> string(const std::string& key,
+                                    const std::vector<std::string>& choices = {}) const {
     const toml::node* n = node(key);
     if (!n) return std::nullopt;
     std::string list;
     for (const auto& c : choices) list += (list.empty() ? "" : ", ") + ("\"" + c + "\"");
     auto s = n->as_string();
-    if (!s) fail(*n, key, choices.empty() ? "must be a string, got " + type_name(*n)
-                                          : "must be one of " + list + ", got " + type_name(*n));
+    if (!s)
+      fail(*n, key,
+           choices.empty() ? "must be a string, got " + type_name(*n)
+                           : "must be one of " + list + ", got " + type_name(*n));
     const std::string v = s->get();
     if (!choices.empty() && std::find(choices.begin(), choices.end(), v) == choices.end())
       fail(*n, key, "value \"" + v + "\" is not allowed, allowed: " + list);
@@ -167,15 +188,18 @@ class Reader {
 
   Vec2 vec2_of(const toml::node& n, const std::string& key, double bound) const {
     auto a = n.as_array();
-    const std::string what = "must be an array of two numbers [x, y] in [" + std::to_string(-bound) +
-                             ", " + std::to_string(bound) + "] m";
+    const std::string what = "must be an array of two numbers [x, y] in [" +
+                             std::to_string(-bound) + ", " + std::to_string(bound) + "] m";
     if (!a || a->size() != 2) fail(n, key, what);
     double xy[2];
     for (int k = 0; k < 2; ++k) {
       const toml::node& e = *a->get(static_cast<std::size_t>(k));
-      if (auto i = e.as_integer()) xy[k] = static_cast<double>(i->get());
-      else if (auto f = e.as_floating_point()) xy[k] = f->get();
-      else fail(n, key, what);
+      if (auto i = e.as_integer())
+        xy[k] = static_cast<double>(i->get());
+      else if (auto f = e.as_floating_point())
+        xy[k] = f->get();
+      else
+        fail(n, key, what);
       if (!std::isfinite(xy[k]) || std::abs(xy[k]) > bound) fail(n, key, what);
     }
     return {xy[0], xy[1]};
@@ -189,7 +213,8 @@ class Reader {
   const toml::table* table(const std::string& key) const {
     const toml::node* n = node(key);
     if (!n) return nullptr;
-    if (!n->as_table()) fail(*n, key, "must be a table ([" + full(key) + "]), got " + type_name(*n));
+    if (!n->as_table())
+      fail(*n, key, "must be a table ([" + full(key) + "]), got " + type_name(*n));
     return n->as_table();
   }
   const toml::array* array(const std::string& key) const {
@@ -219,7 +244,8 @@ class Reader {
 void read_formation(const Reader& r, FormationDef& f) {
   f.origin = r.vec2("origin").value_or(f.origin);
   if (auto b = r.vec2("column_dir")) {
-    if (b->x == 0.0 && b->y == 0.0) r.fail(*r.node("column_dir"), "column_dir", "must be a non-zero vector");
+    if (b->x == 0.0 && b->y == 0.0)
+      r.fail(*r.node("column_dir"), "column_dir", "must be a non-zero vector");
     f.column_dir = *b;
   }
   f.spacing_m = r.number_or("spacing_m", f.spacing_m, 0.0, 100.0, true);
@@ -232,19 +258,28 @@ void read_simulation(const Reader& r, SimulationParams& p) {
   p.sensing_period_s = r.number_or("sensing_period_s", p.sensing_period_s, 0, 10, true);
   p.robot_radius_m = r.number_or("robot_radius_m", p.robot_radius_m, 0, 10, true);
   p.time_limit_s = r.number_or("time_limit_s", p.time_limit_s, 0, 1e5, true);
-  p.orca_neighbour_distance_m = r.number_or("orca_neighbour_distance_m", p.orca_neighbour_distance_m, 0, 100, true);
-  p.orca_max_neighbours = static_cast<int>(r.integer("orca_max_neighbours", 1, 1000).value_or(p.orca_max_neighbours));
+  p.orca_neighbour_distance_m =
+      r.number_or("orca_neighbour_distance_m", p.orca_neighbour_distance_m, 0, 100, true);
+  p.orca_max_neighbours =
+      static_cast<int>(r.integer("orca_max_neighbours", 1, 1000).value_or(p.orca_max_neighbours));
   p.verlet_skin_m = r.number_or("verlet_skin_m", p.verlet_skin_m, 0, 10, true);
-  if (auto b = r.string("neighbour_backend", {"grid", "cgal"})) p.neighbour_backend = parse_neighbour_backend(*b);
+  if (auto b = r.string("neighbour_backend", {"grid", "cgal"}))
+    p.neighbour_backend = parse_neighbour_backend(*b);
   p.orca.time_horizon_s = r.number_or("time_horizon_s", p.orca.time_horizon_s, 0, 100, true);
   p.orca.max_speed_mps = r.number_or("max_speed_mps", p.orca.max_speed_mps, 0, 100, true);
-  p.drive.preferred_speed_mps = r.number_or("preferred_speed_mps", p.drive.preferred_speed_mps, 0, 100, true);
-  p.drive.slowdown_distance_m = r.number_or("slowdown_distance_m", p.drive.slowdown_distance_m, 0, 100, true);
-  p.drive.orientation_time_s = r.number_or("orientation_time_s", p.drive.orientation_time_s, 0, 100, true);
-  p.drive.max_angular_speed_rps = r.number_or("max_angular_speed_rps", p.drive.max_angular_speed_rps, 0, 100, true);
-  p.convergence.epsilon_m = r.number_or("convergence_epsilon_m", p.convergence.epsilon_m, 0, 1, true);
+  p.drive.preferred_speed_mps =
+      r.number_or("preferred_speed_mps", p.drive.preferred_speed_mps, 0, 100, true);
+  p.drive.slowdown_distance_m =
+      r.number_or("slowdown_distance_m", p.drive.slowdown_distance_m, 0, 100, true);
+  p.drive.orientation_time_s =
+      r.number_or("orientation_time_s", p.drive.orientation_time_s, 0, 100, true);
+  p.drive.max_angular_speed_rps =
+      r.number_or("max_angular_speed_rps", p.drive.max_angular_speed_rps, 0, 100, true);
+  p.convergence.epsilon_m =
+      r.number_or("convergence_epsilon_m", p.convergence.epsilon_m, 0, 1, true);
   p.convergence.hold_s = r.number_or("convergence_hold_s", p.convergence.hold_s, 0, 100);
-  p.convergence.stall_window_s = r.number_or("stall_window_s", p.convergence.stall_window_s, 0, 1e5, true);
+  p.convergence.stall_window_s =
+      r.number_or("stall_window_s", p.convergence.stall_window_s, 0, 1e5, true);
   if (p.drive.preferred_speed_mps > p.orca.max_speed_mps)
     r.fail_at(r.line(), "preferred_speed_mps", "must not exceed max_speed_mps (V <= v_max)");
 }
@@ -267,7 +302,7 @@ void read_robots(const Reader& r, Scenario& sc) {
   const auto gen = r.string("generator", {"explicit", "disc", "regions"});
   if (!gen) r.fail_missing("generator", "\"explicit\", \"disc\" or \"regions\"");
   rb.generator = *gen == "explicit" ? GeneratorKind::Explicit
-               : *gen == "disc"     ? GeneratorKind::Disc
+                 : *gen == "disc"   ? GeneratorKind::Disc
                                     : GeneratorKind::Regions;
   auto only = [&](const std::string& key, GeneratorKind kind, const char* name) {
     if (r.has(key) && rb.generator != kind)
@@ -276,10 +311,12 @@ void read_robots(const Reader& r, Scenario& sc) {
   only("positions", GeneratorKind::Explicit, "explicit");
   only("region", GeneratorKind::Regions, "regions");
   only("layout_seed", GeneratorKind::Regions, "regions");
-  for (const char* k : {"radius_min_m", "radius_max_m", "centre", "strata"}) only(k, GeneratorKind::Disc, "disc");
+  for (const char* k : {"radius_min_m", "radius_max_m", "centre", "strata"})
+    only(k, GeneratorKind::Disc, "disc");
 
   const double radius = sc.simulation.robot_radius_m;
-  rb.min_separation_m = r.number_or("min_separation_m", std::max(rb.min_separation_m, 2 * radius), 2 * radius, 100);
+  rb.min_separation_m =
+      r.number_or("min_separation_m", std::max(rb.min_separation_m, 2 * radius), 2 * radius, 100);
   rb.heading_rad = r.number("heading_rad", -10, 10);
   if (auto c = r.integer("count", 1, 100000)) rb.count = static_cast<int>(*c);
 
@@ -288,7 +325,8 @@ void read_robots(const Reader& r, Scenario& sc) {
     if (!a || a->empty()) r.fail_missing("positions", "array of [x, y] positions, at least one");
     for (const toml::node& e : *a) rb.positions.push_back(r.vec2_of(e, "positions", 1e6));
     if (rb.count != 0 && rb.count != static_cast<int>(rb.positions.size()))
-      r.fail(*r.node("count"), "count", "must equal the number of positions (" + std::to_string(rb.positions.size()) + ")");
+      r.fail(*r.node("count"), "count",
+             "must equal the number of positions (" + std::to_string(rb.positions.size()) + ")");
     rb.count = static_cast<int>(rb.positions.size());
   } else if (rb.generator == GeneratorKind::Regions) {
     rb.layout_seed = static_cast<std::uint64_t>(r.integer("layout_seed", 0, INT64_MAX).value_or(1));
@@ -307,22 +345,26 @@ void read_robots(const Reader& r, Scenario& sc) {
         if (rr.has("size")) rr.fail(*rr.node("size"), "size", "only allowed with shape = \"rect\"");
         g.radius_m = rr.number_or("radius_m", 1.0, 0, 1000, true);
       } else {
-        if (rr.has("radius_m")) rr.fail(*rr.node("radius_m"), "radius_m", "only allowed with shape = \"disc\"");
+        if (rr.has("radius_m"))
+          rr.fail(*rr.node("radius_m"), "radius_m", "only allowed with shape = \"disc\"");
         g.size = rr.vec2("size", 1000).value_or(Vec2{1.0, 1.0});
-        if (g.size.x <= 0 || g.size.y <= 0) rr.fail(*rr.node("size"), "size", "width and height must be > 0 m");
+        if (g.size.x <= 0 || g.size.y <= 0)
+          rr.fail(*rr.node("size"), "size", "width and height must be > 0 m");
       }
       total += g.count;
       rb.regions.push_back(g);
     }
     if (rb.regions.empty()) r.fail_missing("region", "at least one [[robots.region]]");
     if (rb.count != 0 && rb.count != total)
-      r.fail(*r.node("count"), "count", "must equal the sum of the region counts (" + std::to_string(total) + ")");
+      r.fail(*r.node("count"), "count",
+             "must equal the sum of the region counts (" + std::to_string(total) + ")");
     rb.count = total;
   } else {
     rb.radius_min_m = r.number_or("radius_min_m", rb.radius_min_m, 0, 1e4, true);
     rb.radius_max_m = r.number_or("radius_max_m", rb.radius_max_m, 0, 1e4, true);
     if (rb.radius_max_m < rb.radius_min_m)
-      r.fail(*r.node(r.has("radius_max_m") ? "radius_max_m" : "radius_min_m"), "radius_max_m", "must be >= radius_min_m");
+      r.fail(*r.node(r.has("radius_max_m") ? "radius_max_m" : "radius_min_m"), "radius_max_m",
+             "must be >= radius_min_m");
     rb.disc_centre = r.vec2("centre");
     for (const toml::table* t : r.tables("strata")) {
       Reader rr(*t, r.full("strata"), r.file(), {"min", "max", "runs", "quick"});
@@ -330,23 +372,28 @@ void read_robots(const Reader& r, Scenario& sc) {
       const auto mn = rr.integer("min", 1, 100000), mx = rr.integer("max", 1, 100000);
       if (!mn) rr.fail_missing("min", "integer in [1, 100000]");
       if (!mx) rr.fail_missing("max", "integer in [min, 100000]");
-      if (*mx < *mn) rr.fail(*rr.node("max"), "max", "must be >= min (" + std::to_string(*mn) + ")");
+      if (*mx < *mn)
+        rr.fail(*rr.node("max"), "max", "must be >= min (" + std::to_string(*mn) + ")");
       s.min_robots = static_cast<int>(*mn);
       s.max_robots = static_cast<int>(*mx);
       s.runs = static_cast<int>(rr.integer("runs", 1, 1000000).value_or(1));
       s.quick_runs = static_cast<int>(rr.integer("quick", 0, s.runs).value_or(std::min(1, s.runs)));
       rb.strata.push_back(s);
     }
-    if (rb.strata.empty() && rb.count == 0) r.fail_missing("count", "integer in [1, 100000], or [[robots.strata]]");
+    if (rb.strata.empty() && rb.count == 0)
+      r.fail_missing("count", "integer in [1, 100000], or [[robots.strata]]");
     if (!rb.strata.empty() && r.has("count"))
-      r.fail(*r.node("count"), "count", "not allowed together with [[robots.strata]] (the strata draw the count)");
+      r.fail(*r.node("count"), "count",
+             "not allowed together with [[robots.strata]] (the strata draw the count)");
   }
 }
 
 ReportSpec read_report(const Reader& r) {
   ReportSpec rep;
   const std::string table = r.string("table", {"none", "3.1", "3.2"}).value_or("none");
-  rep.table = table == "3.1" ? ReportTable::Table31 : table == "3.2" ? ReportTable::Table32 : ReportTable::None;
+  rep.table = table == "3.1"   ? ReportTable::Table31
+              : table == "3.2" ? ReportTable::Table32
+                               : ReportTable::None;
   rep.order = static_cast<int>(r.integer("order", -1000000, 1000000).value_or(0));
   for (const char* k : {"thesis_optimal_s", "thesis_avg_s", "thesis_sd_s", "thesis_ratio"})
     if (r.has(k) && rep.table != ReportTable::Table31)
@@ -387,8 +434,8 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   sc.source = source;
   sc.text = text;
   Reader top(root, "", source,
-             {"name", "description", "reproduce", "formation", "robots", "policy", "local", "simulation",
-              "runs", "report", "calibration"});
+             {"name", "description", "reproduce", "formation", "robots", "policy", "local",
+              "simulation", "runs", "report", "calibration"});
   const auto name = top.string("name");
   if (!name) top.fail_missing("name", "string of [a-z0-9_-]");
   if (name->empty() || !std::all_of(name->begin(), name->end(), [](char c) {
@@ -400,16 +447,18 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   sc.in_reproduce = top.boolean("reproduce").value_or(false);
 
   if (const toml::table* t = top.table("formation"))
-    read_formation(Reader(*t, "formation", source, {"origin", "column_dir", "spacing_m", "columns"}), sc.formation);
+    read_formation(
+        Reader(*t, "formation", source, {"origin", "column_dir", "spacing_m", "columns"}),
+        sc.formation);
   if (const toml::table* t = top.table("simulation"))
-    read_simulation(Reader(*t, "simulation", source,
-                           {"physics_rate_hz", "update_period_s", "sensing_period_s", "robot_radius_m",
-                            "time_limit_s", "orca_neighbour_distance_m", "orca_max_neighbours",
-                            "verlet_skin_m", "neighbour_backend", "time_horizon_s", "max_speed_mps",
-                            "preferred_speed_mps", "slowdown_distance_m", "orientation_time_s",
-                            "max_angular_speed_rps", "convergence_epsilon_m", "convergence_hold_s",
-                            "stall_window_s"}),
-                    sc.simulation);
+    read_simulation(
+        Reader(*t, "simulation", source,
+               {"physics_rate_hz", "update_period_s", "sensing_period_s", "robot_radius_m",
+                "time_limit_s", "orca_neighbour_distance_m", "orca_max_neighbours", "verlet_skin_m",
+                "neighbour_backend", "time_horizon_s", "max_speed_mps", "preferred_speed_mps",
+                "slowdown_distance_m", "orientation_time_s", "max_angular_speed_rps",
+                "convergence_epsilon_m", "convergence_hold_s", "stall_window_s"}),
+        sc.simulation);
   if (const toml::table* t = top.table("local"))
     read_local(Reader(*t, "local", source,
                       {"vision_short_d", "vision_large_d", "improve_distance_d", "delay_full_s",
@@ -418,17 +467,21 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   const toml::table* robots = top.table("robots");
   if (!robots) top.fail_missing("robots", "[robots] table");
   read_robots(Reader(*robots, "robots", source,
-                     {"generator", "count", "min_separation_m", "heading_rad", "layout_seed", "positions",
-                      "region", "radius_min_m", "radius_max_m", "centre", "strata"}),
+                     {"generator", "count", "min_separation_m", "heading_rad", "layout_seed",
+                      "positions", "region", "radius_min_m", "radius_max_m", "centre", "strata"}),
               sc);
   if (const toml::table* t = top.table("policy")) {
     Reader r(*t, "policy", source, {"kind", "baseline", "pairing", "engine"});
-    sc.policy = r.string("kind", {"local", "optimal"}).value_or("local") == "local" ? PolicyKind::Local
-                                                                                     : PolicyKind::Optimal;
-    sc.baseline = r.string("baseline", {"row-major", "last-row-free", "bottleneck"}).value_or("row-major");
+    sc.policy = r.string("kind", {"local", "optimal"}).value_or("local") == "local"
+                    ? PolicyKind::Local
+                    : PolicyKind::Optimal;
+    sc.baseline =
+        r.string("baseline", {"row-major", "last-row-free", "bottleneck"}).value_or("row-major");
     sc.engine = r.string("engine", {"exact", "glpk"}).value_or("exact");
     const std::string p = r.string("pairing", {"none", "reference", "paired"}).value_or("paired");
-    sc.pairing = p == "none" ? Pairing::None : p == "reference" ? Pairing::Reference : Pairing::Paired;
+    sc.pairing = p == "none"        ? Pairing::None
+                 : p == "reference" ? Pairing::Reference
+                                    : Pairing::Paired;
     if (sc.policy == PolicyKind::Optimal && sc.pairing != Pairing::None && r.has("pairing"))
       r.fail(*r.node("pairing"), "pairing", "must be \"none\" when kind = \"optimal\"");
   }
@@ -443,7 +496,8 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
     Reader r(*t, "runs", source, {"count", "quick", "seed"});
     if (auto c = r.integer("count", 1, 10000000)) {
       if (strata_runs > 0 && *c != strata_runs)
-        r.fail(*r.node("count"), "count", "must equal the sum of robots.strata runs (" + std::to_string(strata_runs) + ")");
+        r.fail(*r.node("count"), "count",
+               "must equal the sum of robots.strata runs (" + std::to_string(strata_runs) + ")");
       sc.runs = static_cast<int>(*c);
     }
     if (strata_runs > 0) sc.runs = strata_runs;
@@ -456,12 +510,15 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   }
   if (const toml::table* t = top.table("report"))
     sc.report = read_report(Reader(*t, "report", source,
-                                   {"table", "order", "thesis_optimal_s", "thesis_avg_s", "thesis_sd_s",
-                                    "thesis_ratio", "bins"}));
+                                   {"table", "order", "thesis_optimal_s", "thesis_avg_s",
+                                    "thesis_sd_s", "thesis_ratio", "bins"}));
   if (const toml::table* t = top.table("calibration")) {
-    Reader r(*t, "calibration", source, {"thesis_optimal_s", "measured_optimal_s", "tolerance", "note"});
-    sc.calibration.thesis_optimal_s = r.number_or("thesis_optimal_s", reports::kUndefined, 0, 1e5, true);
-    sc.calibration.measured_optimal_s = r.number_or("measured_optimal_s", reports::kUndefined, 0, 1e5, true);
+    Reader r(*t, "calibration", source,
+             {"thesis_optimal_s", "measured_optimal_s", "tolerance", "note"});
+    sc.calibration.thesis_optimal_s =
+        r.number_or("thesis_optimal_s", reports::kUndefined, 0, 1e5, true);
+    sc.calibration.measured_optimal_s =
+        r.number_or("measured_optimal_s", reports::kUndefined, 0, 1e5, true);
     sc.calibration.tolerance = r.number_or("tolerance", 0.15, 0, 1, true);
     sc.calibration.note = r.string("note").value_or("");
   }
@@ -499,7 +556,9 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
 
 Scenario load_scenario_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot read the scenario file (does it exist and is it readable?)");
+  if (!in)
+    throw ScenarioError(path +
+                        ": cannot read the scenario file (does it exist and is it readable?)");
   std::ostringstream s;
   s << in.rdbuf();
   if (in.bad()) throw ScenarioError(path + ": read error");
@@ -520,7 +579,8 @@ std::string with_override(const std::string& text, const std::string& source,
   std::string leaf;
   while (true) {
     const std::size_t dot = key.find('.', start);
-    const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const std::string part =
+        key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     if (part.empty()) throw ScenarioError(source + ": bad --set key '" + dotted_key + "'");
     if (dot == std::string::npos) {
       leaf = part;
@@ -529,7 +589,8 @@ std::string with_override(const std::string& text, const std::string& source,
     if (!t->contains(part)) t->insert(part, toml::table{});
     toml::node* child = t->get(part);
     if (!child->is_table())
-      throw ScenarioError(source + ": --set key '" + dotted_key + "': '" + part + "' is not a table");
+      throw ScenarioError(source + ": --set key '" + dotted_key + "': '" + part +
+                          "' is not a table");
     t = child->as_table();
     start = dot + 1;
   }
@@ -539,7 +600,8 @@ std::string with_override(const std::string& text, const std::string& source,
   std::ostringstream value_text;
   value_text.precision(12);
   if (integral) {
-    if (value != std::floor(value)) throw ScenarioError(source + ": --set " + dotted_key + " needs integer values");
+    if (value != std::floor(value))
+      throw ScenarioError(source + ": --set " + dotted_key + " needs integer values");
     t->insert_or_assign(leaf, static_cast<std::int64_t>(value));
     value_text << static_cast<long long>(value);
   } else {
@@ -547,7 +609,8 @@ std::string with_override(const std::string& text, const std::string& source,
     value_text << value;
   }
   const std::string base_name = root["name"].value_or(std::string("scenario"));
-  std::string short_key = dotted_key.substr(dotted_key.rfind('.') == std::string::npos ? 0 : dotted_key.rfind('.') + 1);
+  std::string short_key =
+      dotted_key.substr(dotted_key.rfind('.') == std::string::npos ? 0 : dotted_key.rfind('.') + 1);
   root.insert_or_assign("name", base_name + "-" + short_key + "-" + value_text.str());
   std::ostringstream out;
   out << root << '\n';

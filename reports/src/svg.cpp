@@ -21,11 +21,20 @@ std::string escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -33,7 +42,8 @@ std::string escape(const std::string& s) {
 
 std::string header(double w, double h) {
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
-         "width=\"" + num(w) + "\" height=\"" + num(h) + "\" viewBox=\"0 0 " + num(w) + " " + num(h) +
+         "width=\"" +
+         num(w) + "\" height=\"" + num(h) + "\" viewBox=\"0 0 " + num(w) + " " + num(h) +
          "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" "
          "fill=\"white\"/>\n";
 }
@@ -66,8 +76,10 @@ std::string snapshots_svg(const std::string& title, const FormationSpace& space,
   // Common world window over all panels and the places.
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   auto grow = [&](Vec2 p, double m) {
-    x0 = std::min(x0, p.x - m); y0 = std::min(y0, p.y - m);
-    x1 = std::max(x1, p.x + m); y1 = std::max(y1, p.y + m);
+    x0 = std::min(x0, p.x - m);
+    y0 = std::min(y0, p.y - m);
+    x1 = std::max(x1, p.x + m);
+    y1 = std::max(y1, p.y + m);
   };
   for (int i = 0; i < rows; ++i)
     for (int j = 0; j < space.columns(); ++j) grow(space.to_world(Place{i, j}), 0.5);
@@ -87,16 +99,20 @@ std::string snapshots_svg(const std::string& title, const FormationSpace& space,
     s << "<g>\n" << text(ox + panel_w / 2, top - 8, panels[k].title);
     s << "<rect x=\"" << num(ox) << "\" y=\"" << num(top) << "\" width=\"" << num(panel_w)
       << "\" height=\"" << num(panel_h) << "\" fill=\"#3a3a3a\"/>\n";
-    auto px = [&](Vec2 p) { return std::make_pair(ox + (p.x - x0) * scale, top + (p.y - y0) * scale); };
+    auto px = [&](Vec2 p) {
+      return std::make_pair(ox + (p.x - x0) * scale, top + (p.y - y0) * scale);
+    };
     for (int i = 0; i < rows; ++i)
       for (int j = 0; j < space.columns(); ++j) {
         auto [cx, cy] = px(space.to_world(Place{i, j}));
-        s << "<circle cx=\"" << num(cx) << "\" cy=\"" << num(cy) << "\" r=\"1.5\" fill=\"#e8e050\"/>\n";
+        s << "<circle cx=\"" << num(cx) << "\" cy=\"" << num(cy)
+          << "\" r=\"1.5\" fill=\"#e8e050\"/>\n";
       }
     for (Vec2 p : panels[k].positions) {
       auto [cx, cy] = px(p);
       s << "<circle cx=\"" << num(cx) << "\" cy=\"" << num(cy) << "\" r=\""
-        << num(robot_radius_m * scale) << "\" fill=\"#c8c8c8\" stroke=\"#202020\" stroke-width=\"0.5\"/>\n";
+        << num(robot_radius_m * scale)
+        << "\" fill=\"#c8c8c8\" stroke=\"#202020\" stroke-width=\"0.5\"/>\n";
     }
     s << "</g>\n";
   }
@@ -126,8 +142,9 @@ std::string box_plot_svg(const std::string& title, const std::string& y_label,
   }
   s << "<line x1=\"" << num(left) << "\" x2=\"" << num(left) << "\" y1=\"" << num(top) << "\" y2=\""
     << num(top + plot_h) << "\" stroke=\"black\"/>\n";
-  s << "<text x=\"16\" y=\"" << num(top + plot_h / 2) << "\" text-anchor=\"middle\" transform=\"rotate(-90 16 "
-    << num(top + plot_h / 2) << ")\">" << escape(y_label) << "</text>\n";
+  s << "<text x=\"16\" y=\"" << num(top + plot_h / 2)
+    << "\" text-anchor=\"middle\" transform=\"rotate(-90 16 " << num(top + plot_h / 2) << ")\">"
+    << escape(y_label) << "</text>\n";
   // Reference line at ratio 1.
   if (ymax >= 1.0)
     s << "<line x1=\"" << num(left) << "\" x2=\"" << num(width - right) << "\" y1=\"" << num(Y(1.0))
@@ -135,23 +152,26 @@ std::string box_plot_svg(const std::string& title, const std::string& y_label,
   for (std::size_t k = 0; k < groups.size(); ++k) {
     const double cx = left + group_w * (k + 0.5);
     s << text(cx, top + plot_h + 18, groups[k].label);
-    s << text(cx, top + plot_h + 34, "n = " + std::to_string(groups[k].values.size()), "middle", 10);
+    s << text(cx, top + plot_h + 34, "n = " + std::to_string(groups[k].values.size()), "middle",
+              10);
     if (groups[k].values.empty()) continue;
     const Summary m = summarise(groups[k].values);
     const double bw = 40;
-    s << "<line x1=\"" << num(cx) << "\" x2=\"" << num(cx) << "\" y1=\"" << num(Y(m.p10)) << "\" y2=\""
-      << num(Y(m.p90)) << "\" stroke=\"black\"/>\n";
+    s << "<line x1=\"" << num(cx) << "\" x2=\"" << num(cx) << "\" y1=\"" << num(Y(m.p10))
+      << "\" y2=\"" << num(Y(m.p90)) << "\" stroke=\"black\"/>\n";
     for (double w : {m.p10, m.p90})
-      s << "<line x1=\"" << num(cx - bw / 4) << "\" x2=\"" << num(cx + bw / 4) << "\" y1=\"" << num(Y(w))
-        << "\" y2=\"" << num(Y(w)) << "\" stroke=\"black\"/>\n";
+      s << "<line x1=\"" << num(cx - bw / 4) << "\" x2=\"" << num(cx + bw / 4) << "\" y1=\""
+        << num(Y(w)) << "\" y2=\"" << num(Y(w)) << "\" stroke=\"black\"/>\n";
     s << "<rect x=\"" << num(cx - bw / 2) << "\" y=\"" << num(Y(m.p75)) << "\" width=\"" << num(bw)
       << "\" height=\"" << num(Y(m.p25) - Y(m.p75)) << "\" fill=\"#9ecae1\" stroke=\"black\"/>\n";
     s << "<line x1=\"" << num(cx - bw / 2) << "\" x2=\"" << num(cx + bw / 2) << "\" y1=\""
-      << num(Y(m.median)) << "\" y2=\"" << num(Y(m.median)) << "\" stroke=\"black\" stroke-width=\"2\"/>\n";
+      << num(Y(m.median)) << "\" y2=\"" << num(Y(m.median))
+      << "\" stroke=\"black\" stroke-width=\"2\"/>\n";
     s << text(cx, Y(m.mean) + 4, "x", "middle", 11);
     for (double v : groups[k].values)
       if (v < m.p10 || v > m.p90)
-        s << "<circle cx=\"" << num(cx) << "\" cy=\"" << num(Y(v)) << "\" r=\"2\" fill=\"none\" stroke=\"#444444\"/>\n";
+        s << "<circle cx=\"" << num(cx) << "\" cy=\"" << num(Y(v))
+          << "\" r=\"2\" fill=\"none\" stroke=\"#444444\"/>\n";
   }
   s << "</svg>\n";
   return s.str();
@@ -183,8 +203,9 @@ std::string scatter_svg(const std::string& title, const std::string& x_label,
   s << "<rect x=\"" << num(left) << "\" y=\"" << num(top) << "\" width=\"" << num(plot_w)
     << "\" height=\"" << num(plot_h) << "\" fill=\"none\" stroke=\"black\"/>\n";
   s << text(left + plot_w / 2, top + plot_h + 38, x_label);
-  s << "<text x=\"16\" y=\"" << num(top + plot_h / 2) << "\" text-anchor=\"middle\" transform=\"rotate(-90 16 "
-    << num(top + plot_h / 2) << ")\">" << escape(y_label) << "</text>\n";
+  s << "<text x=\"16\" y=\"" << num(top + plot_h / 2)
+    << "\" text-anchor=\"middle\" transform=\"rotate(-90 16 " << num(top + plot_h / 2) << ")\">"
+    << escape(y_label) << "</text>\n";
   for (std::size_t k = 0; k < series.size(); ++k) {
     const ScatterSeries& se = series[k];
     for (auto [x, y] : se.points) {
@@ -193,8 +214,9 @@ std::string scatter_svg(const std::string& title, const std::string& x_label,
         << escape(se.colour) << "\" fill-opacity=\"0.7\"/>\n";
     }
     const double ly = top + 14 + 18 * k;
-    s << "<circle cx=\"" << num(left + plot_w + 14) << "\" cy=\"" << num(ly - 4) << "\" r=\"4\" fill=\""
-      << escape(se.colour) << "\"/>\n" << text(left + plot_w + 24, ly, se.name, "start");
+    s << "<circle cx=\"" << num(left + plot_w + 14) << "\" cy=\"" << num(ly - 4)
+      << "\" r=\"4\" fill=\"" << escape(se.colour) << "\"/>\n"
+      << text(left + plot_w + 24, ly, se.name, "start");
   }
   s << "</svg>\n";
   return s.str();

@@ -59,8 +59,10 @@ SeriesBlock summarise_series(const std::string& scenario, int columns,
     for (const RunRecord& r : records) {
       if (r.scenario != scenario || r.policy != "local") continue;
       if (r.n < bin.min_robots || r.n > bin.max_robots) continue;
-      if (std::isfinite(r.ratio)) ratios.push_back(r.ratio);
-      else ++row.failed;
+      if (std::isfinite(r.ratio))
+        ratios.push_back(r.ratio);
+      else
+        ++row.failed;
     }
     row.ours = summarise(std::move(ratios));
     block.rows.push_back(std::move(row));
@@ -110,10 +112,11 @@ std::string table31_markdown(std::span<const LevelRow> rows) {
        "Description |\n";
   s << "|---|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (const LevelRow& r : rows) {
-    s << "| " << r.scenario << " | " << fixed(r.optimal_s, 2) << " | " << fixed(r.thesis.optimal_s, 2)
-      << " | " << avg_sd(r.avg_s, r.sd_s) << " | " << avg_sd(r.thesis.avg_s, r.thesis.sd_s) << " | "
-      << fixed(r.ratio, 2) << " | " << fixed(r.thesis.ratio, 2) << " | " << r.converged << "/"
-      << r.runs << " | " << r.description << " |\n";
+    s << "| " << r.scenario << " | " << fixed(r.optimal_s, 2) << " | "
+      << fixed(r.thesis.optimal_s, 2) << " | " << avg_sd(r.avg_s, r.sd_s) << " | "
+      << avg_sd(r.thesis.avg_s, r.thesis.sd_s) << " | " << fixed(r.ratio, 2) << " | "
+      << fixed(r.thesis.ratio, 2) << " | " << r.converged << "/" << r.runs << " | " << r.description
+      << " |\n";
   }
   return s.str();
 }
@@ -123,10 +126,10 @@ std::string table31_csv(std::span<const LevelRow> rows) {
   s << "level,description,optimal_s,thesis_optimal_s,avg_s,sd_s,thesis_avg_s,thesis_sd_s,ratio,"
        "thesis_ratio,converged,runs\n";
   for (const LevelRow& r : rows) {
-    s << csv_field(r.scenario) << ',' << csv_field(r.description) << ',' << fixed(r.optimal_s, 4, "")
-      << ',' << fixed(r.thesis.optimal_s, 2, "") << ',' << fixed(r.avg_s, 4, "") << ','
-      << fixed(r.sd_s, 4, "") << ',' << fixed(r.thesis.avg_s, 2, "") << ','
-      << fixed(r.thesis.sd_s, 2, "") << ',' << fixed(r.ratio, 4, "") << ','
+    s << csv_field(r.scenario) << ',' << csv_field(r.description) << ','
+      << fixed(r.optimal_s, 4, "") << ',' << fixed(r.thesis.optimal_s, 2, "") << ','
+      << fixed(r.avg_s, 4, "") << ',' << fixed(r.sd_s, 4, "") << ',' << fixed(r.thesis.avg_s, 2, "")
+      << ',' << fixed(r.thesis.sd_s, 2, "") << ',' << fixed(r.ratio, 4, "") << ','
       << fixed(r.thesis.ratio, 2, "") << ',' << r.converged << ',' << r.runs << '\n';
   }
   return s.str();
@@ -135,7 +138,8 @@ std::string table31_csv(std::span<const LevelRow> rows) {
 std::string table31_latex(std::span<const LevelRow> rows) {
   std::ostringstream s;
   s << "\\begin{table}[ht]\n\\centering\n"
-       "\\caption{Results of the test levels, ours beside the thesis's. $n_c = 10$, $d = 140$ cm.}\n"
+       "\\caption{Results of the test levels, ours beside the thesis's. $n_c = 10$, $d = 140$ "
+       "cm.}\n"
        "\\label{tab:test-levels}\n"
        "\\begin{tabular}{lrrrrrrrl}\n\\toprule\n"
        " & \\multicolumn{2}{c}{Optimal [s]} & \\multicolumn{2}{c}{Avg (SD) [s]} & "
@@ -164,12 +168,12 @@ std::string table32_markdown(std::span<const SeriesBlock> blocks) {
     for (const BinRow& r : b.rows) {
       const Summary& o = r.ours;
       const ThesisBin& t = r.spec.thesis;
-      s << "| " << b.columns << " | " << r.spec.label << " | " << o.count << " | " << count_text(t.tests)
-        << " | " << fixed(o.p10, 2) << " | " << fixed(t.p10, 2) << " | " << fixed(o.p25, 2) << " | "
-        << fixed(t.p25, 2) << " | " << fixed(o.median, 2) << " | " << fixed(t.median, 2) << " | "
-        << fixed(o.p75, 2) << " | " << fixed(t.p75, 2) << " | " << fixed(o.p90, 2) << " | "
-        << fixed(t.p90, 2) << " | " << fixed(o.mean, 2) << " | " << fixed(t.avg, 2) << " | "
-        << r.failed << " |\n";
+      s << "| " << b.columns << " | " << r.spec.label << " | " << o.count << " | "
+        << count_text(t.tests) << " | " << fixed(o.p10, 2) << " | " << fixed(t.p10, 2) << " | "
+        << fixed(o.p25, 2) << " | " << fixed(t.p25, 2) << " | " << fixed(o.median, 2) << " | "
+        << fixed(t.median, 2) << " | " << fixed(o.p75, 2) << " | " << fixed(t.p75, 2) << " | "
+        << fixed(o.p90, 2) << " | " << fixed(t.p90, 2) << " | " << fixed(o.mean, 2) << " | "
+        << fixed(t.avg, 2) << " | " << r.failed << " |\n";
     }
   }
   return s.str();

@@ -50,15 +50,16 @@ void run(benchmark::State& bench, Engine engine, int n) {
 const bool registered = [] {
   for (const Engine engine : {Engine::Glpk, Engine::Exact})
     for (const int n : {10, 50, 200, 500, 1000, 2000}) {
-      const std::string name = "BM_Assign/" + std::string(to_string(engine)) + "/" + std::to_string(n);
+      const std::string name =
+          "BM_Assign/" + std::string(to_string(engine)) + "/" + std::to_string(n);
       auto* b = benchmark::RegisterBenchmark(
           name.c_str(), [engine, n](benchmark::State& s) { run(s, engine, n); });
       b->Unit(benchmark::kMillisecond);
     }
   for (const int n : {10, 50, 200, 500}) {
-    auto* b = benchmark::RegisterBenchmark(
-        ("BM_AssignDenseLP/" + std::to_string(n)).c_str(),
-        [n](benchmark::State& s) { run(s, Engine::GlpkDense, n); });
+    auto* b =
+        benchmark::RegisterBenchmark(("BM_AssignDenseLP/" + std::to_string(n)).c_str(),
+                                     [n](benchmark::State& s) { run(s, Engine::GlpkDense, n); });
     b->Unit(benchmark::kMillisecond);
   }
   return true;

@@ -37,9 +37,9 @@ void BM_LocalUpdate(benchmark::State& bench) {
   }
   bench.SetItemsProcessed(bench.iterations() * spec.robots);
   // Seconds per robot-update (printed with an SI prefix, e.g. "850n" = 850 ns).
-  bench.counters["s_per_robot_update"] = benchmark::Counter(
-      static_cast<double>(bench.iterations()) * spec.robots,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  bench.counters["s_per_robot_update"] =
+      benchmark::Counter(static_cast<double>(bench.iterations()) * spec.robots,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 }  // namespace

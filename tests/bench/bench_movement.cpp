@@ -75,8 +75,7 @@ void neighbour_build_query(benchmark::State& state, NeighbourBackend backend,
     cpu_s += thread_cpu_s() - t0;
   }
   benchmark::DoNotOptimize(found);
-  state.counters["ns_per_robot"] =
-      cpu_s * 1e9 / (static_cast<double>(state.iterations()) * robots);
+  state.counters["ns_per_robot"] = cpu_s * 1e9 / (static_cast<double>(state.iterations()) * robots);
 }
 
 const int kSizes[] = {50, 200, 1000, 5000, 10000};
@@ -88,17 +87,18 @@ int register_all() {
       benchmark::RegisterBenchmark(("BM_MovementStep/" + s + "/" + std::to_string(n)).c_str(),
                                    [=](benchmark::State& st) { movement_step(st, s, n, 10); })
           ->Unit(benchmark::kMillisecond);
-      benchmark::RegisterBenchmark(("BM_MovementStepCgal/" + s + "/" + std::to_string(n)).c_str(),
-                                   [=](benchmark::State& st) {
-                                     movement_step(st, s, n, 10, NeighbourBackend::CgalKdTree);
-                                   })
+      benchmark::RegisterBenchmark(
+          ("BM_MovementStepCgal/" + s + "/" + std::to_string(n)).c_str(),
+          [=](benchmark::State& st) { movement_step(st, s, n, 10, NeighbourBackend::CgalKdTree); })
           ->Unit(benchmark::kMillisecond);
       benchmark::RegisterBenchmark(("BM_MovementStep20/" + s + "/" + std::to_string(n)).c_str(),
                                    [=](benchmark::State& st) { movement_step(st, s, n, 20); })
           ->Unit(benchmark::kMillisecond);
       for (NeighbourBackend b : {NeighbourBackend::Grid, NeighbourBackend::CgalKdTree})
         benchmark::RegisterBenchmark(
-            ("BM_NeighbourBuildQuery/" + std::string(to_string(b)) + "/" + s + "/" + std::to_string(n)).c_str(),
+            ("BM_NeighbourBuildQuery/" + std::string(to_string(b)) + "/" + s + "/" +
+             std::to_string(n))
+                .c_str(),
             [=](benchmark::State& st) { neighbour_build_query(st, b, s, n); })
             ->Unit(benchmark::kMicrosecond);
     }

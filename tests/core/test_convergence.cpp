@@ -16,7 +16,7 @@ TEST(Convergence, ValidEndConfigurations) {
   gj[12] = 4;  // duplicate place
   EXPECT_FALSE(is_valid_end_configuration(gi, gj, 5));
   gj[12] = 3;
-  gi[3] = 2;   // hole in row 0, four robots in row 2
+  gi[3] = 2;  // hole in row 0, four robots in row 2
   gj[3] = 1;
   EXPECT_FALSE(is_valid_end_configuration(gi, gj, 5));
   // A robot below the last row.

@@ -41,7 +41,8 @@ TEST(Drive, SmallAngleLimitIsContinuous) {
 TEST(Drive, Eq211FactorInsideReachableRange) {
   const DriveParams p;  // omega_max T = 0.792 rad
   const double theta = 0.7;
-  const DriveControls c = nonholonomic_controls({2.0 * std::cos(theta), 2.0 * std::sin(theta)}, 0.0, p);
+  const DriveControls c =
+      nonholonomic_controls({2.0 * std::cos(theta), 2.0 * std::sin(theta)}, 0.0, p);
   EXPECT_NEAR(c.linear_mps, 2.0 * theta * std::sin(theta) / (2.0 * (1.0 - std::cos(theta))), 1e-12);
   EXPECT_NEAR(c.angular_rps, theta / 0.2, 1e-12);
 }

@@ -77,9 +77,9 @@ TEST(Formation, ClosestPlaceIsBruteForceNearestValidPlace) {
 
 TEST(Formation, ClampsOnBoundaries) {
   const FormationSpace fs = make({0, 0}, {0, 1}, 1.4, 10);
-  EXPECT_EQ(fs.closest_place({-100, -100}), (Place{0, 0}));   // above and left
-  EXPECT_EQ(fs.closest_place({100, -3}), (Place{0, 9}));      // above and right
-  EXPECT_EQ(fs.closest_place({100, 14.1}), (Place{10, 9}));   // right of row 10
+  EXPECT_EQ(fs.closest_place({-100, -100}), (Place{0, 0}));  // above and left
+  EXPECT_EQ(fs.closest_place({100, -3}), (Place{0, 9}));     // above and right
+  EXPECT_EQ(fs.closest_place({100, 14.1}), (Place{10, 9}));  // right of row 10
   EXPECT_TRUE(fs.is_valid(Place{0, 9}));
   EXPECT_FALSE(fs.is_valid(Place{0, 10}));
   EXPECT_FALSE(fs.is_valid(Place{-1, 0}));

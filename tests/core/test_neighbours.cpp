@@ -15,12 +15,12 @@ std::vector<int> brute_k_nearest(const std::vector<double>& xs, const std::vecto
   std::vector<int> ids(xs.size());
   for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<int>(i);
   auto d2 = [&](int i) {
-    const double dx = xs[static_cast<std::size_t>(i)] - q.x, dy = ys[static_cast<std::size_t>(i)] - q.y;
+    const double dx = xs[static_cast<std::size_t>(i)] - q.x,
+                 dy = ys[static_cast<std::size_t>(i)] - q.y;
     return dx * dx + dy * dy;
   };
-  std::sort(ids.begin(), ids.end(), [&](int a, int b) {
-    return d2(a) < d2(b) || (d2(a) == d2(b) && a < b);
-  });
+  std::sort(ids.begin(), ids.end(),
+            [&](int a, int b) { return d2(a) < d2(b) || (d2(a) == d2(b) && a < b); });
   ids.resize(std::min(k, ids.size()));
   return ids;
 }

@@ -71,11 +71,10 @@ std::vector<OracleRow> load_oracle() {
     if (it == col.end()) throw std::runtime_error("oracle lacks column " + std::string(name));
     return it->second;
   };
-  const std::size_t c_scene = at("scene"), c_agent = at("agent"), c_px = at("px"),
-                    c_py = at("py"), c_vx = at("vx"), c_vy = at("vy"), c_pvx = at("pref_vx"),
-                    c_pvy = at("pref_vy"), c_r = at("radius"), c_vmax = at("max_speed"),
-                    c_tau = at("time_horizon"), c_dt = at("time_step"), c_nvx = at("new_vx"),
-                    c_nvy = at("new_vy");
+  const std::size_t c_scene = at("scene"), c_agent = at("agent"), c_px = at("px"), c_py = at("py"),
+                    c_vx = at("vx"), c_vy = at("vy"), c_pvx = at("pref_vx"), c_pvy = at("pref_vy"),
+                    c_r = at("radius"), c_vmax = at("max_speed"), c_tau = at("time_horizon"),
+                    c_dt = at("time_step"), c_nvx = at("new_vx"), c_nvy = at("new_vy");
   std::vector<OracleRow> rows;
   int line = 1;
   while (std::getline(in, text)) {
@@ -149,8 +148,8 @@ TEST(OrcaOracle, MatchesRvo2OnEveryRow) {
   for (const auto& [scene, group] : scenes(rows)) {
     for (std::size_t i : group) {
       const Vec2 got = solve_row(rows, group, i, scratch);
-      const double err = std::max(std::fabs(got.x - rows[i].expected.x),
-                                  std::fabs(got.y - rows[i].expected.y));
+      const double err =
+          std::max(std::fabs(got.x - rows[i].expected.x), std::fabs(got.y - rows[i].expected.y));
       if (!(err <= kOracleTol)) ++bad;  // also counts NaN
       if (!(err <= worst)) {
         worst = err;
@@ -302,10 +301,8 @@ TEST(Orca, InfeasibleFallsBackInsideSpeedDisc) {
   OrcaScratch scratch;
   const OrcaParams params;
   const double r = 0.3, d = 0.7, s = 1.0;
-  const OrcaNeighbour box[] = {{{d, 0}, {-s, 0}, r},
-                               {{-d, 0}, {s, 0}, r},
-                               {{0, d}, {0, -s}, r},
-                               {{0, -d}, {0, s}, r}};
+  const OrcaNeighbour box[] = {
+      {{d, 0}, {-s, 0}, r}, {{-d, 0}, {s, 0}, r}, {{0, d}, {0, -s}, r}, {{0, -d}, {0, s}, r}};
   const Vec2 got = orca_velocity({0, 0}, {0, 0}, r, {0.5, 0.1}, box, params, scratch);
   ASSERT_EQ(scratch.lines.size(), 4u);
   double worst = 0;

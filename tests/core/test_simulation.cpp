@@ -124,7 +124,8 @@ class CheckingPolicy final : public GoalPolicy {
     std::sort(sorted.begin(), sorted.end());
     if (sorted != want_) ++mismatches;
     for (std::size_t k = 1; k < got_.size(); ++k)  // sorted by distance
-      if (abs_sq(s.position(got_[k]) - s.position(r)) < abs_sq(s.position(got_[k - 1]) - s.position(r)))
+      if (abs_sq(s.position(got_[k]) - s.position(r)) <
+          abs_sq(s.position(got_[k - 1]) - s.position(r)))
         ++mismatches;
     ++queries;
   }

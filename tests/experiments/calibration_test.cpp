@@ -19,8 +19,9 @@ TEST(Calibration, OptimalTimesWithinToleranceOfTheThesis) {
     const double t = out.result.outcome.convergence_time_s;
     const double rel = t / sc.calibration.thesis_optimal_s - 1.0;
     EXPECT_LE(std::abs(rel), sc.calibration.tolerance)
-        << sc.name << ": optimal " << t << " s vs thesis " << sc.calibration.thesis_optimal_s << " s";
-    std::printf("%s: optimal %.3f s, thesis %.2f s (%+.1f %%), recorded %.3f s\n", sc.name.c_str(), t,
-                sc.calibration.thesis_optimal_s, 100 * rel, sc.calibration.measured_optimal_s);
+        << sc.name << ": optimal " << t << " s vs thesis " << sc.calibration.thesis_optimal_s
+        << " s";
+    std::printf("%s: optimal %.3f s, thesis %.2f s (%+.1f %%), recorded %.3f s\n", sc.name.c_str(),
+                t, sc.calibration.thesis_optimal_s, 100 * rel, sc.calibration.measured_optimal_s);
   }
 }

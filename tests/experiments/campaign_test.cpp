@@ -80,7 +80,9 @@ min = 4
 max = 12
 )";
 
-std::vector<Scenario> scenarios() { return {parse_scenario(kLevel, "mini-level.toml"), parse_scenario(kSeries, "mini-series.toml")}; }
+std::vector<Scenario> scenarios() {
+  return {parse_scenario(kLevel, "mini-level.toml"), parse_scenario(kSeries, "mini-series.toml")};
+}
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("swarmform-campaign-test-" + name);
@@ -114,10 +116,12 @@ std::string deterministic_jsonl(const fs::path& dir) {
   return out;
 }
 
-void expect_same(const std::vector<reports::RunRecord>& a, const std::vector<reports::RunRecord>& b) {
+void expect_same(const std::vector<reports::RunRecord>& a,
+                 const std::vector<reports::RunRecord>& b) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t k = 0; k < a.size(); ++k)
-    EXPECT_TRUE(reports::same_result(a[k], b[k])) << to_json_line(a[k]) << "\n" << to_json_line(b[k]);
+    EXPECT_TRUE(reports::same_result(a[k], b[k])) << to_json_line(a[k]) << "\n"
+                                                  << to_json_line(b[k]);
 }
 
 long line_count(const fs::path& p) {
@@ -154,8 +158,8 @@ TEST(Campaign, RecordsBitIdenticalAcrossJobs) {
   ASSERT_EQ(drive_into(b, 2), 0);
   expect_same(read_records(a / "runs.jsonl").records, read_records(b / "runs.jsonl").records);
   EXPECT_EQ(deterministic_jsonl(a), deterministic_jsonl(b));
-  for (const char* f : {"table-3-1.md", "table-3-1.csv", "table-3-1.tex", "table-3-2.md", "table-3-2.csv",
-                        "table-3-2.tex", "summary.md"})
+  for (const char* f : {"table-3-1.md", "table-3-1.csv", "table-3-1.tex", "table-3-2.md",
+                        "table-3-2.csv", "table-3-2.tex", "summary.md"})
     EXPECT_EQ(read(a / f), read(b / f)) << f;
   EXPECT_EQ(read_records(a / "runs.jsonl").records.size(), 14u);
 }
@@ -178,8 +182,8 @@ TEST(Campaign, ShardsPlusMergeEqualOneProcess) {
   std::ostringstream sink;
   ASSERT_EQ(merge_shards(shards, scenarios(), d, sink), 0);
   EXPECT_EQ(deterministic_jsonl(single), deterministic_jsonl(merged));
-  for (const char* f : {"table-3-1.md", "table-3-1.csv", "table-3-1.tex", "table-3-2.md", "table-3-2.csv",
-                        "table-3-2.tex"})
+  for (const char* f : {"table-3-1.md", "table-3-1.csv", "table-3-1.tex", "table-3-2.md",
+                        "table-3-2.csv", "table-3-2.tex"})
     EXPECT_EQ(read(single / f), read(merged / f)) << f;
 }
 
@@ -244,7 +248,8 @@ TEST(Campaign, CorruptRecordInTheMiddleIsAnError) {
     read_records(d / "runs.jsonl");
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("runs.jsonl:1: bad record"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("runs.jsonl:1: bad record"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -255,7 +260,8 @@ TEST(Campaign, UnwritableOutputFolder) {
     run_campaign(scenarios(), options(file / "out", 1));
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot create the output folder"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot create the output folder"), std::string::npos)
+        << e.what();
   }
 }
 

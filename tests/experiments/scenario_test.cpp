@@ -29,7 +29,9 @@ std::string error_of(const std::string& text) {
   return "";
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 }  // namespace
 
@@ -101,8 +103,9 @@ TEST(Scenario, OutOfRangeNamesTheAllowedRange) {
 
 TEST(Scenario, StructuralErrors) {
   EXPECT_TRUE(contains(error_of("name = \"t\"\n"), "key 'robots': required key missing"));
-  EXPECT_TRUE(contains(error_of("name = \"t\"\n[robots]\ngenerator = \"disc\"\npositions = [[0, 0]]\n"),
-                       "only allowed with generator = \"explicit\""));
+  EXPECT_TRUE(
+      contains(error_of("name = \"t\"\n[robots]\ngenerator = \"disc\"\npositions = [[0, 0]]\n"),
+               "only allowed with generator = \"explicit\""));
   EXPECT_TRUE(contains(error_of("name = \"t\"\n[robots]\ngenerator = \"regions\"\ncount = 3\n"
                                 "[[robots.region]]\ncount = 2\ncentre = [0, 0]\n"),
                        "must equal the sum of the region counts (2)"));
@@ -126,14 +129,16 @@ TEST(Scenario, OverrideForSweeps) {
   EXPECT_EQ(v.name, "random-nc10-n-30");
   EXPECT_EQ(v.robots.count, 30);
   EXPECT_TRUE(v.robots.strata.empty());
-  const Scenario w = parse_scenario(with_override(base.text, "x", "simulation.time_limit_s", 60), "x");
+  const Scenario w =
+      parse_scenario(with_override(base.text, "x", "simulation.time_limit_s", 60), "x");
   EXPECT_DOUBLE_EQ(w.simulation.time_limit_s, 60.0);
   EXPECT_THROW(with_override(base.text, "x", "simulation.no_such_key", 1), ScenarioError);
 }
 
 TEST(InitialConfiguration, DiscIsPureAndSeparated) {
   const Scenario sc = load_builtin("random-nc10");
-  const auto a = make_initial_configuration(sc, 200, 42), b = make_initial_configuration(sc, 200, 42);
+  const auto a = make_initial_configuration(sc, 200, 42),
+             b = make_initial_configuration(sc, 200, 42);
   ASSERT_EQ(a.initial.positions.size(), 200u);
   for (std::size_t k = 0; k < 200; ++k) {
     EXPECT_EQ(a.initial.positions[k], b.initial.positions[k]);
@@ -141,6 +146,7 @@ TEST(InitialConfiguration, DiscIsPureAndSeparated) {
   }
   for (std::size_t i = 0; i < 200; ++i)
     for (std::size_t j = i + 1; j < 200; ++j)
-      ASSERT_GE(swarmform::abs(a.initial.positions[i] - a.initial.positions[j]), sc.robots.min_separation_m);
+      ASSERT_GE(swarmform::abs(a.initial.positions[i] - a.initial.positions[j]),
+                sc.robots.min_separation_m);
   EXPECT_GE(a.disc_radius_m, 5.0);
 }

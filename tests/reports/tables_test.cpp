@@ -9,7 +9,8 @@
 using namespace swarmform::reports;
 
 namespace {
-RunRecord rec(const std::string& sc, const std::string& policy, long run, int n, double t, double opt) {
+RunRecord rec(const std::string& sc, const std::string& policy, long run, int n, double t,
+              double opt) {
   RunRecord r;
   r.scenario = sc;
   r.policy = policy;
@@ -26,9 +27,10 @@ RunRecord rec(const std::string& sc, const std::string& policy, long run, int n,
 }  // namespace
 
 TEST(Table31, AggregatesOneLevel) {
-  std::vector<RunRecord> rs{rec("l1", "optimal", 0, 41, 8.0, 8.0), rec("l1", "local", 0, 41, 12.0, 8.0),
-                            rec("l1", "local", 1, 41, 14.4, 8.0), rec("l1", "local", 2, 41, kUndefined, 8.0),
-                            rec("other", "local", 0, 41, 99.0, 1.0)};
+  std::vector<RunRecord> rs{
+      rec("l1", "optimal", 0, 41, 8.0, 8.0), rec("l1", "local", 0, 41, 12.0, 8.0),
+      rec("l1", "local", 1, 41, 14.4, 8.0), rec("l1", "local", 2, 41, kUndefined, 8.0),
+      rec("other", "local", 0, 41, 99.0, 1.0)};
   const LevelRow row = summarise_level("l1", "41 robots", ThesisLevel{8.08, 12.71, 1.16, 1.57}, rs);
   EXPECT_EQ(row.runs, 3);
   EXPECT_EQ(row.converged, 2);
@@ -39,14 +41,19 @@ TEST(Table31, AggregatesOneLevel) {
 
   const std::vector<LevelRow> rows{row};
   const std::string md = table31_markdown(rows);
-  EXPECT_NE(md.find("| l1 | 8.00 | 8.08 | 13.20 (± 1.70) | 12.71 (± 1.16) | 1.65 | 1.57 | 2/3 | 41 robots |"),
-            std::string::npos)
+  EXPECT_NE(
+      md.find(
+          "| l1 | 8.00 | 8.08 | 13.20 (± 1.70) | 12.71 (± 1.16) | 1.65 | 1.57 | 2/3 | 41 robots |"),
+      std::string::npos)
       << md;
   const std::string csv = table31_csv(rows);
-  EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "level,description,optimal_s,thesis_optimal_s,avg_s,sd_s,thesis_avg_s,thesis_sd_s,ratio,"
-            "thesis_ratio,converged,runs");
-  EXPECT_NE(csv.find("l1,41 robots,8.0000,8.08,13.2000,1.6971,12.71,1.16,1.6500,1.57,2,3"), std::string::npos) << csv;
+  EXPECT_EQ(
+      csv.substr(0, csv.find('\n')),
+      "level,description,optimal_s,thesis_optimal_s,avg_s,sd_s,thesis_avg_s,thesis_sd_s,ratio,"
+      "thesis_ratio,converged,runs");
+  EXPECT_NE(csv.find("l1,41 robots,8.0000,8.08,13.2000,1.6971,12.71,1.16,1.6500,1.57,2,3"),
+            std::string::npos)
+      << csv;
   const std::string tex = table31_latex(rows);
   EXPECT_NE(tex.find("\\begin{tabular}"), std::string::npos);
   EXPECT_NE(tex.find("13.20 ($\\pm$ 1.70)"), std::string::npos) << tex;
@@ -55,8 +62,9 @@ TEST(Table31, AggregatesOneLevel) {
 
 TEST(Table32, CumulativeBinsAndFailures) {
   std::vector<RunRecord> rs;
-  for (int k = 0; k < 5; ++k) rs.push_back(rec("s", "local", k, 10 + 10 * k, 10.0 + k, 10.0));  // n = 10..50
-  rs.push_back(rec("s", "local", 5, 20, kUndefined, 10.0));                                         // failed
+  for (int k = 0; k < 5; ++k)
+    rs.push_back(rec("s", "local", k, 10 + 10 * k, 10.0 + k, 10.0));  // n = 10..50
+  rs.push_back(rec("s", "local", 5, 20, kUndefined, 10.0));           // failed
   std::vector<BinSpec> bins{{"up to 30", 10, 30, {66, 1.07, 1.14, 1.29, 1.51, 1.73, 1.35}},
                             {"up to 50", 10, 50, {}},
                             {"31 to 50", 31, 50, {}}};

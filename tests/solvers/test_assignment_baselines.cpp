@@ -92,7 +92,8 @@ bool valid_end(const std::vector<Place>& goals, int columns) {
 double longest(std::span<const Vec2> robots, const std::vector<Place>& goals,
                const FormationSpace& space) {
   double m = 0.0;
-  for (std::size_t r = 0; r < robots.size(); ++r) m = std::max(m, abs(space.to_world(goals[r]) - robots[r]));
+  for (std::size_t r = 0; r < robots.size(); ++r)
+    m = std::max(m, abs(space.to_world(goals[r]) - robots[r]));
   return m;
 }
 
@@ -104,7 +105,8 @@ TEST(AssignmentBaselines, NamesRoundTripAndUnknownIsRejected) {
     parse_baseline("greedy");
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("row-major, last-row-free or bottleneck"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("row-major, last-row-free or bottleneck"),
+              std::string::npos);
   }
 }
 
@@ -120,7 +122,8 @@ TEST(AssignmentBaselines, MirroredFormationReproducesTheOracle) {
       std::vector<long> idx;
       for (const Place p : a.goals) idx.push_back(space.index(p));
       std::sort(idx.begin(), idx.end());
-      for (std::size_t k = 0; k < idx.size(); ++k) ASSERT_EQ(idx[k], static_cast<long>(k)) << inst.id;
+      for (std::size_t k = 0; k < idx.size(); ++k)
+        ASSERT_EQ(idx[k], static_cast<long>(k)) << inst.id;
     }
   }
 }
@@ -229,7 +232,9 @@ TEST(AssignmentBaselines, BruteForceOnSmallFormations) {
       const std::string what = "trial " + std::to_string(trial) + " " + std::string(to_string(e));
       EXPECT_NEAR(lf.cost_m2, want.min_sum, 1e-9 * std::max(1.0, want.min_sum)) << what;
       EXPECT_NEAR(bn.longest_m, std::sqrt(want.min_longest_sq), 1e-12) << what;
-      EXPECT_NEAR(bn.cost_m2, want.sum_at_min_longest, 1e-9 * std::max(1.0, want.sum_at_min_longest)) << what;
+      EXPECT_NEAR(bn.cost_m2, want.sum_at_min_longest,
+                  1e-9 * std::max(1.0, want.sum_at_min_longest))
+          << what;
     }
   }
 }
@@ -238,10 +243,13 @@ TEST(AssignmentBaselines, EmptyAndBadInput) {
   const FormationSpace space{FormationDef{}};
   EXPECT_TRUE(assign_formation({}, space, Baseline::RowMajor, Engine::Exact).goals.empty());
   const std::vector<Vec2> bad{{0.0, 0.0}, {INFINITY, 1.0}};
-  EXPECT_THROW(assign_formation(bad, space, Baseline::RowMajor, Engine::Exact), std::invalid_argument);
-  EXPECT_THROW(assign_formation(bad, space, Baseline::Bottleneck, Engine::Glpk), std::invalid_argument);
+  EXPECT_THROW(assign_formation(bad, space, Baseline::RowMajor, Engine::Exact),
+               std::invalid_argument);
+  EXPECT_THROW(assign_formation(bad, space, Baseline::Bottleneck, Engine::Glpk),
+               std::invalid_argument);
   const std::vector<Vec2> nan_robot{{std::nan(""), 0.0}};
-  EXPECT_THROW(assign_formation(nan_robot, space, Baseline::LastRowFree, Engine::Glpk), std::invalid_argument);
+  EXPECT_THROW(assign_formation(nan_robot, space, Baseline::LastRowFree, Engine::Glpk),
+               std::invalid_argument);
 }
 
 TEST(AssignmentBaselines, ProblemShapeAndDummies) {

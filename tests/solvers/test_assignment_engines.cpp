@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <fstream>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -95,7 +95,8 @@ std::vector<OracleInstance> load_oracle() {
 double relative_error(double got, double want) { return std::abs(got - want) / std::abs(want); }
 
 // Every check the oracle README asks for, plus the engine's own certificate.
-void expect_optimal(const CostMatrix& c, const Assignment& a, double want, const std::string& what) {
+void expect_optimal(const CostMatrix& c, const Assignment& a, double want,
+                    const std::string& what) {
   ASSERT_TRUE(is_perfect_matching(c.size(), a.column_of_row)) << what;
   const double recomputed = assignment_cost(c, a.column_of_row);
   EXPECT_EQ(recomputed, a.cost) << what << ": reported cost is not the recomputed sum";
@@ -229,7 +230,8 @@ TEST(AssignmentBruteForce, ForbiddenPairsAreNeverUsed) {
     // Forbid about a third of the pairs but keep the identity allowed (feasible).
     for (int r = 0; r < n; ++r)
       for (int p = 0; p < n; ++p)
-        if (r != p && rng.below(3) == 0) c(static_cast<std::size_t>(r), static_cast<std::size_t>(p)) = kForbidden;
+        if (r != p && rng.below(3) == 0)
+          c(static_cast<std::size_t>(r), static_cast<std::size_t>(p)) = kForbidden;
     const double want = brute_force(c);
     for (const Engine e : {Engine::Exact, Engine::Glpk, Engine::GlpkDense}) {
       const Assignment a = solve(c, e);
@@ -267,10 +269,18 @@ TEST(AssignmentCrossCheck, TiesRobotsOnPlacesAndDuplicateDistances) {
     for (int k = 0; k < 40; ++k) {
       const Vec2 p = places[rng.below(40)];
       switch (rng.below(4)) {
-        case 0: robots.push_back(p); break;                              // on a place
-        case 1: robots.push_back({p.x + 0.7, p.y}); break;               // between two
-        case 2: robots.push_back({p.x + 0.7, p.y + 0.7}); break;         // between four
-        default: robots.push_back({-p.x, p.y + 2.8 * (trial % 2)}); break;  // mirror image
+        case 0:
+          robots.push_back(p);
+          break;  // on a place
+        case 1:
+          robots.push_back({p.x + 0.7, p.y});
+          break;  // between two
+        case 2:
+          robots.push_back({p.x + 0.7, p.y + 0.7});
+          break;  // between four
+        default:
+          robots.push_back({-p.x, p.y + 2.8 * (trial % 2)});
+          break;  // mirror image
       }
     }
     const CostMatrix c = squared_distance_costs(robots, places);
@@ -348,7 +358,8 @@ TEST(AssignmentInput, InvalidCostsAreRejectedByBothEngines) {
   CostMatrix infeasible(3, kForbidden);  // rows 0 and 1 both can only take column 0
   infeasible(0, 0) = infeasible(1, 0) = 1.0;
   infeasible(2, 0) = infeasible(2, 1) = infeasible(2, 2) = 1.0;
-  for (const CostMatrix* c : {&nan_cost, &negative, &minus_inf, &dead_row, &dead_column, &infeasible}) {
+  for (const CostMatrix* c :
+       {&nan_cost, &negative, &minus_inf, &dead_row, &dead_column, &infeasible}) {
     EXPECT_THROW(solve(*c, Engine::Exact), std::invalid_argument);
     EXPECT_THROW(solve(*c, Engine::Glpk), std::invalid_argument);
     ExactOptions jv;
@@ -393,7 +404,8 @@ TEST(AssignmentGlpk, ConcurrentSolvesMatchSerial) {
   std::vector<CostMatrix> problems;
   for (int k = 0; k < kThreads * kPerThread; ++k) {
     const int n = 20 + 7 * k;
-    const RandomSeriesInstance inst = random_series_instance(n, 300 + static_cast<std::uint64_t>(k));
+    const RandomSeriesInstance inst =
+        random_series_instance(n, 300 + static_cast<std::uint64_t>(k));
     std::vector<Vec2> places;
     for (int q = 0; q < n; ++q) places.push_back({(q % 10 - 4.5) * 1.4, 1.4 * (q / 10)});
     problems.push_back(squared_distance_costs(inst.robots, places));

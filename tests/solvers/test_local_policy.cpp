@@ -41,7 +41,8 @@ TEST_P(LocalConverges, FromSeededDiscStarts) {
 }
 
 INSTANTIATE_TEST_SUITE_P(LocalSwarms, LocalConverges,
-                         ::testing::Combine(::testing::Values(4, 10, 23, 41), ::testing::Values(4, 10)),
+                         ::testing::Combine(::testing::Values(4, 10, 23, 41),
+                                            ::testing::Values(4, 10)),
                          [](const auto& info) {
                            return "n" + std::to_string(std::get<0>(info.param)) + "_nc" +
                                   std::to_string(std::get<1>(info.param));
@@ -137,12 +138,13 @@ TEST_P(LocalRegression, MiddleColumnLockstepConverges) {
       << to_string(rep.result.outcome.label) << " for " << spec.describe();
 }
 
-INSTANTIATE_TEST_SUITE_P(LocalSweep2024, LocalRegression,
-                         ::testing::Values(Replay{7179055508695899834ull, 31, 4, 19.094528792040851},
-                                           Replay{5672831066804109696ull, 77, 4, 19.529941109136139},
-                                           Replay{9813851543386147555ull, 51, 4, 11.479929449439506},
-                                           Replay{10035706376419086035ull, 53, 4, 13.076312137519542},
-                                           Replay{52921639107545287ull, 26, 4, 9.725176814194409}));
+INSTANTIATE_TEST_SUITE_P(
+    LocalSweep2024, LocalRegression,
+    ::testing::Values(Replay{7179055508695899834ull, 31, 4, 19.094528792040851},
+                      Replay{5672831066804109696ull, 77, 4, 19.529941109136139},
+                      Replay{9813851543386147555ull, 51, 4, 11.479929449439506},
+                      Replay{10035706376419086035ull, 53, 4, 13.076312137519542},
+                      Replay{52921639107545287ull, 26, 4, 9.725176814194409}));
 
 TEST(LocalRegressionEndOfStep, LockstepOscillationIsReproducible) {
   // The failure itself, kept replayable: same spec with end-of-step visibility oscillates.

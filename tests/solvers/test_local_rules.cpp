@@ -58,7 +58,6 @@ RobotVars robot(int id, Place desired) {
   return v;
 }
 
-
 // ---------------------------------------------------------------------------- Eq. 2.4, Table 2.1
 TEST(LocalParams, DefaultsAreTable21AndValid) {
   const LocalParams p;
@@ -86,18 +85,39 @@ void expect_rejected(LocalParams p, const std::string& field) {
 TEST(LocalParams, ValidateRejectsOutsideEq24AndNegativeDelays) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   LocalParams p;
-  p.vision_short_d = 1.0; expect_rejected(p, "vision_short_d");   // d < V_s
-  p.vision_short_d = 1.5; expect_rejected(p, "vision_short_d");   // V_s < 1.5 d
-  p.vision_short_d = nan; expect_rejected(p, "vision_short_d");
-  p = {}; p.vision_large_d = 1.39; expect_rejected(p, "vision_large_d");  // V_s <= V_l
-  p = {}; p.vision_large_d = 2.0; expect_rejected(p, "vision_large_d");   // V_l < 2 d
-  p = {}; p.vision_large_d = 1.4; EXPECT_NO_THROW(p.validate(1.4));       // V_l = V_s allowed
-  p = {}; p.delay_full_s = -0.1; expect_rejected(p, "delay_full_s");
-  p = {}; p.delay_unsure_s = nan; expect_rejected(p, "delay_unsure_s");
-  p = {}; p.delay_strategy_s = -1; expect_rejected(p, "delay_strategy_s");
-  p = {}; p.delay_indicator_s = -1; expect_rejected(p, "delay_indicator_s");
-  p = {}; p.improve_distance_d = 0; expect_rejected(p, "improve_distance_d");
-  p = {}; p.reached_m = 0.8; expect_rejected(p, "reached_m");
+  p.vision_short_d = 1.0;
+  expect_rejected(p, "vision_short_d");  // d < V_s
+  p.vision_short_d = 1.5;
+  expect_rejected(p, "vision_short_d");  // V_s < 1.5 d
+  p.vision_short_d = nan;
+  expect_rejected(p, "vision_short_d");
+  p = {};
+  p.vision_large_d = 1.39;
+  expect_rejected(p, "vision_large_d");  // V_s <= V_l
+  p = {};
+  p.vision_large_d = 2.0;
+  expect_rejected(p, "vision_large_d");  // V_l < 2 d
+  p = {};
+  p.vision_large_d = 1.4;
+  EXPECT_NO_THROW(p.validate(1.4));  // V_l = V_s allowed
+  p = {};
+  p.delay_full_s = -0.1;
+  expect_rejected(p, "delay_full_s");
+  p = {};
+  p.delay_unsure_s = nan;
+  expect_rejected(p, "delay_unsure_s");
+  p = {};
+  p.delay_strategy_s = -1;
+  expect_rejected(p, "delay_strategy_s");
+  p = {};
+  p.delay_indicator_s = -1;
+  expect_rejected(p, "delay_indicator_s");
+  p = {};
+  p.improve_distance_d = 0;
+  expect_rejected(p, "improve_distance_d");
+  p = {};
+  p.reached_m = 0.8;
+  expect_rejected(p, "reached_m");
 }
 
 // ------------------------------------------------------------------------------ quartiles (Fig 2.1)
@@ -210,7 +230,9 @@ struct LocalAlg1 : ::testing::Test {
   void SetUp() override { sensed = {near_r, far_r}; }
 };
 
-TEST_F(LocalAlg1, NeitherLinkExistsApproves) { EXPECT_TRUE(try_link(self, Quartile::Left, near_r, sensed)); }
+TEST_F(LocalAlg1, NeitherLinkExistsApproves) {
+  EXPECT_TRUE(try_link(self, Quartile::Left, near_r, sensed));
+}
 
 TEST_F(LocalAlg1, OnlyOtherLinkExistsApprovedIfItIsMe) {
   near_r.pub.links[static_cast<int>(Quartile::Right)] = 0;
@@ -252,10 +274,10 @@ TEST(LocalLinks, UpdateLinksClearsOutsideVsAndWrongQuartileAndFillsD) {
   RobotVars self = robot(0, {3, 2});
   self.links = {5, 6, 7, 8};  // 5 gone, 6 moved out of V_s, 7 now in another quartile
   std::vector<Neighbour> sensed = {
-      nb(7, me, {3, 1.05}, pub_at({3, 1})),       // now on the left (was Down)
-      nb(1, me, {2.0, 2.0}, pub_at({2, 2})),      // Top, dominant
-      nb(8, me, {3.0, 3.05}, pub_at({3, 3})),     // Right (non-dominant in the left half)
-      nb(6, me, {3.0, 0.4}, pub_at({3, 0})),      // 1.6 d: outside V_s, inside V_l
+      nb(7, me, {3, 1.05}, pub_at({3, 1})),    // now on the left (was Down)
+      nb(1, me, {2.0, 2.0}, pub_at({2, 2})),   // Top, dominant
+      nb(8, me, {3.0, 3.05}, pub_at({3, 3})),  // Right (non-dominant in the left half)
+      nb(6, me, {3.0, 0.4}, pub_at({3, 0})),   // 1.6 d: outside V_s, inside V_l
   };
   Workspace ws;
   update_links(self, me, sensed, kG10, kP, ws);
@@ -283,7 +305,8 @@ TEST(LocalStatus, LinkStatusesGiveCUAndFull) {
   self.links[static_cast<int>(Quartile::Left)] = 1;
   self.links[static_cast<int>(Quartile::Right)] = 2;
   auto with = [&](Status l, Status r) {
-    std::vector<Neighbour> s = {nb(1, me, {3, 1}, pub_at({3, 1}, l)), nb(2, me, {3, 3}, pub_at({3, 3}, r))};
+    std::vector<Neighbour> s = {nb(1, me, {3, 1}, pub_at({3, 1}, l)),
+                                nb(2, me, {3, 3}, pub_at({3, 3}, r))};
     return target_status(self, me, s, kG10, kP);
   };
   EXPECT_EQ(with(Status::Full, Status::Full), Status::Full);

@@ -32,11 +32,11 @@ struct AuctionSchedule {
 /// Auction result: a perfect matching within last_epsilon * max cost of each row's minimum
 /// reduced cost (epsilon-complementary slackness), or completed = false.
 struct AuctionResult {
-  bool completed = false;        ///< false: bid budget (64 n^2 per phase) ran out
-  std::vector<int> col_of_row;   ///< (rows) column of each row
-  std::vector<int> row_of_col;   ///< (columns) row of each column
-  std::vector<double> v;         ///< (columns) column duals (minus the prices) [cost units]
-  long bids = 0;                 ///< bids made
+  bool completed = false;       ///< false: bid budget (64 n^2 per phase) ran out
+  std::vector<int> col_of_row;  ///< (rows) column of each row
+  std::vector<int> row_of_col;  ///< (columns) row of each column
+  std::vector<double> v;        ///< (columns) column duals (minus the prices) [cost units]
+  long bids = 0;                ///< bids made
 };
 
 /// Runs the auction. Throws std::invalid_argument when no perfect matching of allowed pairs

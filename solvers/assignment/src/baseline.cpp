@@ -20,9 +20,12 @@ Baseline parse_baseline(std::string_view name) {
 
 std::string_view to_string(Baseline baseline) {
   switch (baseline) {
-    case Baseline::RowMajor: return "row-major";
-    case Baseline::LastRowFree: return "last-row-free";
-    case Baseline::Bottleneck: return "bottleneck";
+    case Baseline::RowMajor:
+      return "row-major";
+    case Baseline::LastRowFree:
+      return "last-row-free";
+    case Baseline::Bottleneck:
+      return "bottleneck";
   }
   return "?";
 }
@@ -108,8 +111,8 @@ double bottleneck_threshold(const CostMatrix& costs, std::size_t n) {
     };
     return detail::maximum_matching(mi, neighbours, cor, roc) == mi;
   };
-  std::size_t lo = static_cast<std::size_t>(
-      std::lower_bound(values.begin(), values.end(), lower) - values.begin());
+  std::size_t lo = static_cast<std::size_t>(std::lower_bound(values.begin(), values.end(), lower) -
+                                            values.begin());
   std::size_t hi = values.size() - 1;  // every pair allowed: feasible
   while (lo < hi) {
     const std::size_t mid = lo + (hi - lo) / 2;

@@ -66,7 +66,8 @@ bool is_perfect_matching(std::size_t n, std::span<const int> column_of_row) {
   if (column_of_row.size() != n) return false;
   std::vector<unsigned char> used(n, 0);
   for (const int p : column_of_row) {
-    if (p < 0 || static_cast<std::size_t>(p) >= n || used[static_cast<std::size_t>(p)]) return false;
+    if (p < 0 || static_cast<std::size_t>(p) >= n || used[static_cast<std::size_t>(p)])
+      return false;
     used[static_cast<std::size_t>(p)] = 1;
   }
   return true;

@@ -18,17 +18,22 @@ Engine parse_engine(std::string_view name) {
 
 std::string_view to_string(Engine engine) {
   switch (engine) {
-    case Engine::Glpk: return "glpk";
-    case Engine::Exact: return "exact";
-    case Engine::GlpkDense: return "glpk-dense";
+    case Engine::Glpk:
+      return "glpk";
+    case Engine::Exact:
+      return "exact";
+    case Engine::GlpkDense:
+      return "glpk-dense";
   }
   return "?";
 }
 
 Assignment solve(const CostMatrix& costs, Engine engine) {
   switch (engine) {
-    case Engine::Exact: return solve_jonker_volgenant(costs);
-    case Engine::Glpk: return solve_glpk(costs);
+    case Engine::Exact:
+      return solve_jonker_volgenant(costs);
+    case Engine::Glpk:
+      return solve_glpk(costs);
     case Engine::GlpkDense: {
       GlpkOptions options;
       options.formulation = LpFormulation::Dense;

@@ -110,7 +110,10 @@ class LpBuilder {
  public:
   // `scale_exponent`: GLPK sees every cost multiplied by 2^scale_exponent (exact).
   LpBuilder(const CostMatrix& costs, int scale_exponent, glp_prob* lp)
-      : costs_(costs), scale_exponent_(scale_exponent), lp_(lp), n_(static_cast<int>(costs.size())),
+      : costs_(costs),
+        scale_exponent_(scale_exponent),
+        lp_(lp),
+        n_(static_cast<int>(costs.size())),
         in_lp_(costs.size() * costs.size(), 0) {
     glp_set_obj_dir(lp_, GLP_MIN);
     glp_add_rows(lp_, 2 * n_);
@@ -136,9 +139,10 @@ class LpBuilder {
       const int col = first + static_cast<int>(k);
       const Pair e = fresh[k];
       glp_set_col_bnds(lp_, col, GLP_LO, 0.0, 0.0);
-      glp_set_obj_coef(lp_, col,
-                       std::ldexp(costs_(static_cast<std::size_t>(e.r), static_cast<std::size_t>(e.p)),
-                                  scale_exponent_));
+      glp_set_obj_coef(
+          lp_, col,
+          std::ldexp(costs_(static_cast<std::size_t>(e.r), static_cast<std::size_t>(e.p)),
+                     scale_exponent_));
       ind[1] = e.r + 1;
       ind[2] = n_ + e.p + 1;
       glp_set_mat_col(lp_, col, 2, ind, val);
@@ -307,8 +311,10 @@ void run_interior(glp_prob* lp, SolveStats& stats) {
   const int ret = glp_interior(lp, &parm);
   ++stats.lp_solves;
   if (ret != 0 || glp_ipt_status(lp) != GLP_OPT)
-    throw std::runtime_error("GLPK interior point failed on the assignment LP (glp_interior "
-                             "returned " + std::to_string(ret) + ")");
+    throw std::runtime_error(
+        "GLPK interior point failed on the assignment LP (glp_interior "
+        "returned " +
+        std::to_string(ret) + ")");
 }
 
 // Integral assignment from the LP solution; repairs a fractional one (see the design note).
@@ -439,8 +445,8 @@ Assignment solve_glpk(const CostMatrix& costs, const GlpkOptions& options) {
   auto read_duals = [&] {
     for (int i = 0; i < n; ++i) {
       u[i] = interior ? glp_ipt_row_dual(lp.get(), i + 1) : glp_get_row_dual(lp.get(), i + 1);
-      v[i] = interior ? glp_ipt_row_dual(lp.get(), n + i + 1)
-                      : glp_get_row_dual(lp.get(), n + i + 1);
+      v[i] =
+          interior ? glp_ipt_row_dual(lp.get(), n + i + 1) : glp_get_row_dual(lp.get(), n + i + 1);
     }
   };
 
@@ -465,7 +471,8 @@ Assignment solve_glpk(const CostMatrix& costs, const GlpkOptions& options) {
           const double c = row[p] * scale;  // a power of two: exact
           if (c == kForbidden) continue;
           const double d = c - ur - v[p];
-          if (!(d < -options.pricing_tolerance * (1.0 + std::abs(c) + std::abs(ur) + std::abs(v[p]))))
+          if (!(d <
+                -options.pricing_tolerance * (1.0 + std::abs(c) + std::abs(ur) + std::abs(v[p]))))
             continue;
           if (builder.contains(r, p)) continue;  // GLPK's own tolerance said optimal
           if (best.size() < per_robot) {

@@ -66,7 +66,8 @@ namespace {
 // Matching and duals handed from phase to phase (see the invariant above).
 struct State {
   explicit State(int n)
-      : x(static_cast<std::size_t>(n), -1), y(static_cast<std::size_t>(n), -1),
+      : x(static_cast<std::size_t>(n), -1),
+        y(static_cast<std::size_t>(n), -1),
         v(static_cast<std::size_t>(n), 0.0) {}
   std::vector<int> x;          // (rows) column of row, -1 = free
   std::vector<int> y;          // (columns) row of column, -1 = free
@@ -315,7 +316,8 @@ Assignment solve_jonker_volgenant(const CostMatrix& costs, const ExactOptions& o
   State s(n);
 
   bool started = false;
-  if (options.start == ExactStart::Auction) started = auction_start(costs, options, s, result.stats);
+  if (options.start == ExactStart::Auction)
+    started = auction_start(costs, options, s, result.stats);
   if (!started) jv_start(costs, s);
   augment(costs, s, result.stats);
 

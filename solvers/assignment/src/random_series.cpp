@@ -10,7 +10,8 @@
 namespace swarmform::assignment {
 
 RandomSeriesInstance random_series_instance(int n, std::uint64_t seed) {
-  if (n < 0) throw std::invalid_argument("random_series_instance: n = " + std::to_string(n) + " < 0");
+  if (n < 0)
+    throw std::invalid_argument("random_series_instance: n = " + std::to_string(n) + " < 0");
   constexpr double kMinDistance = 0.6;
   RandomSeriesInstance inst;
   inst.formation.origin = {0.0, 0.0};

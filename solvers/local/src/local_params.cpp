@@ -29,7 +29,8 @@ void LocalParams::validate(double spacing_m) const {
   // Eq. 2.4: V_s <= V_l < 2 d.
   if (!std::isfinite(vision_large_d) || !(vision_large_d >= vision_short_d && vision_large_d < 2.0))
     fail("vision_large_d", vision_large_d, "V_s/d <= V_l/d < 2 (Eq. 2.4)");
-  if (!std::isfinite(improve_distance_d) || !(improve_distance_d > 0.0 && improve_distance_d <= 10.0))
+  if (!std::isfinite(improve_distance_d) ||
+      !(improve_distance_d > 0.0 && improve_distance_d <= 10.0))
     fail("improve_distance_d", improve_distance_d, "0 < D_I/d <= 10");
   require_delay("delay_full_s", delay_full_s);
   require_delay("delay_unsure_s", delay_unsure_s);

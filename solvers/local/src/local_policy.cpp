@@ -115,11 +115,21 @@ void LocalPolicy::update(int r, const PolicyContext& ctx, SwarmState& state) {
   }
   const auto& sensed = sensed_[rr];
   switch (update_goal(v, me, sensed, geometry_, params_, ctx.time(), ws_)) {
-    case Decision::ImproveVertical: ++counts_.improve_vertical; break;
-    case Decision::ImproveHorizontal: ++counts_.improve_horizontal; break;
-    case Decision::Keep: ++counts_.keep; break;
-    case Decision::Closest: ++counts_.closest; break;
-    case Decision::Backup: ++counts_.backup; break;
+    case Decision::ImproveVertical:
+      ++counts_.improve_vertical;
+      break;
+    case Decision::ImproveHorizontal:
+      ++counts_.improve_horizontal;
+      break;
+    case Decision::Keep:
+      ++counts_.keep;
+      break;
+    case Decision::Closest:
+      ++counts_.closest;
+      break;
+    case Decision::Backup:
+      ++counts_.backup;
+      break;
   }
   if (state.goal(rr) != v.desired) state.set_goal(rr, v.desired, fs);
   if (visibility_ == Visibility::AfterUpdate) {

@@ -47,7 +47,10 @@ InitialConfiguration disc_start(const FormationSpace& formation, const LocalRunS
     const Vec2 p{centre.x + rad * std::cos(ang), centre.y + rad * std::sin(ang)};
     bool ok = true;
     for (const Vec2& q : init.positions)
-      if (abs_sq(p - q) < sep2) { ok = false; break; }
+      if (abs_sq(p - q) < sep2) {
+        ok = false;
+        break;
+      }
     if (!ok) {
       if (++rejected > 1000000)
         throw std::runtime_error("disc_start: cannot place " + std::to_string(spec.robots) +

@@ -47,14 +47,22 @@ Place side_place(Place clos, Strategy side) {
 
 std::string_view to_string(Status s) {
   switch (s) {
-    case Status::Moving: return "MOVING";
-    case Status::Full: return "FULL";
-    case Status::CLeft: return "C_LEFT";
-    case Status::CRight: return "C_RIGHT";
-    case Status::CBoth: return "C_BOTH";
-    case Status::ULeft: return "U_LEFT";
-    case Status::URight: return "U_RIGHT";
-    case Status::UBoth: return "U_BOTH";
+    case Status::Moving:
+      return "MOVING";
+    case Status::Full:
+      return "FULL";
+    case Status::CLeft:
+      return "C_LEFT";
+    case Status::CRight:
+      return "C_RIGHT";
+    case Status::CBoth:
+      return "C_BOTH";
+    case Status::ULeft:
+      return "U_LEFT";
+    case Status::URight:
+      return "U_RIGHT";
+    case Status::UBoth:
+      return "U_BOTH";
   }
   return "?";
 }
@@ -83,18 +91,22 @@ Quartile quartile(Vec2 from, Vec2 to) {
   const double di = to.x - from.x;  // + is down (next row)
   const double dj = to.y - from.y;  // + is right (next column)
   const double adj = std::fabs(dj);
-  if (di >= adj) return Quartile::Down;   // |a| <= 45 deg, and the coincident point
-  if (-di > adj) return Quartile::Top;    // |a| > 135 deg
+  if (di >= adj) return Quartile::Down;  // |a| <= 45 deg, and the coincident point
+  if (-di > adj) return Quartile::Top;   // |a| > 135 deg
   return dj < 0.0 ? Quartile::Left : Quartile::Right;
 }
 
 // Eq. 2.5.
 bool dominates(Quartile q, int own_clos_column, const Geometry& g) {
   switch (q) {
-    case Quartile::Top: return true;
-    case Quartile::Left: return own_clos_column <= g.middle();   // left half or middle
-    case Quartile::Right: return own_clos_column >= g.middle();  // right half or middle
-    case Quartile::Down: return false;
+    case Quartile::Top:
+      return true;
+    case Quartile::Left:
+      return own_clos_column <= g.middle();  // left half or middle
+    case Quartile::Right:
+      return own_clos_column >= g.middle();  // right half or middle
+    case Quartile::Down:
+      return false;
   }
   return false;
 }
@@ -141,8 +153,8 @@ Classified classify(const RobotVars& self, const SelfView& me, const Neighbour& 
 
 // Algorithm 1.
 bool try_link(RobotVars& self, Quartile l, const Neighbour& k, std::span<const Neighbour> sensed) {
-  const int r_l = self.links[idx(l)];              // current l-link of R_1
-  const int r_o = k.pub.links[idx(opposite(l))];   // current o-link of R_2 (as published)
+  const int r_l = self.links[idx(l)];             // current l-link of R_1
+  const int r_o = k.pub.links[idx(opposite(l))];  // current o-link of R_2 (as published)
   auto closer_than_rl = [&] {
     const Neighbour* cur = find_neighbour(sensed, r_l);
     return cur == nullptr || k.distance_m < cur->distance_m;
@@ -211,7 +223,8 @@ Status target_status(const RobotVars& self, const SelfView& me, std::span<const 
   const bool cl = j != 0 && (sl == Status::CLeft || sl == Status::CBoth);
   const bool cr = j != g.columns - 1 && (sr == Status::CRight || sr == Status::CBoth);
   const bool ul = j != 0 && (sl == Status::Moving || sl == Status::ULeft || sl == Status::UBoth);
-  const bool ur = j != g.columns - 1 && (sr == Status::Moving || sr == Status::URight || sr == Status::UBoth);
+  const bool ur =
+      j != g.columns - 1 && (sr == Status::Moving || sr == Status::URight || sr == Status::UBoth);
   if (cl && cr) return Status::CBoth;
   if (cr) return Status::CRight;
   if (cl) return Status::CLeft;
@@ -254,7 +267,7 @@ void update_indicators(RobotVars& self, const SelfView& me, std::span<const Neig
     if (k.distance_m > vl || k.clos.i != me.clos.i) continue;
     if (!(k.distance_m <= vs || k.pub.status == Status::Moving)) continue;
     if (k.f.y < me.f.y)
-      left_new = left_new && k.pub.b_left;    // j_k < j_1
+      left_new = left_new && k.pub.b_left;  // j_k < j_1
     else
       right_new = right_new && k.pub.b_right;  // j_k >= j_1
   }
@@ -368,18 +381,21 @@ bool is_contested(Place q, const RobotVars& self, std::span<const Neighbour> sen
   };
   bool in_d = false;
   // Interpretation: a Top-link without p_des (not yet in the formation) imposes nothing.
-  if (const Neighbour* top = link(Quartile::Top, in_d); top && top->pub.desired.i >= q.i) return true;
-  if (const Neighbour* l = link(Quartile::Left, in_d); l && in_d && l->pub.desired.j > q.j) return true;
-  if (const Neighbour* r = link(Quartile::Right, in_d); r && in_d && r->pub.desired.j < q.j) return true;
+  if (const Neighbour* top = link(Quartile::Top, in_d); top && top->pub.desired.i >= q.i)
+    return true;
+  if (const Neighbour* l = link(Quartile::Left, in_d); l && in_d && l->pub.desired.j > q.j)
+    return true;
+  if (const Neighbour* r = link(Quartile::Right, in_d); r && in_d && r->pub.desired.j < q.j)
+    return true;
   return false;
 }
 
 // Algorithm 3.
 Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
                      const Geometry& g, const LocalParams& p, double t, Workspace& ws) {
-  update_links(self, me, sensed, g, p, ws);           // lines 1-9
-  update_status(self, me, sensed, g, p, t);           // line 10, Algorithm 2
-  update_indicators(self, me, sensed, ws, g, p, t);   // line 11, Eq. 2.7
+  update_links(self, me, sensed, g, p, ws);                         // lines 1-9
+  update_status(self, me, sensed, g, p, t);                         // line 10, Algorithm 2
+  update_indicators(self, me, sensed, ws, g, p, t);                 // line 11, Eq. 2.7
   const Improvement impr = improve(self, me, sensed, ws, g, p, t);  // line 12, Eq. 2.8
   Decision d;
   if (impr.has_vertical && !is_contested(impr.vertical, self, sensed, ws)) {

@@ -49,22 +49,42 @@ int main(int argc, char** argv) {
   bool replay = false, end_of_step = false;
   std::uint64_t replay_seed = 0;
   for (int a = 1; a < argc; ++a) {
-    auto next = [&] { return a + 1 < argc ? argv[++a] : (std::fprintf(stderr, "missing value\n"), std::exit(2), argv[0]); };
-    if (!std::strcmp(argv[a], "--runs")) runs = std::atol(next());
-    else if (!std::strcmp(argv[a], "--first")) first = std::atol(next());
-    else if (!std::strcmp(argv[a], "--seed")) seed = std::strtoull(next(), nullptr, 10);
-    else if (!std::strcmp(argv[a], "--max-rows")) max_rows = std::atoi(next());
-    else if (!std::strcmp(argv[a], "--max-robots")) max_robots = std::atoi(next());
-    else if (!std::strcmp(argv[a], "--limit")) limit = std::atof(next());
-    else if (!std::strcmp(argv[a], "--columns")) columns = std::atoi(next());
-    else if (!std::strcmp(argv[a], "--robots")) robots = std::atoi(next());
-    else if (!std::strcmp(argv[a], "--radius")) radius = std::atof(next());
-    else if (!std::strcmp(argv[a], "--end-of-step")) end_of_step = true;
-    else if (!std::strcmp(argv[a], "--replay-seed")) { replay = true; replay_seed = std::strtoull(next(), nullptr, 10); }
-    else { std::fprintf(stderr, "unknown argument %s\n", argv[a]); return 2; }
+    auto next = [&] {
+      return a + 1 < argc ? argv[++a]
+                          : (std::fprintf(stderr, "missing value\n"), std::exit(2), argv[0]);
+    };
+    if (!std::strcmp(argv[a], "--runs"))
+      runs = std::atol(next());
+    else if (!std::strcmp(argv[a], "--first"))
+      first = std::atol(next());
+    else if (!std::strcmp(argv[a], "--seed"))
+      seed = std::strtoull(next(), nullptr, 10);
+    else if (!std::strcmp(argv[a], "--max-rows"))
+      max_rows = std::atoi(next());
+    else if (!std::strcmp(argv[a], "--max-robots"))
+      max_robots = std::atoi(next());
+    else if (!std::strcmp(argv[a], "--limit"))
+      limit = std::atof(next());
+    else if (!std::strcmp(argv[a], "--columns"))
+      columns = std::atoi(next());
+    else if (!std::strcmp(argv[a], "--robots"))
+      robots = std::atoi(next());
+    else if (!std::strcmp(argv[a], "--radius"))
+      radius = std::atof(next());
+    else if (!std::strcmp(argv[a], "--end-of-step"))
+      end_of_step = true;
+    else if (!std::strcmp(argv[a], "--replay-seed")) {
+      replay = true;
+      replay_seed = std::strtoull(next(), nullptr, 10);
+    } else {
+      std::fprintf(stderr, "unknown argument %s\n", argv[a]);
+      return 2;
+    }
   }
   std::vector<Row> rows;
-  std::printf("run,robots,columns,radius_m,seed,label,convergence_s,end_s,wall_s,vertical,horizontal,keep,closest,backup\n");
+  std::printf(
+      "run,robots,columns,radius_m,seed,label,convergence_s,end_s,wall_s,vertical,horizontal,keep,"
+      "closest,backup\n");
   const long count = replay ? 1 : runs;
   for (long i = first; i < first + count; ++i) {
     LocalRunSpec spec;
@@ -90,18 +110,23 @@ int main(int argc, char** argv) {
     std::printf("%ld,%d,%d,%.17g,%llu,%s,%.4f,%.4f,%.3f,%ld,%ld,%ld,%ld,%ld\n", i, spec.robots,
                 spec.columns, spec.radius_m, static_cast<unsigned long long>(spec.seed),
                 std::string(to_string(row.rep.result.outcome.label)).c_str(),
-                row.rep.result.outcome.convergence_time_s, row.rep.result.end_time_s, row.rep.wall_s,
-                d.improve_vertical, d.improve_horizontal, d.keep, d.closest, d.backup);
+                row.rep.result.outcome.convergence_time_s, row.rep.result.end_time_s,
+                row.rep.wall_s, d.improve_vertical, d.improve_horizontal, d.keep, d.closest,
+                d.backup);
     std::fflush(stdout);
     if (!row.rep.result.outcome.converged())
-      std::fprintf(stderr, "NOT CONVERGED (%s): replay with --replay-seed %llu --robots %d --columns %d --radius %.17g --limit %g%s\n",
+      std::fprintf(stderr,
+                   "NOT CONVERGED (%s): replay with --replay-seed %llu --robots %d --columns %d "
+                   "--radius %.17g --limit %g%s\n",
                    std::string(to_string(row.rep.result.outcome.label)).c_str(),
-                   static_cast<unsigned long long>(spec.seed), spec.robots, spec.columns, spec.radius_m, limit,
-                   end_of_step ? " --end-of-step" : "");
+                   static_cast<unsigned long long>(spec.seed), spec.robots, spec.columns,
+                   spec.radius_m, limit, end_of_step ? " --end-of-step" : "");
     rows.push_back(std::move(row));
   }
   // Summary per n_c and robot-count bin.
-  struct Bin { int lo, hi; };
+  struct Bin {
+    int lo, hi;
+  };
   const Bin bins[] = {{4, 16}, {17, 40}, {41, 80}, {81, 120}, {121, 200}};
   std::fprintf(stderr, "\nn_c  robots    runs  converged  p10[s]  median[s]  p90[s]  max[s]\n");
   long total = 0, ok = 0;
@@ -117,11 +142,12 @@ int main(int argc, char** argv) {
       if (n == 0) continue;
       total += n;
       ok += static_cast<long>(t.size());
-      std::fprintf(stderr, "%3d  %3d-%-3d  %6ld  %9zu  %6.2f  %9.2f  %6.2f  %6.2f\n", nc, b.lo, b.hi, n,
-                   t.size(), quantile(t, 0.1), quantile(t, 0.5), quantile(t, 0.9),
+      std::fprintf(stderr, "%3d  %3d-%-3d  %6ld  %9zu  %6.2f  %9.2f  %6.2f  %6.2f\n", nc, b.lo,
+                   b.hi, n, t.size(), quantile(t, 0.1), quantile(t, 0.5), quantile(t, 0.9),
                    t.empty() ? 0.0 : *std::max_element(t.begin(), t.end()));
     }
   }
-  std::fprintf(stderr, "total %ld runs, %ld converged (%.1f %%)\n", total, ok, total ? 100.0 * ok / total : 0.0);
+  std::fprintf(stderr, "total %ld runs, %ld converged (%.1f %%)\n", total, ok,
+               total ? 100.0 * ok / total : 0.0);
   return ok == total ? 0 : 1;
 }

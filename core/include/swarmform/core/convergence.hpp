@@ -23,11 +23,11 @@ struct SwarmState;
 
 /// Parameters of the detector.
 struct ConvergenceParams {
-  double epsilon_m = 0.1;           ///< robot-to-place distance counted as reached [m], > 0
-  double hold_s = 2.0;              ///< the condition must hold this long [s], >= 0
-  double stall_window_s = 60.0;     ///< no-progress window for deadlock [s], > 0
-  double progress_m = 0.05;         ///< progress below this in the window is a stall [m], > 0
-  int oscillation_repeats = 8;      ///< recurrences of one goal set counted as cycling, >= 2
+  double epsilon_m = 0.1;        ///< robot-to-place distance counted as reached [m], > 0
+  double hold_s = 2.0;           ///< the condition must hold this long [s], >= 0
+  double stall_window_s = 60.0;  ///< no-progress window for deadlock [s], > 0
+  double progress_m = 0.05;      ///< progress below this in the window is a stall [m], > 0
+  int oscillation_repeats = 8;   ///< recurrences of one goal set counted as cycling, >= 2
   /// Throws std::invalid_argument naming the field and range.
   void validate() const;
 };

@@ -10,9 +10,9 @@ namespace swarmform {
 
 /// Drive parameters (Table 2.1), thesis values as defaults.
 struct DriveParams {
-  double preferred_speed_mps = 1.0;  ///< V: default preferred speed [m/s], (0, v_max]
-  double slowdown_distance_m = 0.2;  ///< K: distance below which speed falls linearly [m], > 0
-  double orientation_time_s = 0.2;   ///< T: time to achieve the orientation [s], > 0
+  double preferred_speed_mps = 1.0;     ///< V: default preferred speed [m/s], (0, v_max]
+  double slowdown_distance_m = 0.2;     ///< K: distance below which speed falls linearly [m], > 0
+  double orientation_time_s = 0.2;      ///< T: time to achieve the orientation [s], > 0
   double max_angular_speed_rps = 3.96;  ///< omega_max [rad/s], > 0
   /// Throws std::invalid_argument naming the field and range when invalid (or NaN).
   void validate(double max_speed_mps) const;
@@ -39,7 +39,8 @@ struct DriveControls {
 /// If |theta|/T > omega_max the error cannot be closed in T: turn in place (v = 0,
 /// omega = +-omega_max). Otherwise v = |v_H| theta sin(theta) / (2 (1 - cos theta)), whose
 /// theta -> 0 limit |v_H| is used for |theta| < 1e-6 (series error < 1e-13 relative).
-DriveControls nonholonomic_controls(Vec2 v_holonomic, double heading_rad, const DriveParams& params);
+DriveControls nonholonomic_controls(Vec2 v_holonomic, double heading_rad,
+                                    const DriveParams& params);
 
 /// The same with the heading given as its unit direction (cos h, sin h): the hot-loop form,
 /// one atan2 and no other transcendental call. theta = atan2(det(h, v), dot(h, v)), and

@@ -32,10 +32,10 @@ struct Place {
 
 /// The tuple (o, b1, d, n_c) of Eq. 2.1; an immutable definition shared by all robots.
 struct FormationDef {
-  Vec2 origin{0.0, 0.0};    ///< o: centre of the first row [m]
-  Vec2 column_dir{0.0, 1.0};///< b1: unit vector down the columns (normalised on use) [-]
-  double spacing_m = 1.4;   ///< d: distance between neighbouring places [m], > 0
-  int columns = 10;         ///< n_c: number of columns, >= 1
+  Vec2 origin{0.0, 0.0};      ///< o: centre of the first row [m]
+  Vec2 column_dir{0.0, 1.0};  ///< b1: unit vector down the columns (normalised on use) [-]
+  double spacing_m = 1.4;     ///< d: distance between neighbouring places [m], > 0
+  int columns = 10;           ///< n_c: number of columns, >= 1
 
   /// Throws std::invalid_argument naming the field and its allowed range when out of range
   /// (d <= 0 or not finite, n_c < 1, b1 zero or not finite, o not finite).
@@ -51,8 +51,8 @@ class FormationSpace {
   const FormationDef& def() const { return def_; }
   int columns() const { return def_.columns; }
   double spacing() const { return def_.spacing_m; }
-  Vec2 f1() const { return f1_; }  ///< next-row basis vector d b1 [m]
-  Vec2 f2() const { return f2_; }  ///< next-column basis vector d b2 [m]
+  Vec2 f1() const { return f1_; }     ///< next-row basis vector d b1 [m]
+  Vec2 f2() const { return f2_; }     ///< next-column basis vector d b2 [m]
   Vec2 offset() const { return t_; }  ///< t = o - (n_c-1)/2 f2 [m]
 
   /// World position of (possibly fractional) formation coordinates (i, j) [m].

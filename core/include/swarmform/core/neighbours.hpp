@@ -32,7 +32,8 @@ class NeighbourIndex {
   virtual ~NeighbourIndex() = default;
   /// (Re)builds the index over points (xs[k], ys[k]), k = 0..n-1. `cell_hint_m` is the radius
   /// of the queries to come (the grid uses it as its cell size). Reuses storage.
-  virtual void build(std::span<const double> xs, std::span<const double> ys, double cell_hint_m) = 0;
+  virtual void build(std::span<const double> xs, std::span<const double> ys,
+                     double cell_hint_m) = 0;
   /// Appends to `out` the ids k with |p_k - q|^2 <= r^2, sorted by id. `out` is cleared first.
   virtual void query_radius(Vec2 q, double r, std::vector<int>& out) const = 0;
   /// The same set as query_radius() in the backend's own (deterministic) order, without the

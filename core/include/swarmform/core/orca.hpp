@@ -25,9 +25,9 @@ struct OrcaParams {
 
 /// What a robot sees of one neighbour.
 struct OrcaNeighbour {
-  Vec2 position;     ///< p_B [m]
-  Vec2 velocity;     ///< v_B, its current velocity [m/s]
-  double radius_m;   ///< r_B [m]
+  Vec2 position;    ///< p_B [m]
+  Vec2 velocity;    ///< v_B, its current velocity [m/s]
+  double radius_m;  ///< r_B [m]
 };
 
 /// A half-plane: the allowed side is to the LEFT of `direction` through `point` (velocity space).

@@ -40,8 +40,7 @@ struct DirectedPose {
   Vec2 direction;  ///< (cos heading, sin heading)
 };
 DirectedPose integrate_unicycle_directed(const DirectedPose& start, double linear_mps,
-                                         double angular_rps,
-                                         double dt_s);
+                                         double angular_rps, double dt_s);
 
 /// A pair of robots (i < j) that may touch, from the neighbour lists.
 struct CandidatePair {

@@ -32,19 +32,19 @@ namespace swarmform {
 
 /// Robot, movement and schedule parameters of one run (Table 2.1 defaults).
 struct SimulationParams {
-  double physics_rate_hz = 120.0;     ///< physics frames per second [1/s], [10, 10000]
-  double update_period_s = 0.1;       ///< 1/f_update: period of the goal update [s], > 0
-  double sensing_period_s = 0.1;      ///< 1/f_sensing: period of sensing [s], > 0
-  double robot_radius_m = 0.3;        ///< r: half the 60 cm diameter [m], > 0
-  double time_limit_s = 600.0;        ///< simulated time after which a run stops [s], > 0
+  double physics_rate_hz = 120.0;          ///< physics frames per second [1/s], [10, 10000]
+  double update_period_s = 0.1;            ///< 1/f_update: period of the goal update [s], > 0
+  double sensing_period_s = 0.1;           ///< 1/f_sensing: period of sensing [s], > 0
+  double robot_radius_m = 0.3;             ///< r: half the 60 cm diameter [m], > 0
+  double time_limit_s = 600.0;             ///< simulated time after which a run stops [s], > 0
   double orca_neighbour_distance_m = 3.0;  ///< ORCA considers neighbours within this [m], > 0
-  int orca_max_neighbours = 10;       ///< ... and at most this many, nearest first, [1, 1000]
-  double verlet_skin_m = 0.3;         ///< Verlet-list safety margin [m], > 0
+  int orca_max_neighbours = 10;            ///< ... and at most this many, nearest first, [1, 1000]
+  double verlet_skin_m = 0.3;              ///< Verlet-list safety margin [m], > 0
   NeighbourBackend neighbour_backend = NeighbourBackend::Grid;  ///< spatial index
-  OrcaParams orca;                    ///< tau, v_max (time_step is set from physics_rate_hz)
-  DriveParams drive;                  ///< V, K, T, omega_max
-  PhysicsParams physics;              ///< overlap resolution
-  ConvergenceParams convergence;      ///< epsilon, hold time, failure labels
+  OrcaParams orca;                ///< tau, v_max (time_step is set from physics_rate_hz)
+  DriveParams drive;              ///< V, K, T, omega_max
+  PhysicsParams physics;          ///< overlap resolution
+  ConvergenceParams convergence;  ///< epsilon, hold time, failure labels
   /// Throws std::invalid_argument naming the field and the allowed range.
   void validate() const;
 };
@@ -79,7 +79,10 @@ class GoalPolicy {
   /// state.set_goal().
   virtual void initialise(const PolicyContext& ctx, SwarmState& state) = 0;
   /// Robot r's sensing instant (f_sensing schedule).
-  virtual void sense(int r, const PolicyContext& ctx) { (void)r; (void)ctx; }
+  virtual void sense(int r, const PolicyContext& ctx) {
+    (void)r;
+    (void)ctx;
+  }
   /// Robot r's goal-update instant (f_update schedule); may call state.set_goal(r, ...).
   virtual void update(int r, const PolicyContext& ctx, SwarmState& state) = 0;
   /// Called at the end of every physics step in which at least one robot updated.
@@ -101,21 +104,21 @@ class FixedGoalPolicy final : public GoalPolicy {
 /// One sample of the optional trajectory recorder.
 struct TrajectoryFrame {
   double time_s = 0.0;
-  std::vector<Vec2> positions;  ///< (robots) [m]
-  std::vector<double> headings; ///< (robots) [rad]
-  std::vector<Place> goals;     ///< (robots)
+  std::vector<Vec2> positions;   ///< (robots) [m]
+  std::vector<double> headings;  ///< (robots) [rad]
+  std::vector<Place> goals;      ///< (robots)
 };
 
 /// Per-run outcome.
 struct SimulationResult {
-  RunOutcome outcome;             ///< converged / label and convergence time
-  double end_time_s = 0.0;        ///< simulated time when the run stopped [s]
-  long steps = 0;                 ///< physics steps taken
-  long contacts = 0;              ///< new contacts (pairs starting to touch) over the run
-  double deepest_penetration_m = 0.0;  ///< largest overlap seen before resolution [m]
-  double residual_penetration_m = 0.0; ///< largest overlap left after resolution [m]
-  double longest_path_m = 0.0;    ///< longest distance travelled by one robot [m]
-  long goal_changes = 0;          ///< number of desired-place changes after t = 0
+  RunOutcome outcome;                       ///< converged / label and convergence time
+  double end_time_s = 0.0;                  ///< simulated time when the run stopped [s]
+  long steps = 0;                           ///< physics steps taken
+  long contacts = 0;                        ///< new contacts (pairs starting to touch) over the run
+  double deepest_penetration_m = 0.0;       ///< largest overlap seen before resolution [m]
+  double residual_penetration_m = 0.0;      ///< largest overlap left after resolution [m]
+  double longest_path_m = 0.0;              ///< longest distance travelled by one robot [m]
+  long goal_changes = 0;                    ///< number of desired-place changes after t = 0
   std::vector<TrajectoryFrame> trajectory;  ///< samples if recording was on
 };
 

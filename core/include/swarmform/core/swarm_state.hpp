@@ -13,22 +13,22 @@ namespace swarmform {
 
 /// Columns of the swarm. Shape of every column: (robots). Writer in brackets.
 struct SwarmState {
-  std::vector<double> x;            ///< position x [m] (physics step)
-  std::vector<double> y;            ///< position y [m] (physics step)
-  std::vector<double> heading;      ///< heading angle from +x towards +y [rad] (physics step)
-  std::vector<double> heading_cos;  ///< cos(heading), kept with heading (physics step)
-  std::vector<double> heading_sin;  ///< sin(heading) (physics step)
-  std::vector<double> speed;        ///< linear speed along the heading [m/s] (drive)
-  std::vector<double> turn_rate;    ///< angular speed [rad/s] (drive)
-  std::vector<double> vx;           ///< actual velocity x = speed cos(heading) [m/s] (physics)
-  std::vector<double> vy;           ///< actual velocity y [m/s] (physics)
-  std::vector<double> radius;       ///< disc radius [m] (set-up)
-  std::vector<int> goal_i;          ///< desired place row i (goal policy)
-  std::vector<int> goal_j;          ///< desired place column j (goal policy)
-  std::vector<double> goal_x;       ///< desired place in world coordinates x [m] (set_goal)
-  std::vector<double> goal_y;       ///< desired place in world coordinates y [m] (set_goal)
-  std::vector<double> next_update_s;///< next goal-update instant of the robot [s] (scheduler)
-  std::vector<double> path_length;  ///< distance travelled so far [m] (physics step)
+  std::vector<double> x;              ///< position x [m] (physics step)
+  std::vector<double> y;              ///< position y [m] (physics step)
+  std::vector<double> heading;        ///< heading angle from +x towards +y [rad] (physics step)
+  std::vector<double> heading_cos;    ///< cos(heading), kept with heading (physics step)
+  std::vector<double> heading_sin;    ///< sin(heading) (physics step)
+  std::vector<double> speed;          ///< linear speed along the heading [m/s] (drive)
+  std::vector<double> turn_rate;      ///< angular speed [rad/s] (drive)
+  std::vector<double> vx;             ///< actual velocity x = speed cos(heading) [m/s] (physics)
+  std::vector<double> vy;             ///< actual velocity y [m/s] (physics)
+  std::vector<double> radius;         ///< disc radius [m] (set-up)
+  std::vector<int> goal_i;            ///< desired place row i (goal policy)
+  std::vector<int> goal_j;            ///< desired place column j (goal policy)
+  std::vector<double> goal_x;         ///< desired place in world coordinates x [m] (set_goal)
+  std::vector<double> goal_y;         ///< desired place in world coordinates y [m] (set_goal)
+  std::vector<double> next_update_s;  ///< next goal-update instant of the robot [s] (scheduler)
+  std::vector<double> path_length;    ///< distance travelled so far [m] (physics step)
 
   /// Number of robots.
   std::size_t size() const { return x.size(); }

@@ -39,10 +39,10 @@ Shard parse_shard(const std::string& text);
 
 /// Options of one campaign.
 struct CampaignOptions {
-  std::filesystem::path out = "results";  ///< output folder (created if missing)
+  std::filesystem::path out = "results";      ///< output folder (created if missing)
   std::uint64_t seed = kDefaultCampaignSeed;  ///< campaign seed
-  int jobs = 0;            ///< worker threads, 0 = all cores
-  bool quick = false;      ///< run only Scenario::quick_run_indices()
+  int jobs = 0;                               ///< worker threads, 0 = all cores
+  bool quick = false;                         ///< run only Scenario::quick_run_indices()
   bool resume = false;     ///< keep the records already in `out` and skip their runs
   bool overwrite = false;  ///< discard records already in `out` (else it is an error)
   bool quiet = false;      ///< no progress on stderr
@@ -73,8 +73,8 @@ std::uint64_t fnv1a(const std::string& s);
 
 /// What one simulation of a task produced.
 struct SimulationOutput {
-  SimulationResult result;  ///< the core's result
-  int n = 0;                ///< robot count
+  SimulationResult result;            ///< the core's result
+  int n = 0;                          ///< robot count
   std::vector<Vec2> final_positions;  ///< (robots) positions when the run stopped [m]
 };
 
@@ -85,16 +85,17 @@ SimulationOutput simulate_run(const Scenario& scenario, long run, PolicyKind pol
 
 /// Executes one task into its record. `reference_optimal_s` is the scenario's reference time
 /// (NaN if none / not converged) for "reference"-paired local runs.
-reports::RunRecord execute_task(const Scenario& scenario, const Task& task, std::uint64_t campaign_seed,
-                                double reference_optimal_s);
+reports::RunRecord execute_task(const Scenario& scenario, const Task& task,
+                                std::uint64_t campaign_seed, double reference_optimal_s);
 
 /// The outcome of run_campaign().
 struct CampaignResult {
-  std::vector<reports::RunRecord> records;  ///< every record in `out` (old and new), canonical order
-  long computed = 0;      ///< records computed by this call
-  long reused = 0;        ///< records kept from an earlier (resumed) campaign
-  bool stopped = false;   ///< the stop_after_records hook fired
-  double wall_s = 0.0;    ///< wall time of the call [s]
+  std::vector<reports::RunRecord>
+      records;           ///< every record in `out` (old and new), canonical order
+  long computed = 0;     ///< records computed by this call
+  long reused = 0;       ///< records kept from an earlier (resumed) campaign
+  bool stopped = false;  ///< the stop_after_records hook fired
+  double wall_s = 0.0;   ///< wall time of the call [s]
 };
 
 /// Runs (this shard of) the campaign into options.out. Throws std::runtime_error with a clear

@@ -66,8 +66,8 @@ class CsvTable {
     std::size_t offset;
     std::size_t length;
   };
-  std::string text_;                // the whole input; cells point into it by offset
-  std::string source_;              // for messages
+  std::string text_;    // the whole input; cells point into it by offset
+  std::string source_;  // for messages
   std::vector<std::string> header_;
   std::vector<Span> cells_;         // row-major, rows() x columns()
   std::vector<std::size_t> lines_;  // 1-based source line of each row

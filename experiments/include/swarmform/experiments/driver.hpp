@@ -17,30 +17,37 @@ namespace swarmform::experiments {
 
 /// Options shared by the campaign commands.
 struct DriverOptions {
-  CampaignOptions campaign;   ///< --out, --seed, --jobs, --quick, --resume, --overwrite, --quiet, --shard
-  std::string shard_text;     ///< raw --shard K/N (parsed by drive())
-  bool figures = true;        ///< --no-figures turns the SVG figures off
+  CampaignOptions
+      campaign;  ///< --out, --seed, --jobs, --quick, --resume, --overwrite, --quiet, --shard
+  std::string shard_text;  ///< raw --shard K/N (parsed by drive())
+  bool figures = true;     ///< --no-figures turns the SVG figures off
 };
 
 /// Binds the shared options to a CLI11 (sub)command `app` (a template so this header does not
 /// need CLI11; call it from experiments/cli).
 template <class App>
 void add_campaign_options(App& app, DriverOptions& o, bool with_quick = true) {
-  app.add_option("--out", o.campaign.out, "output folder (created if missing)")->capture_default_str();
-  app.add_option("--jobs", o.campaign.jobs, "worker threads (default: all cores)")->check([](const std::string& s) {
-    try {
-      return std::stoi(s) >= 1 ? std::string() : std::string("--jobs must be >= 1");
-    } catch (...) {
-      return std::string("--jobs must be an integer >= 1");
-    }
-  });
+  app.add_option("--out", o.campaign.out, "output folder (created if missing)")
+      ->capture_default_str();
+  app.add_option("--jobs", o.campaign.jobs, "worker threads (default: all cores)")
+      ->check([](const std::string& s) {
+        try {
+          return std::stoi(s) >= 1 ? std::string() : std::string("--jobs must be >= 1");
+        } catch (...) {
+          return std::string("--jobs must be an integer >= 1");
+        }
+      });
   app.add_option("--seed", o.campaign.seed, "campaign seed")->capture_default_str();
-  app.add_option("--shard", o.shard_text, "run only shard K of N (K/N, 1 <= K <= N); combine with `merge`");
-  app.add_flag("--resume", o.campaign.resume, "continue an interrupted campaign in --out (skip its recorded runs)");
+  app.add_option("--shard", o.shard_text,
+                 "run only shard K of N (K/N, 1 <= K <= N); combine with `merge`");
+  app.add_flag("--resume", o.campaign.resume,
+               "continue an interrupted campaign in --out (skip its recorded runs)");
   app.add_flag("--overwrite", o.campaign.overwrite, "discard records already in --out");
   app.add_flag("--quiet", o.campaign.quiet, "no progress on stderr");
-  app.add_flag("--no-figures", [&o](std::int64_t) { o.figures = false; }, "do not write the SVG figures");
-  if (with_quick) app.add_flag("--quick", o.campaign.quick, "run a small subset (smoke test, seconds)");
+  app.add_flag(
+      "--no-figures", [&o](std::int64_t) { o.figures = false; }, "do not write the SVG figures");
+  if (with_quick)
+    app.add_flag("--quick", o.campaign.quick, "run a small subset (smoke test, seconds)");
 }
 
 /// Runs the campaign over `scenarios`, writes the reports (unless sharded: then only records)

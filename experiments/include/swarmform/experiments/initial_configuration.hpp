@@ -29,6 +29,7 @@ struct GeneratedConfiguration {
 /// Initial configuration of run `run` with robot count `n` (Scenario::robot_count) and seed
 /// `run_seed`. Pure function of its arguments. Throws ScenarioError when a region cannot
 /// hold its robots at the minimum separation. Cost O(n) expected (grid-hashed separation test).
-GeneratedConfiguration make_initial_configuration(const Scenario& scenario, int n, std::uint64_t run_seed);
+GeneratedConfiguration make_initial_configuration(const Scenario& scenario, int n,
+                                                  std::uint64_t run_seed);
 
 }  // namespace swarmform::experiments

@@ -14,10 +14,10 @@
 namespace swarmform::experiments {
 
 /// A new goal policy of `kind` for one run of `scenario` (the policy is per run state).
-std::unique_ptr<GoalPolicy> make_policy(PolicyKind kind, const Scenario& scenario, std::uint64_t run_seed);
+std::unique_ptr<GoalPolicy> make_policy(PolicyKind kind, const Scenario& scenario,
+                                        std::uint64_t run_seed);
 
 /// Which implementation make_policy() uses for `kind` (for logs), e.g. "solvers/local LocalPolicy".
 std::string policy_backend(PolicyKind kind);
-
 
 }  // namespace swarmform::experiments

@@ -31,7 +31,7 @@ RunRecord parse_json_line(const std::string& line);
 
 /// What read_records() found.
 struct RecordsFile {
-  std::vector<RunRecord> records;  ///< complete records in file order
+  std::vector<RunRecord> records;       ///< complete records in file order
   bool dropped_truncated_tail = false;  ///< the last line was incomplete (a kill mid-write)
 };
 /// Reads `path` (runs.jsonl). A missing file gives no records. An unterminated or unparsable

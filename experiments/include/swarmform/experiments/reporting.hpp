@@ -29,19 +29,21 @@ struct ReportOptions {
 
 /// What write_reports() produced.
 struct ReportOutputs {
-  std::string table31_markdown;  ///< empty when no scenario feeds Table 3.1
-  std::string table32_markdown;  ///< empty when no scenario feeds Table 3.2
-  std::string summary_markdown;  ///< per-scenario summary (every campaign)
+  std::string table31_markdown;              ///< empty when no scenario feeds Table 3.1
+  std::string table32_markdown;              ///< empty when no scenario feeds Table 3.2
+  std::string summary_markdown;              ///< per-scenario summary (every campaign)
   std::vector<std::filesystem::path> files;  ///< files written, in order
 };
 
 /// Per-scenario summary: runs, converged, mean (SD) of the measured time, mean optimal time,
 /// mean ratio; as a Markdown table.
-std::string summary_markdown(std::span<const Scenario> scenarios, std::span<const reports::RunRecord> records);
+std::string summary_markdown(std::span<const Scenario> scenarios,
+                             std::span<const reports::RunRecord> records);
 
 /// Writes tables, summary and figures for `scenarios` from `records` into options.out.
 /// Throws std::runtime_error naming the file when one cannot be written.
-ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const reports::RunRecord> records,
+ReportOutputs write_reports(std::span<const Scenario> scenarios,
+                            std::span<const reports::RunRecord> records,
                             const ReportOptions& options);
 
 }  // namespace swarmform::experiments

@@ -34,11 +34,11 @@ enum class GeneratorKind {
 
 /// A region of the Regions generator.
 struct Region {
-  bool disc = false;       ///< shape: false = axis-aligned rectangle, true = disc
-  int count = 0;           ///< robots in this region, >= 1
-  Vec2 centre;             ///< centre [m] (world frame, y down, formation.hpp)
-  Vec2 size{1.0, 1.0};     ///< rectangle width and height [m], > 0
-  double radius_m = 1.0;   ///< disc radius [m], > 0
+  bool disc = false;      ///< shape: false = axis-aligned rectangle, true = disc
+  int count = 0;          ///< robots in this region, >= 1
+  Vec2 centre;            ///< centre [m] (world frame, y down, formation.hpp)
+  Vec2 size{1.0, 1.0};    ///< rectangle width and height [m], > 0
+  double radius_m = 1.0;  ///< disc radius [m], > 0
 };
 
 /// A stratum of the Disc generator: `runs` runs with a robot count uniform in [min, max].
@@ -52,16 +52,17 @@ struct CountStratum {
 /// The robots and their initial configuration.
 struct RobotsSpec {
   GeneratorKind generator = GeneratorKind::Disc;  ///< which generator
-  int count = 0;                    ///< robot count (Explicit, Regions, Disc without strata)
-  double min_separation_m = 0.8;    ///< minimum centre distance between robots [m], >= 2 r
-  std::optional<double> heading_rad;///< fixed heading [rad]; empty = uniform in [-pi, pi) per robot
+  int count = 0;                  ///< robot count (Explicit, Regions, Disc without strata)
+  double min_separation_m = 0.8;  ///< minimum centre distance between robots [m], >= 2 r
+  std::optional<double>
+      heading_rad;                  ///< fixed heading [rad]; empty = uniform in [-pi, pi) per robot
   std::uint64_t layout_seed = 1;    ///< Regions: seed of the layout (the same for every run)
   std::vector<Vec2> positions;      ///< Explicit: the positions [m]
   std::vector<Region> regions;      ///< Regions: the regions, counts summing to `count`
   double radius_min_m = 5.0;        ///< Disc: smallest disc radius [m], > 0
   double radius_max_m = 20.0;       ///< Disc: largest disc radius [m], >= radius_min_m
   std::optional<Vec2> disc_centre;  ///< Disc: centre [m]; empty = middle of the second row
-  std::vector<CountStratum> strata; ///< Disc: robot-count strata (empty = always `count`)
+  std::vector<CountStratum> strata;  ///< Disc: robot-count strata (empty = always `count`)
 };
 
 /// Which goal policy a run measures.
@@ -73,7 +74,7 @@ const char* to_string(PolicyKind kind);
 enum class Pairing {
   None,       ///< no baseline: optimal_time and ratio stay undefined
   Reference,  ///< one optimal reference run (run 0's configuration and seed) per scenario (Table 3.1)
-  Paired,     ///< every run also runs the optimal baseline on the same configuration and seed (Table 3.2)
+  Paired,  ///< every run also runs the optimal baseline on the same configuration and seed (Table 3.2)
 };
 /// "none" / "reference" / "paired".
 const char* to_string(Pairing pairing);
@@ -99,24 +100,25 @@ struct Calibration {
 
 /// The immutable definition of a scenario.
 struct Scenario {
-  std::string name;                 ///< identifier, [a-z0-9_-]+, unique in a campaign
-  std::string description;          ///< one line
-  std::string source;               ///< file name (or "builtin:NAME") for messages
-  std::string text;                 ///< the TOML text it was parsed from
-  FormationDef formation;           ///< (o, b1, d, n_c)
-  RobotsSpec robots;                ///< robot count and initial configuration generator
-  SimulationParams simulation;      ///< movement / robot / schedule parameters (Table 2.1)
-  local::LocalParams local;         ///< parameters of the local method (Table 2.1)
-  PolicyKind policy = PolicyKind::Local;    ///< the measured policy
-  std::string baseline = "row-major";       ///< variant of the optimal baseline (assignment/baseline.hpp)
-  std::string engine = "exact";             ///< assignment engine: "exact" (JV) or "glpk" (the thesis's LP)
-  Pairing pairing = Pairing::Paired;        ///< how the baseline is run
-  int runs = 1;                     ///< number of runs (sum of strata runs for stratified Disc)
-  int quick_runs = 1;               ///< runs executed by --quick (first ones / per stratum)
-  std::uint64_t seed = 0;           ///< scenario seed, mixed into every run seed
-  ReportSpec report;                ///< table and thesis values
-  Calibration calibration;          ///< calibration record (test levels)
-  bool in_reproduce = false;        ///< part of `swarmform reproduce`'s default campaign
+  std::string name;                       ///< identifier, [a-z0-9_-]+, unique in a campaign
+  std::string description;                ///< one line
+  std::string source;                     ///< file name (or "builtin:NAME") for messages
+  std::string text;                       ///< the TOML text it was parsed from
+  FormationDef formation;                 ///< (o, b1, d, n_c)
+  RobotsSpec robots;                      ///< robot count and initial configuration generator
+  SimulationParams simulation;            ///< movement / robot / schedule parameters (Table 2.1)
+  local::LocalParams local;               ///< parameters of the local method (Table 2.1)
+  PolicyKind policy = PolicyKind::Local;  ///< the measured policy
+  std::string baseline =
+      "row-major";               ///< variant of the optimal baseline (assignment/baseline.hpp)
+  std::string engine = "exact";  ///< assignment engine: "exact" (JV) or "glpk" (the thesis's LP)
+  Pairing pairing = Pairing::Paired;  ///< how the baseline is run
+  int runs = 1;                       ///< number of runs (sum of strata runs for stratified Disc)
+  int quick_runs = 1;                 ///< runs executed by --quick (first ones / per stratum)
+  std::uint64_t seed = 0;             ///< scenario seed, mixed into every run seed
+  ReportSpec report;                  ///< table and thesis values
+  Calibration calibration;            ///< calibration record (test levels)
+  bool in_reproduce = false;          ///< part of `swarmform reproduce`'s default campaign
 
   /// Robot count of run `run` (strata draw it from the run seed).
   int robot_count(long run, std::uint64_t run_seed) const;

@@ -19,21 +19,21 @@ inline constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
 
 /// One row of runs.csv / one line of runs.jsonl.
 struct RunRecord {
-  std::string scenario;             ///< scenario name (e.g. "level-1", "random-nc10")
-  long run = 0;                     ///< run index within the scenario, >= 0
-  std::uint64_t seed = 0;           ///< seed of this run (derived from the campaign seed)
-  int n = 0;                        ///< robot count, >= 1
-  int columns = 0;                  ///< n_c of the formation, >= 1
-  std::string policy;               ///< "local" or "optimal": the policy this record measures
-  std::string baseline;             ///< variant of the optimal baseline (e.g. "row-major")
-  bool converged = false;           ///< outcome.label == converged
-  std::string label;                ///< "converged", "timeout", "deadlock", "oscillation"
+  std::string scenario;    ///< scenario name (e.g. "level-1", "random-nc10")
+  long run = 0;            ///< run index within the scenario, >= 0
+  std::uint64_t seed = 0;  ///< seed of this run (derived from the campaign seed)
+  int n = 0;               ///< robot count, >= 1
+  int columns = 0;         ///< n_c of the formation, >= 1
+  std::string policy;      ///< "local" or "optimal": the policy this record measures
+  std::string baseline;    ///< variant of the optimal baseline (e.g. "row-major")
+  bool converged = false;  ///< outcome.label == converged
+  std::string label;       ///< "converged", "timeout", "deadlock", "oscillation"
   double convergence_time_s = kUndefined;  ///< t_c of this run [s]; NaN unless converged
   double optimal_time_s = kUndefined;      ///< t_c of the paired/reference optimal run [s] or NaN
-  double ratio = kUndefined;        ///< convergence_time_s / optimal_time_s; NaN unless both defined
-  long contacts = 0;                ///< new robot-robot contacts over the run
+  double ratio = kUndefined;  ///< convergence_time_s / optimal_time_s; NaN unless both defined
+  long contacts = 0;          ///< new robot-robot contacts over the run
   double deepest_penetration_m = 0.0;  ///< largest overlap seen before resolution [m]
-  double wall_time_s = 0.0;         ///< wall-clock time of the task [s] (NOT deterministic)
+  double wall_time_s = 0.0;            ///< wall-clock time of the task [s] (NOT deterministic)
 
   /// The identity of a record in a campaign: (scenario, policy, run).
   std::tuple<const std::string&, const std::string&, long> key() const {

@@ -23,15 +23,15 @@ double sample_sd(std::span<const double> values);
 
 /// The five-number summary used by Table 3.2 and the box plots.
 struct Summary {
-  int count = 0;       ///< number of values
-  double p10 = 0.0;    ///< 10th percentile (type 7)
-  double p25 = 0.0;    ///< 25th percentile
-  double median = 0.0; ///< 50th percentile
-  double p75 = 0.0;    ///< 75th percentile
-  double p90 = 0.0;    ///< 90th percentile
-  double mean = 0.0;   ///< arithmetic mean
-  double min = 0.0;    ///< smallest value
-  double max = 0.0;    ///< largest value
+  int count = 0;        ///< number of values
+  double p10 = 0.0;     ///< 10th percentile (type 7)
+  double p25 = 0.0;     ///< 25th percentile
+  double median = 0.0;  ///< 50th percentile
+  double p75 = 0.0;     ///< 75th percentile
+  double p90 = 0.0;     ///< 90th percentile
+  double mean = 0.0;    ///< arithmetic mean
+  double min = 0.0;     ///< smallest value
+  double max = 0.0;     ///< largest value
 };
 /// Summary of `values` (any order). count == 0 and NaN fields for no values.
 Summary summarise(std::vector<double> values);

@@ -40,9 +40,9 @@ std::string box_plot_svg(const std::string& title, const std::string& y_label,
 
 /// One series of a scatter plot.
 struct ScatterSeries {
-  std::string name;                              ///< legend text
-  std::string colour;                            ///< SVG colour, e.g. "#1f77b4"
-  std::vector<std::pair<double, double>> points; ///< (x, y)
+  std::string name;                               ///< legend text
+  std::string colour;                             ///< SVG colour, e.g. "#1f77b4"
+  std::vector<std::pair<double, double>> points;  ///< (x, y)
 };
 
 /// Scatter plot with linear axes from 0 to the largest value (rounded up).

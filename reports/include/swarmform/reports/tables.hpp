@@ -30,15 +30,15 @@ struct ThesisLevel {
 
 /// One row of Table 3.1.
 struct LevelRow {
-  std::string scenario;       ///< scenario name
-  std::string description;    ///< e.g. "41 robots joining mainly sideways"
-  ThesisLevel thesis;         ///< the thesis's values
+  std::string scenario;           ///< scenario name
+  std::string description;        ///< e.g. "41 robots joining mainly sideways"
+  ThesisLevel thesis;             ///< the thesis's values
   double optimal_s = kUndefined;  ///< our optimal reference time [s] (NaN if it failed)
-  int runs = 0;               ///< local runs recorded
-  int converged = 0;          ///< ... of which converged
-  double avg_s = kUndefined;  ///< mean local convergence time over converged runs [s]
-  double sd_s = kUndefined;   ///< sample SD of the same [s]
-  double ratio = kUndefined;  ///< avg_s / optimal_s
+  int runs = 0;                   ///< local runs recorded
+  int converged = 0;              ///< ... of which converged
+  double avg_s = kUndefined;      ///< mean local convergence time over converged runs [s]
+  double sd_s = kUndefined;       ///< sample SD of the same [s]
+  double ratio = kUndefined;      ///< avg_s / optimal_s
 };
 
 /// Aggregates one level from its records (policy "local" runs and the policy "optimal"
@@ -63,16 +63,16 @@ struct BinSpec {
 
 /// One row of Table 3.2.
 struct BinRow {
-  BinSpec spec;   ///< the bin
-  Summary ours;   ///< statistics of the ratios in the bin
-  int failed = 0; ///< paired runs in the bin without a ratio (a policy did not converge)
+  BinSpec spec;    ///< the bin
+  Summary ours;    ///< statistics of the ratios in the bin
+  int failed = 0;  ///< paired runs in the bin without a ratio (a policy did not converge)
 };
 
 /// One half of Table 3.2 (one random series).
 struct SeriesBlock {
-  std::string scenario;       ///< scenario name
-  int columns = 0;            ///< n_c
-  std::vector<BinRow> rows;   ///< one per bin, in the given order
+  std::string scenario;      ///< scenario name
+  int columns = 0;           ///< n_c
+  std::vector<BinRow> rows;  ///< one per bin, in the given order
 };
 
 /// Aggregates one random series (its policy "local" paired records) into the given bins.

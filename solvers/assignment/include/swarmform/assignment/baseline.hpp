@@ -56,10 +56,10 @@ struct FormationAssignment {
   Baseline baseline = Baseline::RowMajor;  ///< places allowed
   Engine engine = Engine::Exact;           ///< engine of the final sum-of-squares solve
   std::vector<Place> goals;                ///< (n) desired place of each robot
-  double cost_m2 = 0.0;     ///< sum over robots of |g - p|^2 [m^2] (Eq. 2.2), robot order
-  double longest_m = 0.0;   ///< max over robots of |g - p| [m]
-  double seconds = 0.0;     ///< wall time of assign_formation (costs, search, solve) [s]
-  SolveStats stats;         ///< the engine's counters of the final solve
+  double cost_m2 = 0.0;    ///< sum over robots of |g - p|^2 [m^2] (Eq. 2.2), robot order
+  double longest_m = 0.0;  ///< max over robots of |g - p| [m]
+  double seconds = 0.0;    ///< wall time of assign_formation (costs, search, solve) [s]
+  SolveStats stats;        ///< the engine's counters of the final solve
 };
 
 /// Assigns `robots` to places of `space` under `baseline` with `engine`: minimal sum of squared

@@ -56,15 +56,15 @@ CostMatrix squared_distance_costs(std::span<const Vec2> robots, std::span<const 
 
 /// Counters of one solve, filled by every engine (zero where an engine has no such step).
 struct SolveStats {
-  std::string engine;            ///< engine name: "exact", "glpk" or "glpk-dense"
-  double seconds = 0.0;          ///< wall time of the solve [s] (steady clock)
-  long lp_solves = 0;            ///< glp_simplex / glp_interior calls
-  long simplex_iterations = 0;   ///< simplex iterations summed over the LP solves
-  long pricing_rounds = 0;       ///< column-generation rounds that priced all n^2 pairs
-  long lp_columns = 0;           ///< columns in the final LP (n^2 for the dense LP)
-  long fractional_repairs = 0;   ///< LP optima that were not 0/1 and were repaired
-  long augmentations = 0;        ///< shortest augmenting paths (exact engine)
-  long auction_bids = 0;         ///< bids of the epsilon-scaling auction start (exact engine)
+  std::string engine;           ///< engine name: "exact", "glpk" or "glpk-dense"
+  double seconds = 0.0;         ///< wall time of the solve [s] (steady clock)
+  long lp_solves = 0;           ///< glp_simplex / glp_interior calls
+  long simplex_iterations = 0;  ///< simplex iterations summed over the LP solves
+  long pricing_rounds = 0;      ///< column-generation rounds that priced all n^2 pairs
+  long lp_columns = 0;          ///< columns in the final LP (n^2 for the dense LP)
+  long fractional_repairs = 0;  ///< LP optima that were not 0/1 and were repaired
+  long augmentations = 0;       ///< shortest augmenting paths (exact engine)
+  long auction_bids = 0;        ///< bids of the epsilon-scaling auction start (exact engine)
   /// Lagrangian lower bound sum_p v_p + sum_r min_p (c(r,p) - v_p) from the engine's duals:
   /// every assignment costs at least this, so cost - lower_bound certifies optimality [m^2].
   double lower_bound = 0.0;

@@ -50,8 +50,8 @@ struct GlpkOptions {
   LpMethod method = LpMethod::Primal;  ///< first solve; warm re-solves always use primal
   LpStart start = LpStart::Auction;    ///< ColumnGeneration only; see LpStart
   double auction_last_epsilon = 1e-5;  ///< Auction start: last epsilon / max cost, (0, 0.125]
-  int initial_neighbours = 6;   ///< k nearest places per robot and robots per place [1, 10^6]
-  int columns_per_robot = 2;    ///< most negative pairs added per robot per round [1, 10^6]
+  int initial_neighbours = 6;  ///< k nearest places per robot and robots per place [1, 10^6]
+  int columns_per_robot = 2;   ///< most negative pairs added per robot per round [1, 10^6]
   /// A pair is added when c - u - v < -pricing_tolerance (1 + |c| + |u| + |v|); (0, 1e-3].
   /// 1e-11 is far above the rounding of c - u - v (~1e-15 relative) and far below 1e-9.
   double pricing_tolerance = 1e-11;

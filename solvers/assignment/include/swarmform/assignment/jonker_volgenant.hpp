@@ -12,16 +12,16 @@ namespace swarmform::assignment {
 
 /// How the shortest-augmenting-path phase is started (the result is optimal either way).
 enum class ExactStart {
-  Auction,         ///< epsilon-scaling auction prices (default; 5-15x faster at n >= 500 here)
-  JonkerVolgenant, ///< the paper's column reduction, reduction transfer, augmenting row reduction
+  Auction,          ///< epsilon-scaling auction prices (default; 5-15x faster at n >= 500 here)
+  JonkerVolgenant,  ///< the paper's column reduction, reduction transfer, augmenting row reduction
 };
 
 /// Options of the exact engine.
 struct ExactOptions {
   ExactStart start = ExactStart::Auction;  ///< see ExactStart
-  double auction_first_epsilon = 0.125;   ///< first epsilon / max cost, (0, 1]
-  double auction_last_epsilon = 1e-5;     ///< last epsilon / max cost, (0, first]
-  double auction_epsilon_factor = 4.0;    ///< epsilon is divided by this per phase, > 1
+  double auction_first_epsilon = 0.125;    ///< first epsilon / max cost, (0, 1]
+  double auction_last_epsilon = 1e-5;      ///< last epsilon / max cost, (0, first]
+  double auction_epsilon_factor = 4.0;     ///< epsilon is divided by this per phase, > 1
   /// Throws std::invalid_argument naming the field and its range.
   void validate() const;
 };

@@ -14,10 +14,11 @@ namespace swarmform::assignment {
 
 /// One start configuration.
 struct RandomSeriesInstance {
-  FormationDef formation;     ///< origin (0, 0), b1 = (0, 1) (rows go +y, y-down frame), d = 1.4, n_c = 10
-  double radius_m = 0.0;      ///< disc radius actually used [m]: uniform in [5, 20], grown if crowded
-  Vec2 centre{};              ///< disc centre = middle of row 1 = (0, d) [m]
-  std::vector<Vec2> robots;   ///< (n) robot positions [m], pairwise distance >= 0.6 m
+  FormationDef
+      formation;  ///< origin (0, 0), b1 = (0, 1) (rows go +y, y-down frame), d = 1.4, n_c = 10
+  double radius_m = 0.0;  ///< disc radius actually used [m]: uniform in [5, 20], grown if crowded
+  Vec2 centre{};          ///< disc centre = middle of row 1 = (0, d) [m]
+  std::vector<Vec2> robots;  ///< (n) robot positions [m], pairwise distance >= 0.6 m
 };
 
 /// Draws instance `seed` with n robots (n >= 0) using swarmform::Rng only (no std

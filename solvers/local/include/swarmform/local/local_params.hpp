@@ -10,13 +10,17 @@ namespace swarmform::local {
 
 /// Tunables of the local method. Defaults equal Table 2.1 of the thesis.
 struct LocalParams {
-  double vision_short_d = 1.4;   ///< V_s / d: short vision radius, Eq. 2.4: 1 < V_s/d < 1.5
-  double vision_large_d = 1.9;   ///< V_l / d: large vision radius, Eq. 2.4: V_s/d <= V_l/d < 2
-  double improve_distance_d = 0.9;  ///< D_I / d: p_des must be closer than this to look for p_impr (Eq. 2.8), (0, 10]
-  double delay_full_s = 2.8;     ///< d_F: a FULL status must see another status this long uninterrupted [s], >= 0
-  double delay_unsure_s = 1.2;   ///< d_U: minimum time on a U status before a C status [s], >= 0
-  double delay_strategy_s = 0.1; ///< d_M: wish against the movement strategy must last this long [s], >= 0
-  double delay_indicator_s = 0.2;///< d_B: B_left/B_right false -> true must hold this long [s], >= 0
+  double vision_short_d = 1.4;  ///< V_s / d: short vision radius, Eq. 2.4: 1 < V_s/d < 1.5
+  double vision_large_d = 1.9;  ///< V_l / d: large vision radius, Eq. 2.4: V_s/d <= V_l/d < 2
+  double improve_distance_d =
+      0.9;  ///< D_I / d: p_des must be closer than this to look for p_impr (Eq. 2.8), (0, 10]
+  double delay_full_s =
+      2.8;  ///< d_F: a FULL status must see another status this long uninterrupted [s], >= 0
+  double delay_unsure_s = 1.2;  ///< d_U: minimum time on a U status before a C status [s], >= 0
+  double delay_strategy_s =
+      0.1;  ///< d_M: wish against the movement strategy must last this long [s], >= 0
+  double delay_indicator_s =
+      0.2;  ///< d_B: B_left/B_right false -> true must hold this long [s], >= 0
   /// Distance to p_des counted as "reached" in Algorithm 2 [m], (0, d/2). The thesis engine's
   /// 10 cm (squared distance < 100 cm^2); equal to the convergence epsilon.
   double reached_m = 0.1;

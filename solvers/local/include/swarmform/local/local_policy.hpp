@@ -78,13 +78,13 @@ class LocalPolicy final : public GoalPolicy {
   double spacing_m_;
   Visibility visibility_;
   Geometry geometry_;
-  std::vector<RobotVars> vars_;               // (robots) own variables
-  std::vector<Published> front_;              // (robots) visible published state
-  std::vector<Published> back_;               // (robots) published this step (EndOfStep)
-  std::vector<int> dirty_;                    // robots that published this step (EndOfStep)
-  std::vector<std::vector<Neighbour>> sensed_;// (robots) capture of the last sensing instant
-  std::vector<int> ids_;                      // neighbour query scratch
-  Workspace ws_;                              // Algorithm 3 scratch
+  std::vector<RobotVars> vars_;                 // (robots) own variables
+  std::vector<Published> front_;                // (robots) visible published state
+  std::vector<Published> back_;                 // (robots) published this step (EndOfStep)
+  std::vector<int> dirty_;                      // robots that published this step (EndOfStep)
+  std::vector<std::vector<Neighbour>> sensed_;  // (robots) capture of the last sensing instant
+  std::vector<int> ids_;                        // neighbour query scratch
+  Workspace ws_;                                // Algorithm 3 scratch
   DecisionCounts counts_;
 };
 

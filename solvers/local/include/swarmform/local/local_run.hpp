@@ -15,14 +15,14 @@ namespace swarmform::local {
 
 /// Everything needed to replay one run exactly.
 struct LocalRunSpec {
-  int robots = 10;                ///< n, >= 1
-  int columns = 10;               ///< n_c, >= 1
-  double spacing_m = 1.4;         ///< d [m]
-  double radius_m = 10.0;         ///< disc radius [m], > 0 (see disc_radius_for)
-  double min_separation_m = 0.65; ///< minimum centre distance of the start positions [m]
-  std::uint64_t seed = 1;         ///< placement, headings and the core's schedule phases
-  double time_limit_s = 300.0;    ///< simulated time limit [s]
-  LocalParams local;              ///< parameters of the method
+  int robots = 10;                 ///< n, >= 1
+  int columns = 10;                ///< n_c, >= 1
+  double spacing_m = 1.4;          ///< d [m]
+  double radius_m = 10.0;          ///< disc radius [m], > 0 (see disc_radius_for)
+  double min_separation_m = 0.65;  ///< minimum centre distance of the start positions [m]
+  std::uint64_t seed = 1;          ///< placement, headings and the core's schedule phases
+  double time_limit_s = 300.0;     ///< simulated time limit [s]
+  LocalParams local;               ///< parameters of the method
   Visibility visibility = Visibility::AfterUpdate;  ///< information-exchange model
   /// One line "n=.. n_c=.. d=.. radius=.. sep=.. seed=.. limit=.." for logs and replay.
   std::string describe() const;
@@ -42,10 +42,10 @@ double disc_radius_floor(int robots, double min_separation_m);
 
 /// Outcome of one run.
 struct LocalRunReport {
-  SimulationResult result;   ///< the core's outcome (label, convergence time, counters)
-  DecisionCounts decisions;  ///< Algorithm 3 branch counts
+  SimulationResult result;       ///< the core's outcome (label, convergence time, counters)
+  DecisionCounts decisions;      ///< Algorithm 3 branch counts
   std::uint64_t state_hash = 0;  ///< Simulation::state_hash() at the end
-  double wall_s = 0.0;       ///< wall-clock time of the run [s]
+  double wall_s = 0.0;           ///< wall-clock time of the run [s]
 };
 
 /// Runs the spec to convergence, a failure label or the time limit.

@@ -40,29 +40,35 @@ enum class Status : std::uint8_t {
   UBoth = 7,   ///< unsure if free space on both sides
 };
 /// True for CLeft, CRight, CBoth.
-constexpr bool is_c(Status s) { return s == Status::CLeft || s == Status::CRight || s == Status::CBoth; }
+constexpr bool is_c(Status s) {
+  return s == Status::CLeft || s == Status::CRight || s == Status::CBoth;
+}
 /// True for ULeft, URight, UBoth.
-constexpr bool is_u(Status s) { return s == Status::ULeft || s == Status::URight || s == Status::UBoth; }
+constexpr bool is_u(Status s) {
+  return s == Status::ULeft || s == Status::URight || s == Status::UBoth;
+}
 /// "MOVING", "FULL", "C_LEFT", ... for logs and test messages.
 std::string_view to_string(Status s);
 
 /// Quartile of a neighbour, equal to the link it may become (Figure 2.1). Values index links.
 enum class Quartile : std::uint8_t { Top = 0, Left = 1, Down = 2, Right = 3 };
 /// The symmetric link o of l (Algorithm 1): Top <-> Down, Left <-> Right.
-constexpr Quartile opposite(Quartile q) { return static_cast<Quartile>((static_cast<int>(q) + 2) % 4); }
+constexpr Quartile opposite(Quartile q) {
+  return static_cast<Quartile>((static_cast<int>(q) + 2) % 4);
+}
 
 /// Movement strategy M (section "Movement Strategy").
 enum class Strategy : std::int8_t { Left = -1, Default = 0, Right = 1 };
 
 /// What a robot shows its neighbours (Algorithm 3, "external from each robot R_k").
 struct Published {
-  bool has_desired = false;  ///< false while the robot has not joined the formation
-  Place desired{};           ///< p_f^des (valid only when has_desired)
+  bool has_desired = false;        ///< false while the robot has not joined the formation
+  Place desired{};                 ///< p_f^des (valid only when has_desired)
   Status status = Status::Moving;  ///< S
   std::array<int, 4> links{kNoRobot, kNoRobot, kNoRobot, kNoRobot};  ///< ids, indexed by Quartile
-  bool b_left = false;       ///< B_left
-  bool b_right = false;      ///< B_right
-  bool b_top = false;        ///< B_top
+  bool b_left = false;                                               ///< B_left
+  bool b_right = false;                                              ///< B_right
+  bool b_top = false;                                                ///< B_top
 };
 
 /// One sensed neighbour as seen by robot R at its sensing instant.
@@ -76,8 +82,8 @@ struct Neighbour {
 
 /// Robot R's own position at its update instant.
 struct SelfView {
-  Vec2 f{};     ///< position in formation coordinates {i, j} (continuous)
-  Place clos{}; ///< closest place p_f^clos (clamped, see README)
+  Vec2 f{};      ///< position in formation coordinates {i, j} (continuous)
+  Place clos{};  ///< closest place p_f^clos (clamped, see README)
 };
 
 /// The formation facts the rules need.
@@ -93,21 +99,21 @@ inline constexpr double kTimerOff = -1.0e300;
 
 /// Robot R's own variables (Algorithm 3, "internal variables") and delay timers.
 struct RobotVars {
-  int id = kNoRobot;          ///< R's id (for the mutual-link checks of Algorithm 1)
-  bool has_desired = false;   ///< false until R first runs Algorithm 3
-  Place desired{};            ///< p_f^des
-  Status status = Status::Moving;   ///< S
+  int id = kNoRobot;                      ///< R's id (for the mutual-link checks of Algorithm 1)
+  bool has_desired = false;               ///< false until R first runs Algorithm 3
+  Place desired{};                        ///< p_f^des
+  Status status = Status::Moving;         ///< S
   Strategy strategy = Strategy::Default;  ///< M
   std::array<int, 4> links{kNoRobot, kNoRobot, kNoRobot, kNoRobot};  ///< Top/Left/Down/Right ids
-  bool b_left = false;        ///< B_left
-  bool b_right = false;       ///< B_right
-  bool b_top = false;         ///< B_top
+  bool b_left = false;                                               ///< B_left
+  bool b_right = false;                                              ///< B_right
+  bool b_top = false;                                                ///< B_top
   double full_change_since = kTimerOff;  ///< d_F timer: since when FULL saw another status [s]
   double unsure_since = kTimerOff;       ///< d_U timer: when the current U status began [s]
   double strategy_since = kTimerOff;     ///< d_M timer: since when a move against M is wished [s]
   double left_since = kTimerOff;         ///< d_B timer for B_left false -> true [s]
   double right_since = kTimerOff;        ///< d_B timer for B_right false -> true [s]
-  int last_row = -1;          ///< row of p_f^clos at the previous update (d_B, see README)
+  int last_row = -1;  ///< row of p_f^clos at the previous update (d_B, see README)
 
   /// The state R publishes after its update.
   Published publish() const;
@@ -173,10 +179,10 @@ void update_indicators(RobotVars& self, const SelfView& me, std::span<const Neig
 
 /// Candidates of Eq. 2.8.
 struct Improvement {
-  bool has_vertical = false;    ///< p_top proposed (B_top)
-  Place vertical{};             ///< p_f^top
-  bool has_horizontal = false;  ///< p_left or p_right proposed
-  Place horizontal{};           ///< the chosen side place
+  bool has_vertical = false;               ///< p_top proposed (B_top)
+  Place vertical{};                        ///< p_f^top
+  bool has_horizontal = false;             ///< p_left or p_right proposed
+  Place horizontal{};                      ///< the chosen side place
   Strategy direction = Strategy::Default;  ///< Left or Right for the horizontal candidate
 };
 
