@@ -123,8 +123,11 @@ std::string snapshots_svg(const std::string& title, const FormationSpace& space,
 std::string box_plot_svg(const std::string& title, const std::string& y_label,
                          std::span<const BoxGroup> groups) {
   const double left = 60, right = 20, top = 40, bottom = 50, plot_h = 300;
-  const double group_w = 90;
-  const double width = left + right + group_w * std::max<std::size_t>(groups.size(), 1);
+  // Wide enough for the title (about 0.55 em per character at 14 px): the groups spread out.
+  const double slots = static_cast<double>(std::max<std::size_t>(groups.size(), 1));
+  const double title_w = 7.7 * static_cast<double>(title.size()) + 40.0;
+  const double group_w = std::max(90.0, (title_w - left - right) / slots);
+  const double width = left + right + group_w * slots;
   const double height = top + plot_h + bottom;
   double vmax = 0.0;
   for (const BoxGroup& g : groups)
