@@ -182,7 +182,7 @@ std::string box_plot_svg(const std::string& title, const std::string& y_label,
 
 std::string scatter_svg(const std::string& title, const std::string& x_label,
                         const std::string& y_label, std::span<const ScatterSeries> series) {
-  const double left = 60, right = 130, top = 40, bottom = 50, plot_w = 480, plot_h = 320;
+  const double left = 60, right = 150, top = 40, bottom = 50, plot_w = 480, plot_h = 320;
   const double width = left + plot_w + right, height = top + plot_h + bottom;
   double xm = 0, ym = 0;
   for (const ScatterSeries& se : series)
