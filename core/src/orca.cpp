@@ -48,7 +48,10 @@
 ///
 /// Precision and cost. Double throughout; no allocation once scratch is reserved; one sqrt
 /// and one division per neighbour plus a few per active constraint; no exceptions, virtual
-/// calls or std::function on this path.
+/// calls or std::function on this path. With SSE2 (every x86-64 build) the half-planes of two
+/// neighbours are computed together, one per lane, when both are in the common case (apart,
+/// nearest to the cut-off arc); each lane does exactly the scalar IEEE operations in the same
+/// order, so the lines are bit for bit those of half_plane(), and other targets use that alone.
 #include "swarmform/core/orca.hpp"
 
 #include <algorithm>
@@ -57,6 +60,10 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace swarmform {
 
@@ -134,6 +141,51 @@ inline OrcaLine half_plane(Vec2 p, Vec2 v, double R, Vec2 own_velocity, double i
   }
   return {own_velocity + 0.5 * pr.u, pr.direction};
 }
+
+#if defined(__SSE2__)
+/// Half-planes of two neighbours at once, one per SSE2 lane, when both are in the common case
+/// (apart, nearest boundary on the cut-off arc). Each lane performs exactly the IEEE operations
+/// of half_plane() in the same order, so the lines are bit for bit the scalar ones; packing
+/// halves the arithmetic and the sqrt/division work. Returns false (nothing written) when
+/// either neighbour needs another case; the caller then takes the scalar path for both.
+inline bool half_planes_arc_pair(const OrcaNeighbour& a, const OrcaNeighbour& b, Vec2 position,
+                                 Vec2 velocity, double radius_m, double inv_tau, OrcaLine* out) {
+  const __m128d px = _mm_sub_pd(_mm_set_pd(b.position.x, a.position.x), _mm_set1_pd(position.x));
+  const __m128d py = _mm_sub_pd(_mm_set_pd(b.position.y, a.position.y), _mm_set1_pd(position.y));
+  const __m128d vx = _mm_sub_pd(_mm_set1_pd(velocity.x), _mm_set_pd(b.velocity.x, a.velocity.x));
+  const __m128d vy = _mm_sub_pd(_mm_set1_pd(velocity.y), _mm_set_pd(b.velocity.y, a.velocity.y));
+  const __m128d R = _mm_add_pd(_mm_set1_pd(radius_m), _mm_set_pd(b.radius_m, a.radius_m));
+  const __m128d dist_sq = _mm_add_pd(_mm_mul_pd(px, px), _mm_mul_pd(py, py));
+  const __m128d R_sq = _mm_mul_pd(R, R);
+  const __m128d it = _mm_set1_pd(inv_tau);
+  const __m128d wx = _mm_sub_pd(vx, _mm_mul_pd(it, px));
+  const __m128d wy = _mm_sub_pd(vy, _mm_mul_pd(it, py));
+  const __m128d w_sq = _mm_add_pd(_mm_mul_pd(wx, wx), _mm_mul_pd(wy, wy));
+  const __m128d w_dot_p = _mm_add_pd(_mm_mul_pd(wx, px), _mm_mul_pd(wy, py));
+  const __m128d arc =
+      _mm_and_pd(_mm_and_pd(_mm_cmpgt_pd(dist_sq, R_sq), _mm_cmplt_pd(w_dot_p, _mm_setzero_pd())),
+                 _mm_cmpgt_pd(_mm_mul_pd(w_dot_p, w_dot_p), _mm_mul_pd(R_sq, w_sq)));
+  if (_mm_movemask_pd(arc) != 3) return false;
+  // onto_circle(w, sqrt(w_sq), R * inv_tau), then own_velocity + 0.5 * u.
+  const __m128d w_len = _mm_sqrt_pd(w_sq);
+  const __m128d inv_len = _mm_div_pd(_mm_set1_pd(1.0), w_len);
+  const __m128d nx = _mm_mul_pd(wx, inv_len);
+  const __m128d ny = _mm_mul_pd(wy, inv_len);
+  const __m128d k = _mm_sub_pd(_mm_mul_pd(R, it), w_len);
+  const __m128d half = _mm_set1_pd(0.5);
+  const __m128d ptx = _mm_add_pd(_mm_set1_pd(velocity.x), _mm_mul_pd(half, _mm_mul_pd(k, nx)));
+  const __m128d pty = _mm_add_pd(_mm_set1_pd(velocity.y), _mm_mul_pd(half, _mm_mul_pd(k, ny)));
+  const __m128d dx = ny;
+  const __m128d dy = _mm_xor_pd(nx, _mm_set1_pd(-0.0));
+  // Lane 0 -> out[0], lane 1 -> out[1]; OrcaLine is {point.x, point.y, direction.x, direction.y}.
+  double* o = &out[0].point.x;
+  _mm_storeu_pd(o + 0, _mm_unpacklo_pd(ptx, pty));
+  _mm_storeu_pd(o + 2, _mm_unpacklo_pd(dx, dy));
+  _mm_storeu_pd(o + 4, _mm_unpackhi_pd(ptx, pty));
+  _mm_storeu_pd(o + 6, _mm_unpackhi_pd(dx, dy));
+  return true;
+}
+#endif
 
 /// 1-D LP on line `lines[k]`: the point on it inside the disc |x| <= radius and on the allowed
 /// side of lines[0..k). With `along_direction`, the extreme point furthest along the unit
@@ -259,14 +311,27 @@ Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred
   const double inv_tau = 1.0 / params.time_horizon_s;
   const double v_max = params.max_speed_mps;
 
-  scratch.lines.clear();
-  for (const OrcaNeighbour& nb : neighbours) {
-    scratch.lines.push_back(half_plane(nb.position - position, velocity - nb.velocity,
-                                       radius_m + nb.radius_m, velocity, inv_tau, params.time_step_s));
+  const std::size_t n = neighbours.size();
+  const auto scalar = [&](const OrcaNeighbour& nb) {
+    return half_plane(nb.position - position, velocity - nb.velocity, radius_m + nb.radius_m,
+                      velocity, inv_tau, params.time_step_s);
+  };
+  // Sized up front (no allocation once reserved), then every element is overwritten.
+  scratch.lines.resize(n);
+  OrcaLine* out = scratch.lines.data();
+  std::size_t j = 0;
+#if defined(__SSE2__)
+  for (; j + 2 <= n; j += 2) {
+    if (!half_planes_arc_pair(neighbours[j], neighbours[j + 1], position, velocity, radius_m,
+                              inv_tau, out + j)) {
+      out[j] = scalar(neighbours[j]);
+      out[j + 1] = scalar(neighbours[j + 1]);
+    }
   }
+#endif
+  for (; j < n; ++j) out[j] = scalar(neighbours[j]);
 
-  const OrcaLine* lines = scratch.lines.data();
-  const std::size_t n = scratch.lines.size();
+  const OrcaLine* lines = out;
   Vec2 result;
   const std::size_t failed = solve_2d(lines, n, v_max, preferred, false, result);
   if (failed < n) solve_least_violation(lines, n, failed, v_max, scratch.projected, result);
