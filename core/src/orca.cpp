@@ -52,6 +52,10 @@
 /// neighbours are computed together, one per lane, when both are in the common case (apart,
 /// nearest to the cut-off arc); each lane does exactly the scalar IEEE operations in the same
 /// order, so the lines are bit for bit those of half_plane(), and other targets use that alone.
+/// Likewise the 1-D LP takes two earlier lines per step; its bounds are a min and a max over the
+/// same candidates (hence the same values; only a tie between +0 and -0 could pick the other
+/// zero), and emptiness is tested once at the end (the bounds only ever tighten), so it returns
+/// what the line-by-line loop returns, without a data-dependent branch per line.
 #include "swarmform/core/orca.hpp"
 
 #include <algorithm>
@@ -201,7 +205,52 @@ inline bool solve_on_line(const OrcaLine* lines, std::size_t k, double radius, V
   double t_lo = -b - root;
   double t_hi = -b + root;
 
-  for (std::size_t j = 0; j < k; ++j) {
+  std::size_t j = 0;
+#if defined(__SSE2__)
+  // Two earlier lines per step, one per lane, with the same per-line arithmetic as the scalar
+  // loop below. The bounds are a min and a max over the same set of candidates whatever the
+  // grouping, and they only ever tighten, so checking emptiness once at the end gives the
+  // scalar loop's answer (a line parallel and wholly forbidden is remembered in `bad`).
+  if (k >= 2) {
+    const __m128d ldx = _mm_set1_pd(line.direction.x);
+    const __m128d ldy = _mm_set1_pd(line.direction.y);
+    const __m128d lpx = _mm_set1_pd(line.point.x);
+    const __m128d lpy = _mm_set1_pd(line.point.y);
+    const __m128d zero = _mm_setzero_pd();
+    const __m128d inf = _mm_set1_pd(kInf);
+    const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+    const __m128d parallel_sine = _mm_set1_pd(kParallelSine);
+    __m128d hi = _mm_set1_pd(t_hi);
+    __m128d lo = _mm_set1_pd(t_lo);
+    __m128d bad = zero;
+    for (; j + 2 <= k; j += 2) {
+      const __m128d p0 = _mm_loadu_pd(&lines[j].point.x);
+      const __m128d d0 = _mm_loadu_pd(&lines[j].direction.x);
+      const __m128d p1 = _mm_loadu_pd(&lines[j + 1].point.x);
+      const __m128d d1 = _mm_loadu_pd(&lines[j + 1].direction.x);
+      const __m128d djx = _mm_unpacklo_pd(d0, d1);
+      const __m128d djy = _mm_unpackhi_pd(d0, d1);
+      const __m128d ex = _mm_sub_pd(lpx, _mm_unpacklo_pd(p0, p1));
+      const __m128d ey = _mm_sub_pd(lpy, _mm_unpackhi_pd(p0, p1));
+      const __m128d den = _mm_sub_pd(_mm_mul_pd(ldx, djy), _mm_mul_pd(ldy, djx));
+      const __m128d num = _mm_sub_pd(_mm_mul_pd(djx, ey), _mm_mul_pd(djy, ex));
+      const __m128d parallel = _mm_cmple_pd(_mm_and_pd(den, abs_mask), parallel_sine);
+      bad = _mm_or_pd(bad, _mm_and_pd(parallel, _mm_cmplt_pd(num, zero)));
+      const __m128d t = _mm_div_pd(num, den);  // unused in parallel lanes
+      const __m128d above = _mm_andnot_pd(parallel, _mm_cmpge_pd(den, zero));
+      const __m128d below = _mm_andnot_pd(parallel, _mm_cmplt_pd(den, zero));
+      hi = _mm_min_pd(_mm_or_pd(_mm_and_pd(above, t), _mm_andnot_pd(above, inf)), hi);
+      lo = _mm_max_pd(_mm_or_pd(_mm_and_pd(below, t), _mm_andnot_pd(below, _mm_sub_pd(zero, inf))),
+                      lo);
+    }
+    if (_mm_movemask_pd(bad) != 0) return false;
+    const double hi_1 = _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi));
+    const double lo_1 = _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo));
+    t_hi = std::min(_mm_cvtsd_f64(hi), hi_1);
+    t_lo = std::max(_mm_cvtsd_f64(lo), lo_1);
+  }
+#endif
+  for (; j < k; ++j) {
     // point + t dir is allowed by line j  <=>  num - t * den >= 0.
     const double den = det(line.direction, lines[j].direction);
     const double num = det(lines[j].direction, line.point - lines[j].point);
@@ -217,6 +266,7 @@ inline bool solve_on_line(const OrcaLine* lines, std::size_t k, double radius, V
     t_lo = std::max(t_lo, bounds_above ? -kInf : t);
     if (t_lo > t_hi) return false;
   }
+  if (t_lo > t_hi) return false;
 
   if (along_direction) {
     result = line.point + (dot(target, line.direction) > 0.0 ? t_hi : t_lo) * line.direction;
