@@ -317,7 +317,7 @@ inline void solve_least_violation(const OrcaLine* lines, std::size_t n, std::siz
       Vec2 point;
       if (std::fabs(d) <= kParallelSine) {
         if (dot(li.direction, lj.direction) > 0.0) continue;  // same way: constant offset
-        point = 0.5 * (li.point + lj.point);                 // opposite: the mid line
+        point = 0.5 * (li.point + lj.point);                  // opposite: the mid line
       } else {
         point = li.point + (det(lj.direction, li.point - lj.point) / d) * li.direction;
       }
