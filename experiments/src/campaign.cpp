@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "swarmform/assignment/optimal_policy.hpp"
 #include "swarmform/core/rng.hpp"
 #include "swarmform/experiments/initial_configuration.hpp"
 #include "swarmform/experiments/policies.hpp"
@@ -181,6 +182,10 @@ SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_ki
   out.result = sim.run();
   const SwarmState& st = sim.state();
   for (std::size_t r = 0; r < st.size(); ++r) out.final_positions.push_back(st.position(r));
+  if (const auto* optimal = dynamic_cast<const assignment::OptimalPolicy*>(policy.get())) {
+    out.assignment_cost_m2 = optimal->assignment_cost_m2();
+    out.solve_time_s = optimal->solve_time_s();
+  }
   return out;
 }
 
@@ -202,6 +207,9 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
   r.convergence_time_s = r.converged ? main.result.outcome.convergence_time_s : reports::kUndefined;
   r.contacts = main.result.contacts;
   r.deepest_penetration_m = main.result.deepest_penetration_m;
+  r.longest_path_m = main.result.longest_path_m;
+  r.assignment_cost_m2 = main.assignment_cost_m2;
+  r.solve_time_s = main.solve_time_s;
   if (task.reference || measured == PolicyKind::Optimal) {
     r.optimal_time_s = r.convergence_time_s;
   } else if (sc.pairing == Pairing::Reference) {
@@ -210,6 +218,8 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
     const SimulationOutput opt = simulate_run(sc, task.run, PolicyKind::Optimal, campaign_seed);
     r.optimal_time_s = opt.result.outcome.converged() ? opt.result.outcome.convergence_time_s
                                                       : reports::kUndefined;
+    r.assignment_cost_m2 = opt.assignment_cost_m2;
+    r.solve_time_s = opt.solve_time_s;
   }
   r.ratio = reports::defined(r.convergence_time_s) && reports::defined(r.optimal_time_s) &&
                     r.optimal_time_s > 0

@@ -57,7 +57,8 @@ T get(const nlohmann::json& j, const char* key) {
 std::string csv_header() {
   return "scenario,run,seed,n,n_c,policy,baseline,converged,label,convergence_time_s,optimal_time_"
          "s,"
-         "ratio,contacts,deepest_penetration_m,wall_time_s";
+         "ratio,contacts,deepest_penetration_m,wall_time_s,longest_path_m,assignment_cost_m2,"
+         "solve_time_s";
 }
 
 std::string to_csv_line(const RunRecord& r) {
@@ -66,7 +67,8 @@ std::string to_csv_line(const RunRecord& r) {
     << ',' << csv_text(r.policy) << ',' << csv_text(r.baseline) << ','
     << (r.converged ? "true" : "false") << ',' << csv_text(r.label) << ','
     << num(r.convergence_time_s) << ',' << num(r.optimal_time_s) << ',' << num(r.ratio) << ','
-    << r.contacts << ',' << num(r.deepest_penetration_m) << ',' << num(r.wall_time_s);
+    << r.contacts << ',' << num(r.deepest_penetration_m) << ',' << num(r.wall_time_s) << ','
+    << num(r.longest_path_m) << ',' << num(r.assignment_cost_m2) << ',' << num(r.solve_time_s);
   return s.str();
 }
 
@@ -80,7 +82,10 @@ std::string to_json_line(const RunRecord& r) {
     << ",\"optimal_time_s\":" << json_num(r.optimal_time_s) << ",\"ratio\":" << json_num(r.ratio)
     << ",\"contacts\":" << r.contacts
     << ",\"deepest_penetration_m\":" << json_num(r.deepest_penetration_m)
-    << ",\"wall_time_s\":" << json_num(r.wall_time_s) << "}";
+    << ",\"wall_time_s\":" << json_num(r.wall_time_s)
+    << ",\"longest_path_m\":" << json_num(r.longest_path_m)
+    << ",\"assignment_cost_m2\":" << json_num(r.assignment_cost_m2)
+    << ",\"solve_time_s\":" << json_num(r.solve_time_s) << "}";
   return s.str();
 }
 
@@ -108,6 +113,9 @@ RunRecord parse_json_line(const std::string& line) {
   r.contacts = get<long>(j, "contacts");
   r.deepest_penetration_m = get_double(j, "deepest_penetration_m");
   r.wall_time_s = get_double(j, "wall_time_s");
+  r.longest_path_m = get_double(j, "longest_path_m");
+  r.assignment_cost_m2 = get_double(j, "assignment_cost_m2");
+  r.solve_time_s = get_double(j, "solve_time_s");
   return r;
 }
 

@@ -23,7 +23,10 @@ bool same_result(const RunRecord& a, const RunRecord& b) {
          a.converged == b.converged && a.label == b.label &&
          same_double(a.convergence_time_s, b.convergence_time_s) &&
          same_double(a.optimal_time_s, b.optimal_time_s) && same_double(a.ratio, b.ratio) &&
-         a.contacts == b.contacts && same_double(a.deepest_penetration_m, b.deepest_penetration_m);
+         a.contacts == b.contacts &&
+         same_double(a.deepest_penetration_m, b.deepest_penetration_m) &&
+         same_double(a.longest_path_m, b.longest_path_m) &&
+         same_double(a.assignment_cost_m2, b.assignment_cost_m2);
 }
 
 double percentile_sorted(std::span<const double> sorted, double p) {

@@ -105,12 +105,13 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
-/// runs.jsonl without the wall_time_s field (the one non-deterministic field).
+/// runs.jsonl without wall_time_s and solve_time_s (the non-deterministic fields).
 std::string deterministic_jsonl(const fs::path& dir) {
   std::string out;
   for (const auto& r : read_records(dir / "runs.jsonl").records) {
     auto c = r;
     c.wall_time_s = 0;
+    c.solve_time_s = 0;
     out += to_json_line(c) + "\n";
   }
   return out;

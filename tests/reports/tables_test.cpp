@@ -97,7 +97,11 @@ TEST(Tables, FixedFormatting) {
 TEST(RunRecord, SameResultIgnoresWallTime) {
   RunRecord a = rec("s", "local", 0, 10, 5.0, kUndefined), b = a;
   b.wall_time_s = 123.0;
+  b.solve_time_s = 0.5;
   EXPECT_TRUE(same_result(a, b));  // NaN optimal time equals NaN bitwise
+  b.longest_path_m = 1.0;
+  EXPECT_FALSE(same_result(a, b));
+  b.longest_path_m = a.longest_path_m;
   b.convergence_time_s = std::nextafter(5.0, 6.0);
   EXPECT_FALSE(same_result(a, b));
 }

@@ -73,9 +73,11 @@ std::uint64_t fnv1a(const std::string& s);
 
 /// What one simulation of a task produced.
 struct SimulationOutput {
-  SimulationResult result;            ///< the core's result
-  int n = 0;                          ///< robot count
-  std::vector<Vec2> final_positions;  ///< (robots) positions when the run stopped [m]
+  SimulationResult result;                          ///< the core's result
+  int n = 0;                                        ///< robot count
+  std::vector<Vec2> final_positions;                ///< (robots) positions when the run stopped [m]
+  double assignment_cost_m2 = reports::kUndefined;  ///< optimal policy only: Eq. 2.2 cost [m^2]
+  double solve_time_s = reports::kUndefined;        ///< optimal policy only: solve time [s]
 };
 
 /// Simulates run `run` of `scenario` under `policy`. `record_times` (optional) are recorded as

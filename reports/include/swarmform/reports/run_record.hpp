@@ -34,6 +34,12 @@ struct RunRecord {
   long contacts = 0;          ///< new robot-robot contacts over the run
   double deepest_penetration_m = 0.0;  ///< largest overlap seen before resolution [m]
   double wall_time_s = 0.0;            ///< wall-clock time of the task [s] (NOT deterministic)
+  double longest_path_m = 0.0;         ///< longest distance one robot travelled in this run [m]
+  /// Sum of squared robot-to-place distances of the optimal assignment [m^2] (Eq. 2.2) of this
+  /// record's optimal run or its paired one; NaN when the task ran no optimal simulation.
+  double assignment_cost_m2 = kUndefined;
+  /// Time the assignment solve took [s] (NOT deterministic); NaN like assignment_cost_m2.
+  double solve_time_s = kUndefined;
 
   /// The identity of a record in a campaign: (scenario, policy, run).
   std::tuple<const std::string&, const std::string&, long> key() const {
@@ -41,7 +47,7 @@ struct RunRecord {
   }
 };
 
-/// True when every field except wall_time_s is identical (doubles compared bitwise, so NaN
+/// True when every field except wall_time_s and solve_time_s is identical (doubles compared bitwise, so NaN
 /// equals NaN).
 bool same_result(const RunRecord& a, const RunRecord& b);
 
