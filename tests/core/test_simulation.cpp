@@ -16,21 +16,7 @@
 using namespace swarmform;
 
 // Counts heap allocations made by this thread while armed (the no-allocation test).
-namespace {
-thread_local bool g_count_allocations = false;
-std::atomic<long> g_allocations{0};
-}  // namespace
-// The replacements forward to malloc/free; GCC cannot see that the pair matches.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  if (g_count_allocations) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "../support/counting_allocator.hpp"
 
 namespace {
 FormationSpace default_formation() { return FormationSpace(FormationDef{}); }
@@ -166,11 +152,11 @@ TEST(Simulation, NoHeapAllocationPerStepAfterWarmUp) {
   WorldGoalPolicy policy(sc.goals);
   Simulation sim(default_formation(), SimulationParams{}, sc.initial, policy, 1);
   for (int s = 0; s < 600; ++s) sim.step();  // warm-up: scratch grows to its working size
-  g_allocations = 0;
-  g_count_allocations = true;
+  counting_allocator::allocations = 0;
+  counting_allocator::armed = true;
   for (int s = 0; s < 1200; ++s) sim.step();
-  g_count_allocations = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  counting_allocator::armed = false;
+  EXPECT_EQ(counting_allocator::allocations.load(), 0);
 }
 
 TEST(Simulation, RejectsBadParameters) {
