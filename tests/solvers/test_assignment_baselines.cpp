@@ -2,6 +2,8 @@
 // oracle geometry through FormationSpace (mirror), and the random-series generator.
 #include <gtest/gtest.h>
 
+#include "../support/oracle_table.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -20,36 +22,9 @@ namespace {
 using namespace swarmform;
 using namespace swarmform::assignment;
 
-// A small reader for the oracle CSV (header by name, no quoting): the solvers suite links only
-// the solver libraries, so it does not use experiments/csv.hpp.
-struct OracleTable {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::size_t column(const std::string& name) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) throw std::runtime_error("oracle: missing column " + name);
-    return static_cast<std::size_t>(it - header.begin());
-  }
-};
-
+using OracleTable = oracle::Table;
 OracleTable read_oracle_table() {
-  std::ifstream in(SWARMFORM_TEST_DATA_DIR "/oracles/assignment_instances.csv");
-  if (!in) throw std::runtime_error("cannot open the assignment oracle");
-  OracleTable t;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (t.header.empty())
-      t.header = cells;
-    else
-      t.rows.push_back(cells);
-  }
-  return t;
+  return oracle::read_table(SWARMFORM_TEST_DATA_DIR "/oracles/assignment_instances.csv");
 }
 
 struct OracleInstance {
