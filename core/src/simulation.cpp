@@ -77,13 +77,11 @@ struct Simulation::Impl {
   std::vector<double> anchor_x, anchor_y;  // positions at the last rebuild
   double verlet_radius = 0.0;              // query radius used (reach + skin)
   double reach = 0.0;                      // largest exact query radius allowed
-  long rebuilds = 0;
-  std::vector<int> query;  // scratch for index queries
+  std::vector<int> query;                  // scratch for index queries
 
   // Movement scratch (reused every step).
   double max_radius = 0.0;     // largest robot radius [m]
   std::size_t pair_count = 0;  // contact candidates in pairs[0 .. pair_count)
-  double max_step = 0.0;       // largest displacement of one robot in the last integration [m]
   std::vector<Near> near;      // one robot's Verlet candidates with distances (longest list)
   std::vector<OrcaNeighbour> orca_neighbours;
   OrcaScratch orca_scratch;
@@ -94,10 +92,8 @@ struct Simulation::Impl {
   // Schedules.
   std::vector<double> next_sense_s;
   std::vector<PolicyEvent> events;
-  std::vector<std::pair<int, int>> goal_before;
 
   ConvergenceDetector detector;
-  bool initialised = false;
   bool finished = false;
 
   // Metrics.
@@ -183,12 +179,10 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   m.pairs.resize(m.verlet_ids.capacity() + 1);
   m.touching.reserve(n * per_robot(2.0 * rad + 0.05));
   m.touching_prev.reserve(n * per_robot(2.0 * rad + 0.05));
-  m.goal_before.reserve(n);
   rebuild_neighbour_lists();
   PolicyContext ctx(*this);
   policy_.initialise(ctx, state_);
   m.detector.goals_changed(state_);
-  m.initialised = true;
   capture_frame();
 }
 
@@ -242,7 +236,6 @@ void Simulation::rebuild_neighbour_lists() {
     longest = std::max<std::size_t>(longest, m.verlet_start[r + 1] - m.verlet_start[r]);
   if (longest > m.near.size()) m.near.resize(longest);  // only beyond the packing bound
   if (m.verlet_ids.size() + 1 > m.pairs.size()) m.pairs.resize(m.verlet_ids.size() + 1);
-  ++m.rebuilds;
 }
 
 void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out) const {
@@ -395,14 +388,11 @@ void Simulation::move_robots() {
     m.next_turn[r] = c.angular_rps;
   }
   // ... then commits: integrate every robot over the step.
-  double max_step2 = 0.0;
   for (std::size_t r = 0; r < n; ++r) {
     const DirectedPose end = integrate_unicycle_directed(
         DirectedPose{
             state_.position(r), state_.heading[r], {state_.heading_cos[r], state_.heading_sin[r]}},
         m.next_speed[r], m.next_turn[r], dt_);
-    const double step_dx = end.position.x - state_.x[r], step_dy = end.position.y - state_.y[r];
-    max_step2 = std::max(max_step2, step_dx * step_dx + step_dy * step_dy);
     state_.x[r] = end.position.x;
     state_.y[r] = end.position.y;
     state_.heading[r] = end.heading;
@@ -414,7 +404,6 @@ void Simulation::move_robots() {
     state_.vy[r] = m.next_speed[r] * end.direction.y;
     state_.path_length[r] += std::fabs(m.next_speed[r]) * dt_;
   }
-  m.max_step = std::sqrt(max_step2);
   m.pair_count = pair_count;
 }
 

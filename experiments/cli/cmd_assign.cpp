@@ -195,8 +195,7 @@ void run_assign(const std::string& input, const std::string& baseline_name,
     out += inst.id;
     out += buf;
   }
-  if (std::fwrite(out.data(), 1, out.size(), stdout) != out.size() || std::fflush(stdout) != 0)
-    throw std::runtime_error("cannot write the output");
+  write_stdout(out);
 }
 
 const CommandRegistration reg{

@@ -95,9 +95,7 @@ void run_orca(const std::string& input) {
     std::snprintf(buf, sizeof buf, ",%.17g,%.17g\n", result[r].x, result[r].y);
     out += buf;
   }
-  if (std::fwrite(out.data(), 1, out.size(), stdout) != out.size() || std::fflush(stdout) != 0) {
-    throw std::runtime_error("cannot write the output");
-  }
+  write_stdout(out);
 }
 
 const CommandRegistration reg{

@@ -3,6 +3,7 @@
 /// Sub-command registry of the `swarmform` CLI. Each cmd_*.cpp registers itself with a
 /// static `CommandRegistration`, so adding a command touches only its own file.
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -21,5 +22,12 @@ using CommandSetup = std::function<void(CLI::App& app)>;
 struct CommandRegistration {
   CommandRegistration(std::string name, CommandSetup setup);
 };
+
+/// Writes a command's whole output to stdout at once (commands compute everything first, so
+/// an error leaves no partial output); throws when stdout cannot take it.
+inline void write_stdout(const std::string& text) {
+  if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0)
+    throw std::runtime_error("cannot write the output");
+}
 
 }  // namespace swarmform::cli
