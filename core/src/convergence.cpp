@@ -12,7 +12,8 @@ void ConvergenceParams::validate() const {
   detail::require_positive("convergence.epsilon_m", epsilon_m);
   detail::require_range("convergence.hold_s", hold_s, 0.0, 1e6, false);
   detail::require_positive("convergence.stall_window_s", stall_window_s);
-  detail::require_positive("convergence.progress_m", progress_m);
+  detail::require_positive("convergence.still_m", still_m);
+  detail::require_positive("convergence.still_rad", still_rad);
   if (oscillation_repeats < 2 || oscillation_repeats > 1000000)
     detail::reject("convergence.oscillation_repeats", "integers [2, 1000000]", oscillation_repeats);
 }
@@ -72,6 +73,10 @@ ConvergenceDetector::ConvergenceDetector(const ConvergenceParams& params, int co
   used_scratch_.reserve(robots + static_cast<std::size_t>(columns));
   recent_goal_hashes_.reserve(kGoalLog + 1);  // bounded log: never grows past this
   recent_goal_times_.reserve(kGoalLog + 1);
+  anchor_x_.resize(robots);
+  anchor_y_.resize(robots);
+  anchor_c_.resize(robots);
+  anchor_s_.resize(robots);
 }
 
 namespace {
@@ -89,22 +94,51 @@ void ConvergenceDetector::goals_changed(const SwarmState& state) {
   goals_valid_ = valid_end_configuration(state.goal_i, state.goal_j, columns_, used_scratch_);
   goals_changed_in_window_ = true;
   pending_hash_ = true;
-  (void)state;
 }
 
-bool ConvergenceDetector::observe(const SwarmState& state, double t) {
-  if (outcome_.label != RunLabel::Running) return true;
-  // Everyone within epsilon of its desired place?
-  bool all_reached = goals_valid_;
-  double total_distance = 0.0;
-  const double eps2 = params_.epsilon_m * params_.epsilon_m;
+void ConvergenceDetector::start_window(const SwarmState& state, double t) {
+  window_open_ = true;
+  window_start_ = t;
+  goals_changed_in_window_ = false;
+  moved_in_window_ = false;
   for (std::size_t r = 0; r < state.size(); ++r) {
-    const double dx = state.goal_x[r] - state.x[r], dy = state.goal_y[r] - state.y[r];
-    const double d2 = dx * dx + dy * dy;
-    if (d2 > eps2) all_reached = false;
-    total_distance += std::sqrt(d2);
+    anchor_x_[r] = state.x[r];
+    anchor_y_[r] = state.y[r];
+    anchor_c_[r] = state.heading_cos[r];
+    anchor_s_[r] = state.heading_sin[r];
   }
-  if (all_reached) {
+}
+
+bool ConvergenceDetector::observe(const SwarmState& state, double t, bool settled) {
+  if (outcome_.label != RunLabel::Running) return true;
+  // Everyone within epsilon of its desired place? Has anyone moved since the window began?
+  bool all_reached = goals_valid_;
+  bool moved = moved_in_window_;
+  const double eps2 = params_.epsilon_m * params_.epsilon_m;
+  const double still2 = params_.still_m * params_.still_m;
+  const double still_dir2 = params_.still_rad * params_.still_rad;
+  const std::size_t n = state.size();
+  for (std::size_t r = 0; r < n; ++r) {
+    const double dx = state.goal_x[r] - state.x[r], dy = state.goal_y[r] - state.y[r];
+    all_reached = all_reached && dx * dx + dy * dy <= eps2;
+  }
+  if (window_open_ && !moved) {
+    for (std::size_t r = 0; r < n; ++r) {
+      const double mx = state.x[r] - anchor_x_[r], my = state.y[r] - anchor_y_[r];
+      const double hc = state.heading_cos[r] - anchor_c_[r];
+      const double hs = state.heading_sin[r] - anchor_s_[r];
+      moved = moved || mx * mx + my * my > still2 || hc * hc + hs * hs > still_dir2;
+    }
+    moved_in_window_ = moved;
+  }
+  if (params_.end_test == RuleChoice::Engine) {
+    // The engine's end test: statuses say everyone has arrived; no hold.
+    if (all_reached && settled) {
+      outcome_.label = RunLabel::Converged;
+      outcome_.convergence_time_s = t;
+      return true;
+    }
+  } else if (all_reached) {
     if (!holding_) {
       holding_ = true;
       hold_start_ = t;
@@ -117,7 +151,7 @@ bool ConvergenceDetector::observe(const SwarmState& state, double t) {
   } else {
     holding_ = false;
   }
-  // Oscillation: the same goal set recurring many times within the stall window.
+  // Oscillation note: does the current goal set recur within the window?
   if (pending_hash_) {
     pending_hash_ = false;
     const std::uint64_t h = hash_goals(state);
@@ -132,32 +166,28 @@ bool ConvergenceDetector::observe(const SwarmState& state, double t) {
     }
     recent_goal_hashes_.push_back(h);
     recent_goal_times_.push_back(t);
-    if (repeats + 1 >= params_.oscillation_repeats && !holding_) {
-      outcome_.label = RunLabel::Oscillation;
-      return true;
-    }
+    const bool now_cycling = repeats + 1 >= params_.oscillation_repeats;
+    cycling_ = now_cycling;
   }
-  // Deadlock: no desired place changed and no progress towards the goals over a window.
-  if (window_start_distance_ < 0.0) {
-    window_start_ = t;
-    window_start_distance_ = total_distance;
-    goals_changed_in_window_ = false;
+  // Deadlock: a fixed point -- no goal changed and nothing moved for a whole window.
+  if (!window_open_) {
+    start_window(state, t);
   } else if (t - window_start_ >= params_.stall_window_s) {
-    if (!goals_changed_in_window_ && !holding_ &&
-        window_start_distance_ - total_distance < params_.progress_m) {
+    if (!goals_changed_in_window_ && !moved_in_window_ && !holding_) {
       outcome_.label = RunLabel::Deadlock;
       return true;
     }
-    window_start_ = t;
-    window_start_distance_ = total_distance;
-    goals_changed_in_window_ = false;
+    start_window(state, t);
   }
   return false;
 }
 
 void ConvergenceDetector::finish_at_limit(double t) {
-  (void)t;
-  if (outcome_.label == RunLabel::Running) outcome_.label = RunLabel::Timeout;
+  if (outcome_.label != RunLabel::Running) return;
+  // A cycling goal set counts only if it was seen within the last window.
+  const bool recent =
+      !recent_goal_times_.empty() && t - recent_goal_times_.back() <= params_.stall_window_s;
+  outcome_.label = cycling_ && recent ? RunLabel::Oscillation : RunLabel::Timeout;
 }
 
 }  // namespace swarmform

@@ -35,7 +35,9 @@ DriveControls nonholonomic_controls(Vec2 v_holonomic, Vec2 heading_dir, const Dr
   const double theta = std::atan2(s, c);           // signed heading error in [-pi, pi]
   const double abs_theta = std::fabs(theta);
   if (abs_theta > params.max_angular_speed_rps * params.orientation_time_s) {
-    // The heading error cannot be closed within T: turn in place at full rate (Eq. 2.11 text).
+    // The heading error cannot be closed within T: turn in place, at full rate (Eq. 2.11
+    // text) or at theta / T as the thesis's engine did.
+    if (params.turn_in_place == RuleChoice::Engine) return {0.0, theta / params.orientation_time_s};
     return {0.0, theta < 0.0 ? -params.max_angular_speed_rps : params.max_angular_speed_rps};
   }
   const double omega = theta / params.orientation_time_s;

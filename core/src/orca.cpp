@@ -384,7 +384,10 @@ Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred
   const OrcaLine* lines = out;
   Vec2 result;
   const std::size_t failed = solve_2d(lines, n, v_max, preferred, false, result);
-  if (failed < n) solve_least_violation(lines, n, failed, v_max, scratch.projected, result);
+  if (failed < n) {
+    if (params.infeasible == RuleChoice::Engine) return {0.0, 0.0};  // the engine waits
+    solve_least_violation(lines, n, failed, v_max, scratch.projected, result);
+  }
   return result;
 }
 

@@ -449,7 +449,7 @@ void Simulation::step() {
     }
   }
   const double t = time();
-  if (m.detector.observe(state_, t)) m.finished = true;
+  if (m.detector.observe(state_, t, policy_.settled())) m.finished = true;
   if (m.record_period > 0.0 && t >= m.next_record - 1e-9 * dt_) {
     capture_frame();
     m.next_record += m.record_period;

@@ -25,6 +25,9 @@ const swarmform::cli::CommandRegistration registration{
           ->capture_default_str();
       cmd->add_option("--jobs", opts->campaign.jobs, "threads for the snapshot figures");
       cmd->add_flag("--quiet", opts->campaign.quiet, "no messages on stderr");
+      cmd->add_option("--rules", opts->rules,
+                      "rules profile the shards ran with (text or engine; default: the files')")
+          ->check(CLI::IsMember({"text", "engine"}));
       cmd->add_flag(
           "--no-figures", [opts](std::int64_t) { opts->figures = false; },
           "do not write the SVG figures");

@@ -21,7 +21,22 @@ void print_reports(const ReportOutputs& rep, std::ostream& out) {
 
 }  // namespace
 
-int drive(std::span<const Scenario> scenarios, DriverOptions o, std::ostream& out) {
+std::vector<Scenario> apply_rules_option(std::span<const Scenario> scenarios,
+                                         const std::string& rules) {
+  std::vector<Scenario> out(scenarios.begin(), scenarios.end());
+  if (rules.empty()) return out;
+  const auto profile = parse_rule_choice(rules);
+  if (!profile) throw std::invalid_argument("--rules must be text or engine, got '" + rules + "'");
+  for (Scenario& sc : out) {
+    const std::string src = sc.source;
+    sc = parse_scenario(with_rules_profile(sc.text, sc.source, *profile), sc.source);
+    sc.source = src;
+  }
+  return out;
+}
+
+int drive(std::span<const Scenario> given, DriverOptions o, std::ostream& out) {
+  const std::vector<Scenario> scenarios = apply_rules_option(given, o.rules);
   if (!o.shard_text.empty()) o.campaign.shard = parse_shard(o.shard_text);
   if (o.campaign.resume && o.campaign.overwrite)
     throw std::invalid_argument("--resume and --overwrite exclude each other");
@@ -48,8 +63,9 @@ int drive(std::span<const Scenario> scenarios, DriverOptions o, std::ostream& ou
   return 0;
 }
 
-int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Scenario> scenarios,
+int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Scenario> given,
                  const DriverOptions& o, std::ostream& out) {
+  const std::vector<Scenario> scenarios = apply_rules_option(given, o.rules);
   std::vector<reports::RunRecord> all;
   for (const auto& d : dirs) {
     const auto path = d / "runs.jsonl";

@@ -55,6 +55,20 @@ Vec2 in_disc(Rng& rng, Vec2 c, double r) {
   }
 }
 
+// Uniform in distance from the centre and in angle (denser near the centre). The point is
+// taken from a uniform one in the disc (no libm call: deterministic on every CPU) by rescaling
+// its distance rho -> rho^2 / r, which maps the area-uniform density to a radius-uniform one.
+Vec2 in_disc_radial(Rng& rng, Vec2 c, double r) {
+  while (true) {
+    const double x = rng.uniform(-1.0, 1.0), y = rng.uniform(-1.0, 1.0);
+    const double q = x * x + y * y;
+    if (q <= 1.0 && q > 0.0) {
+      const double s = std::sqrt(q);  // rho / r in [0, 1]; the new distance is s^2 r
+      return {c.x + r * x * s, c.y + r * y * s};
+    }
+  }
+}
+
 std::vector<double> headings(const RobotsSpec& spec, std::size_t n, Rng& rng) {
   std::vector<double> h(n);
   for (double& v : h) v = spec.heading_rad ? *spec.heading_rad : rng.uniform(-kPi, kPi);
@@ -108,14 +122,15 @@ GeneratedConfiguration make_initial_configuration(const Scenario& sc, int n,
                                            : space.to_world(1.0, (sc.formation.columns - 1) / 2.0);
       double r = rng.uniform(spec.radius_min_m, spec.radius_max_m);
       const double r_fit = 0.5 * spec.min_separation_m * std::sqrt(static_cast<double>(n) / 0.35);
-      if (r < r_fit) r = r_fit;
+      if (spec.fit_radius && r < r_fit) r = r_fit;
       while (true) {
         placer.clear();
         bool ok = true;
         for (int k = 0; k < n && ok; ++k) {
           ok = false;
           for (int a = 0; a < kAttempts && !ok; ++a) {
-            const Vec2 p = in_disc(rng, centre, r);
+            const Vec2 p =
+                spec.uniform_area ? in_disc(rng, centre, r) : in_disc_radial(rng, centre, r);
             if (placer.fits(p)) {
               placer.add(p);
               ok = true;

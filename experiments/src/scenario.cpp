@@ -295,6 +295,23 @@ void read_local(const Reader& r, local::LocalParams& p) {
   p.delay_strategy_s = r.number_or("delay_strategy_s", p.delay_strategy_s, 0, 100);
   p.delay_indicator_s = r.number_or("delay_indicator_s", p.delay_indicator_s, 0, 100);
   p.reached_m = r.number_or("reached_m", p.reached_m, 0, 10, true);
+  p.middle_column_tiebreak = r.boolean("middle_column_tiebreak").value_or(p.middle_column_tiebreak);
+}
+
+// [rules]: the profile first, then the single choices (README "Rules profiles").
+void read_rules(const Reader& r, RulesSpec& rules, bool& last_row_explicit) {
+  auto choice = [&](const char* key) -> std::optional<RuleChoice> {
+    if (auto v = r.string(key, {"text", "engine"})) return parse_rule_choice(*v);
+    return std::nullopt;
+  };
+  const RuleChoice profile = choice("profile").value_or(rules.profile);
+  rules.profile = profile;
+  rules.contested = choice("contested").value_or(profile);
+  rules.turn_in_place = choice("turn_in_place").value_or(profile);
+  rules.infeasible_orca = choice("infeasible_orca").value_or(profile);
+  rules.end_test = choice("end_test").value_or(profile);
+  last_row_explicit = r.has("optimal_last_row");
+  rules.optimal_last_row = choice("optimal_last_row").value_or(profile);
 }
 
 void read_robots(const Reader& r, Scenario& sc) {
@@ -311,7 +328,8 @@ void read_robots(const Reader& r, Scenario& sc) {
   only("positions", GeneratorKind::Explicit, "explicit");
   only("region", GeneratorKind::Regions, "regions");
   only("layout_seed", GeneratorKind::Regions, "regions");
-  for (const char* k : {"radius_min_m", "radius_max_m", "centre", "strata"})
+  for (const char* k :
+       {"radius_min_m", "radius_max_m", "centre", "strata", "fit_radius", "uniform_area"})
     only(k, GeneratorKind::Disc, "disc");
 
   const double radius = sc.simulation.robot_radius_m;
@@ -319,6 +337,8 @@ void read_robots(const Reader& r, Scenario& sc) {
       r.number_or("min_separation_m", std::max(rb.min_separation_m, 2 * radius), 2 * radius, 100);
   rb.heading_rad = r.number("heading_rad", -10, 10);
   if (auto c = r.integer("count", 1, 100000)) rb.count = static_cast<int>(*c);
+  rb.fit_radius = r.boolean("fit_radius").value_or(rb.fit_radius);
+  rb.uniform_area = r.boolean("uniform_area").value_or(rb.uniform_area);
 
   if (rb.generator == GeneratorKind::Explicit) {
     const toml::array* a = r.array("positions");
@@ -434,7 +454,7 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   sc.source = source;
   sc.text = text;
   Reader top(root, "", source,
-             {"name", "description", "reproduce", "formation", "robots", "policy", "local",
+             {"name", "description", "reproduce", "formation", "robots", "policy", "local", "rules",
               "simulation", "runs", "report", "calibration"});
   const auto name = top.string("name");
   if (!name) top.fail_missing("name", "string of [a-z0-9_-]");
@@ -462,21 +482,40 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   if (const toml::table* t = top.table("local"))
     read_local(Reader(*t, "local", source,
                       {"vision_short_d", "vision_large_d", "improve_distance_d", "delay_full_s",
-                       "delay_unsure_s", "delay_strategy_s", "delay_indicator_s", "reached_m"}),
+                       "delay_unsure_s", "delay_strategy_s", "delay_indicator_s", "reached_m",
+                       "middle_column_tiebreak"}),
                sc.local);
+  bool last_row_explicit = false;
+  if (const toml::table* t = top.table("rules"))
+    read_rules(Reader(*t, "rules", source,
+                      {"profile", "contested", "turn_in_place", "infeasible_orca", "end_test",
+                       "optimal_last_row"}),
+               sc.rules, last_row_explicit);
+  else
+    sc.rules = RulesSpec{};
+  sc.local.contested = sc.rules.contested;
+  sc.simulation.drive.turn_in_place = sc.rules.turn_in_place;
+  sc.simulation.orca.infeasible = sc.rules.infeasible_orca;
+  sc.simulation.convergence.end_test = sc.rules.end_test;
   const toml::table* robots = top.table("robots");
   if (!robots) top.fail_missing("robots", "[robots] table");
   read_robots(Reader(*robots, "robots", source,
                      {"generator", "count", "min_separation_m", "heading_rad", "layout_seed",
-                      "positions", "region", "radius_min_m", "radius_max_m", "centre", "strata"}),
+                      "positions", "region", "radius_min_m", "radius_max_m", "centre", "strata",
+                      "fit_radius", "uniform_area"}),
               sc);
   if (const toml::table* t = top.table("policy")) {
     Reader r(*t, "policy", source, {"kind", "baseline", "pairing", "engine"});
     sc.policy = r.string("kind", {"local", "optimal"}).value_or("local") == "local"
                     ? PolicyKind::Local
                     : PolicyKind::Optimal;
-    sc.baseline =
-        r.string("baseline", {"row-major", "last-row-free", "bottleneck"}).value_or("row-major");
+    sc.baseline = r.string("baseline", {"row-major", "last-row-free", "bottleneck", "centred"})
+                      .value_or("row-major");
+    if (last_row_explicit && sc.rules.optimal_last_row == RuleChoice::Engine && r.has("baseline") &&
+        sc.baseline != "row-major" && sc.baseline != "centred")
+      r.fail(*r.node("baseline"), "baseline",
+             "conflicts with rules.optimal_last_row = \"engine\" (the \"centred\" baseline); "
+             "allowed with it: \"row-major\" or \"centred\"");
     sc.engine = r.string("engine", {"exact", "glpk"}).value_or("exact");
     const std::string p = r.string("pairing", {"none", "reference", "paired"}).value_or("paired");
     sc.pairing = p == "none"        ? Pairing::None
@@ -486,6 +525,10 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
       r.fail(*r.node("pairing"), "pairing", "must be \"none\" when kind = \"optimal\"");
   }
   if (sc.policy == PolicyKind::Optimal) sc.pairing = Pairing::None;
+  // The engine's optimal baseline centres a partial last row; it replaces the thesis's
+  // row-major places only (an explicitly chosen other baseline is kept).
+  if (sc.rules.optimal_last_row == RuleChoice::Engine && sc.baseline == "row-major")
+    sc.baseline = "centred";
 
   const int strata_runs = [&] {
     int s = 0;
@@ -617,6 +660,39 @@ std::string with_override(const std::string& text, const std::string& source,
   const std::string new_text = out.str();
   // Re-validate with the strict parser so an unknown key fails here.
   parse_scenario(new_text, source + " (--set " + dotted_key + "=" + value_text.str() + ")");
+  return new_text;
+}
+
+}  // namespace swarmform::experiments
+
+namespace swarmform::experiments {
+
+std::string RulesSpec::describe() const {
+  std::string out(to_string(profile));
+  std::string diff;
+  auto add = [&](const char* name, RuleChoice c) {
+    if (c != profile)
+      diff += (diff.empty() ? "" : ", ") + std::string(name) + " = " + std::string(to_string(c));
+  };
+  add("contested", contested);
+  add("turn_in_place", turn_in_place);
+  add("infeasible_orca", infeasible_orca);
+  add("end_test", end_test);
+  add("optimal_last_row", optimal_last_row);
+  return diff.empty() ? out : out + " (" + diff + ")";
+}
+
+std::string with_rules_profile(const std::string& text, const std::string& source,
+                               RuleChoice profile) {
+  toml::table root = parse_toml(text, source);
+  if (!root.contains("rules")) root.insert("rules", toml::table{});
+  toml::table* rules = root["rules"].as_table();
+  if (!rules) throw ScenarioError(source + ": 'rules' is not a table");
+  rules->insert_or_assign("profile", std::string(to_string(profile)));
+  std::ostringstream out;
+  out << root << '\n';
+  const std::string new_text = out.str();
+  parse_scenario(new_text, source + " (--rules " + std::string(to_string(profile)) + ")");
   return new_text;
 }
 

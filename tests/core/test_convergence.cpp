@@ -1,6 +1,8 @@
 // The shared convergence detector: valid end configurations, hold time, failure labels.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "swarmform/core/convergence.hpp"
 #include "swarmform/core/swarm_state.hpp"
 
@@ -93,23 +95,90 @@ TEST(Convergence, InvalidGoalsNeverConverge) {
   EXPECT_EQ(det.outcome().label, RunLabel::Deadlock);  // nothing moves, nothing changes
 }
 
-TEST(Convergence, TimeoutAndOscillationLabels) {
+TEST(Convergence, CyclingGoalsAreNeverAnEarlyStop) {
+  // A goal set that recurs again and again is not proof of a livelock (issue 8: 7 of 9 such
+  // runs converged when left alone): the run goes on, and only a run that reaches the time
+  // limit while cycling is labelled oscillation.
   ConvergenceParams p;
   p.oscillation_repeats = 3;
   ConvergenceDetector det(p, 2, 2);
   SwarmState s = two_robots_on_places();
   s.x[0] = 9.0;
-  bool done = false;
-  for (int k = 0; k < 10 && !done; ++k) {
+  for (int k = 0; k < 50; ++k) {
     s.goal_j[0] = k % 2 ? 1 : 0;  // A, B, A, B, ...
     s.goal_j[1] = k % 2 ? 0 : 1;
     det.goals_changed(s);
-    done = det.observe(s, 0.1 * k);
+    EXPECT_FALSE(det.observe(s, 0.1 * k));
   }
-  EXPECT_TRUE(done);
+  EXPECT_EQ(det.outcome().label, RunLabel::Running);
+  det.finish_at_limit(50.0);  // the last change (4.9 s) lies within the 60 s window
   EXPECT_EQ(det.outcome().label, RunLabel::Oscillation);
+  // Cycling long before the end, then quiet: a plain timeout.
+  ConvergenceDetector late(p, 2, 2);
+  for (int k = 0; k < 10; ++k) {
+    s.goal_j[0] = k % 2 ? 1 : 0;
+    s.goal_j[1] = k % 2 ? 0 : 1;
+    late.goals_changed(s);
+    late.observe(s, 0.1 * k);
+  }
+  late.finish_at_limit(600.0);
+  EXPECT_EQ(late.outcome().label, RunLabel::Timeout);
   ConvergenceDetector det2(p, 2, 2);
   det2.finish_at_limit(600.0);
   EXPECT_EQ(det2.outcome().label, RunLabel::Timeout);
   EXPECT_EQ(to_string(RunLabel::Timeout), "timeout");
+}
+
+TEST(Convergence, SlowProgressIsNoDeadlock) {
+  // Robots that still move, however slowly, with unchanged goals: never a deadlock (the old
+  // "progress below 5 cm per window" rule labelled such runs).
+  ConvergenceParams p;
+  p.stall_window_s = 5.0;
+  ConvergenceDetector det(p, 2, 2);
+  SwarmState s = two_robots_on_places();
+  s.x[0] = 9.0;
+  det.goals_changed(s);
+  for (int k = 0; k < 400; ++k) {
+    s.x[0] -= 1e-5;  // 1 mm per 10 s, far from the goal
+    ASSERT_FALSE(det.observe(s, 0.1 * k)) << k;
+  }
+  // Standing still for a whole window with unchanged goals is a fixed point: deadlock.
+  bool done = false;
+  for (int k = 400; k < 600 && !done; ++k) done = det.observe(s, 0.1 * k);
+  ASSERT_TRUE(done);
+  EXPECT_EQ(det.outcome().label, RunLabel::Deadlock);
+}
+
+TEST(Convergence, TurningInPlaceIsNoDeadlock) {
+  ConvergenceParams p;
+  p.stall_window_s = 2.0;
+  ConvergenceDetector det(p, 2, 2);
+  SwarmState s = two_robots_on_places();
+  s.x[0] = 9.0;
+  det.goals_changed(s);
+  for (int k = 0; k < 100; ++k) {
+    s.heading_cos[1] = std::cos(0.01 * k);
+    s.heading_sin[1] = std::sin(0.01 * k);
+    ASSERT_FALSE(det.observe(s, 0.1 * k)) << k;
+  }
+}
+
+TEST(Convergence, EngineEndTestNeedsSettledStatusesAndNoHold) {
+  ConvergenceParams p;
+  p.end_test = RuleChoice::Engine;
+  ConvergenceDetector det(p, 2, 2);
+  SwarmState s = two_robots_on_places();
+  det.goals_changed(s);
+  EXPECT_FALSE(det.observe(s, 1.0, /*settled=*/false));  // on the places, statuses not yet
+  EXPECT_TRUE(det.observe(s, 1.3, /*settled=*/true));
+  EXPECT_EQ(det.outcome().label, RunLabel::Converged);
+  EXPECT_DOUBLE_EQ(det.outcome().convergence_time_s, 1.3);  // no hold
+  // Settled statuses in an invalid configuration never count.
+  ConvergenceDetector bad(p, 2, 2);
+  SwarmState b = two_robots_on_places();
+  b.goal_j[1] = 0;
+  b.goal_x[1] = 0.0;
+  b.x[1] = 0.0;
+  bad.goals_changed(b);
+  EXPECT_FALSE(bad.observe(b, 1.0, true));
 }

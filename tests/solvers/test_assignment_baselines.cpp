@@ -73,15 +73,44 @@ double longest(std::span<const Vec2> robots, const std::vector<Place>& goals,
 }
 
 TEST(AssignmentBaselines, NamesRoundTripAndUnknownIsRejected) {
-  for (const Baseline b : {Baseline::RowMajor, Baseline::LastRowFree, Baseline::Bottleneck})
+  for (const Baseline b :
+       {Baseline::RowMajor, Baseline::LastRowFree, Baseline::Bottleneck, Baseline::Centred})
     EXPECT_EQ(parse_baseline(to_string(b)), b);
   EXPECT_EQ(to_string(Baseline::LastRowFree), "last-row-free");
   try {
     parse_baseline("greedy");
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("row-major, last-row-free or bottleneck"),
+    EXPECT_NE(std::string(e.what()).find("row-major, last-row-free, bottleneck or centred"),
               std::string::npos);
+  }
+}
+
+TEST(AssignmentBaselines, CentredLastRowUsesTheMiddleColumns) {
+  // The engine's baseline: full rows, then the k last-row robots centred on the middle column
+  // floor((n_c - 1) / 2): columns middle + [-(k-1)/2, k/2]. Checked against an enumeration of
+  // that rule for every k of n_c = 10 and n_c = 4.
+  for (int nc : {4, 10}) {
+    const FormationSpace fs(FormationDef{{0, 0}, {0, 1}, 1.4, nc});
+    for (int k = 1; k <= nc; ++k) {
+      std::vector<Vec2> robots;
+      for (int r = 0; r < nc + k; ++r) robots.push_back({0.1 * r, 20.0 + r});
+      const AssignmentProblem prob = build_problem(robots, fs, Baseline::Centred);
+      ASSERT_EQ(prob.places.size(), robots.size());
+      std::vector<int> last;
+      for (const Place& p : prob.places) {
+        if (p.i == 1)
+          last.push_back(p.j);
+        else
+          EXPECT_EQ(p.i, 0);
+      }
+      const int middle = (nc - 1) / 2;
+      std::vector<int> want;
+      for (int c = -(k - 1) / 2; c <= k / 2; ++c) want.push_back(middle + c);
+      EXPECT_EQ(last, want) << "n_c " << nc << " k " << k;
+      EXPECT_GE(want.front(), 0);
+      EXPECT_LT(want.back(), nc);
+    }
   }
 }
 

@@ -147,14 +147,21 @@ INSTANTIATE_TEST_SUITE_P(
                       Replay{52921639107545287ull, 26, 4, 9.725176814194409}));
 
 TEST(LocalRegressionEndOfStep, LockstepOscillationIsReproducible) {
-  // The failure itself, kept replayable: same spec with end-of-step visibility oscillates.
+  // The failure itself, kept replayable: same spec with end-of-step visibility and the literal
+  // (mutual) middle-column dominance oscillates until the time limit ...
   LocalRunSpec spec;
   spec.seed = 52921639107545287ull;
   spec.robots = 26;
   spec.columns = 4;
   spec.radius_m = 9.725176814194409;
   spec.visibility = Visibility::EndOfStep;
-  EXPECT_EQ(run_local(spec).result.outcome.label, RunLabel::Oscillation) << spec.describe();
+  spec.local.middle_column_tiebreak = false;
+  const LocalRunReport literal = run_local(spec);
+  EXPECT_EQ(literal.result.outcome.label, RunLabel::Oscillation) << spec.describe();
+  EXPECT_GE(literal.result.end_time_s, spec.time_limit_s - 1e-9);  // never an early stop
+  // ... and the middle-column tie-break (interpretation 14) removes it even there.
+  spec.local.middle_column_tiebreak = true;
+  EXPECT_TRUE(run_local(spec).result.outcome.converged()) << spec.describe();
 }
 
 TEST(LocalPolicyWiring, RejectsMismatchedSpacing) {

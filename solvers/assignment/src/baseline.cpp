@@ -14,8 +14,9 @@ Baseline parse_baseline(std::string_view name) {
   if (name == "row-major") return Baseline::RowMajor;
   if (name == "last-row-free") return Baseline::LastRowFree;
   if (name == "bottleneck") return Baseline::Bottleneck;
+  if (name == "centred") return Baseline::Centred;
   throw std::invalid_argument("unknown baseline '" + std::string(name) +
-                              "': expected row-major, last-row-free or bottleneck");
+                              "': expected row-major, last-row-free, bottleneck or centred");
 }
 
 std::string_view to_string(Baseline baseline) {
@@ -26,6 +27,8 @@ std::string_view to_string(Baseline baseline) {
       return "last-row-free";
     case Baseline::Bottleneck:
       return "bottleneck";
+    case Baseline::Centred:
+      return "centred";
   }
   return "?";
 }
@@ -38,17 +41,35 @@ AssignmentProblem build_problem(std::span<const Vec2> robots, const FormationSpa
     if (!std::isfinite(robots[r].x) || !std::isfinite(robots[r].y))
       throw std::invalid_argument("robot " + std::to_string(r) + " has a non-finite position");
   const std::size_t rows = (n + nc - 1) / nc;  // n_r
-  const std::size_t m = baseline == Baseline::RowMajor ? n : rows * nc;
+  const std::size_t m =
+      baseline == Baseline::RowMajor || baseline == Baseline::Centred ? n : rows * nc;
   const std::size_t last_row_start = rows == 0 ? 0 : (rows - 1) * nc;
 
   AssignmentProblem prob;
   prob.robots.assign(robots.begin(), robots.end());
   prob.places.reserve(m);
   prob.place_positions.reserve(m);
-  for (std::size_t k = 0; k < m; ++k) {
-    const Place p = space.place_of_index(static_cast<long>(k));
-    prob.places.push_back(p);
-    prob.place_positions.push_back(space.to_world(p));
+  if (baseline == Baseline::Centred) {
+    // Full rows 0..n_r-2, then the k = n - (n_r-1) n_c last-row robots on columns
+    // middle + [-(k-1)/2, k/2] (middle = floor((n_c-1)/2), integer division as the engine).
+    const std::size_t full = rows == 0 ? 0 : (rows - 1) * nc;
+    for (std::size_t q = 0; q < full; ++q) {
+      const Place p = space.place_of_index(static_cast<long>(q));
+      prob.places.push_back(p);
+      prob.place_positions.push_back(space.to_world(p));
+    }
+    const long k = static_cast<long>(n - full), middle = (static_cast<long>(nc) - 1) / 2;
+    for (long c = -(k - 1) / 2; c <= k / 2; ++c) {
+      const Place p{static_cast<int>(rows) - 1, static_cast<int>(middle + c)};
+      prob.places.push_back(p);
+      prob.place_positions.push_back(space.to_world(p));
+    }
+  } else {
+    for (std::size_t k = 0; k < m; ++k) {
+      const Place p = space.place_of_index(static_cast<long>(k));
+      prob.places.push_back(p);
+      prob.place_positions.push_back(space.to_world(p));
+    }
   }
   prob.costs = CostMatrix(m);
   for (std::size_t r = 0; r < m; ++r) {

@@ -23,7 +23,15 @@ bool joined(const SelfView& me, double spacing_m, double vs_m) {
   return spacing_m * std::sqrt(di * di + dj * dj) <= vs_m;
 }
 
+bool arrived(Status s) { return s == Status::Full || is_c(s); }
+
 }  // namespace
+
+void LocalPolicy::make_visible(std::size_t r, const Published& pub) {
+  settled_count_ -= arrived(front_[r].status) ? 1 : 0;
+  settled_count_ += arrived(pub.status) ? 1 : 0;
+  front_[r] = pub;
+}
 
 LocalPolicy::LocalPolicy(const LocalParams& params, double spacing_m, Visibility visibility)
     : params_(params), spacing_m_(spacing_m), visibility_(visibility) {
@@ -75,6 +83,8 @@ void LocalPolicy::initialise(const PolicyContext& ctx, SwarmState& state) {
     }
     front_[r] = back_[r] = v.publish();
   }
+  settled_count_ = 0;
+  for (const Published& pub : front_) settled_count_ += arrived(pub.status) ? 1 : 0;
 }
 
 void LocalPolicy::sense(int r, const PolicyContext& ctx) {
@@ -133,7 +143,7 @@ void LocalPolicy::update(int r, const PolicyContext& ctx, SwarmState& state) {
   }
   if (state.goal(rr) != v.desired) state.set_goal(rr, v.desired, fs);
   if (visibility_ == Visibility::AfterUpdate) {
-    front_[rr] = v.publish();
+    make_visible(rr, v.publish());
   } else {
     back_[rr] = v.publish();
     dirty_.push_back(r);
@@ -142,7 +152,8 @@ void LocalPolicy::update(int r, const PolicyContext& ctx, SwarmState& state) {
 
 void LocalPolicy::end_of_updates(const PolicyContext& ctx) {
   (void)ctx;
-  for (int r : dirty_) front_[static_cast<std::size_t>(r)] = back_[static_cast<std::size_t>(r)];
+  for (int r : dirty_)
+    make_visible(static_cast<std::size_t>(r), back_[static_cast<std::size_t>(r)]);
   dirty_.clear();
 }
 

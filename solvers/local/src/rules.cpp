@@ -116,6 +116,12 @@ Classified classify(const RobotVars& self, const SelfView& me, const Neighbour& 
   Classified c;
   c.link = quartile(me.f, k.f);
   c.dominant = dominates(c.link, me.clos.j, g);
+  if (p.middle_column_tiebreak && (c.link == Quartile::Left || c.link == Quartile::Right) &&
+      me.clos.j == g.middle() && k.clos.j == g.middle()) {
+    // Interpretation 14 (README): Eq. 2.5 lets two middle-column robots that see each other
+    // sideways dominate each other; only the one nearer the front (then the smaller id) does.
+    c.dominant = k.f.x < me.f.x || (k.f.x == me.f.x && k.id < self.id);
+  }
   if (c.link == Quartile::Left || c.link == Quartile::Right) {
     // Border-column rule (Interpretation, README "Border columns"): the Left/Right link
     // implies the non-dominant robot's place next to the dominant robot's p_des; if that
@@ -364,7 +370,7 @@ Place backup(RobotVars& self, const SelfView& me, const Geometry& g) {
 
 // Algorithm 4.
 bool is_contested(Place q, const RobotVars& self, std::span<const Neighbour> sensed,
-                  const Workspace& ws) {
+                  const Workspace& ws, RuleChoice comparisons) {
   for (int n : ws.dominant) {
     const Published& pub = sensed[static_cast<std::size_t>(n)].pub;
     if (pub.has_desired && pub.desired == q) return true;
@@ -380,12 +386,17 @@ bool is_contested(Place q, const RobotVars& self, std::span<const Neighbour> sen
     return nullptr;
   };
   bool in_d = false;
+  // Text: i_top >= i, j_left > j, j_right < j; engine: i_top > i, j_left >= j, j_right <= j.
+  const bool text = comparisons == RuleChoice::Text;
   // Interpretation: a Top-link without p_des (not yet in the formation) imposes nothing.
-  if (const Neighbour* top = link(Quartile::Top, in_d); top && top->pub.desired.i >= q.i)
+  if (const Neighbour* top = link(Quartile::Top, in_d);
+      top && (text ? top->pub.desired.i >= q.i : top->pub.desired.i > q.i))
     return true;
-  if (const Neighbour* l = link(Quartile::Left, in_d); l && in_d && l->pub.desired.j > q.j)
+  if (const Neighbour* l = link(Quartile::Left, in_d);
+      l && in_d && (text ? l->pub.desired.j > q.j : l->pub.desired.j >= q.j))
     return true;
-  if (const Neighbour* r = link(Quartile::Right, in_d); r && in_d && r->pub.desired.j < q.j)
+  if (const Neighbour* r = link(Quartile::Right, in_d);
+      r && in_d && (text ? r->pub.desired.j < q.j : r->pub.desired.j <= q.j))
     return true;
   return false;
 }
@@ -398,18 +409,18 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
   update_indicators(self, me, sensed, ws, g, p, t);                 // line 11, Eq. 2.7
   const Improvement impr = improve(self, me, sensed, ws, g, p, t);  // line 12, Eq. 2.8
   Decision d;
-  if (impr.has_vertical && !is_contested(impr.vertical, self, sensed, ws)) {
+  if (impr.has_vertical && !is_contested(impr.vertical, self, sensed, ws, p.contested)) {
     self.desired = impr.vertical;
     d = Decision::ImproveVertical;
-  } else if (impr.has_horizontal && !is_contested(impr.horizontal, self, sensed, ws)) {
+  } else if (impr.has_horizontal && !is_contested(impr.horizontal, self, sensed, ws, p.contested)) {
     // Interpretation (README "Improve"): a contested p_top falls back to the side candidate.
     self.desired = impr.horizontal;
     self.strategy = impr.direction;  // "the strategy is simply set to the last action taken"
     self.strategy_since = kTimerOff;
     d = Decision::ImproveHorizontal;
-  } else if (!is_contested(self.desired, self, sensed, ws)) {
+  } else if (!is_contested(self.desired, self, sensed, ws, p.contested)) {
     d = Decision::Keep;
-  } else if (!is_contested(me.clos, self, sensed, ws)) {
+  } else if (!is_contested(me.clos, self, sensed, ws, p.contested)) {
     self.desired = me.clos;
     d = Decision::Closest;
   } else {

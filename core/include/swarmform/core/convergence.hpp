@@ -3,19 +3,34 @@
 /// Convergence detection shared by every policy (thesis section 2.3.1: "the first n_r - 1 rows
 /// completely filled and the last row possibly only partially").
 ///
-/// A run converges at the first time t_c from which, for `hold_s` seconds without a break,
-/// (a) every robot is within epsilon of its desired place and (b) the desired places form a
-/// valid end configuration: all distinct, valid, rows 0..n_r-2 full and the rest in row
-/// n_r - 1, n_r = ceil(n / n_c). The reported convergence time is t_c (the start of the hold).
-/// Failures are labelled: timeout (time limit reached), deadlock (no desired place changed and
-/// the total distance to the goals fell by less than `progress_m` for `stall_window_s`), and
-/// oscillation (the same set of desired places recurred `oscillation_repeats` times within the
-/// stall window while not converging).
+/// End test (`ConvergenceParams::end_test`):
+///  - Text (default): a run converges at the first time t_c from which, for `hold_s` seconds
+///    without a break, (a) every robot is within epsilon of its desired place and (b) the
+///    desired places form a valid end configuration: all distinct, valid, rows 0..n_r-2 full
+///    and the rest in row n_r - 1, n_r = ceil(n / n_c). The reported time is t_c, the start of
+///    the hold.
+///  - Engine (houskan/swarm `AMasterController::Tick`): the first time at which every robot's
+///    own status says it has arrived (GoalPolicy::settled(): the local method's C or FULL), no
+///    hold. (a) and (b) are required as well, so a run never "converges" into an invalid
+///    configuration.
+///
+/// A label other than `converged` needs proof (design note, core/README.md "Convergence"):
+///  - timeout: the time limit was reached;
+///  - deadlock (an early stop): for `stall_window_s` no desired place changed and no robot
+///    moved or turned by more than `still_m` / `still_rad` -- the swarm sits at a fixed point
+///    of its dynamics (all inputs of every policy and of ORCA unchanged for longer than any
+///    delay of the method), so it can never converge;
+///  - oscillation: never an early stop. A run that reaches the time limit while its set of
+///    desired places recurred at least `oscillation_repeats` times within the last
+///    `stall_window_s` is labelled oscillation instead of timeout (a note on a timed-out run).
+/// Earlier versions stopped at the eighth recurrence of a goal set; that stopped runs which
+/// would have converged (issue 8: 7 of 9 such runs converged when left alone).
 #include <cstdint>
 #include <string_view>
 #include <vector>
 
 #include "swarmform/core/formation.hpp"
+#include "swarmform/core/rule_choice.hpp"
 
 namespace swarmform {
 
@@ -24,10 +39,12 @@ struct SwarmState;
 /// Parameters of the detector.
 struct ConvergenceParams {
   double epsilon_m = 0.1;        ///< robot-to-place distance counted as reached [m], > 0
-  double hold_s = 2.0;           ///< the condition must hold this long [s], >= 0
-  double stall_window_s = 60.0;  ///< no-progress window for deadlock [s], > 0
-  double progress_m = 0.05;      ///< progress below this in the window is a stall [m], > 0
-  int oscillation_repeats = 8;   ///< recurrences of one goal set counted as cycling, >= 2
+  double hold_s = 2.0;           ///< end_test Text: the condition must hold this long [s], >= 0
+  double stall_window_s = 60.0;  ///< deadlock / oscillation window [s], > 0
+  double still_m = 1e-6;        ///< deadlock: largest displacement counted as "not moving" [m], > 0
+  double still_rad = 1e-9;      ///< deadlock: largest heading change counted as "not turning", > 0
+  int oscillation_repeats = 8;  ///< recurrences of one goal set counted as cycling, >= 2
+  RuleChoice end_test = RuleChoice::Text;  ///< Text: epsilon + hold; Engine: statuses, no hold
   /// Throws std::invalid_argument naming the field and range.
   void validate() const;
 };
@@ -39,7 +56,7 @@ std::string_view to_string(RunLabel label);
 
 struct RunOutcome {
   RunLabel label = RunLabel::Running;
-  double convergence_time_s = 0.0;  ///< t_c when converged, else NaN-free 0 [s]
+  double convergence_time_s = 0.0;  ///< t_c when converged, else 0 [s]
   bool converged() const { return label == RunLabel::Converged; }
 };
 
@@ -47,30 +64,39 @@ struct RunOutcome {
 bool is_valid_end_configuration(const std::vector<int>& goal_i, const std::vector<int>& goal_j,
                                 int columns);
 
-/// Stateful detector fed once per physics step.
+/// Stateful detector fed once per physics step. Cost O(n) per observe(); no allocation after
+/// construction.
 class ConvergenceDetector {
  public:
   ConvergenceDetector(const ConvergenceParams& params, int columns, std::size_t robots);
   /// Tells the detector the desired places changed (recheck validity, log the goal set).
   void goals_changed(const SwarmState& state);
-  /// Feeds the state after the step ending at time t. Returns true once the run should stop.
-  bool observe(const SwarmState& state, double t);
-  /// Ends the run at the time limit: label timeout unless already decided.
+  /// Feeds the state after the step ending at time t; `settled` is GoalPolicy::settled()
+  /// (used by end_test Engine only). Returns true once the run should stop.
+  bool observe(const SwarmState& state, double t, bool settled = true);
+  /// Ends the run at the time limit: timeout, or oscillation when the goal set was cycling in
+  /// the last stall window; unchanged if already decided.
   void finish_at_limit(double t);
   const RunOutcome& outcome() const { return outcome_; }
 
  private:
+  void start_window(const SwarmState& state, double t);
+
   ConvergenceParams params_;
   int columns_;
   bool goals_valid_ = false;
   bool holding_ = false;
   double hold_start_ = 0.0;
   RunOutcome outcome_;
-  // Stall / oscillation bookkeeping.
+  // Deadlock: positions and headings at the start of the current window.
+  bool window_open_ = false;
   double window_start_ = 0.0;
-  double window_start_distance_ = -1.0;
   bool goals_changed_in_window_ = false;
+  bool moved_in_window_ = false;
+  std::vector<double> anchor_x_, anchor_y_, anchor_c_, anchor_s_;
+  // Oscillation note: recent goal-set hashes and their times (bounded).
   bool pending_hash_ = false;
+  bool cycling_ = false;  // the last logged goal set recurred oscillation_repeats times
   std::vector<std::uint8_t> used_scratch_;
   std::vector<std::uint64_t> recent_goal_hashes_;
   std::vector<double> recent_goal_times_;

@@ -4,6 +4,7 @@
 /// robot tracking a holonomic velocity (Eq. 2.11; J. Alonso-Mora, A. Breitenmoser, M. Rufli,
 /// P. Beardsley, R. Siegwart, "Optimal reciprocal collision avoidance for multiple
 /// non-holonomic robots", DARS 2010).
+#include "swarmform/core/rule_choice.hpp"
 #include "swarmform/core/vec2.hpp"
 
 namespace swarmform {
@@ -14,6 +15,11 @@ struct DriveParams {
   double slowdown_distance_m = 0.2;     ///< K: distance below which speed falls linearly [m], > 0
   double orientation_time_s = 0.2;      ///< T: time to achieve the orientation [s], > 0
   double max_angular_speed_rps = 3.96;  ///< omega_max [rad/s], > 0
+  /// Turning in place, when |theta| / T > omega_max. Text ("rotating at maximum speed"):
+  /// v = 0, omega = +-omega_max. Engine (houskan/swarm `GetNonHolonomicControls`): v = 0,
+  /// omega = theta / T unclamped (omega_max only decides that v is zero); a reversal then
+  /// takes about 0.28 s instead of 0.59 s.
+  RuleChoice turn_in_place = RuleChoice::Text;
   /// Throws std::invalid_argument naming the field and range when invalid (or NaN).
   void validate(double max_speed_mps) const;
 };
@@ -37,7 +43,7 @@ struct DriveControls {
 /// Eq. 2.11: controls tracking the holonomic velocity `v_holonomic` from `heading_rad`.
 /// theta = signed heading error in (-pi, pi]; omega = sign(theta) min(|theta|/T, omega_max).
 /// If |theta|/T > omega_max the error cannot be closed in T: turn in place (v = 0,
-/// omega = +-omega_max). Otherwise v = |v_H| theta sin(theta) / (2 (1 - cos theta)), whose
+/// omega = +-omega_max, or theta / T with turn_in_place = Engine). Otherwise v = |v_H| theta sin(theta) / (2 (1 - cos theta)), whose
 /// theta -> 0 limit |v_H| is used for |theta| < 1e-6 (series error < 1e-13 relative).
 DriveControls nonholonomic_controls(Vec2 v_holonomic, double heading_rad,
                                     const DriveParams& params);

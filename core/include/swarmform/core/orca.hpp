@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "swarmform/core/rule_choice.hpp"
 #include "swarmform/core/vec2.hpp"
 
 namespace swarmform {
@@ -19,6 +20,10 @@ struct OrcaParams {
   double time_horizon_s = 1.0;     ///< tau: horizon of agent-agent constraints [s], > 0
   double max_speed_mps = 1.1;      ///< v_max: radius of the allowed velocity disc [m/s], > 0
   double time_step_s = 1.0 / 120;  ///< Delta t: used only for pairs that already overlap [s], > 0
+  /// When the half-planes have no common point. Text: RVO2's least-violation velocity (the
+  /// ORCA paper's 3-D LP), so jammed robots creep. Engine (houskan/swarm
+  /// `GetCollisionFreeVelocity`): zero velocity, the robot waits.
+  RuleChoice infeasible = RuleChoice::Text;
   /// Throws std::invalid_argument naming the field and range when invalid (or NaN).
   void validate() const;
 };

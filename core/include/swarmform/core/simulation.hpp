@@ -87,6 +87,9 @@ class GoalPolicy {
   virtual void update(int r, const PolicyContext& ctx, SwarmState& state) = 0;
   /// Called at the end of every physics step in which at least one robot updated.
   virtual void end_of_updates(const PolicyContext& ctx) { (void)ctx; }
+  /// True when every robot's own state says it has arrived (the thesis engine's end test,
+  /// ConvergenceParams::end_test = Engine). Policies without such a state return true. O(1).
+  virtual bool settled() const { return true; }
 };
 
 /// A policy that never changes the desired places given to it (tests the loop).

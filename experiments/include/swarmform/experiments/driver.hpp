@@ -21,7 +21,13 @@ struct DriverOptions {
       campaign;  ///< --out, --seed, --jobs, --quick, --resume, --overwrite, --quiet, --shard
   std::string shard_text;  ///< raw --shard K/N (parsed by drive())
   bool figures = true;     ///< --no-figures turns the SVG figures off
+  std::string rules;  ///< --rules text|engine: the rules profile of every scenario ("" = files')
 };
+
+/// The scenarios with `rules` ("text" / "engine") as their rules profile (with_rules_profile);
+/// unchanged when `rules` is empty. Throws std::invalid_argument for another value.
+std::vector<Scenario> apply_rules_option(std::span<const Scenario> scenarios,
+                                         const std::string& rules);
 
 /// Binds the shared options to a CLI11 (sub)command `app` (a template so this header does not
 /// need CLI11; call it from experiments/cli).
@@ -48,6 +54,13 @@ void add_campaign_options(App& app, DriverOptions& o, bool with_quick = true) {
       "--no-figures", [&o](std::int64_t) { o.figures = false; }, "do not write the SVG figures");
   if (with_quick)
     app.add_flag("--quick", o.campaign.quick, "run a small subset (smoke test, seconds)");
+  app.add_option("--rules", o.rules,
+                 "rules profile of every scenario: text (the printed thesis) or engine (the "
+                 "thesis's engine; the default); a file's single [rules] keys still apply")
+      ->check([](const std::string& s) {
+        return s == "text" || s == "engine" ? std::string()
+                                            : std::string("--rules must be text or engine");
+      });
 }
 
 /// Runs the campaign over `scenarios`, writes the reports (unless sharded: then only records)

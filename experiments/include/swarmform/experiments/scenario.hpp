@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "swarmform/core/formation.hpp"
+#include "swarmform/core/rule_choice.hpp"
 #include "swarmform/core/simulation.hpp"
 #include "swarmform/core/vec2.hpp"
 #include "swarmform/local/local_params.hpp"
@@ -63,6 +64,14 @@ struct RobotsSpec {
   double radius_max_m = 20.0;       ///< Disc: largest disc radius [m], >= radius_min_m
   std::optional<Vec2> disc_centre;  ///< Disc: centre [m]; empty = middle of the second row
   std::vector<CountStratum> strata;  ///< Disc: robot-count strata (empty = always `count`)
+  /// Disc: raise the drawn radius to (s/2) sqrt(n / 0.35) so that n robots fit comfortably
+  /// (true, the default), or keep the thesis's plain "radius between 5 and 20 m" and only grow
+  /// by 10 % when placement fails (false). Measured in experiments/README.md "Table 3.2".
+  bool fit_radius = true;
+  /// Disc: positions uniform over the disc's area (true, the default) or uniform in distance
+  /// from the centre and in angle (false: denser near the centre). The thesis says "randomly
+  /// placed within a circle".
+  bool uniform_area = true;
 };
 
 /// Which goal policy a run measures.
@@ -98,16 +107,36 @@ struct Calibration {
   std::string note;                                 ///< how it was calibrated
 };
 
+/// The rules profile `[rules] profile` takes when a file does not name one (and the profile of
+/// every built-in): the thesis's engine, whose Table 3.1 is the closer to the thesis's
+/// (experiments/README.md "Rules profiles" has the measurement).
+inline constexpr RuleChoice kDefaultRulesProfile = RuleChoice::Engine;
+
+/// Where the thesis's text and its engine disagree: the `[rules]` table. A profile sets every
+/// choice at once; a key names one choice and overrides the profile for that choice only.
+struct RulesSpec {
+  RuleChoice profile = kDefaultRulesProfile;           ///< "text" (the printed thesis) or "engine"
+  RuleChoice contested = kDefaultRulesProfile;         ///< Algorithm 4 comparisons (LocalParams)
+  RuleChoice turn_in_place = kDefaultRulesProfile;     ///< turn rate in place (DriveParams)
+  RuleChoice infeasible_orca = kDefaultRulesProfile;   ///< no collision-free velocity (OrcaParams)
+  RuleChoice end_test = kDefaultRulesProfile;          ///< convergence end test (ConvergenceParams)
+  RuleChoice optimal_last_row = kDefaultRulesProfile;  ///< engine: "centred" baseline
+  /// "engine" or "text", with the choices that differ from the profile, e.g.
+  /// "text (end_test = engine)": for table captions and logs.
+  std::string describe() const;
+};
+
 /// The immutable definition of a scenario.
 struct Scenario {
-  std::string name;                       ///< identifier, [a-z0-9_-]+, unique in a campaign
-  std::string description;                ///< one line
-  std::string source;                     ///< file name (or "builtin:NAME") for messages
-  std::string text;                       ///< the TOML text it was parsed from
-  FormationDef formation;                 ///< (o, b1, d, n_c)
-  RobotsSpec robots;                      ///< robot count and initial configuration generator
-  SimulationParams simulation;            ///< movement / robot / schedule parameters (Table 2.1)
-  local::LocalParams local;               ///< parameters of the local method (Table 2.1)
+  std::string name;             ///< identifier, [a-z0-9_-]+, unique in a campaign
+  std::string description;      ///< one line
+  std::string source;           ///< file name (or "builtin:NAME") for messages
+  std::string text;             ///< the TOML text it was parsed from
+  FormationDef formation;       ///< (o, b1, d, n_c)
+  RobotsSpec robots;            ///< robot count and initial configuration generator
+  SimulationParams simulation;  ///< movement / robot / schedule parameters (Table 2.1)
+  local::LocalParams local;     ///< parameters of the local method (Table 2.1)
+  RulesSpec rules;  ///< text / engine choices (already applied to simulation, local, baseline)
   PolicyKind policy = PolicyKind::Local;  ///< the measured policy
   std::string baseline =
       "row-major";               ///< variant of the optimal baseline (assignment/baseline.hpp)
@@ -129,6 +158,11 @@ struct Scenario {
 /// Parses a scenario from TOML text; `source` names the file in messages.
 /// Throws ScenarioError (syntax errors included, with line and column).
 Scenario parse_scenario(const std::string& text, const std::string& source);
+/// Returns `text` with `[rules] profile` set to `profile` (the CLI's `--rules`); the choices a
+/// file names one by one still override the profile. Throws ScenarioError when the result is
+/// invalid.
+std::string with_rules_profile(const std::string& text, const std::string& source,
+                               RuleChoice profile);
 /// Reads and parses a file. Throws ScenarioError when unreadable or invalid.
 Scenario load_scenario_file(const std::string& path);
 /// Returns `text` with the TOML value at `dotted_key` (e.g. "robots.count",

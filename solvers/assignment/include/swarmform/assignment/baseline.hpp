@@ -10,6 +10,9 @@
 ///  - `last-row-free`: rows 0..n_r-2 must be filled, the last row is free. Solved square by
 ///    adding n_r n_c - n dummy robots that cost 0 on last-row places and are forbidden on the
 ///    full rows. Never costs more than `row-major` (its feasible set is a superset);
+///  - `centred` (the thesis's engine, houskan/swarm `FOptimalSolutionWorker`): rows 0..n_r-2
+///    full and the k robots of a partial last row on the k places centred on the middle column
+///    floor((n_c-1)/2): columns middle + [-(k-1)/2, k/2]. A square problem like row-major;
 ///  - `bottleneck`: minimise the longest robot-to-place distance over the `last-row-free`
 ///    configurations (so it is never longer than either other baseline), ties broken by the
 ///    least sum of squares. Threshold search on the sorted squared distances with a
@@ -27,9 +30,9 @@
 namespace swarmform::assignment {
 
 /// Which places the assignment may use (see the file comment).
-enum class Baseline { RowMajor, LastRowFree, Bottleneck };
+enum class Baseline { RowMajor, LastRowFree, Bottleneck, Centred };
 
-/// Parses "row-major", "last-row-free" or "bottleneck"; throws std::invalid_argument naming
+/// Parses "row-major", "last-row-free", "bottleneck" or "centred"; throws std::invalid_argument naming
 /// the choices.
 Baseline parse_baseline(std::string_view name);
 /// The name parse_baseline() accepts.

@@ -5,6 +5,7 @@
 /// Distances are given as multiples of the formation spacing d so that one parameter set
 /// serves every formation; `validate(d)` checks them against Eq. 2.4 for a concrete d.
 /// Delays are in seconds of simulated time.
+#include "swarmform/core/rule_choice.hpp"
 
 namespace swarmform::local {
 
@@ -27,6 +28,16 @@ struct LocalParams {
   /// Tolerance added to elapsed time when comparing with a delay [s], [0, 0.01]; absorbs the
   /// rounding of instants phase + k * period so a delay of one period takes one period.
   double delay_tolerance_s = 1e-6;
+  /// Algorithm 4's neighbour-invariant comparisons. Text: contested when i_top >= i, when a
+  /// dominant Left-link has j_left > j, or a dominant Right-link has j_right < j (as printed).
+  /// Engine: i_top > i, j_left >= j, j_right <= j (houskan/swarm `IsLocationConflicted`).
+  RuleChoice contested = RuleChoice::Text;
+  /// Tie-break of Eq. 2.5 for two robots whose closest places are both in the middle column
+  /// and that see each other sideways: Eq. 2.5 makes each dominate the other (the middle column
+  /// is dominated by Left and Right), which can lock the pair into swapping goals for ever
+  /// (solvers/local/README.md, interpretation 14). True: only the one nearer the front
+  /// (smaller row coordinate i; then the smaller id) dominates. False: the literal, mutual rule.
+  bool middle_column_tiebreak = true;
 
   /// Throws std::invalid_argument naming the field and its allowed range when a value is out
   /// of range or NaN; `spacing_m` is the formation spacing d [m] (> 0).

@@ -63,6 +63,9 @@ class LocalPolicy final : public GoalPolicy {
   void update(int r, const PolicyContext& ctx, SwarmState& state) override;
   /// EndOfStep: makes this step's publications visible (back -> front); else nothing.
   void end_of_updates(const PolicyContext& ctx) override;
+  /// Every robot's visible status is C or FULL (the engine's end test). O(1): a counter kept
+  /// up to date at every publication.
+  bool settled() const override { return settled_count_ == front_.size(); }
 
   /// Robot r's own variables (tests, diagnostics).
   const RobotVars& vars(int r) const { return vars_[static_cast<std::size_t>(r)]; }
@@ -86,6 +89,9 @@ class LocalPolicy final : public GoalPolicy {
   std::vector<int> ids_;                        // neighbour query scratch
   Workspace ws_;                                // Algorithm 3 scratch
   DecisionCounts counts_;
+  std::size_t settled_count_ = 0;  // robots whose front_ status is C or FULL
+
+  void make_visible(std::size_t r, const Published& pub);  // front_[r] = pub, keeps the count
 };
 
 }  // namespace swarmform::local

@@ -143,7 +143,8 @@ Quartile quartile(Vec2 from, Vec2 to);
 /// Top always; Left if j <= middle; Right if j >= middle; Down never.
 bool dominates(Quartile q, int own_clos_column, const Geometry& g);
 
-/// Quartile, dominance and Eq. 2.6 of neighbour k for R, with the border-column rule:
+/// Quartile, dominance and Eq. 2.6 of neighbour k for R, with the middle-column tie-break
+/// (LocalParams::middle_column_tiebreak) and the border-column rule:
 /// a Left/Right neighbour whose implied place (the dominant robot's p_des shifted one column
 /// towards the other robot) is outside the formation, or whose dominant robot has no p_des,
 /// is a Top link if above R, else a Down link.
@@ -198,9 +199,10 @@ Place backup(RobotVars& self, const SelfView& me, const Geometry& g);
 
 /// Algorithm 4: is place q contested? (a robot in D desires q; or q is at or above the
 /// Top-link's row; or a dominant Left/Right link desires a column beyond q). A link without
-/// p_des imposes nothing.
+/// p_des imposes nothing. `comparisons` selects the printed (Text: i_top >= i, j_left > j,
+/// j_right < j) or the engine's (i_top > i, j_left >= j, j_right <= j) inequalities.
 bool is_contested(Place q, const RobotVars& self, std::span<const Neighbour> sensed,
-                  const Workspace& ws);
+                  const Workspace& ws, RuleChoice comparisons = RuleChoice::Text);
 
 /// Which branch of Algorithm 3 chose p_des.
 enum class Decision : std::uint8_t { ImproveVertical, ImproveHorizontal, Keep, Closest, Backup };
