@@ -42,6 +42,7 @@ int drive(std::span<const Scenario> scenarios, DriverOptions o, std::ostream& ou
   ro.campaign_seed = o.campaign.seed;
   ro.figures = o.figures;
   ro.jobs = o.campaign.jobs;
+  ro.caption_note = o.caption_note;
   // Report only the scenarios of this campaign (a resumed folder may hold more).
   const ReportOutputs rep = write_reports(scenarios, res.records, ro);
   print_reports(rep, out);
@@ -86,6 +87,7 @@ int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Sc
   ro.campaign_seed = o.campaign.seed;
   ro.figures = o.figures;
   ro.jobs = o.campaign.jobs;
+  ro.caption_note = o.caption_note;
   const ReportOutputs rep = write_reports(used, records, ro);
   if (!o.campaign.quiet)
     std::fprintf(stderr, "swarmform: merged %zu records from %zu folders into %s\n", records.size(),

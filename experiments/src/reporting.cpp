@@ -87,25 +87,26 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
   const auto levels = feeding(scenarios, ReportTable::Table31);
   std::vector<reports::LevelRow> level_rows;
   for (const Scenario* sc : levels)
-    level_rows.push_back(
-        reports::summarise_level(sc->name, sc->description, sc->report.thesis_level, records));
+    level_rows.push_back(reports::summarise_level(
+        sc->name, sc->description, sc->report.thesis_level, records, opt.confidence));
   if (!level_rows.empty()) {
-    out.table31_markdown = reports::table31_markdown(level_rows);
+    out.table31_markdown = reports::table31_markdown(level_rows, opt.caption_note);
     write_file(opt.out / "table-3-1.md", out.table31_markdown, out);
     write_file(opt.out / "table-3-1.csv", reports::table31_csv(level_rows), out);
-    write_file(opt.out / "table-3-1.tex", reports::table31_latex(level_rows), out);
+    write_file(opt.out / "table-3-1.tex", reports::table31_latex(level_rows, opt.caption_note),
+               out);
   }
   // Table 3.2.
   const auto series = feeding(scenarios, ReportTable::Table32);
   std::vector<reports::SeriesBlock> blocks;
   for (const Scenario* sc : series)
-    blocks.push_back(
-        reports::summarise_series(sc->name, sc->formation.columns, sc->report.bins, records));
+    blocks.push_back(reports::summarise_series(sc->name, sc->formation.columns, sc->report.bins,
+                                               records, opt.bootstrap));
   if (!blocks.empty()) {
-    out.table32_markdown = reports::table32_markdown(blocks);
+    out.table32_markdown = reports::table32_markdown(blocks, opt.caption_note);
     write_file(opt.out / "table-3-2.md", out.table32_markdown, out);
     write_file(opt.out / "table-3-2.csv", reports::table32_csv(blocks), out);
-    write_file(opt.out / "table-3-2.tex", reports::table32_latex(blocks), out);
+    write_file(opt.out / "table-3-2.tex", reports::table32_latex(blocks, opt.caption_note), out);
   }
   if (!opt.figures) return out;
 

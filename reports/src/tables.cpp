@@ -2,9 +2,13 @@
 #include "swarmform/reports/tables.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
+
+#include "swarmform/core/rng.hpp"
 
 namespace swarmform::reports {
 
@@ -20,8 +24,12 @@ std::string fixed(double x, int decimals, const std::string& missing) {
 }
 
 LevelRow summarise_level(const std::string& scenario, const std::string& description,
-                         const ThesisLevel& thesis, std::span<const RunRecord> records) {
+                         const ThesisLevel& thesis, std::span<const RunRecord> records,
+                         double confidence) {
+  if (!(confidence > 0.0 && confidence < 1.0))
+    throw std::invalid_argument("summarise_level: confidence must be in (0, 1)");
   LevelRow row;
+  row.confidence = confidence;
   row.scenario = scenario;
   row.description = description;
   row.thesis = thesis;
@@ -44,12 +52,30 @@ LevelRow summarise_level(const std::string& scenario, const std::string& descrip
   row.avg_s = mean(times);
   row.sd_s = sample_sd(times);
   row.ratio = row.avg_s / row.optimal_s;
+  row.avg_ci = t_interval(times, confidence);
+  // The optimal time is one deterministic run: the ratio's uncertainty is the mean's, scaled.
+  if (row.avg_ci.defined() && std::isfinite(row.optimal_s) && row.optimal_s > 0.0)
+    row.ratio_ci = {row.avg_ci.low / row.optimal_s, row.avg_ci.high / row.optimal_s};
+  row.welch =
+      welch_test(row.avg_s, row.sd_s, row.converged, thesis.avg_s, thesis.sd_s, thesis.runs);
   return row;
 }
 
+std::optional<bool> thesis_outside(const Interval& ours, double thesis) {
+  if (!ours.defined() || !std::isfinite(thesis)) return std::nullopt;
+  return !ours.contains(thesis);
+}
+
+std::uint64_t bin_seed(std::uint64_t salt, const std::string& scenario, const std::string& label) {
+  return derive_seed(salt, name_hash(scenario), name_hash(label));
+}
+
 SeriesBlock summarise_series(const std::string& scenario, int columns,
-                             const std::vector<BinSpec>& bins, std::span<const RunRecord> records) {
+                             const std::vector<BinSpec>& bins, std::span<const RunRecord> records,
+                             const BootstrapOptions& bootstrap) {
+  bootstrap.validate();
   SeriesBlock block;
+  block.bootstrap = bootstrap;
   block.scenario = scenario;
   block.columns = columns;
   for (const BinSpec& bin : bins) {
@@ -64,6 +90,8 @@ SeriesBlock summarise_series(const std::string& scenario, int columns,
       else
         ++row.failed;
     }
+    row.bootstrap_seed = bin_seed(bootstrap.seed, scenario, bin.label);
+    row.ci = bootstrap_summary(ratios, row.bootstrap_seed, bootstrap);
     row.ours = summarise(std::move(ratios));
     block.rows.push_back(std::move(row));
   }
@@ -103,86 +131,212 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
+/// "[low, high]" with `decimals` digits, or `missing`.
+std::string interval_text(const Interval& i, int decimals, const std::string& missing) {
+  if (!i.defined()) return missing;
+  // Appended piecewise: GCC 12's -Wrestrict misfires on "literal" + std::string (PR 105329).
+  std::string s = "[";
+  s += fixed(i.low, decimals);
+  s += ", ";
+  s += fixed(i.high, decimals);
+  s += ']';
+  return s;
+}
+
+/// Markdown mark after a thesis value outside our interval.
+std::string md_mark(std::optional<bool> outside) { return outside.value_or(false) ? " †" : ""; }
+
+/// LaTeX mark after a thesis value outside our interval.
+std::string tex_mark(std::optional<bool> outside) {
+  return outside.value_or(false) ? "$^\\dagger$" : "";
+}
+
+std::string csv_bool(std::optional<bool> b) {
+  if (!b) return "";
+  return *b ? "true" : "false";
+}
+
+/// %.*g text (for p-values and dof, whose magnitude varies), empty for NaN/inf.
+std::string general(double x, int digits) {
+  if (!std::isfinite(x)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  return buf;
+}
+
+/// A p-value for reading: three decimals, "< 0.001" below.
+std::string p_text(double p, const std::string& missing, const std::string& below) {
+  if (!std::isfinite(p)) return missing;
+  return p < 0.001 ? below : fixed(p, 3);
+}
+
+/// "95" for 0.95: the interval level in percent.
+std::string percent(double confidence) { return general(100.0 * confidence, 6); }
+
+std::string with_note(const std::string& caption, const std::string& note) {
+  return note.empty() ? caption : caption + " " + note;
+}
+
+double level_confidence(std::span<const LevelRow> rows) {
+  return rows.empty() ? 0.95 : rows.front().confidence;
+}
+
+int level_thesis_runs(std::span<const LevelRow> rows) {
+  return rows.empty() ? ThesisLevel{}.runs : rows.front().thesis.runs;
+}
+
+BootstrapOptions series_bootstrap(std::span<const SeriesBlock> blocks) {
+  return blocks.empty() ? BootstrapOptions{} : blocks.front().bootstrap;
+}
+
+/// One Table 3.2 statistic: our value, our interval, the thesis's value.
+struct Cell {
+  double ours;
+  const Interval& ci;
+  double thesis;
+};
+
+std::array<Cell, 6> cells(const BinRow& r) {
+  const Summary& o = r.ours;
+  const ThesisBin& t = r.spec.thesis;
+  return {{{o.p10, r.ci.p10, t.p10},
+           {o.p25, r.ci.p25, t.p25},
+           {o.median, r.ci.median, t.median},
+           {o.p75, r.ci.p75, t.p75},
+           {o.p90, r.ci.p90, t.p90},
+           {o.mean, r.ci.mean, t.avg}}};
+}
+
+constexpr std::array<const char*, 6> kStatNames{"p10", "p25", "median", "p75", "p90", "avg"};
+
 }  // namespace
 
-std::string table31_markdown(std::span<const LevelRow> rows) {
+std::string table31_markdown(std::span<const LevelRow> rows, const std::string& caption_note) {
+  const std::string pc = percent(level_confidence(rows)) + " %";
   std::ostringstream s;
-  s << "Table 3.1: Results of the test levels (ours beside the thesis's). n_c = 10, d = 1.4 m.\n\n";
-  s << "| Level | Optimal [s] | thesis | Avg (SD) [s] | thesis | Ratio | thesis | Converged | "
-       "Description |\n";
-  s << "|---|---:|---:|---:|---:|---:|---:|---:|---|\n";
+  s << with_note(
+           "Table 3.1: Results of the test levels (ours beside the thesis's). n_c = 10, "
+           "d = 1.4 m.",
+           caption_note)
+    << "\n\n";
+  s << "| Level | Optimal [s] | thesis | Avg (SD) [s] | " << pc << " CI [s] | thesis | Ratio | "
+    << pc << " CI | thesis | Welch p | Converged | Description |\n";
+  s << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (const LevelRow& r : rows) {
     s << "| " << r.scenario << " | " << fixed(r.optimal_s, 2) << " | "
       << fixed(r.thesis.optimal_s, 2) << " | " << avg_sd(r.avg_s, r.sd_s) << " | "
-      << avg_sd(r.thesis.avg_s, r.thesis.sd_s) << " | " << fixed(r.ratio, 2) << " | "
-      << fixed(r.thesis.ratio, 2) << " | " << r.converged << "/" << r.runs << " | " << r.description
-      << " |\n";
+      << interval_text(r.avg_ci, 2, "-") << " | " << avg_sd(r.thesis.avg_s, r.thesis.sd_s)
+      << md_mark(thesis_outside(r.avg_ci, r.thesis.avg_s)) << " | " << fixed(r.ratio, 2) << " | "
+      << interval_text(r.ratio_ci, 2, "-") << " | " << fixed(r.thesis.ratio, 2)
+      << md_mark(thesis_outside(r.ratio_ci, r.thesis.ratio)) << " | "
+      << p_text(r.welch.p, "-", "< 0.001") << " | " << r.converged << "/" << r.runs << " | "
+      << r.description << " |\n";
   }
+  s << "\n"
+    << pc << " CI: Student t interval of Avg over the converged runs; of Ratio: that "
+    << "interval / Optimal (Optimal is one deterministic reference run). Welch p: two-sided "
+       "Welch t-test of our Avg (SD) against the thesis's (thesis n = "
+    << level_thesis_runs(rows) << "). †: the thesis's value lies outside our interval.\n";
   return s.str();
 }
 
 std::string table31_csv(std::span<const LevelRow> rows) {
   std::ostringstream s;
   s << "level,description,optimal_s,thesis_optimal_s,avg_s,sd_s,thesis_avg_s,thesis_sd_s,ratio,"
-       "thesis_ratio,converged,runs\n";
+       "thesis_ratio,converged,runs,avg_ci_low_s,avg_ci_high_s,ratio_ci_low,ratio_ci_high,"
+       "thesis_avg_outside_ci,thesis_ratio_outside_ci,welch_t,welch_dof,welch_p,ci_level\n";
   for (const LevelRow& r : rows) {
     s << csv_field(r.scenario) << ',' << csv_field(r.description) << ','
       << fixed(r.optimal_s, 4, "") << ',' << fixed(r.thesis.optimal_s, 2, "") << ','
       << fixed(r.avg_s, 4, "") << ',' << fixed(r.sd_s, 4, "") << ',' << fixed(r.thesis.avg_s, 2, "")
       << ',' << fixed(r.thesis.sd_s, 2, "") << ',' << fixed(r.ratio, 4, "") << ','
-      << fixed(r.thesis.ratio, 2, "") << ',' << r.converged << ',' << r.runs << '\n';
+      << fixed(r.thesis.ratio, 2, "") << ',' << r.converged << ',' << r.runs << ','
+      << fixed(r.avg_ci.low, 4, "") << ',' << fixed(r.avg_ci.high, 4, "") << ','
+      << fixed(r.ratio_ci.low, 4, "") << ',' << fixed(r.ratio_ci.high, 4, "") << ','
+      << csv_bool(thesis_outside(r.avg_ci, r.thesis.avg_s)) << ','
+      << csv_bool(thesis_outside(r.ratio_ci, r.thesis.ratio)) << ',' << general(r.welch.t, 6) << ','
+      << general(r.welch.dof, 6) << ',' << general(r.welch.p, 6) << ',' << general(r.confidence, 6)
+      << '\n';
   }
   return s.str();
 }
 
-std::string table31_latex(std::span<const LevelRow> rows) {
+std::string table31_latex(std::span<const LevelRow> rows, const std::string& caption_note) {
+  const std::string pc = percent(level_confidence(rows)) + "\\,\\%";
   std::ostringstream s;
-  s << "\\begin{table}[ht]\n\\centering\n"
-       "\\caption{Results of the test levels, ours beside the thesis's. $n_c = 10$, $d = 140$ "
-       "cm.}\n"
+  s << "\\begin{table}[ht]\n\\centering\n\\caption{"
+    << with_note("Results of the test levels, ours beside the thesis's. $n_c = 10$, $d = 140$ cm.",
+                 latex_escape(caption_note))
+    << "}\n"
        "\\label{tab:test-levels}\n"
-       "\\begin{tabular}{lrrrrrrrl}\n\\toprule\n"
-       " & \\multicolumn{2}{c}{Optimal [s]} & \\multicolumn{2}{c}{Avg (SD) [s]} & "
-       "\\multicolumn{2}{c}{Ratio} & & \\\\\n"
-       "Level & ours & thesis & ours & thesis & ours & thesis & Conv. & Description \\\\\n"
+       "\\begin{tabular}{lrrrrrrrrrrl}\n\\toprule\n"
+       " & \\multicolumn{2}{c}{Optimal [s]} & \\multicolumn{3}{c}{Avg (SD) [s]} & "
+       "\\multicolumn{3}{c}{Ratio} & & & \\\\\n"
+       "Level & ours & thesis & ours & "
+    << pc << " CI & thesis & ours & " << pc
+    << " CI & thesis & Welch $p$ & Conv. & Description \\\\\n"
        "\\midrule\n";
   for (const LevelRow& r : rows) {
     s << latex_escape(r.scenario) << " & " << fixed(r.optimal_s, 2, "--") << " & "
       << fixed(r.thesis.optimal_s, 2, "--") << " & " << latex_avg_sd(r.avg_s, r.sd_s) << " & "
-      << latex_avg_sd(r.thesis.avg_s, r.thesis.sd_s) << " & " << fixed(r.ratio, 2, "--") << " & "
-      << fixed(r.thesis.ratio, 2, "--") << " & " << r.converged << "/" << r.runs << " & "
+      << interval_text(r.avg_ci, 2, "--") << " & " << latex_avg_sd(r.thesis.avg_s, r.thesis.sd_s)
+      << tex_mark(thesis_outside(r.avg_ci, r.thesis.avg_s)) << " & " << fixed(r.ratio, 2, "--")
+      << " & " << interval_text(r.ratio_ci, 2, "--") << " & " << fixed(r.thesis.ratio, 2, "--")
+      << tex_mark(thesis_outside(r.ratio_ci, r.thesis.ratio)) << " & "
+      << p_text(r.welch.p, "--", "$<$ 0.001") << " & " << r.converged << "/" << r.runs << " & "
       << latex_escape(r.description) << " \\\\\n";
   }
-  s << "\\bottomrule\n\\end{tabular}\n\\end{table}\n";
+  s << "\\bottomrule\n\\end{tabular}\n"
+       "\\par\\smallskip{\\footnotesize "
+    << pc
+    << " CI: Student $t$ interval of Avg over the converged runs; of Ratio: that interval "
+       "divided by Optimal (one deterministic reference run). Welch $p$: two-sided Welch "
+       "$t$-test of our Avg (SD) against the thesis's ($n = "
+    << level_thesis_runs(rows)
+    << "$). $^\\dagger$: the thesis's value lies outside our interval.}\n"
+       "\\end{table}\n";
   return s.str();
 }
 
-std::string table32_markdown(std::span<const SeriesBlock> blocks) {
+std::string table32_markdown(std::span<const SeriesBlock> blocks, const std::string& caption_note) {
+  const BootstrapOptions bo = series_bootstrap(blocks);
+  const std::string pc = percent(bo.confidence) + " %";
   std::ostringstream s;
-  s << "Table 3.2: Random testing, ratio local / optimal (ours beside the thesis's). d = 1.4 m. "
-       "Percentiles: Hyndman-Fan type 7 (linear interpolation).\n\n";
-  s << "| n_c | No. robots | # tests | thesis | p10 | thesis | p25 | thesis | Median | thesis | "
-       "p75 | thesis | p90 | thesis | Avg | thesis | Failed |\n";
-  s << "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  s << with_note(
+           "Table 3.2: Random testing, ratio local / optimal (ours beside the thesis's). "
+           "d = 1.4 m. Percentiles: Hyndman-Fan type 7 (linear interpolation).",
+           caption_note)
+    << "\n\n";
+  s << "| n_c | No. robots | # tests | thesis |";
+  for (const char* h : {"p10", "p25", "Median", "p75", "p90", "Avg"})
+    s << ' ' << h << " | " << pc << " CI | thesis |";
+  s << " Failed |\n|---:|---|---:|---:|";
+  for (int k = 0; k < 6; ++k) s << "---:|---:|---:|";
+  s << "---:|\n";
   for (const SeriesBlock& b : blocks) {
     for (const BinRow& r : b.rows) {
-      const Summary& o = r.ours;
-      const ThesisBin& t = r.spec.thesis;
-      s << "| " << b.columns << " | " << r.spec.label << " | " << o.count << " | "
-        << count_text(t.tests) << " | " << fixed(o.p10, 2) << " | " << fixed(t.p10, 2) << " | "
-        << fixed(o.p25, 2) << " | " << fixed(t.p25, 2) << " | " << fixed(o.median, 2) << " | "
-        << fixed(t.median, 2) << " | " << fixed(o.p75, 2) << " | " << fixed(t.p75, 2) << " | "
-        << fixed(o.p90, 2) << " | " << fixed(t.p90, 2) << " | " << fixed(o.mean, 2) << " | "
-        << fixed(t.avg, 2) << " | " << r.failed << " |\n";
+      s << "| " << b.columns << " | " << r.spec.label << " | " << r.ours.count << " | "
+        << count_text(r.spec.thesis.tests) << " |";
+      for (const Cell& c : cells(r))
+        s << ' ' << fixed(c.ours, 2) << " | " << interval_text(c.ci, 2, "-") << " | "
+          << fixed(c.thesis, 2) << md_mark(thesis_outside(c.ci, c.thesis)) << " |";
+      s << ' ' << r.failed << " |\n";
     }
   }
+  s << "\n"
+    << pc << " CI: seeded percentile bootstrap of each statistic (B = " << bo.resamples
+    << " resamples of the bin's ratios, seed from the series and bin names). †: the thesis's "
+       "value lies outside our interval.\n";
   return s.str();
 }
 
 std::string table32_csv(std::span<const SeriesBlock> blocks) {
   std::ostringstream s;
   s << "series,columns,bin,min_robots,max_robots,tests,thesis_tests,p10,thesis_p10,p25,thesis_p25,"
-       "median,thesis_median,p75,thesis_p75,p90,thesis_p90,avg,thesis_avg,failed\n";
+       "median,thesis_median,p75,thesis_p75,p90,thesis_p90,avg,thesis_avg,failed";
+  for (const char* n : kStatNames) s << ',' << n << "_ci_low," << n << "_ci_high";
+  for (const char* n : kStatNames) s << ",thesis_" << n << "_outside_ci";
+  s << ",bootstrap_resamples,bootstrap_seed,ci_level\n";
   for (const SeriesBlock& b : blocks) {
     for (const BinRow& r : b.rows) {
       const Summary& o = r.ours;
@@ -194,17 +348,28 @@ std::string table32_csv(std::span<const SeriesBlock> blocks) {
         << ',' << fixed(o.median, 4, "") << ',' << fixed(t.median, 2, "") << ','
         << fixed(o.p75, 4, "") << ',' << fixed(t.p75, 2, "") << ',' << fixed(o.p90, 4, "") << ','
         << fixed(t.p90, 2, "") << ',' << fixed(o.mean, 4, "") << ',' << fixed(t.avg, 2, "") << ','
-        << r.failed << '\n';
+        << r.failed;
+      const auto cs = cells(r);
+      for (const Cell& c : cs) s << ',' << fixed(c.ci.low, 4, "") << ',' << fixed(c.ci.high, 4, "");
+      for (const Cell& c : cs) s << ',' << csv_bool(thesis_outside(c.ci, c.thesis));
+      s << ',' << b.bootstrap.resamples << ',' << r.bootstrap_seed << ','
+        << general(b.bootstrap.confidence, 6) << '\n';
     }
   }
   return s.str();
 }
 
-std::string table32_latex(std::span<const SeriesBlock> blocks) {
+std::string table32_latex(std::span<const SeriesBlock> blocks, const std::string& caption_note) {
+  const BootstrapOptions bo = series_bootstrap(blocks);
+  const std::string pc = percent(bo.confidence) + "\\,\\%";
   std::ostringstream s;
-  s << "\\begin{table}[ht]\n\\centering\n"
-       "\\caption{Random testing: ratio local / optimal, ours (thesis in parentheses). "
-       "$d = 140$ cm. Percentiles: Hyndman--Fan type 7.}\n"
+  s << "\\begin{table}[ht]\n\\centering\n\\caption{"
+    << with_note(
+           "Random testing: ratio local / optimal, ours (thesis in parentheses), "
+           "bootstrap " +
+               pc + " interval below. $d = 140$ cm. Percentiles: Hyndman--Fan type 7.",
+           latex_escape(caption_note))
+    << "}\n"
        "\\label{tab:random}\n"
        "\\begin{tabular}{rlrrrrrrr}\n\\toprule\n"
        "$n_c$ & No. robots & \\# tests & $10p^{th}$ & $25p^{th}$ & Median & $75p^{th}$ & "
@@ -214,19 +379,24 @@ std::string table32_latex(std::span<const SeriesBlock> blocks) {
     if (!first) s << "\\midrule\n";
     first = false;
     for (const BinRow& r : b.rows) {
-      const Summary& o = r.ours;
       const ThesisBin& t = r.spec.thesis;
-      auto cell = [](double ours, double thesis) {
-        return fixed(ours, 2, "--") + " (" + fixed(thesis, 2, "--") + ")";
-      };
-      s << b.columns << " & " << latex_escape(r.spec.label) << " & " << o.count << " ("
-        << (t.tests < 0 ? std::string("--") : std::to_string(t.tests)) << ") & "
-        << cell(o.p10, t.p10) << " & " << cell(o.p25, t.p25) << " & " << cell(o.median, t.median)
-        << " & " << cell(o.p75, t.p75) << " & " << cell(o.p90, t.p90) << " & "
-        << cell(o.mean, t.avg) << " \\\\\n";
+      const auto cs = cells(r);
+      s << b.columns << " & " << latex_escape(r.spec.label) << " & " << r.ours.count << " ("
+        << (t.tests < 0 ? std::string("--") : std::to_string(t.tests)) << ")";
+      for (const Cell& c : cs)
+        s << " & " << fixed(c.ours, 2, "--") << " (" << fixed(c.thesis, 2, "--")
+          << tex_mark(thesis_outside(c.ci, c.thesis)) << ")";
+      s << " \\\\\n & & ";
+      for (const Cell& c : cs) s << " & {\\scriptsize " << interval_text(c.ci, 2, "--") << "}";
+      s << " \\\\\n";
     }
   }
-  s << "\\bottomrule\n\\end{tabular}\n\\end{table}\n";
+  s << "\\bottomrule\n\\end{tabular}\n"
+       "\\par\\smallskip{\\footnotesize "
+    << pc << " interval: seeded percentile bootstrap ($B = " << bo.resamples
+    << "$ resamples, seed from the series and bin names). $^\\dagger$: the thesis's value lies "
+       "outside our interval.}\n"
+       "\\end{table}\n";
   return s.str();
 }
 

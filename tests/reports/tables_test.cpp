@@ -38,26 +38,128 @@ TEST(Table31, AggregatesOneLevel) {
   EXPECT_NEAR(row.avg_s, 13.2, 1e-12);
   EXPECT_NEAR(row.sd_s, std::sqrt(2 * 1.2 * 1.2), 1e-12);
   EXPECT_NEAR(row.ratio, 13.2 / 8.0, 1e-12);
+  // Student t, 1 dof: 13.2 +- tan(0.475 pi) 1.2 (mpmath: [-2.047445683, 28.44744568]).
+  EXPECT_NEAR(row.avg_ci.low, -2.047445683, 1e-8);
+  EXPECT_NEAR(row.avg_ci.high, 28.44744568, 1e-7);
+  EXPECT_NEAR(row.ratio_ci.low, row.avg_ci.low / 8.0, 1e-15);  // optimal is deterministic
+  EXPECT_NEAR(row.ratio_ci.high, row.avg_ci.high / 8.0, 1e-15);
+  // Welch vs the thesis (12.71, 1.16, n = 30): t = 0.4021187287, dof = 1.063230933,
+  // p = 0.7534281842 (mpmath).
+  EXPECT_NEAR(row.welch.t, 0.4021187287, 1e-9);
+  EXPECT_NEAR(row.welch.dof, 1.063230933, 1e-8);
+  EXPECT_NEAR(row.welch.p, 0.7534281842, 1e-9);
+  EXPECT_EQ(thesis_outside(row.avg_ci, row.thesis.avg_s), false);
 
-  const std::vector<LevelRow> rows{row};
+  // l2: tight times around 20 s against the thesis's 12.71 s: outside, marked.
+  std::vector<RunRecord> rs2{rec("l2", "optimal", 0, 50, 10.0, 10.0)};
+  const double t2[] = {20.0, 20.1, 19.9, 20.2, 19.8};
+  for (long k = 0; k < 5; ++k) rs2.push_back(rec("l2", "local", k, 50, t2[k], 10.0));
+  const LevelRow row2 =
+      summarise_level("l2", "50 robots", ThesisLevel{8.08, 12.71, 1.16, 1.57}, rs2);
+  EXPECT_NEAR(row2.avg_ci.low, 19.80367568, 1e-8);  // mpmath, t_{0.975, 4}
+  EXPECT_NEAR(row2.avg_ci.high, 20.19632432, 1e-8);
+  EXPECT_EQ(thesis_outside(row2.avg_ci, 12.71), true);
+  EXPECT_EQ(thesis_outside(row2.ratio_ci, 1.57), true);
+  EXPECT_EQ(thesis_outside(row2.ratio_ci, 2.0), false);
+  EXPECT_EQ(thesis_outside(row2.ratio_ci, kUndefined), std::nullopt);
+  EXPECT_LT(row2.welch.p, 1e-20);  // mpmath: 1.258e-26
+
+  const std::vector<LevelRow> rows{row, row2};
   const std::string md = table31_markdown(rows);
+  EXPECT_EQ(
+      md.substr(0, md.find('\n')),
+      "Table 3.1: Results of the test levels (ours beside the thesis's). n_c = 10, d = 1.4 m.");
   EXPECT_NE(
-      md.find(
-          "| l1 | 8.00 | 8.08 | 13.20 (± 1.70) | 12.71 (± 1.16) | 1.65 | 1.57 | 2/3 | 41 robots |"),
+      md.find("| Level | Optimal [s] | thesis | Avg (SD) [s] | 95 % CI [s] | thesis | Ratio | "
+              "95 % CI | thesis | Welch p | Converged | Description |"),
       std::string::npos)
       << md;
+  EXPECT_NE(
+      md.find("| l1 | 8.00 | 8.08 | 13.20 (± 1.70) | [-2.05, 28.45] | 12.71 (± 1.16) | 1.65 | "
+              "[-0.26, 3.56] | 1.57 | 0.753 | 2/3 | 41 robots |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| l2 | 10.00 | 8.08 | 20.00 (± 0.16) | [19.80, 20.20] | 12.71 (± 1.16) † | "
+                    "2.00 | [1.98, 2.02] | 1.57 † | < 0.001 | 5/5 | 50 robots |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("\n\n95 % CI: Student t interval"), std::string::npos) << md;
+  EXPECT_NE(md.find("thesis n = 30"), std::string::npos) << md;
+
   const std::string csv = table31_csv(rows);
   EXPECT_EQ(
       csv.substr(0, csv.find('\n')),
       "level,description,optimal_s,thesis_optimal_s,avg_s,sd_s,thesis_avg_s,thesis_sd_s,ratio,"
-      "thesis_ratio,converged,runs");
-  EXPECT_NE(csv.find("l1,41 robots,8.0000,8.08,13.2000,1.6971,12.71,1.16,1.6500,1.57,2,3"),
+      "thesis_ratio,converged,runs,avg_ci_low_s,avg_ci_high_s,ratio_ci_low,ratio_ci_high,"
+      "thesis_avg_outside_ci,thesis_ratio_outside_ci,welch_t,welch_dof,welch_p,ci_level");
+  EXPECT_NE(csv.find("l1,41 robots,8.0000,8.08,13.2000,1.6971,12.71,1.16,1.6500,1.57,2,3,"
+                     "-2.0474,28.4474,-0.2559,3.5559,false,false,0.402119,1.06323,0.753428,0.95\n"),
             std::string::npos)
       << csv;
+  EXPECT_NE(csv.find("l2,50 robots,10.0000,8.08,20.0000,0.1581,12.71,1.16,2.0000,1.57,5,5,"
+                     "19.8037,20.1963,1.9804,2.0196,true,true,32.6498,32.865,1.25844e-26,0.95\n"),
+            std::string::npos)
+      << csv;
+
   const std::string tex = table31_latex(rows);
-  EXPECT_NE(tex.find("\\begin{tabular}"), std::string::npos);
-  EXPECT_NE(tex.find("13.20 ($\\pm$ 1.70)"), std::string::npos) << tex;
+  EXPECT_NE(tex.find("\\begin{tabular}{lrrrrrrrrrrl}"), std::string::npos);
+  EXPECT_NE(tex.find("\\caption{Results of the test levels, ours beside the thesis's. $n_c = 10$, "
+                     "$d = 140$ cm.}"),
+            std::string::npos)
+      << tex;
+  EXPECT_NE(tex.find("l1 & 8.00 & 8.08 & 13.20 ($\\pm$ 1.70) & [-2.05, 28.45] & 12.71 ($\\pm$ "
+                     "1.16) & 1.65 & [-0.26, 3.56] & 1.57 & 0.753 & 2/3 & 41 robots \\\\"),
+            std::string::npos)
+      << tex;
+  EXPECT_NE(tex.find("12.71 ($\\pm$ 1.16)$^\\dagger$ & 2.00 & [1.98, 2.02] & 1.57$^\\dagger$ & "
+                     "$<$ 0.001 & 5/5"),
+            std::string::npos)
+      << tex;
   EXPECT_NE(tex.find("\\bottomrule"), std::string::npos);
+}
+
+TEST(Table31, UndefinedIntervalsAreBlankNotMarked) {
+  // One converged run: no interval, no Welch test, no mark; the CSV booleans are empty.
+  std::vector<RunRecord> rs{rec("l", "optimal", 0, 10, 5.0, 5.0),
+                            rec("l", "local", 0, 10, 50.0, 5.0)};
+  const std::vector<LevelRow> rows{summarise_level("l", "d", ThesisLevel{5.0, 7.0, 1.0, 1.4}, rs)};
+  EXPECT_FALSE(rows[0].avg_ci.defined());
+  EXPECT_TRUE(std::isnan(rows[0].welch.p));
+  const std::string md = table31_markdown(rows);
+  EXPECT_NE(md.find("| 50.00 (± 0.00) | - | 7.00 (± 1.00) | 10.00 | - | 1.40 | - | 1/1 |"),
+            std::string::npos)
+      << md;
+  const std::size_t row_at = md.find("| l |");
+  EXPECT_EQ(md.substr(row_at, md.find('\n', row_at) - row_at).find("†"), std::string::npos) << md;
+  const std::string csv = table31_csv(rows);
+  EXPECT_NE(csv.find(",1,1,,,,,,,,,,0.95\n"), std::string::npos) << csv;
+  EXPECT_THROW(summarise_level("l", "d", {}, rs, 1.5), std::invalid_argument);
+}
+
+TEST(Tables, CaptionNoteInEveryCaption) {
+  std::vector<RunRecord> rs{rec("l", "optimal", 0, 10, 5.0, 5.0),
+                            rec("l", "local", 0, 10, 6.0, 5.0), rec("l", "local", 1, 10, 7.0, 5.0)};
+  const std::vector<LevelRow> rows{summarise_level("l", "d", {}, rs)};
+  const std::vector<SeriesBlock> blocks{summarise_series("l", 10, {{"all", 1, 100, {}}}, rs)};
+  const std::string md31 = table31_markdown(rows, "rules: engine");
+  EXPECT_EQ(
+      md31.substr(0, md31.find('\n')),
+      "Table 3.1: Results of the test levels (ours beside the thesis's). n_c = 10, d = 1.4 m. "
+      "rules: engine");
+  const std::string md32 = table32_markdown(blocks, "rules: text");
+  EXPECT_EQ(
+      md32.substr(0, md32.find('\n')),
+      "Table 3.2: Random testing, ratio local / optimal (ours beside the thesis's). d = 1.4 m. "
+      "Percentiles: Hyndman-Fan type 7 (linear interpolation). rules: text");
+  EXPECT_NE(table31_latex(rows, "rules: engine_2 & 100%")
+                .find("$d = 140$ cm. rules: engine\\_2 \\& 100\\%}\n\\label{tab:test-levels}"),
+            std::string::npos);
+  EXPECT_NE(table32_latex(blocks, "rules: text").find("type 7. rules: text}\n\\label{tab:random}"),
+            std::string::npos)
+      << table32_latex(blocks, "rules: text");
+  // Default: caption unchanged.
+  EXPECT_EQ(table32_latex(blocks), table32_latex(blocks, ""));
+  EXPECT_EQ(table31_markdown(rows).find("rules"), std::string::npos);
 }
 
 TEST(Table32, CumulativeBinsAndFailures) {
@@ -66,7 +168,7 @@ TEST(Table32, CumulativeBinsAndFailures) {
     rs.push_back(rec("s", "local", k, 10 + 10 * k, 10.0 + k, 10.0));  // n = 10..50
   rs.push_back(rec("s", "local", 5, 20, kUndefined, 10.0));           // failed
   std::vector<BinSpec> bins{{"up to 30", 10, 30, {66, 1.07, 1.14, 1.29, 1.51, 1.73, 1.35}},
-                            {"up to 50", 10, 50, {}},
+                            {"up to 50", 10, 50, {5, 1.0, 1.1, 9.0, 1.3, 1.35, 1.2}},
                             {"31 to 50", 31, 50, {}}};
   const SeriesBlock b = summarise_series("s", 10, bins, rs);
   ASSERT_EQ(b.rows.size(), 3u);
@@ -76,15 +178,76 @@ TEST(Table32, CumulativeBinsAndFailures) {
   EXPECT_EQ(b.rows[1].ours.count, 5);
   EXPECT_NEAR(b.rows[1].ours.p90, 1.36, 1e-12);  // ratios 1.0..1.4, h = 3.6
   EXPECT_EQ(b.rows[2].ours.count, 2);
-  const std::vector<SeriesBlock> blocks{b};
+  // Bootstrap wiring: the documented seed, intervals within the data's range, around the
+  // estimate.
+  EXPECT_EQ(b.rows[1].bootstrap_seed, bin_seed(0, "s", "up to 50"));
+  EXPECT_NE(b.rows[0].bootstrap_seed, b.rows[1].bootstrap_seed);
+  const BinRow& r1 = b.rows[1];
+  for (const Interval* i :
+       {&r1.ci.p10, &r1.ci.p25, &r1.ci.median, &r1.ci.p75, &r1.ci.p90, &r1.ci.mean}) {
+    EXPECT_GE(i->low, 1.0 - 1e-12);
+    EXPECT_LE(i->high, 1.4 + 1e-12);
+    EXPECT_LT(i->low, i->high);
+  }
+  EXPECT_TRUE(r1.ci.median.contains(r1.ours.median));
+  EXPECT_TRUE(r1.ci.mean.contains(1.2));               // thesis avg 1.2: inside, not marked
+  EXPECT_EQ(thesis_outside(r1.ci.median, 9.0), true);  // thesis median 9.0: outside, marked
+  // Record order does not change a bit of the table.
+  std::vector<RunRecord> reversed(rs.rbegin(), rs.rend());
+  const std::vector<SeriesBlock> blocks{b}, blocks_rev{summarise_series("s", 10, bins, reversed)};
+  EXPECT_EQ(table32_csv(blocks), table32_csv(blocks_rev));
+
   const std::string md = table32_markdown(blocks);
-  EXPECT_NE(md.find("| 10 | up to 30 | 3 | 66 | 1.02 | 1.07 |"), std::string::npos) << md;
+  auto ci2 = [](const Interval& i) {
+    return "[" + fixed(i.low, 2) + ", " + fixed(i.high, 2) + "]";
+  };
+  const BinRow& r0 = b.rows[0];
+  EXPECT_NE(md.find("| 10 | up to 30 | 3 | 66 | 1.02 | " + ci2(r0.ci.p10) + " | 1.07"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 1.10 | " + ci2(r1.ci.p25) + " | 1.10 | 1.20 | " + ci2(r1.ci.median) +
+                    " | 9.00 † | "),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 1.20 | " + ci2(r1.ci.mean) + " | 1.20 | 1 |"), std::string::npos) << md;
   EXPECT_NE(md.find("Hyndman-Fan type 7"), std::string::npos);
+  EXPECT_NE(md.find("B = 2000 resamples"), std::string::npos);
   EXPECT_NE(md.find("| 10 | 31 to 50 | 2 | - | "), std::string::npos) << md;
+
   const std::string csv = table32_csv(blocks);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "series,columns,bin,min_robots,max_robots,tests,thesis_tests,p10,thesis_p10,p25,"
+            "thesis_p25,median,thesis_median,p75,thesis_p75,p90,thesis_p90,avg,thesis_avg,failed,"
+            "p10_ci_low,p10_ci_high,p25_ci_low,p25_ci_high,median_ci_low,median_ci_high,"
+            "p75_ci_low,p75_ci_high,p90_ci_low,p90_ci_high,avg_ci_low,avg_ci_high,"
+            "thesis_p10_outside_ci,thesis_p25_outside_ci,thesis_median_outside_ci,"
+            "thesis_p75_outside_ci,thesis_p90_outside_ci,thesis_avg_outside_ci,"
+            "bootstrap_resamples,bootstrap_seed,ci_level");
   EXPECT_NE(csv.find("s,10,up to 30,10,30,3,66,1.0200,1.07,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",false,false,true,false,false,false,2000," +
+                     std::to_string(bin_seed(0, "s", "up to 50")) + ",0.95\n"),
+            std::string::npos)
+      << csv;
+  EXPECT_NE(csv.find(",,,,,,,2000," + std::to_string(bin_seed(0, "s", "31 to 50")) + ",0.95\n"),
+            std::string::npos)
+      << csv;  // no thesis values: empty booleans
+
   const std::string tex = table32_latex(blocks);
-  EXPECT_NE(tex.find("1.10 (1.29)"), std::string::npos) << tex;
+  EXPECT_NE(tex.find("& 1.02 (1.07) & 1.05 (1.14) & 1.10 (1.29$^\\dagger$) &"), std::string::npos)
+      << tex;
+  EXPECT_NE(tex.find("1.20 (9.00$^\\dagger$)"), std::string::npos) << tex;
+  EXPECT_NE(tex.find("{\\scriptsize " + ci2(r1.ci.median) + "}"), std::string::npos) << tex;
+
+  // A different bootstrap configuration changes the intervals and is reported.
+  BootstrapOptions o;
+  o.resamples = 100;
+  o.seed = 9;
+  const SeriesBlock b2 = summarise_series("s", 10, bins, rs, o);
+  EXPECT_EQ(b2.rows[1].bootstrap_seed, bin_seed(9, "s", "up to 50"));
+  EXPECT_NE(table32_markdown(std::vector<SeriesBlock>{b2}).find("B = 100 resamples"),
+            std::string::npos);
+  o.resamples = 1;
+  EXPECT_THROW(summarise_series("s", 10, bins, rs, o), std::invalid_argument);
 }
 
 TEST(Tables, FixedFormatting) {

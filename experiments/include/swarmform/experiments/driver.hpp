@@ -19,8 +19,9 @@ namespace swarmform::experiments {
 struct DriverOptions {
   CampaignOptions
       campaign;  ///< --out, --seed, --jobs, --quick, --resume, --overwrite, --quiet, --shard
-  std::string shard_text;  ///< raw --shard K/N (parsed by drive())
-  bool figures = true;     ///< --no-figures turns the SVG figures off
+  std::string shard_text;    ///< raw --shard K/N (parsed by drive())
+  bool figures = true;       ///< --no-figures turns the SVG figures off
+  std::string caption_note;  ///< appended to every table caption (ReportOptions::caption_note)
 };
 
 /// Binds the shared options to a CLI11 (sub)command `app` (a template so this header does not

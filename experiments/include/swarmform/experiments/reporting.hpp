@@ -8,7 +8,9 @@
 ///  - fig-3-2-ratio-SERIES.svg: box plot of the ratio per bin;
 ///  - fig-time-vs-robots-SERIES.svg: convergence time against robot count, both policies.
 /// Tables depend only on the set of records (not their order), so a merged sharded campaign
-/// gives byte-identical tables.
+/// gives byte-identical tables. Every table cell we measure carries its uncertainty (Student t
+/// intervals and a Welch test in Table 3.1, seeded bootstrap intervals in Table 3.2; see
+/// reports/tables.hpp), and the bootstrap is seeded from names, so this still holds.
 #include <filesystem>
 #include <span>
 #include <string>
@@ -16,6 +18,7 @@
 
 #include "swarmform/experiments/scenario.hpp"
 #include "swarmform/reports/run_record.hpp"
+#include "swarmform/reports/statistics.hpp"
 
 namespace swarmform::experiments {
 
@@ -25,6 +28,11 @@ struct ReportOptions {
   std::uint64_t campaign_seed = 0;        ///< for re-simulating the snapshot runs
   bool figures = true;                    ///< write the SVG figures
   int jobs = 0;                           ///< threads for the snapshot simulations (0 = all)
+  /// Free text appended to every table caption (Markdown caption line, LaTeX \caption), e.g.
+  /// "rules: engine" or "rules: text"; empty leaves the captions unchanged.
+  std::string caption_note;
+  reports::BootstrapOptions bootstrap;  ///< Table 3.2 bootstrap (resamples, level, seed salt)
+  double confidence = 0.95;             ///< level of the Table 3.1 Student t intervals, (0, 1)
 };
 
 /// What write_reports() produced.

@@ -11,6 +11,36 @@
 /// Table 3.2 (random series): per robot-count bin, the ratio local / optimal of the paired
 /// runs in which both converged: # tests, p10, p25, median, p75, p90 (Hyndman-Fan type 7,
 /// statistics.hpp) and the mean. Bins are cumulative as in the thesis ("up to 40", ...).
+///
+/// Uncertainty (issue 8), on every cell we measure:
+///  - Table 3.1: a Student t interval (default 95 %) of Avg over the converged runs; the
+///    interval of Ratio is that interval divided by Optimal, because Optimal is ONE
+///    deterministic reference run (it has no sampling error of its own); a two-sided Welch
+///    t-test of our mean against the thesis's mean and SD (thesis n = ThesisLevel::runs = 30,
+///    ours n = converged runs) gives the p-value.
+///  - Table 3.2: seeded percentile-bootstrap intervals (statistics.hpp, bootstrap_summary) of
+///    p10, p25, median, p75, p90 and the mean of each bin; the seed is derived from
+///    BootstrapOptions::seed, the series name and the bin label, so the table is deterministic.
+///  - A thesis value outside our interval is marked: "†" after it in Markdown, "$^\dagger$"
+///    in LaTeX, and a true/false column in CSV (empty when either side is undefined).
+/// Captions end with an optional free-text note (e.g. "rules: engine"), empty by default.
+///
+/// CSV columns. Table 3.1 (table31_csv), the original twelve first, unchanged:
+///   level, description, optimal_s, thesis_optimal_s, avg_s, sd_s, thesis_avg_s, thesis_sd_s,
+///   ratio, thesis_ratio, converged, runs,
+/// then: avg_ci_low_s, avg_ci_high_s (Student t interval of avg_s [s]), ratio_ci_low,
+///   ratio_ci_high (that interval / optimal_s), thesis_avg_outside_ci, thesis_ratio_outside_ci
+///   (true / false / empty), welch_t, welch_dof, welch_p (ours vs the thesis's), ci_level
+///   (e.g. 0.95).
+/// Table 3.2 (table32_csv), the original twenty first, unchanged:
+///   series, columns, bin, min_robots, max_robots, tests, thesis_tests, p10, thesis_p10, p25,
+///   thesis_p25, median, thesis_median, p75, thesis_p75, p90, thesis_p90, avg, thesis_avg,
+///   failed,
+/// then: S_ci_low, S_ci_high for S in p10, p25, median, p75, p90, avg (bootstrap interval),
+///   thesis_S_outside_ci for the same S (true / false / empty), bootstrap_resamples,
+///   bootstrap_seed (the derived seed of this bin, decimal), ci_level.
+#include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -26,6 +56,7 @@ struct ThesisLevel {
   double avg_s = kUndefined;      ///< Avg [s]
   double sd_s = kUndefined;       ///< SD [s]
   double ratio = kUndefined;      ///< Ratio
+  int runs = 30;                  ///< runs behind avg_s and sd_s (the caption of Table 3.1: 30)
 };
 
 /// One row of Table 3.1.
@@ -39,12 +70,21 @@ struct LevelRow {
   double avg_s = kUndefined;      ///< mean local convergence time over converged runs [s]
   double sd_s = kUndefined;       ///< sample SD of the same [s]
   double ratio = kUndefined;      ///< avg_s / optimal_s
+  double confidence = 0.95;       ///< level of the intervals below, (0, 1)
+  Interval avg_ci;                ///< Student t interval of avg_s [s]; undefined if < 2 converged
+  Interval ratio_ci;              ///< avg_ci / optimal_s (optimal_s is one deterministic run)
+  WelchResult welch;              ///< Welch t-test, ours (converged runs) vs thesis (thesis.runs)
 };
 
 /// Aggregates one level from its records (policy "local" runs and the policy "optimal"
-/// reference record; other scenarios' records are ignored).
+/// reference record; other scenarios' records are ignored). `confidence` in (0, 1) is the
+/// level of the Student t interval. Throws std::invalid_argument for a bad confidence.
 LevelRow summarise_level(const std::string& scenario, const std::string& description,
-                         const ThesisLevel& thesis, std::span<const RunRecord> records);
+                         const ThesisLevel& thesis, std::span<const RunRecord> records,
+                         double confidence = 0.95);
+
+/// Whether a thesis value lies outside our interval: nullopt when either is undefined.
+std::optional<bool> thesis_outside(const Interval& ours, double thesis);
 
 /// The thesis's Table 3.2 row of one bin (tests < 0 and NaN where unknown).
 struct ThesisBin {
@@ -63,34 +103,46 @@ struct BinSpec {
 
 /// One row of Table 3.2.
 struct BinRow {
-  BinSpec spec;    ///< the bin
-  Summary ours;    ///< statistics of the ratios in the bin
-  int failed = 0;  ///< paired runs in the bin without a ratio (a policy did not converge)
+  BinSpec spec;         ///< the bin
+  Summary ours;         ///< statistics of the ratios in the bin
+  int failed = 0;       ///< paired runs in the bin without a ratio (a policy did not converge)
+  SummaryIntervals ci;  ///< bootstrap intervals of ours' percentiles and mean
+  std::uint64_t bootstrap_seed = 0;  ///< seed of this bin's bootstrap (from series and label)
 };
 
 /// One half of Table 3.2 (one random series).
 struct SeriesBlock {
-  std::string scenario;      ///< scenario name
-  int columns = 0;           ///< n_c
-  std::vector<BinRow> rows;  ///< one per bin, in the given order
+  std::string scenario;        ///< scenario name
+  int columns = 0;             ///< n_c
+  std::vector<BinRow> rows;    ///< one per bin, in the given order
+  BootstrapOptions bootstrap;  ///< resamples, level and seed salt of the rows' intervals
 };
 
-/// Aggregates one random series (its policy "local" paired records) into the given bins.
-SeriesBlock summarise_series(const std::string& scenario, int columns,
-                             const std::vector<BinSpec>& bins, std::span<const RunRecord> records);
+/// Seed of the bootstrap of one bin: derive_seed(salt, name_hash(scenario), name_hash(label)).
+std::uint64_t bin_seed(std::uint64_t salt, const std::string& scenario, const std::string& label);
 
-/// Table 3.1 as a GitHub Markdown table (with a caption line).
-std::string table31_markdown(std::span<const LevelRow> rows);
-/// Table 3.1 as CSV (header + one line per level; empty field for undefined).
+/// Aggregates one random series (its policy "local" paired records) into the given bins, with
+/// bootstrap intervals per bin (deterministic: sorted values, seed from bin_seed()).
+/// Throws std::invalid_argument when `bootstrap` does not validate.
+SeriesBlock summarise_series(const std::string& scenario, int columns,
+                             const std::vector<BinSpec>& bins, std::span<const RunRecord> records,
+                             const BootstrapOptions& bootstrap = {});
+
+/// Table 3.1 as a GitHub Markdown table: a caption line (ending with `caption_note` when not
+/// empty), the table, and a legend line for the intervals and the † mark.
+std::string table31_markdown(std::span<const LevelRow> rows, const std::string& caption_note = {});
+/// Table 3.1 as CSV (header + one line per level; empty field for undefined; columns above).
 std::string table31_csv(std::span<const LevelRow> rows);
-/// Table 3.1 as a LaTeX table (booktabs).
-std::string table31_latex(std::span<const LevelRow> rows);
-/// Table 3.2 as a GitHub Markdown table.
-std::string table32_markdown(std::span<const SeriesBlock> blocks);
-/// Table 3.2 as CSV.
+/// Table 3.1 as a LaTeX table (booktabs); `caption_note` ends the \caption when not empty.
+std::string table31_latex(std::span<const LevelRow> rows, const std::string& caption_note = {});
+/// Table 3.2 as a GitHub Markdown table (caption line with `caption_note`, table, legend).
+std::string table32_markdown(std::span<const SeriesBlock> blocks,
+                             const std::string& caption_note = {});
+/// Table 3.2 as CSV (columns above).
 std::string table32_csv(std::span<const SeriesBlock> blocks);
-/// Table 3.2 as a LaTeX table (booktabs).
-std::string table32_latex(std::span<const SeriesBlock> blocks);
+/// Table 3.2 as a LaTeX table (booktabs; each bin a value line and an interval line).
+std::string table32_latex(std::span<const SeriesBlock> blocks,
+                          const std::string& caption_note = {});
 
 /// Fixed-point text of x with `decimals` digits, or `missing` when x is NaN/inf.
 std::string fixed(double x, int decimals, const std::string& missing = "-");
