@@ -60,7 +60,8 @@ TEST(IncompleteBeta, MatchesBinomialClosedForm) {
       for (double x : {0.01, 0.2, 0.3, 0.5, 0.77, 0.99})
         EXPECT_NEAR(regularized_incomplete_beta(a, b, x), beta_by_binomial_sum(a, b, x), 1e-13)
             << "a=" << a << " b=" << b << " x=" << x;
-  EXPECT_NEAR(regularized_incomplete_beta(2, 3, 0.3), 0.3483, 1e-15);  // 6(.09)(.49)+4(.027)(.7)+.0081
+  EXPECT_NEAR(regularized_incomplete_beta(2, 3, 0.3), 0.3483,
+              1e-15);  // 6(.09)(.49)+4(.027)(.7)+.0081
   EXPECT_EQ(regularized_incomplete_beta(2.5, 0.5, 0.0), 0.0);
   EXPECT_EQ(regularized_incomplete_beta(2.5, 0.5, 1.0), 1.0);
 }
@@ -192,9 +193,9 @@ TEST(Welch, TwoDofClosedForm) {
     EXPECT_NEAR(w.dof, 2.0, 1e-15);
     EXPECT_NEAR(w.p, 1.0 - d / std::sqrt(2.0 + d * d), 1e-14) << d;
   }
-  EXPECT_NEAR(welch_test(1.0, 1.0, 2, 1.0, 1.0, 2).p, 1.0, 1e-15);  // identical means
-  EXPECT_TRUE(std::isnan(welch_test(1.0, 1.0, 1, 0.0, 1.0, 30).p));   // n < 2
-  EXPECT_TRUE(std::isnan(welch_test(1.0, 0.0, 5, 0.0, 0.0, 30).p));   // no spread
+  EXPECT_NEAR(welch_test(1.0, 1.0, 2, 1.0, 1.0, 2).p, 1.0, 1e-15);   // identical means
+  EXPECT_TRUE(std::isnan(welch_test(1.0, 1.0, 1, 0.0, 1.0, 30).p));  // n < 2
+  EXPECT_TRUE(std::isnan(welch_test(1.0, 0.0, 5, 0.0, 0.0, 30).p));  // no spread
   EXPECT_TRUE(std::isnan(welch_test(1.0, 1.0, 5, std::nan(""), 1.0, 30).p));
 }
 
@@ -205,7 +206,7 @@ TEST(Bootstrap, DeterministicAndOrderIndependent) {
   EXPECT_TRUE(same_bits(a, b));
   std::reverse(v.begin(), v.end());
   std::rotate(v.begin(), v.begin() + 13, v.end());
-  EXPECT_TRUE(same_bits(a, bootstrap_summary(v, 42)));  // shuffled input: same bits
+  EXPECT_TRUE(same_bits(a, bootstrap_summary(v, 42)));   // shuffled input: same bits
   EXPECT_FALSE(same_bits(a, bootstrap_summary(v, 43)));  // the seed matters
   BootstrapOptions fewer;
   fewer.resamples = 200;
@@ -270,7 +271,7 @@ TEST(Bootstrap, CoverageOnUniformData) {
 }
 
 TEST(Bootstrap, NameHashIsFnv1a) {
-  EXPECT_EQ(name_hash(""), 0xCBF29CE484222325ull);  // offset basis
+  EXPECT_EQ(name_hash(""), 0xCBF29CE484222325ull);   // offset basis
   EXPECT_EQ(name_hash("a"), 0xAF63DC4C8601EC8Cull);  // published FNV-1a 64 test vector
   EXPECT_NE(name_hash("up to 40"), name_hash("up to 41"));
 }
