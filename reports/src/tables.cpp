@@ -61,9 +61,9 @@ LevelRow summarise_level(const std::string& scenario, const std::string& descrip
   return row;
 }
 
-std::optional<bool> thesis_outside(const Interval& ours, double thesis) {
+std::optional<bool> thesis_outside(const Interval& ours, double thesis, double rounding) {
   if (!ours.defined() || !std::isfinite(thesis)) return std::nullopt;
-  return !ours.contains(thesis);
+  return thesis + rounding < ours.low || thesis - rounding > ours.high;
 }
 
 std::uint64_t bin_seed(std::uint64_t salt, const std::string& scenario, const std::string& label) {

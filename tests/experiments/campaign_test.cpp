@@ -188,6 +188,36 @@ TEST(Campaign, ShardsPlusMergeEqualOneProcess) {
     EXPECT_EQ(read(single / f), read(merged / f)) << f;
 }
 
+TEST(Campaign, TablesCarryIntervalsAndTheCaptionNote) {
+  const fs::path d = fresh_dir("caption");
+  DriverOptions o;
+  o.campaign = options(d, 2);
+  o.figures = false;
+  o.caption_note = "rules: text";
+  std::ostringstream printed;
+  ASSERT_EQ(drive(scenarios(), o, printed), 0);
+  const std::string md31 = read(d / "table-3-1.md"), md32 = read(d / "table-3-2.md");
+  EXPECT_EQ(
+      md31.substr(0, md31.find('\n')),
+      "Table 3.1: Results of the test levels (ours beside the thesis's). n_c = 10, d = 1.4 m. "
+      "rules: text");
+  EXPECT_NE(md32.substr(0, md32.find('\n')).find("(linear interpolation). rules: text"),
+            std::string::npos);
+  EXPECT_NE(read(d / "table-3-1.tex").find("cm. rules: text}"), std::string::npos);
+  EXPECT_NE(read(d / "table-3-2.tex").find("type 7. rules: text}"), std::string::npos);
+  // 5 level runs all converge: a defined Student t interval on the mini-level's row.
+  const std::string csv31 = read(d / "table-3-1.csv");
+  EXPECT_NE(csv31.find(",welch_p,ci_level\n"), std::string::npos) << csv31;
+  EXPECT_EQ(csv31.find(",,,,,,,,,,0.95"), std::string::npos) << csv31;
+  EXPECT_NE(md31.find("| mini-level | "), std::string::npos);
+  EXPECT_NE(md31.find("95 % CI [s]"), std::string::npos);
+  EXPECT_NE(md32.find("B = 2000 resamples"), std::string::npos);
+  EXPECT_NE(read(d / "table-3-2.csv").find(",bootstrap_resamples,bootstrap_seed,ci_level\n"),
+            std::string::npos);
+  // What drive() prints is what it wrote.
+  EXPECT_NE(printed.str().find(md31), std::string::npos);
+}
+
 TEST(Campaign, ResumeAfterKillLosesAndDuplicatesNothing) {
   const fs::path full = fresh_dir("full"), killed = fresh_dir("killed");
   const auto sc = scenarios();

@@ -62,6 +62,12 @@ TEST(Table31, AggregatesOneLevel) {
   EXPECT_EQ(thesis_outside(row2.ratio_ci, 1.57), true);
   EXPECT_EQ(thesis_outside(row2.ratio_ci, 2.0), false);
   EXPECT_EQ(thesis_outside(row2.ratio_ci, kUndefined), std::nullopt);
+  // The thesis's two decimals: 1.976 +- 0.005 reaches 1.9804 (inside), 1.97 +- 0.005 does not.
+  EXPECT_EQ(thesis_outside(row2.ratio_ci, 1.976), false);
+  EXPECT_EQ(thesis_outside(row2.ratio_ci, 1.976, 0.0), true);
+  EXPECT_EQ(thesis_outside(row2.ratio_ci, 1.97), true);
+  EXPECT_EQ(thesis_outside(row2.ratio_ci, 2.024), false);
+  EXPECT_EQ(thesis_outside(row2.ratio_ci, 2.03), true);
   EXPECT_LT(row2.welch.p, 1e-20);  // mpmath: 1.258e-26
 
   const std::vector<LevelRow> rows{row, row2};

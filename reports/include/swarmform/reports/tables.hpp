@@ -22,7 +22,10 @@
 ///    p10, p25, median, p75, p90 and the mean of each bin; the seed is derived from
 ///    BootstrapOptions::seed, the series name and the bin label, so the table is deterministic.
 ///  - A thesis value outside our interval is marked: "†" after it in Markdown, "$^\dagger$"
-///    in LaTeX, and a true/false column in CSV (empty when either side is undefined).
+///    in LaTeX, and a true/false column in CSV (empty when either side is undefined). The
+///    thesis prints two decimals, so its value stands for [v - 0.005, v + 0.005]: it is
+///    "outside" only when that whole rounding range misses our interval (otherwise a thesis
+///    1.07 would be flagged against our [1.0743, 1.0772], which prints as [1.07, 1.08]).
 /// Captions end with an optional free-text note (e.g. "rules: engine"), empty by default.
 ///
 /// CSV columns. Table 3.1 (table31_csv), the original twelve first, unchanged:
@@ -83,8 +86,14 @@ LevelRow summarise_level(const std::string& scenario, const std::string& descrip
                          const ThesisLevel& thesis, std::span<const RunRecord> records,
                          double confidence = 0.95);
 
-/// Whether a thesis value lies outside our interval: nullopt when either is undefined.
-std::optional<bool> thesis_outside(const Interval& ours, double thesis);
+/// Half a unit of the thesis's last printed digit (Tables 3.1 and 3.2 print two decimals).
+inline constexpr double kThesisRounding = 0.005;
+
+/// Whether a thesis value lies outside our interval, allowing for the thesis's rounding: true
+/// when [thesis - rounding, thesis + rounding] does not meet [low, high]; nullopt when either
+/// is undefined. rounding >= 0 (0 = compare the printed value exactly).
+std::optional<bool> thesis_outside(const Interval& ours, double thesis,
+                                   double rounding = kThesisRounding);
 
 /// The thesis's Table 3.2 row of one bin (tests < 0 and NaN where unknown).
 struct ThesisBin {
