@@ -35,6 +35,24 @@ std::vector<Scenario> apply_rules_option(std::span<const Scenario> scenarios,
   return out;
 }
 
+std::string rules_caption(std::span<const Scenario> scenarios) {
+  std::vector<std::string> seen;
+  for (const Scenario& sc : scenarios) {
+    if (sc.report.table == ReportTable::None) continue;
+    const std::string d = sc.rules.describe();
+    if (std::find(seen.begin(), seen.end(), d) == seen.end()) seen.push_back(d);
+  }
+  if (seen.empty()) return {};
+  std::string list;
+  for (const std::string& d : seen) list += (list.empty() ? "" : "; ") + d;
+  const bool engine_only = seen.size() == 1 && seen[0] == "engine";
+  const bool text_only = seen.size() == 1 && seen[0] == "text";
+  return "Rules: " + list +
+         (engine_only ? " (the thesis's engine; `--rules text` for the printed thesis)."
+          : text_only ? " (the printed thesis; `--rules engine` for the thesis's engine)."
+                      : ".");
+}
+
 int drive(std::span<const Scenario> given, DriverOptions o, std::ostream& out) {
   const std::vector<Scenario> scenarios = apply_rules_option(given, o.rules);
   if (!o.shard_text.empty()) o.campaign.shard = parse_shard(o.shard_text);
@@ -57,6 +75,7 @@ int drive(std::span<const Scenario> given, DriverOptions o, std::ostream& out) {
   ro.campaign_seed = o.campaign.seed;
   ro.figures = o.figures;
   ro.jobs = o.campaign.jobs;
+  ro.caption_note = o.caption_note.empty() ? rules_caption(scenarios) : o.caption_note;
   // Report only the scenarios of this campaign (a resumed folder may hold more).
   const ReportOutputs rep = write_reports(scenarios, res.records, ro);
   print_reports(rep, out);
@@ -102,6 +121,7 @@ int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Sc
   ro.campaign_seed = o.campaign.seed;
   ro.figures = o.figures;
   ro.jobs = o.campaign.jobs;
+  ro.caption_note = o.caption_note.empty() ? rules_caption(scenarios) : o.caption_note;
   const ReportOutputs rep = write_reports(used, records, ro);
   if (!o.campaign.quiet)
     std::fprintf(stderr, "swarmform: merged %zu records from %zu folders into %s\n", records.size(),

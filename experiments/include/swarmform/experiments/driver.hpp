@@ -19,15 +19,22 @@ namespace swarmform::experiments {
 struct DriverOptions {
   CampaignOptions
       campaign;  ///< --out, --seed, --jobs, --quick, --resume, --overwrite, --quiet, --shard
-  std::string shard_text;  ///< raw --shard K/N (parsed by drive())
-  bool figures = true;     ///< --no-figures turns the SVG figures off
+  std::string shard_text;    ///< raw --shard K/N (parsed by drive())
+  bool figures = true;       ///< --no-figures turns the SVG figures off
   std::string rules;  ///< --rules text|engine: the rules profile of every scenario ("" = files')
+  /// Appended to every table caption (ReportOptions::caption_note); empty: the rules profile
+  /// of the campaign's table scenarios (rules_caption()).
+  std::string caption_note;
 };
 
 /// The scenarios with `rules` ("text" / "engine") as their rules profile (with_rules_profile);
 /// unchanged when `rules` is empty. Throws std::invalid_argument for another value.
 std::vector<Scenario> apply_rules_option(std::span<const Scenario> scenarios,
                                          const std::string& rules);
+
+/// "Rules: engine (the thesis's engine; `--rules text` for the printed thesis)." for the table
+/// captions: the distinct RulesSpec::describe() of the scenarios that feed a table.
+std::string rules_caption(std::span<const Scenario> scenarios);
 
 /// Binds the shared options to a CLI11 (sub)command `app` (a template so this header does not
 /// need CLI11; call it from experiments/cli).
