@@ -20,3 +20,18 @@ add_test(NAME cli.campaign.bad_file COMMAND swarmform run /nonexistent/scenario.
 set_tests_properties(cli.campaign.bad_file PROPERTIES LABELS cli WILL_FAIL TRUE)
 add_test(NAME cli.campaign.bad_shard COMMAND swarmform reproduce --quick --shard 3/2 --out ${swarmform_campaign_out}/bad)
 set_tests_properties(cli.campaign.bad_shard PROPERTIES LABELS cli WILL_FAIL TRUE)
+# Rules profiles (issue 8): the default is the engine's, `--rules text` one flag away, and the
+# caption says which produced the table.
+add_test(NAME cli.campaign.rules_default
+         COMMAND swarmform run level-4 --quick --quiet --overwrite --no-figures
+                 --out ${swarmform_campaign_out}/rules-engine)
+set_tests_properties(cli.campaign.rules_default PROPERTIES LABELS cli
+                     PASS_REGULAR_EXPRESSION "Table 3.1[^\n]*Rules: engine \\(the thesis's engine")
+add_test(NAME cli.campaign.rules_text
+         COMMAND swarmform run level-4 --quick --quiet --overwrite --no-figures --rules text
+                 --out ${swarmform_campaign_out}/rules-text)
+set_tests_properties(cli.campaign.rules_text PROPERTIES LABELS cli
+                     PASS_REGULAR_EXPRESSION "Table 3.1[^\n]*Rules: text \\(the printed thesis")
+add_test(NAME cli.campaign.rules_bad COMMAND swarmform run level-4 --quick --rules thesis
+                                             --out ${swarmform_campaign_out}/rules-bad)
+set_tests_properties(cli.campaign.rules_bad PROPERTIES LABELS cli WILL_FAIL TRUE)

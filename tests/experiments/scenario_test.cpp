@@ -10,6 +10,7 @@
 #include "swarmform/experiments/scenario.hpp"
 
 using namespace swarmform::experiments;
+using swarmform::RuleChoice;
 
 namespace {
 
@@ -149,4 +150,53 @@ TEST(InitialConfiguration, DiscIsPureAndSeparated) {
       ASSERT_GE(swarmform::abs(a.initial.positions[i] - a.initial.positions[j]),
                 sc.robots.min_separation_m);
   EXPECT_GE(a.disc_radius_m, 5.0);
+}
+
+TEST(Scenario, RulesProfilesSetEveryChoiceAndKeysOverrideOne) {
+  // Default (no [rules]): the engine profile, applied to the parameters the rules live in.
+  const Scenario d = parse_scenario(kMinimal, "t.toml");
+  EXPECT_EQ(d.rules.profile, kDefaultRulesProfile);
+  EXPECT_EQ(d.local.contested, RuleChoice::Engine);
+  EXPECT_EQ(d.simulation.drive.turn_in_place, RuleChoice::Engine);
+  EXPECT_EQ(d.simulation.orca.infeasible, RuleChoice::Engine);
+  EXPECT_EQ(d.simulation.convergence.end_test, RuleChoice::Engine);
+  EXPECT_EQ(d.baseline, "centred");
+  EXPECT_EQ(d.rules.describe(), "engine");
+  // The text profile with one engine choice.
+  const Scenario t = parse_scenario(kMinimal + "[rules]\nprofile = \"text\"\nend_test = \"engine\"\n",
+                                    "t.toml");
+  EXPECT_EQ(t.local.contested, RuleChoice::Text);
+  EXPECT_EQ(t.simulation.drive.turn_in_place, RuleChoice::Text);
+  EXPECT_EQ(t.simulation.orca.infeasible, RuleChoice::Text);
+  EXPECT_EQ(t.simulation.convergence.end_test, RuleChoice::Engine);
+  EXPECT_EQ(t.baseline, "row-major");
+  EXPECT_EQ(t.rules.describe(), "text (end_test = engine)");
+  // An explicit other baseline wins over the engine profile's centred one ...
+  const Scenario b =
+      parse_scenario(kMinimal + "[policy]\nbaseline = \"bottleneck\"\n", "t.toml");
+  EXPECT_EQ(b.baseline, "bottleneck");
+  // ... but not over an explicit optimal_last_row = "engine".
+  const std::string e = error_of(kMinimal + "[rules]\noptimal_last_row = \"engine\"\n" +
+                                 "[policy]\nbaseline = \"bottleneck\"\n");
+  EXPECT_TRUE(contains(e, "bad.toml:8: key 'policy.baseline'")) << e;
+}
+
+TEST(Scenario, BadRuleValuesNameFileLineKeyAndChoices) {
+  const std::string e = error_of(kMinimal + "[rules]\nprofile = \"thesis\"\n");
+  EXPECT_TRUE(contains(e, "bad.toml:6: key 'rules.profile'")) << e;
+  EXPECT_TRUE(contains(e, "\"text\", \"engine\"")) << e;
+  const std::string k = error_of(kMinimal + "[rules]\nturn = \"engine\"\n");
+  EXPECT_TRUE(contains(k, "bad.toml:6: key 'rules.turn'")) << k;
+  EXPECT_TRUE(contains(k, "turn_in_place")) << k;
+  const std::string b = error_of(kMinimal + "[rules]\nend_test = true\n");
+  EXPECT_TRUE(contains(b, "key 'rules.end_test'")) << b;
+}
+
+TEST(Scenario, RulesOptionRewritesTheProfileOnly) {
+  const std::string text = kMinimal + "[rules]\ncontested = \"engine\"\n";
+  const Scenario s = parse_scenario(with_rules_profile(text, "t.toml", RuleChoice::Text), "t.toml");
+  EXPECT_EQ(s.rules.profile, RuleChoice::Text);
+  EXPECT_EQ(s.simulation.drive.turn_in_place, RuleChoice::Text);
+  EXPECT_EQ(s.local.contested, RuleChoice::Engine);  // the file's single key still applies
+  EXPECT_EQ(s.name, "t");
 }
