@@ -40,6 +40,12 @@ find_library(GLPK_LIBRARY glpk REQUIRED)
 add_library(GLPK::GLPK UNKNOWN IMPORTED)
 set_target_properties(GLPK::GLPK PROPERTIES
   IMPORTED_LOCATION ${GLPK_LIBRARY} INTERFACE_INCLUDE_DIRECTORIES ${GLPK_INCLUDE_DIR})
+# SLEEF (Debian libsleef-dev): the deterministic atan2/sincos behind core/det_math.hpp.
+find_path(SLEEF_INCLUDE_DIR sleef.h REQUIRED)
+find_library(SLEEF_LIBRARY sleef REQUIRED)
+add_library(SLEEF::SLEEF UNKNOWN IMPORTED)
+set_target_properties(SLEEF::SLEEF PROPERTIES
+  IMPORTED_LOCATION ${SLEEF_LIBRARY} INTERFACE_INCLUDE_DIRECTORIES ${SLEEF_INCLUDE_DIR})
 
 # swarmform_module(<target> <folder> PUBLIC <libs...> PRIVATE <libs...>): one library per
 # folder, public headers in <folder>/include, sources in <folder>/src.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "swarmform/core/det_math.hpp"
 #include "validate.hpp"
 
 namespace swarmform {
@@ -23,8 +24,8 @@ double wrap_angle(double a) {
 
 DriveControls nonholonomic_controls(Vec2 v_holonomic, double heading_rad,
                                     const DriveParams& params) {
-  return nonholonomic_controls(v_holonomic, Vec2{std::cos(heading_rad), std::sin(heading_rad)},
-                               params);
+  const SinCos h = det_sincos(heading_rad);
+  return nonholonomic_controls(v_holonomic, Vec2{h.cos, h.sin}, params);
 }
 
 DriveControls nonholonomic_controls(Vec2 v_holonomic, Vec2 heading_dir, const DriveParams& params) {
@@ -32,7 +33,7 @@ DriveControls nonholonomic_controls(Vec2 v_holonomic, Vec2 heading_dir, const Dr
   if (speed == 0.0) return {0.0, 0.0};
   const double c = dot(heading_dir, v_holonomic);  // |v| cos(theta)
   const double s = det(heading_dir, v_holonomic);  // |v| sin(theta)
-  const double theta = std::atan2(s, c);           // signed heading error in [-pi, pi]
+  const double theta = det_atan2(s, c);            // signed heading error in [-pi, pi]
   const double abs_theta = std::fabs(theta);
   if (abs_theta > params.max_angular_speed_rps * params.orientation_time_s) {
     // The heading error cannot be closed within T: turn in place at full rate (Eq. 2.11 text).

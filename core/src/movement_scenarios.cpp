@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "swarmform/core/det_math.hpp"
 #include "swarmform/core/rng.hpp"
 
 namespace swarmform {
@@ -13,7 +14,8 @@ namespace swarmform {
 Vec2 uniform_in_disc(Rng& rng, Vec2 centre, double radius) {
   const double rho = radius * std::sqrt(rng.uniform01());
   const double phi = 2.0 * std::numbers::pi * rng.uniform01();
-  return {centre.x + rho * std::cos(phi), centre.y + rho * std::sin(phi)};
+  const SinCos d = det_sincos(phi);
+  return {centre.x + rho * d.cos, centre.y + rho * d.sin};
 }
 
 MovementScenario formation_scenario(int robots, std::uint64_t seed) {
@@ -56,7 +58,8 @@ MovementScenario circle_scenario(int robots) {
   const double radius = std::max(10.0, robots * 1.0 / (2.0 * std::numbers::pi));
   for (int i = 0; i < robots; ++i) {
     const double a = 2.0 * std::numbers::pi * i / robots;
-    const Vec2 p{radius * std::cos(a), radius * std::sin(a)};
+    const SinCos d = det_sincos(a);
+    const Vec2 p{radius * d.cos, radius * d.sin};
     s.initial.positions.push_back(p);
     s.goals.push_back(-p);
   }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "swarmform/core/det_math.hpp"
 #include "validate.hpp"
 
 namespace swarmform {
@@ -19,13 +20,14 @@ Pose integrate_unicycle(Pose start, double v, double w, double dt) {
   if (std::fabs(dh) < 1e-9) {
     // Straight-line limit of the arc, with the first-order heading change:
     // the chord direction is h0 + dh/2 (exact to O(dh^3)).
-    const double hm = h0 + 0.5 * dh;
-    end.position.x += v * dt * std::cos(hm);
-    end.position.y += v * dt * std::sin(hm);
+    const SinCos m = det_sincos(h0 + 0.5 * dh);
+    end.position.x += v * dt * m.cos;
+    end.position.y += v * dt * m.sin;
   } else {
     const double rho = v / w;  // signed turning radius [m]
-    end.position.x += rho * (std::sin(h0 + dh) - std::sin(h0));
-    end.position.y -= rho * (std::cos(h0 + dh) - std::cos(h0));
+    const SinCos a = det_sincos(h0), b = det_sincos(h0 + dh);
+    end.position.x += rho * (b.sin - a.sin);
+    end.position.y -= rho * (b.cos - a.cos);
   }
   return end;
 }
@@ -36,14 +38,15 @@ DirectedPose integrate_unicycle_directed(const DirectedPose& start, double v, do
   double h1 = start.heading + dh;
   if (h1 > pi) h1 -= 2.0 * pi;
   if (h1 <= -pi) h1 += 2.0 * pi;
-  DirectedPose end{start.position, h1, {std::cos(h1), std::sin(h1)}};
+  const SinCos d1 = det_sincos(h1);
+  DirectedPose end{start.position, h1, {d1.cos, d1.sin}};
   if (dh == 0.0) {
     end.position.x += v * dt * start.direction.x;
     end.position.y += v * dt * start.direction.y;
   } else if (std::fabs(dh) < 1e-9) {
-    const double hm = start.heading + 0.5 * dh;
-    end.position.x += v * dt * std::cos(hm);
-    end.position.y += v * dt * std::sin(hm);
+    const SinCos m = det_sincos(start.heading + 0.5 * dh);
+    end.position.x += v * dt * m.cos;
+    end.position.y += v * dt * m.sin;
   } else {
     const double rho = v / w;
     end.position.x += rho * (end.direction.y - start.direction.y);

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "swarmform/core/det_math.hpp"
 #include "swarmform/core/rng.hpp"
 #include "validate.hpp"
 
@@ -133,8 +134,9 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
     if (!std::isfinite(state_.heading[r]))
       throw std::invalid_argument("initial configuration: robot " + std::to_string(r) +
                                   " has a non-finite heading");
-    state_.heading_cos[r] = std::cos(state_.heading[r]);
-    state_.heading_sin[r] = std::sin(state_.heading[r]);
+    const SinCos h = det_sincos(state_.heading[r]);
+    state_.heading_cos[r] = h.cos;
+    state_.heading_sin[r] = h.sin;
     state_.radius[r] = params_.robot_radius_m;
   }
   impl_ = std::make_unique<Impl>(params_, n);

@@ -1,6 +1,8 @@
 /// `swarmform movement`: runs one reference movement scenario (shared/bench/
 /// reference-scenarios.md: formation-N or circle-N) with the core's movement (ORCA + drive +
-/// physics) and prints its metrics. A quick check of the simulation core on its own.
+/// physics) and prints its metrics. A quick check of the simulation core on its own; with
+/// --hash also Simulation::state_hash() after the last step, the bit-exact fingerprint the
+/// determinism test (tests/cli/determinism.cmake) compares across CPU code paths.
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -17,6 +19,7 @@ struct MovementOptions {
   long steps = 0;
   std::uint64_t seed = 1;
   std::string backend = "grid";
+  bool hash = false;  ///< also print Simulation::state_hash() after the last step
 };
 
 void run_movement(const MovementOptions& o) {
@@ -48,6 +51,9 @@ void run_movement(const MovementOptions& o) {
   std::printf("contacts             %ld\n", r.contacts);
   std::printf("deepest penetration  %.6f m (after resolution %.6f m)\n", r.deepest_penetration_m,
               r.residual_penetration_m);
+  if (o.hash)
+    std::printf("state hash           %016llx\n",
+                static_cast<unsigned long long>(sim.state_hash()));
   std::printf("wall time            %.3f s = %.1f ns per robot-step\n", wall,
               wall * 1e9 / (static_cast<double>(steps) * o.robots));
 }
@@ -66,6 +72,8 @@ const CommandRegistration registration{
           ->capture_default_str();
       sub->add_option("--neighbours", opts->backend, "spatial index: grid or cgal")
           ->capture_default_str();
+      sub->add_flag("--hash", opts->hash,
+                    "also print the state hash after the last step (bit-exact state check)");
       sub->callback([opts] { run_movement(*opts); });
     }};
 

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "swarmform/core/det_math.hpp"
 #include "swarmform/core/rng.hpp"
 
 namespace swarmform::local {
@@ -44,7 +45,8 @@ InitialConfiguration disc_start(const FormationSpace& formation, const LocalRunS
   while (static_cast<int>(init.positions.size()) < spec.robots) {
     const double rad = spec.radius_m * std::sqrt(rng.uniform01());
     const double ang = rng.uniform(-std::numbers::pi, std::numbers::pi);
-    const Vec2 p{centre.x + rad * std::cos(ang), centre.y + rad * std::sin(ang)};
+    const SinCos d = det_sincos(ang);
+    const Vec2 p{centre.x + rad * d.cos, centre.y + rad * d.sin};
     bool ok = true;
     for (const Vec2& q : init.positions)
       if (abs_sq(p - q) < sep2) {

@@ -1,0 +1,63 @@
+#pragma once
+/// \file det_math.hpp
+/// Deterministic transcendental functions: the only atan2, sin and cos the simulation and the
+/// run generators may call (issue 14).
+///
+/// Why: glibc's libm picks its `atan2`/`sin`/`cos` implementation at load time from the CPU's
+/// features (an FMA path, an AVX path, a plain SSE2 path). The paths disagree in the last bit
+/// on about 0.05 % of inputs, so the same binary gave different `Simulation::state_hash()`
+/// values and different run records on a CPU without FMA (reproduced on any CPU with
+/// `GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA`). A run must be a pure function of
+/// (scenario, parameters, seed) on every x86-64 CPU, so nothing here depends on the CPU.
+///
+/// How: SLEEF 3.5 (Shibata and Petrogalli, "SLEEF: A Portable Vectorized Library of C
+/// Standard Mathematical Functions", IEEE TPDS 31(6), 2020), its *deterministic* `cinz`
+/// variants: no FMA, no denormal flushing, bitwise-identical results across all vector
+/// extensions and the scalar build (SLEEF's `hash_cinz.txt` test list). We call one fixed
+/// variant, the SSE2 one (every x86-64 CPU has SSE2), never SLEEF's run-time dispatcher, so
+/// the result does not even depend on that promise; `tests/core/test_det_math.cpp` checks it
+/// anyway (SSE2 = SSE4.1 = AVX = AVX-512-no-FMA = pure C, bit for bit) and pins a golden hash
+/// of the outputs, so a SLEEF upgrade that moved one bit fails a test instead of silently
+/// changing records.
+///
+/// Accuracy, measured against a `long double` reference on >= 10^7 inputs over the whole
+/// domain by tests/core/test_det_math.cpp (SLEEF's documented bounds in brackets):
+///   det_sincos: <= 1 ulp [SLEEF u10: 1.0 ulp] for every finite argument, incl. 1e300 (full
+///               Payne-Hanek reduction for |a| >= 1e14; the fast Cody-Waite path below).
+///   det_atan2:  <= 3.5 ulp [SLEEF u35: 3.5 ulp]; exact C99 Annex F special cases (signed
+///               zeros, infinities, all four quadrants). The u10 variant costs 3x as much
+///               (double-double arithmetic without FMA, ~65 vs ~22 ns here) and the drive only
+///               needs the angle to 1e-15 rad.
+/// Cost (AMD EPYC, 2 vCPU, one call): det_atan2 ~20 ns, det_sincos ~19 ns for sin and cos
+/// together (glibc: atan2 ~45 ns, sin + cos ~43 ns on the same machine); the span forms run
+/// two lanes per SSE2 call, about half that per element.
+/// Thread-safe, no allocation, no global state, no errno.
+#include <span>
+
+namespace swarmform {
+
+/// sin and cos of one angle.
+struct SinCos {
+  double sin;  ///< sin(a), in [-1, 1]
+  double cos;  ///< cos(a), in [-1, 1]
+};
+
+/// sin(a) and cos(a) [a in rad], <= 1 ulp for every finite a (also |a| = 1e300); NaN for
+/// +-inf and NaN; sin(-0) = -0. Deterministic on every x86-64 CPU. ~19 ns.
+SinCos det_sincos(double a);
+
+/// atan2(y, x) [rad], in [-pi, pi], <= 3.5 ulp; C99 Annex F special values (atan2(+-0, -0) =
+/// +-pi, atan2(+-0, +0) = +-0, atan2(+-inf, -inf) = +-3pi/4, ...); NaN if y or x is NaN.
+/// Deterministic on every x86-64 CPU. ~20 ns.
+double det_atan2(double y, double x);
+
+/// Element-wise det_sincos over a column: sin_out[i], cos_out[i] = det_sincos(a[i]), bit-
+/// identical to the scalar call. All three spans have the same size; `a` may alias neither
+/// output. Two lanes per SSE2 call: ~10 ns per element.
+void det_sincos(std::span<const double> a, std::span<double> sin_out, std::span<double> cos_out);
+
+/// Element-wise det_atan2 over columns: out[i] = det_atan2(y[i], x[i]), bit-identical to the
+/// scalar call. All spans have the same size. Two lanes per SSE2 call.
+void det_atan2(std::span<const double> y, std::span<const double> x, std::span<double> out);
+
+}  // namespace swarmform

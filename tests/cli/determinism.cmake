@@ -1,0 +1,14 @@
+# Determinism across CPU code paths (issue 14): the same binary must give the same run records
+# and the same state hash whichever libm code path glibc selects for this CPU. glibc picks its
+# atan2/sin/cos implementation (FMA, AVX, SSE2) from the CPU's features; the tunable
+# GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA makes it take the path of a CPU without FMA, and
+# -AVX512F is added where the CPU has AVX-512. determinism_check.cmake runs
+#   swarmform reproduce --quick --jobs 1 --no-figures   (runs.jsonl minus wall_time_s and
+#                                                         solve_time_s: byte for byte)
+#   swarmform movement --robots 1000 --steps 600 --hash (formation-1000 state hash)
+# once per environment and fails on the first difference, printing both lines.
+add_test(NAME cli.determinism.cpu_paths
+         COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:swarmform>
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_determinism
+                 -P ${CMAKE_CURRENT_LIST_DIR}/determinism_check.cmake)
+set_tests_properties(cli.determinism.cpu_paths PROPERTIES LABELS "cli" TIMEOUT 600)
