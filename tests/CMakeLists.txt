@@ -5,7 +5,7 @@ if(SWARMFORM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   # Each suite links only the modules it tests, so a suite builds as soon as its module does.
-  set(libs_core swarmform_core)
+  set(libs_core swarmform_core SLEEF::SLEEF)  # SLEEF: test_det_math's cross-ISA check
   set(libs_solvers swarmform_assignment swarmform_local)
   set(libs_experiments swarmform_experiments)
   set(libs_reports swarmform_reports)
@@ -16,7 +16,8 @@ if(SWARMFORM_BUILD_TESTS)
       target_link_libraries(swarmform_${suite}_tests PRIVATE ${libs_${suite}} swarmform_build_flags
                             GTest::gtest GTest::gtest_main TBB::tbb)
       target_compile_definitions(swarmform_${suite}_tests PRIVATE
-                                 SWARMFORM_TEST_DATA_DIR="${SWARMFORM_TEST_DATA_DIR}")
+                                 SWARMFORM_TEST_DATA_DIR="${SWARMFORM_TEST_DATA_DIR}"
+                                 $<$<BOOL:${SWARMFORM_SANITIZE}>:SWARMFORM_SANITIZE_BUILD>)
       gtest_discover_tests(swarmform_${suite}_tests DISCOVERY_TIMEOUT 60
                            PROPERTIES LABELS ${suite})
     endif()
