@@ -105,9 +105,10 @@ std::vector<double> sincos_args() {
     for (int s = 0; s < std::abs(off); ++s) d = std::nextafter(d, off < 0 ? -kInf : kInf);
     a.push_back(rng.below(2) ? d : -d);
   }
-  for (double d : {0.0, -0.0, DBL_MIN, -DBL_MIN, DBL_TRUE_MIN, -DBL_TRUE_MIN, 1e-300, 1e-8,
-                   0x1p-27, 1.0, kPi, kPi / 2, -kPi, 2 * kPi, 1e14, 1e15, 1e22, 1e100, 1e300,
-                   -1e300, DBL_MAX, -DBL_MAX, 0x1p1023, 6381956970095103.0 * 0x1p797})
+  for (double d : {0.0,    -0.0,    DBL_MIN, -DBL_MIN, DBL_TRUE_MIN, -DBL_TRUE_MIN,
+                   1e-300, 1e-8,    0x1p-27, 1.0,      kPi,          kPi / 2,
+                   -kPi,   2 * kPi, 1e14,    1e15,     1e22,         1e100,
+                   1e300,  -1e300,  DBL_MAX, -DBL_MAX, 0x1p1023,     6381956970095103.0 * 0x1p797})
     a.push_back(d);
   return a;
 }
@@ -195,9 +196,9 @@ TEST(DetMath, Atan2AnnexFSpecialValues) {
   };
   const double y_pos[] = {1.0, DBL_TRUE_MIN, DBL_MAX}, x_pos[] = {1.0, DBL_TRUE_MIN, DBL_MAX};
   std::vector<Case> cases = {
-      {0.0, -0.0, kPi},           {-0.0, -0.0, -kPi},        {0.0, 0.0, 0.0},
-      {-0.0, 0.0, -0.0},          {kInf, -kInf, 3 * kPi / 4}, {-kInf, -kInf, -3 * kPi / 4},
-      {kInf, kInf, kPi / 4},      {-kInf, kInf, -kPi / 4},
+      {0.0, -0.0, kPi},      {-0.0, -0.0, -kPi},         {0.0, 0.0, 0.0},
+      {-0.0, 0.0, -0.0},     {kInf, -kInf, 3 * kPi / 4}, {-kInf, -kInf, -3 * kPi / 4},
+      {kInf, kInf, kPi / 4}, {-kInf, kInf, -kPi / 4},
   };
   for (double y : y_pos)
     for (double x : x_pos) {
@@ -237,10 +238,18 @@ std::vector<double> mixed_args(std::size_t n) {
   std::vector<double> a(n);
   for (double& d : a) {
     switch (rng.below(4)) {
-      case 0: d = rng.uniform(-4.0, 4.0); break;
-      case 1: d = rng.uniform(-1e300, 1e300); break;
-      case 2: d = random_finite(rng); break;
-      default: d = rng.below(8) == 0 ? kNaN : rng.uniform(-1e15, 1e15); break;
+      case 0:
+        d = rng.uniform(-4.0, 4.0);
+        break;
+      case 1:
+        d = rng.uniform(-1e300, 1e300);
+        break;
+      case 2:
+        d = random_finite(rng);
+        break;
+      default:
+        d = rng.below(8) == 0 ? kNaN : rng.uniform(-1e15, 1e15);
+        break;
     }
   }
   return a;

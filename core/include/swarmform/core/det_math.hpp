@@ -12,25 +12,28 @@
 ///
 /// How: SLEEF 3.5 (Shibata and Petrogalli, "SLEEF: A Portable Vectorized Library of C
 /// Standard Mathematical Functions", IEEE TPDS 31(6), 2020), its *deterministic* `cinz`
-/// variants: no FMA, no denormal flushing, bitwise-identical results across all vector
-/// extensions and the scalar build (SLEEF's `hash_cinz.txt` test list). We call one fixed
+/// variants (SLEEF PR #204; `finz` is the FMA family): no FMA, the same operation sequence in
+/// every build, so bitwise-identical results across all vector extensions and the scalar
+/// build (SLEEF's `hash_cinz.txt` test list). We call one fixed
 /// variant, the SSE2 one (every x86-64 CPU has SSE2), never SLEEF's run-time dispatcher, so
 /// the result does not even depend on that promise; `tests/core/test_det_math.cpp` checks it
 /// anyway (SSE2 = SSE4.1 = AVX = AVX-512-no-FMA = pure C, bit for bit) and pins a golden hash
 /// of the outputs, so a SLEEF upgrade that moved one bit fails a test instead of silently
 /// changing records.
 ///
-/// Accuracy, measured against a `long double` reference on >= 10^7 inputs over the whole
-/// domain by tests/core/test_det_math.cpp (SLEEF's documented bounds in brackets):
-///   det_sincos: <= 1 ulp [SLEEF u10: 1.0 ulp] for every finite argument, incl. 1e300 (full
-///               Payne-Hanek reduction for |a| >= 1e14; the fast Cody-Waite path below).
-///   det_atan2:  <= 3.5 ulp [SLEEF u35: 3.5 ulp]; exact C99 Annex F special cases (signed
-///               zeros, infinities, all four quadrants). The u10 variant costs 3x as much
-///               (double-double arithmetic without FMA, ~65 vs ~22 ns here) and the drive only
-///               needs the angle to 1e-15 rad.
-/// Cost (AMD EPYC, 2 vCPU, one call): det_atan2 ~20 ns, det_sincos ~19 ns for sin and cos
-/// together (glibc: atan2 ~45 ns, sin + cos ~43 ns on the same machine); the span forms run
-/// two lanes per SSE2 call, about half that per element.
+/// Accuracy, measured against a `long double` reference on 10^7 inputs per function over the
+/// whole domain by tests/core/test_det_math.cpp (SLEEF's documented bound in brackets):
+///   det_sincos: max 0.887 ulp (sin), 0.875 ulp (cos) [SLEEF u10: 1.0 ulp] for every finite
+///               argument incl. 1e300 and DBL_MAX (SLEEF reduces huge arguments exactly,
+///               Payne-Hanek style; small ones by Cody-Waite).
+///   det_atan2:  max 2.03 ulp [SLEEF u35: 3.5 ulp]; exact C99 Annex F special cases (signed
+///               zeros, infinities, all four quadrants). u35, not u10: the u10 variant costs
+///               about 3x as much (double-double arithmetic without FMA) and the drive only
+///               needs the heading error to ~1e-15 rad.
+/// Cost (callgrind, one scalar call incl. the wrapper): det_atan2 ~137 instructions, det_sincos
+/// ~148 for sin and cos together (glibc's FMA path: atan2 ~122, sincos ~115); throughput on
+/// the AMD EPYC dev machine ~13 ns per det_atan2 (glibc ~22 ns). The span forms run two lanes
+/// per SSE2 call, about half the cost per element.
 /// Thread-safe, no allocation, no global state, no errno.
 #include <span>
 
@@ -43,17 +46,17 @@ struct SinCos {
 };
 
 /// sin(a) and cos(a) [a in rad], <= 1 ulp for every finite a (also |a| = 1e300); NaN for
-/// +-inf and NaN; sin(-0) = -0. Deterministic on every x86-64 CPU. ~19 ns.
+/// +-inf and NaN; sin(-0) = -0. Deterministic on every x86-64 CPU. ~150 instructions.
 SinCos det_sincos(double a);
 
 /// atan2(y, x) [rad], in [-pi, pi], <= 3.5 ulp; C99 Annex F special values (atan2(+-0, -0) =
 /// +-pi, atan2(+-0, +0) = +-0, atan2(+-inf, -inf) = +-3pi/4, ...); NaN if y or x is NaN.
-/// Deterministic on every x86-64 CPU. ~20 ns.
+/// Deterministic on every x86-64 CPU. ~140 instructions.
 double det_atan2(double y, double x);
 
 /// Element-wise det_sincos over a column: sin_out[i], cos_out[i] = det_sincos(a[i]), bit-
 /// identical to the scalar call. All three spans have the same size; `a` may alias neither
-/// output. Two lanes per SSE2 call: ~10 ns per element.
+/// output. Two lanes per SSE2 call: about half the scalar cost per element.
 void det_sincos(std::span<const double> a, std::span<double> sin_out, std::span<double> cos_out);
 
 /// Element-wise det_atan2 over columns: out[i] = det_atan2(y[i], x[i]), bit-identical to the
