@@ -57,6 +57,24 @@ TEST(Drive, TurnsInPlaceWhenErrorCannotBeClosed) {
   EXPECT_DOUBLE_EQ(c.angular_rps, p.max_angular_speed_rps);
 }
 
+TEST(Drive, EngineTurnsInPlaceAtThetaOverT) {
+  // houskan/swarm: omega = theta / T unclamped, v = 0 once |theta| / T > omega_max.
+  DriveParams p;
+  p.turn_in_place = RuleChoice::Engine;
+  DriveControls c = nonholonomic_controls({-1.0, 1e-9}, 0.0, p);  // theta just below pi
+  EXPECT_EQ(c.linear_mps, 0.0);
+  EXPECT_NEAR(c.angular_rps, std::numbers::pi / p.orientation_time_s, 1e-6);  // 15.7 rad/s
+  c = nonholonomic_controls({std::cos(-0.8), std::sin(-0.8)}, 0.0, p);
+  EXPECT_EQ(c.linear_mps, 0.0);
+  EXPECT_NEAR(c.angular_rps, -0.8 / p.orientation_time_s, 1e-12);
+  // Inside the reachable range both choices are the same controls, bit for bit.
+  const DriveParams text;
+  const DriveControls a = nonholonomic_controls({std::cos(0.5), std::sin(0.5)}, 0.0, p);
+  const DriveControls b = nonholonomic_controls({std::cos(0.5), std::sin(0.5)}, 0.0, text);
+  EXPECT_EQ(a.linear_mps, b.linear_mps);
+  EXPECT_EQ(a.angular_rps, b.angular_rps);
+}
+
 TEST(Drive, SignSymmetry) {
   const DriveParams p;
   for (double theta : {0.1, 0.5, 0.79, 1.5, 3.0}) {

@@ -314,6 +314,29 @@ TEST(Orca, InfeasibleFallsBackInsideSpeedDisc) {
   EXPECT_NEAR(got.y, 0.0, 1e-9);
 }
 
+// The engine's rule (OrcaParams::infeasible = Engine): the same infeasible box gives exactly
+// zero, an asymmetric one too (where least violation does not); feasible cases are unchanged.
+TEST(Orca, InfeasibleEngineChoiceWaits) {
+  OrcaScratch scratch;
+  OrcaParams text, engine;
+  engine.infeasible = RuleChoice::Engine;
+  const double r = 0.3, d = 0.7, s = 1.0;
+  const OrcaNeighbour box[] = {{{d, 0}, {-s, 0}, r},
+                               {{-d, 0}, {s, 0}, r},
+                               {{0, d}, {0, -s}, r},
+                               {{0, -d + 0.05}, {0.3, s}, r}};
+  const Vec2 t = orca_velocity({0, 0}, {0, 0}, r, {0.5, 0.1}, box, text, scratch);
+  const Vec2 e = orca_velocity({0, 0}, {0, 0}, r, {0.5, 0.1}, box, engine, scratch);
+  EXPECT_GT(abs(t), 1e-6);  // least violation creeps
+  EXPECT_EQ(e.x, 0.0);
+  EXPECT_EQ(e.y, 0.0);
+  const OrcaNeighbour one{{2.0, 0}, {0, 0}, r};  // feasible: both choices agree bit for bit
+  const Vec2 a = orca_velocity({0, 0}, {0.5, 0}, r, {1.0, 0}, {&one, 1}, text, scratch);
+  const Vec2 b = orca_velocity({0, 0}, {0.5, 0}, r, {1.0, 0}, {&one, 1}, engine, scratch);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+}
+
 TEST(OrcaParams, DefaultsAreValid) { EXPECT_NO_THROW(OrcaParams{}.validate()); }
 
 TEST(OrcaParams, ValidateNamesTheField) {

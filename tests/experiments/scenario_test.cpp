@@ -163,8 +163,8 @@ TEST(Scenario, RulesProfilesSetEveryChoiceAndKeysOverrideOne) {
   EXPECT_EQ(d.baseline, "centred");
   EXPECT_EQ(d.rules.describe(), "engine");
   // The text profile with one engine choice.
-  const Scenario t = parse_scenario(kMinimal + "[rules]\nprofile = \"text\"\nend_test = \"engine\"\n",
-                                    "t.toml");
+  const Scenario t =
+      parse_scenario(kMinimal + "[rules]\nprofile = \"text\"\nend_test = \"engine\"\n", "t.toml");
   EXPECT_EQ(t.local.contested, RuleChoice::Text);
   EXPECT_EQ(t.simulation.drive.turn_in_place, RuleChoice::Text);
   EXPECT_EQ(t.simulation.orca.infeasible, RuleChoice::Text);
@@ -172,8 +172,7 @@ TEST(Scenario, RulesProfilesSetEveryChoiceAndKeysOverrideOne) {
   EXPECT_EQ(t.baseline, "row-major");
   EXPECT_EQ(t.rules.describe(), "text (end_test = engine)");
   // An explicit other baseline wins over the engine profile's centred one ...
-  const Scenario b =
-      parse_scenario(kMinimal + "[policy]\nbaseline = \"bottleneck\"\n", "t.toml");
+  const Scenario b = parse_scenario(kMinimal + "[policy]\nbaseline = \"bottleneck\"\n", "t.toml");
   EXPECT_EQ(b.baseline, "bottleneck");
   // ... but not over an explicit optimal_last_row = "engine".
   const std::string e = error_of(kMinimal + "[rules]\noptimal_last_row = \"engine\"\n" +
