@@ -267,7 +267,8 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
         sc.name, to_string(t.reference ? PolicyKind::Optimal : sc.policy), t.run};
   };
   auto mine = [&](const Task& t) {
-    return static_cast<int>(t.index % opt.shard.count) == opt.shard.index - 1;
+    return static_cast<int>(t.index % opt.shard.count) == opt.shard.index - 1 &&
+           (opt.only_run < 0 || t.run == opt.only_run);
   };
 
   // Which tasks to run, which references are needed.

@@ -53,6 +53,35 @@ std::string rules_caption(std::span<const Scenario> scenarios) {
                       : ".");
 }
 
+std::string replay_command(const Scenario& sc, const reports::RunRecord& r,
+                           const DriverOptions& o) {
+  const std::string builtin = "builtin:";
+  const std::string src =
+      sc.source.rfind(builtin, 0) == 0 ? sc.source.substr(builtin.size()) : sc.source;
+  std::string cmd = "swarmform run " + src + " --seed " + std::to_string(o.campaign.seed) +
+                    " --run " + std::to_string(r.run);
+  if (!o.rules.empty()) cmd += " --rules " + o.rules;
+  return cmd + " --jobs 1 --out replay-" + sc.name + "-" + std::to_string(r.run);
+}
+
+namespace {
+// Every record of this campaign that did not converge, with the command that replays it.
+void print_replays(std::span<const Scenario> scenarios, std::span<const reports::RunRecord> recs,
+                   const DriverOptions& o, std::ostream& out) {
+  bool header = false;
+  for (const reports::RunRecord& r : recs) {
+    if (r.converged) continue;
+    const auto sc = std::find_if(scenarios.begin(), scenarios.end(),
+                                 [&](const Scenario& s) { return s.name == r.scenario; });
+    if (sc == scenarios.end()) continue;
+    if (!header) out << "Runs that did not converge (each line replays one exactly):\n";
+    header = true;
+    out << "  " << r.scenario << " run " << r.run << " (" << r.policy << ", " << r.label
+        << "): " << replay_command(*sc, r, o) << '\n';
+  }
+}
+}  // namespace
+
 int drive(std::span<const Scenario> given, DriverOptions o, std::ostream& out) {
   const std::vector<Scenario> scenarios = apply_rules_option(given, o.rules);
   if (!o.shard_text.empty()) o.campaign.shard = parse_shard(o.shard_text);
@@ -79,6 +108,7 @@ int drive(std::span<const Scenario> given, DriverOptions o, std::ostream& out) {
   // Report only the scenarios of this campaign (a resumed folder may hold more).
   const ReportOutputs rep = write_reports(scenarios, res.records, ro);
   print_reports(rep, out);
+  print_replays(scenarios, res.records, o, out);
   return 0;
 }
 

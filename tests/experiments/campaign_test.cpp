@@ -165,6 +165,31 @@ TEST(Campaign, RecordsBitIdenticalAcrossJobs) {
   EXPECT_EQ(read_records(a / "runs.jsonl").records.size(), 14u);
 }
 
+TEST(Campaign, RunOptionReplaysOneRecordExactly) {
+  // `--run I` (issue 12's replay, used by the replay commands printed for non-converged runs):
+  // the same record as in the full campaign, for a reference-paired level (its reference is
+  // computed, not recorded) and for a stratified series.
+  const fs::path all = fresh_dir("run-all"), one = fresh_dir("run-one");
+  ASSERT_EQ(drive_into(all, 2), 0);
+  DriverOptions d;
+  d.campaign = options(one, 1);
+  d.campaign.only_run = 2;
+  d.figures = false;
+  std::ostringstream sink;
+  ASSERT_EQ(drive(scenarios(), d, sink), 0);
+  const auto full = read_records(all / "runs.jsonl").records;
+  const auto picked = read_records(one / "runs.jsonl").records;
+  ASSERT_EQ(picked.size(), 2u);  // run 2 of the level and of the series
+  for (const auto& r : picked) {
+    EXPECT_EQ(r.run, 2);
+    const auto it = std::find_if(full.begin(), full.end(), [&](const reports::RunRecord& f) {
+      return f.scenario == r.scenario && f.policy == r.policy && f.run == r.run;
+    });
+    ASSERT_NE(it, full.end());
+    EXPECT_TRUE(reports::same_result(*it, r)) << to_json_line(*it) << "\n" << to_json_line(r);
+  }
+}
+
 TEST(Campaign, ShardsPlusMergeEqualOneProcess) {
   const fs::path single = fresh_dir("single"), merged = fresh_dir("merged");
   ASSERT_EQ(drive_into(single, 2), 0);

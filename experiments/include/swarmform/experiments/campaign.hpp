@@ -47,6 +47,10 @@ struct CampaignOptions {
   bool overwrite = false;  ///< discard records already in `out` (else it is an error)
   bool quiet = false;      ///< no progress on stderr
   Shard shard;             ///< this process's share of the tasks
+  /// Only run index `only_run` of every scenario (>= 0), e.g. to replay one run exactly; the
+  /// record equals the campaign's (a reference-paired scenario still computes its reference).
+  /// -1: every run.
+  long only_run = -1;
   /// Test hook: behave as if killed after committing this many new records (< 0: off). The
   /// files are left exactly as a kill would leave them (no final rewrite).
   long stop_after_records = -1;

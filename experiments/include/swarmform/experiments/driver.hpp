@@ -19,8 +19,8 @@ namespace swarmform::experiments {
 struct DriverOptions {
   CampaignOptions
       campaign;  ///< --out, --seed, --jobs, --quick, --resume, --overwrite, --quiet, --shard
-  std::string shard_text;    ///< raw --shard K/N (parsed by drive())
-  bool figures = true;       ///< --no-figures turns the SVG figures off
+  std::string shard_text;  ///< raw --shard K/N (parsed by drive())
+  bool figures = true;     ///< --no-figures turns the SVG figures off
   std::string rules;  ///< --rules text|engine: the rules profile of every scenario ("" = files')
   /// Appended to every table caption (ReportOptions::caption_note); empty: the rules profile
   /// of the campaign's table scenarios (rules_caption()).
@@ -31,6 +31,9 @@ struct DriverOptions {
 /// unchanged when `rules` is empty. Throws std::invalid_argument for another value.
 std::vector<Scenario> apply_rules_option(std::span<const Scenario> scenarios,
                                          const std::string& rules);
+
+/// The command that replays record `r` of `sc` exactly (`swarmform run SRC --seed S --run I`).
+std::string replay_command(const Scenario& sc, const reports::RunRecord& r, const DriverOptions& o);
 
 /// "Rules: engine (the thesis's engine; `--rules text` for the printed thesis)." for the table
 /// captions: the distinct RulesSpec::describe() of the scenarios that feed a table.
@@ -61,6 +64,15 @@ void add_campaign_options(App& app, DriverOptions& o, bool with_quick = true) {
       "--no-figures", [&o](std::int64_t) { o.figures = false; }, "do not write the SVG figures");
   if (with_quick)
     app.add_flag("--quick", o.campaign.quick, "run a small subset (smoke test, seconds)");
+  app.add_option("--run", o.campaign.only_run,
+                 "run only run index I of every scenario (replays that run's record exactly)")
+      ->check([](const std::string& s) {
+        try {
+          return std::stol(s) >= 0 ? std::string() : std::string("--run must be >= 0");
+        } catch (...) {
+          return std::string("--run must be an integer >= 0");
+        }
+      });
   app.add_option("--rules", o.rules,
                  "rules profile of every scenario: text (the printed thesis) or engine (the "
                  "thesis's engine; the default); a file's single [rules] keys still apply")
