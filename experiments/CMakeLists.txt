@@ -19,6 +19,30 @@ configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_scenarios.inc.tmp
                ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_scenarios.inc COPYONLY)
 target_include_directories(swarmform_experiments PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
+# Build identity for manifest.json (src/output_folder.cpp): the git commit is baked in at
+# configure time ("unknown" outside a git checkout); a "-dirty" suffix marks local edits.
+set(swarmform_git_commit unknown)
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE _commit RESULT_VARIABLE _rc OUTPUT_STRIP_TRAILING_WHITESPACE
+                  ERROR_QUIET)
+  if(_rc EQUAL 0 AND _commit)
+    set(swarmform_git_commit ${_commit})
+    execute_process(COMMAND ${GIT_EXECUTABLE} diff --quiet HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                    RESULT_VARIABLE _dirty ERROR_QUIET)
+    if(NOT _dirty EQUAL 0)
+      string(APPEND swarmform_git_commit "-dirty")
+    endif()
+  endif()
+endif()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.inc.tmp
+     "inline constexpr const char* kToolVersion = \"${PROJECT_VERSION}\";\n"
+     "inline constexpr const char* kGitCommit = \"${swarmform_git_commit}\";\n"
+     "inline constexpr const char* kBuildType = \"${CMAKE_BUILD_TYPE}\";\n")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.inc.tmp
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.inc COPYONLY)
+
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(swarmform ${cli_sources})
 target_include_directories(swarmform PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)

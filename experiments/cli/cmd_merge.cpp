@@ -21,14 +21,19 @@ const swarmform::cli::CommandRegistration registration{
                       "scenario files of non-built-in scenarios in the records");
       cmd->add_option("--out", opts->campaign.out, "output folder")->capture_default_str();
       cmd->add_option("--seed", opts->campaign.seed,
-                      "campaign seed of the shards (for the snapshot figures)")
-          ->capture_default_str();
+                      "campaign seed of the shards (default: the one in their manifests)")
+          ->capture_default_str()
+          ->check(check_seed_text);
       cmd->add_option("--jobs", opts->campaign.jobs, "threads for the snapshot figures");
+      cmd->add_flag("--overwrite", opts->campaign.overwrite,
+                    "replace the records and reports already in --out");
       cmd->add_flag("--quiet", opts->campaign.quiet, "no messages on stderr");
       cmd->add_flag(
           "--no-figures", [opts](std::int64_t) { opts->figures = false; },
           "do not write the SVG figures");
-      cmd->callback([opts, dirs, files] {
+      cmd->callback([cmd, opts, dirs, files] {
+        opts->seed_given = cmd->count("--seed") > 0;
+        opts->campaign.command_line = swarmform::cli::invocation();
         std::vector<Scenario> scenarios;
         for (const BuiltinScenario& b : builtin_scenarios())
           scenarios.push_back(load_builtin(b.name));

@@ -19,6 +19,7 @@ const swarmform::cli::CommandRegistration registration{
       add_campaign_options(*cmd, *opts);
       cmd->callback([opts] {
         const std::vector<Scenario> scenarios = reproduce_scenarios();
+        opts->campaign.command_line = swarmform::cli::invocation();
         const int status = drive(scenarios, *opts, std::cout);
         if (status != 0) throw swarmform::cli::UsageError("campaign stopped early");
       });

@@ -20,6 +20,7 @@ const swarmform::cli::CommandRegistration registration{
       cmd->callback([opts, files] {
         std::vector<Scenario> scenarios;
         for (const std::string& f : *files) scenarios.push_back(resolve_scenario(f));
+        opts->campaign.command_line = swarmform::cli::invocation();
         const int status = drive(scenarios, *opts, std::cout);
         if (status != 0) throw swarmform::cli::UsageError("campaign stopped early");
       });

@@ -78,6 +78,7 @@ const swarmform::cli::CommandRegistration registration{
               ReportSpec{};  // variants are compared in summary.md, not in the thesis tables
           variants.push_back(std::move(sc));
         }
+        opts->campaign.command_line = swarmform::cli::invocation();
         const int status = drive(variants, *opts, std::cout);
         if (status != 0) throw swarmform::cli::UsageError("campaign stopped early");
       });

@@ -7,6 +7,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace swarmform::cli {
 
@@ -23,11 +24,14 @@ struct CommandRegistration {
   CommandRegistration(std::string name, CommandSetup setup);
 };
 
+/// The process's argv, set by main() before parsing (recorded in manifest.json).
+const std::vector<std::string>& invocation();
+
 /// Writes a command's whole output to stdout at once (commands compute everything first, so
 /// an error leaves no partial output); throws when stdout cannot take it.
 inline void write_stdout(const std::string& text) {
   if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0)
-    throw std::runtime_error("cannot write the output");
+    throw std::runtime_error("standard output: write error (disk full or closed pipe?)");
 }
 
 }  // namespace swarmform::cli

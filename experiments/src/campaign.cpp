@@ -196,6 +196,7 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
   r.scenario = sc.name;
   r.run = task.run;
   r.seed = run_seed(sc, task.run, campaign_seed);
+  r.campaign_seed = campaign_seed;
   r.columns = sc.formation.columns;
   r.baseline = sc.pairing == Pairing::None && sc.policy == PolicyKind::Local ? "" : sc.baseline;
   const PolicyKind measured = task.reference ? PolicyKind::Optimal : sc.policy;
@@ -236,18 +237,31 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
   const int jobs = effective_jobs(opt.jobs);
 
   // Output folder and earlier records.
-  std::error_code ec;
-  std::filesystem::create_directories(opt.out, ec);
-  if (ec || !std::filesystem::is_directory(opt.out))
-    throw std::runtime_error("cannot create the output folder '" + opt.out.string() +
-                             "': " + (ec ? ec.message() : "not a directory"));
+  ensure_folder(opt.out);
+  if (opt.overwrite) remove_outputs(opt.out);  // no old table may sit beside the new records
   const std::filesystem::path jsonl = opt.out / "runs.jsonl";
+  const std::string shard_text =
+      std::to_string(opt.shard.index) + "/" + std::to_string(opt.shard.count);
+  Manifest manifest = new_manifest(opt.seed, scenarios, shard_text, opt.command_line);
   std::vector<RunRecord> existing;
-  if (std::filesystem::exists(jsonl) && std::filesystem::file_size(jsonl) > 0 && !opt.overwrite) {
+  if (holds_records(opt.out)) {
     if (!opt.resume)
       throw std::runtime_error("'" + jsonl.string() +
                                "' already holds records: pass --resume to continue that campaign "
                                "or --overwrite to start again (or choose another --out)");
+    const std::string ours = "this command";
+    if (const auto old = read_manifest(opt.out)) {
+      check_compatible(*old, (opt.out / kManifestFileName).string(), opt.seed, manifest.scenarios,
+                       ours);
+      Manifest merged = *old;  // keep the scenarios of earlier invocations, add ours
+      for (const ManifestScenario& s : manifest.scenarios) add_scenario(merged, s);
+      manifest.scenarios = std::move(merged.scenarios);
+    } else if (!opt.quiet) {
+      std::fprintf(stderr,
+                   "swarmform: warning: %s has no %s (written before swarmform recorded one): "
+                   "only the records' seeds are checked\n",
+                   opt.out.string().c_str(), kManifestFileName);
+    }
     RecordsFile file = read_records(jsonl);
     if (file.dropped_truncated_tail && !opt.quiet)
       std::fprintf(stderr,
@@ -255,8 +269,25 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
                    "is redone\n",
                    jsonl.string().c_str());
     existing = canonical(std::move(file.records));
+    // The records themselves must agree too (a folder without a manifest, or a hand-edited one):
+    // their campaign seed, and the run seed this campaign would give them.
+    for (const RunRecord& r : existing) {
+      if (r.campaign_seed && *r.campaign_seed != opt.seed)
+        throw std::runtime_error(jsonl.string() + ": scenario '" + r.scenario + "' run " +
+                                 std::to_string(r.run) + " was made with campaign seed " +
+                                 std::to_string(*r.campaign_seed) + ", " + ours +
+                                 ": records of different seeds cannot be mixed");
+      for (const Scenario& sc : scenarios)
+        if (sc.name == r.scenario && r.seed != run_seed(sc, r.run, opt.seed))
+          throw std::runtime_error(jsonl.string() + ": scenario '" + r.scenario + "' run " +
+                                   std::to_string(r.run) + " has run seed " +
+                                   std::to_string(r.seed) + " but " + ours + " gives " +
+                                   std::to_string(run_seed(sc, r.run, opt.seed)) +
+                                   " (another campaign seed or runs.seed)");
+    }
   }
-  write_records(opt.out, existing);  // canonical files; repairs a CSV/JSONL mismatch after a kill
+  write_manifest(opt.out, manifest);  // before the first record: no record without identity
+  write_records(opt.out, existing);   // canonical files; repairs a CSV/JSONL mismatch after a kill
   std::map<std::tuple<std::string, std::string, long>, const RunRecord*> done;
   for (const RunRecord& r : existing) done[{r.scenario, r.policy, r.run}] = &r;
   result.reused = static_cast<long>(existing.size());
@@ -346,7 +377,12 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
   std::vector<RunRecord> all = existing;
   all.insert(all.end(), fresh.begin(), fresh.end());
   result.records = canonical(std::move(all));
-  if (!stopped) write_records(opt.out, result.records);
+  if (!stopped) {
+    write_records(opt.out, result.records);
+    manifest.end_time = utc_now();
+    write_manifest(opt.out, manifest);
+  }
+  result.manifest = std::move(manifest);
   result.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return result;
 }

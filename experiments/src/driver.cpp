@@ -2,10 +2,13 @@
 #include "swarmform/experiments/driver.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
+#include <optional>
 #include <ostream>
 #include <set>
 
+#include "swarmform/experiments/output_folder.hpp"
 #include "swarmform/experiments/records_io.hpp"
 
 namespace swarmform::experiments {
@@ -21,11 +24,22 @@ void print_reports(const ReportOutputs& rep, std::ostream& out) {
 
 }  // namespace
 
+std::string check_seed_text(const std::string& text) {
+  std::uint64_t value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end || text.front() == '-' || text.front() == '+')
+    return "--seed '" + text + "' is not an integer in [0, 18446744073709551615]";
+  return "";
+}
+
 int drive(std::span<const Scenario> scenarios, DriverOptions o, std::ostream& out) {
   if (!o.shard_text.empty()) o.campaign.shard = parse_shard(o.shard_text);
   if (o.campaign.resume && o.campaign.overwrite)
     throw std::invalid_argument("--resume and --overwrite exclude each other");
-  const CampaignResult res = run_campaign(scenarios, o.campaign);
+  ensure_folder(o.campaign.out);
+  const FolderLock lock(o.campaign.out);  // held until the reports are written
+  CampaignResult res = run_campaign(scenarios, o.campaign);
   if (res.stopped) return 3;
   if (!o.campaign.quiet)
     std::fprintf(stderr, "swarmform: %ld runs computed, %ld reused, %.2f s wall, records in %s\n",
@@ -44,35 +58,105 @@ int drive(std::span<const Scenario> scenarios, DriverOptions o, std::ostream& ou
   ro.jobs = o.campaign.jobs;
   // Report only the scenarios of this campaign (a resumed folder may hold more).
   const ReportOutputs rep = write_reports(scenarios, res.records, ro);
+  res.manifest.end_time = utc_now();  // the command ends with its reports
+  write_manifest(o.campaign.out, res.manifest);
   print_reports(rep, out);
   return 0;
 }
 
 int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Scenario> scenarios,
                  const DriverOptions& o, std::ostream& out) {
+  const std::filesystem::path& dest = o.campaign.out;
+  // Read and check everything before touching the output folder.
   std::vector<reports::RunRecord> all;
+  std::optional<std::uint64_t> seed;  // the shards' campaign seed, once known
+  std::string seed_from;              // where it was first seen
+  auto agree_seed = [&](std::uint64_t s, const std::string& where) {
+    if (!seed) {
+      seed = s;
+      seed_from = where;
+    } else if (*seed != s) {
+      throw std::runtime_error("cannot merge records of different campaign seeds: " + seed_from +
+                               " has seed " + std::to_string(*seed) + ", " + where + " has " +
+                               std::to_string(s));
+    }
+  };
+  Manifest merged = new_manifest(0, {}, "merged", o.campaign.command_line);
   for (const auto& d : dirs) {
+    std::error_code ec;
+    if (std::filesystem::exists(dest, ec) && std::filesystem::equivalent(d, dest, ec))
+      throw std::runtime_error("merge --out '" + dest.string() + "' is also an input folder: " +
+                               "choose another --out (the inputs are never written)");
     const auto path = d / "runs.jsonl";
     if (!std::filesystem::exists(path))
       throw std::runtime_error(path.string() + ": no such file (not a shard output folder?)");
+    if (const auto m = read_manifest(d)) {
+      const std::string where = (d / kManifestFileName).string();
+      agree_seed(m->campaign_seed, where);
+      merged.campaign_seed = *seed;
+      for (const ManifestScenario& s : m->scenarios) {
+        check_compatible(merged, where, merged.campaign_seed, std::span(&s, 1),
+                         "an earlier folder");
+        add_scenario(merged, s);
+      }
+    }
     RecordsFile f = read_records(path);
     if (f.dropped_truncated_tail)
       throw std::runtime_error(path.string() +
                                ": the last record is incomplete (shard interrupted?): "
                                "finish it with --resume before merging");
+    for (const auto& r : f.records)
+      if (r.campaign_seed)
+        agree_seed(*r.campaign_seed, path.string() + " (scenario '" + r.scenario + "' run " +
+                                         std::to_string(r.run) + ")");
     all.insert(all.end(), f.records.begin(), f.records.end());
   }
+  if (seed && o.seed_given && *seed != o.campaign.seed)
+    throw std::runtime_error("merge --seed " + std::to_string(o.campaign.seed) +
+                             " but the shards were run with campaign seed " +
+                             std::to_string(*seed) + " (" + seed_from + ")");
+  const std::uint64_t campaign_seed = seed.value_or(o.campaign.seed);
+  merged.campaign_seed = campaign_seed;
   const std::vector<reports::RunRecord> records = canonical(std::move(all));
-  std::error_code ec;
-  std::filesystem::create_directories(o.campaign.out, ec);
-  if (ec || !std::filesystem::is_directory(o.campaign.out))
-    throw std::runtime_error("cannot create the output folder '" + o.campaign.out.string() + "'");
-  write_records(o.campaign.out, records);
+
+  // Report definitions: the text the shards ran (manifest) wins; a --scenario file or built-in
+  // of the same name with another text is an error for files, replaced for built-ins (a
+  // built-in may have changed since the shards' binary).
+  std::vector<Scenario> definitions;
+  for (const Scenario& s : scenarios) {
+    const ManifestScenario ms = manifest_scenario(s);
+    const auto it = std::find_if(merged.scenarios.begin(), merged.scenarios.end(),
+                                 [&](const ManifestScenario& m) { return m.name == s.name; });
+    if (it == merged.scenarios.end() || it->hash == ms.hash) {
+      definitions.push_back(s);
+    } else if (s.source.rfind("builtin:", 0) != 0) {
+      check_compatible(merged, "the shards' manifests", campaign_seed, std::span(&ms, 1),
+                       "--scenario " + s.source);
+    }
+  }
+  for (const ManifestScenario& m : merged.scenarios)
+    if (std::none_of(definitions.begin(), definitions.end(),
+                     [&](const Scenario& s) { return s.name == m.name; })) {
+      Scenario sc = parse_scenario(m.text, m.source);
+      sc.name = m.name;  // a sweep variant's name is derived, not in its text
+      if (m.source.find("(--set ") != std::string::npos) sc.report = ReportSpec{};  // as sweep
+      definitions.push_back(std::move(sc));
+    }
+
+  ensure_folder(dest);
+  const FolderLock lock(dest);
+  if (holds_records(dest) && !o.campaign.overwrite)
+    throw std::runtime_error("merge --out '" + dest.string() +
+                             "' already holds records: pass --overwrite to replace them "
+                             "(or choose another --out)");
+  if (o.campaign.overwrite) remove_outputs(dest);  // old tables and figures go too
+  write_manifest(dest, merged);
+  write_records(dest, records);
   // Report the scenarios present in the records.
   std::set<std::string> names;
   for (const auto& r : records) names.insert(r.scenario);
   std::vector<Scenario> used;
-  for (const Scenario& s : scenarios)
+  for (const Scenario& s : definitions)
     if (names.count(s.name)) used.push_back(s);
   for (const std::string& n : names)
     if (std::none_of(used.begin(), used.end(), [&](const Scenario& s) { return s.name == n; }) &&
@@ -83,10 +167,12 @@ int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Sc
                    n.c_str());
   ReportOptions ro;
   ro.out = o.campaign.out;
-  ro.campaign_seed = o.campaign.seed;
+  ro.campaign_seed = campaign_seed;
   ro.figures = o.figures;
   ro.jobs = o.campaign.jobs;
   const ReportOutputs rep = write_reports(used, records, ro);
+  merged.end_time = utc_now();
+  write_manifest(dest, merged);
   if (!o.campaign.quiet)
     std::fprintf(stderr, "swarmform: merged %zu records from %zu folders into %s\n", records.size(),
                  dirs.size(), o.campaign.out.string().c_str());

@@ -1,9 +1,13 @@
 // runs.csv / runs.jsonl reading and writing (see records_io.hpp).
 #include "swarmform/experiments/records_io.hpp"
 
+#include "swarmform/experiments/output_folder.hpp"
+
 #include <algorithm>
 #include <charconv>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -52,13 +56,44 @@ T get(const nlohmann::json& j, const char* key) {
   }
 }
 
+/// An integer field in [lo, hi]. nlohmann converts 1.5e12 or 0.75 to an integer silently
+/// (1.5e12 became n = -2147483648), so only JSON integers are accepted.
+template <class T>
+T get_integer(const nlohmann::json& j, const char* key, long long lo, long long hi) {
+  const auto it = j.find(key);
+  if (it == j.end()) throw std::runtime_error(std::string("missing field '") + key + "'");
+  std::string range = "[";  // appended, not concatenated: GCC 12's -Wrestrict false positive
+  range.append(std::to_string(lo)).append(", ").append(std::to_string(hi)).append("]");
+  if (!it->is_number_integer())
+    throw std::runtime_error(std::string("field '") + key + "' must be an integer in " + range +
+                             ", got " + it->dump());
+  const bool in_range = it->is_number_unsigned()
+                            ? it->get<std::uint64_t>() <= static_cast<unsigned long long>(hi)
+                            : it->get<long long>() >= lo && it->get<long long>() <= hi;
+  if (!in_range)
+    throw std::runtime_error(std::string("field '") + key + "' = " + it->dump() +
+                             " is out of range " + range);
+  return it->get<T>();
+}
+
+/// An unsigned 64-bit field (seeds): any JSON integer in [0, 2^64 - 1].
+std::uint64_t get_u64(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end()) throw std::runtime_error(std::string("missing field '") + key + "'");
+  if (!it->is_number_unsigned() && !(it->is_number_integer() && it->get<long long>() >= 0))
+    throw std::runtime_error(std::string("field '") + key +
+                             "' must be an integer in [0, 18446744073709551615], got " +
+                             it->dump());
+  return it->get<std::uint64_t>();
+}
+
 }  // namespace
 
 std::string csv_header() {
   return "scenario,run,seed,n,n_c,policy,baseline,converged,label,convergence_time_s,optimal_time_"
          "s,"
          "ratio,contacts,deepest_penetration_m,wall_time_s,longest_path_m,assignment_cost_m2,"
-         "solve_time_s";
+         "solve_time_s,campaign_seed";
 }
 
 std::string to_csv_line(const RunRecord& r) {
@@ -68,7 +103,9 @@ std::string to_csv_line(const RunRecord& r) {
     << (r.converged ? "true" : "false") << ',' << csv_text(r.label) << ','
     << num(r.convergence_time_s) << ',' << num(r.optimal_time_s) << ',' << num(r.ratio) << ','
     << r.contacts << ',' << num(r.deepest_penetration_m) << ',' << num(r.wall_time_s) << ','
-    << num(r.longest_path_m) << ',' << num(r.assignment_cost_m2) << ',' << num(r.solve_time_s);
+    << num(r.longest_path_m) << ',' << num(r.assignment_cost_m2) << ',' << num(r.solve_time_s)
+    << ',';
+  if (r.campaign_seed) s << *r.campaign_seed;
   return s.str();
 }
 
@@ -85,7 +122,9 @@ std::string to_json_line(const RunRecord& r) {
     << ",\"wall_time_s\":" << json_num(r.wall_time_s)
     << ",\"longest_path_m\":" << json_num(r.longest_path_m)
     << ",\"assignment_cost_m2\":" << json_num(r.assignment_cost_m2)
-    << ",\"solve_time_s\":" << json_num(r.solve_time_s) << "}";
+    << ",\"solve_time_s\":" << json_num(r.solve_time_s);
+  if (r.campaign_seed) s << ",\"campaign_seed\":" << *r.campaign_seed;
+  s << "}";
   return s.str();
 }
 
@@ -99,10 +138,10 @@ RunRecord parse_json_line(const std::string& line) {
   if (!j.is_object()) throw std::runtime_error("not a JSON object");
   RunRecord r;
   r.scenario = get<std::string>(j, "scenario");
-  r.run = get<long>(j, "run");
-  r.seed = get<std::uint64_t>(j, "seed");
-  r.n = get<int>(j, "n");
-  r.columns = get<int>(j, "n_c");
+  r.run = get_integer<long>(j, "run", 0, INT32_MAX);
+  r.seed = get_u64(j, "seed");
+  r.n = get_integer<int>(j, "n", 1, INT32_MAX);
+  r.columns = get_integer<int>(j, "n_c", 1, INT32_MAX);
   r.policy = get<std::string>(j, "policy");
   r.baseline = get<std::string>(j, "baseline");
   r.converged = get<bool>(j, "converged");
@@ -110,12 +149,13 @@ RunRecord parse_json_line(const std::string& line) {
   r.convergence_time_s = get_double(j, "convergence_time_s");
   r.optimal_time_s = get_double(j, "optimal_time_s");
   r.ratio = get_double(j, "ratio");
-  r.contacts = get<long>(j, "contacts");
+  r.contacts = get_integer<long>(j, "contacts", 0, INT64_MAX);
   r.deepest_penetration_m = get_double(j, "deepest_penetration_m");
   r.wall_time_s = get_double(j, "wall_time_s");
   r.longest_path_m = get_double(j, "longest_path_m");
   r.assignment_cost_m2 = get_double(j, "assignment_cost_m2");
   r.solve_time_s = get_double(j, "solve_time_s");
+  if (j.contains("campaign_seed")) r.campaign_seed = get_u64(j, "campaign_seed");
   return r;
 }
 
@@ -141,7 +181,9 @@ RecordsFile read_records(const std::filesystem::path& path) {
       if (!terminated) throw std::runtime_error("unterminated line");
       out.records.push_back(parse_json_line(line));
     } catch (const std::runtime_error& e) {
-      if (last) {
+      // Only a last line WITHOUT its newline is an interrupted write (append() writes the
+      // newline last); a complete but corrupt line is damage, reported like any other.
+      if (last && !terminated) {
         out.dropped_truncated_tail = true;  // a kill mid-write: the run is simply redone
         break;
       }
@@ -158,7 +200,9 @@ std::vector<RunRecord> canonical(std::vector<RunRecord> records) {
   std::vector<RunRecord> out;
   for (RunRecord& r : records) {
     if (!out.empty() && out.back().key() == r.key()) {
-      if (!reports::same_result(out.back(), r))
+      const bool seeds_differ = out.back().campaign_seed && r.campaign_seed &&
+                                *out.back().campaign_seed != *r.campaign_seed;
+      if (seeds_differ || !reports::same_result(out.back(), r))
         throw std::runtime_error("conflicting records for scenario '" + r.scenario + "', policy '" +
                                  r.policy + "', run " + std::to_string(r.run) +
                                  " (different campaign seeds or versions mixed?)");
@@ -170,24 +214,13 @@ std::vector<RunRecord> canonical(std::vector<RunRecord> records) {
 }
 
 void write_records(const std::filesystem::path& dir, std::span<const RunRecord> records) {
-  auto write = [&](const std::string& name, bool csv) {
-    const std::filesystem::path final_path = dir / name, tmp = dir / (name + ".tmp");
-    {
-      std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-      if (!f)
-        throw std::runtime_error(tmp.string() +
-                                 ": cannot be written (is the output folder writable?)");
-      if (csv) f << csv_header() << '\n';
-      for (const RunRecord& r : records) f << (csv ? to_csv_line(r) : to_json_line(r)) << '\n';
-      f.flush();
-      if (!f) throw std::runtime_error(tmp.string() + ": write failed (disk full?)");
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, final_path, ec);
-    if (ec) throw std::runtime_error(final_path.string() + ": cannot be replaced: " + ec.message());
-  };
-  write("runs.csv", true);
-  write("runs.jsonl", false);  // last: the source of truth is replaced only once the CSV is
+  std::string csv = csv_header() + "\n", jsonl;
+  for (const RunRecord& r : records) {
+    csv += to_csv_line(r) + "\n";
+    jsonl += to_json_line(r) + "\n";
+  }
+  write_file_atomic(dir / "runs.csv", csv);
+  write_file_atomic(dir / "runs.jsonl", jsonl);  // last: the source of truth goes once the CSV did
 }
 
 RecordAppender::RecordAppender(const std::filesystem::path& dir)

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "swarmform/core/simulation.hpp"
+#include "swarmform/experiments/output_folder.hpp"
 #include "swarmform/experiments/scenario.hpp"
 #include "swarmform/reports/run_record.hpp"
 
@@ -50,6 +51,8 @@ struct CampaignOptions {
   /// Test hook: behave as if killed after committing this many new records (< 0: off). The
   /// files are left exactly as a kill would leave them (no final rewrite).
   long stop_after_records = -1;
+  /// argv of the command, recorded in manifest.json (empty when called from a test).
+  std::vector<std::string> command_line;
 };
 
 /// One unit of work.
@@ -98,11 +101,15 @@ struct CampaignResult {
   long reused = 0;       ///< records kept from an earlier (resumed) campaign
   bool stopped = false;  ///< the stop_after_records hook fired
   double wall_s = 0.0;   ///< wall time of the call [s]
+  Manifest manifest;     ///< what was written to options.out/manifest.json (end_time set)
 };
 
 /// Runs (this shard of) the campaign into options.out. Throws std::runtime_error with a clear
-/// message when the folder cannot be created/written, or when it already holds records and
-/// neither resume nor overwrite is set.
+/// message when the folder cannot be created/written, when it already holds records and
+/// neither resume nor overwrite is set, or (resume) when its manifest or records were made with
+/// another campaign seed or another text of one of the scenarios. overwrite first removes
+/// every earlier output (remove_outputs). Writes manifest.json before the first record and
+/// again at the end. The caller holds the folder's FolderLock (drive() does).
 CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignOptions& options);
 
 /// Number of worker threads for `jobs` (0 = hardware concurrency, at least 1).

@@ -19,9 +19,14 @@ namespace swarmform::experiments {
 struct DriverOptions {
   CampaignOptions
       campaign;  ///< --out, --seed, --jobs, --quick, --resume, --overwrite, --quiet, --shard
-  std::string shard_text;  ///< raw --shard K/N (parsed by drive())
-  bool figures = true;     ///< --no-figures turns the SVG figures off
+  std::string shard_text;   ///< raw --shard K/N (parsed by drive())
+  bool figures = true;      ///< --no-figures turns the SVG figures off
+  bool seed_given = false;  ///< merge: --seed was passed (else the shards' seed is used)
 };
+
+/// CLI11 check of a --seed value: "" when `text` is a decimal integer in [0, 2^64 - 1], else
+/// the message (CLI11 would wrap -1 to 2^64 - 1 and saturate larger values silently).
+std::string check_seed_text(const std::string& text);
 
 /// Binds the shared options to a CLI11 (sub)command `app` (a template so this header does not
 /// need CLI11; call it from experiments/cli).
@@ -37,7 +42,9 @@ void add_campaign_options(App& app, DriverOptions& o, bool with_quick = true) {
           return std::string("--jobs must be an integer >= 1");
         }
       });
-  app.add_option("--seed", o.campaign.seed, "campaign seed")->capture_default_str();
+  app.add_option("--seed", o.campaign.seed, "campaign seed, integer in [0, 2^64 - 1]")
+      ->capture_default_str()
+      ->check(check_seed_text);
   app.add_option("--shard", o.shard_text,
                  "run only shard K of N (K/N, 1 <= K <= N); combine with `merge`");
   app.add_flag("--resume", o.campaign.resume,
@@ -55,9 +62,13 @@ void add_campaign_options(App& app, DriverOptions& o, bool with_quick = true) {
 /// some run did not converge is NOT an error: status 0; 3 when stopped by the test hook).
 int drive(std::span<const Scenario> scenarios, DriverOptions options, std::ostream& out);
 
-/// Merges shard folders into `options.campaign.out`: reads every DIR/runs.jsonl, checks
-/// that overlapping records agree, writes the canonical runs.csv/runs.jsonl and the reports.
-/// `scenarios` supplies the report definitions (built-ins plus any --scenario files).
+/// Merges shard folders into `options.campaign.out`: reads every DIR/runs.jsonl and
+/// manifest.json, checks that overlapping records agree and that every folder has the same
+/// campaign seed and scenario texts (else std::runtime_error naming what differs), writes the
+/// canonical runs.csv/runs.jsonl, a manifest and the reports. Refuses an --out that holds
+/// records unless options.campaign.overwrite (which first removes every earlier output) or that
+/// is one of the inputs. `scenarios` supplies the report definitions (built-ins plus any
+/// --scenario files); a scenario text recorded in the shards' manifests replaces a built-in's.
 int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Scenario> scenarios,
                  const DriverOptions& options, std::ostream& out);
 

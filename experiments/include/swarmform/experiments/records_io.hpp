@@ -34,9 +34,11 @@ struct RecordsFile {
   std::vector<RunRecord> records;       ///< complete records in file order
   bool dropped_truncated_tail = false;  ///< the last line was incomplete (a kill mid-write)
 };
-/// Reads `path` (runs.jsonl). A missing file gives no records. An unterminated or unparsable
-/// LAST line is dropped (reported in the result); an unparsable earlier line is an error
-/// (std::runtime_error naming file and line): nothing is dropped silently.
+/// Reads `path` (runs.jsonl). A missing file gives no records. A LAST line without its newline
+/// (a write interrupted by a kill) is dropped and reported in the result; any other bad line,
+/// including a complete last line that does not parse, is an error (std::runtime_error naming
+/// file and line): nothing is dropped silently. Integer fields (run, seed, n, n_c, contacts,
+/// campaign_seed) must be JSON integers in range; 1.5e12 or 0.75 is an error.
 RecordsFile read_records(const std::filesystem::path& path);
 
 /// Sorts records into the canonical order (scenario, policy, run) and throws

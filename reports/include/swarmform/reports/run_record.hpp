@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <tuple>
 
@@ -40,6 +41,9 @@ struct RunRecord {
   double assignment_cost_m2 = kUndefined;
   /// Time the assignment solve took [s] (NOT deterministic); NaN like assignment_cost_m2.
   double solve_time_s = kUndefined;
+  /// Campaign seed (--seed) the record was made with; empty in records written before the
+  /// field existed (issue 9). Lets --resume and merge refuse to mix campaigns.
+  std::optional<std::uint64_t> campaign_seed;
 
   /// The identity of a record in a campaign: (scenario, policy, run).
   std::tuple<const std::string&, const std::string&, long> key() const {

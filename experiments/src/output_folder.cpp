@@ -1,0 +1,290 @@
+// Output-folder lock, manifest and atomic files (see output_folder.hpp).
+#include "swarmform/experiments/output_folder.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "build_info.inc"  // generated at configure time: kToolVersion, kGitCommit, kBuildType
+#include "swarmform/experiments/campaign.hpp"
+
+namespace swarmform::experiments {
+namespace {
+
+std::string host_name() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) != 0) continue;
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) break;
+    std::size_t start = line.find_first_not_of(" \t", colon + 1);
+    return start == std::string::npos ? "" : line.substr(start);
+  }
+  return "unknown";
+}
+
+std::string read_small_file(int fd) {
+  std::string text;
+  char buf[512];
+  if (lseek(fd, 0, SEEK_SET) < 0) return text;
+  for (ssize_t n; (n = read(fd, buf, sizeof buf)) > 0 && text.size() < 4096;)
+    text.append(buf, static_cast<std::size_t>(n));
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\0')) text.pop_back();
+  return text;
+}
+
+/// First line where two texts differ, as "line L: 'a' here, 'b' there".
+std::string first_difference(const std::string& ours, const std::string& theirs) {
+  std::istringstream a(ours), b(theirs);
+  std::string la, lb;
+  for (long line = 1;; ++line) {
+    const bool ha = static_cast<bool>(std::getline(a, la));
+    const bool hb = static_cast<bool>(std::getline(b, lb));
+    if (!ha && !hb) return "the texts differ only in line ends";
+    if (!ha) la = "<end of text>";
+    if (!hb) lb = "<end of text>";
+    if (!ha || !hb || la != lb)
+      return "first difference at line " + std::to_string(line) + ": '" + la + "' now, '" + lb +
+             "' in the folder";
+  }
+}
+
+}  // namespace
+
+FolderLock::FolderLock(const std::filesystem::path& dir) {
+  const std::filesystem::path path = dir / kLockFileName;
+  fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0)
+    throw std::runtime_error(path.string() + ": cannot create the lock file: " +
+                             std::strerror(errno) + " (is the output folder writable?)");
+  if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    std::string holder = read_small_file(fd_);
+    close(fd_);
+    fd_ = -1;
+    if (err != EWOULDBLOCK)
+      throw std::runtime_error(path.string() + ": cannot lock: " + std::strerror(err));
+    if (holder.empty()) holder = "pid unknown (it is starting)";
+    throw std::runtime_error("output folder '" + dir.string() +
+                             "' is in use by another swarmform process (" + holder +
+                             "); wait for it to finish or choose another --out");
+  }
+  // We hold the lock: record who we are for the next writer's message. Best effort: the lock
+  // itself is what excludes, the text only names the holder.
+  const std::string me =
+      "pid " + std::to_string(getpid()) + " on host " + host_name() + ", since " + utc_now();
+  if (ftruncate(fd_, 0) == 0 && lseek(fd_, 0, SEEK_SET) == 0) {
+    const ssize_t written = write(fd_, me.data(), me.size());
+    (void)written;
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) close(fd_);  // closing releases the flock
+}
+
+void ensure_folder(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw std::runtime_error("cannot create the output folder '" + dir.string() +
+                             "': " + (ec ? ec.message() : "not a directory"));
+}
+
+void write_file_atomic(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  auto fail = [&](const std::string& why) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);  // never leave a half file behind
+    throw std::runtime_error(path.string() + ": " + why);
+  };
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) fail("cannot be written (is the output folder writable?)");
+    f.write(text.data(), static_cast<std::streamsize>(text.size()));
+    f.flush();
+    if (!f) fail("write failed (disk full?)");
+    f.close();
+    if (!f) fail("write failed (disk full?)");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) fail("cannot be replaced: " + ec.message());
+}
+
+void remove_outputs(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::vector<std::filesystem::path> doomed;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    if (!e.is_regular_file()) continue;
+    std::string name = e.path().filename().string();
+    if (name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0)
+      name.resize(name.size() - 4);
+    auto ends = [&](const char* suffix) {
+      const std::size_t n = std::strlen(suffix);
+      return name.size() >= n && name.compare(name.size() - n, n, suffix) == 0;
+    };
+    const bool ours = name == "runs.csv" || name == "runs.jsonl" || name == kManifestFileName ||
+                      name == "summary.md" || name.rfind("table-3-", 0) == 0 ||
+                      (name.rfind("fig-", 0) == 0 && ends(".svg"));
+    if (ours) doomed.push_back(e.path());
+  }
+  if (ec) throw std::runtime_error("cannot list the output folder '" + dir.string() + "'");
+  for (const auto& p : doomed) {
+    std::filesystem::remove(p, ec);
+    if (ec) throw std::runtime_error(p.string() + ": cannot be removed: " + ec.message());
+  }
+}
+
+bool holds_records(const std::filesystem::path& dir) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(dir / "runs.jsonl", ec);
+  return !ec && size > 0;
+}
+
+std::string scenario_hash(const std::string& text) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(fnv1a(text)));
+  return buf;
+}
+
+std::string utc_now() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+ManifestScenario manifest_scenario(const Scenario& sc) {
+  return {sc.name, sc.source, scenario_hash(sc.text), sc.text};
+}
+
+void add_scenario(Manifest& m, const ManifestScenario& s) {
+  for (ManifestScenario& old : m.scenarios)
+    if (old.name == s.name) {
+      old = s;
+      return;
+    }
+  m.scenarios.push_back(s);
+}
+
+Manifest new_manifest(std::uint64_t campaign_seed, std::span<const Scenario> scenarios,
+                      std::string shard, std::vector<std::string> command_line) {
+  Manifest m;
+  m.version = kToolVersion;
+  m.git_commit = kGitCommit;
+  m.build_type = kBuildType;
+  m.command_line = std::move(command_line);
+  m.campaign_seed = campaign_seed;
+  for (const Scenario& sc : scenarios) add_scenario(m, manifest_scenario(sc));
+  m.shard = std::move(shard);
+  m.start_time = utc_now();
+  m.cpu_model = cpu_model();
+  m.host = host_name();
+  return m;
+}
+
+std::string to_json(const Manifest& m) {
+  nlohmann::ordered_json j;
+  j["tool"] = m.tool;
+  j["version"] = m.version;
+  j["git_commit"] = m.git_commit;
+  j["build_type"] = m.build_type;
+  j["command_line"] = m.command_line;
+  j["campaign_seed"] = m.campaign_seed;
+  j["shard"] = m.shard;
+  j["start_time"] = m.start_time;
+  j["end_time"] = m.end_time.empty() ? nlohmann::ordered_json(nullptr)
+                                     : nlohmann::ordered_json(m.end_time);
+  j["host"] = m.host;
+  j["cpu_model"] = m.cpu_model;
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const ManifestScenario& s : m.scenarios) {
+    nlohmann::ordered_json e;
+    e["name"] = s.name;
+    e["source"] = s.source;
+    e["hash"] = s.hash;
+    e["text"] = s.text;
+    list.push_back(std::move(e));
+  }
+  j["scenarios"] = std::move(list);
+  return j.dump(2) + "\n";
+}
+
+std::optional<Manifest> read_manifest(const std::filesystem::path& dir) {
+  const std::filesystem::path path = dir / kManifestFileName;
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return std::nullopt;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path.string() + ": cannot be read");
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    Manifest m;
+    m.tool = j.at("tool").get<std::string>();
+    m.version = j.at("version").get<std::string>();
+    m.git_commit = j.at("git_commit").get<std::string>();
+    m.build_type = j.at("build_type").get<std::string>();
+    m.command_line = j.at("command_line").get<std::vector<std::string>>();
+    if (!j.at("campaign_seed").is_number_unsigned())
+      throw std::runtime_error("campaign_seed is not an unsigned integer");
+    m.campaign_seed = j.at("campaign_seed").get<std::uint64_t>();
+    m.shard = j.at("shard").get<std::string>();
+    m.start_time = j.at("start_time").get<std::string>();
+    m.end_time = j.at("end_time").is_null() ? "" : j.at("end_time").get<std::string>();
+    m.host = j.value("host", "");
+    m.cpu_model = j.value("cpu_model", "");
+    for (const auto& e : j.at("scenarios")) {
+      ManifestScenario s{e.at("name").get<std::string>(), e.at("source").get<std::string>(),
+                         e.at("hash").get<std::string>(), e.at("text").get<std::string>()};
+      if (s.hash != scenario_hash(s.text))
+        throw std::runtime_error("scenario '" + s.name + "': hash does not match its text");
+      m.scenarios.push_back(std::move(s));
+    }
+    return m;
+  } catch (const std::exception& e) {  // nlohmann's parse/type errors and ours
+    throw std::runtime_error(path.string() + ": not a swarmform manifest: " + e.what());
+  }
+}
+
+void write_manifest(const std::filesystem::path& dir, const Manifest& m) {
+  write_file_atomic(dir / kManifestFileName, to_json(m));
+}
+
+void check_compatible(const Manifest& existing, const std::string& where, std::uint64_t seed,
+                      std::span<const ManifestScenario> scenarios, const std::string& ours) {
+  if (existing.campaign_seed != seed)
+    throw std::runtime_error(where + " was written with campaign seed " +
+                             std::to_string(existing.campaign_seed) + ", " + ours +
+                             " has seed " + std::to_string(seed) +
+                             ": records of different seeds cannot be mixed (pass --seed " +
+                             std::to_string(existing.campaign_seed) + " or use another folder)");
+  for (const ManifestScenario& s : scenarios)
+    for (const ManifestScenario& old : existing.scenarios)
+      if (old.name == s.name && old.hash != s.hash)
+        throw std::runtime_error(where + ": scenario '" + s.name + "' was run from a different text (" +
+                                 old.source + ", " + old.hash + ") than " + ours + " (" +
+                                 s.source + ", " + s.hash + "); " +
+                                 first_difference(s.text, old.text) +
+                                 "; records of different scenario texts cannot be mixed");
+}
+
+}  // namespace swarmform::experiments
