@@ -213,8 +213,8 @@ std::string to_json(const Manifest& m) {
   j["campaign_seed"] = m.campaign_seed;
   j["shard"] = m.shard;
   j["start_time"] = m.start_time;
-  j["end_time"] = m.end_time.empty() ? nlohmann::ordered_json(nullptr)
-                                     : nlohmann::ordered_json(m.end_time);
+  j["end_time"] =
+      m.end_time.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(m.end_time);
   j["host"] = m.host;
   j["cpu_model"] = m.cpu_model;
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
@@ -273,17 +273,17 @@ void check_compatible(const Manifest& existing, const std::string& where, std::u
                       std::span<const ManifestScenario> scenarios, const std::string& ours) {
   if (existing.campaign_seed != seed)
     throw std::runtime_error(where + " was written with campaign seed " +
-                             std::to_string(existing.campaign_seed) + ", " + ours +
-                             " has seed " + std::to_string(seed) +
+                             std::to_string(existing.campaign_seed) + ", " + ours + " has seed " +
+                             std::to_string(seed) +
                              ": records of different seeds cannot be mixed (pass --seed " +
                              std::to_string(existing.campaign_seed) + " or use another folder)");
   for (const ManifestScenario& s : scenarios)
     for (const ManifestScenario& old : existing.scenarios)
       if (old.name == s.name && old.hash != s.hash)
-        throw std::runtime_error(where + ": scenario '" + s.name + "' was run from a different text (" +
-                                 old.source + ", " + old.hash + ") than " + ours + " (" +
-                                 s.source + ", " + s.hash + "); " +
-                                 first_difference(s.text, old.text) +
+        throw std::runtime_error(where + ": scenario '" + s.name +
+                                 "' was run from a different text (" + old.source + ", " +
+                                 old.hash + ") than " + ours + " (" + s.source + ", " + s.hash +
+                                 "); " + first_difference(s.text, old.text) +
                                  "; records of different scenario texts cannot be mixed");
 }
 

@@ -67,8 +67,10 @@ T get_integer(const nlohmann::json& j, const char* key, long long lo, long long 
   if (!it->is_number_integer())
     throw std::runtime_error(std::string("field '") + key + "' must be an integer in " + range +
                              ", got " + it->dump());
+  // Compared as unsigned first: a value past INT64_MAX must not wrap into the range.
   const bool in_range = it->is_number_unsigned()
-                            ? it->get<std::uint64_t>() <= static_cast<unsigned long long>(hi)
+                            ? it->get<std::uint64_t>() <= static_cast<unsigned long long>(hi) &&
+                                  static_cast<long long>(it->get<std::uint64_t>()) >= lo
                             : it->get<long long>() >= lo && it->get<long long>() <= hi;
   if (!in_range)
     throw std::runtime_error(std::string("field '") + key + "' = " + it->dump() +

@@ -11,6 +11,7 @@
 
 #include "swarmform/experiments/campaign.hpp"
 #include "swarmform/experiments/initial_configuration.hpp"
+#include "swarmform/experiments/output_folder.hpp"
 #include "swarmform/reports/statistics.hpp"
 #include "swarmform/reports/svg.hpp"
 #include "swarmform/reports/tables.hpp"
@@ -22,13 +23,7 @@ using reports::RunRecord;
 namespace {
 
 void write_file(const std::filesystem::path& path, const std::string& text, ReportOutputs& out) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f)
-    throw std::runtime_error(path.string() +
-                             ": cannot be written (is the output folder writable?)");
-  f << text;
-  f.flush();
-  if (!f) throw std::runtime_error(path.string() + ": write failed");
+  write_file_atomic(path, text);  // a full disk leaves the old file or none, never a half one
   out.files.push_back(path);
 }
 
@@ -44,6 +39,18 @@ std::vector<const Scenario*> feeding(std::span<const Scenario> scenarios, Report
 }
 
 }  // namespace
+
+std::string markdown_cell(const std::string& text) {
+  std::string o;
+  for (const char c : text) {
+    if (c == '|' || c == '\\') o += '\\';  // a bare | would end the cell
+    if (c == '\n' || c == '\r')
+      o += ' ';  // a newline would end the row
+    else
+      o += c;
+  }
+  return o;
+}
 
 std::string summary_markdown(std::span<const Scenario> scenarios,
                              std::span<const RunRecord> records) {
@@ -71,7 +78,7 @@ std::string summary_markdown(std::span<const Scenario> scenarios,
         << reports::fixed(reports::mean(times), 2) << " (± "
         << reports::fixed(reports::sample_sd(times), 2) << ") | "
         << reports::fixed(reports::mean(opt), 2) << " | " << reports::fixed(reports::mean(ratio), 2)
-        << " | " << sc.description << " |\n";
+        << " | " << markdown_cell(sc.description) << " |\n";
     }
   }
   return s.str();
@@ -90,7 +97,9 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
     level_rows.push_back(
         reports::summarise_level(sc->name, sc->description, sc->report.thesis_level, records));
   if (!level_rows.empty()) {
-    out.table31_markdown = reports::table31_markdown(level_rows);
+    std::vector<reports::LevelRow> md_rows = level_rows;  // the CSV and LaTeX escape their own way
+    for (reports::LevelRow& row : md_rows) row.description = markdown_cell(row.description);
+    out.table31_markdown = reports::table31_markdown(md_rows);
     write_file(opt.out / "table-3-1.md", out.table31_markdown, out);
     write_file(opt.out / "table-3-1.csv", reports::table31_csv(level_rows), out);
     write_file(opt.out / "table-3-1.tex", reports::table31_latex(level_rows), out);

@@ -7,7 +7,10 @@
 #include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "swarmform/core/rng.hpp"
@@ -241,6 +244,85 @@ class Reader {
   const std::string& file_;
 };
 
+constexpr std::size_t kMaxRobots = 100000;  // robots per scenario (any generator)
+constexpr long long kMaxRuns = 10000000;    // runs per scenario (runs.count or strata total)
+
+/// Explicit start positions must be min_separation_m apart (two robots at one point would start
+/// overlapping by a diameter). Grid of cell size `sep`: only the 3 x 3 cells around a robot can
+/// hold a closer one, so the check is O(n log n); robots are visited in file order, so the pair
+/// reported is the same on every platform.
+void check_separation(const Reader& r, const std::vector<Vec2>& p,
+                      const std::vector<unsigned>& lines, double sep) {
+  std::map<std::pair<long long, long long>, std::vector<std::size_t>> grid;
+  auto cell = [&](Vec2 q) {
+    return std::pair<long long, long long>{static_cast<long long>(std::floor(q.x / sep)),
+                                           static_cast<long long>(std::floor(q.y / sep))};
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto [cx, cy] = cell(p[i]);
+    std::size_t closest = p.size();
+    for (long long dx = -1; dx <= 1; ++dx)
+      for (long long dy = -1; dy <= 1; ++dy) {
+        const auto it = grid.find({cx + dx, cy + dy});
+        if (it == grid.end()) continue;
+        for (const std::size_t j : it->second)
+          if (abs(p[i] - p[j]) < sep && j < closest) closest = j;
+      }
+    if (closest < p.size()) {
+      std::ostringstream s;
+      s.precision(10);
+      s << "robots " << closest << " (line " << lines[closest] << ") and " << i << " (line "
+        << lines[i] << ") are " << abs(p[i] - p[closest])
+        << " m apart, closer than robots.min_separation_m = " << sep
+        << " m (allowed: every pair >= " << sep << " m apart)";
+      r.fail_at(lines[i], "positions", s.str());
+    }
+    grid[{cx, cy}].push_back(i);
+  }
+}
+
+/// Line of `table.key` in the file, else of [table], else 1 (for cross-checks after parsing).
+unsigned line_of(const toml::table& root, const char* table, const char* key) {
+  const toml::table* t = root.get_as<toml::table>(table);
+  if (!t) return 1;
+  if (const toml::node* n = t->get(key)) return n->source().begin.line;
+  return t->source().begin.line;
+}
+
+/// Cross-constraints between tables, reported at parse time with the range computed from the
+/// other values (they used to fail at run time, naming LocalParams fields and no file).
+void check_physical(const toml::table& root, const Reader& top, const Scenario& sc) {
+  const double d = sc.formation.spacing_m, r = sc.simulation.robot_radius_m,
+               eps = sc.simulation.convergence.epsilon_m;
+  // Two robots at neighbouring places, each up to eps from it, must not overlap: d >= 2r + 2 eps.
+  const double min_d = 2.0 * r + 2.0 * eps;
+  std::ostringstream s;
+  s.precision(10);
+  if (!(d >= min_d)) {
+    s << "value " << d << " is below the robot diameter plus margin, allowed [" << min_d
+      << ", 100] m (2 x simulation.robot_radius_m " << r
+      << " + 2 x simulation.convergence_epsilon_m " << eps
+      << ", so robots holding neighbouring places do not overlap)";
+    top.fail_at(line_of(root, "formation", "spacing_m"), "formation.spacing_m", s.str());
+  }
+  // Algorithm 2 needs "reached" to decide one place only: reached_m < d / 2.
+  const double reached = sc.local.reached_m;
+  if (!(reached < 0.5 * d)) {
+    const bool in_file = root["local"]["reached_m"].node() != nullptr;
+    s << "value " << reached << (in_file ? "" : " (the default)")
+      << " is out of range, allowed (0, " << 0.5 * d << ") m (below formation.spacing_m / 2 = " << d
+      << " / 2)";
+    top.fail_at(
+        in_file ? line_of(root, "local", "reached_m") : line_of(root, "formation", "spacing_m"),
+        "local.reached_m", s.str());
+  }
+  try {
+    sc.local.validate(d);  // anything else the local method's validator knows
+  } catch (const std::invalid_argument& e) {
+    top.fail_at(line_of(root, "local", "reached_m"), "local", e.what());
+  }
+}
+
 void read_formation(const Reader& r, FormationDef& f) {
   f.origin = r.vec2("origin").value_or(f.origin);
   if (auto b = r.vec2("column_dir")) {
@@ -323,19 +405,28 @@ void read_robots(const Reader& r, Scenario& sc) {
   if (rb.generator == GeneratorKind::Explicit) {
     const toml::array* a = r.array("positions");
     if (!a || a->empty()) r.fail_missing("positions", "array of [x, y] positions, at least one");
-    for (const toml::node& e : *a) rb.positions.push_back(r.vec2_of(e, "positions", 1e6));
+    if (a->size() > kMaxRobots)
+      r.fail(*a, "positions",
+             std::to_string(a->size()) + " positions, allowed [1, " + std::to_string(kMaxRobots) +
+                 "] (the robot count limit)");
+    std::vector<unsigned> lines;
+    for (const toml::node& e : *a) {
+      rb.positions.push_back(r.vec2_of(e, "positions", 1e6));
+      lines.push_back(e.source().begin.line);
+    }
+    check_separation(r, rb.positions, lines, rb.min_separation_m);
     if (rb.count != 0 && rb.count != static_cast<int>(rb.positions.size()))
       r.fail(*r.node("count"), "count",
              "must equal the number of positions (" + std::to_string(rb.positions.size()) + ")");
     rb.count = static_cast<int>(rb.positions.size());
   } else if (rb.generator == GeneratorKind::Regions) {
     rb.layout_seed = static_cast<std::uint64_t>(r.integer("layout_seed", 0, INT64_MAX).value_or(1));
-    int total = 0;
+    long long total = 0;  // checked against the limit at every region: never overflows
     for (const toml::table* t : r.tables("region")) {
       Reader rr(*t, r.full("region"), r.file(), {"shape", "count", "centre", "size", "radius_m"});
       Region g;
       g.disc = rr.string("shape", {"rect", "disc"}).value_or("rect") == "disc";
-      const auto c = rr.integer("count", 1, 100000);
+      const auto c = rr.integer("count", 1, kMaxRobots);
       if (!c) rr.fail_missing("count", "integer in [1, 100000]");
       g.count = static_cast<int>(*c);
       const auto centre = rr.vec2("centre");
@@ -352,13 +443,17 @@ void read_robots(const Reader& r, Scenario& sc) {
           rr.fail(*rr.node("size"), "size", "width and height must be > 0 m");
       }
       total += g.count;
+      if (total > static_cast<long long>(kMaxRobots))
+        rr.fail(*rr.node("count"), "count",
+                "the region counts add up to " + std::to_string(total) + " robots, allowed [1, " +
+                    std::to_string(kMaxRobots) + "] in all");
       rb.regions.push_back(g);
     }
     if (rb.regions.empty()) r.fail_missing("region", "at least one [[robots.region]]");
     if (rb.count != 0 && rb.count != total)
       r.fail(*r.node("count"), "count",
              "must equal the sum of the region counts (" + std::to_string(total) + ")");
-    rb.count = total;
+    rb.count = static_cast<int>(total);
   } else {
     rb.radius_min_m = r.number_or("radius_min_m", rb.radius_min_m, 0, 1e4, true);
     rb.radius_max_m = r.number_or("radius_max_m", rb.radius_max_m, 0, 1e4, true);
@@ -366,6 +461,7 @@ void read_robots(const Reader& r, Scenario& sc) {
       r.fail(*r.node(r.has("radius_max_m") ? "radius_max_m" : "radius_min_m"), "radius_max_m",
              "must be >= radius_min_m");
     rb.disc_centre = r.vec2("centre");
+    long long runs_total = 0;  // checked against the limit at every stratum: never overflows
     for (const toml::table* t : r.tables("strata")) {
       Reader rr(*t, r.full("strata"), r.file(), {"min", "max", "runs", "quick"});
       CountStratum s;
@@ -378,6 +474,11 @@ void read_robots(const Reader& r, Scenario& sc) {
       s.max_robots = static_cast<int>(*mx);
       s.runs = static_cast<int>(rr.integer("runs", 1, 1000000).value_or(1));
       s.quick_runs = static_cast<int>(rr.integer("quick", 0, s.runs).value_or(std::min(1, s.runs)));
+      runs_total += s.runs;
+      if (runs_total > kMaxRuns)
+        rr.fail_at(rr.has("runs") ? rr.node("runs")->source().begin.line : rr.line(), "runs",
+                   "the strata runs add up to " + std::to_string(runs_total) + ", allowed [1, " +
+                       std::to_string(kMaxRuns) + "] runs in all");
       rb.strata.push_back(s);
     }
     if (rb.strata.empty() && rb.count == 0)
@@ -487,14 +588,14 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   }
   if (sc.policy == PolicyKind::Optimal) sc.pairing = Pairing::None;
 
-  const int strata_runs = [&] {
+  const int strata_runs = [&] {  // <= kMaxRuns, checked stratum by stratum in read_robots
     int s = 0;
     for (const auto& st : sc.robots.strata) s += st.runs;
     return s;
   }();
   if (const toml::table* t = top.table("runs")) {
     Reader r(*t, "runs", source, {"count", "quick", "seed"});
-    if (auto c = r.integer("count", 1, 10000000)) {
+    if (auto c = r.integer("count", 1, kMaxRuns)) {
       if (strata_runs > 0 && *c != strata_runs)
         r.fail(*r.node("count"), "count",
                "must equal the sum of robots.strata runs (" + std::to_string(strata_runs) + ")");
@@ -533,10 +634,86 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   } catch (const std::invalid_argument& e) {
     top.fail_at(top.line(), "simulation", e.what());
   }
+  check_physical(root, top, sc);
   return sc;
 }
 
+/// TOML allows bytes >= 0x80 only inside strings and comments; toml++ 3.3.0 reaches
+/// __builtin_unreachable on a non-ASCII bare key (marzer/tomlplusplus#190, #295, fixed upstream
+/// by PR #305, not in Debian's 3.3.0), so such bytes are rejected here first. A small lexer:
+/// it tracks comments and the four string forms, nothing else.
+void reject_non_ascii_outside_strings(const std::string& text, const std::string& source) {
+  std::size_t line = 1, column = 1;
+  enum class In { Code, Comment, Basic, Literal, MultiBasic, MultiLiteral } in = In::Code;
+  for (std::size_t k = 0; k < text.size(); ++k, ++column) {
+    const char c = text[k];
+    const auto next_is = [&](const char* s) { return text.compare(k, std::strlen(s), s) == 0; };
+    if (c == '\n') {
+      if (in == In::Comment || in == In::Basic || in == In::Literal) in = In::Code;
+      ++line;
+      column = 0;
+      continue;
+    }
+    switch (in) {
+      case In::Code:
+        if (static_cast<unsigned char>(c) >= 0x80) {
+          std::ostringstream s;
+          s << source << ':' << line << ':' << column
+            << ": non-ASCII character outside a string or comment (bare keys may use only "
+               "A-Z a-z 0-9 _ -; quote the key: \"...\" = value)";
+          throw ScenarioError(s.str());
+        }
+        if (c == '#') {
+          in = In::Comment;
+        } else if (next_is("\"\"\"")) {
+          in = In::MultiBasic;
+          k += 2;
+          column += 2;
+        } else if (next_is("\'\'\'")) {
+          in = In::MultiLiteral;
+          k += 2;
+          column += 2;
+        } else if (c == '"') {
+          in = In::Basic;
+        } else if (c == '\'') {
+          in = In::Literal;
+        }
+        break;
+      case In::Comment:
+        break;
+      case In::Basic:
+      case In::MultiBasic:
+        if (c == '\\') {  // an escape: the next byte cannot close the string
+          ++k;
+          ++column;
+          if (k < text.size() && text[k] == '\n') {
+            ++line;
+            column = 0;
+          }
+        } else if (in == In::Basic && c == '"') {
+          in = In::Code;
+        } else if (in == In::MultiBasic && next_is("\"\"\"")) {
+          in = In::Code;
+          k += 2;
+          column += 2;
+        }
+        break;
+      case In::Literal:
+        if (c == '\'') in = In::Code;
+        break;
+      case In::MultiLiteral:
+        if (next_is("\'\'\'")) {
+          in = In::Code;
+          k += 2;
+          column += 2;
+        }
+        break;
+    }
+  }
+}
+
 toml::table parse_toml(const std::string& text, const std::string& source) {
+  reject_non_ascii_outside_strings(text, source);
   try {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
@@ -555,14 +732,25 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
 }
 
 Scenario load_scenario_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ScenarioError(path + ": is a directory, not a scenario file");
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw ScenarioError(path +
                         ": cannot read the scenario file (does it exist and is it readable?)");
-  std::ostringstream s;
-  s << in.rdbuf();
+  // Read at most the cap plus one byte: a device (/dev/zero) or a runaway pipe must end in a
+  // clear error, not in std::bad_alloc. FIFOs and process substitution stay usable.
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxScenarioFileBytes)
+      throw ScenarioError(path + ": larger than 16 MiB (" + std::to_string(kMaxScenarioFileBytes) +
+                          " bytes), not a scenario file (a device?)");
+  }
   if (in.bad()) throw ScenarioError(path + ": read error");
-  return parse_scenario(s.str(), path);
+  return parse_scenario(text, path);
 }
 
 std::string with_override(const std::string& text, const std::string& source,

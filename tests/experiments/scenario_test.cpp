@@ -150,3 +150,94 @@ TEST(InitialConfiguration, DiscIsPureAndSeparated) {
                 sc.robots.min_separation_m);
   EXPECT_GE(a.disc_radius_m, 5.0);
 }
+
+// Issue 9: counts from the input are checked before they are summed (the sums were int and
+// overflowed), and the limits of 10^7 runs and 10^5 robots hold in total, not per entry.
+TEST(Scenario, StrataRunsAndRegionCountsAreCheckedBeforeSumming) {
+  std::string strata = "name = \"t\"\n[robots]\ngenerator = \"disc\"\n";
+  for (int k = 0; k < 11; ++k) strata += "[[robots.strata]]\nmin = 4\nmax = 8\nruns = 1000000\n";
+  const std::string e = error_of(strata);
+  // The 11th stratum (line 3 + 10 x 4 + 1 + 3 = 47) takes the total past 10^7.
+  EXPECT_TRUE(contains(e, "bad.toml:47: key 'robots.strata.runs'")) << e;
+  EXPECT_TRUE(contains(e, "add up to 11000000, allowed [1, 10000000]")) << e;
+
+  std::string regions = "name = \"t\"\n[robots]\ngenerator = \"regions\"\n";
+  for (int k = 0; k < 3; ++k) regions += "[[robots.region]]\ncount = 40000\ncentre = [0, 0]\n";
+  const std::string r = error_of(regions);
+  EXPECT_TRUE(contains(r, "bad.toml:11: key 'robots.region.count'")) << r;
+  EXPECT_TRUE(contains(r, "add up to 120000 robots, allowed [1, 100000]")) << r;
+}
+
+TEST(Scenario, ExplicitPositionsAreLimitedAndSeparated) {
+  std::string many = "name = \"t\"\n[robots]\ngenerator = \"explicit\"\npositions = [\n";
+  for (int k = 0; k < 100001; ++k)  // appended: GCC 12's -Wrestrict false positive on a + chain
+    many.append("[").append(std::to_string(k)).append(", 0],\n");
+  many += "]\n";
+  const std::string e = error_of(many);
+  EXPECT_TRUE(contains(e, "key 'robots.positions': 100001 positions, allowed [1, 100000]")) << e;
+
+  const std::string same =
+      "name = \"t\"\n[robots]\ngenerator = \"explicit\"\nmin_separation_m = 0.7\n"
+      "positions = [[0, 0], [5, 0],\n  [5.5, 0.2]]\n";
+  const std::string s = error_of(same);
+  EXPECT_TRUE(contains(s, "bad.toml:6: key 'robots.positions': robots 1 (line 5) and 2 (line 6)"))
+      << s;
+  EXPECT_TRUE(contains(s, "closer than robots.min_separation_m = 0.7 m")) << s;
+  EXPECT_EQ(error_of("name = \"t\"\n[robots]\ngenerator = \"explicit\"\n"
+                     "positions = [[0, 0], [0.8, 0]]\n"),
+            "");  // exactly the default separation (0.8 m) is allowed
+}
+
+TEST(Scenario, SpacingAndReachedAreCheckedAgainstTheOtherValuesAtParseTime) {
+  const std::string d = error_of(kMinimal + "[formation]\nspacing_m = 0.3\n");
+  EXPECT_TRUE(contains(d, "bad.toml:6: key 'formation.spacing_m'")) << d;
+  EXPECT_TRUE(contains(d, "allowed [0.8, 100] m")) << d;  // 2 x 0.3 + 2 x 0.1
+  const std::string smaller =
+      error_of(kMinimal + "[formation]\nspacing_m = 0.5\n[simulation]\nrobot_radius_m = 0.2\n");
+  EXPECT_TRUE(contains(smaller, "allowed [0.6, 100] m")) << smaller;  // from the other values
+  const std::string r =
+      error_of(kMinimal + "[formation]\nspacing_m = 0.8\n[local]\nreached_m = 0.5\n");
+  EXPECT_TRUE(contains(r, "bad.toml:8: key 'local.reached_m'")) << r;
+  EXPECT_TRUE(contains(r, "allowed (0, 0.4) m")) << r;
+  EXPECT_FALSE(contains(r, "LocalParams")) << r;
+  // reached_m left at its default (0.1) but the spacing makes it too large: the spacing line.
+  const std::string def = error_of(kMinimal +
+                                   "[formation]\nspacing_m = 0.15\n[simulation]\n"
+                                   "robot_radius_m = 0.02\nconvergence_epsilon_m = 0.01\n");
+  EXPECT_TRUE(contains(def, "bad.toml:6: key 'local.reached_m': value 0.1 (the default)")) << def;
+  EXPECT_TRUE(contains(def, "allowed (0, 0.075) m")) << def;
+}
+
+TEST(Scenario, NonAsciiBareKeyIsRejectedBeforeTomlxx) {
+  const std::string e = error_of("name = \"t\"\n\xC3\xA9t\xC3\xA9 = 1\n");
+  EXPECT_TRUE(contains(e, "bad.toml:2:1: non-ASCII character outside a string or comment")) << e;
+  EXPECT_TRUE(contains(error_of("name = \"t\"\n[r\xC3\xB6\x62ots]\n"), "bad.toml:2:3: non-ASCII"));
+  // Inside strings (all four forms) and comments non-ASCII stays legal.
+  EXPECT_EQ(error_of(kMinimal + "# d\xC3\xA9j\xC3\xA0 vu\n"), "");
+  EXPECT_EQ(error_of("name = \"t\"\ndescription = \"\xC3\xA9 \\\" \xC3\xA9\"\n[robots]\n"
+                     "generator = \"disc\"\ncount = 2\n"),
+            "");
+  EXPECT_EQ(error_of("name = \"t\"\ndescription = '''\n\xC3\xA9\n'''\n[robots]\n"
+                     "generator = \"disc\"\ncount = 2\n"),
+            "");
+  EXPECT_EQ(error_of("name = \"t\"\n\"cl\xC3\xA9\" = 1\n"),
+            "bad.toml:2: key 'cl\xC3\xA9': unknown key (allowed in the top level: name, "
+            "description, reproduce, formation, robots, policy, local, simulation, runs, report, "
+            "calibration)");
+}
+
+TEST(Scenario, DirectoriesAndDevicesAreNotScenarioFiles) {
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  try {
+    load_scenario_file(dir);
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_TRUE(contains(e.what(), dir + ": is a directory, not a scenario file")) << e.what();
+  }
+  try {
+    load_scenario_file("/dev/zero");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_TRUE(contains(e.what(), "/dev/zero: larger than 16 MiB")) << e.what();
+  }
+}

@@ -68,18 +68,18 @@ struct ManifestScenario {
 
 /// The identity of a campaign (manifest.json).
 struct Manifest {
-  std::string tool = "swarmform";                     ///< always "swarmform"
-  std::string version;                                ///< project version at build time
-  std::string git_commit;                             ///< commit at configure time or "unknown"
-  std::string build_type;                             ///< CMAKE_BUILD_TYPE
-  std::vector<std::string> command_line;              ///< argv of the writing command
-  std::uint64_t campaign_seed = 0;                    ///< --seed
-  std::vector<ManifestScenario> scenarios;            ///< every scenario, by name
-  std::string shard = "1/1";                          ///< "K/N", or "merged"
-  std::string start_time;                             ///< ISO 8601 UTC
-  std::string end_time;                               ///< ISO 8601 UTC; empty while running
-  std::string cpu_model;                              ///< "model name" of /proc/cpuinfo
-  std::string host;                                   ///< host name
+  std::string tool = "swarmform";           ///< always "swarmform"
+  std::string version;                      ///< project version at build time
+  std::string git_commit;                   ///< commit at configure time or "unknown"
+  std::string build_type;                   ///< CMAKE_BUILD_TYPE
+  std::vector<std::string> command_line;    ///< argv of the writing command
+  std::uint64_t campaign_seed = 0;          ///< --seed
+  std::vector<ManifestScenario> scenarios;  ///< every scenario, by name
+  std::string shard = "1/1";                ///< "K/N", or "merged"
+  std::string start_time;                   ///< ISO 8601 UTC
+  std::string end_time;                     ///< ISO 8601 UTC; empty while running
+  std::string cpu_model;                    ///< "model name" of /proc/cpuinfo
+  std::string host;                         ///< host name
 };
 
 /// "fnv1a64:" and 16 hex digits of the FNV-1a hash of `text`.

@@ -35,6 +35,10 @@ struct ReportOutputs {
   std::vector<std::filesystem::path> files;  ///< files written, in order
 };
 
+/// `text` safe inside one Markdown table cell: '|' and '\\' escaped with '\\', line breaks
+/// replaced by spaces (a scenario description must not end the cell or the row).
+std::string markdown_cell(const std::string& text);
+
 /// Per-scenario summary: runs, converged, mean (SD) of the measured time, mean optimal time,
 /// mean ratio; as a Markdown table.
 std::string summary_markdown(std::span<const Scenario> scenarios,

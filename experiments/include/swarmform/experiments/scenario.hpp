@@ -6,6 +6,7 @@
 /// experiments/README.md for the full format): an unknown key, a wrong type or an
 /// out-of-range value is a ScenarioError naming file, line, key and the allowed range.
 /// A Scenario is shared read-only by every run of a campaign; each run owns its state.
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -126,10 +127,15 @@ struct Scenario {
   std::vector<long> quick_run_indices() const;
 };
 
+/// Largest scenario file load_scenario_file() reads [bytes] (16 MiB; the built-ins are < 4 KiB).
+inline constexpr std::size_t kMaxScenarioFileBytes = std::size_t{16} << 20;
+
 /// Parses a scenario from TOML text; `source` names the file in messages.
-/// Throws ScenarioError (syntax errors included, with line and column).
+/// Throws ScenarioError (syntax errors included, with line and column). A byte >= 0x80 outside
+/// a string or comment is rejected before toml++ sees it (FILE:LINE:COLUMN).
 Scenario parse_scenario(const std::string& text, const std::string& source);
-/// Reads and parses a file. Throws ScenarioError when unreadable or invalid.
+/// Reads and parses a file. Throws ScenarioError naming the file when it is a directory, is
+/// unreadable, is larger than kMaxScenarioFileBytes (e.g. /dev/zero) or is invalid.
 Scenario load_scenario_file(const std::string& path);
 /// Returns `text` with the TOML value at `dotted_key` (e.g. "robots.count",
 /// "simulation.time_limit_s") set to `value` (an integer if the key is integral), with the

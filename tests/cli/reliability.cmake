@@ -1,0 +1,21 @@
+# End-to-end reliability tests of the swarmform binary (issue 9). Each test runs
+# tests/cli/reliability_check.cmake in script mode with a MODE; the script runs a shell snippet
+# and checks the exit status (2) and the message on stderr:
+#   full_show, full_list, full_run, full_reproduce, full_movement, full_merge
+#                    the command's stdout is /dev/full: "write error", exit 2 (was exit 0)
+#   lock             a second writer on a folder a running `reproduce` holds: refused at once,
+#                    naming the holder's pid and host
+#   seed_negative, seed_too_large   --seed -1 / 2^64: range error, no silent wrap or saturation
+#   scenario_dir, scenario_device   `run DIR`, `run /dev/zero`: the file named, no endless read
+#   merge_no_overwrite  merge into a folder that holds records: refused unless --overwrite
+set(_rel_check ${CMAKE_CURRENT_LIST_DIR}/reliability_check.cmake)
+foreach(_rel_mode full_show full_list full_run full_reproduce full_movement full_merge lock
+                  seed_negative seed_too_large scenario_dir scenario_device merge_no_overwrite)
+  add_test(NAME cli.reliability.${_rel_mode}
+           COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:swarmform> -DMODE=${_rel_mode}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_reliability/${_rel_mode}
+                   -P ${_rel_check})
+  set_tests_properties(cli.reliability.${_rel_mode} PROPERTIES LABELS "cli" TIMEOUT 120)
+endforeach()
+unset(_rel_check)
+unset(_rel_mode)

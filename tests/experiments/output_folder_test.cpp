@@ -1,0 +1,364 @@
+// Issue 9: one writer per output folder, a manifest that stops --resume and merge from mixing
+// campaigns, --overwrite that leaves no stale output, no half files, and a record reader that
+// takes integers only where integers belong.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "swarmform/experiments/campaign.hpp"
+#include "swarmform/experiments/driver.hpp"
+#include "swarmform/experiments/output_folder.hpp"
+#include "swarmform/experiments/records_io.hpp"
+#include "swarmform/experiments/reporting.hpp"
+#include "swarmform/experiments/scenario.hpp"
+
+using namespace swarmform::experiments;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Two small scenarios (one per thesis table) so a campaign takes well under a second.
+const char* kLevel = R"(name = "of-level"
+description = "8 robots from the sides"
+[formation]
+columns = 4
+[robots]
+generator = "regions"
+layout_seed = 7
+[[robots.region]]
+count = 4
+centre = [-5.0, 1.0]
+size = [3.0, 3.0]
+[[robots.region]]
+count = 4
+centre = [5.0, 1.0]
+size = [3.0, 3.0]
+[policy]
+pairing = "reference"
+[runs]
+count = 3
+[report]
+table = "3.1"
+)";
+
+const char* kSeries = R"(name = "of-series"
+description = "4 to 6 robots"
+[formation]
+columns = 4
+[robots]
+generator = "disc"
+radius_min_m = 3.0
+radius_max_m = 5.0
+[[robots.strata]]
+min = 4
+max = 6
+runs = 3
+[report]
+table = "3.2"
+[[report.bins]]
+label = "up to 6"
+min = 4
+max = 6
+)";
+
+std::vector<Scenario> both() {
+  return {parse_scenario(kLevel, "of-level.toml"), parse_scenario(kSeries, "of-series.toml")};
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() /
+                     ("swarmform-of-test-" + std::to_string(getpid()) + "-" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+DriverOptions driver_options(const fs::path& out, std::uint64_t seed = kDefaultCampaignSeed) {
+  DriverOptions d;
+  d.campaign.out = out;
+  d.campaign.jobs = 1;
+  d.campaign.quiet = true;
+  d.campaign.seed = seed;
+  d.figures = false;
+  return d;
+}
+
+int drive_into(const fs::path& out, const std::vector<Scenario>& sc, DriverOptions d) {
+  d.campaign.out = out;
+  std::ostringstream sink;
+  return drive(sc, d, sink);
+}
+
+/// The message of the std::runtime_error `f` throws ("" when it does not throw).
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(FolderLock, SecondWriterInAnotherProcessFailsNamingPidAndHost) {
+  const fs::path d = fresh_dir("lock");
+  fs::create_directories(d);
+  const std::string parent_pid = "pid " + std::to_string(getpid()) + " on host ";
+  {
+    const FolderLock held(d);
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {  // the second writer: must be refused at once, naming the holder
+      int status = 3;
+      try {
+        const FolderLock second(d);
+        status = 1;
+      } catch (const std::runtime_error& e) {
+        status = std::string(e.what()).find(parent_pid) != std::string::npos ? 0 : 2;
+      }
+      _exit(status);
+    }
+    int status = -1;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0) << "1: not refused, 2: message without pid and host";
+  }
+  // Released with its owner: the next writer gets it.
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    try {
+      const FolderLock again(d);
+      _exit(0);
+    } catch (...) {
+      _exit(1);
+    }
+  }
+  int status = -1;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+}
+
+TEST(FolderLock, CampaignAndMergeTakeTheLock) {
+  const fs::path d = fresh_dir("lock-drive"), shard = fresh_dir("lock-shard");
+  ASSERT_EQ(drive_into(shard, both(), driver_options(shard)), 0);
+  fs::create_directories(d);
+  const FolderLock held(d);  // another open file description: conflicts even in one process
+  EXPECT_NE(error_of([&] { drive_into(d, both(), driver_options(d)); }).find("is in use by"),
+            std::string::npos);
+  std::ostringstream sink;
+  const std::vector<fs::path> shards{shard};
+  EXPECT_NE(error_of([&] { merge_shards(shards, both(), driver_options(d), sink); })
+                .find("is in use by"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(d / "runs.jsonl"));  // refused before writing anything
+}
+
+TEST(Manifest, RecordsTheCampaignIdentity) {
+  const fs::path d = fresh_dir("manifest");
+  DriverOptions o = driver_options(d, 42);
+  o.campaign.command_line = {"swarmform", "run", "x"};
+  ASSERT_EQ(drive_into(d, both(), o), 0);
+  const auto m = read_manifest(d);
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->campaign_seed, 42u);
+  EXPECT_EQ(m->shard, "1/1");
+  EXPECT_EQ(m->command_line, o.campaign.command_line);
+  ASSERT_EQ(m->scenarios.size(), 2u);
+  EXPECT_EQ(m->scenarios[0].name, "of-level");
+  EXPECT_EQ(m->scenarios[0].text, kLevel);
+  EXPECT_EQ(m->scenarios[0].hash, scenario_hash(kLevel));
+  EXPECT_FALSE(m->version.empty());
+  EXPECT_FALSE(m->git_commit.empty());
+  EXPECT_FALSE(m->build_type.empty());
+  EXPECT_FALSE(m->cpu_model.empty());
+  EXPECT_FALSE(m->start_time.empty());
+  EXPECT_FALSE(m->end_time.empty());
+  // Records carry the campaign seed.
+  for (const auto& r : read_records(d / "runs.jsonl").records) EXPECT_EQ(r.campaign_seed, 42u);
+  EXPECT_NE(read(d / "runs.csv").find(",solve_time_s,campaign_seed\n"), std::string::npos);
+}
+
+TEST(Manifest, ResumeWithAnotherSeedIsAnError) {
+  const fs::path d = fresh_dir("resume-seed");
+  ASSERT_EQ(drive_into(d, both(), driver_options(d, 1)), 0);
+  DriverOptions o = driver_options(d, 2);
+  o.campaign.resume = true;
+  const std::string e = error_of([&] { drive_into(d, both(), o); });
+  EXPECT_NE(e.find("campaign seed 1"), std::string::npos) << e;
+  EXPECT_NE(e.find("seed 2"), std::string::npos) << e;
+}
+
+TEST(Manifest, ResumeAfterEditingAScenarioIsAnError) {
+  const fs::path d = fresh_dir("resume-edit");
+  CampaignOptions killed = driver_options(d).campaign;
+  killed.stop_after_records = 2;
+  run_campaign(both(), killed);  // "killed" after 2 records
+  std::string edited = kLevel;
+  edited.replace(edited.find("columns = 4"), 11, "columns = 2");
+  const std::vector<Scenario> sc{parse_scenario(edited, "of-level.toml"), both()[1]};
+  DriverOptions o = driver_options(d);
+  o.campaign.resume = true;
+  const std::string e = error_of([&] { drive_into(d, sc, o); });
+  EXPECT_NE(e.find("scenario 'of-level' was run from a different text"), std::string::npos) << e;
+  EXPECT_NE(e.find("columns = 2"), std::string::npos) << e;
+}
+
+TEST(Manifest, ResumeOfAFolderWithoutManifestChecksTheRecords) {
+  const fs::path d = fresh_dir("resume-legacy");
+  ASSERT_EQ(drive_into(d, both(), driver_options(d, 1)), 0);
+  fs::remove(d / kManifestFileName);
+  DriverOptions o = driver_options(d, 2);
+  o.campaign.resume = true;
+  EXPECT_NE(error_of([&] { drive_into(d, both(), o); }).find("made with campaign seed 1"),
+            std::string::npos);
+  // Records older than the campaign_seed field: the run seeds still tell.
+  std::string jsonl = read(d / "runs.jsonl"), stripped;
+  std::istringstream lines(jsonl);
+  for (std::string line; std::getline(lines, line);)
+    stripped += line.substr(0, line.find(",\"campaign_seed\"")) + "}\n";
+  std::ofstream(d / "runs.jsonl", std::ios::binary) << stripped;
+  EXPECT_NE(error_of([&] { drive_into(d, both(), o); }).find("has run seed"), std::string::npos);
+  o.campaign.seed = 1;  // the right seed resumes (nothing left to run)
+  EXPECT_EQ(drive_into(d, both(), o), 0);
+}
+
+TEST(Merge, ShardsOfDifferentSeedsAreRefused) {
+  const fs::path a = fresh_dir("merge-a"), b = fresh_dir("merge-b"), out = fresh_dir("merge-out");
+  DriverOptions o = driver_options(a, 1);
+  o.shard_text = "1/2";
+  ASSERT_EQ(drive_into(a, both(), o), 0);
+  o.campaign.seed = 2;
+  o.shard_text = "2/2";
+  ASSERT_EQ(drive_into(b, both(), o), 0);
+  std::ostringstream sink;
+  const std::vector<fs::path> dirs{a, b};
+  const std::string e = error_of([&] { merge_shards(dirs, both(), driver_options(out), sink); });
+  EXPECT_NE(e.find("different campaign seeds"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(out / "runs.jsonl"));
+  // The same seeds merge, and the merged folder takes the shards' seed without --seed.
+  o.campaign.seed = 1;
+  fs::remove_all(b);
+  ASSERT_EQ(drive_into(b, both(), o), 0);
+  ASSERT_EQ(merge_shards(dirs, both(), driver_options(out, 999), sink), 0);
+  EXPECT_EQ(read_manifest(out)->campaign_seed, 1u);
+  EXPECT_EQ(read_manifest(out)->shard, "merged");
+  // An explicit --seed that disagrees is an error.
+  DriverOptions wrong = driver_options(fresh_dir("merge-out2"), 5);
+  wrong.seed_given = true;
+  EXPECT_NE(error_of([&] { merge_shards(dirs, both(), wrong, sink); }).find("merge --seed 5"),
+            std::string::npos);
+}
+
+TEST(Merge, NeverReplacesRecordsWithoutOverwriteAndOverwriteLeavesNoStaleOutput) {
+  const fs::path old = fresh_dir("merge-old"), shard = fresh_dir("merge-level");
+  ASSERT_EQ(drive_into(old, both(), driver_options(old)), 0);  // tables 3.1 and 3.2
+  ASSERT_TRUE(fs::exists(old / "table-3-2.md"));
+  const std::string before = read(old / "runs.jsonl");
+  const std::vector<Scenario> level_only{both()[0]};
+  ASSERT_EQ(drive_into(shard, level_only, driver_options(shard)), 0);
+  std::ostringstream sink;
+  const std::vector<fs::path> dirs{shard};
+  DriverOptions o = driver_options(old);
+  EXPECT_NE(error_of([&] { merge_shards(dirs, level_only, o, sink); }).find("already holds"),
+            std::string::npos);
+  EXPECT_EQ(read(old / "runs.jsonl"), before);  // untouched
+  o.campaign.overwrite = true;
+  ASSERT_EQ(merge_shards(dirs, level_only, o, sink), 0);
+  EXPECT_TRUE(fs::exists(old / "table-3-1.md"));
+  EXPECT_FALSE(fs::exists(old / "table-3-2.md"));  // the replaced campaign's table is gone
+  EXPECT_FALSE(fs::exists(old / "table-3-2.csv"));
+  // The output folder may not be an input.
+  EXPECT_NE(error_of([&] { merge_shards(std::vector<fs::path>{old}, level_only, o, sink); })
+                .find("is also an input folder"),
+            std::string::npos);
+}
+
+TEST(Campaign, OverwriteRemovesTheOldTables) {
+  const fs::path d = fresh_dir("overwrite");
+  ASSERT_EQ(drive_into(d, both(), driver_options(d)), 0);
+  ASSERT_TRUE(fs::exists(d / "table-3-2.md"));
+  DriverOptions o = driver_options(d);
+  o.campaign.overwrite = true;
+  ASSERT_EQ(drive_into(d, {both()[0]}, o), 0);
+  EXPECT_TRUE(fs::exists(d / "table-3-1.md"));
+  EXPECT_FALSE(fs::exists(d / "table-3-2.md"));
+}
+
+TEST(AtomicWrite, AFailureLeavesNeitherAHalfFileNorATemporary) {
+  const fs::path d = fresh_dir("atomic");
+  fs::create_directories(d / "runs.csv" / "sub");  // a non-empty folder: rename must fail
+  EXPECT_THROW(write_file_atomic(d / "runs.csv", "x"), std::runtime_error);
+  EXPECT_FALSE(fs::exists(d / "runs.csv.tmp"));
+  EXPECT_TRUE(fs::is_directory(d / "runs.csv"));
+}
+
+TEST(Records, IntegersOnlyWhereIntegersBelong) {
+  const fs::path d = fresh_dir("records");
+  fs::create_directories(d);
+  swarmform::reports::RunRecord r;
+  r.scenario = "s";
+  r.n = 3;
+  r.columns = 2;
+  r.policy = "local";
+  const std::string good = to_json_line(r);
+  auto with = [&](const std::string& field, const std::string& value) {
+    std::string line = good;
+    const std::size_t at = line.find("\"" + field + "\":") + field.size() + 3;
+    line.replace(at, line.find(',', at) - at, value);
+    return line;
+  };
+  for (const auto& [field, value] : std::vector<std::pair<std::string, std::string>>{
+           {"n", "1.5e12"}, {"run", "0.75"}, {"n", "0"}, {"n_c", "-1"}, {"seed", "-5"},
+           {"contacts", "2.0"}, {"n", "3000000000"}}) {
+    std::ofstream(d / "runs.jsonl", std::ios::binary) << good << "\n" << with(field, value) << "\n"
+                                                      << good << "\n";
+    const std::string e = error_of([&] { read_records(d / "runs.jsonl"); });
+    EXPECT_NE(e.find("runs.jsonl:2: bad record: field '" + field + "'"), std::string::npos)
+        << field << " = " << value << ": " << e;
+  }
+}
+
+TEST(Records, ACorruptLastLineWithItsNewlineIsAnErrorNotAnInterruptedWrite) {
+  const fs::path d = fresh_dir("records-tail");
+  fs::create_directories(d);
+  swarmform::reports::RunRecord r;
+  r.scenario = "s";
+  r.n = 3;
+  r.columns = 2;
+  const std::string good = to_json_line(r);
+  std::ofstream(d / "runs.jsonl", std::ios::binary) << good << "\n" << good.substr(0, 20) << "\n";
+  EXPECT_NE(error_of([&] { read_records(d / "runs.jsonl"); }).find("runs.jsonl:2: bad record"),
+            std::string::npos);
+  std::ofstream(d / "runs.jsonl", std::ios::binary) << good << "\n" << good.substr(0, 20);
+  const RecordsFile f = read_records(d / "runs.jsonl");  // no newline: interrupted write
+  EXPECT_TRUE(f.dropped_truncated_tail);
+  EXPECT_EQ(f.records.size(), 1u);
+}
+
+TEST(Reports, DescriptionCannotBreakTheMarkdownTable) {
+  std::string text = kLevel;
+  text.replace(text.find("8 robots from the sides"), 23, R"(a | b\nc)");
+  const Scenario sc = parse_scenario(text, "x.toml");
+  ASSERT_EQ(sc.description, "a | b\nc");
+  swarmform::reports::RunRecord r;
+  r.scenario = sc.name;
+  r.policy = "local";
+  const std::string md = summary_markdown(std::span(&sc, 1), std::span(&r, 1));
+  EXPECT_NE(md.find(R"(| a \| b c |)"), std::string::npos) << md;
+  EXPECT_EQ(std::count(md.begin(), md.end(), '\n'), 3);  // header, rule, one row
+}
