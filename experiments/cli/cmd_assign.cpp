@@ -21,7 +21,10 @@
 /// its rows. Errors name the file, the line and the instance, and nothing is printed: a row
 /// with missing cells (truncated file), a non-finite or malformed number, n = 0, a robot id
 /// out of range or repeated, more robot rows than n (more robots than places), fewer robot
-/// rows than n, an instance id that reappears later. Exit status 2.
+/// rows than n, an instance id that reappears later, an instance whose solve is estimated to
+/// need more than 2 GiB (16 (n + n_c - 1)^2 bytes; 200 (n + n_c - 1)^2 for glpk-dense), checked
+/// before anything is allocated. Exit status 2.
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -54,6 +57,18 @@ struct Instance {
   std::vector<std::size_t> robot_line;  // line of each robot id, 0 = not seen yet
   std::size_t rows = 0;
 };
+
+/// Memory an assignment solve may use [bytes]; an instance estimated above it is refused
+/// before anything is allocated (n = 20,000 took > 6 GB and no answer in 120 s).
+constexpr double kMemoryLimitBytes = 2.0 * 1024 * 1024 * 1024;
+
+/// Estimated peak memory of solving one instance [bytes]: m = n + n_c - 1 rows/places at most
+/// (the last row may be partly empty), the dense m x m cost matrix twice (problem and working
+/// copy, 8 bytes an entry), or about 200 bytes an LP column for glpk-dense (m^2 columns).
+double estimated_bytes(long n, long columns, assignment::Engine engine) {
+  const double m = static_cast<double>(n) + static_cast<double>(columns) - 1.0;
+  return (engine == assignment::Engine::GlpkDense ? 200.0 : 16.0) * m * m;
+}
 
 std::string at(const std::string& source, std::size_t line, std::string_view instance) {
   return source + ":" + std::to_string(line) + ": instance '" + std::string(instance) + "': ";
@@ -148,6 +163,22 @@ void run_assign(const std::string& input, const std::string& baseline_name,
       inst.columns = integer(c_nc, 1, 1000000, "");
       inst.spacing = number(c_d);
       if (!(inst.spacing > 0.0)) fail(c_d, std::string(t.cell(r, c_d)) + " must be > 0");
+      if (const double bytes = estimated_bytes(inst.n, inst.columns, engine);
+          bytes > kMemoryLimitBytes) {
+        char msg[256];
+        std::snprintf(
+            msg, sizeof msg,
+            "n = %ld needs about %.1f GiB with engine %s, more than the limit of "
+            "%.0f GiB (allowed n up to about %ld for n_c = %ld)",
+            inst.n, bytes / (1024.0 * 1024 * 1024),
+            std::string(assignment::to_string(engine)).c_str(),
+            kMemoryLimitBytes / (1024.0 * 1024 * 1024),
+            static_cast<long>(std::sqrt(kMemoryLimitBytes /
+                                        (engine == assignment::Engine::GlpkDense ? 200.0 : 16.0)) -
+                              static_cast<double>(inst.columns) + 1.0),
+            inst.columns);
+        fail(c_n, msg);
+      }
       inst.robots.resize(static_cast<std::size_t>(inst.n));
       inst.robot_line.assign(static_cast<std::size_t>(inst.n), 0);
       instances.push_back(std::move(inst));

@@ -7,6 +7,7 @@
 
 #include "command.hpp"
 #include "swarmform/core/movement_scenarios.hpp"
+#include "swarmform/experiments/driver.hpp"
 
 namespace swarmform::cli {
 namespace {
@@ -63,7 +64,8 @@ const CommandRegistration registration{
       sub->add_option("--steps", opts->steps, "physics steps (0 = reference length)")
           ->capture_default_str();
       sub->add_option("--seed", opts->seed, "seed of the start positions and schedules")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(experiments::check_seed_text);
       sub->add_option("--neighbours", opts->backend, "spatial index: grid or cgal")
           ->capture_default_str();
       sub->callback([opts] { run_movement(*opts); });

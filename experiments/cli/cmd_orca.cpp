@@ -10,9 +10,11 @@
 ///
 /// Input columns (by name, any order, extra columns such as new_vx/new_vy ignored):
 ///   scene, agent (text ids), px, py [m], vx, vy, pref_vx, pref_vy [m/s], radius [m] (>= 0),
-///   max_speed [m/s], time_horizon [s], time_step [s] (each finite and > 0).
+///   max_speed [m/s], time_horizon [s], time_step [s] (each finite and > 0). Every number must
+///   be within [-1e6, 1e6] and an agent id may appear once per scene.
 /// Any error (missing file or column, malformed number, bad range) is reported with the
 /// file, line and column before anything is printed; exit status 2.
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -36,9 +38,21 @@ struct AgentRow {
   OrcaParams params;   // from this row
 };
 
+/// Largest magnitude of any input cell [m, m/s, s]. ORCA squares and divides these values;
+/// past ~1e154 the squares overflow and it returned 3e299 m/s, so absurd inputs are refused.
+constexpr double kMaxMagnitude = 1e6;
+
+/// Reads the cell as a number with |value| <= kMaxMagnitude.
+double bounded(const CsvTable& t, std::size_t row, std::size_t col) {
+  const double x = t.number(row, col);
+  if (std::abs(x) <= kMaxMagnitude) return x;
+  throw UsageError(t.cell_error(
+      row, col, "|" + std::string(t.cell(row, col)) + "| is absurdly large, allowed [-1e6, 1e6]"));
+}
+
 /// Reads the cell as a number and requires value > 0 (or >= 0 when `allow_zero`).
 double positive(const CsvTable& t, std::size_t row, std::size_t col, bool allow_zero = false) {
-  const double x = t.number(row, col);
+  const double x = bounded(t, row, col);
   if (allow_zero ? x >= 0.0 : x > 0.0) return x;
   throw UsageError(t.cell_error(row, col,
                                 std::string("must be ") + (allow_zero ? ">= 0" : "> 0") + ", got " +
@@ -56,12 +70,21 @@ void run_orca(const std::string& input) {
 
   std::vector<AgentRow> rows(t.rows());
   std::map<std::string_view, std::vector<std::size_t>> scenes;  // scene id -> rows, input order
+  // (scene, agent) -> line: an agent listed twice would be its own neighbour at distance 0.
+  std::map<std::pair<std::string_view, std::string_view>, std::size_t> agent_line;
   for (std::size_t r = 0; r < t.rows(); ++r) {
     AgentRow& a = rows[r];
-    a.self.position = {t.number(r, c_px), t.number(r, c_py)};
-    a.self.velocity = {t.number(r, c_vx), t.number(r, c_vy)};
+    const auto [it, fresh] =
+        agent_line.emplace(std::pair{t.cell(r, c_scene), t.cell(r, c_agent)}, t.line(r));
+    if (!fresh)
+      throw UsageError(t.cell_error(r, c_agent,
+                                    "duplicate agent id '" + std::string(t.cell(r, c_agent)) +
+                                        "' in scene '" + std::string(t.cell(r, c_scene)) +
+                                        "' (first on line " + std::to_string(it->second) + ")"));
+    a.self.position = {bounded(t, r, c_px), bounded(t, r, c_py)};
+    a.self.velocity = {bounded(t, r, c_vx), bounded(t, r, c_vy)};
     a.self.radius_m = positive(t, r, c_radius, true);
-    a.preferred = {t.number(r, c_pvx), t.number(r, c_pvy)};
+    a.preferred = {bounded(t, r, c_pvx), bounded(t, r, c_pvy)};
     a.params.max_speed_mps = positive(t, r, c_vmax);
     a.params.time_horizon_s = positive(t, r, c_tau);
     a.params.time_step_s = positive(t, r, c_dt);

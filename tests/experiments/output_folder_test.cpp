@@ -72,8 +72,8 @@ std::vector<Scenario> both() {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("swarmform-of-test-" + std::to_string(getpid()) + "-" + name);
+  const fs::path d =
+      fs::temp_directory_path() / ("swarmform-of-test-" + std::to_string(getpid()) + "-" + name);
   fs::remove_all(d);
   return d;
 }
@@ -162,9 +162,9 @@ TEST(FolderLock, CampaignAndMergeTakeTheLock) {
             std::string::npos);
   std::ostringstream sink;
   const std::vector<fs::path> shards{shard};
-  EXPECT_NE(error_of([&] { merge_shards(shards, both(), driver_options(d), sink); })
-                .find("is in use by"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { merge_shards(shards, both(), driver_options(d), sink); }).find("is in use by"),
+      std::string::npos);
   EXPECT_FALSE(fs::exists(d / "runs.jsonl"));  // refused before writing anything
 }
 
@@ -283,8 +283,9 @@ TEST(Merge, NeverReplacesRecordsWithoutOverwriteAndOverwriteLeavesNoStaleOutput)
   EXPECT_FALSE(fs::exists(old / "table-3-2.md"));  // the replaced campaign's table is gone
   EXPECT_FALSE(fs::exists(old / "table-3-2.csv"));
   // The output folder may not be an input.
-  EXPECT_NE(error_of([&] { merge_shards(std::vector<fs::path>{old}, level_only, o, sink); })
-                .find("is also an input folder"),
+  EXPECT_NE(error_of([&] {
+              merge_shards(std::vector<fs::path>{old}, level_only, o, sink);
+            }).find("is also an input folder"),
             std::string::npos);
 }
 
@@ -322,10 +323,16 @@ TEST(Records, IntegersOnlyWhereIntegersBelong) {
     line.replace(at, line.find(',', at) - at, value);
     return line;
   };
-  for (const auto& [field, value] : std::vector<std::pair<std::string, std::string>>{
-           {"n", "1.5e12"}, {"run", "0.75"}, {"n", "0"}, {"n_c", "-1"}, {"seed", "-5"},
-           {"contacts", "2.0"}, {"n", "3000000000"}}) {
-    std::ofstream(d / "runs.jsonl", std::ios::binary) << good << "\n" << with(field, value) << "\n"
+  for (const auto& [field, value] :
+       std::vector<std::pair<std::string, std::string>>{{"n", "1.5e12"},
+                                                        {"run", "0.75"},
+                                                        {"n", "0"},
+                                                        {"n_c", "-1"},
+                                                        {"seed", "-5"},
+                                                        {"contacts", "2.0"},
+                                                        {"n", "3000000000"}}) {
+    std::ofstream(d / "runs.jsonl", std::ios::binary) << good << "\n"
+                                                      << with(field, value) << "\n"
                                                       << good << "\n";
     const std::string e = error_of([&] { read_records(d / "runs.jsonl"); });
     EXPECT_NE(e.find("runs.jsonl:2: bad record: field '" + field + "'"), std::string::npos)
