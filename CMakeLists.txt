@@ -15,6 +15,7 @@ option(SWARMFORM_WERROR "Treat warnings as errors" OFF)
 option(SWARMFORM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SWARMFORM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SWARMFORM_BUILD_BENCH "Build the Google Benchmark binary" ON)
+option(SWARMFORM_FUZZ "Build the libFuzzer harnesses (tests/fuzz; clang only, see ci/fuzz)" OFF)
 
 # Warnings and floating-point rules live on an INTERFACE target, not global flags (STYLE.md 10).
 # -ffp-contract=off: no fused multiply-add, so results do not depend on instruction selection.
@@ -26,6 +27,15 @@ target_compile_options(swarmform_build_flags INTERFACE
 if(SWARMFORM_SANITIZE)
   target_compile_options(swarmform_build_flags INTERFACE
     -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(swarmform_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+if(SWARMFORM_FUZZ)
+  # Every library is instrumented for coverage and checked by ASan + UBSan; only the harnesses
+  # link libFuzzer's main (tests/fuzz/CMakeLists.txt).
+  target_compile_options(swarmform_build_flags INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
   target_link_options(swarmform_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
@@ -62,6 +72,9 @@ add_subdirectory(solvers)
 add_subdirectory(reports)
 add_subdirectory(experiments)
 
+if(SWARMFORM_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 if(SWARMFORM_BUILD_TESTS OR SWARMFORM_BUILD_BENCH)
   enable_testing()
   add_subdirectory(tests)

@@ -42,7 +42,11 @@ double get_double(const nlohmann::json& j, const char* key) {
   if (it->is_null()) return reports::kUndefined;
   if (!it->is_number())
     throw std::runtime_error(std::string("field '") + key + "' is not a number");
-  return it->get<double>();
+  const double v = it->get<double>();  // 1e400 parses as +inf, which we would write as null
+  if (!std::isfinite(v))
+    throw std::runtime_error(std::string("field '") + key + "' = " + it->dump() +
+                             " is not a finite number");
+  return v;
 }
 
 template <class T>
@@ -169,6 +173,12 @@ RecordsFile read_records(const std::filesystem::path& path) {
     return out;
   }
   std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw std::runtime_error(path.string() + ": read error");
+  return parse_records(content, path.string());
+}
+
+RecordsFile parse_records(const std::string& content, const std::string& source) {
+  RecordsFile out;
   std::size_t pos = 0;
   long line_no = 0;
   while (pos < content.size()) {
@@ -189,7 +199,7 @@ RecordsFile read_records(const std::filesystem::path& path) {
         out.dropped_truncated_tail = true;  // a kill mid-write: the run is simply redone
         break;
       }
-      throw std::runtime_error(path.string() + ":" + std::to_string(line_no) +
+      throw std::runtime_error(source + ":" + std::to_string(line_no) +
                                ": bad record: " + e.what());
     }
   }

@@ -308,7 +308,7 @@ TEST(AtomicWrite, AFailureLeavesNeitherAHalfFileNorATemporary) {
   EXPECT_TRUE(fs::is_directory(d / "runs.csv"));
 }
 
-TEST(Records, IntegersOnlyWhereIntegersBelong) {
+TEST(Records, IntegersOnlyWhereIntegersBelongAndNumbersAreFinite) {
   const fs::path d = fresh_dir("records");
   fs::create_directories(d);
   swarmform::reports::RunRecord r;

@@ -40,6 +40,8 @@ struct RecordsFile {
 /// file and line): nothing is dropped silently. Integer fields (run, seed, n, n_c, contacts,
 /// campaign_seed) must be JSON integers in range; 1.5e12 or 0.75 is an error.
 RecordsFile read_records(const std::filesystem::path& path);
+/// read_records() of text already in memory; `source` names it in messages (the fuzz target).
+RecordsFile parse_records(const std::string& content, const std::string& source);
 
 /// Sorts records into the canonical order (scenario, policy, run) and throws
 /// std::runtime_error if two records share a key but differ (same_result); exact duplicates
