@@ -138,7 +138,7 @@ RunRecord parse_json_line(const std::string& line) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(line);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e99999
     throw std::runtime_error(std::string("not a JSON record: ") + e.what());
   }
   if (!j.is_object()) throw std::runtime_error("not a JSON object");

@@ -340,6 +340,16 @@ TEST(Records, IntegersOnlyWhereIntegersBelongAndNumbersAreFinite) {
   }
 }
 
+// Found by ci/fuzz: nlohmann throws out_of_range (not parse_error) for a literal that overflows
+// a double, which escaped the reader without the file and line (std::terminate in the fuzzer).
+TEST(Records, AnOverflowingNumberLiteralIsABadRecordWithItsLine) {
+  const fs::path d = fresh_dir("records-overflow");
+  fs::create_directories(d);
+  std::ofstream(d / "runs.jsonl", std::ios::binary) << "\n{\"scenario\":\"s\",\"seed\":5e99999}\n";
+  const std::string e = error_of([&] { read_records(d / "runs.jsonl"); });
+  EXPECT_NE(e.find("runs.jsonl:2: bad record: not a JSON record"), std::string::npos) << e;
+}
+
 TEST(Records, ACorruptLastLineWithItsNewlineIsAnErrorNotAnInterruptedWrite) {
   const fs::path d = fresh_dir("records-tail");
   fs::create_directories(d);

@@ -10,8 +10,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using swarmform::experiments::CsvTable;
   try {
-    const CsvTable t = CsvTable::parse(std::string(reinterpret_cast<const char*>(data), size),
-                                       "fuzz.csv");
+    const CsvTable t =
+        CsvTable::parse(std::string(reinterpret_cast<const char*>(data), size), "fuzz.csv");
     for (const char* name : {"scene", "instance", "n", "px"}) (void)t.find_column(name);
     for (std::size_t r = 0; r < t.rows(); ++r)
       for (std::size_t c = 0; c < t.columns(); ++c) {
