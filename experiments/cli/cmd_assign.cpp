@@ -77,11 +77,7 @@ std::string at(const std::string& source, std::size_t line, std::string_view ins
 /// Reads the file, and reports a row with the wrong number of cells (a truncated file) with its
 /// instance id before CsvTable would (it does not know about instances).
 std::string read_text_checked(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UsageError("cannot open '" + path + "'");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  std::string text = buffer.str();
+  std::string text = experiments::read_text_file(path);  // capped: /dev/zero is an error
   std::size_t header_cells = 0, line = 0, pos = 0;
   if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) pos = 3;
   while (pos < text.size()) {

@@ -147,7 +147,7 @@ std::int64_t CsvTable::integer(std::size_t row, std::size_t col) const {
   return x;
 }
 
-CsvTable read_csv(const std::filesystem::path& path) {
+std::string read_text_file(const std::filesystem::path& path, std::size_t max_bytes) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw std::runtime_error("cannot read " + in_quotes(path.string()) + ": is a directory");
@@ -157,10 +157,21 @@ CsvTable read_csv(const std::filesystem::path& path) {
     throw std::runtime_error("cannot open " + in_quotes(path.string()) + ": " +
                              std::strerror(errno));
   }
-  std::ostringstream buf;
-  buf << in.rdbuf();
+  // Chunked and capped: a device such as /dev/zero must end in this error, not in bad_alloc.
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_bytes)
+      throw std::runtime_error(in_quotes(path.string()) + ": larger than " +
+                               std::to_string(max_bytes >> 20) + " MiB, refused (a device?)");
+  }
   if (in.bad()) throw std::runtime_error("cannot read " + in_quotes(path.string()));
-  return CsvTable::parse(std::move(buf).str(), path.string());
+  return text;
+}
+
+CsvTable read_csv(const std::filesystem::path& path) {
+  return CsvTable::parse(read_text_file(path), path.string());
 }
 
 }  // namespace swarmform::experiments

@@ -73,8 +73,17 @@ class CsvTable {
   std::vector<std::size_t> lines_;  // 1-based source line of each row
 };
 
-/// Reads and parses the file at `path` (see CsvTable::parse); throws std::runtime_error naming
-/// the path when it cannot be read. Cost O(file size).
+/// Largest input table read_text_file() accepts by default [bytes] (64 MiB; the oracle tables
+/// are < 1 MiB).
+inline constexpr std::size_t kMaxTableBytes = std::size_t{64} << 20;
+
+/// The whole file at `path`; throws std::runtime_error naming it when it is a directory,
+/// cannot be read, or holds more than `max_bytes` (read in chunks, so /dev/zero stops there).
+std::string read_text_file(const std::filesystem::path& path,
+                           std::size_t max_bytes = kMaxTableBytes);
+
+/// Reads and parses the file at `path` (see CsvTable::parse, read_text_file); throws
+/// std::runtime_error naming the path when it cannot be read. Cost O(file size).
 CsvTable read_csv(const std::filesystem::path& path);
 
 /// Strict double parse of a whole string (std::from_chars, finite only), or nothing.
