@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <set>
@@ -82,6 +83,7 @@ int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Sc
     }
   };
   Manifest merged = new_manifest(0, {}, "merged", o.campaign.command_line);
+  std::vector<std::unique_ptr<FolderLock>> input_locks;  // held until the merge is written
   for (const auto& d : dirs) {
     std::error_code ec;
     if (std::filesystem::exists(dest, ec) && std::filesystem::equivalent(d, dest, ec))
@@ -90,6 +92,7 @@ int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Sc
     const auto path = d / "runs.jsonl";
     if (!std::filesystem::exists(path))
       throw std::runtime_error(path.string() + ": no such file (not a shard output folder?)");
+    input_locks.push_back(std::make_unique<FolderLock>(d, FolderLock::Mode::Read));
     if (const auto m = read_manifest(d)) {
       const std::string where = (d / kManifestFileName).string();
       agree_seed(m->campaign_seed, where);

@@ -68,13 +68,17 @@ std::string first_difference(const std::string& ours, const std::string& theirs)
 
 }  // namespace
 
-FolderLock::FolderLock(const std::filesystem::path& dir) {
+FolderLock::FolderLock(const std::filesystem::path& dir, Mode mode) {
   const std::filesystem::path path = dir / kLockFileName;
   fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0 && mode == Mode::Read) {
+    fd_ = open(path.c_str(), O_RDONLY | O_CLOEXEC);  // a read-only input folder
+    if (fd_ < 0) return;  // no lock file and none can be made: nobody can be writing there
+  }
   if (fd_ < 0)
     throw std::runtime_error(path.string() + ": cannot create the lock file: " +
                              std::strerror(errno) + " (is the output folder writable?)");
-  if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+  if (flock(fd_, (mode == Mode::Write ? LOCK_EX : LOCK_SH) | LOCK_NB) != 0) {
     const int err = errno;
     std::string holder = read_small_file(fd_);
     close(fd_);
@@ -82,10 +86,13 @@ FolderLock::FolderLock(const std::filesystem::path& dir) {
     if (err != EWOULDBLOCK)
       throw std::runtime_error(path.string() + ": cannot lock: " + std::strerror(err));
     if (holder.empty()) holder = "pid unknown (it is starting)";
-    throw std::runtime_error("output folder '" + dir.string() +
-                             "' is in use by another swarmform process (" + holder +
-                             "); wait for it to finish or choose another --out");
+    throw std::runtime_error(std::string(mode == Mode::Write ? "output" : "input") + " folder '" +
+                             dir.string() + "' is in use by another swarmform process (" + holder +
+                             "); " +
+                             (mode == Mode::Write ? "wait for it to finish or choose another --out"
+                                                  : "wait for it to finish before merging"));
   }
+  if (mode == Mode::Read) return;  // readers leave the writer's name in the file
   // We hold the lock: record who we are for the next writer's message. Best effort: the lock
   // itself is what excludes, the text only names the holder.
   const std::string me =

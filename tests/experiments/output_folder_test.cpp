@@ -166,6 +166,12 @@ TEST(FolderLock, CampaignAndMergeTakeTheLock) {
       error_of([&] { merge_shards(shards, both(), driver_options(d), sink); }).find("is in use by"),
       std::string::npos);
   EXPECT_FALSE(fs::exists(d / "runs.jsonl"));  // refused before writing anything
+  // A shard still being written is not merged half-done.
+  const fs::path other = fresh_dir("lock-other");
+  const FolderLock writing(shard);
+  const std::string e =
+      error_of([&] { merge_shards(shards, both(), driver_options(other), sink); });
+  EXPECT_NE(e.find("input folder '" + shard.string() + "' is in use by"), std::string::npos) << e;
 }
 
 TEST(Manifest, RecordsTheCampaignIdentity) {

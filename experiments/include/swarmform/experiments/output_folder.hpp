@@ -31,9 +31,16 @@ inline constexpr const char* kManifestFileName = "manifest.json";
 /// file holds the holder's pid, host and start time so a refused writer can name it.
 class FolderLock {
  public:
+  /// How the folder is used.
+  enum class Mode {
+    Write,  ///< exclusive: the one writer (campaigns, merge --out)
+    Read,   ///< shared: merge's inputs, so a shard still being written is not merged half-done;
+            ///< a read-only folder without a lock file is read unlocked
+  };
   /// Takes the lock (DIR must exist). Throws std::runtime_error naming the folder and the
-  /// holder's pid and host when another process holds it, or when the file cannot be created.
-  explicit FolderLock(const std::filesystem::path& dir);
+  /// holder's pid and host when another process holds it (for Read: holds it for writing), or
+  /// when the file cannot be created (Write).
+  explicit FolderLock(const std::filesystem::path& dir, Mode mode = Mode::Write);
   /// Releases the lock (closes the descriptor; the file stays).
   ~FolderLock();
   FolderLock(const FolderLock&) = delete;             ///< not copyable: one owner
