@@ -34,10 +34,14 @@ struct RecordsFile {
   std::vector<RunRecord> records;       ///< complete records in file order
   bool dropped_truncated_tail = false;  ///< the last line was incomplete (a kill mid-write)
 };
-/// Reads `path` (runs.jsonl). A missing file gives no records. An unterminated or unparsable
-/// LAST line is dropped (reported in the result); an unparsable earlier line is an error
-/// (std::runtime_error naming file and line): nothing is dropped silently.
+/// Reads `path` (runs.jsonl). A missing file gives no records. A LAST line without its newline
+/// (a write interrupted by a kill) is dropped and reported in the result; any other bad line,
+/// including a complete last line that does not parse, is an error (std::runtime_error naming
+/// file and line): nothing is dropped silently. Integer fields (run, seed, n, n_c, contacts,
+/// campaign_seed) must be JSON integers in range; 1.5e12 or 0.75 is an error.
 RecordsFile read_records(const std::filesystem::path& path);
+/// read_records() of text already in memory; `source` names it in messages (the fuzz target).
+RecordsFile parse_records(const std::string& content, const std::string& source);
 
 /// Sorts records into the canonical order (scenario, policy, run) and throws
 /// std::runtime_error if two records share a key but differ (same_result); exact duplicates
