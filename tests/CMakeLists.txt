@@ -8,7 +8,7 @@ if(SWARMFORM_BUILD_TESTS)
   set(libs_core swarmform_core SLEEF::SLEEF)  # SLEEF: test_det_math's cross-ISA check
   set(libs_solvers swarmform_assignment swarmform_local)
   set(libs_experiments swarmform_experiments)
-  set(libs_reports swarmform_reports)
+  set(libs_reports swarmform_reports nlohmann_json::nlohmann_json)
   foreach(suite core solvers experiments reports)
     file(GLOB suite_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/*.cpp)
     if(suite_sources)
@@ -33,6 +33,12 @@ if(SWARMFORM_BUILD_BENCH)
   if(bench_sources)
     add_executable(swarmform-bench ${bench_sources})
     target_link_libraries(swarmform-bench PRIVATE swarmform_experiments benchmark::benchmark
-                          benchmark::benchmark_main TBB::tbb CGAL::CGAL GLPK::GLPK)
+                          TBB::tbb CGAL::CGAL GLPK::GLPK)
+    # bench_main.cpp writes these into the JSON context (comparable results need them).
+    string(TOUPPER "${CMAKE_BUILD_TYPE}" bench_config)
+    target_compile_definitions(swarmform-bench PRIVATE
+      SWARMFORM_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+      SWARMFORM_BENCH_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+      SWARMFORM_BENCH_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${bench_config}}")
   endif()
 endif()

@@ -1,0 +1,57 @@
+/// `swarmform bench-compare BASE.json NEW.json`: the performance gate (reports/bench_compare.hpp).
+/// Prints a Markdown table; exit 1 when a benchmark regressed, 0 otherwise, 2 on bad input or
+/// when the files come from different CPU models (times from two machines do not compare).
+#include <cstdlib>
+
+#include "command.hpp"
+#include "swarmform/reports/bench_compare.hpp"
+
+namespace {
+using namespace swarmform::reports;
+
+struct Args {
+  std::string base, fresh;
+  BenchCompareOptions options;
+  bool allow_cpu_mismatch = false;
+};
+
+const swarmform::cli::CommandRegistration registration{
+    "bench-compare", [](CLI::App& app) {
+      auto* cmd = app.add_subcommand(
+          "bench-compare",
+          "compare two Google Benchmark JSON files (median change, Mann-Whitney U test); "
+          "exit 1 on a regression");
+      auto a = std::make_shared<Args>();
+      cmd->add_option("BASE", a->base, "baseline JSON (--benchmark_out)")->required();
+      cmd->add_option("NEW", a->fresh, "new JSON")->required();
+      cmd->add_option("--metric", a->options.metric,
+                      "cpu_time, real_time or a counter (e.g. ns_per_robot_step)")
+          ->capture_default_str();
+      cmd->add_option("--max-slowdown", a->options.max_slowdown_pct,
+                      "magnitude floor of a regression [%]")
+          ->capture_default_str();
+      cmd->add_option("--alpha", a->options.alpha, "significance level of the U test")
+          ->capture_default_str();
+      cmd->add_flag("--allow-cpu-mismatch", a->allow_cpu_mismatch,
+                    "compare files whose context.cpu_model differ");
+      cmd->callback([a] {
+        try {
+          a->options.validate();
+        } catch (const std::invalid_argument& e) {
+          throw swarmform::cli::UsageError(e.what());
+        }
+        const BenchFile base = read_benchmark_json(a->base, a->options.metric);
+        const BenchFile fresh = read_benchmark_json(a->fresh, a->options.metric);
+        if (base.cpu_model != fresh.cpu_model && !a->allow_cpu_mismatch)
+          throw swarmform::cli::UsageError("CPU models differ (\"" + base.cpu_model + "\" in " +
+                                           a->base + ", \"" + fresh.cpu_model + "\" in " +
+                                           a->fresh + "); pass --allow-cpu-mismatch to compare");
+        if (base.series.empty())
+          throw swarmform::cli::UsageError(a->base + ": no benchmark reports " + a->options.metric);
+        const auto rows = compare_benchmarks(base, fresh, a->options);
+        swarmform::cli::write_stdout(bench_comparison_markdown(rows, a->options));
+        // Exit status 1 is the gate's answer, not an error: the output is already flushed.
+        if (any_regression(rows)) std::exit(1);
+      });
+    }};
+}  // namespace

@@ -1,0 +1,89 @@
+/// `swarmform bench-history NEW.json --csv FILE [--svg FILE]`: appends one line per benchmark
+/// (median CPU time) to the nightly history CSV and redraws the SVG trend of the last nights
+/// (reports/bench_history.hpp). Used by ci/nightly.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "command.hpp"
+#include "swarmform/reports/bench_history.hpp"
+
+namespace {
+using namespace swarmform::reports;
+
+struct Args {
+  std::string night, csv, svg, date, commit;
+  int nights = 30;
+};
+
+/// Today's date in UTC, YYYY-MM-DD.
+std::string today_utc() {
+  const auto days = std::chrono::floor<std::chrono::days>(std::chrono::system_clock::now());
+  const std::chrono::year_month_day ymd{days};
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%04d-%02u-%02u", static_cast<int>(ymd.year()),
+                static_cast<unsigned>(ymd.month()), static_cast<unsigned>(ymd.day()));
+  return buf;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const swarmform::cli::CommandRegistration registration{
+    "bench-history", [](CLI::App& app) {
+      auto* cmd = app.add_subcommand(
+          "bench-history",
+          "append a night's benchmark medians to the history CSV and draw the SVG trend");
+      auto a = std::make_shared<Args>();
+      cmd->add_option("NEW", a->night, "the night's Google Benchmark JSON (ci/bench)")->required();
+      cmd->add_option("--csv", a->csv, "history CSV (created with a header if missing)")
+          ->required();
+      cmd->add_option("--svg", a->svg, "write the trend of the last nights here");
+      cmd->add_option("--nights", a->nights, "nights in the trend")->capture_default_str();
+      cmd->add_option("--date", a->date, "date of the night (default: today, UTC)");
+      cmd->add_option("--commit", a->commit, "commit (default: the JSON's context.git_commit)");
+      cmd->callback([a] {
+        if (a->nights < 1) throw swarmform::cli::UsageError("--nights: must be >= 1");
+        const BenchFile night = read_benchmark_json(a->night);
+        const std::string date = a->date.empty() ? today_utc() : a->date;
+        const std::string commit = !a->commit.empty()
+                                       ? a->commit
+                                       : (night.git_commit.empty() ? "unknown" : night.git_commit);
+        std::string lines;
+        try {
+          lines = bench_history_lines(night, date, commit);
+        } catch (const std::invalid_argument& e) {
+          throw swarmform::cli::UsageError(e.what());
+        }
+        const bool fresh = !std::filesystem::exists(a->csv);
+        const std::string old = fresh ? "" : read_text(a->csv);
+        parse_bench_history(old);  // refuse to append to a damaged file
+        if (std::filesystem::path(a->csv).has_parent_path())
+          std::filesystem::create_directories(std::filesystem::path(a->csv).parent_path());
+        {
+          std::ofstream out(a->csv, std::ios::binary | std::ios::app);
+          if (fresh) out << kBenchHistoryHeader << '\n';
+          out << lines;
+          out.flush();
+          if (!out) throw std::runtime_error("cannot write " + a->csv);
+        }
+        const auto points = parse_bench_history(read_text(a->csv));
+        if (!a->svg.empty()) {
+          std::ofstream out(a->svg, std::ios::binary | std::ios::trunc);
+          out << bench_trend_svg(points, a->nights);
+          out.flush();
+          if (!out) throw std::runtime_error("cannot write " + a->svg);
+        }
+        swarmform::cli::write_stdout("bench-history: appended " +
+                                     std::to_string(night.series.size()) + " benchmarks to " +
+                                     a->csv + "\n");
+      });
+    }};
+}  // namespace

@@ -1,0 +1,85 @@
+#pragma once
+/// \file bench_compare.hpp
+/// The performance gate: compares two Google Benchmark JSON files (--benchmark_out) benchmark by
+/// benchmark, as Google Benchmark's compare.py would (Debian ships no compare.py).
+///
+/// Per benchmark (repetitions grouped by `run_name`; aggregate rows such as _mean, _median are
+/// ignored, the test uses the raw repetitions): the median of the metric in each file, the
+/// change of the median in %, and a two-sided Mann-Whitney U test (mann_whitney.hpp) of the two
+/// sets of repetitions. Verdict "regression" only when slower by more than max_slowdown_pct
+/// AND p < alpha: the p-value alone flags tiny but consistent shifts (CPU-time CV is 0.2-1.9 %
+/// under load, so 9 repetitions resolve < 1 %), the magnitude floor alone flags noise.
+/// "improvement" is the mirror image. Metrics: "cpu_time" (default), "real_time" (both
+/// converted to ns), or a user counter. Direction: a counter whose name ends in "_per_s",
+/// "_per_second" or "per_second" (runs_per_s, items_per_second) is a throughput (higher is
+/// better); everything else (times, ns_per_robot_step) is lower-is-better.
+#include <string>
+#include <vector>
+
+namespace swarmform::reports {
+
+/// The repetitions of one benchmark in one file.
+struct BenchSeries {
+  std::string name;            ///< run_name, e.g. "BM_Assign/exact/100"
+  std::vector<double> values;  ///< (repetitions) the metric, file order [ns for times]
+};
+
+/// One parsed Google Benchmark JSON file.
+struct BenchFile {
+  std::string cpu_model;            ///< context.cpu_model ("" when absent; see ci/bench)
+  std::string git_commit;           ///< context.git_commit ("" when absent; see ci/bench)
+  std::vector<BenchSeries> series;  ///< benchmarks having the metric, first-appearance order
+};
+
+/// Parses Google Benchmark JSON text and extracts `metric` of every iteration row. `source`
+/// names the file in messages. Throws std::runtime_error when the text is not JSON, has no
+/// "benchmarks" array, or a row lacks name/time fields.
+BenchFile parse_benchmark_json(const std::string& text, const std::string& source,
+                               const std::string& metric = "cpu_time");
+/// Reads and parses a file (as parse_benchmark_json); throws std::runtime_error naming the
+/// file when it cannot be read.
+BenchFile read_benchmark_json(const std::string& path, const std::string& metric = "cpu_time");
+
+/// True when a larger value of `metric` is better (a throughput counter, see the file note).
+bool metric_higher_is_better(const std::string& metric);
+
+/// Thresholds of the gate.
+struct BenchCompareOptions {
+  std::string metric = "cpu_time";  ///< metric compared (see the file note)
+  double max_slowdown_pct = 5.0;    ///< magnitude floor [%], >= 0
+  double alpha = 0.01;              ///< significance level of the U test, in (0, 1)
+  /// Throws std::invalid_argument naming the field when out of range.
+  void validate() const;
+};
+
+/// The verdict on one benchmark.
+enum class BenchVerdict { Unchanged, Regression, Improvement, OnlyInBase, OnlyInNew };
+/// "unchanged", "regression", "improvement", "only in base", "only in new".
+const char* to_string(BenchVerdict verdict);
+
+/// The comparison of one benchmark.
+struct BenchComparison {
+  std::string name;         ///< run_name
+  int base_count = 0;       ///< repetitions in BASE
+  int new_count = 0;        ///< repetitions in NEW
+  double base_median = 0;   ///< median of BASE [metric unit]
+  double new_median = 0;    ///< median of NEW [metric unit]
+  double change_pct = 0;    ///< (new_median / base_median - 1) * 100 [%]
+  double slowdown_pct = 0;  ///< how much slower NEW is [%] (change_pct, or its mirror for rates)
+  double p = 1.0;           ///< two-sided Mann-Whitney p-value
+  BenchVerdict verdict = BenchVerdict::Unchanged;  ///< see the file note
+};
+
+/// Compares every benchmark of `base` with the same-named one in `fresh` (base order, then the
+/// new-only ones). Throws std::invalid_argument when the options do not validate.
+std::vector<BenchComparison> compare_benchmarks(const BenchFile& base, const BenchFile& fresh,
+                                                const BenchCompareOptions& options);
+
+/// The comparisons as a GitHub Markdown table with a caption and a one-line summary.
+std::string bench_comparison_markdown(const std::vector<BenchComparison>& rows,
+                                      const BenchCompareOptions& options);
+
+/// True when any row is a regression.
+bool any_regression(const std::vector<BenchComparison>& rows);
+
+}  // namespace swarmform::reports

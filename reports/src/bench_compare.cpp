@@ -1,0 +1,219 @@
+// The performance gate (bench_compare.hpp). Google Benchmark JSON: {"context": {...},
+// "benchmarks": [{"name", "run_name", "run_type": "iteration" | "aggregate", "cpu_time",
+// "real_time", "time_unit", <counters>...}, ...]}. Times are converted to ns so files written
+// with different --benchmark_time_unit compare correctly.
+#include "swarmform/reports/bench_compare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "swarmform/reports/mann_whitney.hpp"
+#include "swarmform/reports/statistics.hpp"
+
+namespace swarmform::reports {
+
+namespace {
+
+double ns_per_unit(const std::string& unit, const std::string& source) {
+  if (unit == "ns") return 1.0;
+  if (unit == "us") return 1e3;
+  if (unit == "ms") return 1e6;
+  if (unit == "s") return 1e9;
+  throw std::runtime_error(source + ": unknown time_unit \"" + unit + "\"");
+}
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+std::string format(const char* fmt, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+/// A number with 4 significant digits (medians span ns to s).
+std::string sig4(double v) { return format("%.4g", v); }
+
+}  // namespace
+
+BenchFile parse_benchmark_json(const std::string& text, const std::string& source,
+                               const std::string& metric) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(source + ": not JSON (" + e.what() + ")");
+  }
+  if (!j.is_object() || !j.contains("benchmarks") || !j["benchmarks"].is_array())
+    throw std::runtime_error(source + ": no \"benchmarks\" array (not Google Benchmark JSON)");
+  BenchFile file;
+  if (j.contains("context") && j["context"].is_object()) {
+    const auto& c = j["context"];
+    if (c.contains("cpu_model") && c["cpu_model"].is_string())
+      file.cpu_model = c["cpu_model"].get<std::string>();
+    if (c.contains("git_commit") && c["git_commit"].is_string())
+      file.git_commit = c["git_commit"].get<std::string>();
+  }
+  const bool is_time = metric == "cpu_time" || metric == "real_time";
+  std::size_t row = 0;
+  for (const auto& b : j["benchmarks"]) {
+    ++row;
+    const std::string where = source + ": benchmark row " + std::to_string(row);
+    if (!b.is_object()) throw std::runtime_error(where + " is not an object");
+    // Aggregates (mean, median, stddev, cv) summarise the repetitions we test directly.
+    if (b.value("run_type", std::string("iteration")) == "aggregate") continue;
+    if (b.contains("error_occurred") && b["error_occurred"].is_boolean() &&
+        b["error_occurred"].get<bool>())
+      continue;
+    std::string name;
+    if (b.contains("run_name") && b["run_name"].is_string())
+      name = b["run_name"].get<std::string>();
+    else if (b.contains("name") && b["name"].is_string())
+      name = b["name"].get<std::string>();
+    else
+      throw std::runtime_error(where + " has no name");
+    if (!b.contains(metric)) {
+      if (is_time) throw std::runtime_error(where + " (" + name + ") has no " + metric);
+      continue;  // a counter only some benchmarks report
+    }
+    if (!b[metric].is_number())
+      throw std::runtime_error(where + " (" + name + "): " + metric + " is not a number");
+    double v = b[metric].get<double>();
+    if (is_time) v *= ns_per_unit(b.value("time_unit", std::string("ns")), source);
+    auto it = std::find_if(file.series.begin(), file.series.end(),
+                           [&](const BenchSeries& s) { return s.name == name; });
+    if (it == file.series.end()) {
+      file.series.push_back({name, {}});
+      it = file.series.end() - 1;
+    }
+    it->values.push_back(v);
+  }
+  return file;
+}
+
+BenchFile read_benchmark_json(const std::string& path, const std::string& metric) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw std::runtime_error("cannot read " + path);
+  return parse_benchmark_json(text.str(), path, metric);
+}
+
+bool metric_higher_is_better(const std::string& metric) {
+  return ends_with(metric, "_per_s") || ends_with(metric, "per_second");
+}
+
+void BenchCompareOptions::validate() const {
+  if (metric.empty()) throw std::invalid_argument("metric: must not be empty");
+  if (!(max_slowdown_pct >= 0.0) || !std::isfinite(max_slowdown_pct))
+    throw std::invalid_argument("max-slowdown: must be a finite percentage >= 0");
+  if (!(alpha > 0.0 && alpha < 1.0)) throw std::invalid_argument("alpha: must be in (0, 1)");
+}
+
+const char* to_string(BenchVerdict verdict) {
+  switch (verdict) {
+    case BenchVerdict::Unchanged:
+      return "unchanged";
+    case BenchVerdict::Regression:
+      return "regression";
+    case BenchVerdict::Improvement:
+      return "improvement";
+    case BenchVerdict::OnlyInBase:
+      return "only in base";
+    case BenchVerdict::OnlyInNew:
+      return "only in new";
+  }
+  return "?";
+}
+
+std::vector<BenchComparison> compare_benchmarks(const BenchFile& base, const BenchFile& fresh,
+                                                const BenchCompareOptions& options) {
+  options.validate();
+  const bool higher_better = metric_higher_is_better(options.metric);
+  std::vector<BenchComparison> rows;
+  auto find = [](const BenchFile& f, const std::string& name) -> const BenchSeries* {
+    for (const BenchSeries& s : f.series)
+      if (s.name == name) return &s;
+    return nullptr;
+  };
+  for (const BenchSeries& b : base.series) {
+    BenchComparison c;
+    c.name = b.name;
+    c.base_count = static_cast<int>(b.values.size());
+    c.base_median = percentile(b.values, 0.5);
+    const BenchSeries* n = find(fresh, b.name);
+    if (n == nullptr) {
+      c.verdict = BenchVerdict::OnlyInBase;
+      rows.push_back(c);
+      continue;
+    }
+    c.new_count = static_cast<int>(n->values.size());
+    c.new_median = percentile(n->values, 0.5);
+    c.change_pct = (c.new_median / c.base_median - 1.0) * 100.0;
+    c.slowdown_pct = higher_better ? (c.base_median / c.new_median - 1.0) * 100.0 : c.change_pct;
+    c.p = mann_whitney(b.values, n->values).p;
+    const bool significant = c.p < options.alpha;
+    if (significant && c.slowdown_pct > options.max_slowdown_pct)
+      c.verdict = BenchVerdict::Regression;
+    else if (significant && -c.slowdown_pct > options.max_slowdown_pct)
+      c.verdict = BenchVerdict::Improvement;
+    rows.push_back(c);
+  }
+  for (const BenchSeries& n : fresh.series) {
+    if (find(base, n.name) != nullptr) continue;
+    BenchComparison c;
+    c.name = n.name;
+    c.new_count = static_cast<int>(n.values.size());
+    c.new_median = percentile(n.values, 0.5);
+    c.verdict = BenchVerdict::OnlyInNew;
+    rows.push_back(c);
+  }
+  return rows;
+}
+
+std::string bench_comparison_markdown(const std::vector<BenchComparison>& rows,
+                                      const BenchCompareOptions& options) {
+  const bool is_time = options.metric == "cpu_time" || options.metric == "real_time";
+  const std::string unit = is_time ? " [ns]" : "";
+  std::ostringstream out;
+  out << "Benchmark comparison: median " << options.metric << unit
+      << ", two-sided Mann-Whitney U test; regression = slower by more than "
+      << format("%g", options.max_slowdown_pct) << " % and p < " << format("%g", options.alpha)
+      << (metric_higher_is_better(options.metric) ? " (higher is better)" : " (lower is better)")
+      << "\n\n";
+  out << "| benchmark | reps base | reps new | median base | median new | change % | p | "
+         "verdict |\n";
+  out << "|---|---:|---:|---:|---:|---:|---:|---|\n";
+  int regressions = 0, improvements = 0;
+  for (const BenchComparison& c : rows) {
+    const bool both = c.base_count > 0 && c.new_count > 0;
+    out << "| " << c.name << " | " << c.base_count << " | " << c.new_count << " | "
+        << (c.base_count > 0 ? sig4(c.base_median) : "") << " | "
+        << (c.new_count > 0 ? sig4(c.new_median) : "") << " | "
+        << (both ? format("%+.2f", c.change_pct) : "") << " | " << (both ? format("%.2g", c.p) : "")
+        << " | "
+        << (c.verdict == BenchVerdict::Regression ? "**regression**" : to_string(c.verdict))
+        << " |\n";
+    regressions += c.verdict == BenchVerdict::Regression;
+    improvements += c.verdict == BenchVerdict::Improvement;
+  }
+  out << "\n"
+      << rows.size() << " benchmarks: " << regressions << " regression(s), " << improvements
+      << " improvement(s)\n";
+  return out.str();
+}
+
+bool any_regression(const std::vector<BenchComparison>& rows) {
+  for (const BenchComparison& c : rows)
+    if (c.verdict == BenchVerdict::Regression) return true;
+  return false;
+}
+
+}  // namespace swarmform::reports

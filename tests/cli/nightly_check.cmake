@@ -1,0 +1,120 @@
+# Check script for the nightly-gate end-to-end tests (registered by tests/cli/nightly.cmake).
+# Run as: cmake -DBIN=<swarmform> -DMODE=<mode> -DGOLDEN=<dir> -DWORK_DIR=<dir> -P nightly_check.cmake
+if(NOT CMAKE_SCRIPT_MODE_FILE)
+  return()  # included at configure time by tests/CMakeLists.txt: a script, not a test list
+endif()
+cmake_policy(VERSION 3.22)
+foreach(_var BIN MODE GOLDEN WORK_DIR)
+  if(NOT DEFINED ${_var})
+    message(FATAL_ERROR "nightly_check.cmake: -D${_var}=... is required")
+  endif()
+endforeach()
+file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR})
+
+# Writes a Google Benchmark JSON file: two benchmarks of 9 repetitions (times with ~1 % of
+# scatter), the second scaled by FACTOR_PCT / 100 (CMake has integer arithmetic only: times are
+# written as integer ns), plus aggregate rows that must be ignored and a runs_per_s counter.
+function(write_bench file cpu factor_pct)
+  set(noise 1000 1012 991 1005 996 1009 987 1003 998)
+  set(rows "")
+  foreach(bench BM_MovementStep/formation/200 BM_Assign/exact/100)
+    set(scale 100)
+    if(bench STREQUAL "BM_Assign/exact/100")
+      set(scale ${factor_pct})
+    endif()
+    foreach(n ${noise})
+      math(EXPR t "${n} * ${scale} * 10")
+      math(EXPR rate "1000000000000 / ${t}")
+      string(APPEND rows "{\"name\": \"${bench}\", \"run_name\": \"${bench}\", "
+             "\"run_type\": \"iteration\", \"repetitions\": 9, \"iterations\": 100, "
+             "\"real_time\": ${t}, \"cpu_time\": ${t}, \"time_unit\": \"ns\", "
+             "\"runs_per_s\": ${rate}},\n")
+    endforeach()
+    string(APPEND rows "{\"name\": \"${bench}_median\", \"run_name\": \"${bench}\", "
+           "\"run_type\": \"aggregate\", \"aggregate_name\": \"median\", \"real_time\": 1, "
+           "\"cpu_time\": 1, \"time_unit\": \"ns\"},\n")
+  endforeach()
+  string(REGEX REPLACE ",\n$" "\n" rows "${rows}")
+  file(WRITE ${file} "{\"context\": {\"cpu_model\": \"${cpu}\", \"git_commit\": \"abc123\"},\n"
+       "\"benchmarks\": [\n${rows}]}\n")
+endfunction()
+
+# Runs BIN with ARGN, checks the exit status and that the output matches every regex of EXPECT.
+function(expect status)
+  cmake_parse_arguments(E "" "" "ARGS;EXPECT" ${ARGN})
+  execute_process(COMMAND ${BIN} ${E_ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                  ERROR_VARIABLE err)
+  if(NOT rc STREQUAL "${status}")
+    message(FATAL_ERROR "swarmform ${E_ARGS}: exit ${rc}, expected ${status}\n${out}\n${err}")
+  endif()
+  foreach(re ${E_EXPECT})
+    if(NOT "${out}${err}" MATCHES "${re}")
+      message(FATAL_ERROR "swarmform ${E_ARGS}: output does not match '${re}':\n${out}\n${err}")
+    endif()
+  endforeach()
+  message(STATUS "${out}${err}")
+endfunction()
+
+set(base ${WORK_DIR}/base.json)
+write_bench(${base} "Test CPU" 100)
+if(MODE STREQUAL "bench_identical")
+  expect(0 ARGS bench-compare ${base} ${base}
+         EXPECT "\\| BM_Assign/exact/100 \\| 9 \\| 9 \\| 1e\\+06 \\| 1e\\+06 \\| \\+0.00 \\| 1 \\| unchanged"
+                "0 regression")
+elseif(MODE STREQUAL "bench_planted")
+  write_bench(${WORK_DIR}/new.json "Test CPU" 110)
+  expect(1 ARGS bench-compare ${base} ${WORK_DIR}/new.json
+         EXPECT "BM_Assign/exact/100 [^\n]*\\+10.00 [^\n]*\\*\\*regression\\*\\*"
+                "BM_MovementStep/formation/200 [^\n]*unchanged" "1 regression")
+  # Under a floor of 15 % the same slowdown passes.
+  expect(0 ARGS bench-compare ${base} ${WORK_DIR}/new.json --max-slowdown 15)
+elseif(MODE STREQUAL "bench_improvement")
+  write_bench(${WORK_DIR}/new.json "Test CPU" 90)
+  expect(0 ARGS bench-compare ${base} ${WORK_DIR}/new.json EXPECT "improvement")
+elseif(MODE STREQUAL "bench_cpu_mismatch")
+  write_bench(${WORK_DIR}/new.json "Other CPU" 100)
+  expect(2 ARGS bench-compare ${base} ${WORK_DIR}/new.json
+         EXPECT "swarmform: error: CPU models differ")
+elseif(MODE STREQUAL "bench_allow_mismatch")
+  write_bench(${WORK_DIR}/new.json "Other CPU" 100)
+  expect(0 ARGS bench-compare ${base} ${WORK_DIR}/new.json --allow-cpu-mismatch)
+elseif(MODE STREQUAL "bench_bad_json")
+  file(WRITE ${WORK_DIR}/bad.json "{\"benchmarks\": [")
+  expect(2 ARGS bench-compare ${base} ${WORK_DIR}/bad.json EXPECT "swarmform: error: .*bad.json")
+elseif(MODE STREQUAL "bench_missing_file")
+  expect(2 ARGS bench-compare ${base} ${WORK_DIR}/none.json
+         EXPECT "swarmform: error: cannot read .*none.json")
+elseif(MODE STREQUAL "bench_counter")
+  write_bench(${WORK_DIR}/new.json "Test CPU" 110)
+  expect(1 ARGS bench-compare ${base} ${WORK_DIR}/new.json --metric runs_per_s
+         EXPECT "higher is better" "BM_Assign/exact/100 [^\n]*-9.09 [^\n]*regression")
+  expect(2 ARGS bench-compare ${base} ${WORK_DIR}/new.json --metric no_such_counter
+         EXPECT "swarmform: error: .*no benchmark reports no_such_counter")
+elseif(MODE STREQUAL "science_identical")
+  expect(0 ARGS science-check --golden ${GOLDEN} --only level-2 --jobs 2
+         EXPECT "11 golden records; 0 differ" "identical")
+elseif(MODE STREQUAL "science_planted")
+  # A planted change of one rule constant (V_s, Eq. 2.4): the level-2 cell moves.
+  expect(1 ARGS science-check --golden ${GOLDEN} --only level-2 --jobs 2
+                --set local.vision_short_d=1.1
+         EXPECT "3.1 level-2 local t_c \\| 10 \\|[^\n]*\\*\\*moved\\*\\*" "cells moved significantly: fail")
+elseif(MODE STREQUAL "science_no_golden")
+  expect(2 ARGS science-check --golden ${WORK_DIR}/none --only level-2
+         EXPECT "swarmform: error: .*runs.jsonl does not exist")
+elseif(MODE STREQUAL "history")
+  expect(0 ARGS bench-history ${base} --csv ${WORK_DIR}/h/bench.csv --date 2026-01-01)
+  write_bench(${WORK_DIR}/new.json "Test CPU" 110)
+  expect(0 ARGS bench-history ${WORK_DIR}/new.json --csv ${WORK_DIR}/h/bench.csv
+                --date 2026-01-02 --svg ${WORK_DIR}/h/trend.svg)
+  file(READ ${WORK_DIR}/h/bench.csv csv)
+  if(NOT csv MATCHES "^date,commit,benchmark,median_cpu_time_ns\n2026-01-01,abc123,BM_MovementStep/formation/200,1000000\n2026-01-01,abc123,BM_Assign/exact/100,1000000\n2026-01-02,abc123,BM_MovementStep/formation/200,1000000\n2026-01-02,abc123,BM_Assign/exact/100,1100000\n$")
+    message(FATAL_ERROR "unexpected history CSV:\n${csv}")
+  endif()
+  file(READ ${WORK_DIR}/h/trend.svg svg)
+  if(NOT svg MATCHES "last 2 nights" OR NOT svg MATCHES "<polyline" OR NOT svg MATCHES "BM_Assign/exact/100")
+    message(FATAL_ERROR "unexpected trend SVG:\n${svg}")
+  endif()
+else()
+  message(FATAL_ERROR "nightly_check.cmake: unknown MODE ${MODE}")
+endif()

@@ -1,0 +1,155 @@
+// The performance gate (reports/bench_compare.hpp) on Google Benchmark JSON generated here:
+// repetitions grouped by run_name with aggregates ignored, time units converted, a planted 10 %
+// slowdown flagged (time and throughput metrics), identical and resampled-noise inputs not
+// flagged, bad input rejected.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "swarmform/core/rng.hpp"
+#include "swarmform/reports/bench_compare.hpp"
+
+using namespace swarmform::reports;
+
+namespace {
+
+/// One benchmark with `reps` repetitions of cpu_time ~ median * (1 + noise), noise from the sum
+/// of three uniforms in [-cv, cv] (bell-shaped, SD ~ cv), plus mean/median aggregate rows and a
+/// throughput counter runs_per_s = 1e9 / cpu_time.
+void add_benchmark(nlohmann::json& doc, const std::string& name, double median_ns, int reps,
+                   double cv, swarmform::Rng& rng, const std::string& unit = "ns") {
+  const double scale = unit == "us" ? 1e-3 : 1.0;
+  for (int r = 0; r < reps; ++r) {
+    double noise = 0.0;
+    for (int k = 0; k < 3; ++k) noise += rng.uniform(-cv, cv);
+    const double t = median_ns * (1.0 + noise);
+    doc["benchmarks"].push_back({{"name", name},
+                                 {"run_name", name},
+                                 {"run_type", "iteration"},
+                                 {"repetitions", reps},
+                                 {"repetition_index", r},
+                                 {"iterations", 1000},
+                                 {"real_time", t * scale * 1.3},
+                                 {"cpu_time", t * scale},
+                                 {"time_unit", unit},
+                                 {"runs_per_s", 1e9 / t}});
+  }
+  for (const char* agg : {"mean", "median"})
+    doc["benchmarks"].push_back({{"name", name + "_" + agg},
+                                 {"run_name", name},
+                                 {"run_type", "aggregate"},
+                                 {"aggregate_name", agg},
+                                 {"real_time", 1.0},
+                                 {"cpu_time", 1.0},
+                                 {"time_unit", unit}});
+}
+
+/// A file of three benchmarks; `slow` scales the second one's times.
+std::string make_file(std::uint64_t seed, double slow = 1.0, int reps = 9, double cv = 0.01) {
+  swarmform::Rng rng(seed);
+  nlohmann::json doc;
+  doc["context"] = {{"cpu_model", "Test CPU"}, {"num_cpus", 2}};
+  doc["benchmarks"] = nlohmann::json::array();
+  add_benchmark(doc, "BM_MovementStep/200", 5000.0, reps, cv, rng);
+  add_benchmark(doc, "BM_Assign/exact/100", 2e6 * slow, reps, cv, rng, "us");
+  add_benchmark(doc, "BM_LocalUpdate/200", 800.0, reps, cv, rng);
+  return doc.dump();
+}
+
+std::vector<BenchComparison> compare(const std::string& a, const std::string& b,
+                                     BenchCompareOptions o = {}) {
+  return compare_benchmarks(parse_benchmark_json(a, "base", o.metric),
+                            parse_benchmark_json(b, "new", o.metric), o);
+}
+
+TEST(BenchCompare, ParsesRepetitionsAndIgnoresAggregates) {
+  const BenchFile f = parse_benchmark_json(make_file(1), "f");
+  EXPECT_EQ(f.cpu_model, "Test CPU");
+  ASSERT_EQ(f.series.size(), 3u);
+  EXPECT_EQ(f.series[1].name, "BM_Assign/exact/100");
+  EXPECT_EQ(f.series[1].values.size(), 9u);
+  // Written in us, read back in ns.
+  for (double v : f.series[1].values) EXPECT_NEAR(v, 2e6, 2e6 * 0.04);
+}
+
+TEST(BenchCompare, PlantedTenPercentSlowdownIsFlagged) {
+  const auto rows = compare(make_file(1), make_file(2, 1.10));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1].verdict, BenchVerdict::Regression);
+  EXPECT_NEAR(rows[1].change_pct, 10.0, 2.0);
+  EXPECT_LT(rows[1].p, 0.01);
+  EXPECT_EQ(rows[0].verdict, BenchVerdict::Unchanged);
+  EXPECT_EQ(rows[2].verdict, BenchVerdict::Unchanged);
+  EXPECT_TRUE(any_regression(rows));
+  const std::string md = bench_comparison_markdown(rows, {});
+  EXPECT_NE(md.find("| BM_Assign/exact/100 | 9 | 9 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("**regression**"), std::string::npos);
+  // The mirror image is an improvement, not a regression.
+  const auto back = compare(make_file(2, 1.10), make_file(1));
+  EXPECT_EQ(back[1].verdict, BenchVerdict::Improvement);
+  EXPECT_FALSE(any_regression(back));
+}
+
+TEST(BenchCompare, ThroughputCounterSlowdownIsFlagged) {
+  BenchCompareOptions o;
+  o.metric = "runs_per_s";
+  EXPECT_TRUE(metric_higher_is_better(o.metric));
+  EXPECT_FALSE(metric_higher_is_better("ns_per_robot_step"));
+  const auto rows = compare(make_file(1), make_file(2, 1.10), o);
+  EXPECT_EQ(rows[1].verdict, BenchVerdict::Regression);  // fewer runs per second
+  EXPECT_LT(rows[1].change_pct, -7.0);
+  EXPECT_GT(rows[1].slowdown_pct, 7.0);
+}
+
+TEST(BenchCompare, IdenticalInputsAreNotFlagged) {
+  const std::string f = make_file(7);
+  for (const BenchComparison& c : compare(f, f)) {
+    EXPECT_EQ(c.verdict, BenchVerdict::Unchanged);
+    EXPECT_DOUBLE_EQ(c.change_pct, 0.0);
+    EXPECT_DOUBLE_EQ(c.p, 1.0);
+  }
+}
+
+TEST(BenchCompare, ResampledNoiseIsNotFlagged) {
+  // 100 pairs of files from the same distribution (CV ~ 1 %, as CPU time under load): the
+  // 5 % floor keeps every pair out; without the floor the U test alone errs at about alpha.
+  int flagged = 0, significant = 0, tests = 0;
+  BenchCompareOptions no_floor;
+  no_floor.max_slowdown_pct = 0.0;
+  for (std::uint64_t s = 0; s < 100; ++s) {
+    const std::string a = make_file(1000 + s), b = make_file(5000 + s);
+    flagged += any_regression(compare(a, b));
+    for (const BenchComparison& c : compare(a, b, no_floor)) {
+      ++tests;
+      significant += c.p < no_floor.alpha;
+    }
+  }
+  EXPECT_EQ(flagged, 0);
+  EXPECT_LE(significant, 9) << "of " << tests;  // expected ~ 0.01 * 300 = 3
+}
+
+TEST(BenchCompare, MissingBenchmarksAreListedNotFlagged) {
+  nlohmann::json doc = nlohmann::json::parse(make_file(1));
+  doc["benchmarks"].erase(doc["benchmarks"].begin(), doc["benchmarks"].begin() + 11);
+  const auto rows = compare(make_file(2), doc.dump());
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].verdict, BenchVerdict::OnlyInBase);
+  EXPECT_FALSE(any_regression(rows));
+}
+
+TEST(BenchCompare, BadInputIsRejected) {
+  EXPECT_THROW(parse_benchmark_json("{not json", "x"), std::runtime_error);
+  EXPECT_THROW(parse_benchmark_json("{\"context\": {}}", "x"), std::runtime_error);
+  EXPECT_THROW(read_benchmark_json("/nonexistent/base.json"), std::runtime_error);
+  BenchCompareOptions o;
+  o.alpha = 1.5;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o.alpha = 0.01;
+  o.max_slowdown_pct = -1;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
+}  // namespace
