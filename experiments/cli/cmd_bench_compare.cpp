@@ -1,6 +1,8 @@
 /// `swarmform bench-compare BASE.json NEW.json`: the performance gate (reports/bench_compare.hpp).
 /// Prints a Markdown table; exit 1 when a benchmark regressed, 0 otherwise, 2 on bad input or
 /// when the files come from different CPU models (times from two machines do not compare).
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include "command.hpp"
@@ -13,6 +15,8 @@ struct Args {
   std::string base, fresh;
   BenchCompareOptions options;
   bool allow_cpu_mismatch = false;
+  std::string gauge;
+  double max_machine_shift_pct = 10.0;
 };
 
 const swarmform::cli::CommandRegistration registration{
@@ -34,22 +38,48 @@ const swarmform::cli::CommandRegistration registration{
           ->capture_default_str();
       cmd->add_flag("--allow-cpu-mismatch", a->allow_cpu_mismatch,
                     "compare files whose context.cpu_model differ");
+      cmd->add_option("--normalize", a->gauge,
+                      "express times in units of this machine-speed gauge benchmark of the same "
+                      "file (e.g. BM_Calibration)");
+      cmd->add_option("--max-machine-shift", a->max_machine_shift_pct,
+                      "with --normalize: refuse (exit 2) when the gauge itself moved by more "
+                      "than this [%]")
+          ->capture_default_str();
       cmd->callback([a] {
         try {
           a->options.validate();
         } catch (const std::invalid_argument& e) {
           throw swarmform::cli::UsageError(e.what());
         }
-        const BenchFile base = read_benchmark_json(a->base, a->options.metric);
-        const BenchFile fresh = read_benchmark_json(a->fresh, a->options.metric);
+        BenchFile base = read_benchmark_json(a->base, a->options.metric);
+        BenchFile fresh = read_benchmark_json(a->fresh, a->options.metric);
         if (base.cpu_model != fresh.cpu_model && !a->allow_cpu_mismatch)
           throw swarmform::cli::UsageError("CPU models differ (\"" + base.cpu_model + "\" in " +
                                            a->base + ", \"" + fresh.cpu_model + "\" in " +
                                            a->fresh + "); pass --allow-cpu-mismatch to compare");
         if (base.series.empty())
           throw swarmform::cli::UsageError(a->base + ": no benchmark reports " + a->options.metric);
+        std::string note;
+        if (!a->gauge.empty()) {
+          // The gauge's CPU time, whatever the compared metric is.
+          const double gb = gauge_median(read_benchmark_json(a->base), a->gauge);
+          const double gn = gauge_median(read_benchmark_json(a->fresh), a->gauge);
+          const double shift = (gn / gb - 1.0) * 100.0;
+          char buf[160];
+          std::snprintf(buf, sizeof buf, "Machine speed gauge %s: %+.2f %% (%.4g -> %.4g ns)\n",
+                        a->gauge.c_str(), shift, gb, gn);
+          note = buf;
+          if (!(std::abs(shift) <= a->max_machine_shift_pct))
+            throw swarmform::cli::UsageError(
+                "the machine-speed gauge " + a->gauge + " moved by " + std::to_string(shift) +
+                " % (> --max-machine-shift): the machine was not in the same state, times do "
+                "not compare; rerun on a quiet machine");
+          base = normalized(std::move(base), gb, a->options.metric);
+          fresh = normalized(std::move(fresh), gn, a->options.metric);
+          a->options.normalized_by = a->gauge;
+        }
         const auto rows = compare_benchmarks(base, fresh, a->options);
-        swarmform::cli::write_stdout(bench_comparison_markdown(rows, a->options));
+        swarmform::cli::write_stdout(note + bench_comparison_markdown(rows, a->options));
         // Exit status 1 is the gate's answer, not an error: the output is already flushed.
         if (any_regression(rows)) std::exit(1);
       });

@@ -106,6 +106,19 @@ BenchFile read_benchmark_json(const std::string& path, const std::string& metric
   return parse_benchmark_json(text.str(), path, metric);
 }
 
+double gauge_median(const BenchFile& file, const std::string& gauge) {
+  for (const BenchSeries& s : file.series)
+    if (s.name == gauge) return percentile(s.values, 0.5);
+  throw std::runtime_error("the gauge benchmark " + gauge + " is not in the file");
+}
+
+BenchFile normalized(BenchFile file, double gauge_ns, const std::string& metric) {
+  const bool rate = metric_higher_is_better(metric);
+  for (BenchSeries& s : file.series)
+    for (double& v : s.values) v = rate ? v * gauge_ns : v / gauge_ns;
+  return file;
+}
+
 bool metric_higher_is_better(const std::string& metric) {
   return ends_with(metric, "_per_s") || ends_with(metric, "per_second");
 }
@@ -181,7 +194,9 @@ std::vector<BenchComparison> compare_benchmarks(const BenchFile& base, const Ben
 std::string bench_comparison_markdown(const std::vector<BenchComparison>& rows,
                                       const BenchCompareOptions& options) {
   const bool is_time = options.metric == "cpu_time" || options.metric == "real_time";
-  const std::string unit = is_time ? " [ns]" : "";
+  const std::string unit = !options.normalized_by.empty()
+                               ? " [in units of " + options.normalized_by + "]"
+                               : (is_time ? " [ns]" : "");
   std::ostringstream out;
   out << "Benchmark comparison: median " << options.metric << unit
       << ", two-sided Mann-Whitney U test; regression = slower by more than "

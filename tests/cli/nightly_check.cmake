@@ -15,16 +15,22 @@ file(MAKE_DIRECTORY ${WORK_DIR})
 # Writes a Google Benchmark JSON file: two benchmarks of 9 repetitions (times with ~1 % of
 # scatter), the second scaled by FACTOR_PCT / 100 (CMake has integer arithmetic only: times are
 # written as integer ns), plus aggregate rows that must be ignored and a runs_per_s counter.
+# MACHINE_PCT (optional, default 100) scales every benchmark, the BM_Calibration gauge included
+# (a machine that is slower as a whole).
 function(write_bench file cpu factor_pct)
+  set(machine 100)
+  if(ARGC GREATER 3)
+    set(machine ${ARGV3})
+  endif()
   set(noise 1000 1012 991 1005 996 1009 987 1003 998)
   set(rows "")
-  foreach(bench BM_MovementStep/formation/200 BM_Assign/exact/100)
+  foreach(bench BM_MovementStep/formation/200 BM_Assign/exact/100 BM_Calibration)
     set(scale 100)
     if(bench STREQUAL "BM_Assign/exact/100")
       set(scale ${factor_pct})
     endif()
     foreach(n ${noise})
-      math(EXPR t "${n} * ${scale} * 10")
+      math(EXPR t "${n} * ${scale} * ${machine} / 10")
       math(EXPR rate "1000000000000 / ${t}")
       string(APPEND rows "{\"name\": \"${bench}\", \"run_name\": \"${bench}\", "
              "\"run_type\": \"iteration\", \"repetitions\": 9, \"iterations\": 100, "
@@ -69,6 +75,23 @@ elseif(MODE STREQUAL "bench_planted")
                 "BM_MovementStep/formation/200 [^\n]*unchanged" "1 regression")
   # Under a floor of 15 % the same slowdown passes.
   expect(0 ARGS bench-compare ${base} ${WORK_DIR}/new.json --max-slowdown 15)
+elseif(MODE STREQUAL "bench_machine")
+  # The whole machine 40 % slower: raw times regress everywhere, normalised by the gauge they
+  # do not; a gauge shift beyond --max-machine-shift is refused.
+  write_bench(${WORK_DIR}/new.json "Test CPU" 100 140)
+  expect(1 ARGS bench-compare ${base} ${WORK_DIR}/new.json EXPECT "3 regression")
+  expect(0 ARGS bench-compare ${base} ${WORK_DIR}/new.json --normalize BM_Calibration
+              --max-machine-shift 50
+         EXPECT "gauge BM_Calibration: \\+40.00 %" "in units of BM_Calibration" "0 regression")
+  expect(2 ARGS bench-compare ${base} ${WORK_DIR}/new.json --normalize BM_Calibration
+         EXPECT "swarmform: error: the machine-speed gauge BM_Calibration moved by 40")
+  # A planted 10 % slowdown on a machine 3 % slower: found after normalisation.
+  write_bench(${WORK_DIR}/slow.json "Test CPU" 110 103)
+  expect(1 ARGS bench-compare ${base} ${WORK_DIR}/slow.json --normalize BM_Calibration
+         EXPECT "BM_Assign/exact/100 [^\n]*\\+10.00 [^\n]*regression"
+                "BM_MovementStep/formation/200 [^\n]*unchanged")
+  expect(2 ARGS bench-compare ${base} ${WORK_DIR}/slow.json --normalize BM_Nope
+         EXPECT "swarmform: error: the gauge benchmark BM_Nope")
 elseif(MODE STREQUAL "bench_improvement")
   write_bench(${WORK_DIR}/new.json "Test CPU" 90)
   expect(0 ARGS bench-compare ${base} ${WORK_DIR}/new.json EXPECT "improvement")
@@ -108,7 +131,7 @@ elseif(MODE STREQUAL "history")
   expect(0 ARGS bench-history ${WORK_DIR}/new.json --csv ${WORK_DIR}/h/bench.csv
                 --date 2026-01-02 --svg ${WORK_DIR}/h/trend.svg)
   file(READ ${WORK_DIR}/h/bench.csv csv)
-  if(NOT csv MATCHES "^date,commit,benchmark,median_cpu_time_ns\n2026-01-01,abc123,BM_MovementStep/formation/200,1000000\n2026-01-01,abc123,BM_Assign/exact/100,1000000\n2026-01-02,abc123,BM_MovementStep/formation/200,1000000\n2026-01-02,abc123,BM_Assign/exact/100,1100000\n$")
+  if(NOT csv MATCHES "^date,commit,benchmark,median_cpu_time_ns\n2026-01-01,abc123,BM_MovementStep/formation/200,1000000\n2026-01-01,abc123,BM_Assign/exact/100,1000000\n2026-01-01,abc123,BM_Calibration,1000000\n2026-01-02,abc123,BM_MovementStep/formation/200,1000000\n2026-01-02,abc123,BM_Assign/exact/100,1100000\n2026-01-02,abc123,BM_Calibration,1000000\n$")
     message(FATAL_ERROR "unexpected history CSV:\n${csv}")
   endif()
   file(READ ${WORK_DIR}/h/trend.svg svg)

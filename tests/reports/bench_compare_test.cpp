@@ -153,3 +153,24 @@ TEST(BenchCompare, BadInputIsRejected) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(BenchCompare, NormalizedByTheGaugeCancelsAMachineWideSlowdown) {
+  BenchFile base, fresh;
+  base.series = {{"BM_Calibration", {100, 101, 99}}, {"BM_X", {1000, 1010, 990}}};
+  fresh.series = {{"BM_Calibration", {140, 141.4, 138.6}}, {"BM_X", {1400, 1414, 1386}}};
+  EXPECT_DOUBLE_EQ(gauge_median(base, "BM_Calibration"), 100.0);
+  EXPECT_THROW(gauge_median(base, "BM_None"), std::runtime_error);
+  const BenchFile b = normalized(base, 100.0, "cpu_time");
+  const BenchFile n = normalized(fresh, 140.0, "cpu_time");
+  EXPECT_DOUBLE_EQ(n.series[1].values[0], 10.0);
+  BenchCompareOptions o;
+  o.max_slowdown_pct = 1.0;
+  EXPECT_TRUE(any_regression(compare_benchmarks(base, fresh, o)));  // raw: 40 % slower
+  EXPECT_FALSE(any_regression(compare_benchmarks(b, n, o)));        // in gauge units: same
+  // Throughputs are multiplied by the gauge time (work per gauge unit).
+  EXPECT_DOUBLE_EQ(normalized(base, 2.0, "runs_per_s").series[1].values[0], 2000.0);
+}
+
+}  // namespace

@@ -43,11 +43,22 @@ BenchFile read_benchmark_json(const std::string& path, const std::string& metric
 /// True when a larger value of `metric` is better (a throughput counter, see the file note).
 bool metric_higher_is_better(const std::string& metric);
 
+/// Median CPU time [ns] of benchmark `gauge` in `file` (the machine-speed gauge,
+/// tests/bench/bench_calibration.cpp). Throws std::runtime_error when `file` lacks it.
+double gauge_median(const BenchFile& file, const std::string& gauge);
+
+/// `file` with every value expressed in units of the gauge: times divided by `gauge_ns` (the
+/// gauge's median CPU time in the same file), throughputs (metric_higher_is_better) multiplied
+/// by it. A machine that is uniformly 40 % slower (a noisy neighbour) then compares as
+/// unchanged; a code change that slows some benchmarks but not the gauge does not.
+BenchFile normalized(BenchFile file, double gauge_ns, const std::string& metric);
+
 /// Thresholds of the gate.
 struct BenchCompareOptions {
   std::string metric = "cpu_time";  ///< metric compared (see the file note)
   double max_slowdown_pct = 5.0;    ///< magnitude floor [%], >= 0
   double alpha = 0.01;              ///< significance level of the U test, in (0, 1)
+  std::string normalized_by;        ///< gauge the values were divided by (for the caption only)
   /// Throws std::invalid_argument naming the field when out of range.
   void validate() const;
 };
