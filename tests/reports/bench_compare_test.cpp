@@ -167,6 +167,7 @@ TEST(BenchCompare, NormalizedByTheGaugeCancelsAMachineWideSlowdown) {
   EXPECT_DOUBLE_EQ(n.series[1].values[0], 10.0);
   BenchCompareOptions o;
   o.max_slowdown_pct = 1.0;
+  o.alpha = 0.2;  // 3 vs 3 repetitions: the smallest exact p is 0.1
   EXPECT_TRUE(any_regression(compare_benchmarks(base, fresh, o)));  // raw: 40 % slower
   EXPECT_FALSE(any_regression(compare_benchmarks(b, n, o)));        // in gauge units: same
   // Throughputs are multiplied by the gauge time (work per gauge unit).
