@@ -178,7 +178,14 @@ const swarmform::cli::CommandRegistration registration{
         const std::vector<RunRecord> fresh = run_gate_campaign(scenarios, a->jobs);
         if (!a->save.empty()) write_jsonl(a->save, fresh);
         if (a->update) {
-          write_jsonl(golden_file, fresh);
+          // The two non-deterministic fields are not compared; zeroing them makes a
+          // regeneration without a science change byte-identical (no diff to review).
+          std::vector<RunRecord> stable = fresh;
+          for (RunRecord& r : stable) {
+            r.wall_time_s = 0.0;
+            if (defined(r.solve_time_s)) r.solve_time_s = 0.0;
+          }
+          write_jsonl(golden_file, stable);
           swarmform::cli::write_stdout("science-check: wrote " + std::to_string(fresh.size()) +
                                        " golden records to " + golden_file.string() + "\n");
           return;
