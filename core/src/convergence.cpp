@@ -118,9 +118,9 @@ bool ConvergenceDetector::observe(const SwarmState& state, double t, bool settle
   const double still2 = params_.still_m * params_.still_m;
   const double still_dir2 = params_.still_rad * params_.still_rad;
   const std::size_t n = state.size();
-  for (std::size_t r = 0; r < n; ++r) {
+  for (std::size_t r = 0; all_reached && r < n; ++r) {  // nothing to check on invalid goals
     const double dx = state.goal_x[r] - state.x[r], dy = state.goal_y[r] - state.y[r];
-    all_reached = all_reached && dx * dx + dy * dy <= eps2;
+    all_reached = dx * dx + dy * dy <= eps2;
   }
   if (window_open_ && !moved) {
     for (std::size_t r = 0; r < n; ++r) {

@@ -9,33 +9,14 @@
 #include <stdexcept>
 
 #include "swarmform/reports/statistics.hpp"
+#include "swarmform/reports/svg.hpp"
 
 namespace swarmform::reports {
 
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  return buf;
-}
-
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else if (c == '"')
-      out += "&quot;";
-    else
-      out += c;
-  }
-  return out;
-}
+std::string num(double v) { return svg_number(v); }
+std::string escape(const std::string& s) { return xml_escape(s); }
 
 // Tableau 10: distinguishable colours; benchmarks beyond ten reuse them with a dash pattern.
 constexpr const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",

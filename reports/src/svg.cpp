@@ -9,15 +9,13 @@
 #include "swarmform/reports/statistics.hpp"
 
 namespace swarmform::reports {
-namespace {
-
-std::string num(double v) {
+std::string svg_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3f", v);
   return buf;
 }
 
-std::string escape(const std::string& s) {
+std::string xml_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
@@ -39,6 +37,11 @@ std::string escape(const std::string& s) {
   }
   return out;
 }
+
+namespace {
+
+std::string num(double v) { return svg_number(v); }
+std::string escape(const std::string& s) { return xml_escape(s); }
 
 std::string header(double w, double h) {
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "

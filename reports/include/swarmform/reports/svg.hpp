@@ -14,6 +14,11 @@
 
 namespace swarmform::reports {
 
+/// `v` as the fixed "%.3f" text every figure uses for coordinates (deterministic output).
+std::string svg_number(double v);
+/// `s` with <, >, & and " replaced by their XML entities, for SVG text and attributes.
+std::string xml_escape(const std::string& s);
+
 /// One panel of a snapshot strip: the robots' positions at one instant.
 struct Snapshot {
   std::string title;            ///< e.g. "t = 0 s (initial)"
