@@ -184,6 +184,8 @@ const swarmform::cli::CommandRegistration registration{
           for (RunRecord& r : stable) {
             r.wall_time_s = 0.0;
             if (defined(r.solve_time_s)) r.solve_time_s = 0.0;
+            if (defined(r.paired_wall_time_s)) r.paired_wall_time_s = 0.0;
+            r.peak_memory_mb = kUndefined;
           }
           write_jsonl(golden_file, stable);
           swarmform::cli::write_stdout("science-check: wrote " + std::to_string(fresh.size()) +

@@ -1,82 +1,75 @@
-/// `swarmform sweep SCENARIO --set KEY=LO:HI:STEP`: one parameter varied over a range, one
-/// scenario variant per value (named NAME-KEY-VALUE), run as one campaign.
-#include <cmath>
+/// `swarmform sweep SCENARIO --set KEY=VALUES [--set ...]`: a grid of scenario variants run as
+/// one campaign, with its own report (sweep.{md,csv,tex} and figures; experiments/sweep.hpp,
+/// experiments/README.md "Sweeps").
 #include <iostream>
+#include <memory>
+#include <string>
 
 #include "command.hpp"
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/driver.hpp"
+#include "swarmform/experiments/sweep.hpp"
 
 namespace {
 using namespace swarmform::experiments;
 
-struct Range {
-  std::string key;
-  double lo = 0, hi = 0, step = 1;
-};
-
-Range parse_set(const std::string& text) {
-  const auto eq = text.find('=');
-  const std::string form =
-      "expected KEY=LO:HI:STEP (e.g. n=10:200:10 or simulation.time_limit_s=60:120:30)";
-  if (eq == std::string::npos || eq == 0)
-    throw swarmform::cli::UsageError("--set '" + text + "': " + form);
-  Range r;
-  r.key = text.substr(0, eq);
-  const std::string v = text.substr(eq + 1);
-  const auto c1 = v.find(':'), c2 = v.find(':', c1 == std::string::npos ? 0 : c1 + 1);
-  try {
-    if (c1 == std::string::npos) {
-      r.lo = r.hi = std::stod(v);
-    } else {
-      r.lo = std::stod(v.substr(0, c1));
-      r.hi = std::stod(v.substr(c1 + 1, c2 == std::string::npos ? std::string::npos : c2 - c1 - 1));
-      if (c2 != std::string::npos) r.step = std::stod(v.substr(c2 + 1));
-    }
-  } catch (const std::logic_error&) {
-    throw swarmform::cli::UsageError("--set '" + text + "': " + form);
-  }
-  if (!(r.step > 0) || r.hi < r.lo || !std::isfinite(r.lo) || !std::isfinite(r.hi))
-    throw swarmform::cli::UsageError("--set '" + text + "': need LO <= HI and STEP > 0; " + form);
-  if ((r.hi - r.lo) / r.step > 10000)
-    throw swarmform::cli::UsageError("--set '" + text + "': more than 10000 values");
-  return r;
-}
-
 const swarmform::cli::CommandRegistration registration{
     "sweep", [](CLI::App& app) {
       auto* cmd = app.add_subcommand(
-          "sweep", "vary one scenario parameter over a range (--set n=10:200:10)");
+          "sweep",
+          "run a scenario over a grid of parameter values (--set n=100:1000:100 --set ...)");
       auto opts = std::make_shared<DriverOptions>();
       auto scenario = std::make_shared<std::string>("random-nc10");
-      auto set = std::make_shared<std::string>();
-      auto runs = std::make_shared<int>(0);
+      auto sets = std::make_shared<std::vector<std::string>>();
+      auto so = std::make_shared<SweepOptions>();
       cmd->add_option("SCENARIO", *scenario, "scenario file or built-in name")
           ->capture_default_str();
-      cmd->add_option("--set", *set,
-                      "KEY=LO:HI:STEP; KEY is n (robot count) or a dotted scenario key "
+      cmd->add_option("--set", *sets,
+                      "KEY=LO:HI:STEP, KEY=LO:HI:xF (geometric), KEY=a,b,c or KEY=V; repeat for "
+                      "a full grid (default: the scenario's [sweep] set). KEY is n (robot count) "
+                      "or a dotted scenario key "
                       "(formation.columns, simulation.time_limit_s, local.delay_full_s, ...)")
-          ->required();
-      cmd->add_option("--runs", *runs, "runs per value (default: the scenario's runs.count)");
+          ->expected(1)
+          ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+      // Checked in the callback (not by CLI11) so the message is "swarmform: error: ..." like
+      // every other bad argument of a sweep.
+      auto runs_text = std::make_shared<std::string>(), max_text = std::make_shared<std::string>();
+      cmd->add_option("--runs", *runs_text,
+                      "runs per grid point, whatever the scenario's robot-count strata (their "
+                      "runs are scaled to R; default: the scenario's run count)");
+      cmd->add_option("--max-points", *max_text,
+                      "refuse a grid of more points than this (default 1000: a typo such as "
+                      "n=1:10000 would start 10,000 variants)");
       add_campaign_options(*cmd, *opts);
-      cmd->callback([opts, scenario, set, runs] {
-        const Scenario base = resolve_scenario(*scenario);
-        const Range r = parse_set(*set);
+      cmd->callback([opts, scenario, sets, so, runs_text, max_text] {
+        // Everything is parsed and every variant validated before the output folder is touched.
         std::vector<Scenario> variants;
-        const long count = static_cast<long>(std::floor((r.hi - r.lo) / r.step + 1e-9)) + 1;
-        for (long k = 0; k < count; ++k) {
-          const double v = r.lo + static_cast<double>(k) * r.step;
-          std::string text = with_override(base.text, base.source, r.key, v);
-          if (*runs > 0) text = with_override(text, base.source, "runs.count", *runs);
-          Scenario sc = parse_scenario(text, base.source + " (--set " + r.key + ")");
-          if (*runs > 0) {
-            // keep the variant's name free of the runs override
-            sc.name = sc.name.substr(0, sc.name.rfind("-count-"));
-          }
-          sc.in_reproduce = false;
-          sc.report =
-              ReportSpec{};  // variants are compared in summary.md, not in the thesis tables
-          variants.push_back(std::move(sc));
+        try {
+          auto positive = [](const std::string& text, const char* name) {
+            long v = 0;
+            std::size_t used = 0;
+            try {
+              v = std::stol(text, &used);
+            } catch (const std::logic_error&) {
+              used = 0;
+            }
+            if (used != text.size() || v < 1 || v > 10000000)
+              throw SweepError(std::string(name) + " '" + text +
+                               "': must be an integer in [1, 10000000]");
+            return v;
+          };
+          if (!runs_text->empty()) so->runs = static_cast<int>(positive(*runs_text, "--runs"));
+          if (!max_text->empty()) so->max_points = positive(*max_text, "--max-points");
+          const Scenario base = resolve_scenario(*scenario);
+          std::vector<SweepAxis> axes;
+          const std::vector<std::string>& given = sets->empty() ? base.sweep_set : *sets;
+          if (given.empty())
+            throw SweepError("--set is required (scenario '" + base.name +
+                             "' has no [sweep] set): e.g. --set n=10:60:10");
+          for (const std::string& s : given) axes.push_back(parse_sweep_axis(s));
+          variants = sweep_variants(base, axes, *so);
+        } catch (const SweepError& e) {
+          throw swarmform::cli::UsageError(e.what());
         }
         opts->campaign.command_line = swarmform::cli::invocation();
         const int status = drive(variants, *opts, std::cout);

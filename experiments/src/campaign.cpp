@@ -76,7 +76,7 @@ double estimated_cost(const Scenario& sc, long run, std::uint64_t seed) {
   if (sc.robots.generator == GeneratorKind::Disc)
     reach = 0.5 * (sc.robots.radius_min_m + sc.robots.radius_max_m);
   const double rows =
-      std::ceil(static_cast<double>(n) / sc.formation.columns) * sc.formation.spacing_m;
+      std::ceil(static_cast<double>(n) / sc.formation_for(n).columns) * sc.formation.spacing_m;
   const double sims = sc.pairing == Pairing::Paired ? 2.0 : 1.0;
   return sims * n * (reach + rows);
 }
@@ -173,7 +173,7 @@ SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_ki
   const std::uint64_t seed = run_seed(sc, run, campaign_seed);
   const int n = sc.robot_count(run, seed);
   const GeneratedConfiguration config = make_initial_configuration(sc, n, seed);
-  const FormationSpace space(sc.formation);
+  const FormationSpace space(sc.formation_for(n));
   std::unique_ptr<GoalPolicy> policy = make_policy(policy_kind, sc, seed);
   Simulation sim(space, sc.simulation, config.initial, *policy, derive_seed(seed, 0x51A));
   if (!record_times.empty()) sim.record_at(std::move(record_times));
@@ -189,20 +189,45 @@ SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_ki
   return out;
 }
 
+namespace {
+/// The process's peak resident set [MiB] (Linux /proc/self/status VmHWM); NaN elsewhere.
+double peak_rss_mb() {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return reports::kUndefined;
+  char line[256];
+  double kb = reports::kUndefined;
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "VmHWM: %lf kB", &kb) == 1) break;
+  std::fclose(f);
+  return kb / 1024.0;
+}
+/// Resets VmHWM to the current resident set (Linux >= 4.0: "5" > /proc/self/clear_refs).
+void reset_peak_rss() {
+  if (std::FILE* f = std::fopen("/proc/self/clear_refs", "w")) {
+    std::fputs("5", f);
+    std::fclose(f);
+  }
+}
+}  // namespace
+
 RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campaign_seed,
-                       double reference_optimal_s) {
-  const auto t0 = Clock::now();
+                       double reference_optimal_s, bool own_peak_memory) {
+  if (own_peak_memory) reset_peak_rss();
+  auto t0 = Clock::now();
   RunRecord r;
+  r.sweep = sc.sweep;
   r.scenario = sc.name;
   r.run = task.run;
   r.seed = run_seed(sc, task.run, campaign_seed);
   r.campaign_seed = campaign_seed;
-  r.columns = sc.formation.columns;
   r.baseline = sc.pairing == Pairing::None && sc.policy == PolicyKind::Local ? "" : sc.baseline;
   const PolicyKind measured = task.reference ? PolicyKind::Optimal : sc.policy;
   r.policy = to_string(measured);
   const SimulationOutput main = simulate_run(sc, task.run, measured, campaign_seed);
   r.n = main.n;
+  r.columns = sc.formation_for(main.n).columns;
+  r.steps = main.result.steps;
+  r.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   r.converged = main.result.outcome.converged();
   r.label = std::string(swarmform::to_string(main.result.outcome.label));
   r.convergence_time_s = r.converged ? main.result.outcome.convergence_time_s : reports::kUndefined;
@@ -216,7 +241,10 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
   } else if (sc.pairing == Pairing::Reference) {
     r.optimal_time_s = reference_optimal_s;
   } else if (sc.pairing == Pairing::Paired) {
+    t0 = Clock::now();
     const SimulationOutput opt = simulate_run(sc, task.run, PolicyKind::Optimal, campaign_seed);
+    r.paired_wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    r.paired_steps = opt.result.steps;
     r.optimal_time_s = opt.result.outcome.converged() ? opt.result.outcome.convergence_time_s
                                                       : reports::kUndefined;
     r.assignment_cost_m2 = opt.assignment_cost_m2;
@@ -226,7 +254,7 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
                     r.optimal_time_s > 0
                 ? r.convergence_time_s / r.optimal_time_s
                 : reports::kUndefined;
-  r.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.peak_memory_mb = peak_rss_mb();
   return r;
 }
 
@@ -287,7 +315,14 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
     }
   }
   write_manifest(opt.out, manifest);  // before the first record: no record without identity
-  write_records(opt.out, existing);   // canonical files; repairs a CSV/JSONL mismatch after a kill
+  // The CSV's sweep columns: this campaign's swept keys and those of the kept records.
+  std::vector<std::string> first_keys;
+  for (const Scenario& sc : scenarios)
+    for (const auto& [k, v] : sc.sweep)
+      if (std::find(first_keys.begin(), first_keys.end(), k) == first_keys.end())
+        first_keys.push_back(k);
+  const std::vector<std::string> sweep_keys = sweep_keys_of(existing, first_keys);
+  write_records(opt.out, existing, sweep_keys);  // canonical; repairs a CSV/JSONL mismatch
   std::map<std::tuple<std::string, std::string, long>, const RunRecord*> done;
   for (const RunRecord& r : existing) done[{r.scenario, r.policy, r.run}] = &r;
   result.reused = static_cast<long>(existing.size());
@@ -340,7 +375,7 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
   long total = static_cast<long>(phase2.size());
   for (std::size_t k : phase1) total += mine(tasks[k]) ? 1 : 0;
 
-  RecordAppender appender(opt.out);
+  RecordAppender appender(opt.out, sweep_keys);
   std::mutex commit_mutex;
   std::vector<RunRecord> fresh;
   Progress progress(total, opt.quiet);
@@ -364,14 +399,16 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
   };
   run_parallel(jobs, phase1, [&](std::size_t k) {
     const Task& t = tasks[k];
-    return commit(t, execute_task(scenarios[t.scenario], t, opt.seed, reports::kUndefined),
+    return commit(t,
+                  execute_task(scenarios[t.scenario], t, opt.seed, reports::kUndefined, jobs == 1),
                   mine(t));
   });
   if (!stopped)
     run_parallel(jobs, phase2, [&](std::size_t k) {
       const Task& t = tasks[k];
-      return commit(t, execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario]),
-                    true);
+      return commit(
+          t, execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario], jobs == 1),
+          true);
     });
   result.computed = committed;
   result.stopped = stopped;
@@ -379,7 +416,7 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
   all.insert(all.end(), fresh.begin(), fresh.end());
   result.records = canonical(std::move(all));
   if (!stopped) {
-    write_records(opt.out, result.records);
+    write_records(opt.out, result.records, sweep_keys);
     manifest.end_time = utc_now();
     write_manifest(opt.out, manifest);
   }

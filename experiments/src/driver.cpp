@@ -19,7 +19,9 @@ namespace {
 void print_reports(const ReportOutputs& rep, std::ostream& out) {
   if (!rep.table31_markdown.empty()) out << rep.table31_markdown << '\n';
   if (!rep.table32_markdown.empty()) out << rep.table32_markdown << '\n';
-  if (rep.table31_markdown.empty() && rep.table32_markdown.empty())
+  if (!rep.sweep_markdown.empty())
+    out << rep.sweep_markdown << '\n';
+  else if (rep.table31_markdown.empty() && rep.table32_markdown.empty())
     out << rep.summary_markdown << '\n';
 }
 

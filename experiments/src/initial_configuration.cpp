@@ -117,9 +117,10 @@ GeneratedConfiguration make_initial_configuration(const Scenario& sc, int n,
     }
     case GeneratorKind::Disc: {
       Rng rng(derive_seed(run_seed, 0xD15C));
-      const FormationSpace space(sc.formation);
-      const Vec2 centre = spec.disc_centre ? *spec.disc_centre
-                                           : space.to_world(1.0, (sc.formation.columns - 1) / 2.0);
+      const FormationDef formation = sc.formation_for(n);
+      const FormationSpace space(formation);
+      const Vec2 centre =
+          spec.disc_centre ? *spec.disc_centre : space.to_world(1.0, (formation.columns - 1) / 2.0);
       double r = rng.uniform(spec.radius_min_m, spec.radius_max_m);
       const double r_fit = 0.5 * spec.min_separation_m * std::sqrt(static_cast<double>(n) / 0.35);
       if (spec.fit_radius && r < r_fit) r = r_fit;

@@ -150,6 +150,7 @@ void remove_outputs(const std::filesystem::path& dir) {
     };
     const bool ours = name == "runs.csv" || name == "runs.jsonl" || name == kManifestFileName ||
                       name == "summary.md" || name.rfind("table-3-", 0) == 0 ||
+                      name == "sweep.md" || name == "sweep.csv" || name == "sweep.tex" ||
                       (name.rfind("fig-", 0) == 0 && ends(".svg"));
     if (ours) doomed.push_back(e.path());
   }

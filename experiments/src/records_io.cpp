@@ -9,11 +9,15 @@
 #include <cmath>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 namespace swarmform::experiments {
 namespace {
+
+using Json = nlohmann::ordered_json;  // keeps the "sweep" object's keys in file order
 
 std::string num(double v) {
   if (!std::isfinite(v)) return "";
@@ -36,7 +40,7 @@ std::string csv_text(const std::string& s) {
   return o + "\"";
 }
 
-double get_double(const nlohmann::json& j, const char* key) {
+double get_double(const Json& j, const char* key) {
   const auto it = j.find(key);
   if (it == j.end()) throw std::runtime_error(std::string("missing field '") + key + "'");
   if (it->is_null()) return reports::kUndefined;
@@ -50,7 +54,7 @@ double get_double(const nlohmann::json& j, const char* key) {
 }
 
 template <class T>
-T get(const nlohmann::json& j, const char* key) {
+T get(const Json& j, const char* key) {
   const auto it = j.find(key);
   if (it == j.end()) throw std::runtime_error(std::string("missing field '") + key + "'");
   try {
@@ -63,7 +67,7 @@ T get(const nlohmann::json& j, const char* key) {
 /// An integer field in [lo, hi]. nlohmann converts 1.5e12 or 0.75 to an integer silently
 /// (1.5e12 became n = -2147483648), so only JSON integers are accepted.
 template <class T>
-T get_integer(const nlohmann::json& j, const char* key, long long lo, long long hi) {
+T get_integer(const Json& j, const char* key, long long lo, long long hi) {
   const auto it = j.find(key);
   if (it == j.end()) throw std::runtime_error(std::string("missing field '") + key + "'");
   std::string range = "[";  // appended, not concatenated: GCC 12's -Wrestrict false positive
@@ -83,7 +87,7 @@ T get_integer(const nlohmann::json& j, const char* key, long long lo, long long 
 }
 
 /// An unsigned 64-bit field (seeds): any JSON integer in [0, 2^64 - 1].
-std::uint64_t get_u64(const nlohmann::json& j, const char* key) {
+std::uint64_t get_u64(const Json& j, const char* key) {
   const auto it = j.find(key);
   if (it == j.end()) throw std::runtime_error(std::string("missing field '") + key + "'");
   if (!it->is_number_unsigned() && !(it->is_number_integer() && it->get<long long>() >= 0))
@@ -95,14 +99,30 @@ std::uint64_t get_u64(const nlohmann::json& j, const char* key) {
 
 }  // namespace
 
-std::string csv_header() {
-  return "scenario,run,seed,n,n_c,policy,baseline,converged,label,convergence_time_s,optimal_time_"
-         "s,"
-         "ratio,contacts,deepest_penetration_m,wall_time_s,longest_path_m,assignment_cost_m2,"
-         "solve_time_s,campaign_seed";
+std::vector<std::string> sweep_keys_of(std::span<const RunRecord> records,
+                                       std::span<const std::string> first) {
+  std::vector<std::string> keys(first.begin(), first.end());
+  for (const RunRecord& r : records)
+    for (const auto& [k, v] : r.sweep)
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+  return keys;
 }
 
-std::string to_csv_line(const RunRecord& r) {
+std::string csv_header(std::span<const std::string> sweep_keys) {
+  std::string h =
+      "scenario,run,seed,n,n_c,policy,baseline,converged,label,convergence_time_s,optimal_time_"
+      "s,"
+      "ratio,contacts,deepest_penetration_m,wall_time_s,longest_path_m,assignment_cost_m2,"
+      "solve_time_s,campaign_seed,steps,paired_wall_time_s,paired_steps,peak_memory_mb";
+  for (const std::string& k : sweep_keys) h += ",sweep." + csv_text(k);
+  return h;
+}
+
+namespace {
+std::string count_text(long v) { return v < 0 ? "" : std::to_string(v); }
+}  // namespace
+
+std::string to_csv_line(const RunRecord& r, std::span<const std::string> sweep_keys) {
   std::ostringstream s;
   s << csv_text(r.scenario) << ',' << r.run << ',' << r.seed << ',' << r.n << ',' << r.columns
     << ',' << csv_text(r.policy) << ',' << csv_text(r.baseline) << ','
@@ -112,6 +132,13 @@ std::string to_csv_line(const RunRecord& r) {
     << num(r.longest_path_m) << ',' << num(r.assignment_cost_m2) << ',' << num(r.solve_time_s)
     << ',';
   if (r.campaign_seed) s << *r.campaign_seed;
+  s << ',' << count_text(r.steps) << ',' << num(r.paired_wall_time_s) << ','
+    << count_text(r.paired_steps) << ',' << num(r.peak_memory_mb);
+  for (const std::string& k : sweep_keys) {
+    s << ',';
+    for (const auto& [key, v] : r.sweep)
+      if (key == k) s << num(v);
+  }
   return s.str();
 }
 
@@ -130,14 +157,25 @@ std::string to_json_line(const RunRecord& r) {
     << ",\"assignment_cost_m2\":" << json_num(r.assignment_cost_m2)
     << ",\"solve_time_s\":" << json_num(r.solve_time_s);
   if (r.campaign_seed) s << ",\"campaign_seed\":" << *r.campaign_seed;
+  if (r.steps >= 0) s << ",\"steps\":" << r.steps;
+  if (reports::defined(r.paired_wall_time_s))
+    s << ",\"paired_wall_time_s\":" << json_num(r.paired_wall_time_s);
+  if (r.paired_steps >= 0) s << ",\"paired_steps\":" << r.paired_steps;
+  if (reports::defined(r.peak_memory_mb)) s << ",\"peak_memory_mb\":" << json_num(r.peak_memory_mb);
+  if (!r.sweep.empty()) {
+    s << ",\"sweep\":{";
+    for (std::size_t k = 0; k < r.sweep.size(); ++k)
+      s << (k ? "," : "") << quote(r.sweep[k].first) << ':' << json_num(r.sweep[k].second);
+    s << '}';
+  }
   s << "}";
   return s.str();
 }
 
 RunRecord parse_json_line(const std::string& line) {
-  nlohmann::json j;
+  Json j;
   try {
-    j = nlohmann::json::parse(line);
+    j = Json::parse(line);
   } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e99999
     throw std::runtime_error(std::string("not a JSON record: ") + e.what());
   }
@@ -162,6 +200,21 @@ RunRecord parse_json_line(const std::string& line) {
   r.assignment_cost_m2 = get_double(j, "assignment_cost_m2");
   r.solve_time_s = get_double(j, "solve_time_s");
   if (j.contains("campaign_seed")) r.campaign_seed = get_u64(j, "campaign_seed");
+  // Fields added by issue 10: optional, so older records (and the golden ones) still read.
+  if (j.contains("steps")) r.steps = get_integer<long>(j, "steps", 0, INT64_MAX);
+  if (j.contains("paired_wall_time_s")) r.paired_wall_time_s = get_double(j, "paired_wall_time_s");
+  if (j.contains("paired_steps"))
+    r.paired_steps = get_integer<long>(j, "paired_steps", 0, INT64_MAX);
+  if (j.contains("peak_memory_mb")) r.peak_memory_mb = get_double(j, "peak_memory_mb");
+  if (const auto it = j.find("sweep"); it != j.end()) {
+    if (!it->is_object()) throw std::runtime_error("field 'sweep' must be an object");
+    // ordered_json: the keys come back in file order, i.e. the order of the --set options.
+    for (const auto& [k, v] : it->items()) {
+      if (!v.is_number())
+        throw std::runtime_error("field 'sweep." + k + "' = " + v.dump() + " is not a number");
+      r.sweep.emplace_back(k, v.get<double>());
+    }
+  }
   return r;
 }
 
@@ -207,8 +260,12 @@ RecordsFile parse_records(const std::string& content, const std::string& source)
 }
 
 std::vector<RunRecord> canonical(std::vector<RunRecord> records) {
-  std::stable_sort(records.begin(), records.end(),
-                   [](const RunRecord& a, const RunRecord& b) { return a.key() < b.key(); });
+  // Sweep variants by their swept values (numerically: n = 400 before n = 1000, which the
+  // names "x-n-1000" < "x-n-400" would not give), then (scenario, policy, run).
+  std::stable_sort(records.begin(), records.end(), [](const RunRecord& a, const RunRecord& b) {
+    if (a.sweep != b.sweep) return a.sweep < b.sweep;
+    return a.key() < b.key();
+  });
   std::vector<RunRecord> out;
   for (RunRecord& r : records) {
     if (!out.empty() && out.back().key() == r.key()) {
@@ -222,21 +279,32 @@ std::vector<RunRecord> canonical(std::vector<RunRecord> records) {
     }
     out.push_back(std::move(r));
   }
+  // Two records of one key with different sweep values were not adjacent above.
+  std::set<std::tuple<std::string, std::string, long>> keys;
+  for (const RunRecord& r : out)
+    if (!keys.insert({r.scenario, r.policy, r.run}).second)
+      throw std::runtime_error("conflicting records for scenario '" + r.scenario + "', policy '" +
+                               r.policy + "', run " + std::to_string(r.run) +
+                               " (different swept values)");
   return out;
 }
 
-void write_records(const std::filesystem::path& dir, std::span<const RunRecord> records) {
-  std::string csv = csv_header() + "\n", jsonl;
+void write_records(const std::filesystem::path& dir, std::span<const RunRecord> records,
+                   std::span<const std::string> sweep_keys) {
+  const std::vector<std::string> keys = sweep_keys_of(records, sweep_keys);
+  std::string csv = csv_header(keys) + "\n", jsonl;
   for (const RunRecord& r : records) {
-    csv += to_csv_line(r) + "\n";
+    csv += to_csv_line(r, keys) + "\n";
     jsonl += to_json_line(r) + "\n";
   }
   write_file_atomic(dir / "runs.csv", csv);
   write_file_atomic(dir / "runs.jsonl", jsonl);  // last: the source of truth goes once the CSV did
 }
 
-RecordAppender::RecordAppender(const std::filesystem::path& dir)
+RecordAppender::RecordAppender(const std::filesystem::path& dir,
+                               std::vector<std::string> sweep_keys)
     : dir_(dir),
+      sweep_keys_(std::move(sweep_keys)),
       csv_(dir / "runs.csv", std::ios::binary | std::ios::app),
       jsonl_(dir / "runs.jsonl", std::ios::binary | std::ios::app) {
   if (!csv_ || !jsonl_)
@@ -246,7 +314,7 @@ RecordAppender::RecordAppender(const std::filesystem::path& dir)
 void RecordAppender::append(const RunRecord& r) {
   jsonl_ << to_json_line(r) << '\n';
   jsonl_.flush();
-  csv_ << to_csv_line(r) << '\n';
+  csv_ << to_csv_line(r, sweep_keys_) << '\n';
   csv_.flush();
   if (!csv_ || !jsonl_)
     throw std::runtime_error((dir_ / "runs.jsonl").string() + ": write failed (disk full?)");

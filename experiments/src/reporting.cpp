@@ -14,6 +14,7 @@
 #include "swarmform/experiments/output_folder.hpp"
 #include "swarmform/reports/statistics.hpp"
 #include "swarmform/reports/svg.hpp"
+#include "swarmform/reports/sweep_table.hpp"
 #include "swarmform/reports/tables.hpp"
 
 namespace swarmform::experiments {
@@ -84,11 +85,135 @@ std::string summary_markdown(std::span<const Scenario> scenarios,
   return s.str();
 }
 
+namespace {
+
+bool swept(const std::string& name, std::span<const RunRecord> records) {
+  return std::any_of(records.begin(), records.end(),
+                     [&](const RunRecord& r) { return r.scenario == name && !r.sweep.empty(); });
+}
+
+/// sweep.{md,csv,tex} and the fig-sweep-*.svg figures of the swept records (issue 10).
+void write_sweep_report(std::span<const Scenario> scenarios, std::span<const RunRecord> all,
+                        const ReportOptions& opt, ReportOutputs& out) {
+  std::vector<RunRecord> records;
+  for (const RunRecord& r : all)
+    if (!r.sweep.empty() && std::any_of(scenarios.begin(), scenarios.end(),
+                                        [&](const Scenario& s) { return s.name == r.scenario; }))
+      records.push_back(r);
+  if (records.empty()) return;
+  const reports::SweepTable table = reports::summarise_sweep(records, opt.confidence);
+  out.sweep_markdown = reports::sweep_markdown(table, opt.caption_note);
+  write_file(opt.out / "sweep.md", out.sweep_markdown, out);
+  write_file(opt.out / "sweep.csv", reports::sweep_csv(table), out);
+  write_file(opt.out / "sweep.tex", reports::sweep_latex(table, opt.caption_note), out);
+  if (!opt.figures) return;
+
+  // x: the first swept key; one series per policy and per combination of the other keys.
+  const std::string& xkey = table.keys.front();
+  auto value = [](const RunRecord& r, const std::string& k) {
+    for (const auto& [key, v] : r.sweep)
+      if (key == k) return v;
+    return reports::kUndefined;
+  };
+  auto rest_label = [&](const std::vector<double>& values) {
+    std::string l;
+    for (std::size_t k = 1; k < table.keys.size(); ++k) {
+      l += ", ";
+      l += table.keys[k];
+      l += " = ";
+      l += reports::fixed(values[k], 2);
+    }
+    return l;
+  };
+  auto same_rest = [&](const std::vector<double>& a, const RunRecord& r) {
+    for (std::size_t k = 1; k < table.keys.size(); ++k)
+      if (!(value(r, table.keys[k]) == a[k])) return false;
+    return true;
+  };
+  std::vector<std::vector<double>> rests;  // distinct combinations of the other keys
+  for (const reports::SweepRow& row : table.rows)
+    if (std::none_of(rests.begin(), rests.end(), [&](const std::vector<double>& v) {
+          return std::equal(v.begin() + 1, v.end(), row.values.begin() + 1);
+        }))
+      rests.push_back(row.values);
+  const char* palette[][2] = {{"#d62728", "#1f77b4"},
+                              {"#ff7f0e", "#2ca02c"},
+                              {"#9467bd", "#8c564b"},
+                              {"#e377c2", "#17becf"}};
+  std::vector<reports::BandSeries> times, ratios, walls;
+  for (std::size_t c = 0; c < rests.size(); ++c) {
+    const auto& rest = rests[c];
+    const auto* col = palette[c % 4];
+    reports::BandSeries lt{"local method" + rest_label(rest), col[0], {}, {}},
+        ot{"optimal baseline" + rest_label(rest), col[1], {}, {}},
+        ra{"ratio local / optimal" + rest_label(rest), col[0], {}, {}},
+        lw{"local method" + rest_label(rest), col[0], {}, {}},
+        ow{"optimal baseline" + rest_label(rest), col[1], {}, {}};
+    for (const RunRecord& r : records) {
+      if (!same_rest(rest, r)) continue;
+      const double x = value(r, xkey);
+      if (r.policy == "local") {
+        lt.points.emplace_back(x, r.convergence_time_s);
+        ra.points.emplace_back(x, r.ratio);
+        lw.points.emplace_back(x, r.wall_time_s);
+        if (r.paired_steps >= 0) {
+          ot.points.emplace_back(x, r.optimal_time_s);
+          ow.points.emplace_back(x, r.paired_wall_time_s);
+        }
+      } else {
+        ot.points.emplace_back(x, r.convergence_time_s);
+        ow.points.emplace_back(x, r.wall_time_s);
+      }
+    }
+    for (const reports::SweepRow& row : table.rows) {
+      if (!std::equal(rest.begin() + 1, rest.end(), row.values.begin() + 1)) continue;
+      const double x = row.values.front();
+      lt.bands.push_back({x, row.local_mean_s, row.local_ci.low, row.local_ci.high});
+      ot.bands.push_back({x, row.optimal_mean_s, row.optimal_ci.low, row.optimal_ci.high});
+      ra.bands.push_back({x, row.ratio_mean, row.ratio_ci.low, row.ratio_ci.high});
+      // Wall time: the mean line, with the interval of the runs' wall times.
+      std::vector<double> lws, ows;
+      for (const auto& [px, py] : lw.points)
+        if (px == x && reports::defined(py)) lws.push_back(py);
+      for (const auto& [px, py] : ow.points)
+        if (px == x && reports::defined(py)) ows.push_back(py);
+      const reports::Interval li = reports::t_interval(lws, opt.confidence),
+                              oi = reports::t_interval(ows, opt.confidence);
+      lw.bands.push_back({x, row.local_wall_s, li.low, li.high});
+      ow.bands.push_back({x, row.optimal_wall_s, oi.low, oi.high});
+    }
+    for (auto* v : {&lt, &ot, &ra, &lw, &ow}) std::sort(v->points.begin(), v->points.end());
+    times.push_back(std::move(ot));
+    times.push_back(std::move(lt));
+    ratios.push_back(std::move(ra));
+    walls.push_back(std::move(ow));
+    walls.push_back(std::move(lw));
+  }
+  const bool log = xkey == "n";
+  const std::string xl = xkey == "n" ? "robots n" : xkey;
+  write_file(
+      opt.out / "fig-sweep-time.svg",
+      reports::band_plot_svg("Convergence time against " + xkey, xl, "convergence time [s]", times),
+      out);
+  write_file(opt.out / "fig-sweep-ratio.svg",
+             reports::band_plot_svg("Ratio local / optimal against " + xkey, xl,
+                                    "ratio local / optimal", ratios),
+             out);
+  write_file(
+      opt.out / "fig-sweep-wall.svg",
+      reports::band_plot_svg("Wall time per simulation against " + xkey + (log ? " (log-log)" : ""),
+                             xl, "wall time [s]", walls, log, log),
+      out);
+}
+
+}  // namespace
+
 ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const RunRecord> records,
                             const ReportOptions& opt) {
   ReportOutputs out;
   out.summary_markdown = summary_markdown(scenarios, records);
   write_file(opt.out / "summary.md", out.summary_markdown, out);
+  write_sweep_report(scenarios, records, opt, out);
 
   // Table 3.1.
   const auto levels = feeding(scenarios, ReportTable::Table31);
@@ -149,8 +274,9 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
         optimal.points.emplace_back(r.n, r.convergence_time_s);
       }
     }
+    // A sweep variant has one x value: its figures are the sweep report's (fig-sweep-*.svg).
     if (sc.robots.generator != GeneratorKind::Disc ||
-        (local.points.empty() && optimal.points.empty()))
+        (local.points.empty() && optimal.points.empty()) || swept(sc.name, records))
       continue;
     std::sort(local.points.begin(), local.points.end());
     std::sort(optimal.points.begin(), optimal.points.end());
@@ -203,8 +329,9 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
       }
       panels.push_back(
           {"end (t = " + reports::fixed(sim.result.end_time_s, 2) + " s)", sim.final_positions});
-      const int rows = (sim.n + sc.formation.columns - 1) / sc.formation.columns;
-      st.svg = reports::snapshots_svg(sc.name + ": " + sc.description, FormationSpace(sc.formation),
+      const FormationDef formation = sc.formation_for(sim.n);
+      const int rows = (sim.n + formation.columns - 1) / formation.columns;
+      st.svg = reports::snapshots_svg(sc.name + ": " + sc.description, FormationSpace(formation),
                                       rows, sc.simulation.robot_radius_m, panels);
     });
   });

@@ -31,6 +31,16 @@ const char* to_string(Pairing pairing) {
   return "none";
 }
 
+FormationDef Scenario::formation_for(int n) const {
+  FormationDef f = formation;
+  if (square_columns) {
+    int c = 1;
+    while (static_cast<long long>(c) * c < n) ++c;  // exact ceil(sqrt(n)), no rounding
+    f.columns = c;
+  }
+  return f;
+}
+
 int Scenario::robot_count(long run, std::uint64_t run_seed) const {
   if (robots.generator == GeneratorKind::Explicit) return static_cast<int>(robots.positions.size());
   if (robots.generator != GeneratorKind::Disc || robots.strata.empty()) return robots.count;
@@ -323,7 +333,7 @@ void check_physical(const toml::table& root, const Reader& top, const Scenario& 
   }
 }
 
-void read_formation(const Reader& r, FormationDef& f) {
+void read_formation(const Reader& r, FormationDef& f, bool& square) {
   f.origin = r.vec2("origin").value_or(f.origin);
   if (auto b = r.vec2("column_dir")) {
     if (b->x == 0.0 && b->y == 0.0)
@@ -331,7 +341,18 @@ void read_formation(const Reader& r, FormationDef& f) {
     f.column_dir = *b;
   }
   f.spacing_m = r.number_or("spacing_m", f.spacing_m, 0.0, 100.0, true);
-  f.columns = static_cast<int>(r.integer("columns", 1, 1000).value_or(f.columns));
+  // "square": n_c = ceil(sqrt(n)) per run (issue 10); `f.columns` then keeps the default and
+  // Scenario::formation_for(n) supplies the run's value.
+  const toml::node* c = r.node("columns");
+  square = c && c->is_string();
+  if (square) {
+    if (c->value<std::string>().value_or("") != "square")
+      r.fail(*c, "columns",
+             "must be an integer in [1, 1000], got a string other than \"square\" (the "
+             "only string allowed: n_c = ceil(sqrt(n)))");
+  } else {
+    f.columns = static_cast<int>(r.integer("columns", 1, 1000).value_or(f.columns));
+  }
 }
 
 void read_simulation(const Reader& r, SimulationParams& p) {
@@ -556,7 +577,7 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   sc.text = text;
   Reader top(root, "", source,
              {"name", "description", "reproduce", "formation", "robots", "policy", "local", "rules",
-              "simulation", "runs", "report", "calibration"});
+              "simulation", "runs", "report", "calibration", "sweep"});
   const auto name = top.string("name");
   if (!name) top.fail_missing("name", "string of [a-z0-9_-]");
   if (name->empty() || !std::all_of(name->begin(), name->end(), [](char c) {
@@ -570,7 +591,7 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   if (const toml::table* t = top.table("formation"))
     read_formation(
         Reader(*t, "formation", source, {"origin", "column_dir", "spacing_m", "columns"}),
-        sc.formation);
+        sc.formation, sc.square_columns);
   if (const toml::table* t = top.table("simulation"))
     read_simulation(
         Reader(*t, "simulation", source,
@@ -656,6 +677,18 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
     sc.report = read_report(Reader(*t, "report", source,
                                    {"table", "order", "thesis_optimal_s", "thesis_avg_s",
                                     "thesis_sd_s", "thesis_ratio", "bins"}));
+  if (const toml::table* t = top.table("sweep")) {  // `swarmform sweep`'s default grid
+    Reader r(*t, "sweep", source, {"set"});
+    if (const toml::node* n = r.node("set")) {
+      const toml::array* a = n->as_array();
+      if (!a) r.fail(*n, "set", "must be an array of strings such as [\"n=100:1000:x2\"]");
+      for (const toml::node& e : *a) {
+        if (!e.is_string())
+          r.fail(e, "set", "must be an array of strings such as [\"n=100:1000:x2\"]");
+        sc.sweep_set.push_back(*e.value<std::string>());
+      }
+    }
+  }
   if (const toml::table* t = top.table("calibration")) {
     Reader r(*t, "calibration", source,
              {"thesis_optimal_s", "measured_optimal_s", "tolerance", "note"});
@@ -796,6 +829,23 @@ Scenario load_scenario_file(const std::string& path) {
   return parse_scenario(text, path);
 }
 
+namespace {
+bool integral_leaf(const std::string& leaf) {
+  return leaf == "count" || leaf == "columns" || leaf == "orca_max_neighbours" || leaf == "seed" ||
+         leaf == "quick";
+}
+}  // namespace
+
+bool override_is_integral(const std::string& text, const std::string& source,
+                          const std::string& dotted_key) {
+  if (dotted_key == "n") return true;
+  const toml::table root = parse_toml(text, source);
+  const std::string leaf =
+      dotted_key.substr(dotted_key.rfind('.') == std::string::npos ? 0 : dotted_key.rfind('.') + 1);
+  const toml::node* old = root.at_path(dotted_key).node();
+  return (old && old->is_integer()) || integral_leaf(leaf);
+}
+
 std::string with_override(const std::string& text, const std::string& source,
                           const std::string& dotted_key, double value) {
   toml::table root = parse_toml(text, source);
@@ -826,8 +876,7 @@ std::string with_override(const std::string& text, const std::string& source,
     start = dot + 1;
   }
   const toml::node* old = t->get(leaf);
-  const bool integral = (old && old->is_integer()) || leaf == "count" || leaf == "columns" ||
-                        leaf == "orca_max_neighbours" || leaf == "seed" || leaf == "quick";
+  const bool integral = (old && old->is_integer()) || integral_leaf(leaf);
   std::ostringstream value_text;
   value_text.precision(12);
   if (integral) {

@@ -47,7 +47,14 @@ bool same_result(const RunRecord& a, const RunRecord& b) {
          a.contacts == b.contacts &&
          same_double(a.deepest_penetration_m, b.deepest_penetration_m) &&
          same_double(a.longest_path_m, b.longest_path_m) &&
-         same_double(a.assignment_cost_m2, b.assignment_cost_m2);
+         same_double(a.assignment_cost_m2, b.assignment_cost_m2) &&
+         (a.steps < 0 || b.steps < 0 || a.steps == b.steps) &&
+         (a.paired_steps < 0 || b.paired_steps < 0 || a.paired_steps == b.paired_steps) &&
+         a.sweep.size() == b.sweep.size() &&
+         std::equal(a.sweep.begin(), a.sweep.end(), b.sweep.begin(),
+                    [](const auto& x, const auto& y) {
+                      return x.first == y.first && same_double(x.second, y.second);
+                    });
 }
 
 double percentile_sorted(std::span<const double> sorted, double p) {

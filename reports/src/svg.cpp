@@ -228,4 +228,124 @@ std::string scatter_svg(const std::string& title, const std::string& x_label,
   return s.str();
 }
 
+namespace {
+/// An axis: linear [lo, hi] or logarithmic over whole decades containing the data.
+struct Axis {
+  bool log = false;
+  double lo = 0, hi = 1;
+  Axis(bool is_log, double dmin, double dmax) : log(is_log) {
+    if (!(dmin <= dmax)) dmin = dmax = 1;  // no data
+    if (log) {
+      lo = std::floor(std::log10(dmin));
+      hi = std::ceil(std::log10(dmax));
+      if (hi <= lo) hi = lo + 1;
+    } else {
+      hi = nice_ceiling(dmax);
+      // Start at 0 unless the data sit far from it (a sweep of 100..120 would be a sliver).
+      lo = dmin > 0.5 * hi ? std::floor(dmin / (hi / 10)) * (hi / 10) : 0.0;
+      if (hi <= lo) hi = lo + 1;
+    }
+  }
+  bool usable(double v) const { return std::isfinite(v) && (!log || v > 0); }
+  double frac(double v) const { return ((log ? std::log10(v) : v) - lo) / (hi - lo); }
+  std::vector<double> ticks() const {
+    std::vector<double> t;
+    if (log)
+      for (double e = lo; e <= hi + 1e-9; e += 1) t.push_back(std::pow(10.0, e));
+    else
+      for (int k = 0; k <= 5; ++k) t.push_back(lo + (hi - lo) * k / 5.0);
+    return t;
+  }
+};
+}  // namespace
+
+std::string band_plot_svg(const std::string& title, const std::string& x_label,
+                          const std::string& y_label, std::span<const BandSeries> series,
+                          bool log_x, bool log_y) {
+  const double left = 70, right = 170, top = 40, bottom = 50, plot_w = 480, plot_h = 320;
+  const double width = left + plot_w + right, height = top + plot_h + bottom;
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  auto see = [&](double x, double y) {
+    if (std::isfinite(x) && (!log_x || x > 0)) {
+      x0 = std::min(x0, x);
+      x1 = std::max(x1, x);
+    }
+    if (std::isfinite(y) && (!log_y || y > 0)) {
+      y0 = std::min(y0, y);
+      y1 = std::max(y1, y);
+    }
+  };
+  for (const BandSeries& se : series) {
+    for (auto [x, y] : se.points) see(x, y);
+    for (const auto& b : se.bands)
+      for (int k = 1; k < 4; ++k) see(b[0], b[k]);
+  }
+  const Axis ax(log_x, x0, x1), ay(log_y, log_y ? y0 : std::min(0.0, y0), y1);
+  auto X = [&](double v) { return left + plot_w * ax.frac(v); };
+  auto Y = [&](double v) { return top + plot_h * (1.0 - ay.frac(v)); };
+  std::ostringstream s;
+  s << header(width, height) << text(left + plot_w / 2, 20, title, "middle", 14);
+  for (double v : ay.ticks())
+    s << "<line x1=\"" << num(left) << "\" x2=\"" << num(left + plot_w) << "\" y1=\"" << num(Y(v))
+      << "\" y2=\"" << num(Y(v)) << "\" stroke=\"#dddddd\"/>\n"
+      << text(left - 6, Y(v) + 4, fixed_label(v), "end");
+  for (double v : ax.ticks()) s << text(X(v), top + plot_h + 16, fixed_label(v));
+  s << "<rect x=\"" << num(left) << "\" y=\"" << num(top) << "\" width=\"" << num(plot_w)
+    << "\" height=\"" << num(plot_h) << "\" fill=\"none\" stroke=\"black\"/>\n";
+  s << text(left + plot_w / 2, top + plot_h + 38, x_label + (log_x ? " (log)" : ""));
+  const std::string yl = y_label + (log_y ? " (log)" : "");
+  s << "<text x=\"16\" y=\"" << num(top + plot_h / 2)
+    << "\" text-anchor=\"middle\" transform=\"rotate(-90 16 " << num(top + plot_h / 2) << ")\">"
+    << escape(yl) << "</text>\n";
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const BandSeries& se = series[k];
+    // Band: upper edge left to right, lower edge back.
+    std::string up, down;
+    int band_points = 0;
+    // Appended piecewise: GCC 12's -Wrestrict misfires on "literal" + std::string (PR 105329).
+    auto point = [&](double x, double y) {
+      std::string p = num(X(x));
+      p += ',';
+      p += num(Y(y));
+      return p;
+    };
+    std::vector<std::string> lower;
+    for (const auto& b : se.bands)
+      if (ax.usable(b[0]) && ay.usable(b[2]) && ay.usable(b[3])) {
+        if (!up.empty()) up += ' ';
+        up += point(b[0], b[3]);
+        lower.push_back(point(b[0], b[2]));
+        ++band_points;
+      }
+    for (auto it = lower.rbegin(); it != lower.rend(); ++it) {
+      if (!down.empty()) down += ' ';
+      down += *it;
+    }
+    if (band_points >= 2)
+      s << "<polygon points=\"" << up << " " << down << "\" fill=\"" << escape(se.colour)
+        << "\" fill-opacity=\"0.18\" stroke=\"none\"/>\n";
+    std::string line;
+    for (const auto& b : se.bands)
+      if (ax.usable(b[0]) && ay.usable(b[1])) {
+        if (!line.empty()) line += ' ';
+        line += point(b[0], b[1]);
+      }
+    if (!line.empty())
+      s << "<polyline points=\"" << line << "\" fill=\"none\" stroke=\"" << escape(se.colour)
+        << "\" stroke-width=\"2\"/>\n";
+    for (auto [x, y] : se.points)
+      if (ax.usable(x) && ay.usable(y))
+        s << "<circle cx=\"" << num(X(x)) << "\" cy=\"" << num(Y(y)) << "\" r=\"2.5\" fill=\""
+          << escape(se.colour) << "\" fill-opacity=\"0.6\"/>\n";
+    const double ly = top + 14 + 18 * k;
+    s << "<circle cx=\"" << num(left + plot_w + 14) << "\" cy=\"" << num(ly - 4)
+      << "\" r=\"4\" fill=\"" << escape(se.colour) << "\"/>\n"
+      << text(left + plot_w + 24, ly, se.name, "start");
+  }
+  s << text(left + plot_w + 14, top + 14 + 18 * series.size() + 6,
+            "line: mean; band: 95 % interval", "start", 10);
+  s << "</svg>\n";
+  return s.str();
+}
+
 }  // namespace swarmform::reports

@@ -1,6 +1,11 @@
 // Tables 3.1 and 3.2: aggregation and Markdown / CSV / LaTeX formatting (see tables.hpp).
 #include "swarmform/reports/tables.hpp"
 
+#include <charconv>
+#include <map>
+
+#include "swarmform/reports/sweep_table.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -397,6 +402,223 @@ std::string table32_latex(std::span<const SeriesBlock> blocks, const std::string
     << "$ resamples, seed from the series and bin names). $^\\dagger$: the thesis's value lies "
        "outside our interval.}\n"
        "\\end{table}\n";
+  return s.str();
+}
+
+// ---------------------------------------------------------------------------------------------
+// The sweep report (sweep_table.hpp). Here, beside Tables 3.1 / 3.2, to share their formatting.
+
+namespace {
+/// Shortest round-trip text of x for the CSV (empty for NaN/inf), as runs.csv.
+std::string shortest(double x) {
+  if (!std::isfinite(x)) return "";
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
+}
+/// A swept value for reading: %g with 6 digits (the values are written with 12 and are
+/// usually short: 100, 0.5, 2.8).
+std::string value_label(double v) { return general(v, 6); }
+
+double sum_rate(const std::vector<double>& robot_steps, const std::vector<double>& walls) {
+  double a = 0, b = 0;
+  for (double x : robot_steps) a += x;
+  for (double x : walls) b += x;
+  return b > 0 && !robot_steps.empty() ? a / b : kUndefined;
+}
+}  // namespace
+
+SweepTable summarise_sweep(std::span<const RunRecord> records, double confidence) {
+  SweepTable t;
+  t.confidence = confidence;
+  for (const RunRecord& r : records)
+    for (const auto& [k, v] : r.sweep)
+      if (std::find(t.keys.begin(), t.keys.end(), k) == t.keys.end()) t.keys.push_back(k);
+  if (t.keys.empty()) return t;
+  // Group by the values in key order (a missing key: NaN, sorted last by the map's order).
+  auto values_of = [&](const RunRecord& r) {
+    std::vector<double> v(t.keys.size(), kUndefined);
+    for (const auto& [k, x] : r.sweep)
+      v[static_cast<std::size_t>(std::find(t.keys.begin(), t.keys.end(), k) - t.keys.begin())] = x;
+    return v;
+  };
+  auto less = [](const std::vector<double>& a, const std::vector<double>& b) {
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      const bool na = std::isnan(a[k]), nb = std::isnan(b[k]);
+      if (na != nb) return nb;  // defined values first
+      if (!na && a[k] != b[k]) return a[k] < b[k];
+    }
+    return false;
+  };
+  std::map<std::vector<double>, std::vector<const RunRecord*>, decltype(less)> groups(less);
+  for (const RunRecord& r : records)
+    if (!r.sweep.empty()) groups[values_of(r)].push_back(&r);
+  for (const auto& [values, recs] : groups) {
+    SweepRow row;
+    row.values = values;
+    bool any_local = false;
+    for (const RunRecord* r : recs) any_local |= r->policy == "local";
+    const char* measured = any_local ? "local" : "optimal";
+    std::vector<double> lt, ot, ratio, lwall, owall, lsteps, osteps;
+    double peak = kUndefined;
+    for (const RunRecord* r : recs) {
+      if (defined(r->peak_memory_mb))
+        peak = defined(peak) ? std::max(peak, r->peak_memory_mb) : r->peak_memory_mb;
+      if (r->policy == "optimal") {  // an optimal run of its own (reference or optimal-only)
+        ++row.optimal_runs;
+        if (r->converged) {
+          ++row.converged_optimal;
+          ot.push_back(r->convergence_time_s);
+        }
+        owall.push_back(r->wall_time_s);
+        if (r->steps >= 0) osteps.push_back(static_cast<double>(r->n) * r->steps);
+      }
+      if (r->policy != measured) continue;
+      ++row.runs;
+      row.n_min = row.runs == 1 ? r->n : std::min(row.n_min, r->n);
+      row.n_max = std::max(row.n_max, r->n);
+      if (r->policy != "local") continue;
+      if (r->converged) {
+        ++row.converged_local;
+        lt.push_back(r->convergence_time_s);
+      }
+      lwall.push_back(r->wall_time_s);
+      if (r->steps >= 0) lsteps.push_back(static_cast<double>(r->n) * r->steps);
+      if (defined(r->ratio)) ratio.push_back(r->ratio);
+      if (r->paired_steps >= 0) {  // a paired optimal run on the same start and seed
+        ++row.optimal_runs;
+        if (defined(r->optimal_time_s)) {
+          ++row.converged_optimal;
+          ot.push_back(r->optimal_time_s);
+        }
+        if (defined(r->paired_wall_time_s)) owall.push_back(r->paired_wall_time_s);
+        osteps.push_back(static_cast<double>(r->n) * r->paired_steps);
+      }
+    }
+    row.local_mean_s = mean(lt);
+    row.local_ci = t_interval(lt, confidence);
+    row.optimal_mean_s = mean(ot);
+    row.optimal_ci = t_interval(ot, confidence);
+    row.ratios = static_cast<int>(ratio.size());
+    if (!ratio.empty()) row.ratio_median = percentile(ratio, 0.5);
+    row.ratio_mean = mean(ratio);
+    row.ratio_ci = t_interval(ratio, confidence);
+    row.local_wall_s = mean(lwall);
+    row.optimal_wall_s = mean(owall);
+    row.local_robot_steps_per_s =
+        lsteps.size() == lwall.size() ? sum_rate(lsteps, lwall) : kUndefined;
+    row.optimal_robot_steps_per_s =
+        osteps.size() == owall.size() ? sum_rate(osteps, owall) : kUndefined;
+    row.peak_memory_mb = peak;
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+namespace {
+/// "n = 100, 316, 1000; formation.columns = 4, 10": the swept values, for captions.
+std::string sweep_caption(const SweepTable& t) {
+  std::string c;
+  for (std::size_t k = 0; k < t.keys.size(); ++k) {
+    std::vector<double> seen;
+    for (const SweepRow& r : t.rows)
+      if (std::find(seen.begin(), seen.end(), r.values[k]) == seen.end())
+        seen.push_back(r.values[k]);
+    std::sort(seen.begin(), seen.end());
+    if (k) c += "; ";
+    c += t.keys[k];
+    c += " = ";
+    for (std::size_t i = 0; i < seen.size(); ++i) {
+      if (i) c += ", ";
+      c += value_label(seen[i]);
+    }
+  }
+  return c;
+}
+std::string sci(double x) { return std::isfinite(x) ? general(x, 3) : "-"; }
+}  // namespace
+
+std::string sweep_markdown(const SweepTable& t, const std::string& caption_note) {
+  std::ostringstream s;
+  const std::string pc = percent(t.confidence) + " %";
+  s << with_note("Sweep over " + sweep_caption(t) + ": " + std::to_string(t.rows.size()) +
+                     " grid points. Times: mean over the converged runs [" + pc +
+                     " Student t interval]; wall time: mean per simulation.",
+                 caption_note)
+    << "\n\n|";
+  for (const std::string& k : t.keys) s << ' ' << k << " |";
+  s << " Runs | Converged local / optimal | Local t_c [s] | Optimal t_c [s] | Ratio median | "
+       "Ratio mean ["
+    << pc
+    << "] | Wall local [s] | Wall optimal [s] | Robot-steps/s local | "
+       "Robot-steps/s optimal | Peak memory [MiB] |\n|";
+  for (std::size_t k = 0; k < t.keys.size(); ++k) s << "---:|";
+  s << "---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const SweepRow& r : t.rows) {
+    s << '|';
+    for (double v : r.values) s << ' ' << (std::isfinite(v) ? value_label(v) : "-") << " |";
+    s << ' ' << r.runs << " | " << r.converged_local << " / " << r.converged_optimal
+      << (r.optimal_runs != r.runs ? " (of " + std::to_string(r.optimal_runs) + ")" : "") << " | "
+      << fixed(r.local_mean_s, 2) << ' ' << interval_text(r.local_ci, 2, "") << " | "
+      << fixed(r.optimal_mean_s, 2) << ' ' << interval_text(r.optimal_ci, 2, "") << " | "
+      << fixed(r.ratio_median, 2) << " | " << fixed(r.ratio_mean, 2) << ' '
+      << interval_text(r.ratio_ci, 2, "") << " | " << sci(r.local_wall_s) << " | "
+      << sci(r.optimal_wall_s) << " | " << sci(r.local_robot_steps_per_s) << " | "
+      << sci(r.optimal_robot_steps_per_s) << " | " << fixed(r.peak_memory_mb, 0) << " |\n";
+  }
+  return s.str();
+}
+
+std::string sweep_csv(const SweepTable& t) {
+  std::ostringstream s;
+  for (const std::string& k : t.keys) s << csv_field(k) << ',';
+  s << "runs,n_min,n_max,converged_local,optimal_runs,converged_optimal,local_mean_s,"
+       "local_ci_low_s,local_ci_high_s,optimal_mean_s,optimal_ci_low_s,optimal_ci_high_s,ratios,"
+       "ratio_median,ratio_mean,ratio_ci_low,ratio_ci_high,local_wall_s,optimal_wall_s,"
+       "local_robot_steps_per_s,optimal_robot_steps_per_s,peak_memory_mb,ci_level\n";
+  for (const SweepRow& r : t.rows) {
+    for (double v : r.values) s << shortest(v) << ',';
+    s << r.runs << ',' << r.n_min << ',' << r.n_max << ',' << r.converged_local << ','
+      << r.optimal_runs << ',' << r.converged_optimal << ',' << shortest(r.local_mean_s) << ','
+      << shortest(r.local_ci.low) << ',' << shortest(r.local_ci.high) << ','
+      << shortest(r.optimal_mean_s) << ',' << shortest(r.optimal_ci.low) << ','
+      << shortest(r.optimal_ci.high) << ',' << r.ratios << ',' << shortest(r.ratio_median) << ','
+      << shortest(r.ratio_mean) << ',' << shortest(r.ratio_ci.low) << ','
+      << shortest(r.ratio_ci.high) << ',' << shortest(r.local_wall_s) << ','
+      << shortest(r.optimal_wall_s) << ',' << shortest(r.local_robot_steps_per_s) << ','
+      << shortest(r.optimal_robot_steps_per_s) << ',' << shortest(r.peak_memory_mb) << ','
+      << shortest(t.confidence) << '\n';
+  }
+  return s.str();
+}
+
+std::string sweep_latex(const SweepTable& t, const std::string& caption_note) {
+  std::ostringstream s;
+  const std::string pc = percent(t.confidence) + "\\,\\%";
+  s << "\\begin{table}[ht]\n\\centering\n\\caption{"
+    << with_note(latex_escape("Sweep over " + sweep_caption(t)) +
+                     ". Convergence times: mean over the converged runs, " + pc +
+                     " Student $t$ interval below; wall time per simulation.",
+                 latex_escape(caption_note))
+    << "}\n\\label{tab:sweep}\n\\begin{tabular}{";
+  for (std::size_t k = 0; k < t.keys.size(); ++k) s << 'r';
+  s << "rrrrrrrrr}\n\\toprule\n";
+  for (const std::string& k : t.keys) s << "\\texttt{" << latex_escape(k) << "} & ";
+  s << "Runs & Conv. & Local $t_c$ [s] & Optimal $t_c$ [s] & Ratio med. & Ratio mean & "
+       "Wall local [s] & Wall opt. [s] & Peak [MiB] \\\\\n\\midrule\n";
+  for (const SweepRow& r : t.rows) {
+    for (double v : r.values) s << (std::isfinite(v) ? value_label(v) : "--") << " & ";
+    s << r.runs << " & " << r.converged_local << "/" << r.converged_optimal << " & "
+      << fixed(r.local_mean_s, 2, "--") << " & " << fixed(r.optimal_mean_s, 2, "--") << " & "
+      << fixed(r.ratio_median, 2, "--") << " & " << fixed(r.ratio_mean, 2, "--") << " & "
+      << sci(r.local_wall_s) << " & " << sci(r.optimal_wall_s) << " & "
+      << fixed(r.peak_memory_mb, 0, "--") << " \\\\\n";
+    for (std::size_t k = 0; k < t.keys.size(); ++k) s << " & ";
+    s << " & & {\\scriptsize " << interval_text(r.local_ci, 2, "--") << "} & {\\scriptsize "
+      << interval_text(r.optimal_ci, 2, "--") << "} & & {\\scriptsize "
+      << interval_text(r.ratio_ci, 2, "--") << "} & & & \\\\\n";
+  }
+  s << "\\bottomrule\n\\end{tabular}\n\\end{table}\n";
   return s.str();
 }
 

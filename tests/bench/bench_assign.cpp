@@ -56,6 +56,14 @@ const bool registered = [] {
           name.c_str(), [engine, n](benchmark::State& s) { run(s, engine, n); });
       b->Unit(benchmark::kMillisecond);
     }
+  // Issue 10: the exact engine alone beyond 2000 (it computes its costs, GeometricCosts: a
+  // stored matrix would be 800 MB at 10,000; GLPK needs the stored one).
+  for (const int n : {5000, 10000}) {
+    const std::string name = "BM_Assign/exact/" + std::to_string(n);
+    auto* b = benchmark::RegisterBenchmark(name.c_str(),
+                                           [n](benchmark::State& s) { run(s, Engine::Exact, n); });
+    b->Unit(benchmark::kMillisecond);
+  }
   for (const int n : {10, 50, 200, 500}) {
     auto* b =
         benchmark::RegisterBenchmark(("BM_AssignDenseLP/" + std::to_string(n)).c_str(),

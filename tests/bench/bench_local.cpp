@@ -44,4 +44,4 @@ void BM_LocalUpdate(benchmark::State& bench) {
 
 }  // namespace
 
-BENCHMARK(BM_LocalUpdate)->Arg(200)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LocalUpdate)->Arg(200)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);

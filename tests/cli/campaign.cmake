@@ -15,7 +15,7 @@ set_tests_properties(cli.campaign.run_builtin PROPERTIES LABELS cli PASS_REGULAR
 add_test(NAME cli.campaign.sweep
          COMMAND swarmform sweep random-nc4 --set n=4:8:4 --runs 1 --quiet --overwrite --no-figures
                  --out ${swarmform_campaign_out}/sweep)
-set_tests_properties(cli.campaign.sweep PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "random-nc4-n-8")
+set_tests_properties(cli.campaign.sweep PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "Sweep over n = 4, 8: 2 grid points")
 add_test(NAME cli.campaign.bad_file COMMAND swarmform run /nonexistent/scenario.toml)
 set_tests_properties(cli.campaign.bad_file PROPERTIES LABELS cli WILL_FAIL TRUE)
 add_test(NAME cli.campaign.bad_shard COMMAND swarmform reproduce --quick --shard 3/2 --out ${swarmform_campaign_out}/bad)

@@ -105,13 +105,16 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
-/// runs.jsonl without wall_time_s and solve_time_s (the non-deterministic fields).
+/// runs.jsonl without wall_time_s, solve_time_s, paired_wall_time_s and peak_memory_mb (the
+/// non-deterministic fields).
 std::string deterministic_jsonl(const fs::path& dir) {
   std::string out;
   for (const auto& r : read_records(dir / "runs.jsonl").records) {
     auto c = r;
     c.wall_time_s = 0;
     c.solve_time_s = 0;
+    if (reports::defined(c.paired_wall_time_s)) c.paired_wall_time_s = 0;
+    c.peak_memory_mb = reports::kUndefined;
     out += to_json_line(c) + "\n";
   }
   return out;

@@ -402,3 +402,38 @@ TEST(AssignmentGlpk, ConcurrentSolvesMatchSerial) {
 }
 
 }  // namespace
+
+// Issue 10: the exact engine on computed costs (GeometricCosts, memory O(n)) is the same
+// algorithm on the same bits: identical matching, cost, duals' bound and counters as on the
+// stored matrix, and GLPK (independent LP) finds the same optimal cost.
+TEST(AssignmentGeometricCosts, SameResultAsTheStoredMatrixAndGlpk) {
+  for (const int n : {1, 7, 60, 400}) {
+    const RandomSeriesInstance inst = random_series_instance(n, 11);
+    const FormationSpace space(inst.formation);
+    std::vector<Vec2> places;
+    for (int k = 0; k < n; ++k) places.push_back(space.to_world(space.place_of_index(k)));
+    const CostMatrix dense = squared_distance_costs(inst.robots, places);
+    const GeometricCosts geo(inst.robots, places);
+    for (int r = 0; r < n; ++r) {
+      const auto row = geo.row(static_cast<std::size_t>(r));
+      for (int p = 0; p < n; ++p)
+        ASSERT_EQ(row[static_cast<std::size_t>(p)],
+                  dense(static_cast<std::size_t>(r), static_cast<std::size_t>(p)));
+    }
+    const Assignment a = solve_jonker_volgenant(dense);
+    const Assignment b = solve_jonker_volgenant(geo);
+    EXPECT_EQ(a.column_of_row, b.column_of_row) << n;
+    EXPECT_EQ(a.cost, b.cost) << n;
+    EXPECT_EQ(a.stats.lower_bound, b.stats.lower_bound) << n;
+    EXPECT_EQ(a.stats.augmentations, b.stats.augmentations) << n;
+    EXPECT_EQ(a.stats.auction_bids, b.stats.auction_bids) << n;
+    EXPECT_TRUE(is_perfect_matching(static_cast<std::size_t>(n), b.column_of_row));
+    EXPECT_LE(b.cost - b.stats.lower_bound, 1e-9 * (1.0 + b.cost)) << n;  // certificate
+    if (n <= 60) {
+      EXPECT_NEAR(solve_glpk(dense).cost, b.cost, 1e-9 * (1.0 + b.cost)) << n;
+    }
+  }
+  const std::vector<Vec2> one{Vec2{0, 0}}, two{Vec2{0, 0}, Vec2{1, 0}}, bad{Vec2{NAN, 0}};
+  EXPECT_THROW(GeometricCosts(one, two), std::invalid_argument);
+  EXPECT_THROW(GeometricCosts(bad, one), std::invalid_argument);
+}

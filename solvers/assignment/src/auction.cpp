@@ -62,7 +62,24 @@ RowMinima bid_minima(const double* row, const double* v, int n) {
   return m;
 }
 
-AuctionResult epsilon_scaling_auction(const CostMatrix& costs, const AuctionSchedule& schedule) {
+namespace {
+// Largest allowed cost and whether some pair is forbidden.
+void scan(const CostMatrix& costs, double& cmax, bool& forbidden) {
+  for (const double c : costs.data()) {
+    if (c == kForbidden)
+      forbidden = true;
+    else if (c > cmax)
+      cmax = c;
+  }
+}
+void scan(const GeometricCosts& costs, double& cmax, bool& forbidden) {
+  cmax = costs.max_cost();
+  forbidden = false;
+}
+}  // namespace
+
+template <class Costs>
+AuctionResult epsilon_scaling_auction(const Costs& costs, const AuctionSchedule& schedule) {
   const int n = static_cast<int>(costs.size());
   AuctionResult a;
   a.col_of_row.assign(static_cast<std::size_t>(n), -1);
@@ -70,12 +87,7 @@ AuctionResult epsilon_scaling_auction(const CostMatrix& costs, const AuctionSche
   a.v.assign(static_cast<std::size_t>(n), 0.0);
   double cmax = 0.0;
   bool forbidden = false;
-  for (const double c : costs.data()) {
-    if (c == kForbidden)
-      forbidden = true;
-    else if (c > cmax)
-      cmax = c;
-  }
+  scan(costs, cmax, forbidden);
   if (forbidden) {  // an infeasible auction would bid forever
     std::vector<int> cor(static_cast<std::size_t>(n), -1), roc(static_cast<std::size_t>(n), -1);
     auto neighbours = [&costs, n](int r, auto&& visit) {
@@ -127,5 +139,8 @@ AuctionResult epsilon_scaling_auction(const CostMatrix& costs, const AuctionSche
   a.completed = true;
   return a;
 }
+
+template AuctionResult epsilon_scaling_auction(const CostMatrix&, const AuctionSchedule&);
+template AuctionResult epsilon_scaling_auction(const GeometricCosts&, const AuctionSchedule&);
 
 }  // namespace swarmform::assignment::detail

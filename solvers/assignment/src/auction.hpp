@@ -41,7 +41,9 @@ struct AuctionResult {
 
 /// Runs the auction. Throws std::invalid_argument when no perfect matching of allowed pairs
 /// exists (checked with Hopcroft-Karp first if any pair is forbidden). costs must be valid.
-/// Cost O(bids * n); bids grow about linearly in n on the formation geometry.
-AuctionResult epsilon_scaling_auction(const CostMatrix& costs, const AuctionSchedule& schedule);
+/// Cost O(bids * n); bids grow about linearly in n on the formation geometry. Costs is
+/// CostMatrix (stored) or GeometricCosts (computed rows); both are instantiated in auction.cpp.
+template <class Costs>
+AuctionResult epsilon_scaling_auction(const Costs& costs, const AuctionSchedule& schedule);
 
 }  // namespace swarmform::assignment::detail

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "matching.hpp"
+#include "swarmform/assignment/jonker_volgenant.hpp"
 
 namespace swarmform::assignment {
 
@@ -34,7 +35,7 @@ std::string_view to_string(Baseline baseline) {
 }
 
 AssignmentProblem build_problem(std::span<const Vec2> robots, const FormationSpace& space,
-                                Baseline baseline) {
+                                Baseline baseline, bool with_costs) {
   const std::size_t n = robots.size();
   const auto nc = static_cast<std::size_t>(space.columns());
   for (std::size_t r = 0; r < n; ++r)
@@ -71,6 +72,7 @@ AssignmentProblem build_problem(std::span<const Vec2> robots, const FormationSpa
       prob.place_positions.push_back(space.to_world(p));
     }
   }
+  if (!with_costs) return prob;
   prob.costs = CostMatrix(m);
   for (std::size_t r = 0; r < m; ++r) {
     double* row = prob.costs.row(r).data();
@@ -159,8 +161,34 @@ FormationAssignment assign_formation(std::span<const Vec2> robots, const Formati
   out.engine = engine;
   const std::size_t n = robots.size();
   if (n == 0) return out;
+  // The exact engine on a square problem without forbidden pairs (row-major, centred) computes
+  // its costs from the positions: the same bits and the same assignment as on the stored
+  // matrix, memory O(n) instead of 8 n^2 bytes (issue 10: n = 10,000 is 800 MB stored).
+  if (engine == Engine::Exact &&
+      (baseline == Baseline::RowMajor || baseline == Baseline::Centred)) {
+    const AssignmentProblem prob = build_problem(robots, space, baseline, false);
+    const GeometricCosts geo(prob.robots, prob.place_positions);
+    const Assignment a = solve_jonker_volgenant(geo);
+    out.stats = a.stats;
+    out.goals.resize(n);
+    double longest_sq = 0.0;
+    for (std::size_t r = 0; r < n; ++r) {
+      const auto k = static_cast<std::size_t>(a.column_of_row[r]);
+      out.goals[r] = prob.places[k];
+      const double c = geo(r, k);
+      out.cost_m2 += c;
+      longest_sq = std::max(longest_sq, c);
+    }
+    out.longest_m = std::sqrt(longest_sq);
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+  }
   AssignmentProblem prob = build_problem(robots, space, baseline);
-  CostMatrix costs = prob.costs;
+  // Only the bottleneck baseline changes the costs: the others solve the matrix itself (a copy
+  // would double the memory).
+  CostMatrix restricted;
+  if (baseline == Baseline::Bottleneck) restricted = prob.costs;
+  CostMatrix& costs = baseline == Baseline::Bottleneck ? restricted : prob.costs;
   if (baseline == Baseline::Bottleneck) {
     const double t = bottleneck_threshold(prob.costs, n);
     for (std::size_t r = 0; r < n; ++r)

@@ -1,5 +1,6 @@
 #include "swarmform/assignment/cost_matrix.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -84,6 +85,58 @@ double dual_lower_bound(const CostMatrix& costs, std::span<const double> v) {
       const double d = row[p] - v[p];
       if (d < best) best = d;
     }
+    bound += best;
+  }
+  return bound;
+}
+
+GeometricCosts::GeometricCosts(std::span<const Vec2> robots, std::span<const Vec2> places)
+    : robots_(robots.begin(), robots.end()), places_(places.begin(), places.end()) {
+  if (robots.size() != places.size())
+    throw std::invalid_argument("GeometricCosts: " + std::to_string(robots.size()) +
+                                " robots but " + std::to_string(places.size()) + " places");
+  for (std::size_t r = 0; r < robots.size(); ++r)
+    if (!std::isfinite(robots[r].x) || !std::isfinite(robots[r].y))
+      throw std::invalid_argument("robot " + std::to_string(r) + " has a non-finite position");
+  for (std::size_t p = 0; p < places.size(); ++p)
+    if (!std::isfinite(places[p].x) || !std::isfinite(places[p].y))
+      throw std::invalid_argument("place " + std::to_string(p) + " has a non-finite position");
+  row_.resize(robots_.size());
+}
+
+std::span<const double> GeometricCosts::row(std::size_t r) const {
+  const std::size_t n = robots_.size();
+  const Vec2 q = robots_[r];
+  for (std::size_t p = 0; p < n; ++p) {
+    const double dx = places_[p].x - q.x;
+    const double dy = places_[p].y - q.y;
+    row_[p] = dx * dx + dy * dy;  // the bits of squared_distance_costs
+  }
+  return row_;
+}
+
+double GeometricCosts::max_cost() const {
+  double m = 0.0;
+  const std::size_t n = robots_.size();
+  for (std::size_t r = 0; r < n; ++r)
+    for (std::size_t p = 0; p < n; ++p) m = std::max(m, (*this)(r, p));
+  return m;
+}
+
+double assignment_cost(const GeometricCosts& costs, std::span<const int> column_of_row) {
+  double sum = 0.0;
+  for (std::size_t r = 0; r < column_of_row.size(); ++r)
+    sum += costs(r, static_cast<std::size_t>(column_of_row[r]));
+  return sum;
+}
+
+double dual_lower_bound(const GeometricCosts& costs, std::span<const double> v) {
+  const std::size_t n = costs.size();
+  double bound = 0.0;
+  for (std::size_t p = 0; p < n; ++p) bound += v[p];
+  for (std::size_t r = 0; r < n; ++r) {
+    double best = kForbidden;
+    for (std::size_t p = 0; p < n; ++p) best = std::min(best, costs(r, p) - v[p]);
     bound += best;
   }
   return bound;

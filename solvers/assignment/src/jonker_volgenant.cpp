@@ -101,7 +101,8 @@ inline RowMinima2 row_minima(const double* row, const double* v, int n) {
 }
 
 // Start of JV: column reduction, reduction transfer, augmenting row reduction.
-void jv_start(const CostMatrix& costs, State& s) {
+template <class Costs>
+void jv_start(const Costs& costs, State& s) {
   const int n = static_cast<int>(costs.size());
   auto c = [&costs](int i, int j) {
     return costs(static_cast<std::size_t>(i), static_cast<std::size_t>(j));
@@ -185,8 +186,8 @@ void jv_start(const CostMatrix& costs, State& s) {
 
 // Start by epsilon-scaling auction, then conversion to the exact invariant. Returns false
 // (state unspecified) when the auction's bid budget ran out.
-bool auction_start(const CostMatrix& costs, const ExactOptions& options, State& s,
-                   SolveStats& stats) {
+template <class Costs>
+bool auction_start(const Costs& costs, const ExactOptions& options, State& s, SolveStats& stats) {
   const int n = static_cast<int>(costs.size());
   detail::AuctionSchedule schedule;
   schedule.first_epsilon = options.auction_first_epsilon;
@@ -223,7 +224,8 @@ bool auction_start(const CostMatrix& costs, const ExactOptions& options, State& 
 }
 
 // JV section 3: one shortest augmenting path per free row.
-void augment(const CostMatrix& costs, State& s, SolveStats& stats) {
+template <class Costs>
+void augment(const Costs& costs, State& s, SolveStats& stats) {
   const int n = static_cast<int>(costs.size());
   auto c = [&costs](int i, int j) {
     return costs(static_cast<std::size_t>(i), static_cast<std::size_t>(j));
@@ -304,9 +306,8 @@ void augment(const CostMatrix& costs, State& s, SolveStats& stats) {
   s.free_rows.clear();
 }
 
-}  // namespace
-
-Assignment solve_jonker_volgenant(const CostMatrix& costs, const ExactOptions& options) {
+template <class Costs>
+Assignment solve_exact(const Costs& costs, const ExactOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   options.validate();
   costs.validate();
@@ -327,6 +328,16 @@ Assignment solve_jonker_volgenant(const CostMatrix& costs, const ExactOptions& o
   result.stats.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+}  // namespace
+
+Assignment solve_jonker_volgenant(const CostMatrix& costs, const ExactOptions& options) {
+  return solve_exact(costs, options);
+}
+
+Assignment solve_jonker_volgenant(const GeometricCosts& costs, const ExactOptions& options) {
+  return solve_exact(costs, options);
 }
 
 }  // namespace swarmform::assignment

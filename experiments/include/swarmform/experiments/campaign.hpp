@@ -93,9 +93,12 @@ SimulationOutput simulate_run(const Scenario& scenario, long run, PolicyKind pol
                               std::uint64_t campaign_seed, std::vector<double> record_times = {});
 
 /// Executes one task into its record. `reference_optimal_s` is the scenario's reference time
-/// (NaN if none / not converged) for "reference"-paired local runs.
+/// (NaN if none / not converged) for "reference"-paired local runs. `own_peak_memory`: reset
+/// the process's peak-memory mark first, so the record's peak_memory_mb is this task's (only
+/// meaningful when no other task runs at the same time: the campaign passes jobs == 1).
 reports::RunRecord execute_task(const Scenario& scenario, const Task& task,
-                                std::uint64_t campaign_seed, double reference_optimal_s);
+                                std::uint64_t campaign_seed, double reference_optimal_s,
+                                bool own_peak_memory = false);
 
 /// The outcome of run_campaign().
 struct CampaignResult {

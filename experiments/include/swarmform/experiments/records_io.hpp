@@ -20,10 +20,16 @@ namespace swarmform::experiments {
 
 using reports::RunRecord;
 
-/// The CSV header line (no newline): the field names in order.
-std::string csv_header();
-/// One CSV line (no newline).
-std::string to_csv_line(const RunRecord& r);
+/// The swept keys of `records` (RunRecord::sweep) in first-seen order, after `first` (kept
+/// as given): the `sweep.KEY` columns of runs.csv.
+std::vector<std::string> sweep_keys_of(std::span<const RunRecord> records,
+                                       std::span<const std::string> first = {});
+/// The CSV header line (no newline): the field names in order, then one `sweep.KEY` column per
+/// swept key.
+std::string csv_header(std::span<const std::string> sweep_keys = {});
+/// One CSV line (no newline); the `sweep_keys` columns hold the record's value of that key
+/// (empty when it has none).
+std::string to_csv_line(const RunRecord& r, std::span<const std::string> sweep_keys = {});
 /// One JSON object on one line (no newline), fields in the CSV order.
 std::string to_json_line(const RunRecord& r);
 /// Parses one JSON line; throws std::runtime_error naming the missing or mistyped field.
@@ -43,25 +49,31 @@ RecordsFile read_records(const std::filesystem::path& path);
 /// read_records() of text already in memory; `source` names it in messages (the fuzz target).
 RecordsFile parse_records(const std::string& content, const std::string& source);
 
-/// Sorts records into the canonical order (scenario, policy, run) and throws
+/// Sorts records into the canonical order (the swept values of sweep variants, compared as
+/// numbers, then scenario, policy, run) and throws
 /// std::runtime_error if two records share a key but differ (same_result); exact duplicates
 /// are collapsed.
 std::vector<RunRecord> canonical(std::vector<RunRecord> records);
 
 /// Atomically (write to a temporary, then rename) replaces DIR/runs.csv and DIR/runs.jsonl with
-/// `records` in the given order. Throws std::runtime_error naming the file on I/O failure.
-void write_records(const std::filesystem::path& dir, std::span<const RunRecord> records);
+/// `records` in the given order; the CSV's sweep columns are sweep_keys_of(records, sweep_keys).
+/// Throws std::runtime_error naming the file on I/O failure.
+void write_records(const std::filesystem::path& dir, std::span<const RunRecord> records,
+                   std::span<const std::string> sweep_keys = {});
 
 /// Appends records to DIR/runs.csv and DIR/runs.jsonl, flushing after each.
 class RecordAppender {
  public:
-  /// Opens both files for appending (they must exist, see write_records).
-  explicit RecordAppender(const std::filesystem::path& dir);
+  /// Opens both files for appending (they must exist, see write_records, which must have been
+  /// given the same `sweep_keys`: the CSV lines get those columns).
+  explicit RecordAppender(const std::filesystem::path& dir,
+                          std::vector<std::string> sweep_keys = {});
   /// Appends one record to both files and flushes. Throws std::runtime_error on I/O failure.
   void append(const RunRecord& r);
 
  private:
   std::filesystem::path dir_;
+  std::vector<std::string> sweep_keys_;
   std::ofstream csv_, jsonl_;
 };
 

@@ -6,7 +6,11 @@
 ///  - fig-3-1-LEVEL.svg: initial / at the optimal convergence time / end of the local method's
 ///    run 0 of each test level (re-simulated deterministically, so identical to its record);
 ///  - fig-3-2-ratio-SERIES.svg: box plot of the ratio per bin;
-///  - fig-time-vs-robots-SERIES.svg: convergence time against robot count, both policies.
+///  - fig-time-vs-robots-SERIES.svg: convergence time against robot count, both policies
+///    (not for sweep variants: one x value each);
+///  - for swept records (a `swarmform sweep`): sweep.{md,csv,tex} (reports/sweep_table.hpp) and
+///    fig-sweep-time.svg, fig-sweep-ratio.svg, fig-sweep-wall.svg (log-log when the first
+///    swept key is n) against the first swept key.
 /// Tables depend only on the set of records (not their order), so a merged sharded campaign
 /// gives byte-identical tables. Every table cell we measure carries its uncertainty (Student t
 /// intervals and a Welch test in Table 3.1, seeded bootstrap intervals in Table 3.2; see
@@ -40,6 +44,7 @@ struct ReportOutputs {
   std::string table31_markdown;              ///< empty when no scenario feeds Table 3.1
   std::string table32_markdown;              ///< empty when no scenario feeds Table 3.2
   std::string summary_markdown;              ///< per-scenario summary (every campaign)
+  std::string sweep_markdown;                ///< sweep report; empty unless records are swept
   std::vector<std::filesystem::path> files;  ///< files written, in order
 };
 

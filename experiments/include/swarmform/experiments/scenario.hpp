@@ -11,6 +11,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "swarmform/core/formation.hpp"
@@ -149,6 +150,20 @@ struct Scenario {
   ReportSpec report;                  ///< table and thesis values
   Calibration calibration;            ///< calibration record (test levels)
   bool in_reproduce = false;          ///< part of `swarmform reproduce`'s default campaign
+  /// `formation.columns = "square"`: a run of n robots uses n_c = ceil(sqrt(n)), a formation
+  /// that grows in both directions (scaling studies); `formation.columns` is then unused.
+  bool square_columns = false;
+  /// A `swarmform sweep` variant's swept values, (KEY as given to --set, value) in --set order;
+  /// empty for any other scenario. Copied into every record (RunRecord::sweep). Not part of
+  /// the TOML text: the sweep command sets it (and merge recovers it from the records).
+  std::vector<std::pair<std::string, double>> sweep;
+  /// `[sweep] set = ["KEY=VALUES", ...]`: the grid `swarmform sweep` runs when given no --set
+  /// (experiments/sweep.hpp has the forms); empty: --set is required.
+  std::vector<std::string> sweep_set;
+
+  /// The formation of a run of `n` robots: `formation`, with n_c = ceil(sqrt(n)) when
+  /// square_columns. Every user of the formation goes through this.
+  FormationDef formation_for(int n) const;
 
   /// Robot count of run `run` (strata draw it from the run seed).
   int robot_count(long run, std::uint64_t run_seed) const;
@@ -177,5 +192,9 @@ Scenario load_scenario_file(const std::string& path);
 /// suffix "-KEY-VALUE". Throws ScenarioError when the key is unknown to the format.
 std::string with_override(const std::string& text, const std::string& source,
                           const std::string& dotted_key, double value);
+/// True when with_override() writes `dotted_key` as an integer (the key holds an integer in
+/// `text`, or is one of the integral keys such as robots.count / formation.columns; "n").
+bool override_is_integral(const std::string& text, const std::string& source,
+                          const std::string& dotted_key);
 
 }  // namespace swarmform::experiments

@@ -12,6 +12,8 @@
 #include <optional>
 #include <string>
 #include <tuple>
+#include <utility>
+#include <vector>
 
 namespace swarmform::reports {
 
@@ -34,8 +36,10 @@ struct RunRecord {
   double ratio = kUndefined;  ///< convergence_time_s / optimal_time_s; NaN unless both defined
   long contacts = 0;          ///< new robot-robot contacts over the run
   double deepest_penetration_m = 0.0;  ///< largest overlap seen before resolution [m]
-  double wall_time_s = 0.0;            ///< wall-clock time of the task [s] (NOT deterministic)
-  double longest_path_m = 0.0;         ///< longest distance one robot travelled in this run [m]
+  /// Wall-clock time of this record's own simulation [s] (NOT deterministic). Before issue 10
+  /// it also included the paired optimal run; that part is now paired_wall_time_s.
+  double wall_time_s = 0.0;
+  double longest_path_m = 0.0;  ///< longest distance one robot travelled in this run [m]
   /// Sum of squared robot-to-place distances of the optimal assignment [m^2] (Eq. 2.2) of this
   /// record's optimal run or its paired one; NaN when the task ran no optimal simulation.
   double assignment_cost_m2 = kUndefined;
@@ -44,6 +48,23 @@ struct RunRecord {
   /// Campaign seed (--seed) the record was made with; empty in records written before the
   /// field existed (issue 9). Lets --resume and merge refuse to mix campaigns.
   std::optional<std::uint64_t> campaign_seed;
+  /// Physics steps of this record's simulation (deterministic); -1 when unknown (records
+  /// written before issue 10). Robot-steps per second = n * steps / wall_time_s.
+  long steps = -1;
+  /// Wall-clock time of the paired optimal simulation [s] (NOT deterministic); NaN when the
+  /// task ran none (pairing none / reference, or an optimal record).
+  double paired_wall_time_s = kUndefined;
+  /// Physics steps of the paired optimal simulation; -1 when it ran none or unknown.
+  long paired_steps = -1;
+  /// Peak resident memory of the process while the task ran [MiB] (NOT deterministic; Linux
+  /// VmHWM). With one worker (--jobs 1) the peak is reset before each task, so it is that task's
+  /// peak (plus the process's own ~10-20 MiB); with more workers it is the process's peak so far,
+  /// an upper bound shared by the concurrent tasks. NaN when unknown.
+  double peak_memory_mb = kUndefined;
+  /// The swept values of a `swarmform sweep` variant, as (KEY as given to --set, value), in the
+  /// order of the --set options; empty otherwise. Written as the columns `sweep.KEY` of runs.csv
+  /// and the object "sweep" of runs.jsonl; the sweep report's grid point.
+  std::vector<std::pair<std::string, double>> sweep;
 
   /// The identity of a record in a campaign: (scenario, policy, run).
   std::tuple<const std::string&, const std::string&, long> key() const {
@@ -51,8 +72,10 @@ struct RunRecord {
   }
 };
 
-/// True when every field except wall_time_s and solve_time_s is identical (doubles compared bitwise, so NaN
-/// equals NaN).
+/// True when every field except the non-deterministic ones (wall_time_s, solve_time_s,
+/// paired_wall_time_s, peak_memory_mb) is identical (doubles compared bitwise, so NaN equals
+/// NaN). steps / paired_steps are compared only when both records know them (-1: written before
+/// the field existed, e.g. the golden science records).
 bool same_result(const RunRecord& a, const RunRecord& b);
 
 /// True when x is a defined (finite) number.

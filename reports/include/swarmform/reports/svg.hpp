@@ -4,6 +4,7 @@
 /// strips of the test levels, the box plot of the ratio per bin (Table 3.2) and convergence
 /// time against robot count for both policies. Output is deterministic text (fixed %.3f
 /// coordinates) so figures from a sharded campaign are byte-identical to a single run's.
+#include <array>
 #include <span>
 #include <string>
 #include <utility>
@@ -53,5 +54,22 @@ struct ScatterSeries {
 /// Scatter plot with linear axes from 0 to the largest value (rounded up).
 std::string scatter_svg(const std::string& title, const std::string& x_label,
                         const std::string& y_label, std::span<const ScatterSeries> series);
+
+/// One series of a band plot: every run's value as a point, and per x its mean and interval.
+struct BandSeries {
+  std::string name;                               ///< legend text
+  std::string colour;                             ///< SVG colour
+  std::vector<std::pair<double, double>> points;  ///< (x, y) of every run
+  /// (x, mean, low, high) per x, ascending x: the mean line and the shaded interval band
+  /// (low/high NaN where undefined: the band skips that x).
+  std::vector<std::array<double, 4>> bands;
+};
+
+/// Points, mean line and interval band per series against a swept value (the sweep report).
+/// Linear axes from 0 (x from the smallest value when it is far from 0), or logarithmic
+/// (decades) when `log_x` / `log_y`: values <= 0 are then not drawn.
+std::string band_plot_svg(const std::string& title, const std::string& x_label,
+                          const std::string& y_label, std::span<const BandSeries> series,
+                          bool log_x = false, bool log_y = false);
 
 }  // namespace swarmform::reports

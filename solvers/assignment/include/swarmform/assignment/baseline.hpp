@@ -49,10 +49,11 @@ struct AssignmentProblem {
   std::size_t robot_count() const { return robots.size(); }  ///< n
 };
 
-/// Builds the problem of `baseline` (bottleneck: before its threshold restriction).
+/// Builds the problem of `baseline` (bottleneck: before its threshold restriction); without
+/// `with_costs` only robots and places (costs left empty, cost O(m)).
 /// Throws std::invalid_argument if a robot position is not finite. Cost O(m^2).
 AssignmentProblem build_problem(std::span<const Vec2> robots, const FormationSpace& space,
-                                Baseline baseline);
+                                Baseline baseline, bool with_costs = true);
 
 /// Result for one start configuration.
 struct FormationAssignment {
@@ -69,6 +70,8 @@ struct FormationAssignment {
 /// distances (Eq. 2.2-2.3) over the allowed places; for `bottleneck`, minimal longest distance
 /// first. n = 0 gives an empty result. Throws std::invalid_argument on non-finite positions.
 /// Cost: O(m^2) for the costs plus the engine; bottleneck adds O(m^2 log m) for the search.
+/// Memory: 8 m^2 bytes for the stored costs, except engine exact with row-major or centred,
+/// which computes them (GeometricCosts: O(n), the same result bit for bit).
 FormationAssignment assign_formation(std::span<const Vec2> robots, const FormationSpace& space,
                                      Baseline baseline, Engine engine);
 

@@ -49,6 +49,42 @@ class CostMatrix {
   std::vector<double> c_;
 };
 
+/// Squared-distance costs of Eq. 2.2 computed on demand from the positions instead of stored:
+/// memory O(n) instead of 8 n^2 bytes (800 MB at n = 10,000), so the exact engine reaches
+/// n = 10,000 and beyond (issue 10). Entry (r, p) has exactly the bits of
+/// squared_distance_costs(robots, places)(r, p) (same expression, no FMA contraction), so an
+/// engine gives the same assignment on either source. No forbidden entries. Not thread-safe:
+/// row() writes a buffer owned by the object (one object per solve).
+class GeometricCosts {
+ public:
+  /// Copies the positions. Requires robots.size() == places.size() and finite coordinates
+  /// (throws std::invalid_argument naming the robot or place otherwise).
+  GeometricCosts(std::span<const Vec2> robots, std::span<const Vec2> places);
+  /// Number of rows = number of columns.
+  std::size_t size() const { return robots_.size(); }
+  /// Entry (r, p) [m^2], computed (5 flops), no bounds check.
+  double operator()(std::size_t r, std::size_t p) const {
+    const double dx = places_[p].x - robots_[r].x;
+    const double dy = places_[p].y - robots_[r].y;
+    return dx * dx + dy * dy;
+  }
+  /// Row r computed into the object's buffer: valid until the next row() call. Cost O(n).
+  std::span<const double> row(std::size_t r) const;
+  /// Largest entry and whether any is forbidden (never): what the auction needs. Cost O(n^2).
+  double max_cost() const;
+  /// Nothing to check beyond the constructor's finite positions (kept for the engines' API).
+  void validate() const {}
+
+ private:
+  std::vector<Vec2> robots_, places_;
+  mutable std::vector<double> row_;
+};
+
+/// Sum of c(r, column_of_row[r]) in row order (as assignment_cost on the stored matrix).
+double assignment_cost(const GeometricCosts& costs, std::span<const int> column_of_row);
+/// dual_lower_bound on computed costs (as for the stored matrix). Cost O(n^2), memory O(1).
+double dual_lower_bound(const GeometricCosts& costs, std::span<const double> v);
+
 /// Squared-distance costs c(r, p) = (gx - px)^2 + (gy - py)^2 [m^2] of Eq. 2.2 between
 /// robots[r] and places[p]. Requires robots.size() == places.size() and finite coordinates
 /// (throws std::invalid_argument naming the robot or place otherwise). Cost O(n^2).

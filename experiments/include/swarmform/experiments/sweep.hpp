@@ -1,0 +1,68 @@
+#pragma once
+/// \file sweep.hpp
+/// `swarmform sweep`: scenario variants over a grid of parameter values (issue 10).
+///
+/// One `--set` option is one axis: `KEY=LO:HI:STEP` (arithmetic, HI included when it lies on
+/// the grid), `KEY=LO:HI` (step 1), `KEY=LO:HI:xF` (geometric, LO, LO F, LO F^2, ... <= HI,
+/// F > 1), `KEY=a,b,c` (a list) or `KEY=V` (one value). Several --set options make the full
+/// grid (the first option varies slowest). KEY is `n` (the robot count: drops the scenario's
+/// strata) or a dotted scenario key (`formation.columns`, `simulation.time_limit_s`, ...).
+/// Values of integral keys (n, counts, columns) are rounded to the nearest integer, and
+/// duplicates that rounding makes (a geometric axis at small values) are dropped. Every value
+/// is kept as the 12-significant-digit number written into the variant's TOML, so records,
+/// names and tables show the same number.
+///
+/// Runs per grid point: `runs` (--runs R) or, when 0, the base scenario's run count. A variant
+/// whose scenario keeps robot-count strata (KEY is not n) gets its strata's runs scaled to R
+/// by largest remainder (ties to the earlier stratum); a stratum that gets 0 runs is dropped,
+/// its `quick` clipped to its runs. So R is the runs of every grid point whatever the strata.
+///
+/// Each variant is named NAME-KEY-VALUE... (short key: the part after the last dot), has the
+/// description "NAME, KEY = VALUE, ... (sweep)" computed from its values, feeds no thesis table
+/// (its `[report]` and `reproduce` are removed from its text) and carries its values in
+/// Scenario::sweep, hence in every record (RunRecord::sweep) and in the sweep report.
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "swarmform/experiments/scenario.hpp"
+
+namespace swarmform::experiments {
+
+/// A bad --set / --runs / --max-points argument: what() names it and the expected form.
+struct SweepError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+/// One --set option, parsed.
+struct SweepAxis {
+  std::string key;             ///< as given (e.g. "n", "formation.columns")
+  std::string text;            ///< the whole argument, for messages
+  std::vector<double> values;  ///< the values in grid order (ascending for ranges), non-empty
+};
+
+/// Default of --max-points: the largest grid a sweep expands without being told otherwise.
+inline constexpr long kDefaultMaxSweepPoints = 1000;
+
+/// Options of sweep_variants().
+struct SweepOptions {
+  int runs = 0;                              ///< runs per grid point, >= 1; 0 = the base's count
+  long max_points = kDefaultMaxSweepPoints;  ///< largest allowed grid, >= 1
+};
+
+/// Parses one --set argument (the forms above). Range syntax only; the key and the values are
+/// checked against the scenario by sweep_variants(). Throws SweepError for an empty key or
+/// value, a non-numeric or non-finite number, LO > HI (reversed), STEP <= 0, F <= 1, a list
+/// with an empty or repeated entry, or more than 10^6 values.
+SweepAxis parse_sweep_axis(const std::string& text);
+
+/// The grid's variants of `base`, in grid order (first axis slowest). Throws SweepError when
+/// two axes share a key, the grid has more than options.max_points points, options.runs < 0,
+/// or a variant is invalid (unknown key, value out of the key's range, non-integer value of
+/// an integral key after a list gave one): the message names the --set argument and repeats
+/// the scenario parser's FILE:LINE: key message.
+std::vector<Scenario> sweep_variants(const Scenario& base, std::span<const SweepAxis> axes,
+                                     const SweepOptions& options);
+
+}  // namespace swarmform::experiments
