@@ -100,6 +100,9 @@ int drive(std::span<const Scenario> given, DriverOptions o, std::ostream& out) {
   if (!o.shard_text.empty()) o.campaign.shard = parse_shard(o.shard_text);
   if (o.campaign.resume && o.campaign.overwrite)
     throw std::invalid_argument("--resume and --overwrite exclude each other");
+  for (const Scenario& sc : scenarios)
+    for (const std::string& w : sc.warnings)
+      std::fprintf(stderr, "swarmform: warning: %s\n", w.c_str());
   ensure_folder(o.campaign.out);
   const FolderLock lock(o.campaign.out);  // held until the reports are written
   CampaignResult res = run_campaign(scenarios, o.campaign);

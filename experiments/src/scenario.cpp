@@ -291,7 +291,7 @@ unsigned line_of(const toml::table& root, const char* table, const char* key) {
 
 /// Cross-constraints between tables, reported at parse time with the range computed from the
 /// other values (they used to fail at run time, naming LocalParams fields and no file).
-void check_physical(const toml::table& root, const Reader& top, const Scenario& sc) {
+void check_physical(const toml::table& root, const Reader& top, Scenario& sc) {
   const double d = sc.formation.spacing_m, r = sc.simulation.robot_radius_m,
                eps = sc.simulation.convergence.epsilon_m;
   // Two robots at neighbouring places, each up to eps from it, must not overlap: d >= 2r + 2 eps.
@@ -315,6 +315,20 @@ void check_physical(const toml::table& root, const Reader& top, const Scenario& 
     top.fail_at(
         in_file ? line_of(root, "local", "reached_m") : line_of(root, "formation", "spacing_m"),
         "local.reached_m", s.str());
+  }
+  // A robot fits between two robots holding neighbouring places only when d - 2r >= 2r. Below
+  // that a robot that ends up in the hole between four filled places (it fits there for
+  // d >= 2 sqrt(2) r) is caged: ORCA cannot open the gap against robots holding their places, and
+  // the run times out. Valid (the thesis, p. 2.3, names the case), so a warning, not an error.
+  if (d < 4.0 * r) {
+    std::ostringstream w;
+    w.precision(10);
+    w << sc.source << ':' << line_of(root, "formation", "spacing_m")
+      << ": key 'formation.spacing_m': value " << d
+      << " is below 4 x simulation.robot_radius_m = " << 4.0 * r
+      << " m: a robot enclosed by four filled places cannot pass between two of them, so runs "
+         "can time out (experiments/README.md, \"Held-out convergence series\")";
+    sc.warnings.push_back(w.str());
   }
   try {
     sc.local.validate(d);  // anything else the local method's validator knows

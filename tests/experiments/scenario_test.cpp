@@ -257,6 +257,25 @@ TEST(Scenario, SpacingAndReachedAreCheckedAgainstTheOtherValuesAtParseTime) {
   EXPECT_TRUE(contains(def, "allowed (0, 0.075) m")) << def;
 }
 
+TEST(Scenario, SpacingBelowFourRadiiIsValidButWarnsOfCaging) {
+  // Gap between two robots on neighbouring places d - 2r; a robot (2r wide) passes only if
+  // d >= 4r: 1.2 m for the default radius 0.3 m.
+  const Scenario narrow = parse_scenario(kMinimal + "[formation]\nspacing_m = 1.0\n", "n.toml");
+  ASSERT_EQ(narrow.warnings.size(), 1u);
+  EXPECT_TRUE(contains(narrow.warnings[0],
+                       "n.toml:6: key 'formation.spacing_m': value 1 is below "
+                       "4 x simulation.robot_radius_m = 1.2 m"))
+      << narrow.warnings[0];
+  EXPECT_TRUE(
+      parse_scenario(kMinimal + "[formation]\nspacing_m = 1.2\n", "n.toml").warnings.empty());
+  EXPECT_TRUE(parse_scenario(kMinimal, "n.toml").warnings.empty());  // d = 1.4 m, the thesis's
+  // The bound follows the radius: 1.0 m is wide enough for robots of radius 0.25 m.
+  EXPECT_TRUE(parse_scenario(kMinimal + "[formation]\nspacing_m = 1.0\n[simulation]\n"
+                                        "robot_radius_m = 0.25\n",
+                             "n.toml")
+                  .warnings.empty());
+}
+
 TEST(Scenario, NonAsciiBareKeyIsRejectedBeforeTomlxx) {
   const std::string e = error_of("name = \"t\"\n\xC3\xA9t\xC3\xA9 = 1\n");
   EXPECT_TRUE(contains(e, "bad.toml:2:1: non-ASCII character outside a string or comment")) << e;

@@ -149,6 +149,12 @@ struct Scenario {
   ReportSpec report;                  ///< table and thesis values
   Calibration calibration;            ///< calibration record (test levels)
   bool in_reproduce = false;          ///< part of `swarmform reproduce`'s default campaign
+  /// Findings that do not make the file invalid but that the user should see before a campaign
+  /// (each "FILE:LINE: key 'K': ..."; the campaign commands print them as `swarmform: warning:`).
+  /// Today: formation.spacing_m below 4 x robot radius, where a robot enclosed by four filled
+  /// places cannot pass between two of them (experiments/README.md, "Held-out convergence
+  /// series").
+  std::vector<std::string> warnings;
 
   /// Robot count of run `run` (strata draw it from the run seed).
   int robot_count(long run, std::uint64_t run_seed) const;
