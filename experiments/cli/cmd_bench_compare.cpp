@@ -36,6 +36,9 @@ const swarmform::cli::CommandRegistration registration{
           ->capture_default_str();
       cmd->add_option("--alpha", a->options.alpha, "significance level of the U test")
           ->capture_default_str();
+      cmd->add_flag("--exact", a->options.exact,
+                    "the metric is a deterministic count (e.g. instructions from "
+                    "ci/bench-instructions): the floor alone decides, no test");
       cmd->add_flag("--allow-cpu-mismatch", a->allow_cpu_mismatch,
                     "compare files whose context.cpu_model differ");
       cmd->add_option("--normalize", a->gauge,

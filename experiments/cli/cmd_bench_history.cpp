@@ -15,6 +15,7 @@ using namespace swarmform::reports;
 
 struct Args {
   std::string night, csv, svg, date, commit;
+  std::string metric = "cpu_time";
   int nights = 30;
 };
 
@@ -49,9 +50,13 @@ const swarmform::cli::CommandRegistration registration{
       cmd->add_option("--nights", a->nights, "nights in the trend")->capture_default_str();
       cmd->add_option("--date", a->date, "date of the night (default: today, UTC)");
       cmd->add_option("--commit", a->commit, "commit (default: the JSON's context.git_commit)");
+      cmd->add_option("--metric", a->metric,
+                      "cpu_time, or a counter such as instructions (ci/bench-instructions); one "
+                      "history file per metric")
+          ->capture_default_str();
       cmd->callback([a] {
         if (a->nights < 1) throw swarmform::cli::UsageError("--nights: must be >= 1");
-        const BenchFile night = read_benchmark_json(a->night);
+        const BenchFile night = read_benchmark_json(a->night, a->metric);
         const std::string date = a->date.empty() ? today_utc() : a->date;
         const std::string commit = !a->commit.empty()
                                        ? a->commit
@@ -69,7 +74,11 @@ const swarmform::cli::CommandRegistration registration{
           std::filesystem::create_directories(std::filesystem::path(a->csv).parent_path());
         {
           std::ofstream out(a->csv, std::ios::binary | std::ios::app);
-          if (fresh) out << kBenchHistoryHeader << '\n';
+          // The fourth column is named after the metric (cpu_time keeps its historic name).
+          if (fresh)
+            out << (a->metric == "cpu_time" ? std::string(kBenchHistoryHeader)
+                                            : "date,commit,benchmark,median_" + a->metric)
+                << '\n';
           out << lines;
           out.flush();
           if (!out) throw std::runtime_error("cannot write " + a->csv);

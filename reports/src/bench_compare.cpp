@@ -171,7 +171,9 @@ std::vector<BenchComparison> compare_benchmarks(const BenchFile& base, const Ben
     c.new_median = percentile(n->values, 0.5);
     c.change_pct = (c.new_median / c.base_median - 1.0) * 100.0;
     c.slowdown_pct = higher_better ? (c.base_median / c.new_median - 1.0) * 100.0 : c.change_pct;
-    c.p = mann_whitney(b.values, n->values).p;
+    // Exact counts: any difference is real, so the test is replaced by "differs at all".
+    c.p = options.exact ? (c.new_median != c.base_median ? 0.0 : 1.0)
+                        : mann_whitney(b.values, n->values).p;
     const bool significant = c.p < options.alpha;
     if (significant && c.slowdown_pct > options.max_slowdown_pct)
       c.verdict = BenchVerdict::Regression;
@@ -198,10 +200,14 @@ std::string bench_comparison_markdown(const std::vector<BenchComparison>& rows,
                                ? " [in units of " + options.normalized_by + "]"
                                : (is_time ? " [ns]" : "");
   std::ostringstream out;
-  out << "Benchmark comparison: median " << options.metric << unit
-      << ", two-sided Mann-Whitney U test; regression = slower by more than "
-      << format("%g", options.max_slowdown_pct) << " % and p < " << format("%g", options.alpha)
-      << (metric_higher_is_better(options.metric) ? " (higher is better)" : " (lower is better)")
+  out << "Benchmark comparison: median " << options.metric << unit;
+  if (options.exact)
+    out << ", an exact count (no test; p = 0 when it changed); regression = more than "
+        << format("%g", options.max_slowdown_pct) << " %";
+  else
+    out << ", two-sided Mann-Whitney U test; regression = slower by more than "
+        << format("%g", options.max_slowdown_pct) << " % and p < " << format("%g", options.alpha);
+  out << (metric_higher_is_better(options.metric) ? " (higher is better)" : " (lower is better)")
       << "\n\n";
   out << "| benchmark | reps base | reps new | median base | median new | change % | p | "
          "verdict |\n";

@@ -7,7 +7,7 @@
 # `swarmform bench-history` (CSV appended, SVG drawn). Each runs tests/cli/nightly_check.cmake.
 set(_nightly_check ${CMAKE_CURRENT_LIST_DIR}/nightly_check.cmake)
 foreach(_nightly_mode bench_identical bench_planted bench_machine bench_improvement bench_cpu_mismatch
-                      bench_allow_mismatch bench_bad_json bench_missing_file bench_counter
+                      bench_allow_mismatch bench_bad_json bench_missing_file bench_counter bench_exact
                       science_identical science_planted science_no_golden history)
   add_test(NAME cli.nightly.${_nightly_mode}
            COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:swarmform> -DMODE=${_nightly_mode}

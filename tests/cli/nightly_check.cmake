@@ -114,6 +114,25 @@ elseif(MODE STREQUAL "bench_counter")
          EXPECT "higher is better" "BM_Assign/exact/100 [^\n]*-9.09 [^\n]*regression")
   expect(2 ARGS bench-compare ${base} ${WORK_DIR}/new.json --metric no_such_counter
          EXPECT "swarmform: error: .*no benchmark reports no_such_counter")
+elseif(MODE STREQUAL "bench_exact")
+  # ci/bench-instructions' format: one repetition, an `instructions` count per row.
+  function(write_counts file count)
+    file(WRITE ${file} "{\"context\": {\"cpu_model\": \"Test CPU\"}, \"benchmarks\": [\n"
+         "{\"name\": \"IR_MovementStep/formation/200\", \"run_name\": "
+         "\"IR_MovementStep/formation/200\", \"run_type\": \"iteration\", \"real_time\": 9, "
+         "\"cpu_time\": 9, \"time_unit\": \"s\", \"instructions\": ${count}}]}\n")
+  endfunction()
+  write_counts(${WORK_DIR}/ir-base.json 3110)
+  write_counts(${WORK_DIR}/ir-same.json 3110)
+  write_counts(${WORK_DIR}/ir-slow.json 3421)  # a planted 10 % more instructions
+  set(gate --metric instructions --exact --max-slowdown 1)
+  expect(0 ARGS bench-compare ${WORK_DIR}/ir-base.json ${WORK_DIR}/ir-same.json ${gate}
+         EXPECT "an exact count" "formation/200 [^\n]*unchanged")
+  expect(1 ARGS bench-compare ${WORK_DIR}/ir-base.json ${WORK_DIR}/ir-slow.json ${gate}
+         EXPECT "formation/200 [^\n]*\\+10.00 [^\n]*regression")
+  # Without --exact one repetition per side can never be significant: the reason for the flag.
+  expect(0 ARGS bench-compare ${WORK_DIR}/ir-base.json ${WORK_DIR}/ir-slow.json
+         --metric instructions)
 elseif(MODE STREQUAL "science_identical")
   expect(0 ARGS science-check --golden ${GOLDEN} --only level-2 --jobs 2
          EXPECT "11 golden records; 0 differ" "identical")

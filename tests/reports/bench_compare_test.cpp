@@ -175,3 +175,35 @@ TEST(BenchCompare, NormalizedByTheGaugeCancelsAMachineWideSlowdown) {
 }
 
 }  // namespace
+
+TEST(BenchCompare, ExactCountsAreJudgedByTheFloorAloneFromOneRepetition) {
+  // One repetition per side, as ci/bench-instructions writes: a U test could never reach
+  // p < 0.01 with 1 + 1 values, so without `exact` even a doubling passes.
+  auto one = [](double count) {
+    nlohmann::json doc;
+    doc["context"] = {{"cpu_model", "Test CPU"}};
+    doc["benchmarks"] = nlohmann::json::array();
+    doc["benchmarks"].push_back({{"name", "IR_MovementStep/formation/200"},
+                                 {"run_name", "IR_MovementStep/formation/200"},
+                                 {"run_type", "iteration"},
+                                 {"real_time", 1e9},
+                                 {"cpu_time", 1e9},
+                                 {"time_unit", "ns"},
+                                 {"instructions", count}});
+    return doc.dump();
+  };
+  BenchCompareOptions o;
+  o.metric = "instructions";
+  EXPECT_EQ(compare(one(3000.0), one(6000.0), o)[0].verdict, BenchVerdict::Unchanged);
+  o.exact = true;
+  o.max_slowdown_pct = 1.0;
+  EXPECT_EQ(compare(one(3000.0), one(3300.0), o)[0].verdict, BenchVerdict::Regression);
+  EXPECT_EQ(compare(one(3000.0), one(3031.0), o)[0].verdict, BenchVerdict::Regression);
+  EXPECT_EQ(compare(one(3000.0), one(3029.0), o)[0].verdict, BenchVerdict::Unchanged);
+  EXPECT_EQ(compare(one(3300.0), one(3000.0), o)[0].verdict, BenchVerdict::Improvement);
+  // Start-up jitter between two processes of one binary (~1e-5 relative) is no alarm.
+  const auto same = compare(one(3000.0), one(3000.03), o);
+  EXPECT_EQ(same[0].verdict, BenchVerdict::Unchanged);
+  EXPECT_EQ(compare(one(3000.0), one(3000.0), o)[0].p, 1.0);
+  EXPECT_NE(bench_comparison_markdown(same, o).find("an exact count"), std::string::npos);
+}

@@ -13,6 +13,14 @@
 /// converted to ns), or a user counter. Direction: a counter whose name ends in "_per_s",
 /// "_per_second" or "per_second" (runs_per_s, items_per_second) is a throughput (higher is
 /// better); everything else (times, ns_per_robot_step) is lower-is-better.
+///
+/// Exact metrics. A count that does not depend on the machine's state, such as the instructions
+/// a deterministic workload executes (ci/bench-instructions: valgrind's cachegrind), has no
+/// sampling noise to test against: with `exact` the verdict is the magnitude floor alone (one
+/// repetition per side suffices; p is reported as 0 when the medians differ and 1 when they are
+/// equal). Measured on the development VM: instruction counts of one binary differ between
+/// processes by < 1e-5 relative (process start-up), so a 1 % floor has no false alarms where
+/// CPU time raised one night in three (README, "Nightly regressions").
 #include <string>
 #include <vector>
 
@@ -59,6 +67,7 @@ struct BenchCompareOptions {
   double max_slowdown_pct = 5.0;    ///< magnitude floor [%], >= 0
   double alpha = 0.01;              ///< significance level of the U test, in (0, 1)
   std::string normalized_by;        ///< gauge the values were divided by (for the caption only)
+  bool exact = false;  ///< the metric is a deterministic count: no test, the floor alone decides
   /// Throws std::invalid_argument naming the field when out of range.
   void validate() const;
 };
