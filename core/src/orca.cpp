@@ -49,9 +49,10 @@
 /// Precision and cost. Double throughout; no allocation once scratch is reserved; one sqrt
 /// and one division per neighbour plus a few per active constraint; no exceptions, virtual
 /// calls or std::function on this path. With SSE2 (every x86-64 build) the half-planes of two
-/// neighbours are computed together, one per lane, when both are in the common case (apart,
-/// nearest to the cut-off arc); each lane does exactly the scalar IEEE operations in the same
-/// order, so the lines are bit for bit those of half_plane(), and other targets use that alone.
+/// neighbours are computed together, one per lane, when both pairs are apart (arc or leg, each
+/// lane computing both and selecting); each lane does exactly the scalar IEEE operations in the
+/// same order, so the lines are bit for bit those of half_plane(), and other targets use that
+/// alone.
 /// Likewise the 1-D LP takes two earlier lines per step; its bounds are a min and a max over the
 /// same candidates (hence the same values; only a tie between +0 and -0 could pick the other
 /// zero), and emptiness is tested once at the end (the bounds only ever tighten), so it returns
@@ -147,13 +148,17 @@ inline OrcaLine half_plane(Vec2 p, Vec2 v, double R, Vec2 own_velocity, double i
 }
 
 #if defined(__SSE2__)
-/// Half-planes of two neighbours at once, one per SSE2 lane, when both are in the common case
-/// (apart, nearest boundary on the cut-off arc). Each lane performs exactly the IEEE operations
-/// of half_plane() in the same order, so the lines are bit for bit the scalar ones; packing
-/// halves the arithmetic and the sqrt/division work. Returns false (nothing written) when
-/// either neighbour needs another case; the caller then takes the scalar path for both.
-inline bool half_planes_arc_pair(const OrcaNeighbour& a, const OrcaNeighbour& b, Vec2 position,
-                                 Vec2 velocity, double radius_m, double inv_tau, OrcaLine* out) {
+/// Half-planes of two neighbours at once, one per SSE2 lane, when both pairs are apart (the
+/// overlapping case is rare and stays scalar). Each lane computes both of half_plane()'s
+/// apart-case answers, the cut-off arc and the leg on w's side, with exactly its IEEE
+/// operations in the same order, and keeps the one half_plane() would take: the lines are bit
+/// for bit the scalar ones (tests/core/test_orca.cpp, "PairedLanesEqualTheScalarPath"). One
+/// sqrt and one division serve both cases (their operands are selected first). Two arcs, the
+/// common case, take an arc-only branch. Mixed lanes, a leg next to an arc, used to send both
+/// neighbours to the scalar path: 8-16 % of all pairs in the formation scenarios. Returns false
+/// (nothing written) when either pair overlaps.
+inline bool half_planes_pair(const OrcaNeighbour& a, const OrcaNeighbour& b, Vec2 position,
+                             Vec2 velocity, double radius_m, double inv_tau, OrcaLine* out) {
   const __m128d px = _mm_sub_pd(_mm_set_pd(b.position.x, a.position.x), _mm_set1_pd(position.x));
   const __m128d py = _mm_sub_pd(_mm_set_pd(b.position.y, a.position.y), _mm_set1_pd(position.y));
   const __m128d vx = _mm_sub_pd(_mm_set1_pd(velocity.x), _mm_set_pd(b.velocity.x, a.velocity.x));
@@ -161,32 +166,69 @@ inline bool half_planes_arc_pair(const OrcaNeighbour& a, const OrcaNeighbour& b,
   const __m128d R = _mm_add_pd(_mm_set1_pd(radius_m), _mm_set_pd(b.radius_m, a.radius_m));
   const __m128d dist_sq = _mm_add_pd(_mm_mul_pd(px, px), _mm_mul_pd(py, py));
   const __m128d R_sq = _mm_mul_pd(R, R);
+  if (_mm_movemask_pd(_mm_cmpgt_pd(dist_sq, R_sq)) != 3) return false;
   const __m128d it = _mm_set1_pd(inv_tau);
   const __m128d wx = _mm_sub_pd(vx, _mm_mul_pd(it, px));
   const __m128d wy = _mm_sub_pd(vy, _mm_mul_pd(it, py));
   const __m128d w_sq = _mm_add_pd(_mm_mul_pd(wx, wx), _mm_mul_pd(wy, wy));
   const __m128d w_dot_p = _mm_add_pd(_mm_mul_pd(wx, px), _mm_mul_pd(wy, py));
   const __m128d arc =
-      _mm_and_pd(_mm_and_pd(_mm_cmpgt_pd(dist_sq, R_sq), _mm_cmplt_pd(w_dot_p, _mm_setzero_pd())),
+      _mm_and_pd(_mm_cmplt_pd(w_dot_p, _mm_setzero_pd()),
                  _mm_cmpgt_pd(_mm_mul_pd(w_dot_p, w_dot_p), _mm_mul_pd(R_sq, w_sq)));
-  if (_mm_movemask_pd(arc) != 3) return false;
-  // onto_circle(w, sqrt(w_sq), R * inv_tau), then own_velocity + 0.5 * u.
-  const __m128d w_len = _mm_sqrt_pd(w_sq);
-  const __m128d inv_len = _mm_div_pd(_mm_set1_pd(1.0), w_len);
-  const __m128d nx = _mm_mul_pd(wx, inv_len);
-  const __m128d ny = _mm_mul_pd(wy, inv_len);
-  const __m128d k = _mm_sub_pd(_mm_mul_pd(R, it), w_len);
   const __m128d half = _mm_set1_pd(0.5);
-  const __m128d ptx = _mm_add_pd(_mm_set1_pd(velocity.x), _mm_mul_pd(half, _mm_mul_pd(k, nx)));
-  const __m128d pty = _mm_add_pd(_mm_set1_pd(velocity.y), _mm_mul_pd(half, _mm_mul_pd(k, ny)));
-  const __m128d dx = ny;
-  const __m128d dy = _mm_xor_pd(nx, _mm_set1_pd(-0.0));
+  const __m128d sign = _mm_set1_pd(-0.0);
   // Lane 0 -> out[0], lane 1 -> out[1]; OrcaLine is {point.x, point.y, direction.x, direction.y}.
   double* o = &out[0].point.x;
-  _mm_storeu_pd(o + 0, _mm_unpacklo_pd(ptx, pty));
-  _mm_storeu_pd(o + 2, _mm_unpacklo_pd(dx, dy));
-  _mm_storeu_pd(o + 4, _mm_unpackhi_pd(ptx, pty));
-  _mm_storeu_pd(o + 6, _mm_unpackhi_pd(dx, dy));
+  const auto store = [&](__m128d ux, __m128d uy, __m128d dx, __m128d dy) {
+    // own_velocity + 0.5 u.
+    const __m128d ptx = _mm_add_pd(_mm_set1_pd(velocity.x), _mm_mul_pd(half, ux));
+    const __m128d pty = _mm_add_pd(_mm_set1_pd(velocity.y), _mm_mul_pd(half, uy));
+    _mm_storeu_pd(o + 0, _mm_unpacklo_pd(ptx, pty));
+    _mm_storeu_pd(o + 2, _mm_unpacklo_pd(dx, dy));
+    _mm_storeu_pd(o + 4, _mm_unpackhi_pd(ptx, pty));
+    _mm_storeu_pd(o + 6, _mm_unpackhi_pd(dx, dy));
+  };
+  if (_mm_movemask_pd(arc) == 3) {
+    // Both on the cut-off arc, the common case (about 85 % of pairs): the arc alone, computing
+    // both answers here cost more than the mixed pairs' scalar fallback saved.
+    const __m128d w_len = _mm_sqrt_pd(w_sq);
+    const __m128d inv_len = _mm_div_pd(_mm_set1_pd(1.0), w_len);
+    const __m128d nx = _mm_mul_pd(wx, inv_len);
+    const __m128d ny = _mm_mul_pd(wy, inv_len);
+    const __m128d k = _mm_sub_pd(_mm_mul_pd(R, it), w_len);
+    store(_mm_mul_pd(k, nx), _mm_mul_pd(k, ny), ny, _mm_xor_pd(nx, sign));
+    return true;
+  }
+  const auto select = [](__m128d mask, __m128d if_set, __m128d if_clear) {
+    return _mm_or_pd(_mm_and_pd(mask, if_set), _mm_andnot_pd(mask, if_clear));
+  };
+  // arc: w_len = sqrt(w_sq), inv_len = 1 / w_len;  leg: leg = sqrt(dist_sq - R_sq),
+  // inv_dist_sq = 1 / dist_sq.
+  const __m128d root = _mm_sqrt_pd(select(arc, w_sq, _mm_sub_pd(dist_sq, R_sq)));
+  const __m128d inv = _mm_div_pd(_mm_set1_pd(1.0), select(arc, root, dist_sq));
+  // Arc (onto_circle(w, w_len, R * inv_tau)): normal n = w / |w|, direction (n.y, -n.x),
+  // u = (R inv_tau - w_len) n.
+  const __m128d nx = _mm_mul_pd(wx, inv);
+  const __m128d ny = _mm_mul_pd(wy, inv);
+  const __m128d k = _mm_sub_pd(_mm_mul_pd(R, it), root);
+  const __m128d arc_ux = _mm_mul_pd(k, nx), arc_uy = _mm_mul_pd(k, ny);
+  const __m128d arc_dx = ny, arc_dy = _mm_xor_pd(nx, sign);
+  // Leg: left (det(p, w) > 0) inv (p.x leg - p.y R, p.x R + p.y leg); right, as
+  // -inv rotate(p, leg, -R) evaluates: -(inv (p.x leg + p.y R)), -(inv (p.y leg - p.x R)).
+  const __m128d xl = _mm_mul_pd(px, root), yl = _mm_mul_pd(py, root);
+  const __m128d xr = _mm_mul_pd(px, R), yr = _mm_mul_pd(py, R);
+  const __m128d left =
+      _mm_cmpgt_pd(_mm_sub_pd(_mm_mul_pd(px, wy), _mm_mul_pd(py, wx)), _mm_setzero_pd());
+  const __m128d leg_dx = select(left, _mm_mul_pd(inv, _mm_sub_pd(xl, yr)),
+                                _mm_xor_pd(_mm_mul_pd(inv, _mm_add_pd(xl, yr)), sign));
+  const __m128d leg_dy = select(left, _mm_mul_pd(inv, _mm_add_pd(xr, yl)),
+                                _mm_xor_pd(_mm_mul_pd(inv, _mm_sub_pd(yl, xr)), sign));
+  // Projection of v onto the leg through the apex: u = (v . dir) dir - v.
+  const __m128d v_dot = _mm_add_pd(_mm_mul_pd(vx, leg_dx), _mm_mul_pd(vy, leg_dy));
+  const __m128d leg_ux = _mm_sub_pd(_mm_mul_pd(v_dot, leg_dx), vx);
+  const __m128d leg_uy = _mm_sub_pd(_mm_mul_pd(v_dot, leg_dy), vy);
+  const __m128d ux = select(arc, arc_ux, leg_ux), uy = select(arc, arc_uy, leg_uy);
+  store(ux, uy, select(arc, arc_dx, leg_dx), select(arc, arc_dy, leg_dy));
   return true;
 }
 #endif
@@ -372,8 +414,8 @@ Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred
   std::size_t j = 0;
 #if defined(__SSE2__)
   for (; j + 2 <= n; j += 2) {
-    if (!half_planes_arc_pair(neighbours[j], neighbours[j + 1], position, velocity, radius_m,
-                              inv_tau, out + j)) {
+    if (!half_planes_pair(neighbours[j], neighbours[j + 1], position, velocity, radius_m, inv_tau,
+                          out + j)) {
       out[j] = scalar(neighbours[j]);
       out[j + 1] = scalar(neighbours[j + 1]);
     }

@@ -11,6 +11,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "swarmform/core/orca.hpp"
+#include "swarmform/core/rng.hpp"
 
 namespace swarmform {
 namespace {
@@ -362,6 +364,60 @@ TEST(OrcaParams, ValidateNamesTheField) {
     p.time_step_s = bad;
     expect_rejects(p, "time_step_s");
   }
+}
+
+}  // namespace
+}  // namespace swarmform
+
+namespace swarmform {
+namespace {
+// The SSE2 pair path (two neighbours per call) must give the scalar path's lines (one
+// neighbour per call) bit for bit, in every case mix: arc + arc, arc + leg, leg + leg, both
+// legs, and an overlapping pair beside an apart one (the scalar fallback).
+TEST(Orca, PairedLanesEqualTheScalarPath) {
+  swarmform::Rng rng(20261216);
+  OrcaParams params;
+  OrcaScratch pair_scratch, one_scratch;
+  int arcs = 0, legs = 0, overlaps = 0;
+  auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  for (int trial = 0; trial < 20000; ++trial) {
+    const Vec2 position{rng.uniform(-5, 5), rng.uniform(-5, 5)};
+    const Vec2 velocity{rng.uniform(-1.2, 1.2), rng.uniform(-1.2, 1.2)};
+    OrcaNeighbour nb[2];
+    for (OrcaNeighbour& n : nb) {
+      // Mostly 0.6-3 m away (arc and leg cases), sometimes overlapping (< 0.6 m).
+      const double dist = rng.uniform01() < 0.05 ? rng.uniform(0.01, 0.59) : rng.uniform(0.61, 3.0);
+      const double angle = rng.uniform(-3.14159, 3.14159);
+      n = {{position.x + dist * std::cos(angle), position.y + dist * std::sin(angle)},
+           {rng.uniform(-1.2, 1.2), rng.uniform(-1.2, 1.2)},
+           0.3};
+    }
+    orca_velocity(position, velocity, 0.3, {0.5, 0.0}, std::span<const OrcaNeighbour>(nb, 2),
+                  params, pair_scratch);
+    for (int k = 0; k < 2; ++k) {
+      orca_velocity(position, velocity, 0.3, {0.5, 0.0}, std::span<const OrcaNeighbour>(nb + k, 1),
+                    params, one_scratch);
+      const OrcaLine& a = pair_scratch.lines[static_cast<std::size_t>(k)];
+      const OrcaLine& b = one_scratch.lines[0];
+      ASSERT_TRUE(same_bits(a.point.x, b.point.x) && same_bits(a.point.y, b.point.y) &&
+                  same_bits(a.direction.x, b.direction.x) &&
+                  same_bits(a.direction.y, b.direction.y))
+          << "trial " << trial << " neighbour " << k;
+      // Classify as half_plane() does, to check every case was exercised.
+      const Vec2 p = nb[k].position - position, v = velocity - nb[k].velocity;
+      const double R = 0.6;
+      if (abs_sq(p) <= R * R) {
+        ++overlaps;
+      } else {
+        const Vec2 w = v - (1.0 / params.time_horizon_s) * p;
+        const double wp = dot(w, p);
+        (wp < 0.0 && wp * wp > R * R * abs_sq(w)) ? ++arcs : ++legs;
+      }
+    }
+  }
+  EXPECT_GT(arcs, 1000);
+  EXPECT_GT(legs, 1000);
+  EXPECT_GT(overlaps, 100);
 }
 
 }  // namespace
