@@ -150,6 +150,12 @@ struct Scenario {
   ReportSpec report;                  ///< table and thesis values
   Calibration calibration;            ///< calibration record (test levels)
   bool in_reproduce = false;          ///< part of `swarmform reproduce`'s default campaign
+  /// Findings that do not make the file invalid but that the user should see before a campaign
+  /// (each "FILE:LINE: key 'K': ..."; the campaign commands print them as `swarmform: warning:`).
+  /// Today: formation.spacing_m below 4 x robot radius, where a robot enclosed by four filled
+  /// places cannot pass between two of them (experiments/README.md, "Held-out convergence
+  /// series").
+  std::vector<std::string> warnings;
   /// `formation.columns = "square"`: a run of n robots uses n_c = ceil(sqrt(n)), a formation
   /// that grows in both directions (scaling studies); `formation.columns` is then unused.
   bool square_columns = false;
