@@ -3,7 +3,13 @@
 // solvers/local/local_run.hpp (n_c = 10, d = 1.4 m). The swarm is first simulated for 5 s so
 // that links, statuses and indicators are those of a running formation, then every robot is
 // sensed and updated once per iteration.
+//
+// Issue 10: BM_LocalUpdate/10000 added, and the counter `neighbours`: the mean number of robots
+// in V_l when the iterations start. The cost per update follows that count, not N
+// (solvers/local/README.md, "Performance").
 #include <benchmark/benchmark.h>
+
+#include <vector>
 
 #include "swarmform/core/rng.hpp"
 #include "swarmform/core/simulation.hpp"
@@ -27,6 +33,12 @@ void BM_LocalUpdate(benchmark::State& bench) {
   Simulation s(fs, sim, disc_start(fs, spec), policy, derive_seed(spec.seed, 0x5157));
   while (s.time() < 5.0) s.step();
   const PolicyContext ctx(s);
+  std::vector<int> ids;
+  double seen = 0;
+  for (int r = 0; r < spec.robots; ++r) {
+    ctx.neighbours_within(r, policy.sensing_radius(), ids);
+    seen += static_cast<double>(ids.size());
+  }
   for (auto _ : bench) {
     for (int r = 0; r < spec.robots; ++r) {
       policy.sense(r, ctx);
@@ -36,6 +48,7 @@ void BM_LocalUpdate(benchmark::State& bench) {
     benchmark::ClobberMemory();
   }
   bench.SetItemsProcessed(bench.iterations() * spec.robots);
+  bench.counters["neighbours"] = seen / spec.robots;
   // Seconds per robot-update (printed with an SI prefix, e.g. "850n" = 850 ns).
   bench.counters["s_per_robot_update"] =
       benchmark::Counter(static_cast<double>(bench.iterations()) * spec.robots,

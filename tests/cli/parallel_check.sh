@@ -13,7 +13,7 @@ command -v parallel > /dev/null || fail "GNU parallel is not installed (ci/setup
 SWEEP="sweep random-nc4 --set n=4,6,9 --set local.delay_full_s=2.8,2 --runs 2 --quiet --no-figures"
 export BIN SWEEP W
 parallel --will-cite -j 2 --halt now,fail=1 \
-  '"$BIN" $SWEEP --shard {}/3 --jobs 1 --out "$W/shards/{}"' ::: 1 2 3 ||
+  '"$BIN" $SWEEP --shard {}/3 --jobs 1 --out "$W/shards/{}" > /dev/null' ::: 1 2 3 ||
   fail "a shard failed"
 "$BIN" merge "$W"/shards/1 "$W"/shards/2 "$W"/shards/3 --quiet --no-figures --out "$W/merged" \
   > "$W/merged.txt" || fail "merge failed"
@@ -26,9 +26,9 @@ strip "$W/merged/runs.jsonl" > "$W/merged.jsonl"
 strip "$W/one/runs.jsonl" > "$W/one.jsonl"
 [ "$(wc -l < "$W/one.jsonl")" -eq 12 ] || fail "expected 12 records, got $(wc -l < "$W/one.jsonl")"
 cmp -s "$W/merged.jsonl" "$W/one.jsonl" || { diff "$W/merged.jsonl" "$W/one.jsonl" | head >&2; fail "records differ"; }
-# sweep.csv: the columns up to ratio_ci_high (23rd field with two keys) are deterministic.
-cut -d, -f1-20 "$W/merged/sweep.csv" > "$W/merged.csv"
-cut -d, -f1-20 "$W/one/sweep.csv" > "$W/one.csv"
+# sweep.csv: the columns up to ratio_ci_high (the 19th field with two keys) are deterministic.
+cut -d, -f1-19 "$W/merged/sweep.csv" > "$W/merged.csv"
+cut -d, -f1-19 "$W/one/sweep.csv" > "$W/one.csv"
 cmp -s "$W/merged.csv" "$W/one.csv" || { diff "$W/merged.csv" "$W/one.csv" >&2; fail "sweep.csv differs"; }
 [ "$(wc -l < "$W/one.csv")" -eq 7 ] || fail "sweep.csv: expected 6 grid points"
 echo "parallel_check: 3 shards by GNU parallel + merge = one process (12 records, 6 grid points)"
