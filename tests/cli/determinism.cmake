@@ -3,8 +3,8 @@
 # atan2/sin/cos implementation (FMA, AVX, SSE2) from the CPU's features; the tunable
 # GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA makes it take the path of a CPU without FMA, and
 # -AVX512F is added where the CPU has AVX-512. determinism_check.cmake runs
-#   swarmform reproduce --quick --jobs 1 --no-figures   (runs.jsonl minus wall_time_s and
-#                                                         solve_time_s: byte for byte)
+#   swarmform reproduce --quick --jobs 1 --no-figures   (runs.jsonl minus the non-deterministic
+#                     wall_time_s, solve_time_s, paired_wall_time_s, peak_memory_mb: byte for byte)
 #   swarmform movement --robots 1000 --steps 600 --hash (formation-1000 state hash)
 # once per environment and fails on the first difference, printing both lines.
 add_test(NAME cli.determinism.cpu_paths
