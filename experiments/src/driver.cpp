@@ -35,8 +35,10 @@ std::vector<Scenario> apply_rules_option(std::span<const Scenario> scenarios,
   if (!profile) throw std::invalid_argument("--rules must be text or engine, got '" + rules + "'");
   for (Scenario& sc : out) {
     const std::string src = sc.source;
+    auto sweep = std::move(sc.sweep);  // not in the text (a sweep variant's values)
     sc = parse_scenario(with_rules_profile(sc.text, sc.source, *profile), sc.source);
     sc.source = src;
+    sc.sweep = std::move(sweep);
   }
   return out;
 }

@@ -6,6 +6,7 @@
 #            sweep.n / sweep.formation.columns columns in numeric order (n = 4 before n = 10,
 #            which the names "...-n-10" < "...-n-4" would not give), the three figures, the
 #            computed description, no per-variant time-vs-robots figure
+#   rules    --rules text keeps the swept values (the variants are re-read)
 #   bad      every bad --set / --runs / --max-points: exit 2, "swarmform: error:" naming the
 #            argument, and no output folder
 set -u
@@ -37,6 +38,13 @@ grid)
   grep -q '10 to 80\|4 to 80' "$W/g/manifest.json" && fail "the base's stale description is still there"
   grep -q 'Sweep over n = 4, 10; formation.columns = 2, 3: 4 grid points' "$W/stdout" ||
     fail "stdout: $(cat "$W/stdout")"
+  ;;
+rules)
+  # --rules re-reads every scenario: the variants must keep their swept values.
+  "$BIN" sweep random-nc4 --set n=4,5 --runs 1 --rules text --quiet --no-figures --out "$W/r" \
+    > "$W/stdout" || fail "exit status $?"
+  [ "$(tail -n +2 "$W/r/sweep.csv" | cut -d, -f1 | tr '\n' ' ')" = "4 5 " ] ||
+    fail "sweep.csv: $(cat "$W/r/sweep.csv")"
   ;;
 bad)
   for args in "--set n=10:5" "--set n=10:60:0" "--set n=ten" "--set n=" "--set robots.colour=1:2" \
