@@ -1,7 +1,7 @@
 # swarmform_experiments: scenarios, the TBB batch runner, records. swarmform: the CLI.
 swarmform_module(swarmform_experiments ${CMAKE_CURRENT_SOURCE_DIR}
   PUBLIC swarmform_core swarmform_assignment swarmform_local swarmform_reports
-  PRIVATE TBB::tbb tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+  PRIVATE TBB::tbb tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 # Built-in scenarios: experiments/scenarios/*.toml embedded as C++ raw string literals in a
 # generated include (src/builtin.cpp); editing a .toml re-runs the configure step.
@@ -18,6 +18,21 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_scenarios.inc.tmp "${bu
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_scenarios.inc.tmp
                ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_scenarios.inc COPYONLY)
 target_include_directories(swarmform_experiments PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# The report page's script and style (report/), embedded like the scenarios (src/html_report.cpp).
+set(report_inc "")
+foreach(asset js css)
+  set(f ${CMAKE_CURRENT_SOURCE_DIR}/report/report.${asset})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${f})
+  file(READ ${f} content)
+  string(TOUPPER ${asset} upper)
+  string(APPEND report_inc "inline constexpr const char* kReport${upper} = R\"swarmform_asset(${content})swarmform_asset\";\n")
+endforeach()
+string(REPLACE "kReportJS" "kReportJs" report_inc "${report_inc}")
+string(REPLACE "kReportCSS" "kReportCss" report_inc "${report_inc}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.inc.tmp "${report_inc}")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.inc.tmp
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.inc COPYONLY)
 
 # Build identity for manifest.json (src/output_folder.cpp): the git commit is baked in at
 # configure time ("unknown" outside a git checkout); a "-dirty" suffix marks local edits.

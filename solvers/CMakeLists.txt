@@ -2,4 +2,3 @@
 swarmform_module(swarmform_assignment ${CMAKE_CURRENT_SOURCE_DIR}/assignment
                  PUBLIC swarmform_core PRIVATE GLPK::GLPK)
 swarmform_module(swarmform_local ${CMAKE_CURRENT_SOURCE_DIR}/local PUBLIC swarmform_core)
-add_subdirectory(local/tools)

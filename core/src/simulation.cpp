@@ -109,6 +109,11 @@ struct Simulation::Impl {
   std::vector<double> record_times;
   std::size_t next_record_time = 0;
   std::vector<TrajectoryFrame> frames;
+
+  // Observer (observe()).
+  std::function<void(const Simulation&)> observer;
+  long observe_every = 0;
+  long last_observed = -1;  // step count of the last observer call
 };
 
 Simulation::Simulation(const FormationSpace& formation, const SimulationParams& params,
@@ -202,6 +207,16 @@ void Simulation::record_at(std::vector<double> times_s) {
   while (impl_->next_record_time < impl_->record_times.size() &&
          impl_->record_times[impl_->next_record_time] <= time())
     ++impl_->next_record_time;
+}
+
+void Simulation::observe(long every_steps, std::function<void(const Simulation&)> observer) {
+  if (every_steps < 1)
+    throw std::invalid_argument("Simulation::observe: every_steps must be >= 1, got " +
+                                std::to_string(every_steps));
+  impl_->observer = std::move(observer);
+  impl_->observe_every = every_steps;
+  impl_->last_observed = step_count_;
+  impl_->observer(*this);
 }
 
 void Simulation::capture_frame() {
@@ -452,6 +467,10 @@ void Simulation::step() {
   }
   const double t = time();
   if (m.detector.observe(state_, t, policy_.settled())) m.finished = true;
+  if (m.observe_every > 0 && step_count_ % m.observe_every == 0) {
+    m.last_observed = step_count_;
+    m.observer(*this);
+  }
   if (m.record_period > 0.0 && t >= m.next_record - 1e-9 * dt_) {
     capture_frame();
     m.next_record += m.record_period;
@@ -472,6 +491,10 @@ SimulationResult Simulation::run() {
     m.finished = true;
   }
   if (m.record_period > 0.0 || !m.record_times.empty()) capture_frame();
+  if (m.observe_every > 0 && m.last_observed != step_count_) {
+    m.last_observed = step_count_;
+    m.observer(*this);
+  }
   return result();
 }
 

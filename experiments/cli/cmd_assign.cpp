@@ -1,11 +1,14 @@
 /// \file cmd_assign.cpp
-/// `swarmform assign --input FILE [--baseline NAME] [--engine glpk|exact]`: the optimal
+/// `swarmform assign --input FILE [--baseline NAME] [--engine glpk|exact] [--output WHAT]`:
+/// the optimal
 /// assignment (thesis Eq. 2.2-2.3, solvers/assignment) of every instance of a table in the
 /// format of tests/data/oracles/assignment_instances.csv, printed as `instance,opt_cost`
 /// (`%.17g`, one line per instance, input order). opt_cost is the least sum of squared
 /// robot-to-place distances [m^2] under the baseline (default row-major, the thesis);
 /// engines: glpk (default, GLPK simplex with column generation), exact (Jonker-Volgenant),
-/// glpk-dense (GLPK on all n^2 columns; slow, for comparison).
+/// glpk-dense (GLPK on all n^2 columns; slow, for comparison). `--output assignment` prints
+/// the assignment itself instead, `instance,robot,i,j` (robot ids in input order; (i, j) is
+/// the same place index in the file's frame and ours, the frames being mirror images).
 ///
 /// Geometry. The file's frame is y-up: place k (row i = k / n_c, column j = k mod n_c) is at
 /// x = (j - (n_c - 1)/2) d, y = -d i. Our formation frame is y-down with b2 = b1 rotated by
@@ -103,7 +106,9 @@ std::string read_text_checked(const std::string& path) {
 }
 
 void run_assign(const std::string& input, const std::string& baseline_name,
-                const std::string& engine_name) {
+                const std::string& engine_name, const std::string& output) {
+  if (output != "cost" && output != "assignment")
+    throw UsageError("--output '" + output + "': allowed cost or assignment");
   const assignment::Baseline baseline = assignment::parse_baseline(baseline_name);
   const assignment::Engine engine = assignment::parse_engine(engine_name);
   const CsvTable t = CsvTable::parse(read_text_checked(input), input);
@@ -203,7 +208,8 @@ void run_assign(const std::string& input, const std::string& baseline_name,
   }
   if (!instances.empty()) finish(instances.back());
 
-  std::string out = "instance,opt_cost\n";
+  const bool places = output == "assignment";
+  std::string out = places ? "instance,robot,i,j\n" : "instance,opt_cost\n";
   char buf[64];
   for (const Instance& inst : instances) {
     FormationDef def;
@@ -218,9 +224,17 @@ void run_assign(const std::string& input, const std::string& baseline_name,
     } catch (const std::exception& e) {
       throw std::runtime_error(at(input, inst.first_line, inst.id) + e.what());
     }
-    std::snprintf(buf, sizeof buf, ",%.17g\n", a.cost_m2);
-    out += inst.id;
-    out += buf;
+    if (places) {
+      for (std::size_t k = 0; k < a.goals.size(); ++k) {
+        std::snprintf(buf, sizeof buf, ",%zu,%d,%d\n", k, a.goals[k].i, a.goals[k].j);
+        out += inst.id;
+        out += buf;
+      }
+    } else {
+      std::snprintf(buf, sizeof buf, ",%.17g\n", a.cost_m2);
+      out += inst.id;
+      out += buf;
+    }
   }
   write_stdout(out);
 }
@@ -229,8 +243,9 @@ const CommandRegistration reg{
     "assign", [](CLI::App& app) {
       auto* sub = app.add_subcommand(
           "assign",
-          "Optimal robot-to-place assignment (thesis Eq. 2.2-2.3) of every instance of an "
-          "assignment table (oracle CSV format); prints instance,opt_cost");
+          "optimal robot-to-place assignment (thesis Eq. 2.2-2.3) of every instance of an "
+          "assignment table (oracle CSV format); prints instance,opt_cost or, with --output "
+          "assignment, instance,robot,i,j");
       auto input = std::make_shared<std::string>();
       auto baseline = std::make_shared<std::string>("row-major");
       auto engine = std::make_shared<std::string>("glpk");
@@ -245,9 +260,14 @@ const CommandRegistration reg{
                       "solver: glpk (default, GLPK LP with column generation), exact "
                       "(Jonker-Volgenant), glpk-dense (all n^2 LP columns; slow)")
           ->type_name("NAME");
-      sub->callback([input, baseline, engine] {
+      auto output = std::make_shared<std::string>("cost");
+      sub->add_option("--output", *output,
+                      "what to print: cost (instance,opt_cost; default) or assignment (one row "
+                      "per robot: instance,robot,i,j = the place (row i, column j) it is sent to)")
+          ->type_name("WHAT");
+      sub->callback([input, baseline, engine, output] {
         try {
-          run_assign(*input, *baseline, *engine);
+          run_assign(*input, *baseline, *engine, *output);
         } catch (const std::invalid_argument& e) {
           throw UsageError(e.what());
         }

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "command.hpp"
 #include "swarmform/core/movement_scenarios.hpp"
 #include "swarmform/experiments/driver.hpp"
@@ -21,6 +23,7 @@ struct MovementOptions {
   std::uint64_t seed = 1;
   std::string backend = "grid";
   bool hash = false;  ///< also print Simulation::state_hash() after the last step
+  bool json = false;  ///< print one JSON object instead of the aligned text
 };
 
 void run_movement(const MovementOptions& o) {
@@ -44,6 +47,31 @@ void run_movement(const MovementOptions& o) {
   for (std::size_t k = 0; k < sim.state().size(); ++k)
     mean_goal_distance += abs(sim.state().position(k) - sc.goals[k]);
   mean_goal_distance /= static_cast<double>(sim.state().size());
+  const double ns_per_robot_step = wall * 1e9 / (static_cast<double>(steps) * o.robots);
+  if (o.json) {
+    // Shortest round-trip doubles (%.17g): a script reads the same bits the text rounds.
+    nlohmann::ordered_json j;
+    j["scenario"] = o.scenario;
+    j["robots"] = o.robots;
+    j["seed"] = o.seed;
+    j["backend"] = o.backend;
+    j["steps"] = r.steps;
+    j["simulated_s"] = r.end_time_s;
+    j["mean_goal_distance_m"] = mean_goal_distance;
+    j["longest_path_m"] = r.longest_path_m;
+    j["contacts"] = r.contacts;
+    j["deepest_penetration_m"] = r.deepest_penetration_m;
+    j["residual_penetration_m"] = r.residual_penetration_m;
+    if (o.hash) {
+      char hex[17];
+      std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(sim.state_hash()));
+      j["state_hash"] = hex;
+    }
+    j["wall_time_s"] = wall;
+    j["ns_per_robot_step"] = ns_per_robot_step;
+    write_stdout(j.dump(2) + "\n");
+    return;
+  }
   std::printf("scenario             %s-%d (seed %llu, backend %s)\n", o.scenario.c_str(), o.robots,
               static_cast<unsigned long long>(o.seed), o.backend.c_str());
   std::printf("simulated            %ld steps = %.3f s\n", r.steps, r.end_time_s);
@@ -55,8 +83,7 @@ void run_movement(const MovementOptions& o) {
   if (o.hash)
     std::printf("state hash           %016llx\n",
                 static_cast<unsigned long long>(sim.state_hash()));
-  std::printf("wall time            %.3f s = %.1f ns per robot-step\n", wall,
-              wall * 1e9 / (static_cast<double>(steps) * o.robots));
+  std::printf("wall time            %.3f s = %.1f ns per robot-step\n", wall, ns_per_robot_step);
 }
 
 const CommandRegistration registration{
@@ -64,7 +91,7 @@ const CommandRegistration registration{
       auto opts = std::make_shared<MovementOptions>();
       CLI::App* sub = app.add_subcommand(
           "movement",
-          "Run a reference movement scenario (formation-N / circle-N) and print its metrics");
+          "run a reference movement scenario (formation-N / circle-N) and print its metrics");
       sub->add_option("--scenario", opts->scenario, "formation or circle")->capture_default_str();
       sub->add_option("--robots", opts->robots, "number of robots N")->capture_default_str();
       sub->add_option("--steps", opts->steps, "physics steps (0 = reference length)")
@@ -76,6 +103,11 @@ const CommandRegistration registration{
           ->capture_default_str();
       sub->add_flag("--hash", opts->hash,
                     "also print the state hash after the last step (bit-exact state check)");
+      sub->add_flag("--json", opts->json,
+                    "print the metrics as one JSON object (keys: scenario, robots, seed, backend, "
+                    "steps, simulated_s, mean_goal_distance_m, longest_path_m, contacts, "
+                    "deepest_penetration_m, residual_penetration_m, [state_hash,] wall_time_s, "
+                    "ns_per_robot_step)");
       sub->callback([opts] { run_movement(*opts); });
     }};
 

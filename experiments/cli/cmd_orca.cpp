@@ -125,7 +125,7 @@ const CommandRegistration reg{
     "orca", [](CLI::App& app) {
       auto* sub = app.add_subcommand(
           "orca",
-          "One ORCA step for every agent of a scene table (oracle CSV format); prints "
+          "one ORCA step for every agent of a scene table (oracle CSV format); prints "
           "scene,agent,new_vx,new_vy");
       auto input = std::make_shared<std::string>();
       sub->add_option("--input", *input,

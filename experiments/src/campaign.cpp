@@ -62,6 +62,17 @@ std::uint64_t run_seed(const Scenario& sc, long run, std::uint64_t campaign_seed
   return derive_seed(stream, static_cast<std::uint64_t>(run));
 }
 
+std::string replay_command(const Scenario& sc, long run, std::uint64_t campaign_seed,
+                           const std::string& rules_option) {
+  const std::string builtin = "builtin:";
+  const std::string src =
+      sc.source.rfind(builtin, 0) == 0 ? sc.source.substr(builtin.size()) : sc.source;
+  std::string cmd = "swarmform run " + src + " --seed " + std::to_string(campaign_seed) +
+                    " --run " + std::to_string(run);
+  if (!rules_option.empty()) cmd += " --rules " + rules_option;
+  return cmd + " --jobs 1 --out replay-" + sc.name + "-" + std::to_string(run);
+}
+
 int effective_jobs(int jobs) {
   if (jobs > 0) return jobs;
   const unsigned hc = std::thread::hardware_concurrency();
@@ -169,7 +180,8 @@ std::vector<Task> plan_tasks(std::span<const Scenario> scenarios, bool quick) {
 }
 
 SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_kind,
-                              std::uint64_t campaign_seed, std::vector<double> record_times) {
+                              std::uint64_t campaign_seed, std::vector<double> record_times,
+                              const TraceOptions* trace) {
   const std::uint64_t seed = run_seed(sc, run, campaign_seed);
   const int n = sc.robot_count(run, seed);
   const GeneratedConfiguration config = make_initial_configuration(sc, n, seed);
@@ -177,9 +189,16 @@ SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_ki
   std::unique_ptr<GoalPolicy> policy = make_policy(policy_kind, sc, seed);
   Simulation sim(space, sc.simulation, config.initial, *policy, derive_seed(seed, 0x51A));
   if (!record_times.empty()) sim.record_at(std::move(record_times));
+  std::unique_ptr<TraceWriter> writer;
+  if (trace && trace->traces(run)) {
+    writer = std::make_unique<TraceWriter>(trace_path(*trace, sc.name, run, to_string(policy_kind)),
+                                           trace->gzip);
+    writer->attach(sim, *policy, trace->rate_hz);
+  }
   SimulationOutput out;
   out.n = static_cast<int>(config.initial.positions.size());
   out.result = sim.run();
+  if (writer) writer->finish();
   const SwarmState& st = sim.state();
   for (std::size_t r = 0; r < st.size(); ++r) out.final_positions.push_back(st.position(r));
   if (const auto* optimal = dynamic_cast<const assignment::OptimalPolicy*>(policy.get())) {
@@ -190,7 +209,7 @@ SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_ki
 }
 
 RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campaign_seed,
-                       double reference_optimal_s) {
+                       double reference_optimal_s, const TraceOptions* trace) {
   const auto t0 = Clock::now();
   RunRecord r;
   r.scenario = sc.name;
@@ -201,7 +220,7 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
   r.baseline = sc.pairing == Pairing::None && sc.policy == PolicyKind::Local ? "" : sc.baseline;
   const PolicyKind measured = task.reference ? PolicyKind::Optimal : sc.policy;
   r.policy = to_string(measured);
-  const SimulationOutput main = simulate_run(sc, task.run, measured, campaign_seed);
+  const SimulationOutput main = simulate_run(sc, task.run, measured, campaign_seed, {}, trace);
   r.n = main.n;
   r.converged = main.result.outcome.converged();
   r.label = std::string(swarmform::to_string(main.result.outcome.label));
@@ -216,7 +235,8 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
   } else if (sc.pairing == Pairing::Reference) {
     r.optimal_time_s = reference_optimal_s;
   } else if (sc.pairing == Pairing::Paired) {
-    const SimulationOutput opt = simulate_run(sc, task.run, PolicyKind::Optimal, campaign_seed);
+    const SimulationOutput opt =
+        simulate_run(sc, task.run, PolicyKind::Optimal, campaign_seed, {}, trace);
     r.optimal_time_s = opt.result.outcome.converged() ? opt.result.outcome.convergence_time_s
                                                       : reports::kUndefined;
     r.assignment_cost_m2 = opt.assignment_cost_m2;
@@ -351,6 +371,8 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
     if (stopped) return false;  // "killed": in-flight results are lost
     if (t.reference) reference[t.scenario] = r.convergence_time_s;
     if (record) {
+      if (!r.converged)
+        r.replay = replay_command(scenarios[t.scenario], t.run, opt.seed, opt.rules_option);
       appender.append(r);
       fresh.push_back(std::move(r));
       ++committed;
@@ -364,14 +386,19 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
   };
   run_parallel(jobs, phase1, [&](std::size_t k) {
     const Task& t = tasks[k];
-    return commit(t, execute_task(scenarios[t.scenario], t, opt.seed, reports::kUndefined),
+    // A reference computed only because a local run needs it (another shard owns it, or
+    // --run I with I > 0) is not traced: it is not a run this command was asked for.
+    return commit(t,
+                  execute_task(scenarios[t.scenario], t, opt.seed, reports::kUndefined,
+                               mine(t) ? &opt.trace : nullptr),
                   mine(t));
   });
   if (!stopped)
     run_parallel(jobs, phase2, [&](std::size_t k) {
       const Task& t = tasks[k];
-      return commit(t, execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario]),
-                    true);
+      return commit(
+          t, execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario], &opt.trace),
+          true);
     });
   result.computed = committed;
   result.stopped = stopped;

@@ -59,13 +59,7 @@ std::string rules_caption(std::span<const Scenario> scenarios) {
 
 std::string replay_command(const Scenario& sc, const reports::RunRecord& r,
                            const DriverOptions& o) {
-  const std::string builtin = "builtin:";
-  const std::string src =
-      sc.source.rfind(builtin, 0) == 0 ? sc.source.substr(builtin.size()) : sc.source;
-  std::string cmd = "swarmform run " + src + " --seed " + std::to_string(o.campaign.seed) +
-                    " --run " + std::to_string(r.run);
-  if (!o.rules.empty()) cmd += " --rules " + o.rules;
-  return cmd + " --jobs 1 --out replay-" + sc.name + "-" + std::to_string(r.run);
+  return replay_command(sc, r.run, o.campaign.seed, o.rules);
 }
 
 namespace {
@@ -95,8 +89,36 @@ std::string check_seed_text(const std::string& text) {
   return "";
 }
 
+void resolve_trace_options(DriverOptions& o) {
+  TraceOptions& t = o.campaign.trace;
+  if (o.trace_dir.empty()) {
+    if (!o.trace_runs_text.empty()) throw std::invalid_argument("--trace-runs needs --trace DIR");
+    if (o.trace_gzip) throw std::invalid_argument("--trace-gzip needs --trace DIR");
+    if (o.trace_rate_hz != 10.0) throw std::invalid_argument("--trace-rate needs --trace DIR");
+    t = TraceOptions{};
+    return;
+  }
+  if (!(o.trace_rate_hz > 0.0 && o.trace_rate_hz <= 1000.0))
+    throw std::invalid_argument("--trace-rate " + std::to_string(o.trace_rate_hz) +
+                                ": allowed (0, 1000] samples per second");
+  if (o.campaign.only_run >= 0 && !o.trace_runs_text.empty())
+    throw std::invalid_argument(
+        "--trace with --run I traces run I: --trace-runs is for whole campaigns (drop one)");
+  if (o.campaign.only_run < 0 && o.trace_runs_text.empty())
+    throw std::invalid_argument(
+        "--trace DIR needs --run I (trace that run) or --trace-runs LIST (trace these runs of "
+        "the campaign): tracing every run would write one file per run");
+  t.dir = o.trace_dir;
+  t.runs = o.campaign.only_run >= 0 ? std::vector<long>{o.campaign.only_run}
+                                    : parse_run_list(o.trace_runs_text);
+  t.rate_hz = o.trace_rate_hz;
+  t.gzip = o.trace_gzip;
+}
+
 int drive(std::span<const Scenario> given, DriverOptions o, std::ostream& out) {
   const std::vector<Scenario> scenarios = apply_rules_option(given, o.rules);
+  resolve_trace_options(o);
+  o.campaign.rules_option = o.rules;
   if (!o.shard_text.empty()) o.campaign.shard = parse_shard(o.shard_text);
   if (o.campaign.resume && o.campaign.overwrite)
     throw std::invalid_argument("--resume and --overwrite exclude each other");

@@ -149,7 +149,8 @@ void remove_outputs(const std::filesystem::path& dir) {
       return name.size() >= n && name.compare(name.size() - n, n, suffix) == 0;
     };
     const bool ours = name == "runs.csv" || name == "runs.jsonl" || name == kManifestFileName ||
-                      name == "summary.md" || name.rfind("table-3-", 0) == 0 ||
+                      name == "summary.md" || name == "index.html" ||
+                      name.rfind("table-3-", 0) == 0 ||
                       (name.rfind("fig-", 0) == 0 && ends(".svg"));
     if (ours) doomed.push_back(e.path());
   }
@@ -192,6 +193,12 @@ void add_scenario(Manifest& m, const ManifestScenario& s) {
       return;
     }
   m.scenarios.push_back(s);
+}
+
+std::string version_text() {
+  return std::string("swarmform ") + kToolVersion + " (commit " + kGitCommit + ", " +
+         (std::string(kBuildType).empty() ? std::string("unknown") : std::string(kBuildType)) +
+         " build)";
 }
 
 Manifest new_manifest(std::uint64_t campaign_seed, std::span<const Scenario> scenarios,

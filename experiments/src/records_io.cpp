@@ -99,7 +99,7 @@ std::string csv_header() {
   return "scenario,run,seed,n,n_c,policy,baseline,converged,label,convergence_time_s,optimal_time_"
          "s,"
          "ratio,contacts,deepest_penetration_m,wall_time_s,longest_path_m,assignment_cost_m2,"
-         "solve_time_s,campaign_seed";
+         "solve_time_s,campaign_seed,replay";
 }
 
 std::string to_csv_line(const RunRecord& r) {
@@ -112,6 +112,7 @@ std::string to_csv_line(const RunRecord& r) {
     << num(r.longest_path_m) << ',' << num(r.assignment_cost_m2) << ',' << num(r.solve_time_s)
     << ',';
   if (r.campaign_seed) s << *r.campaign_seed;
+  s << ',' << csv_text(r.replay);
   return s.str();
 }
 
@@ -130,6 +131,7 @@ std::string to_json_line(const RunRecord& r) {
     << ",\"assignment_cost_m2\":" << json_num(r.assignment_cost_m2)
     << ",\"solve_time_s\":" << json_num(r.solve_time_s);
   if (r.campaign_seed) s << ",\"campaign_seed\":" << *r.campaign_seed;
+  if (!r.replay.empty()) s << ",\"replay\":" << quote(r.replay);
   s << "}";
   return s.str();
 }
@@ -162,6 +164,7 @@ RunRecord parse_json_line(const std::string& line) {
   r.assignment_cost_m2 = get_double(j, "assignment_cost_m2");
   r.solve_time_s = get_double(j, "solve_time_s");
   if (j.contains("campaign_seed")) r.campaign_seed = get_u64(j, "campaign_seed");
+  if (j.contains("replay")) r.replay = get<std::string>(j, "replay");
   return r;
 }
 

@@ -196,7 +196,7 @@ TEST(Manifest, RecordsTheCampaignIdentity) {
   EXPECT_FALSE(m->end_time.empty());
   // Records carry the campaign seed.
   for (const auto& r : read_records(d / "runs.jsonl").records) EXPECT_EQ(r.campaign_seed, 42u);
-  EXPECT_NE(read(d / "runs.csv").find(",solve_time_s,campaign_seed\n"), std::string::npos);
+  EXPECT_NE(read(d / "runs.csv").find(",solve_time_s,campaign_seed,replay\n"), std::string::npos);
 }
 
 TEST(Manifest, ResumeWithAnotherSeedIsAnError) {

@@ -15,6 +15,7 @@
 /// when any robot has moved more than skin/2 since the last build, so every query is exact.
 /// A run is a pure function of (initial configuration, parameters, policy, seed).
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -139,6 +140,12 @@ class Simulation {
   void record_trajectory(double period_s);
   /// Records a frame exactly at these times (e.g. the optimal convergence time).
   void record_at(std::vector<double> times_s);
+  /// Calls `observer` now, then after every `every_steps`-th physics step (counted from step
+  /// 0, so samples fall at exact multiples of every_steps x dt), and once more at the end of
+  /// run() when the last step was not a sample. The observer gets the simulation read-only,
+  /// so observing cannot change a run (the trajectory trace, experiments/trace.hpp, relies on
+  /// it). every_steps >= 1; throws std::invalid_argument otherwise. One observer per run.
+  void observe(long every_steps, std::function<void(const Simulation&)> observer);
   /// Advances one physics step.
   void step();
   /// Runs until converged or stopped by the detector, or until time_limit_s.

@@ -23,6 +23,7 @@
 #include "swarmform/core/simulation.hpp"
 #include "swarmform/experiments/output_folder.hpp"
 #include "swarmform/experiments/scenario.hpp"
+#include "swarmform/experiments/trace.hpp"
 #include "swarmform/reports/run_record.hpp"
 
 namespace swarmform::experiments {
@@ -57,7 +58,17 @@ struct CampaignOptions {
   long stop_after_records = -1;
   /// argv of the command, recorded in manifest.json (empty when called from a test).
   std::vector<std::string> command_line;
+  /// The --rules value of the command ("" = none), repeated in the replay command stored in
+  /// every non-converged record (RunRecord::replay).
+  std::string rules_option;
+  /// Trajectory traces (trace.hpp); off when trace.dir is empty.
+  TraceOptions trace;
 };
+
+/// The command that replays run `run` of `scenario` exactly: `swarmform run SRC --seed S
+/// --run I [--rules P] --jobs 1 --out replay-NAME-I` (SRC: the file, or the built-in's name).
+std::string replay_command(const Scenario& scenario, long run, std::uint64_t campaign_seed,
+                           const std::string& rules_option);
 
 /// One unit of work.
 struct Task {
@@ -88,14 +99,19 @@ struct SimulationOutput {
 };
 
 /// Simulates run `run` of `scenario` under `policy`. `record_times` (optional) are recorded as
-/// trajectory frames (for the Figure 3.1 snapshots). Pure function of its arguments.
+/// trajectory frames (for the Figure 3.1 snapshots). `trace` (optional) writes the run's
+/// trajectory file (trace.hpp); it only reads the state, so the result is the same with and
+/// without it. Pure function of its arguments.
 SimulationOutput simulate_run(const Scenario& scenario, long run, PolicyKind policy,
-                              std::uint64_t campaign_seed, std::vector<double> record_times = {});
+                              std::uint64_t campaign_seed, std::vector<double> record_times = {},
+                              const TraceOptions* trace = nullptr);
 
 /// Executes one task into its record. `reference_optimal_s` is the scenario's reference time
-/// (NaN if none / not converged) for "reference"-paired local runs.
+/// (NaN if none / not converged) for "reference"-paired local runs. With `trace` (and the
+/// task's run among trace->runs) every simulation of the task is traced.
 reports::RunRecord execute_task(const Scenario& scenario, const Task& task,
-                                std::uint64_t campaign_seed, double reference_optimal_s);
+                                std::uint64_t campaign_seed, double reference_optimal_s,
+                                const TraceOptions* trace = nullptr);
 
 /// The outcome of run_campaign().
 struct CampaignResult {

@@ -26,7 +26,16 @@ struct DriverOptions {
   /// Appended to every table caption (ReportOptions::caption_note); empty: the rules profile
   /// of the campaign's table scenarios (rules_caption()).
   std::string caption_note;
+  std::string trace_dir;        ///< --trace DIR ("" = no traces)
+  std::string trace_runs_text;  ///< --trace-runs LIST (parsed by drive())
+  double trace_rate_hz = 10.0;  ///< --trace-rate HZ
+  bool trace_gzip = false;      ///< --trace-gzip
 };
+
+/// Fills o.campaign.trace from the --trace options: --trace needs --run I (then run I is
+/// traced) or --trace-runs LIST, not both; --trace-runs/--trace-rate/--trace-gzip need --trace;
+/// the rate must be in (0, 1000] Hz. Throws std::invalid_argument naming the option.
+void resolve_trace_options(DriverOptions& o);
 
 /// The scenarios with `rules` ("text" / "engine") as their rules profile (with_rules_profile);
 /// unchanged when `rules` is empty. Throws std::invalid_argument for another value.
@@ -80,6 +89,17 @@ void add_campaign_options(App& app, DriverOptions& o, bool with_quick = true) {
           return std::string("--run must be an integer >= 0");
         }
       });
+  app.add_option("--trace", o.trace_dir,
+                 "write one trajectory CSV per traced run into DIR (with --run I, or for the "
+                 "runs of --trace-runs); format: experiments/README.md")
+      ->type_name("DIR");
+  app.add_option("--trace-runs", o.trace_runs_text,
+                 "run indices to trace in a whole campaign, comma-separated (e.g. 0,5,17)")
+      ->type_name("LIST");
+  app.add_option("--trace-rate", o.trace_rate_hz, "trace samples per simulated second, (0, 1000]")
+      ->capture_default_str()
+      ->type_name("HZ");
+  app.add_flag("--trace-gzip", o.trace_gzip, "gzip the traces (NAME.csv.gz)");
   app.add_option("--rules", o.rules,
                  "rules profile of every scenario: text (the printed thesis) or engine (the "
                  "thesis's engine; the default); a file's single [rules] keys still apply")

@@ -91,6 +91,9 @@ struct Manifest {
 
 /// "fnv1a64:" and 16 hex digits of the FNV-1a hash of `text`.
 std::string scenario_hash(const std::string& text);
+/// "swarmform 0.1.0 (commit 7393bd6..., Release build)": what `swarmform --version` prints,
+/// from the same build identity as manifest.json.
+std::string version_text();
 /// The current time as ISO 8601 UTC ("2026-12-16T14:53:15Z").
 std::string utc_now();
 /// A manifest for this binary and machine, started now, with `scenarios` in order.

@@ -44,6 +44,11 @@ struct RunRecord {
   /// Campaign seed (--seed) the record was made with; empty in records written before the
   /// field existed (issue 9). Lets --resume and merge refuse to mix campaigns.
   std::optional<std::uint64_t> campaign_seed;
+  /// Non-converged records only: the command that replays this run exactly
+  /// (`swarmform run SRC --seed S --run I ...`, experiments::replay_command); empty otherwise
+  /// and in records written before the field existed (issue 12). Derived from the record's
+  /// identity and the campaign's options, so same_result() does not compare it.
+  std::string replay;
 
   /// The identity of a record in a campaign: (scenario, policy, run).
   std::tuple<const std::string&, const std::string&, long> key() const {
@@ -51,8 +56,9 @@ struct RunRecord {
   }
 };
 
-/// True when every field except wall_time_s and solve_time_s is identical (doubles compared bitwise, so NaN
-/// equals NaN).
+/// True when every result field is identical: all but wall_time_s and solve_time_s (not
+/// deterministic) and campaign_seed and replay (identity, not result); doubles compared
+/// bitwise, so NaN equals NaN.
 bool same_result(const RunRecord& a, const RunRecord& b);
 
 /// True when x is a defined (finite) number.

@@ -1,0 +1,77 @@
+#pragma once
+/// \file html_report.hpp
+/// `swarmform report DIR`: one self-contained HTML page (DIR/index.html) of a campaign's
+/// output folder. No network and no CDN: every table, figure, record and trace is inline,
+/// with its script (experiments/report/report.js) and style (report.css).
+///
+/// Sections: where it came from (manifest.json: tool version, commit, build, command line,
+/// campaign seed, shard, times, CPU, host, and every scenario file verbatim), Tables 3.1 and
+/// 3.2 (table-3-1.md, table-3-2.md, else summary.md), every DIR/*.svg figure, the records
+/// (runs.jsonl) as a table sorted by a click on a column, and a player for every trace file in
+/// the traces folder (trace.hpp; default DIR/traces).
+///
+/// Player: formation places as grey rings, every robot as a disc coloured by its status (the
+/// palette is kStatusColours), a line from each robot to its desired place, a time slider,
+/// play/pause and a speed choice. Positions between samples are interpolated linearly;
+/// status and desired place are the last sample's. World -> pixel mapping (documented so a
+/// test can compute where a robot must be drawn): the canvas is kPlayerWidth x kPlayerHeight
+/// CSS pixels; the world box B is the bounding box of every sampled robot position and every
+/// drawn place, grown by kPlayerPadding_m on each side; scale s = min(W / width(B),
+/// H / height(B)) px/m; a world point (x, y) is drawn at (W/2 + (x - cx) s, H/2 + (y - cy) s),
+/// (cx, cy) the centre of B (y points down in both frames). The drawn places are every place
+/// of rows 0 .. max(ceil(n / n_c) - 1, the largest row a robot was sent to).
+///
+/// URL parameters: `index.html#t=1.5` shows only the first trace's player, at the top-left
+/// corner of the page, paused at t = 1.5 s (for screenshots); `#trace=NAME&t=1.5` another
+/// trace (NAME = its file name without .csv / .csv.gz).
+///
+/// Data size: each sample of each robot is stored as x, y in cm (int16), heading in 1/256 of a
+/// turn (uint8), status (uint8) and desired place index i n_c + j (int32), base64-encoded:
+/// 10 bytes, 13.3 characters; the 150-robot level 5 at 10 Hz is about 0.7 MB.
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace swarmform::experiments {
+
+/// Canvas size of the player [CSS px].
+inline constexpr int kPlayerWidth = 800;
+inline constexpr int kPlayerHeight = 600;
+/// Margin added around the world box of a trace on each side [m].
+inline constexpr double kPlayerPadding_m = 1.0;
+/// Fill colour of a robot disc by status code: 0-7 the local method's Status (rules.hpp:
+/// MOVING, FULL, C_LEFT, C_RIGHT, C_BOTH, U_LEFT, U_RIGHT, U_BOTH), 8 no status (optimal).
+inline constexpr std::array<const char*, 9> kStatusColours = {
+    "#1f77b4", "#2ca02c", "#ff7f0e", "#d62728", "#9467bd",
+    "#8c564b", "#e377c2", "#bcbd22", "#17becf"};
+/// Status names of the trace files, in code order (kStatusColours); "" = code 8.
+inline constexpr std::array<const char*, 9> kStatusNames = {
+    "MOVING", "FULL", "C_LEFT", "C_RIGHT", "C_BOTH", "U_LEFT", "U_RIGHT", "U_BOTH", ""};
+
+/// One trace file read back.
+struct TraceData {
+  std::string name;      ///< file name without .csv / .csv.gz (NAME-runI-POLICY)
+  std::string scenario;  ///< NAME
+  long run = 0;          ///< I
+  std::string policy;    ///< POLICY
+  int robots = 0;        ///< n
+  std::vector<double> times;    ///< (samples) [s]
+  std::vector<double> x, y;     ///< (samples x robots) [m], sample-major
+  std::vector<double> heading;  ///< (samples x robots) [rad]
+  std::vector<int> goal_i, goal_j;  ///< (samples x robots)
+  std::vector<int> status;          ///< (samples x robots) code 0-8 (kStatusNames)
+};
+
+/// Reads a trace file (plain or gzip). Throws std::runtime_error naming the file, line and
+/// field: a bad header, a malformed number, robots out of order, samples of unequal size.
+TraceData read_trace(const std::filesystem::path& path);
+
+/// Writes DIR/index.html (atomically) from the output folder `dir` and the trace files in
+/// `traces` (every *.csv / *.csv.gz; a missing folder means no players). The scenario of
+/// each trace is read from DIR/manifest.json (its text as run), else the built-in of that
+/// name; a trace of an unknown scenario is an error naming the file. Returns the page's path.
+std::filesystem::path write_html_report(const std::filesystem::path& dir,
+                                        const std::filesystem::path& traces);
+
+}  // namespace swarmform::experiments

@@ -1,0 +1,222 @@
+// swarmform report page: the records table and the trace players (experiments/html_report.hpp
+// documents the data layout and the world -> pixel mapping). Inline, no network.
+"use strict";
+
+function decode(b64) {
+  const s = atob(b64);
+  const bytes = new Uint8Array(s.length);
+  for (let k = 0; k < s.length; ++k) bytes[k] = s.charCodeAt(k);
+  return bytes.buffer;
+}
+
+// ---- records table (sortable) ----
+function recordsTable() {
+  const table = document.getElementById("records-table");
+  if (!table || RECORDS.length === 0) return;
+  const cols = [];
+  for (const r of RECORDS) for (const k of Object.keys(r)) if (!cols.includes(k)) cols.push(k);
+  let sortCol = -1, asc = true;
+  const head = document.createElement("thead"), body = document.createElement("tbody");
+  const tr = document.createElement("tr");
+  cols.forEach((c, k) => {
+    const th = document.createElement("th");
+    th.textContent = c;
+    th.onclick = () => { asc = sortCol === k ? !asc : true; sortCol = k; render(); };
+    tr.appendChild(th);
+  });
+  head.appendChild(tr);
+  table.appendChild(head);
+  table.appendChild(body);
+  function cmp(a, b) {
+    const c = cols[sortCol], x = a[c], y = b[c];
+    if (x === y) return 0;
+    if (x === null || x === undefined) return 1;  // undefined values last either way
+    if (y === null || y === undefined) return -1;
+    const r = typeof x === "number" && typeof y === "number" ? x - y : String(x).localeCompare(String(y));
+    return asc ? r : -r;
+  }
+  function render() {
+    const rows = RECORDS.slice();
+    if (sortCol >= 0) rows.sort(cmp);
+    const html = [];
+    for (const r of rows) {
+      html.push("<tr>");
+      for (const c of cols) {
+        const v = r[c];
+        const t = v === null || v === undefined ? "" : typeof v === "number" && !Number.isInteger(v) ? v.toPrecision(6) : String(v);
+        html.push("<td>", t.replace(/&/g, "&amp;").replace(/</g, "&lt;"), "</td>");
+      }
+      html.push("</tr>");
+    }
+    body.innerHTML = html.join("");
+    head.querySelectorAll("th").forEach((th, k) => {
+      th.textContent = cols[k] + (k === sortCol ? (asc ? " \u25b2" : " \u25bc") : "");
+    });
+  }
+  render();
+}
+
+// ---- players ----
+function Player(trace, root, solo) {
+  const n = trace.robots, samples = trace.times.length;
+  const xy = new Int16Array(decode(trace.xy));
+  const hs = new Uint8Array(decode(trace.hs));
+  const goals = new Int32Array(decode(trace.goals));
+  const placeBytes = new DataView(decode(trace.places));
+  const places = [];  // [x, y, drawn] per place index, metres
+  for (let o = 0; o + 5 <= placeBytes.byteLength; o += 5)
+    places.push([placeBytes.getInt16(o, true) / 100, placeBytes.getInt16(o + 2, true) / 100, placeBytes.getUint8(o + 4)]);
+  const [bx0, by0, bx1, by1] = trace.box;
+  const scale = Math.min(PLAYER_W / (bx1 - bx0), PLAYER_H / (by1 - by0));
+  const cx = (bx0 + bx1) / 2, cy = (by0 + by1) / 2;
+  const px = (x) => PLAYER_W / 2 + (x - cx) * scale;
+  const py = (y) => PLAYER_H / 2 + (y - cy) * scale;
+
+  const div = document.createElement("div");
+  div.className = "player";
+  const title = document.createElement("h3");
+  title.className = "solo-hide";
+  title.textContent = trace.name + " \u2014 " + n + " robots, " + trace.policy + " policy, run " + trace.run +
+      (trace.description ? " (" + trace.description + ")" : "");
+  const canvas = document.createElement("canvas");
+  canvas.width = PLAYER_W;
+  canvas.height = PLAYER_H;
+  canvas.style.width = PLAYER_W + "px";
+  canvas.style.height = PLAYER_H + "px";
+  const controls = document.createElement("div");
+  controls.className = "controls";
+  const play = document.createElement("button");
+  play.textContent = "play";
+  const slider = document.createElement("input");
+  slider.type = "range";
+  slider.min = 0;
+  slider.max = trace.times[samples - 1];
+  slider.step = "any";
+  slider.value = 0;
+  const speed = document.createElement("select");
+  for (const s of [0.25, 0.5, 1, 2, 4, 8]) {
+    const o = document.createElement("option");
+    o.value = s;
+    o.textContent = s + "x";
+    if (s === 1) o.selected = true;
+    speed.appendChild(o);
+  }
+  const label = document.createElement("span");
+  controls.append(play, slider, speed, label);
+  const legend = document.createElement("div");
+  legend.className = "legend";
+  const shown = new Set();
+  for (let k = 1; k < hs.length; k += 2) shown.add(hs[k]);
+  for (const c of [...shown].sort()) {
+    const s = document.createElement("span");
+    s.innerHTML = '<i style="background:' + STATUS_COLOURS[c] + '"></i>' + STATUS_NAMES[c];
+    legend.appendChild(s);
+  }
+  const bar = Math.max(1, Math.round(100 / scale));  // scale bar: ~100 px, whole metres
+  const note = document.createElement("div");
+  note.className = "dim";
+  note.textContent = "grey rings: formation places (n_c = " + trace.columns + ", d = " + trace.spacing +
+      " m); lines: each robot to its desired place; disc colour: status; scale bar " + bar + " m.";
+  div.append(title, canvas, controls, legend, note);
+  root.appendChild(div);
+  const ctx = canvas.getContext("2d");
+
+  function frameAt(t) {  // index of the last sample at or before t, and the fraction to the next
+    let lo = 0, hi = samples - 1;
+    if (t <= trace.times[0]) return [0, 0];
+    if (t >= trace.times[hi]) return [hi, 0];
+    while (hi - lo > 1) {
+      const mid = (lo + hi) >> 1;
+      if (trace.times[mid] <= t) lo = mid; else hi = mid;
+    }
+    return [lo, (t - trace.times[lo]) / (trace.times[lo + 1] - trace.times[lo])];
+  }
+  function draw(t) {
+    const [f, a] = frameAt(t);
+    const g = Math.min(f + 1, samples - 1);
+    ctx.fillStyle = "#ffffff";
+    ctx.fillRect(0, 0, PLAYER_W, PLAYER_H);
+    const rpx = trace.radius * scale;
+    ctx.strokeStyle = "#c8c8c8";
+    ctx.lineWidth = 1;
+    for (const p of places) {
+      if (!p[2]) continue;
+      ctx.beginPath();
+      ctx.arc(px(p[0]), py(p[1]), rpx, 0, 2 * Math.PI);
+      ctx.stroke();
+    }
+    const X = new Float64Array(n), Y = new Float64Array(n);
+    for (let r = 0; r < n; ++r) {
+      const i = 2 * (f * n + r), j = 2 * (g * n + r);
+      X[r] = px((xy[i] + a * (xy[j] - xy[i])) / 100);
+      Y[r] = py((xy[i + 1] + a * (xy[j + 1] - xy[i + 1])) / 100);
+    }
+    ctx.strokeStyle = "#9a9a9a";
+    ctx.beginPath();
+    for (let r = 0; r < n; ++r) {
+      const p = places[goals[f * n + r]];
+      if (!p) continue;
+      ctx.moveTo(X[r], Y[r]);
+      ctx.lineTo(px(p[0]), py(p[1]));
+    }
+    ctx.stroke();
+    for (let r = 0; r < n; ++r) {
+      ctx.fillStyle = STATUS_COLOURS[hs[2 * (f * n + r) + 1]];
+      ctx.beginPath();
+      ctx.arc(X[r], Y[r], rpx, 0, 2 * Math.PI);
+      ctx.fill();
+    }
+    ctx.strokeStyle = "#ffffff";  // heading ticks, away from the centre (tests read it)
+    ctx.lineWidth = Math.max(1, rpx / 4);
+    ctx.beginPath();
+    for (let r = 0; r < n; ++r) {
+      const h = hs[2 * (f * n + r)] / 256 * 2 * Math.PI, c = Math.cos(h), s = Math.sin(h);
+      ctx.moveTo(X[r] + 0.5 * rpx * c, Y[r] + 0.5 * rpx * s);
+      ctx.lineTo(X[r] + 0.95 * rpx * c, Y[r] + 0.95 * rpx * s);
+    }
+    ctx.stroke();
+    // Scale bar, bottom left inside the padding.
+    ctx.fillStyle = "#000000";
+    ctx.fillRect(10, PLAYER_H - 12, bar * scale, 3);
+    label.textContent = "t = " + t.toFixed(2) + " s / " + trace.times[samples - 1].toFixed(2) + " s";
+  }
+  let playing = false, last = 0;
+  function tick(now) {
+    if (!playing) return;
+    const dt = (now - last) / 1000;
+    last = now;
+    let t = Number(slider.value) + dt * Number(speed.value);
+    if (t >= trace.times[samples - 1]) { t = trace.times[samples - 1]; playing = false; play.textContent = "play"; }
+    slider.value = t;
+    draw(t);
+    if (playing) requestAnimationFrame(tick);
+  }
+  play.onclick = () => {
+    playing = !playing;
+    play.textContent = playing ? "pause" : "play";
+    if (playing) {
+      if (Number(slider.value) >= trace.times[samples - 1]) slider.value = 0;
+      last = performance.now();
+      requestAnimationFrame(tick);
+    }
+  };
+  slider.oninput = () => draw(Number(slider.value));
+  this.show = (t) => { slider.value = t; draw(t); };
+  this.div = div;
+  draw(0);
+}
+
+function main() {
+  recordsTable();
+  const params = new URLSearchParams(location.hash.replace(/^#/, ""));
+  const root = document.getElementById("players");
+  const players = TRACES.map((t) => new Player(t, root));
+  if (params.has("t") && players.length > 0) {
+    let k = 0;
+    if (params.has("trace")) k = Math.max(0, TRACES.findIndex((t) => t.name === params.get("trace")));
+    document.body.classList.add("solo");
+    players.forEach((p, j) => { if (j !== k) p.div.classList.add("other"); });
+    players[k].show(Number(params.get("t")));
+  }
+}
+main();

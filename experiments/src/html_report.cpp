@@ -1,0 +1,469 @@
+// `swarmform report`: the self-contained HTML page (see html_report.hpp).
+#include "swarmform/experiments/html_report.hpp"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "swarmform/core/formation.hpp"
+#include "swarmform/experiments/builtin.hpp"
+#include "swarmform/experiments/csv.hpp"
+#include "swarmform/experiments/output_folder.hpp"
+#include "swarmform/experiments/records_io.hpp"
+#include "swarmform/experiments/scenario.hpp"
+
+namespace swarmform::experiments {
+
+namespace {
+
+// The page's script and style (experiments/report/report.{js,css}, embedded at configure
+// time): kReportJs, kReportCss.
+#include "report_assets.inc"
+
+namespace fs = std::filesystem;
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw std::runtime_error(p.string() + ": cannot be read");
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/// The whole (decompressed) content of a plain or gzip file: zlib's gzread passes a file
+/// that is not gzip through unchanged.
+std::string read_maybe_gzip(const fs::path& p) {
+  gzFile f = gzopen(p.c_str(), "rb");
+  if (!f) throw std::runtime_error(p.string() + ": cannot be read");
+  std::string out;
+  char buf[1 << 16];
+  int got = 0;
+  while ((got = gzread(f, buf, sizeof buf)) > 0) out.append(buf, static_cast<std::size_t>(got));
+  const bool bad = got < 0;
+  gzclose(f);
+  if (bad) throw std::runtime_error(p.string() + ": corrupt gzip data");
+  return out;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  o.reserve(s.size());
+  for (const char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+/// JSON text safe inside <script>: "</" cannot end the element early.
+std::string script_safe(std::string json) {
+  for (std::size_t p = 0; (p = json.find("</", p)) != std::string::npos; p += 3)
+    json.replace(p, 2, "<\\/");
+  return json;
+}
+
+std::string json_string(const std::string& s) {
+  std::string o = "\"";
+  for (const unsigned char c : s) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += static_cast<char>(c);
+    } else if (c < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", c);
+      o += b;
+    } else {
+      o += static_cast<char>(c);
+    }
+  }
+  return o + "\"";
+}
+
+std::string base64(const std::vector<std::uint8_t>& bytes) {
+  static const char* abc = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string o;
+  o.reserve((bytes.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::uint32_t b0 = bytes[i];
+    const std::uint32_t b1 = i + 1 < bytes.size() ? bytes[i + 1] : 0;
+    const std::uint32_t b2 = i + 2 < bytes.size() ? bytes[i + 2] : 0;
+    const std::uint32_t v = (b0 << 16) | (b1 << 8) | b2;
+    o += abc[(v >> 18) & 63];
+    o += abc[(v >> 12) & 63];
+    o += i + 1 < bytes.size() ? abc[(v >> 6) & 63] : '=';
+    o += i + 2 < bytes.size() ? abc[v & 63] : '=';
+  }
+  return o;
+}
+
+/// Markdown as written by the table writers (pipe tables and plain lines) to HTML.
+std::string markdown_to_html(const std::string& md) {
+  std::ostringstream o;
+  std::istringstream in(md);
+  std::string line;
+  bool in_table = false, header = true;
+  auto cells = [](const std::string& row) {
+    std::vector<std::string> out;
+    std::string cur;
+    for (std::size_t k = 1; k < row.size(); ++k) {
+      if (row[k] == '\\' && k + 1 < row.size() && row[k + 1] == '|') {
+        cur += '|';
+        ++k;
+      } else if (row[k] == '|') {
+        out.push_back(cur);
+        cur.clear();
+      } else {
+        cur += row[k];
+      }
+    }
+    for (std::string& c : out) {
+      const auto a = c.find_first_not_of(' '), b = c.find_last_not_of(' ');
+      c = a == std::string::npos ? std::string() : c.substr(a, b - a + 1);
+    }
+    return out;
+  };
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!line.empty() && line[0] == '|') {
+      if (!in_table) {
+        o << "<table class=\"data\">\n";
+        in_table = true;
+        header = true;
+      }
+      if (line.find("---") != std::string::npos && line.find_first_not_of("|-: ") == std::string::npos)
+        continue;  // the separator row
+      o << "<tr>";
+      for (const std::string& c : cells(line))
+        o << (header ? "<th>" : "<td>") << html_escape(c) << (header ? "</th>" : "</td>");
+      o << "</tr>\n";
+      header = false;
+      continue;
+    }
+    if (in_table) {
+      o << "</table>\n";
+      in_table = false;
+    }
+    if (line.empty()) continue;
+    std::size_t hashes = 0;
+    while (hashes < line.size() && line[hashes] == '#') ++hashes;
+    if (hashes > 0 && hashes < 5)
+      o << "<h4>" << html_escape(line.substr(std::min(line.size(), hashes + 1))) << "</h4>\n";
+    else
+      o << "<p>" << html_escape(line) << "</p>\n";
+  }
+  if (in_table) o << "</table>\n";
+  return o.str();
+}
+
+double field(const std::string& text, const fs::path& p, std::size_t line, const char* name) {
+  const auto v = parse_double(text);
+  if (!v)
+    throw std::runtime_error(p.string() + ":" + std::to_string(line) + ": field '" + name +
+                             "': '" + text + "' is not a number");
+  return *v;
+}
+
+/// The scenario a trace belongs to: the manifest's text, else the built-in.
+std::optional<Scenario> trace_scenario(const std::optional<Manifest>& m, const std::string& name) {
+  if (m)
+    for (const ManifestScenario& s : m->scenarios)
+      if (s.name == name) {
+        Scenario sc = parse_scenario(s.text, s.source);
+        sc.name = s.name;
+        return sc;
+      }
+  for (const BuiltinScenario& b : builtin_scenarios())
+    if (b.name == name) return load_builtin(name);
+  return std::nullopt;
+}
+
+void put_i16(std::vector<std::uint8_t>& b, long v) {
+  v = std::clamp(v, -32768L, 32767L);
+  const auto u = static_cast<std::uint16_t>(static_cast<std::int16_t>(v));
+  b.push_back(static_cast<std::uint8_t>(u & 0xff));
+  b.push_back(static_cast<std::uint8_t>(u >> 8));
+}
+void put_i32(std::vector<std::uint8_t>& b, long v) {
+  const auto u = static_cast<std::uint32_t>(static_cast<std::int32_t>(v));
+  for (int k = 0; k < 4; ++k) b.push_back(static_cast<std::uint8_t>((u >> (8 * k)) & 0xff));
+}
+
+/// The player's data of one trace as a JS object literal (see html_report.hpp, "Data size").
+std::string trace_json(const TraceData& t, const Scenario& sc) {
+  const FormationSpace space(sc.formation);
+  const int nc = sc.formation.columns;
+  const std::size_t samples = t.times.size(), n = static_cast<std::size_t>(t.robots);
+  // Places: every place of rows 0 .. max(ceil(n / n_c) - 1, the largest desired row); indices
+  // k = i n_c + j.
+  long rows = (t.robots + nc - 1) / nc;
+  for (const int i : t.goal_i) rows = std::max(rows, static_cast<long>(i) + 1);
+  const long max_k = rows * nc - 1;
+  const std::vector<char> drawn(static_cast<std::size_t>(max_k + 1), 1);
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  auto grow = [&](double x, double y) {
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+  };
+  for (std::size_t k = 0; k < t.x.size(); ++k) grow(t.x[k], t.y[k]);
+  std::vector<std::uint8_t> places;
+  for (long k = 0; k <= max_k; ++k) {
+    const Vec2 w = space.to_world(Place{static_cast<int>(k / nc), static_cast<int>(k % nc)});
+    put_i16(places, std::lround(w.x * 100.0));
+    put_i16(places, std::lround(w.y * 100.0));
+    places.push_back(drawn[static_cast<std::size_t>(k)]);
+    if (drawn[static_cast<std::size_t>(k)]) grow(w.x, w.y);
+  }
+  std::vector<std::uint8_t> xy, hs, goals;
+  xy.reserve(samples * n * 4);
+  hs.reserve(samples * n * 2);
+  goals.reserve(samples * n * 4);
+  for (std::size_t k = 0; k < t.x.size(); ++k) {
+    put_i16(xy, std::lround(t.x[k] * 100.0));
+    put_i16(xy, std::lround(t.y[k] * 100.0));
+    const double turn = t.heading[k] / (2.0 * 3.14159265358979323846);
+    hs.push_back(static_cast<std::uint8_t>(
+        static_cast<long>(std::lround((turn - std::floor(turn)) * 256.0)) & 0xff));
+    hs.push_back(static_cast<std::uint8_t>(t.status[k]));
+    put_i32(goals, static_cast<long>(t.goal_i[k]) * nc + t.goal_j[k]);
+  }
+  std::ostringstream o;
+  o.precision(17);
+  o << "{\"name\":" << json_string(t.name) << ",\"scenario\":" << json_string(t.scenario)
+    << ",\"description\":" << json_string(sc.description) << ",\"run\":" << t.run
+    << ",\"policy\":" << json_string(t.policy) << ",\"robots\":" << t.robots
+    << ",\"columns\":" << nc << ",\"spacing\":" << sc.formation.spacing_m
+    << ",\"radius\":" << sc.simulation.robot_radius_m << ",\"box\":["
+    << x0 - kPlayerPadding_m << "," << y0 - kPlayerPadding_m << "," << x1 + kPlayerPadding_m
+    << "," << y1 + kPlayerPadding_m << "],\"times\":[";
+  for (std::size_t s = 0; s < samples; ++s) o << (s ? "," : "") << t.times[s];
+  o << "],\"places\":\"" << base64(places) << "\",\"xy\":\"" << base64(xy) << "\",\"hs\":\""
+    << base64(hs) << "\",\"goals\":\"" << base64(goals) << "\"}";
+  return o.str();
+}
+
+}  // namespace
+
+TraceData read_trace(const fs::path& path) {
+  TraceData t;
+  std::string file = path.filename().string();
+  for (const char* ext : {".csv.gz", ".csv"})
+    if (file.size() > std::strlen(ext) && file.ends_with(ext)) {
+      file.resize(file.size() - std::strlen(ext));
+      break;
+    }
+  t.name = file;
+  const auto dash = file.rfind('-');
+  const auto run_at = dash == std::string::npos ? std::string::npos : file.rfind("-run", dash - 1);
+  if (dash == std::string::npos || run_at == std::string::npos || run_at == 0)
+    throw std::runtime_error(path.string() +
+                             ": not a trace file name (expected NAME-runI-POLICY.csv[.gz])");
+  t.scenario = file.substr(0, run_at);
+  t.policy = file.substr(dash + 1);
+  try {
+    std::size_t used = 0;
+    const std::string run = file.substr(run_at + 4, dash - run_at - 4);
+    t.run = std::stol(run, &used);
+    if (used != run.size() || t.run < 0) throw std::invalid_argument("run");
+  } catch (const std::logic_error&) {
+    throw std::runtime_error(path.string() +
+                             ": not a trace file name (expected NAME-runI-POLICY.csv[.gz])");
+  }
+  const std::string text = read_maybe_gzip(path);
+  std::size_t pos = 0, line = 0;
+  int expected = 0;  // next robot id in the current sample
+  std::vector<std::string_view> f;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string_view row(text.data() + pos, end - pos);
+    pos = end + 1;
+    ++line;
+    if (!row.empty() && row.back() == '\r') row.remove_suffix(1);
+    if (line == 1) {
+      if (row != "t_s,robot,x_m,y_m,heading_rad,speed_mps,goal_i,goal_j,status,link_top,"
+                 "link_left,link_down,link_right")
+        throw std::runtime_error(path.string() + ":1: not a swarmform trace header");
+      continue;
+    }
+    if (row.empty()) continue;
+    f.clear();
+    std::size_t a = 0;
+    while (true) {
+      const std::size_t c = row.find(',', a);
+      f.push_back(row.substr(a, c == std::string_view::npos ? row.size() - a : c - a));
+      if (c == std::string_view::npos) break;
+      a = c + 1;
+    }
+    const std::string where = path.string() + ":" + std::to_string(line);
+    if (f.size() != 13)
+      throw std::runtime_error(where + ": " + std::to_string(f.size()) + " fields, expected 13");
+    const double time = field(std::string(f[0]), path, line, "t_s");
+    const int robot = static_cast<int>(field(std::string(f[1]), path, line, "robot"));
+    if (robot == 0) {
+      if (!t.times.empty() && expected != t.robots)
+        throw std::runtime_error(where + ": sample at t = " + std::to_string(t.times.back()) +
+                                 " has " + std::to_string(expected) + " robots, expected " +
+                                 std::to_string(t.robots));
+      if (!t.times.empty() && !(time > t.times.back()))
+        throw std::runtime_error(where + ": field 't_s': times must increase");
+      t.times.push_back(time);
+      expected = 0;
+    }
+    if (t.times.empty() || robot != expected || time != t.times.back())
+      throw std::runtime_error(where + ": field 'robot': expected robot " +
+                               std::to_string(expected) + " of the sample at t = " +
+                               (t.times.empty() ? std::string("?")
+                                                : std::to_string(t.times.back())));
+    ++expected;
+    if (t.times.size() == 1) t.robots = expected;
+    t.x.push_back(field(std::string(f[2]), path, line, "x_m"));
+    t.y.push_back(field(std::string(f[3]), path, line, "y_m"));
+    t.heading.push_back(field(std::string(f[4]), path, line, "heading_rad"));
+    t.goal_i.push_back(static_cast<int>(field(std::string(f[6]), path, line, "goal_i")));
+    t.goal_j.push_back(static_cast<int>(field(std::string(f[7]), path, line, "goal_j")));
+    int code = -1;
+    for (std::size_t k = 0; k < kStatusNames.size(); ++k)
+      if (f[8] == kStatusNames[k]) code = static_cast<int>(k);
+    if (code < 0)
+      throw std::runtime_error(where + ": field 'status': '" + std::string(f[8]) +
+                               "' is not a status (MOVING, FULL, C_LEFT, ..., or empty)");
+    t.status.push_back(code);
+  }
+  if (t.times.empty()) throw std::runtime_error(path.string() + ": no samples");
+  if (expected != t.robots)
+    throw std::runtime_error(path.string() + ": the last sample has " + std::to_string(expected) +
+                             " robots, expected " + std::to_string(t.robots) + " (truncated?)");
+  return t;
+}
+
+fs::path write_html_report(const fs::path& dir, const fs::path& traces) {
+  if (!fs::is_directory(dir))
+    throw std::runtime_error(std::string("'").append(dir.string()).append(
+        "' is not a folder (an output folder of run, reproduce, sweep or merge)"));
+  const std::optional<Manifest> manifest = read_manifest(dir);
+  std::ostringstream page;
+  page << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>swarmform "
+          "report: "
+       << html_escape(dir.filename().string()) << "</title>\n<style>\n"
+       << kReportCss << "</style></head>\n<body>\n<div id=\"sections\">\n<h1>swarmform report</h1>\n";
+
+  // Where it came from.
+  page << "<section id=\"provenance\"><h2>Where it came from</h2>\n";
+  if (manifest) {
+    const Manifest& m = *manifest;
+    std::string cmd;
+    for (const std::string& a : m.command_line) cmd += (cmd.empty() ? "" : " ") + a;
+    page << "<table class=\"kv\">\n";
+    auto row = [&](const char* k, const std::string& v) {
+      page << "<tr><th>" << k << "</th><td>" << html_escape(v) << "</td></tr>\n";
+    };
+    row("tool", m.tool + " " + m.version + " (" + m.build_type + " build)");
+    row("commit", m.git_commit);
+    row("command line", cmd);
+    row("campaign seed", std::to_string(m.campaign_seed));
+    row("shard", m.shard);
+    row("start / end (UTC)", m.start_time + " / " + (m.end_time.empty() ? "-" : m.end_time));
+    row("CPU, host", m.cpu_model + ", " + m.host);
+    page << "</table>\n<h3>Scenario files</h3>\n";
+    for (const ManifestScenario& s : m.scenarios)
+      page << "<details><summary>" << html_escape(s.name) << " <span class=\"dim\">("
+           << html_escape(s.source) << ", " << html_escape(s.hash) << ")</span></summary><pre>"
+           << html_escape(s.text) << "</pre></details>\n";
+  } else {
+    page << "<p>No manifest.json in this folder (written before swarmform recorded one).</p>\n";
+  }
+  page << "</section>\n";
+
+  // Tables.
+  page << "<section id=\"tables\"><h2>Tables</h2>\n";
+  bool any_table = false;
+  for (const char* name : {"table-3-1.md", "table-3-2.md"})
+    if (fs::exists(dir / name)) {
+      page << markdown_to_html(read_all(dir / name));
+      any_table = true;
+    }
+  if (!any_table && fs::exists(dir / "summary.md")) page << markdown_to_html(read_all(dir / "summary.md"));
+  if (!any_table && !fs::exists(dir / "summary.md")) page << "<p>No tables in this folder.</p>\n";
+  page << "</section>\n";
+
+  // Figures.
+  std::vector<fs::path> svgs;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file() && e.path().extension() == ".svg") svgs.push_back(e.path());
+  std::sort(svgs.begin(), svgs.end());
+  page << "<section id=\"figures\"><h2>Figures</h2>\n";
+  if (svgs.empty()) page << "<p>No figures in this folder.</p>\n";
+  for (const fs::path& p : svgs) {
+    std::string svg = read_all(p);
+    if (svg.rfind("<?xml", 0) == 0) svg.erase(0, svg.find("?>") + 2);
+    page << "<figure>" << svg << "<figcaption>" << html_escape(p.filename().string())
+         << "</figcaption></figure>\n";
+  }
+  page << "</section>\n";
+
+  // Records.
+  std::string records = "[";
+  if (fs::exists(dir / "runs.jsonl")) {
+    const RecordsFile f = read_records(dir / "runs.jsonl");
+    for (std::size_t k = 0; k < f.records.size(); ++k)
+      records += (k ? ",\n" : "") + to_json_line(f.records[k]);
+  }
+  records += "]";
+  page << "<section id=\"records\"><h2>Records</h2>\n<p class=\"dim\">runs.jsonl; click a "
+          "column to sort (again: reverse).</p>\n<div class=\"scroll\"><table class=\"data\" "
+          "id=\"records-table\"></table></div>\n</section>\n";
+
+  // Players.
+  std::vector<fs::path> trace_files;
+  if (fs::is_directory(traces))
+    for (const auto& e : fs::directory_iterator(traces)) {
+      const std::string f = e.path().filename().string();
+      if (e.is_regular_file() && (f.ends_with(".csv") || f.ends_with(".csv.gz")))
+        trace_files.push_back(e.path());
+    }
+  std::sort(trace_files.begin(), trace_files.end());
+  std::string trace_data = "[";
+  for (std::size_t k = 0; k < trace_files.size(); ++k) {
+    const TraceData t = read_trace(trace_files[k]);
+    const std::optional<Scenario> sc = trace_scenario(manifest, t.scenario);
+    if (!sc)
+      throw std::runtime_error(trace_files[k].string() + ": scenario '" + t.scenario +
+                               "' is neither in " + (dir / kManifestFileName).string() +
+                               " nor a built-in");
+    trace_data += (k ? ",\n" : "") + trace_json(t, *sc);
+  }
+  trace_data += "]";
+  page << "</div>\n<section id=\"players\"><h2 class=\"solo-hide\">Traced runs</h2>\n";
+  if (trace_files.empty())
+    page << "<p>No traces in " << html_escape(traces.string())
+         << " (write them with <code>--trace DIR --run I</code>).</p>\n";
+  page << "</section>\n<script>\nconst RECORDS = " << script_safe(records)
+       << ";\nconst TRACES = " << script_safe(trace_data) << ";\nconst STATUS_COLOURS = [";
+  for (std::size_t k = 0; k < kStatusColours.size(); ++k)
+    page << (k ? "," : "") << '"' << kStatusColours[k] << '"';
+  page << "];\nconst STATUS_NAMES = [";
+  for (std::size_t k = 0; k < kStatusNames.size(); ++k)
+    page << (k ? "," : "") << '"' << (k + 1 == kStatusNames.size() ? "none (optimal)" : kStatusNames[k]) << '"';
+  page << "];\nconst PLAYER_W = " << kPlayerWidth << ", PLAYER_H = " << kPlayerHeight << ";\n"
+       << kReportJs << "</script>\n</body></html>\n";
+  const fs::path out = dir / "index.html";
+  write_file_atomic(out, page.str());
+  return out;
+}
+
+}  // namespace swarmform::experiments

@@ -1,0 +1,78 @@
+# Script mode (cmake -P) body of the tests in usage.cmake: BIN, MODE, WORK_DIR.
+
+# tests/CMakeLists.txt includes every tests/cli/*.cmake at configure time: this file is a
+# script, not a test list, so it does nothing unless run with -P.
+if(NOT CMAKE_SCRIPT_MODE_FILE)
+  return()
+endif()
+file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR})
+set(verbs "assign, bench-compare, bench-history, list, merge, movement, orca, report, reproduce, run, science-check, show, sweep")
+
+# Runs ARGN, expects exit status `code` and `text` at the start of a line of stderr (code 2) or
+# anywhere in stdout (code 0).
+function(expect code text)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e
+                  WORKING_DIRECTORY ${WORK_DIR})
+  if(NOT rc STREQUAL "${code}")
+    message(FATAL_ERROR "${ARGN}: exit ${rc}, expected ${code}\nstdout: ${o}\nstderr: ${e}")
+  endif()
+  if(code EQUAL 0)
+    set(hay "${o}")
+  else()
+    set(hay "${e}")
+    if(NOT e MATCHES "^swarmform: error: ")
+      message(FATAL_ERROR "${ARGN}: stderr does not start with 'swarmform: error: ':\n${e}")
+    endif()
+  endif()
+  string(FIND "${hay}" "${text}" at)
+  if(at LESS 0)
+    message(FATAL_ERROR "${ARGN}: output lacks '${text}':\nstdout: ${o}\nstderr: ${e}")
+  endif()
+  message("ok (exit ${rc}): ${ARGN}\n    ${e}")
+  set(last_out "${o}" PARENT_SCOPE)
+endfunction()
+
+if(MODE STREQUAL "errors")
+  expect(2 "swarmform: error: no command given; commands: ${verbs}" ${BIN})
+  expect(2 "swarmform: error: unknown command 'bogus'; commands: ${verbs}" ${BIN} bogus)
+  expect(2 "swarmform: error: unknown option '--bogus' (a command's options go after it); commands: ${verbs}"
+         ${BIN} --bogus)
+  expect(2 "swarmform: error: run: The following argument was not expected: --bogus (see `swarmform run --help`)"
+         ${BIN} run level-1 --bogus)
+  expect(2 "swarmform: error: run: FILE is required" ${BIN} run)
+  expect(2 "swarmform: error: run: --jobs: --jobs must be >= 1" ${BIN} run level-1 --jobs 0)
+  expect(2 "swarmform: error: movement: Could not convert: --robots = abc"
+         ${BIN} movement --robots abc)
+  expect(2 "swarmform: error: assign: --input is required" ${BIN} assign)
+  expect(2 "swarmform: error: --output 'bogus': allowed cost or assignment"
+         ${BIN} assign --input ${WORK_DIR}/none.csv --output bogus)
+  expect(2 "swarmform: error: run: --seed: --seed '-1' is not an integer" ${BIN} run level-1 --seed -1)
+  expect(0 "Usage:" ${BIN} --help)
+  expect(0 "Usage:" ${BIN} run --help)
+elseif(MODE STREQUAL "version")
+  expect(0 "swarmform 0.1.0 (commit " ${BIN} --version)
+  if(NOT last_out MATCHES "^swarmform [0-9]+\\.[0-9]+\\.[0-9]+ \\(commit ([0-9a-f]+(-dirty)?|unknown), [A-Za-z]+ build\\)\n$")
+    message(FATAL_ERROR "--version: '${last_out}'")
+  endif()
+elseif(MODE STREQUAL "assign_output")
+  # Two instances whose optimal assignment is known by hand. File frame: place (i, j) at
+  # x = (j - (n_c - 1)/2) d, y = -d i. "a": places (0,0) at (-0.5, 0), (0,1) at (0.5, 0); robot
+  # 0 sits next to (0,1), robot 1 next to (0,0). "b": n_c = 1, d = 2: places (0,0) at (0,0),
+  # (1,0) at (0,-2), (2,0) at (0,-4); robots at y = -4.1, 0.2, -1.9 -> rows 2, 0, 1.
+  file(WRITE ${WORK_DIR}/in.csv "instance,n,n_c,d,robot,px,py\na,2,2,1,0,0.6,0\na,2,2,1,1,-0.4,0.1\nb,3,1,2,0,0,-4.1\nb,3,1,2,1,0,0.2\nb,3,1,2,2,0,-1.9\n")
+  expect(0 "instance,robot,i,j\na,0,0,1\na,1,0,0\nb,0,2,0\nb,1,0,0\nb,2,1,0\n"
+         ${BIN} assign --input ${WORK_DIR}/in.csv --output assignment --engine exact)
+  expect(0 "instance,opt_cost\na," ${BIN} assign --input ${WORK_DIR}/in.csv --output cost)
+elseif(MODE STREQUAL "movement_json")
+  expect(0 "\"robots\": 50" ${BIN} movement --robots 50 --steps 30 --hash --json)
+  set(json "${last_out}")
+  string(JSON steps GET "${json}" steps)
+  string(JSON contacts GET "${json}" contacts)
+  string(JSON hash GET "${json}" state_hash)
+  if(NOT steps EQUAL 30)
+    message(FATAL_ERROR "movement --json: steps = ${steps}")
+  endif()
+  expect(0 "state hash           ${hash}" ${BIN} movement --robots 50 --steps 30 --hash)
+  expect(0 "contacts             ${contacts}" ${BIN} movement --robots 50 --steps 30)
+endif()
