@@ -218,5 +218,6 @@ function main() {
     players.forEach((p, j) => { if (j !== k) p.div.classList.add("other"); });
     players[k].show(Number(params.get("t")));
   }
+  window.swarmformPlayers = players;  // for a console or a timing script: players[k].show(t)
 }
 main();

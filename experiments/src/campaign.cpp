@@ -181,7 +181,7 @@ std::vector<Task> plan_tasks(std::span<const Scenario> scenarios, bool quick) {
 
 SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_kind,
                               std::uint64_t campaign_seed, std::vector<double> record_times,
-                              const TraceOptions* trace) {
+                              const TraceOptions* trace, const RunWatch& watch) {
   const std::uint64_t seed = run_seed(sc, run, campaign_seed);
   const int n = sc.robot_count(run, seed);
   const GeneratedConfiguration config = make_initial_configuration(sc, n, seed);
@@ -194,6 +194,11 @@ SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_ki
     writer = std::make_unique<TraceWriter>(trace_path(*trace, sc.name, run, to_string(policy_kind)),
                                            trace->gzip);
     writer->attach(sim, *policy, trace->rate_hz);
+  }
+  if (watch) {
+    if (writer) throw std::invalid_argument("simulate_run: a trace and a watch exclude each other");
+    const GoalPolicy& p = *policy;
+    sim.observe(1, [&watch, &p](const Simulation& s) { watch(s, p); });
   }
   SimulationOutput out;
   out.n = static_cast<int>(config.initial.positions.size());

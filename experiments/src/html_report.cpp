@@ -58,11 +58,20 @@ std::string html_escape(const std::string& s) {
   o.reserve(s.size());
   for (const char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -143,7 +152,8 @@ std::string markdown_to_html(const std::string& md) {
         in_table = true;
         header = true;
       }
-      if (line.find("---") != std::string::npos && line.find_first_not_of("|-: ") == std::string::npos)
+      if (line.find("---") != std::string::npos &&
+          line.find_first_not_of("|-: ") == std::string::npos)
         continue;  // the separator row
       o << "<tr>";
       for (const std::string& c : cells(line))
@@ -171,8 +181,8 @@ std::string markdown_to_html(const std::string& md) {
 double field(const std::string& text, const fs::path& p, std::size_t line, const char* name) {
   const auto v = parse_double(text);
   if (!v)
-    throw std::runtime_error(p.string() + ":" + std::to_string(line) + ": field '" + name +
-                             "': '" + text + "' is not a number");
+    throw std::runtime_error(p.string() + ":" + std::to_string(line) + ": field '" + name + "': '" +
+                             text + "' is not a number");
   return *v;
 }
 
@@ -247,9 +257,9 @@ std::string trace_json(const TraceData& t, const Scenario& sc) {
     << ",\"description\":" << json_string(sc.description) << ",\"run\":" << t.run
     << ",\"policy\":" << json_string(t.policy) << ",\"robots\":" << t.robots
     << ",\"columns\":" << nc << ",\"spacing\":" << sc.formation.spacing_m
-    << ",\"radius\":" << sc.simulation.robot_radius_m << ",\"box\":["
-    << x0 - kPlayerPadding_m << "," << y0 - kPlayerPadding_m << "," << x1 + kPlayerPadding_m
-    << "," << y1 + kPlayerPadding_m << "],\"times\":[";
+    << ",\"radius\":" << sc.simulation.robot_radius_m << ",\"box\":[" << x0 - kPlayerPadding_m
+    << "," << y0 - kPlayerPadding_m << "," << x1 + kPlayerPadding_m << "," << y1 + kPlayerPadding_m
+    << "],\"times\":[";
   for (std::size_t s = 0; s < samples; ++s) o << (s ? "," : "") << t.times[s];
   o << "],\"places\":\"" << base64(places) << "\",\"xy\":\"" << base64(xy) << "\",\"hs\":\""
     << base64(hs) << "\",\"goals\":\"" << base64(goals) << "\"}";
@@ -295,8 +305,9 @@ TraceData read_trace(const fs::path& path) {
     ++line;
     if (!row.empty() && row.back() == '\r') row.remove_suffix(1);
     if (line == 1) {
-      if (row != "t_s,robot,x_m,y_m,heading_rad,speed_mps,goal_i,goal_j,status,link_top,"
-                 "link_left,link_down,link_right")
+      if (row !=
+          "t_s,robot,x_m,y_m,heading_rad,speed_mps,goal_i,goal_j,status,link_top,"
+          "link_left,link_down,link_right")
         throw std::runtime_error(path.string() + ":1: not a swarmform trace header");
       continue;
     }
@@ -325,10 +336,10 @@ TraceData read_trace(const fs::path& path) {
       expected = 0;
     }
     if (t.times.empty() || robot != expected || time != t.times.back())
-      throw std::runtime_error(where + ": field 'robot': expected robot " +
-                               std::to_string(expected) + " of the sample at t = " +
-                               (t.times.empty() ? std::string("?")
-                                                : std::to_string(t.times.back())));
+      throw std::runtime_error(
+          where + ": field 'robot': expected robot " + std::to_string(expected) +
+          " of the sample at t = " +
+          (t.times.empty() ? std::string("?") : std::to_string(t.times.back())));
     ++expected;
     if (t.times.size() == 1) t.robots = expected;
     t.x.push_back(field(std::string(f[2]), path, line, "x_m"));
@@ -353,14 +364,17 @@ TraceData read_trace(const fs::path& path) {
 
 fs::path write_html_report(const fs::path& dir, const fs::path& traces) {
   if (!fs::is_directory(dir))
-    throw std::runtime_error(std::string("'").append(dir.string()).append(
-        "' is not a folder (an output folder of run, reproduce, sweep or merge)"));
+    throw std::runtime_error(
+        std::string("'")
+            .append(dir.string())
+            .append("' is not a folder (an output folder of run, reproduce, sweep or merge)"));
   const std::optional<Manifest> manifest = read_manifest(dir);
   std::ostringstream page;
   page << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>swarmform "
           "report: "
        << html_escape(dir.filename().string()) << "</title>\n<style>\n"
-       << kReportCss << "</style></head>\n<body>\n<div id=\"sections\">\n<h1>swarmform report</h1>\n";
+       << kReportCss
+       << "</style></head>\n<body>\n<div id=\"sections\">\n<h1>swarmform report</h1>\n";
 
   // Where it came from.
   page << "<section id=\"provenance\"><h2>Where it came from</h2>\n";
@@ -397,7 +411,8 @@ fs::path write_html_report(const fs::path& dir, const fs::path& traces) {
       page << markdown_to_html(read_all(dir / name));
       any_table = true;
     }
-  if (!any_table && fs::exists(dir / "summary.md")) page << markdown_to_html(read_all(dir / "summary.md"));
+  if (!any_table && fs::exists(dir / "summary.md"))
+    page << markdown_to_html(read_all(dir / "summary.md"));
   if (!any_table && !fs::exists(dir / "summary.md")) page << "<p>No tables in this folder.</p>\n";
   page << "</section>\n";
 
@@ -458,7 +473,8 @@ fs::path write_html_report(const fs::path& dir, const fs::path& traces) {
     page << (k ? "," : "") << '"' << kStatusColours[k] << '"';
   page << "];\nconst STATUS_NAMES = [";
   for (std::size_t k = 0; k < kStatusNames.size(); ++k)
-    page << (k ? "," : "") << '"' << (k + 1 == kStatusNames.size() ? "none (optimal)" : kStatusNames[k]) << '"';
+    page << (k ? "," : "") << '"'
+         << (k + 1 == kStatusNames.size() ? "none (optimal)" : kStatusNames[k]) << '"';
   page << "];\nconst PLAYER_W = " << kPlayerWidth << ", PLAYER_H = " << kPlayerHeight << ";\n"
        << kReportJs << "</script>\n</body></html>\n";
   const fs::path out = dir / "index.html";

@@ -6,12 +6,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include "swarmform/experiments/campaign.hpp"
 #include "swarmform/experiments/initial_configuration.hpp"
 #include "swarmform/experiments/output_folder.hpp"
+#include "swarmform/experiments/trace.hpp"
 #include "swarmform/reports/statistics.hpp"
 #include "swarmform/reports/svg.hpp"
 #include "swarmform/reports/tables.hpp"
@@ -38,7 +40,88 @@ std::vector<const Scenario*> feeding(std::span<const Scenario> scenarios, Report
   return v;
 }
 
+/// Shortest text of a parameter value ("1.4", "0.25").
+std::string value_text(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+/// A scenario name as LaTeX text (names are [a-z0-9_.-]: only '_' needs care).
+std::string latex_name(const std::string& s) {
+  std::string o;
+  for (const char c : s) o += c == '_' ? std::string("\\_") : std::string(1, c);
+  return o;
+}
+
+/// "n_c = 10, d = 1.4 m." when every scenario shares them, else per scenario.
+std::string geometry_sentence(const std::vector<const Scenario*>& scs, bool with_columns,
+                              bool latex) {
+  auto one = [&](const Scenario& sc) {
+    const std::string d = latex ? "$d = " + value_text(sc.formation.spacing_m * 100.0) + "$ cm"
+                                : "d = " + value_text(sc.formation.spacing_m) + " m";
+    const std::string nc = latex ? "$n_c = " + std::to_string(sc.formation.columns) + "$"
+                                 : "n_c = " + std::to_string(sc.formation.columns);
+    return with_columns ? nc + ", " + d : d;
+  };
+  std::vector<std::string> distinct;
+  for (const Scenario* sc : scs)
+    if (std::find(distinct.begin(), distinct.end(), one(*sc)) == distinct.end())
+      distinct.push_back(one(*sc));
+  if (distinct.size() == 1) return distinct[0] + ".";
+  std::string out;
+  for (const Scenario* sc : scs)
+    out += (out.empty() ? "" : "; ") + (latex ? latex_name(sc->name) : sc->name) + ": " + one(*sc);
+  return out + ".";
+}
+
 }  // namespace
+
+std::vector<std::string> thesis_differences(const Scenario& sc) {
+  std::vector<std::string> d;
+  auto differs = [&](const char* what, double ours, double thesis, const char* unit) {
+    if (ours != thesis)
+      d.push_back(std::string(what) + " = " + value_text(ours) + unit + ", not " +
+                  value_text(thesis) + unit);
+  };
+  differs("d", sc.formation.spacing_m, 1.4, " m");
+  if (sc.report.table == ReportTable::Table31 && sc.formation.columns != 10)
+    d.push_back("n_c = " + std::to_string(sc.formation.columns) + ", not 10");
+  if (sc.report.table == ReportTable::Table32) {
+    if (sc.formation.columns != 10 && sc.formation.columns != 4)
+      d.push_back("n_c = " + std::to_string(sc.formation.columns) + ", not 10 or 4");
+    if (sc.robots.generator != GeneratorKind::Disc) {
+      d.push_back("start positions not the random disc");
+    } else {
+      differs("robots.radius_min_m", sc.robots.radius_min_m, 5.0, " m");
+      differs("robots.radius_max_m", sc.robots.radius_max_m, 20.0, " m");
+    }
+    if (sc.pairing != Pairing::Paired) d.push_back("runs not paired with the optimal baseline");
+  }
+  // Table 2.1: the defaults of the parameter structs are the thesis's values.
+  const SimulationParams s0;
+  const SimulationParams& s = sc.simulation;
+  differs("simulation.robot_radius_m", s.robot_radius_m, s0.robot_radius_m, " m");
+  differs("simulation.physics_rate_hz", s.physics_rate_hz, s0.physics_rate_hz, " Hz");
+  differs("simulation.update_period_s", s.update_period_s, s0.update_period_s, " s");
+  differs("simulation.sensing_period_s", s.sensing_period_s, s0.sensing_period_s, " s");
+  differs("orca time horizon", s.orca.time_horizon_s, s0.orca.time_horizon_s, " s");
+  differs("v_max", s.orca.max_speed_mps, s0.orca.max_speed_mps, " m/s");
+  differs("V", s.drive.preferred_speed_mps, s0.drive.preferred_speed_mps, " m/s");
+  differs("K", s.drive.slowdown_distance_m, s0.drive.slowdown_distance_m, " m");
+  differs("T", s.drive.orientation_time_s, s0.drive.orientation_time_s, " s");
+  differs("omega_max", s.drive.max_angular_speed_rps, s0.drive.max_angular_speed_rps, " rad/s");
+  const local::LocalParams l0;
+  const local::LocalParams& l = sc.local;
+  differs("V_s/d", l.vision_short_d, l0.vision_short_d, "");
+  differs("V_l/d", l.vision_large_d, l0.vision_large_d, "");
+  differs("improve distance/d", l.improve_distance_d, l0.improve_distance_d, "");
+  differs("d_F", l.delay_full_s, l0.delay_full_s, " s");
+  differs("d_U", l.delay_unsure_s, l0.delay_unsure_s, " s");
+  differs("d_M", l.delay_strategy_s, l0.delay_strategy_s, " s");
+  differs("d_B", l.delay_indicator_s, l0.delay_indicator_s, " s");
+  return d;
+}
 
 std::string markdown_cell(const std::string& text) {
   std::string o;
@@ -90,40 +173,82 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
   out.summary_markdown = summary_markdown(scenarios, records);
   write_file(opt.out / "summary.md", out.summary_markdown, out);
 
+  // Thesis columns only for scenarios with the thesis's geometry and protocol; the others get
+  // "-" there and a caption note naming what differs.
+  auto thesis_note = [](const std::vector<const Scenario*>& scs) {
+    std::string note;
+    for (const Scenario* sc : scs) {
+      const std::vector<std::string> d = thesis_differences(*sc);
+      if (d.empty()) continue;
+      std::string list;
+      for (const std::string& x : d) list += (list.empty() ? "" : "; ") + x;
+      if (!note.empty()) note += ' ';
+      note.append("Thesis columns '-' for ")
+          .append(sc->name)
+          .append(": not the thesis's geometry or protocol (")
+          .append(list)
+          .append(").");
+    }
+    return note;
+  };
+  auto with = [](const std::string& a, const std::string& b) {
+    return a.empty() ? b : b.empty() ? a : a + " " + b;
+  };
   // Table 3.1.
   const auto levels = feeding(scenarios, ReportTable::Table31);
   std::vector<reports::LevelRow> level_rows;
   for (const Scenario* sc : levels)
     level_rows.push_back(reports::summarise_level(
-        sc->name, sc->description, sc->report.thesis_level, records, opt.confidence));
+        sc->name, sc->description,
+        thesis_differences(*sc).empty() ? sc->report.thesis_level : reports::ThesisLevel{}, records,
+        opt.confidence));
   if (!level_rows.empty()) {
+    const std::string note31 = with(thesis_note(levels), opt.caption_note);
     std::vector<reports::LevelRow> md_rows = level_rows;  // the CSV and LaTeX escape their own way
     for (reports::LevelRow& row : md_rows) row.description = markdown_cell(row.description);
-    out.table31_markdown = reports::table31_markdown(md_rows, opt.caption_note);
+    out.table31_markdown =
+        reports::table31_markdown(md_rows, note31, geometry_sentence(levels, true, false));
     write_file(opt.out / "table-3-1.md", out.table31_markdown, out);
     write_file(opt.out / "table-3-1.csv", reports::table31_csv(level_rows), out);
-    write_file(opt.out / "table-3-1.tex", reports::table31_latex(level_rows, opt.caption_note),
+    write_file(opt.out / "table-3-1.tex",
+               reports::table31_latex(level_rows, note31, geometry_sentence(levels, true, true)),
                out);
   }
   // Table 3.2.
   const auto series = feeding(scenarios, ReportTable::Table32);
   std::vector<reports::SeriesBlock> blocks;
-  for (const Scenario* sc : series)
-    blocks.push_back(reports::summarise_series(sc->name, sc->formation.columns, sc->report.bins,
-                                               records, opt.bootstrap));
+  for (const Scenario* sc : series) {
+    std::vector<reports::BinSpec> bins = sc->report.bins;
+    if (!thesis_differences(*sc).empty())
+      for (reports::BinSpec& b : bins) b.thesis = reports::ThesisBin{};
+    blocks.push_back(
+        reports::summarise_series(sc->name, sc->formation.columns, bins, records, opt.bootstrap));
+  }
   if (!blocks.empty()) {
-    out.table32_markdown = reports::table32_markdown(blocks, opt.caption_note);
+    const std::string note32 = with(thesis_note(series), opt.caption_note);
+    out.table32_markdown =
+        reports::table32_markdown(blocks, note32, geometry_sentence(series, false, false));
     write_file(opt.out / "table-3-2.md", out.table32_markdown, out);
     write_file(opt.out / "table-3-2.csv", reports::table32_csv(blocks), out);
-    write_file(opt.out / "table-3-2.tex", reports::table32_latex(blocks, opt.caption_note), out);
+    write_file(opt.out / "table-3-2.tex",
+               reports::table32_latex(blocks, note32, geometry_sentence(series, false, true)), out);
   }
   if (!opt.figures) return out;
 
   // Box plots and time-vs-robots per series.
   for (const Scenario* sc : series) {
     std::vector<reports::BoxGroup> groups;
+    const bool thesis = thesis_differences(*sc).empty();
     for (const reports::BinSpec& bin : sc->report.bins) {
       reports::BoxGroup g{bin.label, {}};
+      if (thesis) {
+        g.thesis_p10 = bin.thesis.p10;
+        g.thesis_p25 = bin.thesis.p25;
+        g.thesis_median = bin.thesis.median;
+        g.thesis_p75 = bin.thesis.p75;
+        g.thesis_p90 = bin.thesis.p90;
+        g.thesis_mean = bin.thesis.avg;
+      }
       for (const RunRecord& r : records)
         if (r.scenario == sc->name && r.policy == "local" && r.n >= bin.min_robots &&
             r.n <= bin.max_robots && reports::defined(r.ratio))
@@ -132,9 +257,11 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
       groups.push_back(std::move(g));
     }
     write_file(opt.out / ("fig-3-2-ratio-" + sc->name + ".svg"),
-               reports::box_plot_svg("Ratio local / optimal per bin, " + sc->name +
-                                         " (box p25-p75, whiskers p10-p90, x = mean)",
-                                     "ratio local / optimal", groups),
+               reports::box_plot_svg(
+                   "Ratio local / optimal per bin, " + sc->name +
+                       " (n_c = " + std::to_string(sc->formation.columns) + ", d = " +
+                       value_text(sc->formation.spacing_m) + " m; box p25-p75, whiskers p10-p90)",
+                   "robots per test (Table 3.2 bins)", "ratio local / optimal", groups),
                out);
   }
   for (const Scenario& sc : scenarios) {
@@ -182,7 +309,19 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
       const Scenario& sc = *st.sc;
       std::vector<double> at{0.0};
       if (reports::defined(st.optimal_s)) at.push_back(st.optimal_s);
-      const SimulationOutput sim = simulate_run(sc, 0, sc.policy, opt.campaign_seed, at);
+      // Statuses at the snapshot instants (the frames' positions come from the recorder).
+      std::vector<std::vector<int>> status_at(at.size());
+      std::vector<int> status_end;
+      const double half_step = 0.5 / sc.simulation.physics_rate_hz + 1e-9;
+      const RunWatch watch = [&](const Simulation& s, const GoalPolicy& p) {
+        const int n = static_cast<int>(s.state().size());
+        status_end.resize(static_cast<std::size_t>(n));
+        for (int r = 0; r < n; ++r) status_end[static_cast<std::size_t>(r)] = status_code(p, r);
+        for (std::size_t k = 0; k < at.size(); ++k)
+          if (std::abs(s.time() - at[k]) < half_step) status_at[k] = status_end;
+      };
+      const SimulationOutput sim =
+          simulate_run(sc, 0, sc.policy, opt.campaign_seed, at, nullptr, watch);
       std::vector<reports::Snapshot> panels;
       const auto& frames = sim.result.trajectory;
       auto positions_at = [&](double t) -> std::vector<Vec2> {
@@ -194,18 +333,26 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
       const std::uint64_t seed = run_seed(sc, 0, opt.campaign_seed);
       panels.push_back(
           {"initial (t = 0 s)",
-           make_initial_configuration(sc, sc.robot_count(0, seed), seed).initial.positions});
+           make_initial_configuration(sc, sc.robot_count(0, seed), seed).initial.positions,
+           status_at[0]});
       if (reports::defined(st.optimal_s)) {
         auto p = positions_at(st.optimal_s);
-        if (p.empty()) p = sim.final_positions;  // the run ended before the optimal time
+        std::vector<int> status = status_at[1];
+        if (p.empty()) {  // the run ended before the optimal time
+          p = sim.final_positions;
+          status = status_end;
+        }
         panels.push_back(
-            {"local at optimal time t = " + reports::fixed(st.optimal_s, 2) + " s", p});
+            {"local at optimal time t = " + reports::fixed(st.optimal_s, 2) + " s", p, status});
       }
-      panels.push_back(
-          {"end (t = " + reports::fixed(sim.result.end_time_s, 2) + " s)", sim.final_positions});
+      panels.push_back({"end (t = " + reports::fixed(sim.result.end_time_s, 2) + " s)",
+                        sim.final_positions, status_end});
       const int rows = (sim.n + sc.formation.columns - 1) / sc.formation.columns;
-      st.svg = reports::snapshots_svg(sc.name + ": " + sc.description, FormationSpace(sc.formation),
-                                      rows, sc.simulation.robot_radius_m, panels);
+      st.svg = reports::snapshots_svg(
+          sc.name + ": " + sc.description + " (" + std::to_string(sim.n) + " robots, n_c = " +
+              std::to_string(sc.formation.columns) + ", d = " + value_text(sc.formation.spacing_m) +
+              " m; " + to_string(sc.policy) + " run 0)",
+          FormationSpace(sc.formation), rows, sc.simulation.robot_radius_m, panels);
     });
   });
   for (const Strip& st : strips)

@@ -50,6 +50,11 @@ std::filesystem::path trace_path(const TraceOptions& o, const std::string& scena
          (scenario + "-run" + std::to_string(run) + "-" + policy + (o.gzip ? ".csv.gz" : ".csv"));
 }
 
+int status_code(const GoalPolicy& policy, int robot) {
+  const auto* local = dynamic_cast<const local::LocalPolicy*>(&policy);
+  return local ? static_cast<int>(local->published(robot).status) : 8;
+}
+
 const char* trace_header() {
   return "t_s,robot,x_m,y_m,heading_rad,speed_mps,goal_i,goal_j,status,link_top,link_left,"
          "link_down,link_right";
@@ -89,8 +94,7 @@ TraceWriter::TraceWriter(std::filesystem::path path, bool gzip) : impl_(std::mak
   else
     m.file = std::fopen(m.tmp.c_str(), "wb");
   if (!m.gz && !m.file)
-    throw std::runtime_error(m.tmp.string() + ": cannot be written (" + std::strerror(errno) +
-                             ")");
+    throw std::runtime_error(m.tmp.string() + ": cannot be written (" + std::strerror(errno) + ")");
   m.write(std::string(trace_header()) + "\n");
 }
 
@@ -119,9 +123,8 @@ void TraceWriter::sample(const Simulation& sim) {
   char row[256];
   const double t = sim.time();
   for (std::size_t r = 0; r < st.size(); ++r) {
-    int len = std::snprintf(row, sizeof row, "%.4f,%zu,%.4f,%.4f,%.4f,%.4f,%d,%d,", t, r,
-                            st.x[r], st.y[r], st.heading[r], st.speed[r], st.goal_i[r],
-                            st.goal_j[r]);
+    int len = std::snprintf(row, sizeof row, "%.4f,%zu,%.4f,%.4f,%.4f,%.4f,%d,%d,", t, r, st.x[r],
+                            st.y[r], st.heading[r], st.speed[r], st.goal_i[r], st.goal_j[r]);
     m.buffer.append(row, static_cast<std::size_t>(len));
     if (m.local) {
       const local::Published& p = m.local->published(static_cast<int>(r));

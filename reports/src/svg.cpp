@@ -88,13 +88,23 @@ std::string snapshots_svg(const std::string& title, const FormationSpace& space,
     for (int j = 0; j < space.columns(); ++j) grow(space.to_world(Place{i, j}), 0.5);
   for (const Snapshot& s : panels)
     for (Vec2 p : s.positions) grow(p, robot_radius_m + 0.5);
+  y1 += 1.0;  // room for the scale bar below the robots
   const double ww = x1 - x0, wh = y1 - y0;
   const double panel_w = 360.0;
   const double scale = panel_w / ww;
   const double panel_h = wh * scale;
-  const double gap = 16, top = 46;
+  const double gap = 16, top = 46, legend_h = 24;
   const double width = panels.size() * panel_w + (panels.size() + 1) * gap;
-  const double height = panel_h + top + gap;
+  const double height = panel_h + top + gap + legend_h;
+  // Scale bar: the nice length nearest below a fifth of the window.
+  double bar_m = 1.0;
+  {
+    const double target = ww / 5.0;
+    const double p = std::pow(10.0, std::floor(std::log10(target)));
+    for (double m : {1.0, 2.0, 5.0})
+      if (m * p <= target) bar_m = m * p;
+  }
+  std::array<bool, kStatusColours.size()> seen{};
   std::ostringstream s;
   s << header(width, height) << text(width / 2, 20, title, "middle", 15);
   for (std::size_t k = 0; k < panels.size(); ++k) {
@@ -111,74 +121,146 @@ std::string snapshots_svg(const std::string& title, const FormationSpace& space,
         s << "<circle cx=\"" << num(cx) << "\" cy=\"" << num(cy)
           << "\" r=\"1.5\" fill=\"#e8e050\"/>\n";
       }
-    for (Vec2 p : panels[k].positions) {
-      auto [cx, cy] = px(p);
+    for (std::size_t r = 0; r < panels[k].positions.size(); ++r) {
+      auto [cx, cy] = px(panels[k].positions[r]);
+      const int code = r < panels[k].status.size() ? panels[k].status[r] : 8;
+      const std::size_t c = code >= 0 && code < static_cast<int>(kStatusColours.size())
+                                ? static_cast<std::size_t>(code)
+                                : 8;
+      seen[c] = true;
       s << "<circle cx=\"" << num(cx) << "\" cy=\"" << num(cy) << "\" r=\""
-        << num(robot_radius_m * scale)
-        << "\" fill=\"#c8c8c8\" stroke=\"#202020\" stroke-width=\"0.5\"/>\n";
+        << num(robot_radius_m * scale) << "\" fill=\"" << kStatusColours[c]
+        << "\" stroke=\"#101010\" stroke-width=\"0.5\"/>\n";
     }
+    const double bx = ox + 10, by = top + panel_h - 10;
+    s << "<rect x=\"" << num(bx) << "\" y=\"" << num(by - 3) << "\" width=\"" << num(bar_m * scale)
+      << "\" height=\"3\" fill=\"white\"/>\n"
+      << "<text x=\"" << num(bx + bar_m * scale + 6) << "\" y=\"" << num(by + 1)
+      << "\" fill=\"white\" font-size=\"11\">" << fixed_label(bar_m) << " m</text>\n";
     s << "</g>\n";
   }
+  // Legend of the statuses that occur.
+  double lx = gap;
+  const double ly = top + panel_h + gap + 8;
+  for (std::size_t c = 0; c < seen.size(); ++c) {
+    if (!seen[c]) continue;
+    const std::string name = c == 8 ? "no status (optimal)" : kStatusNames[c];
+    s << "<circle cx=\"" << num(lx + 5) << "\" cy=\"" << num(ly - 4) << "\" r=\"5\" fill=\""
+      << kStatusColours[c] << "\"/>\n"
+      << text(lx + 14, ly, name, "start", 11);
+    lx += 24 + 7.0 * static_cast<double>(name.size());
+  }
+  s << text(width - gap, ly, "yellow dots: formation places", "end", 11);
   s << "</svg>\n";
   return s.str();
 }
 
-std::string box_plot_svg(const std::string& title, const std::string& y_label,
-                         std::span<const BoxGroup> groups) {
-  const double left = 60, right = 20, top = 40, bottom = 50, plot_h = 300;
+std::string box_plot_svg(const std::string& title, const std::string& x_label,
+                         const std::string& y_label, std::span<const BoxGroup> groups) {
+  const double left = 60, right = 20, top = 40, bottom = 70, plot_h = 300;
   // Wide enough for the title (about 0.55 em per character at 14 px): the groups spread out.
   const double slots = static_cast<double>(std::max<std::size_t>(groups.size(), 1));
   const double title_w = 7.7 * static_cast<double>(title.size()) + 40.0;
-  const double group_w = std::max(90.0, (title_w - left - right) / slots);
+  const double group_w = std::max(110.0, (title_w - left - right) / slots);
   const double width = left + right + group_w * slots;
-  const double height = top + plot_h + bottom;
-  double vmax = 0.0;
-  for (const BoxGroup& g : groups)
-    for (double v : g.values) vmax = std::max(vmax, v);
-  const double ymax = nice_ceiling(vmax);
-  auto Y = [&](double v) { return top + plot_h * (1.0 - v / ymax); };
+  const double height = top + plot_h + bottom + 18;
+  // The axis spans the data and the thesis marks.
+  double vmin = 1e300, vmax = -1e300;
+  bool any_thesis = false;
+  auto take = [&](double v) {
+    if (!std::isfinite(v)) return;
+    vmin = std::min(vmin, v);
+    vmax = std::max(vmax, v);
+  };
+  for (const BoxGroup& g : groups) {
+    for (double v : g.values) take(v);
+    for (double v :
+         {g.thesis_p10, g.thesis_p25, g.thesis_median, g.thesis_p75, g.thesis_p90, g.thesis_mean}) {
+      take(v);
+      any_thesis |= std::isfinite(v);
+    }
+  }
+  if (vmin > vmax) vmin = 0.0, vmax = 1.0;
+  if (vmax - vmin < 1e-9) vmin -= 0.5, vmax += 0.5;
+  double step = 1.0;
+  {
+    const double raw = (vmax - vmin) / 5.0;
+    const double p = std::pow(10.0, std::floor(std::log10(raw)));
+    for (double m : {10.0, 5.0, 2.5, 2.0, 1.0})
+      if ((vmax - vmin) / (m * p) <= 10.0) step = m * p;
+  }
+  const double ylo = std::floor(vmin / step) * step, yhi = std::ceil(vmax / step) * step;
+  auto Y = [&](double v) { return top + plot_h * (1.0 - (v - ylo) / (yhi - ylo)); };
   std::ostringstream s;
   s << header(width, height) << text(width / 2, 20, title, "middle", 14);
   // Axis and grid.
-  for (int k = 0; k <= 5; ++k) {
-    const double v = ymax * k / 5.0;
+  for (double v = ylo; v <= yhi + 1e-9 * step; v += step) {
     s << "<line x1=\"" << num(left) << "\" x2=\"" << num(width - right) << "\" y1=\"" << num(Y(v))
       << "\" y2=\"" << num(Y(v)) << "\" stroke=\"#dddddd\"/>\n"
       << text(left - 6, Y(v) + 4, fixed_label(v), "end");
   }
   s << "<line x1=\"" << num(left) << "\" x2=\"" << num(left) << "\" y1=\"" << num(top) << "\" y2=\""
     << num(top + plot_h) << "\" stroke=\"black\"/>\n";
+  s << "<line x1=\"" << num(left) << "\" x2=\"" << num(width - right) << "\" y1=\""
+    << num(top + plot_h) << "\" y2=\"" << num(top + plot_h) << "\" stroke=\"black\"/>\n";
   s << "<text x=\"16\" y=\"" << num(top + plot_h / 2)
     << "\" text-anchor=\"middle\" transform=\"rotate(-90 16 " << num(top + plot_h / 2) << ")\">"
     << escape(y_label) << "</text>\n";
-  // Reference line at ratio 1.
-  if (ymax >= 1.0)
+  s << text(left + (width - left - right) / 2, top + plot_h + 56, x_label);
+  // Reference line at ratio 1 when it lies inside the axis.
+  if (ylo <= 1.0 && yhi >= 1.0)
     s << "<line x1=\"" << num(left) << "\" x2=\"" << num(width - right) << "\" y1=\"" << num(Y(1.0))
       << "\" y2=\"" << num(Y(1.0)) << "\" stroke=\"#888888\" stroke-dasharray=\"4 3\"/>\n";
-  for (std::size_t k = 0; k < groups.size(); ++k) {
-    const double cx = left + group_w * (k + 0.5);
-    s << text(cx, top + plot_h + 18, groups[k].label);
-    s << text(cx, top + plot_h + 34, "n = " + std::to_string(groups[k].values.size()), "middle",
-              10);
-    if (groups[k].values.empty()) continue;
-    const Summary m = summarise(groups[k].values);
-    const double bw = 40;
-    s << "<line x1=\"" << num(cx) << "\" x2=\"" << num(cx) << "\" y1=\"" << num(Y(m.p10))
-      << "\" y2=\"" << num(Y(m.p90)) << "\" stroke=\"black\"/>\n";
-    for (double w : {m.p10, m.p90})
+  auto box = [&](double cx, double bw, double p10, double p25, double med, double p75, double p90,
+                 const char* fill, const char* stroke, double stroke_w) {
+    s << "<line x1=\"" << num(cx) << "\" x2=\"" << num(cx) << "\" y1=\"" << num(Y(p10))
+      << "\" y2=\"" << num(Y(p90)) << "\" stroke=\"" << stroke << "\"/>\n";
+    for (double w : {p10, p90})
       s << "<line x1=\"" << num(cx - bw / 4) << "\" x2=\"" << num(cx + bw / 4) << "\" y1=\""
-        << num(Y(w)) << "\" y2=\"" << num(Y(w)) << "\" stroke=\"black\"/>\n";
-    s << "<rect x=\"" << num(cx - bw / 2) << "\" y=\"" << num(Y(m.p75)) << "\" width=\"" << num(bw)
-      << "\" height=\"" << num(Y(m.p25) - Y(m.p75)) << "\" fill=\"#9ecae1\" stroke=\"black\"/>\n";
+        << num(Y(w)) << "\" y2=\"" << num(Y(w)) << "\" stroke=\"" << stroke << "\"/>\n";
+    s << "<rect x=\"" << num(cx - bw / 2) << "\" y=\"" << num(Y(p75)) << "\" width=\"" << num(bw)
+      << "\" height=\"" << num(Y(p25) - Y(p75)) << "\" fill=\"" << fill << "\" stroke=\"" << stroke
+      << "\"/>\n";
     s << "<line x1=\"" << num(cx - bw / 2) << "\" x2=\"" << num(cx + bw / 2) << "\" y1=\""
-      << num(Y(m.median)) << "\" y2=\"" << num(Y(m.median))
-      << "\" stroke=\"black\" stroke-width=\"2\"/>\n";
+      << num(Y(med)) << "\" y2=\"" << num(Y(med)) << "\" stroke=\"" << stroke
+      << "\" stroke-width=\"" << num(stroke_w) << "\"/>\n";
+  };
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    const BoxGroup& g = groups[k];
+    const bool thesis = std::isfinite(g.thesis_p25) && std::isfinite(g.thesis_p75) &&
+                        std::isfinite(g.thesis_median);
+    const double cx = left + group_w * (k + 0.5) - (thesis ? 16.0 : 0.0);
+    s << text(left + group_w * (k + 0.5), top + plot_h + 18, g.label);
+    s << text(left + group_w * (k + 0.5), top + plot_h + 34,
+              "tests = " + std::to_string(g.values.size()), "middle", 10);
+    if (thesis) {
+      const double tx = cx + 36;
+      const double p10 = std::isfinite(g.thesis_p10) ? g.thesis_p10 : g.thesis_p25;
+      const double p90 = std::isfinite(g.thesis_p90) ? g.thesis_p90 : g.thesis_p75;
+      box(tx, 16, p10, g.thesis_p25, g.thesis_median, g.thesis_p75, p90, "none", "#d62728", 2);
+    }
+    if (std::isfinite(g.thesis_mean))
+      s << "<text x=\"" << num(cx + 36) << "\" y=\"" << num(Y(g.thesis_mean) + 4)
+        << "\" text-anchor=\"middle\" font-size=\"11\" fill=\"#d62728\">x</text>\n";
+    if (g.values.empty()) continue;
+    const Summary m = summarise(g.values);
+    box(cx, 40, m.p10, m.p25, m.median, m.p75, m.p90, "#9ecae1", "black", 2);
     s << text(cx, Y(m.mean) + 4, "x", "middle", 11);
-    for (double v : groups[k].values)
+    for (double v : g.values)
       if (v < m.p10 || v > m.p90)
         s << "<circle cx=\"" << num(cx) << "\" cy=\"" << num(Y(v))
           << "\" r=\"2\" fill=\"none\" stroke=\"#444444\"/>\n";
   }
+  // Legend.
+  const double ly = height - 8;
+  s << "<rect x=\"" << num(left) << "\" y=\"" << num(ly - 9)
+    << "\" width=\"12\" height=\"9\" "
+       "fill=\"#9ecae1\" stroke=\"black\"/>\n"
+    << text(left + 16, ly, "ours (x = mean)", "start", 11);
+  if (any_thesis)
+    s << "<rect x=\"" << num(left + 130) << "\" y=\"" << num(ly - 9)
+      << "\" width=\"12\" height=\"9\" fill=\"none\" stroke=\"#d62728\"/>\n"
+      << text(left + 146, ly, "thesis (Table 3.2; x = mean)", "start", 11);
   s << "</svg>\n";
   return s.str();
 }

@@ -211,13 +211,12 @@ constexpr std::array<const char*, 6> kStatNames{"p10", "p25", "median", "p75", "
 
 }  // namespace
 
-std::string table31_markdown(std::span<const LevelRow> rows, const std::string& caption_note) {
+std::string table31_markdown(std::span<const LevelRow> rows, const std::string& caption_note,
+                             const std::string& geometry) {
   const std::string pc = percent(level_confidence(rows)) + " %";
   std::ostringstream s;
-  s << with_note(
-           "Table 3.1: Results of the test levels (ours beside the thesis's). n_c = 10, "
-           "d = 1.4 m.",
-           caption_note)
+  s << with_note("Table 3.1: Results of the test levels (ours beside the thesis's). " + geometry,
+                 caption_note)
     << "\n\n";
   s << "| Level | Optimal [s] | thesis | Avg (SD) [s] | " << pc << " CI [s] | thesis | Ratio | "
     << pc << " CI | thesis | Welch p | Converged | Description |\n";
@@ -261,11 +260,12 @@ std::string table31_csv(std::span<const LevelRow> rows) {
   return s.str();
 }
 
-std::string table31_latex(std::span<const LevelRow> rows, const std::string& caption_note) {
+std::string table31_latex(std::span<const LevelRow> rows, const std::string& caption_note,
+                          const std::string& geometry) {
   const std::string pc = percent(level_confidence(rows)) + "\\,\\%";
   std::ostringstream s;
   s << "\\begin{table}[ht]\n\\centering\n\\caption{"
-    << with_note("Results of the test levels, ours beside the thesis's. $n_c = 10$, $d = 140$ cm.",
+    << with_note("Results of the test levels, ours beside the thesis's. " + geometry,
                  latex_escape(caption_note))
     << "}\n"
        "\\label{tab:test-levels}\n"
@@ -298,14 +298,14 @@ std::string table31_latex(std::span<const LevelRow> rows, const std::string& cap
   return s.str();
 }
 
-std::string table32_markdown(std::span<const SeriesBlock> blocks, const std::string& caption_note) {
+std::string table32_markdown(std::span<const SeriesBlock> blocks, const std::string& caption_note,
+                             const std::string& geometry) {
   const BootstrapOptions bo = series_bootstrap(blocks);
   const std::string pc = percent(bo.confidence) + " %";
   std::ostringstream s;
-  s << with_note(
-           "Table 3.2: Random testing, ratio local / optimal (ours beside the thesis's). "
-           "d = 1.4 m. Percentiles: Hyndman-Fan type 7 (linear interpolation).",
-           caption_note)
+  s << with_note("Table 3.2: Random testing, ratio local / optimal (ours beside the thesis's). " +
+                     geometry + " Percentiles: Hyndman-Fan type 7 (linear interpolation).",
+                 caption_note)
     << "\n\n";
   s << "| n_c | No. robots | # tests | thesis |";
   for (const char* h : {"p10", "p25", "Median", "p75", "p90", "Avg"})
@@ -359,7 +359,8 @@ std::string table32_csv(std::span<const SeriesBlock> blocks) {
   return s.str();
 }
 
-std::string table32_latex(std::span<const SeriesBlock> blocks, const std::string& caption_note) {
+std::string table32_latex(std::span<const SeriesBlock> blocks, const std::string& caption_note,
+                          const std::string& geometry) {
   const BootstrapOptions bo = series_bootstrap(blocks);
   const std::string pc = percent(bo.confidence) + "\\,\\%";
   std::ostringstream s;
@@ -367,7 +368,7 @@ std::string table32_latex(std::span<const SeriesBlock> blocks, const std::string
     << with_note(
            "Random testing: ratio local / optimal, ours (thesis in parentheses), "
            "bootstrap " +
-               pc + " interval below. $d = 140$ cm. Percentiles: Hyndman--Fan type 7.",
+               pc + " interval below. " + geometry + " Percentiles: Hyndman--Fan type 7.",
            latex_escape(caption_note))
     << "}\n"
        "\\label{tab:random}\n"

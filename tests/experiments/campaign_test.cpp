@@ -222,14 +222,21 @@ TEST(Campaign, TablesCarryIntervalsAndTheCaptionNote) {
   std::ostringstream printed;
   ASSERT_EQ(drive(scenarios(), o, printed), 0);
   const std::string md31 = read(d / "table-3-1.md"), md32 = read(d / "table-3-2.md");
-  EXPECT_EQ(
-      md31.substr(0, md31.find('\n')),
-      "Table 3.1: Results of the test levels (ours beside the thesis's). n_c = 10, d = 1.4 m. "
-      "rules: text");
-  EXPECT_NE(md32.substr(0, md32.find('\n')).find("(linear interpolation). rules: text"),
-            std::string::npos);
-  EXPECT_NE(read(d / "table-3-1.tex").find("cm. rules: text}"), std::string::npos);
-  EXPECT_NE(read(d / "table-3-2.tex").find("type 7. rules: text}"), std::string::npos);
+  // The caption's geometry is the scenario's (n_c = 4), and since the mini-level is not the
+  // thesis's geometry its thesis columns are "-" with a note saying why.
+  EXPECT_EQ(md31.substr(0, md31.find('\n')),
+            "Table 3.1: Results of the test levels (ours beside the thesis's). n_c = 4, d = 1.4 m. "
+            "Thesis columns '-' for mini-level: not the thesis's geometry or protocol (n_c = 4, "
+            "not 10). rules: text");
+  EXPECT_NE(md32.substr(0, md32.find('\n'))
+                .find("Thesis columns '-' for mini-series: not the thesis's geometry or protocol "
+                      "(robots.radius_min_m = 3 m, not 5 m; robots.radius_max_m = 6 m, not 20 m). "
+                      "rules: text"),
+            std::string::npos)
+      << md32;
+  EXPECT_NE(read(d / "table-3-1.tex").find("$n_c = 4$, $d = 140$ cm."), std::string::npos);
+  EXPECT_NE(read(d / "table-3-1.tex").find("rules: text}"), std::string::npos);
+  EXPECT_NE(read(d / "table-3-2.tex").find("rules: text}"), std::string::npos);
   // 5 level runs all converge: a defined Student t interval on the mini-level's row.
   const std::string csv31 = read(d / "table-3-1.csv");
   EXPECT_NE(csv31.find(",welch_p,ci_level\n"), std::string::npos) << csv31;

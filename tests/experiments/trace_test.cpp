@@ -82,8 +82,7 @@ TEST(Trace, RowsFollowTheDocumentedFormat) {
     EXPECT_NEAR(t.times[k], 0.2 * static_cast<double>(k), 1e-4) << k;
   EXPECT_NEAR(t.times.back(), out.result.end_time_s, 1e-4);
   // First sample: the start positions; last: the final positions (0.1 mm rounding).
-  const GeneratedConfiguration start =
-      make_initial_configuration(sc, 7, run_seed(sc, 0, 7));
+  const GeneratedConfiguration start = make_initial_configuration(sc, 7, run_seed(sc, 0, 7));
   for (int r = 0; r < 7; ++r) {
     EXPECT_NEAR(t.x[r], start.initial.positions[r].x, 5e-5);
     EXPECT_NEAR(t.y[r], start.initial.positions[r].y, 5e-5);

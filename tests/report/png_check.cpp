@@ -32,18 +32,22 @@ namespace {
 struct Image {
   int w = 0, h = 0;
   std::vector<std::uint8_t> rgb;  // (h x w x 3)
-  const std::uint8_t* at(int x, int y) const { return &rgb[(static_cast<std::size_t>(y) * w + x) * 3]; }
+  const std::uint8_t* at(int x, int y) const {
+    return &rgb[(static_cast<std::size_t>(y) * w + x) * 3];
+  }
 };
 
 std::uint32_t be32(const std::uint8_t* p) {
-  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | p[3];
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
+         p[3];
 }
 
 Image read_png(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   const std::vector<std::uint8_t> b((std::istreambuf_iterator<char>(in)), {});
   const std::uint8_t sig[8] = {137, 80, 78, 71, 13, 10, 26, 10};
-  if (b.size() < 8 || !std::equal(sig, sig + 8, b.begin())) throw std::runtime_error(path + ": not a PNG");
+  if (b.size() < 8 || !std::equal(sig, sig + 8, b.begin()))
+    throw std::runtime_error(path + ": not a PNG");
   Image img;
   int depth = 0, type = 0, interlace = 0;
   std::vector<std::uint8_t> idat;
@@ -84,21 +88,31 @@ Image read_png(const std::string& path) {
       const int c = x >= static_cast<std::size_t>(bpp) ? prev[x - bpp] : 0;
       int pred = 0;
       switch (filter) {
-        case 0: pred = 0; break;
-        case 1: pred = a; break;
-        case 2: pred = up; break;
-        case 3: pred = (a + up) / 2; break;
+        case 0:
+          pred = 0;
+          break;
+        case 1:
+          pred = a;
+          break;
+        case 2:
+          pred = up;
+          break;
+        case 3:
+          pred = (a + up) / 2;
+          break;
         case 4: {
           const int pa = std::abs(up - c), pb = std::abs(a - c), pc = std::abs(a + up - 2 * c);
           pred = pa <= pb && pa <= pc ? a : pb <= pc ? up : c;
           break;
         }
-        default: throw std::runtime_error(path + ": bad filter");
+        default:
+          throw std::runtime_error(path + ": bad filter");
       }
       cur[x] = static_cast<std::uint8_t>(row[1 + x] + pred);
     }
     for (int x = 0; x < img.w; ++x)
-      for (int k = 0; k < 3; ++k) img.rgb[(static_cast<std::size_t>(y) * img.w + x) * 3 + k] = cur[x * bpp + k];
+      for (int k = 0; k < 3; ++k)
+        img.rgb[(static_cast<std::size_t>(y) * img.w + x) * 3 + k] = cur[x * bpp + k];
     std::swap(cur, prev);
   }
   return img;
@@ -109,7 +123,8 @@ struct Rgb {
 };
 Rgb parse_colour(const char* hex) {  // "#rrggbb"
   const long v = std::strtol(hex + 1, nullptr, 16);
-  return {static_cast<int>((v >> 16) & 255), static_cast<int>((v >> 8) & 255), static_cast<int>(v & 255)};
+  return {static_cast<int>((v >> 16) & 255), static_cast<int>((v >> 8) & 255),
+          static_cast<int>(v & 255)};
 }
 
 }  // namespace
@@ -132,7 +147,8 @@ int main(int argc, char** argv) {
     // max(ceil(n / n_c) - 1, the largest desired row), grown by the padding.
     double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
     auto grow = [&](Vec2 p) {
-      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
+      y1 = std::max(y1, p.y);
     };
     for (std::size_t k = 0; k < t.x.size(); ++k) grow({t.x[k], t.y[k]});
     int rows = (n + nc - 1) / nc;
@@ -156,11 +172,13 @@ int main(int argc, char** argv) {
       const double when = std::atof(argv[4 + 2 * k]);
       std::size_t f = 0;
       while (f < t.times.size() && std::abs(t.times[f] - when) > 1e-6) ++f;
-      if (f == t.times.size()) throw std::runtime_error("t = " + std::string(argv[4 + 2 * k]) + " is not a sample time");
+      if (f == t.times.size())
+        throw std::runtime_error("t = " + std::string(argv[4 + 2 * k]) + " is not a sample time");
       sample_of[k] = f;
       shots[k] = read_png(argv[3 + 2 * k]);
       if (shots[k].w < kPlayerWidth || shots[k].h < kPlayerHeight)
-        throw std::runtime_error(std::string(argv[3 + 2 * k]) + ": screenshot smaller than the canvas");
+        throw std::runtime_error(std::string(argv[3 + 2 * k]) +
+                                 ": screenshot smaller than the canvas");
       int ok = 0;
       for (int r = 0; r < n; ++r) {
         const std::size_t i = f * n + r;
@@ -173,14 +191,16 @@ int main(int argc, char** argv) {
           ++ok;
         } else {
           ++failures;
-          std::printf("FAIL t = %s robot %d at (%.3f, %.3f) m -> pixel (%d, %d): rgb(%d, %d, %d), "
-                      "want status %s rgb(%d, %d, %d)\n",
-                      argv[4 + 2 * k], r, t.x[i], t.y[i], px, py, got[0], got[1], got[2],
-                      kStatusNames[static_cast<std::size_t>(t.status[i])], want.r, want.g, want.b);
+          std::printf(
+              "FAIL t = %s robot %d at (%.3f, %.3f) m -> pixel (%d, %d): rgb(%d, %d, %d), "
+              "want status %s rgb(%d, %d, %d)\n",
+              argv[4 + 2 * k], r, t.x[i], t.y[i], px, py, got[0], got[1], got[2],
+              kStatusNames[static_cast<std::size_t>(t.status[i])], want.r, want.g, want.b);
         }
       }
-      std::printf("t = %s: %d of %d robots drawn where the trace puts them, in their status colour\n",
-                  argv[4 + 2 * k], ok, n);
+      std::printf(
+          "t = %s: %d of %d robots drawn where the trace puts them, in their status colour\n",
+          argv[4 + 2 * k], ok, n);
     }
     // The frame changes: robots moved (by more than a robot radius on screen) and the two
     // screenshots differ at their old positions.
@@ -194,8 +214,10 @@ int main(int argc, char** argv) {
       const std::uint8_t *p = shots[0].at(px, py), *q = shots[1].at(px, py);
       if (p[0] != q[0] || p[1] != q[1] || p[2] != q[2]) ++changed;
     }
-    std::printf("%d robots moved more than a radius between the two times; the pixel at %d of their "
-                "first positions changed\n", moved, changed);
+    std::printf(
+        "%d robots moved more than a radius between the two times; the pixel at %d of their "
+        "first positions changed\n",
+        moved, changed);
     if (moved < (n + 1) / 2) {
       std::printf("FAIL: fewer than half the robots moved: choose times further apart\n");
       ++failures;

@@ -16,6 +16,7 @@
 /// keeps both cores busy to the end (LPT scheduling).
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -101,10 +102,14 @@ struct SimulationOutput {
 /// Simulates run `run` of `scenario` under `policy`. `record_times` (optional) are recorded as
 /// trajectory frames (for the Figure 3.1 snapshots). `trace` (optional) writes the run's
 /// trajectory file (trace.hpp); it only reads the state, so the result is the same with and
-/// without it. Pure function of its arguments.
+/// without it. `watch` (optional; not together with a trace: one observer per simulation)
+/// sees every step read-only, e.g. the snapshot figures' robot statuses. Pure function of its
+/// arguments.
+/// Called after every physics step (and at t = 0) with the simulation and its goal policy.
+using RunWatch = std::function<void(const Simulation&, const GoalPolicy&)>;
 SimulationOutput simulate_run(const Scenario& scenario, long run, PolicyKind policy,
                               std::uint64_t campaign_seed, std::vector<double> record_times = {},
-                              const TraceOptions* trace = nullptr);
+                              const TraceOptions* trace = nullptr, const RunWatch& watch = {});
 
 /// Executes one task into its record. `reference_optimal_s` is the scenario's reference time
 /// (NaN if none / not converged) for "reference"-paired local runs. With `trace` (and the

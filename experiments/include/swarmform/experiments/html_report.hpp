@@ -33,6 +33,8 @@
 #include <string>
 #include <vector>
 
+#include "swarmform/reports/svg.hpp"
+
 namespace swarmform::experiments {
 
 /// Canvas size of the player [CSS px].
@@ -40,25 +42,22 @@ inline constexpr int kPlayerWidth = 800;
 inline constexpr int kPlayerHeight = 600;
 /// Margin added around the world box of a trace on each side [m].
 inline constexpr double kPlayerPadding_m = 1.0;
-/// Fill colour of a robot disc by status code: 0-7 the local method's Status (rules.hpp:
-/// MOVING, FULL, C_LEFT, C_RIGHT, C_BOTH, U_LEFT, U_RIGHT, U_BOTH), 8 no status (optimal).
-inline constexpr std::array<const char*, 9> kStatusColours = {
-    "#1f77b4", "#2ca02c", "#ff7f0e", "#d62728", "#9467bd",
-    "#8c564b", "#e377c2", "#bcbd22", "#17becf"};
+/// Fill colour of a robot disc by status code (0-7 the local method's Status, 8 none), the
+/// same palette as the snapshot figures (reports/svg.hpp).
+using reports::kStatusColours;
 /// Status names of the trace files, in code order (kStatusColours); "" = code 8.
-inline constexpr std::array<const char*, 9> kStatusNames = {
-    "MOVING", "FULL", "C_LEFT", "C_RIGHT", "C_BOTH", "U_LEFT", "U_RIGHT", "U_BOTH", ""};
+using reports::kStatusNames;
 
 /// One trace file read back.
 struct TraceData {
-  std::string name;      ///< file name without .csv / .csv.gz (NAME-runI-POLICY)
-  std::string scenario;  ///< NAME
-  long run = 0;          ///< I
-  std::string policy;    ///< POLICY
-  int robots = 0;        ///< n
-  std::vector<double> times;    ///< (samples) [s]
-  std::vector<double> x, y;     ///< (samples x robots) [m], sample-major
-  std::vector<double> heading;  ///< (samples x robots) [rad]
+  std::string name;                 ///< file name without .csv / .csv.gz (NAME-runI-POLICY)
+  std::string scenario;             ///< NAME
+  long run = 0;                     ///< I
+  std::string policy;               ///< POLICY
+  int robots = 0;                   ///< n
+  std::vector<double> times;        ///< (samples) [s]
+  std::vector<double> x, y;         ///< (samples x robots) [m], sample-major
+  std::vector<double> heading;      ///< (samples x robots) [rad]
   std::vector<int> goal_i, goal_j;  ///< (samples x robots)
   std::vector<int> status;          ///< (samples x robots) code 0-8 (kStatusNames)
 };

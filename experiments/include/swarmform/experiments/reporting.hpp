@@ -22,6 +22,15 @@
 
 namespace swarmform::experiments {
 
+/// Where `scenario` leaves the thesis's geometry or protocol, one item each ("d = 2 m, not
+/// 1.4 m", "n_c = 5, not 10", "d_F = 3 s, not 2.8 s", ...): spacing 1.4 m; n_c = 10 for Table
+/// 3.1, 10 or 4 for Table 3.2 (with the random disc of radius 5-20 m and paired runs); and the
+/// Table 2.1 robot, movement and local-method parameters (the defaults of SimulationParams and
+/// LocalParams). Empty: the thesis's values may stand beside ours; otherwise the tables print
+/// "-" in the thesis columns, the box plots draw no thesis marks, and the caption names what
+/// differs. The rules profile is not compared (both profiles are readings of the thesis).
+std::vector<std::string> thesis_differences(const Scenario& scenario);
+
 /// Options of write_reports().
 struct ReportOptions {
   std::filesystem::path out = "results";  ///< output folder (must exist)

@@ -47,8 +47,12 @@ struct TraceOptions {
 std::vector<long> parse_run_list(const std::string& text);
 
 /// The trace file of (scenario, run, policy) under `options`.
-std::filesystem::path trace_path(const TraceOptions& options, const std::string& scenario,
-                                 long run, const std::string& policy);
+std::filesystem::path trace_path(const TraceOptions& options, const std::string& scenario, long run,
+                                 const std::string& policy);
+
+/// Robot r's status code under `policy`: the local method's published Status (0-7,
+/// solvers/local/rules.hpp), 8 for a policy without statuses (optimal).
+int status_code(const GoalPolicy& policy, int robot);
 
 /// The header line of a trace file (without the newline).
 const char* trace_header();

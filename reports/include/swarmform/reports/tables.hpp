@@ -137,21 +137,35 @@ SeriesBlock summarise_series(const std::string& scenario, int columns,
                              const std::vector<BinSpec>& bins, std::span<const RunRecord> records,
                              const BootstrapOptions& bootstrap = {});
 
-/// Table 3.1 as a GitHub Markdown table: a caption line (ending with `caption_note` when not
-/// empty), the table, and a legend line for the intervals and the † mark.
-std::string table31_markdown(std::span<const LevelRow> rows, const std::string& caption_note = {});
+/// The geometry sentence of the captions, computed from the scenarios by the caller
+/// (experiments/reporting.cpp); the defaults are the thesis's.
+inline constexpr const char* kThesisGeometry31 = "n_c = 10, d = 1.4 m.";
+inline constexpr const char* kThesisGeometry31Latex = "$n_c = 10$, $d = 140$ cm.";
+inline constexpr const char* kThesisGeometry32 = "d = 1.4 m.";
+inline constexpr const char* kThesisGeometry32Latex = "$d = 140$ cm.";
+
+/// Table 3.1 as a GitHub Markdown table: a caption line (with `geometry`, and ending with
+/// `caption_note` when not empty), the table, and a legend line for the intervals and the †
+/// mark.
+std::string table31_markdown(std::span<const LevelRow> rows, const std::string& caption_note = {},
+                             const std::string& geometry = kThesisGeometry31);
 /// Table 3.1 as CSV (header + one line per level; empty field for undefined; columns above).
 std::string table31_csv(std::span<const LevelRow> rows);
-/// Table 3.1 as a LaTeX table (booktabs); `caption_note` ends the \caption when not empty.
-std::string table31_latex(std::span<const LevelRow> rows, const std::string& caption_note = {});
-/// Table 3.2 as a GitHub Markdown table (caption line with `caption_note`, table, legend).
+/// Table 3.1 as a LaTeX table (booktabs); `caption_note` ends the \caption when not empty;
+/// `geometry` is LaTeX.
+std::string table31_latex(std::span<const LevelRow> rows, const std::string& caption_note = {},
+                          const std::string& geometry = kThesisGeometry31Latex);
+/// Table 3.2 as a GitHub Markdown table (caption line with `geometry` and `caption_note`,
+/// table, legend).
 std::string table32_markdown(std::span<const SeriesBlock> blocks,
-                             const std::string& caption_note = {});
+                             const std::string& caption_note = {},
+                             const std::string& geometry = kThesisGeometry32);
 /// Table 3.2 as CSV (columns above).
 std::string table32_csv(std::span<const SeriesBlock> blocks);
-/// Table 3.2 as a LaTeX table (booktabs; each bin a value line and an interval line).
-std::string table32_latex(std::span<const SeriesBlock> blocks,
-                          const std::string& caption_note = {});
+/// Table 3.2 as a LaTeX table (booktabs; each bin a value line and an interval line);
+/// `geometry` is LaTeX.
+std::string table32_latex(std::span<const SeriesBlock> blocks, const std::string& caption_note = {},
+                          const std::string& geometry = kThesisGeometry32Latex);
 
 /// Fixed-point text of x with `decimals` digits, or `missing` when x is NaN/inf.
 std::string fixed(double x, int decimals, const std::string& missing = "-");
