@@ -27,7 +27,9 @@
 ///
 /// Data size: each sample of each robot is stored as x, y in cm (int16), heading in 1/256 of a
 /// turn (uint8), status (uint8) and desired place index i n_c + j (int32), base64-encoded:
-/// 10 bytes, 13.3 characters; the 150-robot level 5 at 10 Hz is about 0.7 MB.
+/// 10 bytes, 13.3 characters; the 150-robot level 5 run 0 at 10 Hz (303 samples) is 0.6 MB, its
+/// page with the optimal reference's trace 1.0 MB, and one frame draws in 3.7 ms in headless
+/// Chromium without GPU on the 2-core development VM (60 frames/s need 16.7 ms).
 #include <array>
 #include <filesystem>
 #include <string>
