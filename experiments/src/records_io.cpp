@@ -113,7 +113,7 @@ std::string csv_header(std::span<const std::string> sweep_keys) {
       "scenario,run,seed,n,n_c,policy,baseline,converged,label,convergence_time_s,optimal_time_"
       "s,"
       "ratio,contacts,deepest_penetration_m,wall_time_s,longest_path_m,assignment_cost_m2,"
-      "solve_time_s,campaign_seed,steps,paired_wall_time_s,paired_steps,peak_memory_mb";
+      "solve_time_s,campaign_seed,steps,paired_wall_time_s,paired_steps,peak_memory_mb,replay";
   for (const std::string& k : sweep_keys) h += ",sweep." + csv_text(k);
   return h;
 }
@@ -133,7 +133,7 @@ std::string to_csv_line(const RunRecord& r, std::span<const std::string> sweep_k
     << ',';
   if (r.campaign_seed) s << *r.campaign_seed;
   s << ',' << count_text(r.steps) << ',' << num(r.paired_wall_time_s) << ','
-    << count_text(r.paired_steps) << ',' << num(r.peak_memory_mb);
+    << count_text(r.paired_steps) << ',' << num(r.peak_memory_mb) << ',' << csv_text(r.replay);
   for (const std::string& k : sweep_keys) {
     s << ',';
     for (const auto& [key, v] : r.sweep)
@@ -168,6 +168,7 @@ std::string to_json_line(const RunRecord& r) {
       s << (k ? "," : "") << quote(r.sweep[k].first) << ':' << json_num(r.sweep[k].second);
     s << '}';
   }
+  if (!r.replay.empty()) s << ",\"replay\":" << quote(r.replay);
   s << "}";
   return s.str();
 }
@@ -215,6 +216,7 @@ RunRecord parse_json_line(const std::string& line) {
       r.sweep.emplace_back(k, v.get<double>());
     }
   }
+  if (j.contains("replay")) r.replay = get<std::string>(j, "replay");
   return r;
 }
 

@@ -65,6 +65,11 @@ struct RunRecord {
   /// order of the --set options; empty otherwise. Written as the columns `sweep.KEY` of runs.csv
   /// and the object "sweep" of runs.jsonl; the sweep report's grid point.
   std::vector<std::pair<std::string, double>> sweep;
+  /// Non-converged records only: the command that replays this run exactly
+  /// (`swarmform run SRC --seed S --run I ...`, experiments::replay_command); empty otherwise
+  /// and in records written before the field existed (issue 12). Derived from the record's
+  /// identity and the campaign's options, so same_result() does not compare it.
+  std::string replay;
 
   /// The identity of a record in a campaign: (scenario, policy, run).
   std::tuple<const std::string&, const std::string&, long> key() const {
@@ -72,10 +77,11 @@ struct RunRecord {
   }
 };
 
-/// True when every field except the non-deterministic ones (wall_time_s, solve_time_s,
-/// paired_wall_time_s, peak_memory_mb) is identical (doubles compared bitwise, so NaN equals
-/// NaN). steps / paired_steps are compared only when both records know them (-1: written before
-/// the field existed, e.g. the golden science records).
+/// True when every result field is identical: all but the non-deterministic ones (wall_time_s,
+/// solve_time_s, paired_wall_time_s, peak_memory_mb) and the identity fields (campaign_seed,
+/// replay); doubles compared bitwise, so NaN equals NaN. steps / paired_steps are compared only
+/// when both records know them (-1: written before the field existed, e.g. the golden science
+/// records).
 bool same_result(const RunRecord& a, const RunRecord& b);
 
 /// True when x is a defined (finite) number.
