@@ -90,7 +90,41 @@ std::uint64_t hash_goals(const SwarmState& s) {
 }
 }  // namespace
 
+void ConvergenceDetector::set_participants(const std::vector<std::uint8_t>* mask) {
+  participants_ = mask;
+  if (mask) {
+    part_i_.reserve(mask->size());
+    part_j_.reserve(mask->size());
+  }
+}
+
+void ConvergenceDetector::restart() {
+  holding_ = false;
+  hold_start_ = 0.0;
+  outcome_ = RunOutcome{};
+  window_open_ = false;
+  goals_changed_in_window_ = false;
+  moved_in_window_ = false;
+  pending_hash_ = false;
+  cycling_ = false;
+  recent_goal_hashes_.clear();
+  recent_goal_times_.clear();
+}
+
 void ConvergenceDetector::goals_changed(const SwarmState& state) {
+  if (participants_) {
+    part_i_.clear();
+    part_j_.clear();
+    for (std::size_t r = 0; r < state.size(); ++r)
+      if ((*participants_)[r]) {
+        part_i_.push_back(state.goal_i[r]);
+        part_j_.push_back(state.goal_j[r]);
+      }
+    goals_valid_ = valid_end_configuration(part_i_, part_j_, columns_, used_scratch_);
+    goals_changed_in_window_ = true;
+    pending_hash_ = true;
+    return;
+  }
   goals_valid_ = valid_end_configuration(state.goal_i, state.goal_j, columns_, used_scratch_);
   goals_changed_in_window_ = true;
   pending_hash_ = true;
@@ -118,9 +152,18 @@ bool ConvergenceDetector::observe(const SwarmState& state, double t, bool settle
   const double still2 = params_.still_m * params_.still_m;
   const double still_dir2 = params_.still_rad * params_.still_rad;
   const std::size_t n = state.size();
-  for (std::size_t r = 0; all_reached && r < n; ++r) {  // nothing to check on invalid goals
-    const double dx = state.goal_x[r] - state.x[r], dy = state.goal_y[r] - state.y[r];
-    all_reached = dx * dx + dy * dy <= eps2;
+  if (participants_) {
+    const std::vector<std::uint8_t>& part = *participants_;
+    for (std::size_t r = 0; all_reached && r < n; ++r) {
+      if (!part[r]) continue;
+      const double dx = state.goal_x[r] - state.x[r], dy = state.goal_y[r] - state.y[r];
+      all_reached = dx * dx + dy * dy <= eps2;
+    }
+  } else {
+    for (std::size_t r = 0; all_reached && r < n; ++r) {  // nothing to check on invalid goals
+      const double dx = state.goal_x[r] - state.x[r], dy = state.goal_y[r] - state.y[r];
+      all_reached = dx * dx + dy * dy <= eps2;
+    }
   }
   if (window_open_ && !moved) {
     for (std::size_t r = 0; r < n; ++r) {

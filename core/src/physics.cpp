@@ -57,7 +57,7 @@ DirectedPose integrate_unicycle_directed(const DirectedPose& start, double v, do
 
 OverlapStats resolve_overlaps(std::span<double> xs, std::span<double> ys,
                               std::span<const double> radii, std::span<const CandidatePair> pairs,
-                              const PhysicsParams& params) {
+                              const PhysicsParams& params, std::span<const std::uint8_t> fixed) {
   OverlapStats stats;
   for (int sweep = 0; sweep < params.max_iterations; ++sweep) {
     double deepest = 0.0;
@@ -80,6 +80,18 @@ OverlapStats resolve_overlaps(std::span<double> xs, std::span<double> ys,
       } else {  // coincident centres: split along x, lower id to -x
         nx = 1.0;
         ny = 0.0;
+      }
+      if (!fixed.empty() && (fixed[i] || fixed[j])) {  // a static obstacle is not pushed
+        if (fixed[i] && fixed[j]) continue;
+        const double full = fixed[i] ? overlap : -overlap;  // move j away, or i away
+        if (fixed[i]) {
+          xs[j] += full * nx;
+          ys[j] += full * ny;
+        } else {
+          xs[i] += full * nx;
+          ys[i] += full * ny;
+        }
+        continue;
       }
       const double push = 0.5 * overlap;  // equal masses share the correction
       xs[i] -= push * nx;

@@ -31,6 +31,7 @@ void SimulationParams::validate() const {
   drive.validate(orca.max_speed_mps);
   physics.validate();
   convergence.validate();
+  faults.validate();
 }
 
 // ---- PolicyContext ---------------------------------------------------------------------
@@ -41,6 +42,8 @@ const SwarmState& PolicyContext::state() const { return sim_.state(); }
 void PolicyContext::neighbours_within(int r, double radius_m, std::vector<int>& out) const {
   sim_.neighbours_within(r, radius_m, out);
 }
+bool PolicyContext::takes_part(int r) const { return sim_.takes_part(r); }
+const SimulationParams& PolicyContext::params() const { return sim_.params(); }
 
 void FixedGoalPolicy::initialise(const PolicyContext& ctx, SwarmState& state) {
   if (goals_.size() != state.size())
@@ -102,6 +105,20 @@ struct Simulation::Impl {
   long goal_changes = 0;
   double deepest = 0.0;
   double residual = 0.0;
+
+  // Injected faults (faults.hpp); all empty / off in a fault-free run.
+  bool robot_faults = false;         // remove, stop or join configured
+  bool dropout = false;              // dropout_probability > 0
+  std::uint64_t dropout_seed = 0;    // key of the counter-based dropout hash
+  std::vector<std::uint8_t> active;  // (robots) in the world: not removed, joined [robot_faults]
+  std::vector<std::uint8_t> part;    // (robots) takes part in policy and formation
+  std::vector<std::uint8_t> still;   // (robots) does not move: !active or stopped
+  std::vector<std::uint8_t> fixed;   // (robots) stopped: a static obstacle for the physics
+  std::vector<std::uint64_t> sense_tick;  // (robots) sensing instants so far [dropout]
+  std::vector<int> fault_ids[3];          // robots of each fault: 0 remove, 1 stop, 2 join
+  bool pending[3] = {false, false, false};
+  double fault_time = std::numeric_limits<double>::quiet_NaN();
+  double first_convergence = std::numeric_limits<double>::quiet_NaN();
 
   // Recorder.
   double record_period = 0.0;
@@ -181,6 +198,7 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   m.pairs.resize(m.verlet_ids.capacity() + 1);
   m.touching.reserve(n * per_robot(2.0 * rad + 0.05));
   m.touching_prev.reserve(n * per_robot(2.0 * rad + 0.05));
+  setup_faults(seed);
   rebuild_neighbour_lists();
   PolicyContext ctx(*this);
   policy_.initialise(ctx, state_);
@@ -223,14 +241,21 @@ void Simulation::rebuild_neighbour_lists() {
   const std::size_t n = state_.size();
   m.index->build(state_.x, state_.y, m.verlet_radius);
   m.verlet_ids.clear();
+  const std::uint8_t* const active = m.robot_faults ? m.active.data() : nullptr;
   for (std::size_t r = 0; r < n; ++r) {
     m.verlet_start[r] = static_cast<std::uint32_t>(m.verlet_ids.size());
-    // Unordered: the movement step sorts each segment by (distance, id) before any use.
-    m.index->query_radius_unordered(state_.position(r), m.verlet_radius, m.query);
-    for (int id : m.query)
-      if (id != static_cast<int>(r)) m.verlet_ids.push_back(id);
     m.anchor_x[r] = state_.x[r];
     m.anchor_y[r] = state_.y[r];
+    if (active && !active[r]) continue;  // absent robots neither see nor are seen
+    // Unordered: the movement step sorts each segment by (distance, id) before any use.
+    m.index->query_radius_unordered(state_.position(r), m.verlet_radius, m.query);
+    if (active) {
+      for (int id : m.query)
+        if (id != static_cast<int>(r) && active[id]) m.verlet_ids.push_back(id);
+    } else {
+      for (int id : m.query)
+        if (id != static_cast<int>(r)) m.verlet_ids.push_back(id);
+    }
   }
   m.verlet_start[n] = static_cast<std::uint32_t>(m.verlet_ids.size());
   std::size_t longest = 0;
@@ -256,6 +281,17 @@ void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out
     const double dy = state_.y[static_cast<std::size_t>(id)] - py;
     if (dx * dx + dy * dy <= r2) out.push_back(id);
   }
+  if (m.robot_faults || m.dropout) {  // what the faults let r see (faults.hpp)
+    const std::uint64_t tick = m.dropout ? m.sense_tick[rr] : 0;
+    const double p = params_.faults.dropout_probability;
+    std::size_t kept = 0;
+    for (const int id : out) {
+      if (m.robot_faults && !m.part[static_cast<std::size_t>(id)]) continue;
+      if (m.dropout && observation_lost(m.dropout_seed, r, id, tick, p)) continue;
+      out[kept++] = id;
+    }
+    out.resize(kept);  // shrinks: no allocation
+  }
   auto d2 = [&](int id) {
     const double dx = state_.x[static_cast<std::size_t>(id)] - px;
     const double dy = state_.y[static_cast<std::size_t>(id)] - py;
@@ -273,13 +309,15 @@ void Simulation::run_policy_instants() {
   const double due = t + 1e-9 * dt_;
   const std::size_t n = state_.size();
   m.events.clear();
+  // Robots that do not take part (faults) keep their schedule's phase but get no instants.
+  const std::uint8_t* const part = m.robot_faults ? m.part.data() : nullptr;
   for (std::size_t r = 0; r < n; ++r) {
     if (m.next_sense_s[r] <= due) {
-      m.events.push_back({m.next_sense_s[r], 0, static_cast<int>(r)});
+      if (!part || part[r]) m.events.push_back({m.next_sense_s[r], 0, static_cast<int>(r)});
       m.next_sense_s[r] += params_.sensing_period_s;
     }
     if (state_.next_update_s[r] <= due) {
-      m.events.push_back({state_.next_update_s[r], 1, static_cast<int>(r)});
+      if (!part || part[r]) m.events.push_back({state_.next_update_s[r], 1, static_cast<int>(r)});
       state_.next_update_s[r] += params_.update_period_s;
     }
   }
@@ -294,6 +332,7 @@ void Simulation::run_policy_instants() {
   bool any_update = false;
   for (const PolicyEvent& e : m.events) {
     if (e.kind == 0) {
+      if (m.dropout) ++m.sense_tick[static_cast<std::size_t>(e.robot)];
       policy_.sense(e.robot, ctx);
     } else {
       any_update = true;
@@ -332,6 +371,8 @@ void Simulation::move_robots() {
   const std::uint32_t* const start = m.verlet_start.data();
   // Scratch as long as the longest Verlet list (sized at rebuild).
   Near* const near = m.near.data();
+  // Robots that do not move (faults: removed, not yet joined, stopped); nullptr without faults.
+  const std::uint8_t* const still = m.robot_faults ? m.still.data() : nullptr;
   // Compute: every robot reads the current columns ...
   for (std::size_t r = 0; r < n; ++r) {
     const Vec2 p{xs[r], ys[r]};
@@ -375,6 +416,11 @@ void Simulation::move_robots() {
       ids[seg + c] = near[c].id;
       within += near[c].d2 <= orca_d2 ? 1 : 0;
     }
+    if (still && still[r]) {  // its pairs are collected above; it has no controls
+      m.next_speed[r] = 0.0;
+      m.next_turn[r] = 0.0;
+      continue;
+    }
     const std::size_t found = std::min(within, max_k);
     OrcaNeighbour* const nb = m.orca_neighbours.data();
     for (std::size_t c = 0; c < found; ++c) {
@@ -412,14 +458,16 @@ void Simulation::move_robots() {
 void Simulation::step() {
   Impl& m = *impl_;
   if (m.finished) return;
+  if (m.robot_faults) apply_due_faults();
   run_policy_instants();
   move_robots();
   // Physics: separate overlapping discs among Verlet pairs near contact.
   const std::size_t n = state_.size();
   // Physics: separate overlapping discs among the contact candidates of move_robots().
   const std::span<const CandidatePair> contact_pairs(m.pairs.data(), m.pair_count);
-  const OverlapStats stats =
-      resolve_overlaps(state_.x, state_.y, state_.radius, contact_pairs, params_.physics);
+  const OverlapStats stats = resolve_overlaps(
+      state_.x, state_.y, state_.radius, contact_pairs, params_.physics,
+      m.robot_faults ? std::span<const std::uint8_t>(m.fixed) : std::span<const std::uint8_t>());
   m.deepest = std::max(m.deepest, stats.deepest_before_m);
   m.residual = std::max(m.residual, stats.deepest_after_m);
   // Contacts: pairs touching now that did not touch in the previous step.
@@ -451,7 +499,21 @@ void Simulation::step() {
     }
   }
   const double t = time();
-  if (m.detector.observe(state_, t, policy_.settled())) m.finished = true;
+  if (!m.robot_faults) {
+    if (m.detector.observe(state_, t, policy_.settled())) m.finished = true;
+  } else if (!(m.pending[0] && !params_.faults.remove_at_convergence) && !m.pending[1] &&
+             !m.pending[2]) {
+    // With a timed fault still to come the run cannot end (its verdict would be about robots
+    // that are about to change), so the detector only runs after the last timed fault.
+    if (m.detector.observe(state_, t, policy_.settled())) {
+      if (m.pending[0] && m.detector.outcome().converged()) {
+        m.first_convergence = m.detector.outcome().convergence_time_s;
+        apply_fault(0);  // remove at convergence; the run goes on with the others
+      } else {
+        m.finished = true;
+      }
+    }
+  }
   if (m.record_period > 0.0 && t >= m.next_record - 1e-9 * dt_) {
     capture_frame();
     m.next_record += m.record_period;
@@ -463,9 +525,16 @@ void Simulation::step() {
   }
 }
 
-SimulationResult Simulation::run() {
+SimulationResult Simulation::run(const std::function<void(double)>& progress) {
   Impl& m = *impl_;
   const auto max_steps = static_cast<long>(std::ceil(params_.time_limit_s / dt_ - 1e-9));
+  if (progress) {
+    const long per_second = std::max(1L, std::lround(1.0 / dt_));
+    while (!m.finished && step_count_ < max_steps) {
+      step();
+      if (step_count_ % per_second == 0) progress(time());
+    }
+  }
   while (!m.finished && step_count_ < max_steps) step();
   if (!m.finished) {
     m.detector.finish_at_limit(time());
@@ -473,6 +542,140 @@ SimulationResult Simulation::run() {
   }
   if (m.record_period > 0.0 || !m.record_times.empty()) capture_frame();
   return result();
+}
+
+// ---- Injected faults (faults.hpp) --------------------------------------------------------
+
+void Simulation::setup_faults(std::uint64_t seed) {
+  Impl& m = *impl_;
+  const FaultParams& f = params_.faults;
+  const std::size_t n = state_.size();
+  m.dropout = f.dropout_probability > 0.0;
+  if (m.dropout) {
+    m.dropout_seed = derive_seed(seed, 0xD209, 0x0B5);
+    m.sense_tick.assign(n, 0);
+  }
+  m.robot_faults = f.changes_robots();
+  if (!m.robot_faults) return;
+  const FaultCounts counts = fault_counts(f, static_cast<int>(n));
+  // A seeded permutation (Fisher-Yates on our own generator): removed, stopped, joining.
+  std::vector<int> order(n);
+  for (std::size_t r = 0; r < n; ++r) order[r] = static_cast<int>(r);
+  Rng rng(derive_seed(seed, 0xFA17, 0x1D5));
+  for (std::size_t k = n; k > 1; --k) std::swap(order[k - 1], order[rng.below(k)]);
+  const int sizes[3] = {counts.removed, counts.stopped, counts.joining};
+  std::size_t next = 0;
+  for (int kind = 0; kind < 3; ++kind) {
+    for (int k = 0; k < sizes[kind]; ++k) m.fault_ids[kind].push_back(order[next++]);
+    std::sort(m.fault_ids[kind].begin(), m.fault_ids[kind].end());
+    m.pending[kind] = sizes[kind] > 0;
+  }
+  // Removed and not-yet-joined robots stay in the spatial index at their last (start)
+  // position, where active robots may now drive: a query can then return more ids than the
+  // packing bound of the constructor, so its scratch gets room for every robot.
+  m.query.reserve(n + 1);
+  m.active.assign(n, 1);
+  m.part.assign(n, 1);
+  m.still.assign(n, 0);
+  m.fixed.assign(n, 0);
+  for (const int r : m.fault_ids[2]) {  // joining robots are absent until they join
+    m.active[static_cast<std::size_t>(r)] = 0;
+    m.part[static_cast<std::size_t>(r)] = 0;
+    m.still[static_cast<std::size_t>(r)] = 1;
+  }
+  m.detector.set_participants(&m.part);
+}
+
+void Simulation::apply_due_faults() {
+  Impl& m = *impl_;
+  const FaultParams& f = params_.faults;
+  const double due = time() + 1e-9 * dt_;
+  if (m.pending[0] && !f.remove_at_convergence && f.remove_at_s <= due) apply_fault(0);
+  if (m.pending[1] && f.stop_at_s <= due) apply_fault(1);
+  if (m.pending[2] && f.join_at_s <= due) apply_fault(2);
+}
+
+void Simulation::apply_fault(int kind) {
+  Impl& m = *impl_;
+  m.pending[kind] = false;
+  const double rad = params_.robot_radius_m;
+  for (const int id : m.fault_ids[kind]) {
+    const auto r = static_cast<std::size_t>(id);
+    if (kind == 2) {
+      // Enter at the initial position, or the nearest free point of a spiral around it.
+      const double clear = 2.0 * rad + kContactMargin;
+      const auto free_at = [&](Vec2 q) {
+        for (std::size_t a = 0; a < state_.size(); ++a) {
+          if (!m.active[a]) continue;
+          const double dx = state_.x[a] - q.x, dy = state_.y[a] - q.y;
+          if (dx * dx + dy * dy < clear * clear) return false;
+        }
+        return true;
+      };
+      const Vec2 start = state_.position(r);
+      Vec2 at = start;
+      for (int ring = 1; !free_at(at); ++ring) {
+        bool found = false;
+        const int steps = 6 * ring;
+        for (int k = 0; k < steps && !found; ++k) {
+          const SinCos a = det_sincos(2.0 * std::numbers::pi * k / steps);
+          const Vec2 q{start.x + ring * clear * a.cos, start.y + ring * clear * a.sin};
+          if (free_at(q)) {
+            at = q;
+            found = true;
+          }
+        }
+      }
+      state_.x[r] = at.x;
+      state_.y[r] = at.y;
+      m.active[r] = 1;
+      m.part[r] = 1;
+      m.still[r] = 0;
+    } else {
+      m.part[r] = 0;
+      m.still[r] = 1;
+      if (kind == 0) m.active[r] = 0;
+      if (kind == 1) m.fixed[r] = 1;
+    }
+    state_.speed[r] = state_.turn_rate[r] = state_.vx[r] = state_.vy[r] = 0.0;
+  }
+  m.fault_time = time();
+  rebuild_neighbour_lists();
+  PolicyContext ctx(*this);
+  policy_.robots_changed(ctx, state_);
+  m.detector.restart();
+  m.detector.goals_changed(state_);
+}
+
+bool Simulation::formation_reachable() const {
+  const Impl& m = *impl_;
+  if (!m.robot_faults || m.fault_ids[1].empty()) return true;
+  long count = 0;  // robots that end in the formation (pending joiners included)
+  for (std::size_t r = 0; r < state_.size(); ++r) count += m.part[r] ? 1 : 0;
+  if (m.pending[2]) count += static_cast<long>(m.fault_ids[2].size());
+  if (m.pending[1]) return true;  // nobody has stopped (yet)
+  const long nc = formation_.columns();
+  const long rows = (count + nc - 1) / nc;
+  const double block = 2.0 * params_.robot_radius_m;
+  long free_last = 0;
+  for (long i = 0; i < rows; ++i)
+    for (long j = 0; j < nc; ++j) {
+      const Vec2 w = formation_.to_world(Place{static_cast<int>(i), static_cast<int>(j)});
+      bool blocked = false;
+      for (const int s : m.fault_ids[1]) {
+        const double dx = state_.x[static_cast<std::size_t>(s)] - w.x;
+        const double dy = state_.y[static_cast<std::size_t>(s)] - w.y;
+        blocked = blocked || dx * dx + dy * dy < block * block;
+      }
+      if (i + 1 < rows && blocked) return false;
+      if (i + 1 == rows && !blocked) ++free_last;
+    }
+  return free_last >= count - (rows - 1) * nc;
+}
+
+bool Simulation::takes_part(int r) const {
+  const Impl& m = *impl_;
+  return !m.robot_faults || m.part[static_cast<std::size_t>(r)];
 }
 
 SimulationResult Simulation::result() const {
@@ -485,6 +688,12 @@ SimulationResult Simulation::result() const {
   res.deepest_penetration_m = m.deepest;
   res.residual_penetration_m = m.residual;
   res.goal_changes = m.goal_changes;
+  res.fault_time_s = m.fault_time;
+  res.first_convergence_s = m.first_convergence;
+  res.robots_taking_part = static_cast<int>(state_.size());
+  if (m.robot_faults)
+    res.robots_taking_part = static_cast<int>(std::count(m.part.begin(), m.part.end(), 1));
+  res.formation_reachable = formation_reachable();
   for (double len : state_.path_length) res.longest_path_m = std::max(res.longest_path_m, len);
   res.trajectory = m.frames;
   return res;

@@ -169,7 +169,8 @@ std::vector<Task> plan_tasks(std::span<const Scenario> scenarios, bool quick) {
 }
 
 SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_kind,
-                              std::uint64_t campaign_seed, std::vector<double> record_times) {
+                              std::uint64_t campaign_seed, std::vector<double> record_times,
+                              bool progress) {
   const std::uint64_t seed = run_seed(sc, run, campaign_seed);
   const int n = sc.robot_count(run, seed);
   const GeneratedConfiguration config = make_initial_configuration(sc, n, seed);
@@ -179,7 +180,21 @@ SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_ki
   if (!record_times.empty()) sim.record_at(std::move(record_times));
   SimulationOutput out;
   out.n = static_cast<int>(config.initial.positions.size());
-  out.result = sim.run();
+  if (progress) {
+    const auto start = Clock::now();
+    double next_line = kRunProgressWallS;
+    out.result = sim.run([&](double t) {
+      const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+      if (wall < next_line) return;
+      next_line = wall + kRunProgressWallS;
+      std::fprintf(
+          stderr, "swarmform: %s run %ld (%s): t = %.0f of %.0f s simulated, %.0f s wall\n",
+          sc.name.c_str(), run, to_string(policy_kind), t, sc.simulation.time_limit_s, wall);
+      std::fflush(stderr);
+    });
+  } else {
+    out.result = sim.run();
+  }
   const SwarmState& st = sim.state();
   for (std::size_t r = 0; r < st.size(); ++r) out.final_positions.push_back(st.position(r));
   if (const auto* optimal = dynamic_cast<const assignment::OptimalPolicy*>(policy.get())) {
@@ -190,7 +205,7 @@ SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_ki
 }
 
 RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campaign_seed,
-                       double reference_optimal_s) {
+                       double reference_optimal_s, bool progress) {
   const auto t0 = Clock::now();
   RunRecord r;
   r.scenario = sc.name;
@@ -201,7 +216,7 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
   r.baseline = sc.pairing == Pairing::None && sc.policy == PolicyKind::Local ? "" : sc.baseline;
   const PolicyKind measured = task.reference ? PolicyKind::Optimal : sc.policy;
   r.policy = to_string(measured);
-  const SimulationOutput main = simulate_run(sc, task.run, measured, campaign_seed);
+  const SimulationOutput main = simulate_run(sc, task.run, measured, campaign_seed, {}, progress);
   r.n = main.n;
   r.converged = main.result.outcome.converged();
   r.label = std::string(swarmform::to_string(main.result.outcome.label));
@@ -216,7 +231,8 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
   } else if (sc.pairing == Pairing::Reference) {
     r.optimal_time_s = reference_optimal_s;
   } else if (sc.pairing == Pairing::Paired) {
-    const SimulationOutput opt = simulate_run(sc, task.run, PolicyKind::Optimal, campaign_seed);
+    const SimulationOutput opt =
+        simulate_run(sc, task.run, PolicyKind::Optimal, campaign_seed, {}, progress);
     r.optimal_time_s = opt.result.outcome.converged() ? opt.result.outcome.convergence_time_s
                                                       : reports::kUndefined;
     r.assignment_cost_m2 = opt.assignment_cost_m2;
@@ -364,14 +380,16 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
   };
   run_parallel(jobs, phase1, [&](std::size_t k) {
     const Task& t = tasks[k];
-    return commit(t, execute_task(scenarios[t.scenario], t, opt.seed, reports::kUndefined),
+    return commit(t,
+                  execute_task(scenarios[t.scenario], t, opt.seed, reports::kUndefined, !opt.quiet),
                   mine(t));
   });
   if (!stopped)
     run_parallel(jobs, phase2, [&](std::size_t k) {
       const Task& t = tasks[k];
-      return commit(t, execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario]),
-                    true);
+      return commit(
+          t, execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario], !opt.quiet),
+          true);
     });
   result.computed = committed;
   result.stopped = stopped;

@@ -323,6 +323,33 @@ void check_physical(const toml::table& root, const Reader& top, const Scenario& 
   }
 }
 
+/// The [faults] table (core/faults.hpp; ranges in experiments/README.md "Fault injection").
+void read_faults(const Reader& r, const SimulationParams& sim, FaultParams& f) {
+  f.remove_fraction = r.number_or("remove_fraction", 0.0, 0.0, 1.0, false, true);
+  f.stop_fraction = r.number_or("stop_fraction", 0.0, 0.0, 1.0, false, true);
+  f.join_fraction = r.number_or("join_fraction", 0.0, 0.0, 1.0, false, true);
+  f.dropout_probability = r.number_or("dropout_probability", 0.0, 0.0, 1.0, false, true);
+  f.stale_delay_s = r.number_or("stale_delay_s", 0.0, 0.0, 60.0);
+  // A fault time must fall inside the run: [0, simulation.time_limit_s).
+  const double limit = sim.time_limit_s;
+  f.remove_at_s = r.number_or("remove_at_s", 0.0, 0.0, limit, false, true);
+  f.stop_at_s = r.number_or("stop_at_s", 0.0, 0.0, limit, false, true);
+  f.join_at_s = r.number_or("join_at_s", 0.0, 0.0, limit, false, true);
+  f.remove_at_convergence = r.boolean("remove_at_convergence").value_or(false);
+  if (f.remove_at_convergence && r.has("remove_at_s"))
+    r.fail(*r.node("remove_at_convergence"), "remove_at_convergence",
+           "excludes faults.remove_at_s (remove either at a time or at the first convergence)");
+  const double sum = f.remove_fraction + f.stop_fraction + f.join_fraction;
+  if (!(sum < 1.0)) {
+    std::ostringstream s;
+    s.precision(10);
+    s << "remove_fraction + stop_fraction + join_fraction = " << sum
+      << ", allowed [0, 1) (at least one robot must stay unaffected)";
+    const char* key = r.has("join_fraction") ? "join_fraction" : "stop_fraction";
+    r.fail(*r.node(key), key, s.str());
+  }
+}
+
 void read_formation(const Reader& r, FormationDef& f) {
   f.origin = r.vec2("origin").value_or(f.origin);
   if (auto b = r.vec2("column_dir")) {
@@ -378,6 +405,7 @@ void read_local(const Reader& r, local::LocalParams& p) {
   p.delay_indicator_s = r.number_or("delay_indicator_s", p.delay_indicator_s, 0, 100);
   p.reached_m = r.number_or("reached_m", p.reached_m, 0, 10, true);
   p.middle_column_tiebreak = r.boolean("middle_column_tiebreak").value_or(p.middle_column_tiebreak);
+  p.observation_memory_s = r.number_or("observation_memory_s", p.observation_memory_s, 0, 10);
 }
 
 // [rules]: the profile first, then the single choices (README "Rules profiles").
@@ -556,7 +584,7 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   sc.text = text;
   Reader top(root, "", source,
              {"name", "description", "reproduce", "formation", "robots", "policy", "local", "rules",
-              "simulation", "runs", "report", "calibration"});
+              "simulation", "faults", "runs", "report", "calibration"});
   const auto name = top.string("name");
   if (!name) top.fail_missing("name", "string of [a-z0-9_-]");
   if (name->empty() || !std::all_of(name->begin(), name->end(), [](char c) {
@@ -580,11 +608,17 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
                 "slowdown_distance_m", "orientation_time_s", "max_angular_speed_rps",
                 "convergence_epsilon_m", "convergence_hold_s", "stall_window_s"}),
         sc.simulation);
+  if (const toml::table* t = top.table("faults"))  // after [simulation]: needs time_limit_s
+    read_faults(
+        Reader(*t, "faults", source,
+               {"remove_fraction", "remove_at_s", "remove_at_convergence", "stop_fraction",
+                "stop_at_s", "join_fraction", "join_at_s", "dropout_probability", "stale_delay_s"}),
+        sc.simulation, sc.simulation.faults);
   if (const toml::table* t = top.table("local"))
     read_local(Reader(*t, "local", source,
                       {"vision_short_d", "vision_large_d", "improve_distance_d", "delay_full_s",
                        "delay_unsure_s", "delay_strategy_s", "delay_indicator_s", "reached_m",
-                       "middle_column_tiebreak"}),
+                       "middle_column_tiebreak", "observation_memory_s"}),
                sc.local);
   bool last_row_explicit = false;
   if (const toml::table* t = top.table("rules"))
@@ -681,24 +715,62 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   return sc;
 }
 
-/// TOML allows bytes >= 0x80 only inside strings and comments; toml++ 3.3.0 reaches
-/// __builtin_unreachable on a non-ASCII bare key (marzer/tomlplusplus#190, #295, fixed upstream
-/// by PR #305, not in Debian's 3.3.0), so such bytes are rejected here first. A small lexer:
-/// it tracks comments and the four string forms, nothing else.
+bool bare_key_char(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+         c == '-';
+}
+
+/// Two inputs on which Debian's toml++ 3.3.0 misbehaves are rejected here before it sees them:
+///  - TOML allows bytes >= 0x80 only inside strings and comments; toml++ reaches
+///    __builtin_unreachable on a non-ASCII bare key (marzer/tomlplusplus#190, #295, fixed
+///    upstream by PR #305);
+///  - a table header whose first key does not start with a bare-key character or a quote,
+///    e.g. `[ =` or `[.`: toml++ asserts (`is_bare_key_character(*cp) ||
+///    is_string_delimiter(*cp)`, parser.inl:3037) in builds without NDEBUG (the Debug preset),
+///    and reports a syntax error only with NDEBUG. The message here is the Release one.
+/// A small lexer: it tracks comments, the four string forms and whether a `[` opens a table
+/// header (first on its line, outside a value) or an array (after `=`), nothing else.
 void reject_non_ascii_outside_strings(const std::string& text, const std::string& source) {
   std::size_t line = 1, column = 1;
   enum class In { Code, Comment, Basic, Literal, MultiBasic, MultiLiteral } in = In::Code;
+  bool line_start = true;  // only spaces and tabs so far on this line
+  bool in_value = false;   // after the `=` of a key/value pair, until its line ends at depth 0
+  int depth = 0;           // open [ and { of the current value
   for (std::size_t k = 0; k < text.size(); ++k, ++column) {
     const char c = text[k];
     const auto next_is = [&](const char* s) { return text.compare(k, std::strlen(s), s) == 0; };
     if (c == '\n') {
       if (in == In::Comment || in == In::Basic || in == In::Literal) in = In::Code;
+      if (in == In::Code && depth == 0) in_value = false;
+      line_start = true;
       ++line;
       column = 0;
       continue;
     }
+    const bool at_line_start = line_start;
+    if (c != ' ' && c != '\t') line_start = false;
     switch (in) {
       case In::Code:
+        if (c == '[' && at_line_start && !in_value) {  // a table header: [ key or [[ key
+          std::size_t q = k + 1;
+          if (q < text.size() && text[q] == '[') ++q;
+          while (q < text.size() && (text[q] == ' ' || text[q] == '\t')) ++q;
+          if (q < text.size()) {
+            const char f = text[q];
+            if (!bare_key_char(f) && f != '"' && f != '\'' && f != ']' && f != '[' &&
+                static_cast<unsigned char>(f) < 0x80) {
+              std::ostringstream s;
+              s << source << ':' << line << ':' << column + (q - k)
+                << ": TOML syntax error: Error while parsing key: expected bare key starting "
+                   "character or string delimiter, saw '"
+                << (f == '\r' ? std::string("\\r") : std::string(1, f)) << "'";
+              throw ScenarioError(s.str());
+            }
+          }
+        }
+        if (c == '=' && depth == 0) in_value = true;
+        if (in_value && (c == '[' || c == '{')) ++depth;
+        if (in_value && (c == ']' || c == '}') && depth > 0) --depth;
         if (static_cast<unsigned char>(c) >= 0x80) {
           std::ostringstream s;
           s << source << ':' << line << ':' << column

@@ -271,8 +271,26 @@ TEST(Scenario, NonAsciiBareKeyIsRejectedBeforeTomlxx) {
             "");
   EXPECT_EQ(error_of("name = \"t\"\n\"cl\xC3\xA9\" = 1\n"),
             "bad.toml:2: key 'cl\xC3\xA9': unknown key (allowed in the top level: name, "
-            "description, reproduce, formation, robots, policy, local, rules, simulation, runs, "
-            "report, calibration)");
+            "description, reproduce, formation, robots, policy, local, rules, simulation, faults, "
+            "runs, report, calibration)");
+}
+
+TEST(Scenario, TableHeaderWithoutAKeyIsRejectedBeforeTomlxx) {
+  // toml++ 3.3.0 asserts on these without NDEBUG (the Debug preset): rejected first, with the
+  // file, line, column and toml++'s Release-build message.
+  const std::string e = error_of("name = \"t\"\n[ =\n");
+  EXPECT_EQ(e,
+            "bad.toml:2:3: TOML syntax error: Error while parsing key: expected bare key starting "
+            "character or string delimiter, saw '='");
+  for (const char* text : {"[ .", "[.", "[[ ,]]", "[ #", "[\t}", "[ \n", "[ \r\n", "  [ =x]"})
+    EXPECT_TRUE(contains(error_of(std::string("name = \"t\"\n") + text), "bad.toml:2:")) << text;
+  // Arrays that start a line inside a value are not table headers.
+  EXPECT_EQ(error_of("name = \"t\"\n[robots]\ngenerator = \"explicit\"\npositions = [\n"
+                     "  [ +1.0, 0.0],\n  [ -1.0, 0.0],\n]\n"),
+            "");
+  // Valid headers still pass: quoted keys, spaces, arrays of tables.
+  EXPECT_EQ(error_of("name = \"t\"\n[ robots ]\ngenerator = \"disc\"\ncount = 2\n"), "");
+  EXPECT_EQ(error_of("name = \"t\"\n[ \"robots\" ]\ngenerator = \"disc\"\ncount = 2\n"), "");
 }
 
 TEST(Scenario, DirectoriesAndDevicesAreNotScenarioFiles) {

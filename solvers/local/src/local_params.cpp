@@ -40,6 +40,9 @@ void LocalParams::validate(double spacing_m) const {
     fail("reached_m", reached_m, "0 < reached_m < d/2 [m]");
   if (!std::isfinite(delay_tolerance_s) || !(delay_tolerance_s >= 0.0 && delay_tolerance_s <= 0.01))
     fail("delay_tolerance_s", delay_tolerance_s, "[0, 0.01] [s]");
+  if (!std::isfinite(observation_memory_s) ||
+      !(observation_memory_s >= 0.0 && observation_memory_s <= 10.0))
+    fail("observation_memory_s", observation_memory_s, "[0, 10] [s]");
 }
 
 }  // namespace swarmform::local

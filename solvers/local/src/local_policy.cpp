@@ -27,10 +27,45 @@ bool arrived(Status s) { return s == Status::Full || is_c(s); }
 
 }  // namespace
 
-void LocalPolicy::make_visible(std::size_t r, const Published& pub) {
-  settled_count_ -= arrived(front_[r].status) ? 1 : 0;
-  settled_count_ += arrived(pub.status) ? 1 : 0;
+void LocalPolicy::make_visible(std::size_t r, const Published& pub, double t) {
+  if (part_[r]) {
+    settled_count_ -= arrived(front_[r].status) ? 1 : 0;
+    settled_count_ += arrived(pub.status) ? 1 : 0;
+  }
   front_[r] = pub;
+  if (ring_ > 0) {
+    const std::size_t slot = r * ring_ + hist_n_[r] % ring_;
+    hist_pub_[slot] = pub;
+    hist_t_[slot] = t;
+    ++hist_n_[r];
+  }
+}
+
+const Published& LocalPolicy::seen(std::size_t k, double t) const {
+  if (ring_ == 0) return front_[k];
+  // The newest publication made at or before t - D; the oldest kept one if none is that old
+  // (at the start of the run: the publication of t = 0).
+  const double cutoff = t - stale_s_ + 1e-9;
+  const std::size_t count = std::min(hist_n_[k], ring_);
+  for (std::size_t back = 1; back <= count; ++back) {
+    const std::size_t slot = k * ring_ + (hist_n_[k] - back) % ring_;
+    if (hist_t_[slot] <= cutoff || back == count) return hist_pub_[slot];
+  }
+  return front_[k];
+}
+
+void LocalPolicy::start_robot(std::size_t r, const FormationSpace& fs, SwarmState& state) {
+  RobotVars& v = vars_[r];
+  v = RobotVars{};
+  v.id = static_cast<int>(r);
+  const SelfView me = self_view(fs, state.position(r));
+  // "Each robot starts with p_des = p_clos" (Algorithm 3); robots not yet within V_s of
+  // it drive there without publishing a p_des.
+  state.set_goal(r, me.clos, fs);
+  if (joined(me, spacing_m_, params_.vision_short_m(spacing_m_))) {
+    v.has_desired = true;
+    v.desired = me.clos;
+  }
 }
 
 LocalPolicy::LocalPolicy(const LocalParams& params, double spacing_m, Visibility visibility)
@@ -65,26 +100,55 @@ void LocalPolicy::initialise(const PolicyContext& ctx, SwarmState& state) {
     s.clear();
     s.reserve(bound);
   }
+  if (params_.observation_memory_s > 0.0) {
+    memory_.assign(n, {});
+    for (auto& m : memory_) m.reserve(bound);
+    fresh_.reserve(bound);
+  }
   ids_.reserve(bound);
   ws_.classified.reserve(bound);
   ws_.dominant.reserve(bound);
   counts_ = DecisionCounts{};
-  const double vs = params_.vision_short_m(spacing_m_);
+  part_.assign(n, 1);
+  for (std::size_t r = 0; r < n; ++r) part_[r] = ctx.takes_part(static_cast<int>(r)) ? 1 : 0;
+  // Stale publications: at most one publication per update period, so D / period + 3 entries
+  // always hold the newest one made at or before t - D.
+  stale_s_ = ctx.params().faults.stale_delay_s;
+  ring_ = stale_s_ > 0.0
+              ? static_cast<std::size_t>(std::ceil(stale_s_ / ctx.params().update_period_s)) + 3
+              : 0;
+  hist_pub_.assign(n * ring_, Published{});
+  hist_t_.assign(n * ring_, 0.0);
+  hist_n_.assign(n, 0);
   for (std::size_t r = 0; r < n; ++r) {
-    RobotVars& v = vars_[r];
-    v.id = static_cast<int>(r);
-    const SelfView me = self_view(fs, state.position(r));
-    // "Each robot starts with p_des = p_clos" (Algorithm 3); robots not yet within V_s of
-    // it drive there without publishing a p_des.
-    state.set_goal(r, me.clos, fs);
-    if (joined(me, spacing_m_, vs)) {
-      v.has_desired = true;
-      v.desired = me.clos;
-    }
-    front_[r] = back_[r] = v.publish();
+    start_robot(r, fs, state);
+    front_[r] = back_[r] = vars_[r].publish();
+    if (ring_ > 0) make_visible(r, front_[r], ctx.time());
   }
   settled_count_ = 0;
-  for (const Published& pub : front_) settled_count_ += arrived(pub.status) ? 1 : 0;
+  taking_part_ = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    taking_part_ += part_[r];
+    if (part_[r]) settled_count_ += arrived(front_[r].status) ? 1 : 0;
+  }
+}
+
+void LocalPolicy::robots_changed(const PolicyContext& ctx, SwarmState& state) {
+  const FormationSpace& fs = ctx.formation();
+  settled_count_ = 0;
+  taking_part_ = 0;
+  for (std::size_t r = 0; r < part_.size(); ++r) {
+    const bool now = ctx.takes_part(static_cast<int>(r));
+    if (now && !part_[r]) {  // joined late: as at t = 0, from where it entered
+      start_robot(r, fs, state);
+      part_[r] = 1;
+      make_visible(r, vars_[r].publish(), ctx.time());
+      back_[r] = front_[r];
+    }
+    part_[r] = now ? 1 : 0;
+    taking_part_ += part_[r];
+    if (part_[r]) settled_count_ += arrived(front_[r].status) ? 1 : 0;
+  }
 }
 
 void LocalPolicy::sense(int r, const PolicyContext& ctx) {
@@ -102,9 +166,34 @@ void LocalPolicy::sense(int r, const PolicyContext& ctx) {
     nb.distance_m = abs(q - p);
     nb.f = fs.to_formation(q);
     nb.clos = fs.closest_place(q);
-    nb.pub = front_[k];
+    nb.pub = seen(k, ctx.time());
     out.push_back(nb);
   }
+  if (params_.observation_memory_s > 0.0) remember(static_cast<std::size_t>(r), ctx.time());
+}
+
+void LocalPolicy::remember(std::size_t r, double t) {
+  // sensed_[r] holds this instant's observations; add the remembered ones of neighbours
+  // missing now that were observed within the memory, as observed then (capped at the
+  // reserved size: no allocation), in the (distance, id) order of a fresh capture.
+  auto& out = sensed_[r];
+  auto& mem = memory_[r];
+  fresh_.clear();
+  for (const Neighbour& nb : out) fresh_.push_back({nb, t});
+  for (const Remembered& m : mem) {
+    if (fresh_.size() == fresh_.capacity()) break;
+    if (t - m.observed_s > params_.observation_memory_s + 1e-9) continue;
+    const bool observed_now =
+        std::any_of(out.begin(), out.end(), [&](const Neighbour& nb) { return nb.id == m.nb.id; });
+    if (!observed_now) fresh_.push_back(m);
+  }
+  std::sort(fresh_.begin(), fresh_.end(), [](const Remembered& a, const Remembered& b) {
+    return a.nb.distance_m < b.nb.distance_m ||
+           (a.nb.distance_m == b.nb.distance_m && a.nb.id < b.nb.id);
+  });
+  out.clear();
+  for (const Remembered& m : fresh_) out.push_back(m.nb);
+  mem.assign(fresh_.begin(), fresh_.end());
 }
 
 void LocalPolicy::update(int r, const PolicyContext& ctx, SwarmState& state) {
@@ -143,7 +232,7 @@ void LocalPolicy::update(int r, const PolicyContext& ctx, SwarmState& state) {
   }
   if (state.goal(rr) != v.desired) state.set_goal(rr, v.desired, fs);
   if (visibility_ == Visibility::AfterUpdate) {
-    make_visible(rr, v.publish());
+    make_visible(rr, v.publish(), ctx.time());
   } else {
     back_[rr] = v.publish();
     dirty_.push_back(r);
@@ -151,9 +240,8 @@ void LocalPolicy::update(int r, const PolicyContext& ctx, SwarmState& state) {
 }
 
 void LocalPolicy::end_of_updates(const PolicyContext& ctx) {
-  (void)ctx;
   for (int r : dirty_)
-    make_visible(static_cast<std::size_t>(r), back_[static_cast<std::size_t>(r)]);
+    make_visible(static_cast<std::size_t>(r), back_[static_cast<std::size_t>(r)], ctx.time());
   dirty_.clear();
 }
 

@@ -74,6 +74,13 @@ class ConvergenceDetector {
   /// Feeds the state after the step ending at time t; `settled` is GoalPolicy::settled()
   /// (used by end_test Engine only). Returns true once the run should stop.
   bool observe(const SwarmState& state, double t, bool settled = true);
+  /// Counts only the robots with a non-zero entry in `*mask` (robots, kept alive by the caller;
+  /// nullptr = every robot): the end configuration is then the one of their count (injected
+  /// faults, faults.hpp). Allocates its scratch once here.
+  void set_participants(const std::vector<std::uint8_t>* mask);
+  /// Starts over after an injected fault: no hold, no deadlock window, no goal-set log, outcome
+  /// Running. Keeps the participants mask. No allocation.
+  void restart();
   /// Ends the run at the time limit: timeout, or oscillation when the goal set was cycling in
   /// the last stall window; unchanged if already decided.
   void finish_at_limit(double t);
@@ -98,6 +105,8 @@ class ConvergenceDetector {
   bool pending_hash_ = false;
   bool cycling_ = false;  // the last logged goal set recurred oscillation_repeats times
   std::vector<std::uint8_t> used_scratch_;
+  const std::vector<std::uint8_t>* participants_ = nullptr;  // nullptr: every robot
+  std::vector<int> part_i_, part_j_;  // the participants' goals (scratch of goals_changed)
   std::vector<std::uint64_t> recent_goal_hashes_;
   std::vector<double> recent_goal_times_;
 };

@@ -8,6 +8,7 @@
 /// line of centres, half the overlap each (equal masses), in Gauss-Seidel sweeps over the
 /// pairs in (i, j) order until no pair overlaps more than `overlap_tolerance_m` or
 /// `max_iterations` sweeps are done. Deterministic: fixed pair order.
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -57,8 +58,11 @@ struct OverlapStats {
 
 /// Separates overlapping discs among `pairs` in place (xs, ys, radii are robot columns).
 /// Coincident centres are split along +x / -x (lower id to -x) so the result stays defined.
+/// `fixed` (robots, optional): discs with a non-zero entry do not move (stopped robots,
+/// faults.hpp); the other disc of the pair takes the whole correction. Empty: all move.
 OverlapStats resolve_overlaps(std::span<double> xs, std::span<double> ys,
                               std::span<const double> radii, std::span<const CandidatePair> pairs,
-                              const PhysicsParams& params);
+                              const PhysicsParams& params,
+                              std::span<const std::uint8_t> fixed = {});
 
 }  // namespace swarmform

@@ -14,7 +14,14 @@
 /// max(ORCA distance, policy sensing radius) + skin on the sensing schedule, and rebuilt early
 /// when any robot has moved more than skin/2 since the last build, so every query is exact.
 /// A run is a pure function of (initial configuration, parameters, policy, seed).
+///
+/// Injected faults (SimulationParams::faults, faults.hpp) act at the start of the step whose
+/// time has reached theirs (robots removed, stopped, joining) or at the convergence that
+/// triggers them; with every fault off the loop takes exactly the fault-free path (the same
+/// bits; tests/core/test_faults.cpp and the science golden records check it).
 #include <cstdint>
+#include <functional>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -22,6 +29,7 @@
 
 #include "swarmform/core/convergence.hpp"
 #include "swarmform/core/drive.hpp"
+#include "swarmform/core/faults.hpp"
 #include "swarmform/core/formation.hpp"
 #include "swarmform/core/neighbours.hpp"
 #include "swarmform/core/orca.hpp"
@@ -45,6 +53,7 @@ struct SimulationParams {
   DriveParams drive;              ///< V, K, T, omega_max
   PhysicsParams physics;          ///< overlap resolution
   ConvergenceParams convergence;  ///< epsilon, hold time, failure labels
+  FaultParams faults;             ///< injected faults (all off by default; faults.hpp)
   /// Throws std::invalid_argument naming the field and the allowed range.
   void validate() const;
 };
@@ -62,8 +71,15 @@ class PolicyContext {
   /// The swarm's current columns.
   const SwarmState& state() const;
   /// Ids of the robots other than r within `radius_m` of robot r (|d|^2 <= r^2), sorted by
-  /// (distance, id). radius_m must not exceed the policy's sensing_radius(). Exact.
+  /// (distance, id). radius_m must not exceed the policy's sensing_radius(). Exact. Under
+  /// injected faults only what the faults let r see: robots that take part (takes_part()),
+  /// minus the observations lost to dropout at r's current sensing tick.
   void neighbours_within(int r, double radius_m, std::vector<int>& out) const;
+  /// False for a robot that is removed, stopped or not yet joined (faults.hpp): it runs no
+  /// policy instants and is not part of the formation. Always true without such faults.
+  bool takes_part(int r) const;
+  /// The run's parameters (faults included).
+  const SimulationParams& params() const;
 
  private:
   const Simulation& sim_;
@@ -87,6 +103,13 @@ class GoalPolicy {
   virtual void update(int r, const PolicyContext& ctx, SwarmState& state) = 0;
   /// Called at the end of every physics step in which at least one robot updated.
   virtual void end_of_updates(const PolicyContext& ctx) { (void)ctx; }
+  /// Called after an injected fault changed which robots take part (PolicyContext::
+  /// takes_part()): robots removed or stopped, or robots that joined late (now at their
+  /// entry position). Not called in fault-free runs. May call state.set_goal().
+  virtual void robots_changed(const PolicyContext& ctx, SwarmState& state) {
+    (void)ctx;
+    (void)state;
+  }
   /// True when every robot's own state says it has arrived (the thesis engine's end test,
   /// ConvergenceParams::end_test = Engine). Policies without such a state return true. O(1).
   virtual bool settled() const { return true; }
@@ -114,14 +137,25 @@ struct TrajectoryFrame {
 
 /// Per-run outcome.
 struct SimulationResult {
-  RunOutcome outcome;                       ///< converged / label and convergence time
-  double end_time_s = 0.0;                  ///< simulated time when the run stopped [s]
-  long steps = 0;                           ///< physics steps taken
-  long contacts = 0;                        ///< new contacts (pairs starting to touch) over the run
-  double deepest_penetration_m = 0.0;       ///< largest overlap seen before resolution [m]
-  double residual_penetration_m = 0.0;      ///< largest overlap left after resolution [m]
-  double longest_path_m = 0.0;              ///< longest distance travelled by one robot [m]
-  long goal_changes = 0;                    ///< number of desired-place changes after t = 0
+  RunOutcome outcome;                   ///< converged / label and convergence time
+  double end_time_s = 0.0;              ///< simulated time when the run stopped [s]
+  long steps = 0;                       ///< physics steps taken
+  long contacts = 0;                    ///< new contacts (pairs starting to touch) over the run
+  double deepest_penetration_m = 0.0;   ///< largest overlap seen before resolution [m]
+  double residual_penetration_m = 0.0;  ///< largest overlap left after resolution [m]
+  double longest_path_m = 0.0;          ///< longest distance travelled by one robot [m]
+  long goal_changes = 0;                ///< number of desired-place changes after t = 0
+  /// Time of the last injected fault that changed the robots [s]; NaN without one. The
+  /// re-convergence time is outcome.convergence_time_s - fault_time_s.
+  double fault_time_s = std::numeric_limits<double>::quiet_NaN();
+  /// With faults.remove_at_convergence: the convergence that triggered the removal [s] (NaN if
+  /// it never came).
+  double first_convergence_s = std::numeric_limits<double>::quiet_NaN();
+  int robots_taking_part = 0;  ///< robots in the formation at the end (faults.hpp)
+  /// False when stopped robots block formation places so that no valid end configuration of
+  /// the robots taking part exists (a place counts as blocked when a stopped robot's centre
+  /// is closer than 2 r to it); the run then cannot converge.
+  bool formation_reachable = true;
   std::vector<TrajectoryFrame> trajectory;  ///< samples if recording was on
 };
 
@@ -141,8 +175,10 @@ class Simulation {
   void record_at(std::vector<double> times_s);
   /// Advances one physics step.
   void step();
-  /// Runs until converged or stopped by the detector, or until time_limit_s.
-  SimulationResult run();
+  /// Runs until converged or stopped by the detector, or until time_limit_s. `progress`, when
+  /// set, is called once per simulated second with the simulated time [s] (long single runs
+  /// report progress through it; it cannot change the run).
+  SimulationResult run(const std::function<void(double)>& progress = {});
   /// Result so far (outcome is final only after run()).
   SimulationResult result() const;
 
@@ -154,6 +190,8 @@ class Simulation {
   const SimulationParams& params() const { return params_; }
   /// See PolicyContext::neighbours_within.
   void neighbours_within(int r, double radius_m, std::vector<int>& out) const;
+  /// See PolicyContext::takes_part.
+  bool takes_part(int r) const;
   /// Heap bytes reserved by the run's scratch (for the no-allocation check).
   std::size_t scratch_capacity_bytes() const;
   /// A 64-bit hash of every column of the state (bitwise), for determinism tests.
@@ -165,6 +203,10 @@ class Simulation {
   void run_policy_instants();
   void move_robots();
   void capture_frame();
+  void setup_faults(std::uint64_t seed);
+  void apply_due_faults();
+  void apply_fault(int kind);
+  bool formation_reachable() const;
 
   FormationSpace formation_;
   SimulationParams params_;

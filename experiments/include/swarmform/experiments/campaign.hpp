@@ -87,15 +87,25 @@ struct SimulationOutput {
   double solve_time_s = reports::kUndefined;        ///< optimal policy only: solve time [s]
 };
 
+/// Wall time after which a single simulation starts reporting its progress on stderr, and the
+/// interval between its lines [s] (long single runs; campaign --quiet turns it off).
+inline constexpr double kRunProgressWallS = 10.0;
+
 /// Simulates run `run` of `scenario` under `policy`. `record_times` (optional) are recorded as
-/// trajectory frames (for the Figure 3.1 snapshots). Pure function of its arguments.
+/// trajectory frames (for the Figure 3.1 snapshots). With `progress`, a simulation that has
+/// taken more than kRunProgressWallS of wall time prints a line every kRunProgressWallS on
+/// stderr ("swarmform: NAME run I (POLICY): t = 120 of 600 s simulated, 30 s wall"). Pure
+/// function of its arguments (the progress lines aside).
 SimulationOutput simulate_run(const Scenario& scenario, long run, PolicyKind policy,
-                              std::uint64_t campaign_seed, std::vector<double> record_times = {});
+                              std::uint64_t campaign_seed, std::vector<double> record_times = {},
+                              bool progress = false);
 
 /// Executes one task into its record. `reference_optimal_s` is the scenario's reference time
 /// (NaN if none / not converged) for "reference"-paired local runs.
+/// `progress`: see simulate_run.
 reports::RunRecord execute_task(const Scenario& scenario, const Task& task,
-                                std::uint64_t campaign_seed, double reference_optimal_s);
+                                std::uint64_t campaign_seed, double reference_optimal_s,
+                                bool progress = false);
 
 /// The outcome of run_campaign().
 struct CampaignResult {

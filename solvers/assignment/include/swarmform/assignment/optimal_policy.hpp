@@ -4,6 +4,11 @@
 /// place from one global assignment of the initial positions (baseline.hpp, engine.hpp), then
 /// drives there with the core's movement (ORCA, drive, physics); the goals never change.
 /// The core's convergence detector decides when the run has converged.
+///
+/// Injected faults (core/faults.hpp): the assignment covers only the robots that take part;
+/// when faults change them (robots removed or stopped, robots joining late) the policy
+/// re-solves the whole assignment from the current positions of the robots taking part, as a
+/// central planner told of the change would (robots_changed()).
 #include "swarmform/assignment/baseline.hpp"
 #include "swarmform/assignment/engine.hpp"
 #include "swarmform/core/simulation.hpp"
@@ -24,8 +29,11 @@ class OptimalPolicy final : public GoalPolicy {
   void initialise(const PolicyContext& ctx, SwarmState& state) override;
   /// Does nothing: goals are fixed after t = 0.
   void update(int, const PolicyContext&, SwarmState&) override {}
+  /// Re-solves the assignment for the robots now taking part (one assignment's cost).
+  void robots_changed(const PolicyContext& ctx, SwarmState& state) override;
 
-  /// The assignment made at t = 0 (empty before initialise()).
+  /// The latest assignment (t = 0, or after the last fault; empty before initialise()); its
+  /// goals are indexed by the robots taking part, in id order.
   const FormationAssignment& assignment() const { return assignment_; }
   /// Sum of squared robot-to-place distances of the assignment [m^2].
   double assignment_cost_m2() const { return assignment_.cost_m2; }
@@ -38,6 +46,7 @@ class OptimalPolicy final : public GoalPolicy {
   Baseline baseline_;
   Engine engine_;
   FormationAssignment assignment_;
+  void solve(const PolicyContext& ctx, SwarmState& state);
 };
 
 }  // namespace swarmform::assignment

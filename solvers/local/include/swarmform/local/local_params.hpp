@@ -38,6 +38,10 @@ struct LocalParams {
   /// (solvers/local/README.md, interpretation 14). True: only the one nearer the front
   /// (smaller row coordinate i; then the smaller id) dominates. False: the literal, mutual rule.
   bool middle_column_tiebreak = true;
+  /// Not in the thesis (issue 9, for lossy sensing): a neighbour missing from a sensing
+  /// instant is kept, as last observed, if it was observed within this many seconds [s],
+  /// [0, 10]. 0 (the default, the thesis's method): every instant uses only what it observed.
+  double observation_memory_s = 0.0;
 
   /// Throws std::invalid_argument naming the field and its allowed range when a value is out
   /// of range or NaN; `spacing_m` is the formation spacing d [m] (> 0).

@@ -21,6 +21,13 @@
 /// A robot joins the method once it is within V_s of its closest place p_clos (the thesis
 /// engine's rule); before that it publishes no p_des, status MOVING and false indicators, and
 /// drives to p_clos (README "Joining the formation").
+///
+/// Injected faults (core/faults.hpp): the policy sees only what PolicyContext lets it see
+/// (stopped, removed and absent robots are not sensed; dropout removes observations); the
+/// engine end test (settled()) counts only the robots that take part; a robot that joins late
+/// starts afresh as at t = 0 from its entry position; with `faults.stale_delay_s` = D > 0 a
+/// neighbour's publication is seen as it was D seconds before the sensing instant (each
+/// robot's publications are kept in a ring sized for D at initialise(): no allocation later).
 #include <cstdint>
 #include <vector>
 
@@ -63,14 +70,21 @@ class LocalPolicy final : public GoalPolicy {
   void update(int r, const PolicyContext& ctx, SwarmState& state) override;
   /// EndOfStep: makes this step's publications visible (back -> front); else nothing.
   void end_of_updates(const PolicyContext& ctx) override;
+  /// Faults changed who takes part: joiners start afresh; settled() recounts.
+  void robots_changed(const PolicyContext& ctx, SwarmState& state) override;
   /// Every robot's visible status is C or FULL (the engine's end test). O(1): a counter kept
   /// up to date at every publication.
-  bool settled() const override { return settled_count_ == front_.size(); }
+  bool settled() const override { return settled_count_ == taking_part_; }
 
   /// Robot r's own variables (tests, diagnostics).
   const RobotVars& vars(int r) const { return vars_[static_cast<std::size_t>(r)]; }
   /// Robot r's state as its neighbours currently see it.
   const Published& published(int r) const { return front_[static_cast<std::size_t>(r)]; }
+  /// Robot k's publication as a neighbour sensing at time t sees it: published(k) without
+  /// stale publications, else the newest one made at or before t - faults.stale_delay_s.
+  const Published& published_as_seen(int k, double t) const {
+    return seen(static_cast<std::size_t>(k), t);
+  }
   /// Branch counts so far.
   const DecisionCounts& decisions() const { return counts_; }
   /// The parameters.
@@ -86,12 +100,32 @@ class LocalPolicy final : public GoalPolicy {
   std::vector<Published> back_;                 // (robots) published this step (EndOfStep)
   std::vector<int> dirty_;                      // robots that published this step (EndOfStep)
   std::vector<std::vector<Neighbour>> sensed_;  // (robots) capture of the last sensing instant
-  std::vector<int> ids_;                        // neighbour query scratch
-  Workspace ws_;                                // Algorithm 3 scratch
+  // observation_memory_s > 0: per robot, the neighbours of its last capture and when each was
+  // last observed (LocalParams::observation_memory_s).
+  struct Remembered {
+    Neighbour nb;
+    double observed_s;
+  };
+  std::vector<std::vector<Remembered>> memory_;  // (robots)
+  std::vector<Remembered> fresh_;                // scratch of remember()
+  std::vector<int> ids_;                         // neighbour query scratch
+  Workspace ws_;                                 // Algorithm 3 scratch
   DecisionCounts counts_;
-  std::size_t settled_count_ = 0;  // robots whose front_ status is C or FULL
+  std::size_t settled_count_ = 0;   // robots taking part whose front_ status is C or FULL
+  std::size_t taking_part_ = 0;     // robots taking part (all of them without faults)
+  std::vector<std::uint8_t> part_;  // (robots) takes part (PolicyContext::takes_part)
+  // Stale publications: per robot a ring of its last `ring_` publications and their times.
+  double stale_s_ = 0.0;
+  std::size_t ring_ = 0;
+  std::vector<Published> hist_pub_;  // (robots x ring_)
+  std::vector<double> hist_t_;       // (robots x ring_) [s]
+  std::vector<std::size_t> hist_n_;  // (robots) publications recorded so far
 
-  void make_visible(std::size_t r, const Published& pub);  // front_[r] = pub, keeps the count
+  void make_visible(std::size_t r, const Published& pub,
+                    double t);  // front_[r] = pub, keeps the count and the ring
+  void start_robot(std::size_t r, const FormationSpace& fs, SwarmState& state);
+  const Published& seen(std::size_t k, double t) const;  // k's publication as seen at t
+  void remember(std::size_t r, double t);                // sensed_[r] += remembered neighbours
 };
 
 }  // namespace swarmform::local

@@ -1,0 +1,256 @@
+// fault_table: success and re-convergence time per injected fault and intensity (issue 9),
+// the table of experiments/README.md "Fault injection".
+//
+// Every cell runs the same runs of a built-in random scenario (default random-nc4, its first
+// RUNS runs spread over its strata: 4 to 80 robots) with one [faults] setting and the time
+// limit raised to 300 s, the local method and, for the faults that change the robots, the
+// optimal baseline (which re-solves at the fault). A run counts as reachable unless stopped
+// robots block the formation (SimulationResult::formation_reachable); the re-convergence time
+// is t_c - fault_time_s (from t = 0 for dropout and stale publications, which act from the
+// start). Runs that are reachable and do not converge are listed one per line with the
+// command that replays them. Deterministic: the seeds are the campaign's (--seed 201706).
+//
+// Usage: fault_table [--runs R] [--jobs J] [--scenario NAME] [--only CELL-PREFIX]
+//                    [--explain RUN local|optimal]   (with --only: one run's final state)
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "swarmform/core/rng.hpp"
+#include "swarmform/experiments/builtin.hpp"
+#include "swarmform/experiments/initial_configuration.hpp"
+#include "swarmform/experiments/policies.hpp"
+#include "swarmform/experiments/campaign.hpp"
+#include "swarmform/experiments/scenario.hpp"
+#include "swarmform/reports/statistics.hpp"
+
+using namespace swarmform;
+using namespace swarmform::experiments;
+
+namespace {
+
+struct Cell {
+  std::string fault;      // column 1
+  std::string intensity;  // column 2
+  std::string toml;       // the [faults] keys
+  bool optimal;           // also run the optimal baseline
+};
+
+struct Outcome {
+  bool reachable = true;
+  bool converged = false;
+  std::string label;
+  double reconvergence_s = NAN;
+  int n = 0;
+};
+
+// As simulate_run (same seeds), keeping the Simulation to look at its final state.
+Outcome measure(const Scenario& sc, long run, PolicyKind kind) {
+  const std::uint64_t seed = run_seed(sc, run, kDefaultCampaignSeed);
+  const int n = sc.robot_count(run, seed);
+  const GeneratedConfiguration config = make_initial_configuration(sc, n, seed);
+  const FormationSpace space(sc.formation);
+  auto policy = make_policy(kind, sc, seed);
+  Simulation sim(space, sc.simulation, config.initial, *policy, derive_seed(seed, 0x51A));
+  const SimulationResult res = sim.run();
+  Outcome o;
+  o.n = n;
+  o.reachable = res.formation_reachable;
+  o.converged = res.outcome.converged();
+  o.label = std::string(to_string(res.outcome.label));
+  const double from = std::isnan(res.fault_time_s) ? 0.0 : res.fault_time_s;
+  if (o.converged) o.reconvergence_s = res.outcome.convergence_time_s - from;
+  if (!o.converged && sc.simulation.faults.stop_fraction > 0.0) {
+    // Is the goal of a robot taking part blocked by a stopped robot (closer than 2 r)?
+    const SwarmState& st = sim.state();
+    const double block = 2.0 * sc.simulation.robot_radius_m;
+    int blocked = 0;
+    for (std::size_t r = 0; r < st.size(); ++r) {
+      if (!sim.takes_part(static_cast<int>(r))) continue;
+      for (std::size_t s = 0; s < st.size(); ++s)
+        if (!sim.takes_part(static_cast<int>(s)) &&
+            abs(st.position(s) - Vec2{st.goal_x[r], st.goal_y[r]}) < block) {
+          ++blocked;
+          break;
+        }
+    }
+    if (blocked > 0)
+      o.label += " (" + std::to_string(blocked) + " robot(s) hold a goal blocked by a stopped robot)";
+  }
+  return o;
+}
+
+// One run's final state, robot by robot (investigating runs that did not re-converge).
+void explain(const Scenario& sc, long run, PolicyKind kind) {
+  const std::uint64_t seed = run_seed(sc, run, kDefaultCampaignSeed);
+  const int n = sc.robot_count(run, seed);
+  const GeneratedConfiguration config = make_initial_configuration(sc, n, seed);
+  const FormationSpace space(sc.formation);
+  auto policy = make_policy(kind, sc, seed);
+  Simulation sim(space, sc.simulation, config.initial, *policy, derive_seed(seed, 0x51A));
+  const SimulationResult res = sim.run();
+  std::printf("run %ld (%s), n = %d: %s at %.2f s, fault at %.2f s, reachable %d\n", run,
+              to_string(kind), n, std::string(to_string(res.outcome.label)).c_str(),
+              res.end_time_s, res.fault_time_s, res.formation_reachable ? 1 : 0);
+  const SwarmState& st = sim.state();
+  for (std::size_t r = 0; r < st.size(); ++r) {
+    const Vec2 g{st.goal_x[r], st.goal_y[r]};
+    std::printf("  robot %2zu %s at (%7.3f, %7.3f) goal (%d, %d) at (%7.3f, %7.3f), off %.3f m\n",
+                r, sim.takes_part(static_cast<int>(r)) ? "part" : "OUT ", st.x[r], st.y[r],
+                st.goal_i[r], st.goal_j[r], g.x, g.y, abs(st.position(r) - g));
+  }
+}
+
+std::string stats(std::vector<double> v) {
+  if (v.empty()) return "- | - | -";
+  std::sort(v.begin(), v.end());
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.1f | %.1f | %.1f", reports::percentile_sorted(v, 0.5),
+                reports::percentile_sorted(v, 0.9), v.back());
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  long runs = 120;
+  int jobs = 2;
+  std::string base = "random-nc4", only;
+  long explain_run = -1;
+  PolicyKind explain_kind = PolicyKind::Local;
+  for (int k = 1; k + 1 < argc; k += 2) {
+    if (!std::strcmp(argv[k], "--runs")) runs = std::stol(argv[k + 1]);
+    if (!std::strcmp(argv[k], "--jobs")) jobs = std::stoi(argv[k + 1]);
+    if (!std::strcmp(argv[k], "--scenario")) base = argv[k + 1];
+    if (!std::strcmp(argv[k], "--only")) only = argv[k + 1];
+    if (!std::strcmp(argv[k], "--explain") && k + 2 < argc) {
+      explain_run = std::stol(argv[k + 1]);
+      explain_kind = std::strcmp(argv[k + 2], "optimal") ? PolicyKind::Local : PolicyKind::Optimal;
+      ++k;
+    }
+  }
+  const BuiltinScenario* b = find_builtin(base);
+  if (!b) {
+    std::fprintf(stderr, "fault_table: no built-in '%s'\n", base.c_str());
+    return 2;
+  }
+  const Scenario plain = parse_scenario(std::string(b->text), "builtin:" + base);
+  // Run indices spread evenly over the scenario's runs (all strata).
+  std::vector<long> run_ids;
+  for (long k = 0; k < runs; ++k) run_ids.push_back(k * plain.runs / runs);
+  run_ids.erase(std::unique(run_ids.begin(), run_ids.end()), run_ids.end());
+  const std::string text600 =
+      with_override(std::string(b->text), "builtin:" + base, "simulation.time_limit_s", 300.0);
+
+  std::vector<Cell> cells = {{"none", "-", "", true}};
+  for (const char* f : {"0.1", "0.25", "0.5"})
+    cells.push_back({"remove at convergence", f,
+                     std::string("remove_fraction = ") + f + "\nremove_at_convergence = true\n",
+                     true});
+  for (const char* f : {"0.1", "0.25", "0.5"})
+    cells.push_back({"remove at 10 s", f,
+                     std::string("remove_fraction = ") + f + "\nremove_at_s = 10.0\n", true});
+  for (const char* f : {"0.05", "0.1", "0.2"})
+    cells.push_back(
+        {"stop at 10 s", f, std::string("stop_fraction = ") + f + "\nstop_at_s = 10.0\n", true});
+  for (const char* f : {"0.1", "0.25", "0.5"})
+    cells.push_back(
+        {"join at 20 s", f, std::string("join_fraction = ") + f + "\njoin_at_s = 20.0\n", true});
+  for (const char* p : {"0.1", "0.3", "0.5"})
+    cells.push_back(
+        {"sensing dropout", p, std::string("dropout_probability = ") + p + "\n", false});
+  for (const char* p : {"0.1", "0.3", "0.5", "0.8"})
+    cells.push_back({"dropout, 1 s memory", p,
+                     std::string("dropout_probability = ") + p +
+                         "\n[local]\nobservation_memory_s = 1.0\n",
+                     false});
+  for (const char* d : {"0.3", "1.0", "3.0"})
+    cells.push_back({"stale publications", d + std::string(" s"),
+                     std::string("stale_delay_s = ") + d + "\n", false});
+  if (!only.empty())
+    cells.erase(std::remove_if(cells.begin(), cells.end(),
+                               [&](const Cell& c) { return c.fault.rfind(only, 0) != 0; }),
+                cells.end());
+
+  std::vector<Scenario> scenarios;
+  for (const Cell& c : cells) {
+    Scenario sc = parse_scenario(text600 + "\n[faults]\n" + c.toml, "builtin:" + base);
+    sc.name = plain.name;  // the campaign's run seeds (run_seed hashes the name)
+    scenarios.push_back(std::move(sc));
+  }
+  if (explain_run >= 0) {
+    for (const Scenario& sc : scenarios) explain(sc, explain_run, explain_kind);
+    return 0;
+  }
+  struct Job {
+    std::size_t cell;
+    long run;
+    PolicyKind kind;
+  };
+  std::vector<Job> work;
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    for (const long r : run_ids) {
+      work.push_back({c, r, PolicyKind::Local});
+      if (cells[c].optimal) work.push_back({c, r, PolicyKind::Optimal});
+    }
+  std::vector<Outcome> results(work.size());
+  const auto t0 = std::chrono::steady_clock::now();
+  tbb::task_arena arena(jobs);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, work.size(), [&](std::size_t k) {
+      results[k] = measure(scenarios[work[k].cell], work[k].run, work[k].kind);
+    });
+  });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::printf(
+      "| fault | intensity | runs | reachable | local converged | local re-convergence median "
+      "| p90 | max [s] | optimal converged | optimal median [s] |\n|---|---|---|---|---|---|---|"
+      "---|---|---|\n");
+  std::vector<std::string> failures;
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    long n_runs = 0, reachable = 0, conv = 0, opt_reach = 0, opt_conv = 0;
+    std::vector<double> t_local, t_opt;
+    for (std::size_t k = 0; k < work.size(); ++k) {
+      if (work[k].cell != c) continue;
+      const Outcome& o = results[k];
+      if (work[k].kind == PolicyKind::Local) {
+        ++n_runs;
+        reachable += o.reachable ? 1 : 0;
+        conv += o.converged ? 1 : 0;
+        if (o.converged) t_local.push_back(o.reconvergence_s);
+      } else {
+        opt_reach += o.reachable ? 1 : 0;
+        opt_conv += o.converged ? 1 : 0;
+        if (o.converged) t_opt.push_back(o.reconvergence_s);
+      }
+      if (o.reachable && !o.converged)
+        failures.push_back(cells[c].fault + " " + cells[c].intensity + ": run " +
+                           std::to_string(work[k].run) + " (" + to_string(work[k].kind) +
+                           ", n = " + std::to_string(o.n) + "): " + o.label);
+    }
+    std::string opt = "-", opt_t = "-";
+    if (cells[c].optimal) {
+      opt = std::to_string(opt_conv) + " / " + std::to_string(opt_reach);
+      std::vector<double> v = t_opt;
+      std::sort(v.begin(), v.end());
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.1f", v.empty() ? NAN : reports::percentile_sorted(v, 0.5));
+      opt_t = buf;
+    }
+    std::printf("| %s | %s | %ld | %ld | %ld / %ld | %s | %s | %s |\n", cells[c].fault.c_str(),
+                cells[c].intensity.c_str(), n_runs, reachable, conv, reachable,
+                stats(t_local).c_str(), opt.c_str(), opt_t.c_str());
+  }
+  std::printf("\n%zu simulations, %.0f s wall on %d jobs; %zu reachable runs did not converge\n",
+              work.size(), wall, jobs, failures.size());
+  for (const std::string& f : failures) std::printf("  %s\n", f.c_str());
+  return 0;
+}

@@ -1,0 +1,479 @@
+// Injected faults (core/faults.hpp, experiments/README.md "Fault injection"): the [faults]
+// keys and their errors, the counts and the dropout draw against closed forms, and each fault
+// on small constructed runs checked against invariants (who moves, who is sensed, who is
+// counted, what "converged" means afterwards).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "swarmform/assignment/optimal_policy.hpp"
+#include "swarmform/core/convergence.hpp"
+#include "swarmform/core/faults.hpp"
+#include "swarmform/core/physics.hpp"
+#include "swarmform/core/rng.hpp"
+#include "swarmform/core/simulation.hpp"
+#include "swarmform/experiments/campaign.hpp"
+#include "swarmform/experiments/initial_configuration.hpp"
+#include "swarmform/experiments/policies.hpp"
+#include "swarmform/experiments/scenario.hpp"
+#include "swarmform/local/local_policy.hpp"
+
+#include "../support/counting_allocator.hpp"
+
+using namespace swarmform;
+using namespace swarmform::experiments;
+
+namespace {
+
+// A small explicit case: 9 robots in a loose 3 x 3 block below a 3-column formation.
+std::string scenario_text(const std::string& faults, const std::string& kind = "optimal") {
+  return R"(name = "faults"
+[formation]
+columns = 3
+[robots]
+generator = "explicit"
+positions = [[-3.0, 6.0], [-3.0, 8.0], [-3.0, 10.0], [0.0, 6.0], [0.0, 8.0], [0.0, 10.0],
+             [3.0, 6.0], [3.0, 8.0], [3.0, 10.0]]
+heading_rad = 0.0
+[policy]
+kind = ")" + kind + R"("
+[simulation]
+time_limit_s = 200.0
+[faults]
+)" + faults;
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scenario(text, "f.toml");
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+/// One run of `sc` (run 0) stepped by hand.
+struct FaultRun {
+  Scenario sc;
+  FormationSpace space;
+  GeneratedConfiguration config;
+  std::unique_ptr<GoalPolicy> policy;
+  std::unique_ptr<Simulation> sim;
+  explicit FaultRun(const std::string& text)
+      : sc(parse_scenario(text, "f.toml")),
+        space(sc.formation),
+        config(make_initial_configuration(sc, sc.robot_count(0, 7), 7)),
+        policy(make_policy(sc.policy, sc, 7)),
+        sim(std::make_unique<Simulation>(space, sc.simulation, config.initial, *policy, 99)) {}
+  std::vector<int> not_taking_part() const {
+    std::vector<int> out;
+    for (std::size_t r = 0; r < sim->state().size(); ++r)
+      if (!sim->takes_part(static_cast<int>(r))) out.push_back(static_cast<int>(r));
+    return out;
+  }
+  void step_until(double t) {
+    while (sim->time() < t - 1e-9) sim->step();
+  }
+};
+
+/// The robots taking part hold a valid end configuration for their count.
+bool valid_for_participants(const Simulation& sim) {
+  std::vector<int> gi, gj;
+  for (std::size_t r = 0; r < sim.state().size(); ++r)
+    if (sim.takes_part(static_cast<int>(r))) {
+      gi.push_back(sim.state().goal_i[r]);
+      gj.push_back(sim.state().goal_j[r]);
+    }
+  return is_valid_end_configuration(gi, gj, sim.formation().columns());
+}
+
+/// A policy that records what every sensing instant saw (and drives nowhere).
+class SensingProbe final : public GoalPolicy {
+ public:
+  double sensing_radius() const override { return 6.0; }
+  void initialise(const PolicyContext& ctx, SwarmState& state) override {
+    for (std::size_t r = 0; r < state.size(); ++r)
+      state.set_goal(r, ctx.formation().closest_place(state.position(r)), ctx.formation());
+  }
+  void sense(int r, const PolicyContext& ctx) override {
+    ctx.neighbours_within(r, 6.0, ids_);
+    seen.push_back({r, ids_});
+  }
+  void update(int, const PolicyContext&, SwarmState&) override {}
+  std::vector<std::pair<int, std::vector<int>>> seen;
+
+ private:
+  std::vector<int> ids_;
+};
+
+}  // namespace
+
+// ---- keys and their errors ----------------------------------------------------------------
+
+TEST(Faults, KeysParseWithDefaultsOff) {
+  const Scenario none = parse_scenario(scenario_text(""), "f.toml");
+  EXPECT_FALSE(none.simulation.faults.any());
+  const Scenario sc = parse_scenario(
+      scenario_text("remove_fraction = 0.25\nremove_at_s = 3\nstop_fraction = 0.1\nstop_at_s = "
+                    "2.5\njoin_fraction = 0.2\njoin_at_s = 4\ndropout_probability = 0.3\n"
+                    "stale_delay_s = 0.5\n"),
+      "f.toml");
+  const FaultParams& f = sc.simulation.faults;
+  EXPECT_EQ(f.remove_fraction, 0.25);
+  EXPECT_EQ(f.remove_at_s, 3.0);
+  EXPECT_EQ(f.stop_fraction, 0.1);
+  EXPECT_EQ(f.stop_at_s, 2.5);
+  EXPECT_EQ(f.join_fraction, 0.2);
+  EXPECT_EQ(f.join_at_s, 4.0);
+  EXPECT_EQ(f.dropout_probability, 0.3);
+  EXPECT_EQ(f.stale_delay_s, 0.5);
+  EXPECT_FALSE(f.remove_at_convergence);
+  EXPECT_TRUE(parse_scenario(scenario_text("remove_fraction = 0.2\nremove_at_convergence = true\n"),
+                             "f.toml")
+                  .simulation.faults.remove_at_convergence);
+}
+
+TEST(Faults, BadValuesNameFileLineKeyAndRange) {
+  // The [faults] table starts on line 13 of scenario_text().
+  std::string e = error_of(scenario_text("remove_fraction = 1.0\n"));
+  EXPECT_TRUE(contains(e, "f.toml:14: key 'faults.remove_fraction'")) << e;
+  EXPECT_TRUE(contains(e, "[0, 1)")) << e;
+  e = error_of(scenario_text("dropout_probability = -0.1\n"));
+  EXPECT_TRUE(contains(e, "f.toml:14: key 'faults.dropout_probability'")) << e;
+  e = error_of(scenario_text("stale_delay_s = 61\n"));
+  EXPECT_TRUE(contains(e, "key 'faults.stale_delay_s'") && contains(e, "[0, 60]")) << e;
+  e = error_of(scenario_text("stop_at_s = 200\n"));  // = time_limit_s: never happens
+  EXPECT_TRUE(contains(e, "key 'faults.stop_at_s'") && contains(e, "[0, 200)")) << e;
+  e = error_of(scenario_text("remove_fraction = 0.5\nstop_fraction = 0.3\njoin_fraction = 0.2\n"));
+  EXPECT_TRUE(contains(e, "f.toml:16: key 'faults.join_fraction'") && contains(e, "[0, 1)")) << e;
+  e = error_of(scenario_text("remove_at_s = 3\nremove_at_convergence = true\n"));
+  EXPECT_TRUE(contains(e, "f.toml:15: key 'faults.remove_at_convergence'")) << e;
+  e = error_of(scenario_text("remove_at_convergence = 1\n"));
+  EXPECT_TRUE(contains(e, "must be a boolean")) << e;
+  e = error_of(scenario_text("drop = 0.1\n"));
+  EXPECT_TRUE(contains(e, "f.toml:14: key 'faults.drop': unknown key")) << e;
+  EXPECT_TRUE(contains(e, "dropout_probability")) << e;
+}
+
+TEST(Faults, CountsRoundAndKeepOneRobot) {
+  FaultParams f;
+  f.remove_fraction = 0.25;
+  f.stop_fraction = 0.1;
+  f.join_fraction = 0.3;
+  const FaultCounts c = fault_counts(f, 20);  // 5, 2, 6
+  EXPECT_EQ(c.removed, 5);
+  EXPECT_EQ(c.stopped, 2);
+  EXPECT_EQ(c.joining, 6);
+  f = FaultParams{};
+  f.remove_fraction = 0.9;  // 0.9 x 2 = 1.8 -> 2, clamped to n - 1 = 1
+  EXPECT_EQ(fault_counts(f, 2).removed, 1);
+  EXPECT_EQ(fault_counts(f, 1).removed, 0);
+  f.remove_fraction = 0.5;
+  f.stop_fraction = 0.45;  // 5 + 5 of 10 -> 5 + 4
+  const FaultCounts d = fault_counts(f, 10);
+  EXPECT_EQ(d.removed + d.stopped, 9);
+}
+
+TEST(Faults, DropoutDrawIsAPureFunctionWithTheRightRate) {
+  // Frequency over 200,000 keys (deterministic) against p; and the same key gives the same
+  // answer in any order.
+  for (const double p : {0.1, 0.5, 0.9}) {
+    long lost = 0;
+    for (int r = 0; r < 20; ++r)
+      for (int k = 0; k < 100; ++k)
+        for (std::uint64_t t = 0; t < 100; ++t) lost += observation_lost(42, r, k, t, p) ? 1 : 0;
+    const double rate = static_cast<double>(lost) / 200000.0;
+    // Binomial sd <= 0.0012: 5 sd.
+    EXPECT_NEAR(rate, p, 0.006) << p;
+  }
+  EXPECT_EQ(observation_lost(1, 3, 4, 5, 0.5), observation_lost(1, 3, 4, 5, 0.5));
+  EXPECT_FALSE(observation_lost(1, 3, 4, 5, 0.0));
+  int differ = 0;  // the tick and the pair are part of the key
+  for (std::uint64_t t = 0; t < 64; ++t)
+    differ += observation_lost(1, 3, 4, t, 0.5) != observation_lost(1, 4, 3, t, 0.5) ? 1 : 0;
+  EXPECT_GT(differ, 10);
+}
+
+TEST(Faults, FixedDiscsAreNotPushed) {
+  std::vector<double> xs{0.0, 0.5}, ys{0.0, 0.0}, radii{0.3, 0.3};
+  const CandidatePair pair{0, 1};
+  const std::vector<std::uint8_t> fixed{1, 0};
+  resolve_overlaps(xs, ys, radii, std::span(&pair, 1), PhysicsParams{}, fixed);
+  EXPECT_EQ(xs[0], 0.0);  // the static obstacle stays
+  EXPECT_NEAR(xs[1], 0.6, 1e-4);
+  EXPECT_EQ(ys[1], 0.0);
+}
+
+// ---- each fault on a small run ------------------------------------------------------------
+
+TEST(Faults, DropoutLosesObservationsDeterministicallyAndOnlyThose) {
+  const std::string text = scenario_text("");
+  const Scenario sc = parse_scenario(text, "f.toml");
+  const FormationSpace space(sc.formation);
+  const GeneratedConfiguration config = make_initial_configuration(sc, 9, 1);
+  auto sensed = [&](double p) {
+    SimulationParams params = sc.simulation;
+    params.faults.dropout_probability = p;
+    SensingProbe probe;
+    Simulation sim(space, params, config.initial, probe, 5);
+    for (int s = 0; s < 240; ++s) sim.step();  // 2 s: 20 sensing instants per robot
+    return probe.seen;
+  };
+  const auto all = sensed(0.0), half = sensed(0.5), again = sensed(0.5);
+  ASSERT_EQ(all.size(), half.size());
+  EXPECT_EQ(half, again);  // deterministic
+  long total = 0, kept = 0;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    ASSERT_EQ(all[k].first, half[k].first);
+    const std::set<int> full(all[k].second.begin(), all[k].second.end());
+    for (const int id : half[k].second) EXPECT_TRUE(full.count(id));  // a subset, same order
+    total += static_cast<long>(all[k].second.size());
+    kept += static_cast<long>(half[k].second.size());
+  }
+  ASSERT_GT(total, 400);
+  EXPECT_NEAR(static_cast<double>(kept) / total, 0.5, 0.1);
+}
+
+TEST(Faults, RemovedRobotsLeaveAndTheRestRefillTheFormation) {
+  FaultRun run(scenario_text("remove_fraction = 0.34\nremove_at_s = 2.0\n"));  // 3 of 9
+  run.step_until(2.0);
+  EXPECT_TRUE(run.not_taking_part().empty());
+  run.sim->step();  // the step at t = 2 applies the fault
+  const std::vector<int> gone = run.not_taking_part();
+  ASSERT_EQ(gone.size(), 3u);
+  std::vector<Vec2> at;
+  for (const int r : gone) at.push_back(run.sim->state().position(static_cast<std::size_t>(r)));
+  std::vector<int> ids;
+  const SimulationResult res = run.sim->run();
+  for (std::size_t k = 0; k < gone.size(); ++k) {
+    EXPECT_EQ(run.sim->state().position(static_cast<std::size_t>(gone[k])).x, at[k].x);
+    EXPECT_EQ(run.sim->state().position(static_cast<std::size_t>(gone[k])).y, at[k].y);
+  }
+  for (int r = 0; r < 9; ++r) {  // nobody sees a removed robot
+    if (!run.sim->takes_part(r)) continue;
+    run.sim->neighbours_within(r, 3.0, ids);
+    for (const int id : ids) EXPECT_TRUE(run.sim->takes_part(id));
+  }
+  ASSERT_TRUE(res.outcome.converged()) << to_string(res.outcome.label);
+  EXPECT_EQ(res.robots_taking_part, 6);
+  EXPECT_NEAR(res.fault_time_s, 2.0, 1e-9);
+  EXPECT_GT(res.outcome.convergence_time_s, res.fault_time_s);
+  EXPECT_TRUE(valid_for_participants(*run.sim));  // 6 robots: two full rows of 3
+  for (int r = 0; r < 9; ++r) {
+    if (!run.sim->takes_part(r)) continue;
+    EXPECT_LT(run.sim->state().goal_i[static_cast<std::size_t>(r)], 2);
+  }
+}
+
+TEST(Faults, RemovalAtConvergenceThenReconvergence) {
+  for (const char* kind : {"optimal", "local"}) {
+    const std::string text = scenario_text("remove_fraction = 0.34\nremove_at_convergence = true\n",
+                                           kind);
+    FaultRun run(text);
+    const SimulationResult res = run.sim->run();
+    ASSERT_TRUE(std::isfinite(res.first_convergence_s)) << kind;
+    EXPECT_GE(res.fault_time_s, res.first_convergence_s) << kind;
+    ASSERT_TRUE(res.outcome.converged()) << kind << " " << to_string(res.outcome.label);
+    EXPECT_GT(res.outcome.convergence_time_s, res.fault_time_s) << kind;
+    EXPECT_EQ(res.robots_taking_part, 6) << kind;
+    EXPECT_TRUE(valid_for_participants(*run.sim)) << kind;
+    // The fault-free run converges exactly when the faulty one first did (same run until then).
+    FaultRun clean(scenario_text("", kind));
+    const SimulationResult c = clean.sim->run();
+    ASSERT_TRUE(c.outcome.converged());
+    EXPECT_EQ(c.outcome.convergence_time_s, res.first_convergence_s) << kind;
+  }
+}
+
+TEST(Faults, StoppedRobotsStayPutAreUnseenButAvoided) {
+  FaultRun run(scenario_text("stop_fraction = 0.23\nstop_at_s = 1.0\n", "local"));  // 2 of 9
+  run.step_until(1.0);
+  run.sim->step();
+  const std::vector<int> stopped = run.not_taking_part();
+  ASSERT_EQ(stopped.size(), 2u);
+  std::vector<Vec2> at;
+  for (const int r : stopped) at.push_back(run.sim->state().position(static_cast<std::size_t>(r)));
+  std::vector<int> ids;
+  double closest = INFINITY;
+  while (run.sim->time() < 200.0 - 1e-9) {
+    run.sim->step();
+    for (std::size_t k = 0; k < stopped.size(); ++k) {
+      const auto s = static_cast<std::size_t>(stopped[k]);
+      ASSERT_EQ(run.sim->state().position(s).x, at[k].x);
+      ASSERT_EQ(run.sim->state().position(s).y, at[k].y);
+      for (std::size_t r = 0; r < 9; ++r)
+        if (r != s) closest = std::min(closest, abs(run.sim->state().position(r) - at[k]));
+    }
+    if (run.sim->result().outcome.label != RunLabel::Running) break;
+  }
+  EXPECT_GE(closest, 0.6 - 1e-3);  // pushed robots take the whole correction: no overlap
+  for (int r = 0; r < 9; ++r) {
+    if (!run.sim->takes_part(r)) continue;
+    run.sim->neighbours_within(r, 3.0, ids);
+    for (const int id : ids) EXPECT_TRUE(run.sim->takes_part(id));
+  }
+  const SimulationResult res = run.sim->result();
+  EXPECT_EQ(res.robots_taking_part, 7);
+  if (res.formation_reachable) {
+    ASSERT_TRUE(res.outcome.converged()) << to_string(res.outcome.label);
+    EXPECT_TRUE(valid_for_participants(*run.sim));
+  }
+}
+
+TEST(Faults, StoppedRobotOnAPlaceMakesTheFormationUnreachable) {
+  // Robot 0 sits on place (0, 1) (the middle of the first row, at the origin) and stops at
+  // t = 0: the 4 others need the whole first row, so no valid end configuration exists.
+  const std::string text = R"(name = "block"
+[formation]
+columns = 3
+[robots]
+generator = "explicit"
+positions = [[0.0, 0.0], [0.0, 6.0], [2.0, 6.0], [-2.0, 6.0], [0.0, 8.0]]
+heading_rad = 0.0
+[policy]
+kind = "optimal"
+[simulation]
+time_limit_s = 60.0
+[faults]
+stop_fraction = 0.2
+)";
+  // Which robot stops is drawn from the seed: find a seed that stops robot 0 (on place (0, 1)).
+  const Scenario sc = parse_scenario(text, "f.toml");
+  const FormationSpace space(sc.formation);
+  const GeneratedConfiguration config = make_initial_configuration(sc, 5, 1);
+  bool checked = false;
+  for (std::uint64_t seed = 1; seed < 50 && !checked; ++seed) {
+    auto policy = make_policy(sc.policy, sc, seed);
+    Simulation sim(space, sc.simulation, config.initial, *policy, seed);
+    sim.step();
+    if (sim.takes_part(0)) continue;
+    const SimulationResult res = sim.run();
+    EXPECT_FALSE(res.formation_reachable);  // 4 robots need row 0 full: (0, 1) is blocked
+    EXPECT_FALSE(res.outcome.converged());
+    checked = true;
+  }
+  EXPECT_TRUE(checked);
+}
+
+TEST(Faults, LateJoinersAreAbsentThenJoin) {
+  FaultRun run(scenario_text("join_fraction = 0.34\njoin_at_s = 5.0\n", "local"));  // 3 of 9
+  const std::vector<int> late = run.not_taking_part();
+  ASSERT_EQ(late.size(), 3u);
+  std::vector<Vec2> at;
+  for (const int r : late) at.push_back(run.sim->state().position(static_cast<std::size_t>(r)));
+  std::vector<int> ids;
+  while (run.sim->time() < 5.0 - 1e-9) {
+    run.sim->step();
+    for (std::size_t k = 0; k < late.size(); ++k)
+      ASSERT_EQ(run.sim->state().position(static_cast<std::size_t>(late[k])).x, at[k].x);
+    for (int r = 0; r < 9; ++r) {
+      run.sim->neighbours_within(r, 3.0, ids);
+      for (const int id : ids) ASSERT_TRUE(run.sim->takes_part(id));
+    }
+  }
+  EXPECT_EQ(run.not_taking_part().size(), 3u);
+  const SimulationResult res = run.sim->run();
+  EXPECT_TRUE(run.not_taking_part().empty());
+  ASSERT_TRUE(res.outcome.converged()) << to_string(res.outcome.label);
+  EXPECT_NEAR(res.fault_time_s, 5.0, 1e-9);
+  EXPECT_GE(res.outcome.convergence_time_s, 5.0);  // no verdict before the last fault
+  EXPECT_EQ(res.robots_taking_part, 9);
+  EXPECT_TRUE(valid_for_participants(*run.sim));
+}
+
+TEST(Faults, StalePublicationsAreTheOnesOfDSecondsAgo) {
+  const double d = 0.5;
+  const std::string text = scenario_text("stale_delay_s = 0.5\n", "local");
+  FaultRun run(text);
+  const auto& local = dynamic_cast<const local::LocalPolicy&>(*run.policy);
+  // History of robot 4's published state after every step, by the time of its instants.
+  std::vector<std::pair<double, local::Published>> history{{0.0, local.published(4)}};
+  auto same = [](const local::Published& a, const local::Published& b) {
+    return a.has_desired == b.has_desired && a.desired == b.desired && a.status == b.status &&
+           a.links == b.links && a.b_left == b.b_left && a.b_right == b.b_right &&
+           a.b_top == b.b_top;
+  };
+  long compared = 0, differed = 0;
+  for (int s = 0; s < 1200; ++s) {
+    const double start = run.sim->time();  // the policy instants of this step happen now
+    run.sim->step();
+    const double t = run.sim->time();
+    history.push_back({start, local.published(4)});
+    // Truth: the state published at the last step ending at or before t - d.
+    const local::Published* truth = &history.front().second;
+    for (const auto& [when, pub] : history)
+      if (when <= t - d + 1e-9) truth = &pub;
+    EXPECT_TRUE(same(local.published_as_seen(4, t), *truth)) << t;
+    ++compared;
+    differed += same(*truth, local.published(4)) ? 0 : 1;
+  }
+  EXPECT_GT(differed, 0);  // the delay was visible at some point
+  EXPECT_GT(compared, 1000);
+}
+
+TEST(Faults, ZeroFaultsKeepTheFaultFreeBits) {
+  // Explicit zero keys and no [faults] table give the same run bit for bit.
+  for (const char* kind : {"local", "optimal"}) {
+    const Scenario a = parse_scenario(scenario_text("", kind), "f.toml");
+    const Scenario b = parse_scenario(
+        scenario_text("remove_fraction = 0\nstop_fraction = 0\ndropout_probability = 0\n"
+                      "stale_delay_s = 0\n",
+                      kind),
+        "f.toml");
+    const SimulationOutput x = simulate_run(a, 0, a.policy, 3);
+    const SimulationOutput y = simulate_run(b, 0, b.policy, 3);
+    EXPECT_EQ(x.result.steps, y.result.steps);
+    EXPECT_EQ(x.result.outcome.convergence_time_s, y.result.outcome.convergence_time_s);
+    EXPECT_TRUE(std::isnan(x.result.fault_time_s));
+    ASSERT_EQ(x.final_positions.size(), y.final_positions.size());
+    for (std::size_t r = 0; r < x.final_positions.size(); ++r) {
+      EXPECT_EQ(x.final_positions[r].x, y.final_positions[r].x);
+      EXPECT_EQ(x.final_positions[r].y, y.final_positions[r].y);
+    }
+  }
+}
+
+TEST(Faults, StepsAfterTheFaultsAllocateNothing) {
+#ifdef SWARMFORM_SANITIZE_BUILD
+  GTEST_SKIP() << "allocation counting is off under the sanitizers";
+#endif
+  // Robots around the formation, so the spatial index's bounding box only shrinks (a growing
+  // box re-sizes the grid's cell table, with or without faults).
+  std::string text = scenario_text("remove_fraction = 0.12\nremove_at_s = 0.5\nstop_fraction = 0.12\n"
+                                   "stop_at_s = 0.5\njoin_fraction = 0.12\njoin_at_s = 0.5\n"
+                                   "dropout_probability = 0.3\nstale_delay_s = 0.4\n",
+                                   "local");
+  const std::string block = "[-3.0, 6.0], [-3.0, 8.0], [-3.0, 10.0]";
+  text.replace(text.find(block), block.size(), "[-3.0, -4.0], [-3.0, 2.0], [-3.0, 10.0]");
+  FaultRun run(text);
+  run.step_until(1.0);  // past every fault and one full stale ring
+  counting_allocator::allocations = 0;
+  counting_allocator::armed = true;
+  for (int s = 0; s < 600; ++s) run.sim->step();
+  counting_allocator::armed = false;
+  EXPECT_EQ(counting_allocator::allocations.load(), 0);
+  EXPECT_EQ(run.sim->result().outcome.label, RunLabel::Running);  // all 600 steps were taken
+  EXPECT_EQ(run.sim->result().steps, 720);
+}
+
+// ---- progress of long single runs (simulate_run's stderr lines hang on this hook) ------------
+
+TEST(RunProgress, HookSeesEverySimulatedSecondAndChangesNothing) {
+  const Scenario sc = parse_scenario(scenario_text("", "local"), "f.toml");
+  FaultRun a(scenario_text("", "local")), b(scenario_text("", "local"));
+  std::vector<double> times;
+  const SimulationResult with = a.sim->run([&](double t) { times.push_back(t); });
+  const SimulationResult without = b.sim->run();
+  EXPECT_EQ(with.steps, without.steps);
+  EXPECT_EQ(a.sim->state_hash(), b.sim->state_hash());
+  ASSERT_EQ(times.size(), static_cast<std::size_t>(std::floor(with.end_time_s + 1e-9)));
+  for (std::size_t k = 0; k < times.size(); ++k) EXPECT_NEAR(times[k], k + 1.0, 1e-9);
+  (void)sc;
+}
