@@ -171,6 +171,8 @@ int main(int argc, char** argv) {
                      std::string("dropout_probability = ") + p +
                          "\n[local]\nobservation_memory_s = 1.0\n",
                      false});
+  cells.push_back({"dropout, 3 s memory", "0.8",
+                   "dropout_probability = 0.8\n[local]\nobservation_memory_s = 3.0\n", false});
   for (const char* d : {"0.3", "1.0", "3.0"})
     cells.push_back({"stale publications", d + std::string(" s"),
                      std::string("stale_delay_s = ") + d + "\n", false});

@@ -477,3 +477,42 @@ TEST(RunProgress, HookSeesEverySimulatedSecondAndChangesNothing) {
   for (std::size_t k = 0; k < times.size(); ++k) EXPECT_NEAR(times[k], k + 1.0, 1e-9);
   (void)sc;
 }
+
+TEST(Faults, ObservationMemoryKeyAndItsRange) {
+  EXPECT_EQ(parse_scenario(scenario_text("") + "[local]\nobservation_memory_s = 1.5\n", "f.toml")
+                .local.observation_memory_s,
+            1.5);
+  EXPECT_EQ(parse_scenario(scenario_text(""), "f.toml").local.observation_memory_s, 0.0);
+  const std::string e = error_of(scenario_text("") + "[local]\nobservation_memory_s = 11\n");
+  EXPECT_TRUE(contains(e, "f.toml:15: key 'local.observation_memory_s'") && contains(e, "[0, 10]"))
+      << e;
+}
+
+TEST(Faults, ObservationMemoryRestoresWhatDropoutHid) {
+  // 3 s of the 3 x 3 block, dropout 0.5: without memory some capture of the centre robot misses
+  // a neighbour it captured before; with a 10 s memory (longer than the run) every capture
+  // holds every neighbour captured so far, in (distance, id) order.
+  for (const bool memory : {false, true}) {
+    std::string text = scenario_text("dropout_probability = 0.5\n", "local");
+    if (memory) text += "[local]\nobservation_memory_s = 10.0\n";
+    FaultRun run(text);
+    const auto& local = dynamic_cast<const local::LocalPolicy&>(*run.policy);
+    std::set<int> ever;
+    bool missed = false;
+    for (int s = 0; s < 360; ++s) {
+      run.sim->step();
+      const auto& now = local.sensed(4);
+      std::set<int> ids;
+      for (std::size_t k = 0; k < now.size(); ++k) {
+        ids.insert(now[k].id);
+        if (k > 0)
+          EXPECT_TRUE(now[k - 1].distance_m < now[k].distance_m ||
+                      (now[k - 1].distance_m == now[k].distance_m && now[k - 1].id < now[k].id));
+      }
+      for (const int id : ever) missed = missed || !ids.count(id);
+      ever.insert(ids.begin(), ids.end());
+    }
+    ASSERT_GE(ever.size(), 2u);
+    EXPECT_EQ(missed, !memory);
+  }
+}

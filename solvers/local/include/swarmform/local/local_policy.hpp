@@ -85,6 +85,9 @@ class LocalPolicy final : public GoalPolicy {
   const Published& published_as_seen(int k, double t) const {
     return seen(static_cast<std::size_t>(k), t);
   }
+  /// What robot r captured at its last sensing instant (remembered neighbours included),
+  /// sorted by (distance, id) (tests, diagnostics).
+  const std::vector<Neighbour>& sensed(int r) const { return sensed_[static_cast<std::size_t>(r)]; }
   /// Branch counts so far.
   const DecisionCounts& decisions() const { return counts_; }
   /// The parameters.
