@@ -217,6 +217,7 @@ int main(int argc, char** argv) {
       "| p90 | max [s] | optimal converged | optimal median [s] |\n|---|---|---|---|---|---|---|"
       "---|---|---|\n");
   std::vector<std::string> failures;
+  long converged_unreachable = 0;  // a blocked place needed, yet converged (within epsilon)
   for (std::size_t c = 0; c < cells.size(); ++c) {
     long n_runs = 0, reachable = 0, conv = 0, opt_reach = 0, opt_conv = 0;
     std::vector<double> t_local, t_opt;
@@ -226,11 +227,13 @@ int main(int argc, char** argv) {
       if (work[k].kind == PolicyKind::Local) {
         ++n_runs;
         reachable += o.reachable ? 1 : 0;
-        conv += o.converged ? 1 : 0;
+        conv += o.converged && o.reachable ? 1 : 0;
+        if (o.converged && !o.reachable) ++converged_unreachable;
         if (o.converged) t_local.push_back(o.reconvergence_s);
       } else {
         opt_reach += o.reachable ? 1 : 0;
-        opt_conv += o.converged ? 1 : 0;
+        opt_conv += o.converged && o.reachable ? 1 : 0;
+        if (o.converged && !o.reachable) ++converged_unreachable;
         if (o.converged) t_opt.push_back(o.reconvergence_s);
       }
       if (o.reachable && !o.converged)
@@ -251,8 +254,10 @@ int main(int argc, char** argv) {
                 cells[c].intensity.c_str(), n_runs, reachable, conv, reachable,
                 stats(t_local).c_str(), opt.c_str(), opt_t.c_str());
   }
-  std::printf("\n%zu simulations, %.0f s wall on %d jobs; %zu reachable runs did not converge\n",
-              work.size(), wall, jobs, failures.size());
+  std::printf(
+      "\n%zu simulations, %.0f s wall on %d jobs; %zu reachable runs did not converge; %ld runs "
+      "counted unreachable converged all the same (not counted above)\n",
+      work.size(), wall, jobs, failures.size(), converged_unreachable);
   for (const std::string& f : failures) std::printf("  %s\n", f.c_str());
   return 0;
 }
