@@ -25,9 +25,9 @@
 
 #include "swarmform/core/rng.hpp"
 #include "swarmform/experiments/builtin.hpp"
+#include "swarmform/experiments/campaign.hpp"
 #include "swarmform/experiments/initial_configuration.hpp"
 #include "swarmform/experiments/policies.hpp"
-#include "swarmform/experiments/campaign.hpp"
 #include "swarmform/experiments/scenario.hpp"
 #include "swarmform/reports/statistics.hpp"
 
@@ -82,7 +82,8 @@ Outcome measure(const Scenario& sc, long run, PolicyKind kind) {
         }
     }
     if (blocked > 0)
-      o.label += " (" + std::to_string(blocked) + " robot(s) hold a goal blocked by a stopped robot)";
+      o.label +=
+          " (" + std::to_string(blocked) + " robot(s) hold a goal blocked by a stopped robot)";
   }
   return o;
 }
@@ -97,8 +98,8 @@ void explain(const Scenario& sc, long run, PolicyKind kind) {
   Simulation sim(space, sc.simulation, config.initial, *policy, derive_seed(seed, 0x51A));
   const SimulationResult res = sim.run();
   std::printf("run %ld (%s), n = %d: %s at %.2f s, fault at %.2f s, reachable %d\n", run,
-              to_string(kind), n, std::string(to_string(res.outcome.label)).c_str(),
-              res.end_time_s, res.fault_time_s, res.formation_reachable ? 1 : 0);
+              to_string(kind), n, std::string(to_string(res.outcome.label)).c_str(), res.end_time_s,
+              res.fault_time_s, res.formation_reachable ? 1 : 0);
   const SwarmState& st = sim.state();
   for (std::size_t r = 0; r < st.size(); ++r) {
     const Vec2 g{st.goal_x[r], st.goal_y[r]};
@@ -167,10 +168,10 @@ int main(int argc, char** argv) {
     cells.push_back(
         {"sensing dropout", p, std::string("dropout_probability = ") + p + "\n", false});
   for (const char* p : {"0.1", "0.3", "0.5", "0.8"})
-    cells.push_back({"dropout, 1 s memory", p,
-                     std::string("dropout_probability = ") + p +
-                         "\n[local]\nobservation_memory_s = 1.0\n",
-                     false});
+    cells.push_back(
+        {"dropout, 1 s memory", p,
+         std::string("dropout_probability = ") + p + "\n[local]\nobservation_memory_s = 1.0\n",
+         false});
   cells.push_back({"dropout, 3 s memory", "0.8",
                    "dropout_probability = 0.8\n[local]\nobservation_memory_s = 3.0\n", false});
   for (const char* d : {"0.3", "1.0", "3.0"})

@@ -39,7 +39,8 @@ positions = [[-3.0, 6.0], [-3.0, 8.0], [-3.0, 10.0], [0.0, 6.0], [0.0, 8.0], [0.
              [3.0, 6.0], [3.0, 8.0], [3.0, 10.0]]
 heading_rad = 0.0
 [policy]
-kind = ")" + kind + R"("
+kind = ")" +
+         kind + R"("
 [simulation]
 time_limit_s = 200.0
 [faults]
@@ -274,8 +275,8 @@ TEST(Faults, RemovedRobotsLeaveAndTheRestRefillTheFormation) {
 
 TEST(Faults, RemovalAtConvergenceThenReconvergence) {
   for (const char* kind : {"optimal", "local"}) {
-    const std::string text = scenario_text("remove_fraction = 0.34\nremove_at_convergence = true\n",
-                                           kind);
+    const std::string text =
+        scenario_text("remove_fraction = 0.34\nremove_at_convergence = true\n", kind);
     FaultRun run(text);
     const SimulationResult res = run.sim->run();
     ASSERT_TRUE(std::isfinite(res.first_convergence_s)) << kind;
@@ -446,10 +447,11 @@ TEST(Faults, StepsAfterTheFaultsAllocateNothing) {
 #endif
   // Robots around the formation, so the spatial index's bounding box only shrinks (a growing
   // box re-sizes the grid's cell table, with or without faults).
-  std::string text = scenario_text("remove_fraction = 0.12\nremove_at_s = 0.5\nstop_fraction = 0.12\n"
-                                   "stop_at_s = 0.5\njoin_fraction = 0.12\njoin_at_s = 0.5\n"
-                                   "dropout_probability = 0.3\nstale_delay_s = 0.4\n",
-                                   "local");
+  std::string text = scenario_text(
+      "remove_fraction = 0.12\nremove_at_s = 0.5\nstop_fraction = 0.12\n"
+      "stop_at_s = 0.5\njoin_fraction = 0.12\njoin_at_s = 0.5\n"
+      "dropout_probability = 0.3\nstale_delay_s = 0.4\n",
+      "local");
   const std::string block = "[-3.0, 6.0], [-3.0, 8.0], [-3.0, 10.0]";
   text.replace(text.find(block), block.size(), "[-3.0, -4.0], [-3.0, 2.0], [-3.0, 10.0]");
   FaultRun run(text);
@@ -505,9 +507,9 @@ TEST(Faults, ObservationMemoryRestoresWhatDropoutHid) {
       std::set<int> ids;
       for (std::size_t k = 0; k < now.size(); ++k) {
         ids.insert(now[k].id);
-        if (k > 0)
-          EXPECT_TRUE(now[k - 1].distance_m < now[k].distance_m ||
-                      (now[k - 1].distance_m == now[k].distance_m && now[k - 1].id < now[k].id));
+        if (k == 0) continue;
+        EXPECT_TRUE(now[k - 1].distance_m < now[k].distance_m ||
+                    (now[k - 1].distance_m == now[k].distance_m && now[k - 1].id < now[k].id));
       }
       for (const int id : ever) missed = missed || !ids.count(id);
       ever.insert(ids.begin(), ids.end());

@@ -52,9 +52,7 @@ struct FaultParams {
     return remove_fraction > 0.0 || stop_fraction > 0.0 || join_fraction > 0.0;
   }
   /// True when any fault is on.
-  bool any() const {
-    return changes_robots() || dropout_probability > 0.0 || stale_delay_s > 0.0;
-  }
+  bool any() const { return changes_robots() || dropout_probability > 0.0 || stale_delay_s > 0.0; }
   /// Throws std::invalid_argument naming the field and the allowed range (also: the three
   /// fractions must sum to less than 1).
   void validate() const;
