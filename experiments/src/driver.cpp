@@ -19,7 +19,9 @@ namespace {
 void print_reports(const ReportOutputs& rep, std::ostream& out) {
   if (!rep.table31_markdown.empty()) out << rep.table31_markdown << '\n';
   if (!rep.table32_markdown.empty()) out << rep.table32_markdown << '\n';
-  if (rep.table31_markdown.empty() && rep.table32_markdown.empty())
+  if (!rep.sweep_markdown.empty())
+    out << rep.sweep_markdown << '\n';
+  else if (rep.table31_markdown.empty() && rep.table32_markdown.empty())
     out << rep.summary_markdown << '\n';
 }
 
@@ -33,8 +35,10 @@ std::vector<Scenario> apply_rules_option(std::span<const Scenario> scenarios,
   if (!profile) throw std::invalid_argument("--rules must be text or engine, got '" + rules + "'");
   for (Scenario& sc : out) {
     const std::string src = sc.source;
+    auto sweep = std::move(sc.sweep);  // not in the text (a sweep variant's values)
     sc = parse_scenario(with_rules_profile(sc.text, sc.source, *profile), sc.source);
     sc.source = src;
+    sc.sweep = std::move(sweep);
   }
   return out;
 }
