@@ -423,11 +423,10 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
   if (!stopped)
     run_parallel(jobs, phase2, [&](std::size_t k) {
       const Task& t = tasks[k];
-      return commit(
-          t,
-          execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario], jobs == 1,
-                       !opt.quiet),
-          true);
+      return commit(t,
+                    execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario],
+                                 jobs == 1, !opt.quiet),
+                    true);
     });
   result.computed = committed;
   result.stopped = stopped;

@@ -56,7 +56,7 @@ Outcome measure(const Scenario& sc, long run, PolicyKind kind) {
   const std::uint64_t seed = run_seed(sc, run, kDefaultCampaignSeed);
   const int n = sc.robot_count(run, seed);
   const GeneratedConfiguration config = make_initial_configuration(sc, n, seed);
-  const FormationSpace space(sc.formation);
+  const FormationSpace space(sc.formation_for(n));
   auto policy = make_policy(kind, sc, seed);
   Simulation sim(space, sc.simulation, config.initial, *policy, derive_seed(seed, 0x51A));
   const SimulationResult res = sim.run();
@@ -93,7 +93,7 @@ void explain(const Scenario& sc, long run, PolicyKind kind) {
   const std::uint64_t seed = run_seed(sc, run, kDefaultCampaignSeed);
   const int n = sc.robot_count(run, seed);
   const GeneratedConfiguration config = make_initial_configuration(sc, n, seed);
-  const FormationSpace space(sc.formation);
+  const FormationSpace space(sc.formation_for(n));
   auto policy = make_policy(kind, sc, seed);
   Simulation sim(space, sc.simulation, config.initial, *policy, derive_seed(seed, 0x51A));
   const SimulationResult res = sim.run();
