@@ -181,7 +181,7 @@ std::vector<Task> plan_tasks(std::span<const Scenario> scenarios, bool quick) {
 
 SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_kind,
                               std::uint64_t campaign_seed, std::vector<double> record_times,
-                              const TraceOptions* trace, const RunWatch& watch) {
+                              const TraceOptions* trace, const RunWatch& watch, bool progress) {
   const std::uint64_t seed = run_seed(sc, run, campaign_seed);
   const int n = sc.robot_count(run, seed);
   const GeneratedConfiguration config = make_initial_configuration(sc, n, seed);
@@ -202,7 +202,21 @@ SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_ki
   }
   SimulationOutput out;
   out.n = static_cast<int>(config.initial.positions.size());
-  out.result = sim.run();
+  if (progress) {
+    const auto start = Clock::now();
+    double next_line = kRunProgressWallS;
+    out.result = sim.run([&](double t) {
+      const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+      if (wall < next_line) return;
+      next_line = wall + kRunProgressWallS;
+      std::fprintf(
+          stderr, "swarmform: %s run %ld (%s): t = %.0f of %.0f s simulated, %.0f s wall\n",
+          sc.name.c_str(), run, to_string(policy_kind), t, sc.simulation.time_limit_s, wall);
+      std::fflush(stderr);
+    });
+  } else {
+    out.result = sim.run();
+  }
   if (writer) writer->finish();
   const SwarmState& st = sim.state();
   for (std::size_t r = 0; r < st.size(); ++r) out.final_positions.push_back(st.position(r));
@@ -235,8 +249,8 @@ void reset_peak_rss() {
 }  // namespace
 
 RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campaign_seed,
-                       double reference_optimal_s, const TraceOptions* trace,
-                       bool own_peak_memory) {
+                       double reference_optimal_s, const TraceOptions* trace, bool own_peak_memory,
+                       bool progress) {
   if (own_peak_memory) reset_peak_rss();
   auto t0 = Clock::now();
   RunRecord r;
@@ -248,7 +262,8 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
   r.baseline = sc.pairing == Pairing::None && sc.policy == PolicyKind::Local ? "" : sc.baseline;
   const PolicyKind measured = task.reference ? PolicyKind::Optimal : sc.policy;
   r.policy = to_string(measured);
-  const SimulationOutput main = simulate_run(sc, task.run, measured, campaign_seed, {}, trace);
+  const SimulationOutput main =
+      simulate_run(sc, task.run, measured, campaign_seed, {}, trace, {}, progress);
   r.n = main.n;
   r.columns = sc.formation_for(main.n).columns;
   r.steps = main.result.steps;
@@ -268,7 +283,7 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
   } else if (sc.pairing == Pairing::Paired) {
     t0 = Clock::now();
     const SimulationOutput opt =
-        simulate_run(sc, task.run, PolicyKind::Optimal, campaign_seed, {}, trace);
+        simulate_run(sc, task.run, PolicyKind::Optimal, campaign_seed, {}, trace, {}, progress);
     r.paired_wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
     r.paired_steps = opt.result.steps;
     r.optimal_time_s = opt.result.outcome.converged() ? opt.result.outcome.convergence_time_s
@@ -431,7 +446,7 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
     // --run I with I > 0) is not traced: it is not a run this command was asked for.
     return commit(t,
                   execute_task(scenarios[t.scenario], t, opt.seed, reports::kUndefined,
-                               mine(t) ? &opt.trace : nullptr, jobs == 1),
+                               mine(t) ? &opt.trace : nullptr, jobs == 1, !opt.quiet),
                   mine(t));
   });
   if (!stopped)
@@ -439,7 +454,7 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
       const Task& t = tasks[k];
       return commit(t,
                     execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario],
-                                 &opt.trace, jobs == 1),
+                                 &opt.trace, jobs == 1, !opt.quiet),
                     true);
     });
   result.computed = committed;

@@ -99,26 +99,35 @@ struct SimulationOutput {
   double solve_time_s = reports::kUndefined;        ///< optimal policy only: solve time [s]
 };
 
+/// Wall time after which a single simulation starts reporting its progress on stderr, and the
+/// interval between its lines [s] (long single runs; campaign --quiet turns it off).
+inline constexpr double kRunProgressWallS = 10.0;
+
 /// Simulates run `run` of `scenario` under `policy`. `record_times` (optional) are recorded as
 /// trajectory frames (for the Figure 3.1 snapshots). `trace` (optional) writes the run's
 /// trajectory file (trace.hpp); it only reads the state, so the result is the same with and
 /// without it. `watch` (optional; not together with a trace: one observer per simulation)
-/// sees every step read-only, e.g. the snapshot figures' robot statuses. Pure function of its
-/// arguments.
+/// sees every step read-only, e.g. the snapshot figures' robot statuses. With `progress`, a
+/// simulation that has taken more than kRunProgressWallS of wall time prints a line every
+/// kRunProgressWallS on stderr ("swarmform: NAME run I (POLICY): t = 120 of 600 s simulated,
+/// 30 s wall"). Pure function of its arguments (the trace file and progress lines aside).
 /// Called after every physics step (and at t = 0) with the simulation and its goal policy.
 using RunWatch = std::function<void(const Simulation&, const GoalPolicy&)>;
 SimulationOutput simulate_run(const Scenario& scenario, long run, PolicyKind policy,
                               std::uint64_t campaign_seed, std::vector<double> record_times = {},
-                              const TraceOptions* trace = nullptr, const RunWatch& watch = {});
+                              const TraceOptions* trace = nullptr, const RunWatch& watch = {},
+                              bool progress = false);
 
 /// Executes one task into its record. `reference_optimal_s` is the scenario's reference time
 /// (NaN if none / not converged) for "reference"-paired local runs. With `trace` (and the
 /// task's run among trace->runs) every simulation of the task is traced. `own_peak_memory`:
 /// reset the process's peak-memory mark first, so the record's peak_memory_mb is this task's
 /// (only meaningful when no other task runs at the same time: the campaign passes jobs == 1).
+/// `progress`: see simulate_run.
 reports::RunRecord execute_task(const Scenario& scenario, const Task& task,
                                 std::uint64_t campaign_seed, double reference_optimal_s,
-                                const TraceOptions* trace = nullptr, bool own_peak_memory = false);
+                                const TraceOptions* trace = nullptr, bool own_peak_memory = false,
+                                bool progress = false);
 
 /// The outcome of run_campaign().
 struct CampaignResult {
