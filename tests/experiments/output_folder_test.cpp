@@ -197,8 +197,7 @@ TEST(Manifest, RecordsTheCampaignIdentity) {
   // Records carry the campaign seed.
   for (const auto& r : read_records(d / "runs.jsonl").records) EXPECT_EQ(r.campaign_seed, 42u);
   EXPECT_NE(read(d / "runs.csv").find(",solve_time_s,campaign_seed,steps,"), std::string::npos);
-  EXPECT_NE(read(d / "runs.csv").find(",peak_memory_mb,replay
-"), std::string::npos);
+  EXPECT_NE(read(d / "runs.csv").find(",peak_memory_mb,replay\n"), std::string::npos);
 }
 
 TEST(Manifest, ResumeWithAnotherSeedIsAnError) {
