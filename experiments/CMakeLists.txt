@@ -63,4 +63,3 @@ add_executable(swarmform ${cli_sources})
 target_include_directories(swarmform PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(swarmform PRIVATE swarmform_experiments swarmform_build_flags CLI11::CLI11 TBB::tbb
                                         tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
-add_subdirectory(tools)

@@ -10,3 +10,12 @@ foreach(_mode errors version assign_output movement_json)
   set_tests_properties(cli.usage.${_mode} PROPERTIES LABELS "cli" TIMEOUT 120)
 endforeach()
 unset(_mode)
+
+# `swarmform fault-table` (issue 9's measurement, a command of the one CLI): a two-run smoke
+# test of one cell (every late joiner re-converges) and its range check.
+add_test(NAME cli.fault_table.smoke COMMAND swarmform fault-table --runs 2 --only "join" --jobs 2)
+set_tests_properties(cli.fault_table.smoke PROPERTIES LABELS "cli" TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "\\| join at 20 s \\| 0\\.1 \\| 2 \\| 2 \\| 2 / 2 \\|.*0 reachable runs did not converge")
+add_test(NAME cli.fault_table.bad_runs COMMAND swarmform fault-table --runs 0)
+set_tests_properties(cli.fault_table.bad_runs PROPERTIES LABELS "cli"
+  PASS_REGULAR_EXPRESSION "swarmform: error: fault-table: --runs: allowed \\[1, 100000\\]")

@@ -1,17 +1,15 @@
-// fault_table: success and re-convergence time per injected fault and intensity (issue 9),
-// the table of experiments/README.md "Fault injection".
-//
-// Every cell runs the same runs of a built-in random scenario (default random-nc4, its first
-// RUNS runs spread over its strata: 4 to 80 robots) with one [faults] setting and the time
-// limit raised to 300 s, the local method and, for the faults that change the robots, the
-// optimal baseline (which re-solves at the fault). A run counts as reachable unless stopped
-// robots block the formation (SimulationResult::formation_reachable); the re-convergence time
-// is t_c - fault_time_s (from t = 0 for dropout and stale publications, which act from the
-// start). Runs that are reachable and do not converge are listed one per line with the
-// command that replays them. Deterministic: the seeds are the campaign's (--seed 201706).
-//
-// Usage: fault_table [--runs R] [--jobs J] [--scenario NAME] [--only CELL-PREFIX]
-//                    [--explain RUN local|optimal]   (with --only: one run's final state)
+/// `swarmform fault-table`: success and re-convergence time per injected fault and intensity
+/// (issue 9), the table of experiments/README.md "Fault injection".
+///
+/// Every cell runs the same runs of a built-in random scenario (default random-nc4, RUNS runs
+/// spread over its strata: 4 to 80 robots) with one [faults] setting and the time limit raised
+/// to 300 s, the local method and, for the faults that change the robots, the optimal baseline
+/// (which re-solves at the fault). A run counts as reachable unless stopped robots block the
+/// formation (SimulationResult::formation_reachable); the re-convergence time is
+/// t_c - fault_time_s (from t = 0 for dropout and stale publications, which act from the
+/// start). Runs that are reachable and do not converge are listed one per line. Deterministic:
+/// the seeds are the campaign's default (201706). Markdown on stdout; `--explain RUN` (with
+/// `--only`) prints one run's final state robot by robot instead.
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -19,10 +17,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "command.hpp"
 #include "swarmform/core/rng.hpp"
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/campaign.hpp"
@@ -35,6 +34,13 @@ using namespace swarmform;
 using namespace swarmform::experiments;
 
 namespace {
+
+struct Args {
+  long runs = 120;
+  int jobs = 2;
+  std::string scenario = "random-nc4", only, explain_policy = "local";
+  long explain_run = -1;
+};
 
 struct Cell {
   std::string fault;      // column 1
@@ -118,30 +124,14 @@ std::string stats(std::vector<double> v) {
   return buf;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  long runs = 120;
-  int jobs = 2;
-  std::string base = "random-nc4", only;
-  long explain_run = -1;
-  PolicyKind explain_kind = PolicyKind::Local;
-  for (int k = 1; k + 1 < argc; k += 2) {
-    if (!std::strcmp(argv[k], "--runs")) runs = std::stol(argv[k + 1]);
-    if (!std::strcmp(argv[k], "--jobs")) jobs = std::stoi(argv[k + 1]);
-    if (!std::strcmp(argv[k], "--scenario")) base = argv[k + 1];
-    if (!std::strcmp(argv[k], "--only")) only = argv[k + 1];
-    if (!std::strcmp(argv[k], "--explain") && k + 2 < argc) {
-      explain_run = std::stol(argv[k + 1]);
-      explain_kind = std::strcmp(argv[k + 2], "optimal") ? PolicyKind::Local : PolicyKind::Optimal;
-      ++k;
-    }
-  }
+int run_table(const Args& a) {
+  const long runs = a.runs;
+  const int jobs = a.jobs;
+  const std::string base = a.scenario, only = a.only;
+  const long explain_run = a.explain_run;
+  const PolicyKind explain_kind = a.explain_policy == "optimal" ? PolicyKind::Optimal : PolicyKind::Local;
   const BuiltinScenario* b = find_builtin(base);
-  if (!b) {
-    std::fprintf(stderr, "fault_table: no built-in '%s'\n", base.c_str());
-    return 2;
-  }
+  if (!b) throw swarmform::cli::UsageError("fault-table: --scenario: no built-in '" + base + "'");
   const Scenario plain = parse_scenario(std::string(b->text), "builtin:" + base);
   // Run indices spread evenly over the scenario's runs (all strata).
   std::vector<long> run_ids;
@@ -262,3 +252,34 @@ int main(int argc, char** argv) {
   for (const std::string& f : failures) std::printf("  %s\n", f.c_str());
   return 0;
 }
+
+const swarmform::cli::CommandRegistration registration{
+    "fault-table", [](CLI::App& app) {
+      auto* cmd = app.add_subcommand(
+          "fault-table",
+          "measure success and re-convergence time per injected fault and intensity (the "
+          "experiments/README.md fault table)");
+      auto a = std::make_shared<Args>();
+      cmd->add_option("--runs", a->runs, "runs per cell, spread over the scenario's strata")
+          ->capture_default_str();
+      cmd->add_option("--jobs", a->jobs, "worker threads")->capture_default_str();
+      cmd->add_option("--scenario", a->scenario, "built-in random scenario")->capture_default_str();
+      cmd->add_option("--only", a->only, "only the cells whose fault name starts with this");
+      cmd->add_option("--explain", a->explain_run,
+                      "print run RUN's final state robot by robot (with --only)");
+      cmd->add_option("--explain-policy", a->explain_policy, "local or optimal")
+          ->capture_default_str();
+      cmd->callback([a] {
+        if (a->runs < 1 || a->runs > 100000)
+          throw swarmform::cli::UsageError("fault-table: --runs: allowed [1, 100000]");
+        if (a->jobs < 1 || a->jobs > 1024)
+          throw swarmform::cli::UsageError("fault-table: --jobs: allowed [1, 1024]");
+        if (a->explain_policy != "local" && a->explain_policy != "optimal")
+          throw swarmform::cli::UsageError("fault-table: --explain-policy: allowed local or optimal");
+        run_table(*a);
+        if (std::fflush(stdout) != 0 || std::ferror(stdout))
+          throw std::runtime_error("cannot write to stdout");
+      });
+    }};
+
+}  // namespace
