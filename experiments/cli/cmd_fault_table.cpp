@@ -57,15 +57,33 @@ struct Outcome {
   int n = 0;
 };
 
-// As simulate_run (same seeds), keeping the Simulation to look at its final state.
-Outcome measure(const Scenario& sc, long run, PolicyKind kind) {
+// One run simulated to its end, kept to look at its final state. The seeds are
+// simulate_run()'s (campaign.cpp), so the outcome is the campaign's record.
+struct FinishedRun {
+  int n = 0;
+  std::unique_ptr<GoalPolicy> policy;
+  std::unique_ptr<Simulation> sim;
+  SimulationResult res;
+};
+FinishedRun run_to_end(const Scenario& sc, long run, PolicyKind kind) {
+  FinishedRun f;
   const std::uint64_t seed = run_seed(sc, run, kDefaultCampaignSeed);
-  const int n = sc.robot_count(run, seed);
-  const GeneratedConfiguration config = make_initial_configuration(sc, n, seed);
-  const FormationSpace space(sc.formation_for(n));
-  auto policy = make_policy(kind, sc, seed);
-  Simulation sim(space, sc.simulation, config.initial, *policy, derive_seed(seed, 0x51A));
-  const SimulationResult res = sim.run();
+  f.n = sc.robot_count(run, seed);
+  const GeneratedConfiguration config = make_initial_configuration(sc, f.n, seed);
+  const FormationSpace space(sc.formation_for(f.n));
+  f.policy = make_policy(kind, sc, seed);
+  f.sim = std::make_unique<Simulation>(space, sc.simulation, config.initial, *f.policy,
+                                       derive_seed(seed, 0x51A));
+  f.res = f.sim->run();
+  return f;
+}
+
+// Success and re-convergence time of one run.
+Outcome measure(const Scenario& sc, long run, PolicyKind kind) {
+  const FinishedRun f = run_to_end(sc, run, kind);
+  const int n = f.n;
+  const Simulation& sim = *f.sim;
+  const SimulationResult& res = f.res;
   Outcome o;
   o.n = n;
   o.reachable = res.formation_reachable;
@@ -96,13 +114,10 @@ Outcome measure(const Scenario& sc, long run, PolicyKind kind) {
 
 // One run's final state, robot by robot (investigating runs that did not re-converge).
 void explain(const Scenario& sc, long run, PolicyKind kind) {
-  const std::uint64_t seed = run_seed(sc, run, kDefaultCampaignSeed);
-  const int n = sc.robot_count(run, seed);
-  const GeneratedConfiguration config = make_initial_configuration(sc, n, seed);
-  const FormationSpace space(sc.formation_for(n));
-  auto policy = make_policy(kind, sc, seed);
-  Simulation sim(space, sc.simulation, config.initial, *policy, derive_seed(seed, 0x51A));
-  const SimulationResult res = sim.run();
+  const FinishedRun f = run_to_end(sc, run, kind);
+  const int n = f.n;
+  const Simulation& sim = *f.sim;
+  const SimulationResult& res = f.res;
   std::printf("run %ld (%s), n = %d: %s at %.2f s, fault at %.2f s, reachable %d\n", run,
               to_string(kind), n, std::string(to_string(res.outcome.label)).c_str(), res.end_time_s,
               res.fault_time_s, res.formation_reachable ? 1 : 0);
@@ -129,7 +144,8 @@ int run_table(const Args& a) {
   const int jobs = a.jobs;
   const std::string base = a.scenario, only = a.only;
   const long explain_run = a.explain_run;
-  const PolicyKind explain_kind = a.explain_policy == "optimal" ? PolicyKind::Optimal : PolicyKind::Local;
+  const PolicyKind explain_kind =
+      a.explain_policy == "optimal" ? PolicyKind::Optimal : PolicyKind::Local;
   const BuiltinScenario* b = find_builtin(base);
   if (!b) throw swarmform::cli::UsageError("fault-table: --scenario: no built-in '" + base + "'");
   const Scenario plain = parse_scenario(std::string(b->text), "builtin:" + base);
@@ -275,7 +291,8 @@ const swarmform::cli::CommandRegistration registration{
         if (a->jobs < 1 || a->jobs > 1024)
           throw swarmform::cli::UsageError("fault-table: --jobs: allowed [1, 1024]");
         if (a->explain_policy != "local" && a->explain_policy != "optimal")
-          throw swarmform::cli::UsageError("fault-table: --explain-policy: allowed local or optimal");
+          throw swarmform::cli::UsageError(
+              "fault-table: --explain-policy: allowed local or optimal");
         run_table(*a);
         if (std::fflush(stdout) != 0 || std::ferror(stdout))
           throw std::runtime_error("cannot write to stdout");

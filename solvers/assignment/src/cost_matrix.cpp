@@ -4,8 +4,25 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace swarmform::assignment {
+
+namespace {
+/// The inputs of a squared-distance cost: as many places as robots, every position finite.
+/// Throws std::invalid_argument naming `who` (the stored matrix and the computed costs share it).
+void check_positions(const char* who, std::span<const Vec2> robots, std::span<const Vec2> places) {
+  if (robots.size() != places.size())
+    throw std::invalid_argument(std::string(who) + ": " + std::to_string(robots.size()) +
+                                " robots but " + std::to_string(places.size()) + " places");
+  for (std::size_t r = 0; r < robots.size(); ++r)
+    if (!std::isfinite(robots[r].x) || !std::isfinite(robots[r].y))
+      throw std::invalid_argument("robot " + std::to_string(r) + " has a non-finite position");
+  for (std::size_t p = 0; p < places.size(); ++p)
+    if (!std::isfinite(places[p].x) || !std::isfinite(places[p].y))
+      throw std::invalid_argument("place " + std::to_string(p) + " has a non-finite position");
+}
+}  // namespace
 
 void CostMatrix::validate() const {
   std::vector<unsigned char> column_allowed(n_, 0);
@@ -33,15 +50,7 @@ void CostMatrix::validate() const {
 }
 
 CostMatrix squared_distance_costs(std::span<const Vec2> robots, std::span<const Vec2> places) {
-  if (robots.size() != places.size())
-    throw std::invalid_argument("squared_distance_costs: " + std::to_string(robots.size()) +
-                                " robots but " + std::to_string(places.size()) + " places");
-  for (std::size_t r = 0; r < robots.size(); ++r)
-    if (!std::isfinite(robots[r].x) || !std::isfinite(robots[r].y))
-      throw std::invalid_argument("robot " + std::to_string(r) + " has a non-finite position");
-  for (std::size_t p = 0; p < places.size(); ++p)
-    if (!std::isfinite(places[p].x) || !std::isfinite(places[p].y))
-      throw std::invalid_argument("place " + std::to_string(p) + " has a non-finite position");
+  check_positions("squared_distance_costs", robots, places);
   const std::size_t n = robots.size();
   CostMatrix c(n);
   for (std::size_t r = 0; r < n; ++r) {
@@ -92,15 +101,7 @@ double dual_lower_bound(const CostMatrix& costs, std::span<const double> v) {
 
 GeometricCosts::GeometricCosts(std::span<const Vec2> robots, std::span<const Vec2> places)
     : robots_(robots.begin(), robots.end()), places_(places.begin(), places.end()) {
-  if (robots.size() != places.size())
-    throw std::invalid_argument("GeometricCosts: " + std::to_string(robots.size()) +
-                                " robots but " + std::to_string(places.size()) + " places");
-  for (std::size_t r = 0; r < robots.size(); ++r)
-    if (!std::isfinite(robots[r].x) || !std::isfinite(robots[r].y))
-      throw std::invalid_argument("robot " + std::to_string(r) + " has a non-finite position");
-  for (std::size_t p = 0; p < places.size(); ++p)
-    if (!std::isfinite(places[p].x) || !std::isfinite(places[p].y))
-      throw std::invalid_argument("place " + std::to_string(p) + " has a non-finite position");
+  check_positions("GeometricCosts", robots, places);
   row_.resize(robots_.size());
 }
 
