@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "swarmform/core/det_math.hpp"
 #include "validate.hpp"
 
 namespace swarmform {
@@ -42,8 +43,8 @@ Place FormationSpace::closest_place(Vec2 p_w) const {
   const Vec2 f = to_formation(p_w);
   // Rounding then clamping each coordinate gives the nearest valid place because the basis
   // is orthogonal with equal lengths: the distance separates into row and column terms.
-  double i = std::round(f.x);
-  double j = std::round(f.y);
+  double i = det_round(f.x);
+  double j = det_round(f.y);
   if (!(i >= 0.0)) i = 0.0;  // also maps NaN to 0
   if (!(j >= 0.0)) j = 0.0;
   if (j > def_.columns - 1) j = def_.columns - 1;

@@ -359,5 +359,56 @@ TEST(DetMath, GoldenHashOfTheOutputs) {
   EXPECT_EQ(h, 0x727e2e5e5c5d2546ull) << std::hex << "got 0x" << h;
 }
 
+TEST(DetMath, RoundEqualsStdRoundBitForBit) {
+  // Every class of double: uniform bit patterns (all binades, both signs, NaNs, subnormals),
+  // values near halves and integers where a tie is decided, and the special values.
+  Rng rng(20261216);
+  std::size_t checked = 0;
+  auto check = [&](double x) {
+    if (std::isnan(x)) {  // std::round quietens a signalling NaN; any NaN is right
+      ASSERT_TRUE(std::isnan(det_round(x)));
+      return;
+    }
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(det_round(x)),
+              std::bit_cast<std::uint64_t>(std::round(x)))
+        << "x = " << x;
+    ++checked;
+  };
+  for (std::size_t k = 0; k < 2'000'000 / kScale; ++k) {
+    check(std::bit_cast<double>(rng.next_u64()));
+    const double near =
+        static_cast<double>(static_cast<std::int64_t>(rng.next_u64() % 4096) - 2048) * 0.5;
+    check(near);
+    check(std::nextafter(near, kInf));
+    check(std::nextafter(near, -kInf));
+    check(std::ldexp(static_cast<double>(rng.next_u64() >> 11),
+                     -static_cast<int>(rng.next_u64() % 60)));
+  }
+  for (double x : {0.0,
+                   -0.0,
+                   0.5,
+                   -0.5,
+                   0.49999999999999994,
+                   -0.49999999999999994,
+                   1.5,
+                   2.5,
+                   -2.5,
+                   4503599627370495.5,
+                   -4503599627370495.5,
+                   4503599627370496.0,
+                   9007199254740991.0,
+                   1e300,
+                   -1e300,
+                   DBL_MIN,
+                   -DBL_MIN,
+                   DBL_TRUE_MIN,
+                   DBL_MAX,
+                   kInf,
+                   -kInf})
+    check(x);
+  EXPECT_TRUE(std::isnan(det_round(std::numeric_limits<double>::quiet_NaN())));
+  EXPECT_GT(checked, 1000u);
+}
+
 }  // namespace
 }  // namespace swarmform

@@ -67,12 +67,15 @@ struct FaultRun {
   GeneratedConfiguration config;
   std::unique_ptr<GoalPolicy> policy;
   std::unique_ptr<Simulation> sim;
-  explicit FaultRun(const std::string& text)
+  /// `retain_captures`: the local policy keeps every robot's capture (LocalPolicy::sensed).
+  explicit FaultRun(const std::string& text, bool retain_captures = false)
       : sc(parse_scenario(text, "f.toml")),
         space(sc.formation),
         config(make_initial_configuration(sc, sc.robot_count(0, 7), 7)),
-        policy(make_policy(sc.policy, sc, 7)),
-        sim(std::make_unique<Simulation>(space, sc.simulation, config.initial, *policy, 99)) {}
+        policy(make_policy(sc.policy, sc, 7)) {
+    if (retain_captures) dynamic_cast<local::LocalPolicy&>(*policy).retain_captures(true);
+    sim = std::make_unique<Simulation>(space, sc.simulation, config.initial, *policy, 99);
+  }
   std::vector<int> not_taking_part() const {
     std::vector<int> out;
     for (std::size_t r = 0; r < sim->state().size(); ++r)
@@ -497,7 +500,7 @@ TEST(Faults, ObservationMemoryRestoresWhatDropoutHid) {
   for (const bool memory : {false, true}) {
     std::string text = scenario_text("dropout_probability = 0.5\n", "local");
     if (memory) text += "[local]\nobservation_memory_s = 10.0\n";
-    FaultRun run(text);
+    FaultRun run(text, /*retain_captures=*/true);
     const auto& local = dynamic_cast<const local::LocalPolicy&>(*run.policy);
     std::set<int> ever;
     bool missed = false;

@@ -100,6 +100,11 @@ void LocalPolicy::initialise(const PolicyContext& ctx, SwarmState& state) {
     s.clear();
     s.reserve(bound);
   }
+  paired_ = !retain_captures_ && ctx.params().sensing_period_s == ctx.params().update_period_s;
+  capture_.clear();
+  capture_.reserve(bound);
+  capture_robot_ = -1;
+  capture_used_ = true;
   if (params_.observation_memory_s > 0.0) {
     memory_.assign(n, {});
     for (auto& m : memory_) m.reserve(bound);
@@ -155,7 +160,15 @@ void LocalPolicy::sense(int r, const PolicyContext& ctx) {
   const FormationSpace& fs = ctx.formation();
   const SwarmState& st = ctx.state();
   ctx.neighbours_within(r, sensing_radius(), ids_);
-  auto& out = sensed_[static_cast<std::size_t>(r)];
+  std::vector<Neighbour>* target = &sensed_[static_cast<std::size_t>(r)];
+  if (paired_) {
+    if (!capture_used_ && capture_robot_ != r)  // tied instants: keep the unused capture
+      sensed_[static_cast<std::size_t>(capture_robot_)].assign(capture_.begin(), capture_.end());
+    capture_robot_ = r;
+    capture_used_ = false;
+    target = &capture_;
+  }
+  auto& out = *target;
   out.clear();
   const Vec2 p = st.position(static_cast<std::size_t>(r));
   for (int id : ids_) {  // sorted by (distance, id)
@@ -169,14 +182,17 @@ void LocalPolicy::sense(int r, const PolicyContext& ctx) {
     nb.pub = seen(k, ctx.time());
     out.push_back(nb);
   }
-  if (params_.observation_memory_s > 0.0) remember(static_cast<std::size_t>(r), ctx.time());
+  if (params_.observation_memory_s > 0.0) remember(out, static_cast<std::size_t>(r), ctx.time());
 }
 
-void LocalPolicy::remember(std::size_t r, double t) {
-  // sensed_[r] holds this instant's observations; add the remembered ones of neighbours
+const std::vector<Neighbour>& LocalPolicy::sensed(int r) const {
+  return paired_ && capture_robot_ == r ? capture_ : sensed_[static_cast<std::size_t>(r)];
+}
+
+void LocalPolicy::remember(std::vector<Neighbour>& out, std::size_t r, double t) {
+  // `out` holds this instant's observations; add the remembered ones of neighbours
   // missing now that were observed within the memory, as observed then (capped at the
   // reserved size: no allocation), in the (distance, id) order of a fresh capture.
-  auto& out = sensed_[r];
   auto& mem = memory_[r];
   fresh_.clear();
   for (const Neighbour& nb : out) fresh_.push_back({nb, t});
@@ -201,6 +217,8 @@ void LocalPolicy::update(int r, const PolicyContext& ctx, SwarmState& state) {
   const FormationSpace& fs = ctx.formation();
   RobotVars& v = vars_[rr];
   const SelfView me = self_view(fs, state.position(rr));
+  const bool own = paired_ && capture_robot_ == r;  // r's capture is the shared one
+  if (own) capture_used_ = true;
   if (!joined(me, spacing_m_, params_.vision_short_m(spacing_m_))) {
     // Not in the formation yet: head for p_clos. A robot that had joined and was pushed
     // out keeps its p_des (and publishes nothing new) until it is back.
@@ -212,7 +230,7 @@ void LocalPolicy::update(int r, const PolicyContext& ctx, SwarmState& state) {
     v.has_desired = true;
     v.desired = me.clos;
   }
-  const auto& sensed = sensed_[rr];
+  const auto& sensed = own ? capture_ : sensed_[rr];
   switch (update_goal(v, me, sensed, geometry_, params_, ctx.time(), ws_)) {
     case Decision::ImproveVertical:
       ++counts_.improve_vertical;

@@ -35,9 +35,23 @@
 /// the AMD EPYC dev machine ~13 ns per det_atan2 (glibc ~22 ns). The span forms run two lanes
 /// per SSE2 call, about half the cost per element.
 /// Thread-safe, no allocation, no global state, no errno.
+#include <cmath>
 #include <span>
 
 namespace swarmform {
+
+/// std::round(x) (nearest integer, halves away from zero), bit for bit for every non-NaN double incl.
+/// +-0 and +-inf (NaN in, NaN out), inlined: baseline x86-64 has no rounding instruction, so std::round is a
+/// libm call of ~20 instructions, and closest_place() runs two per sensed neighbour (13 % of the
+/// local policy's instructions). For |x| < 2^52 the fraction x - trunc(x) is exact, so comparing
+/// it with +-0.5 decides the tie exactly; larger |x| are integers (or inf/NaN) already.
+inline double det_round(double x) {
+  if (!(std::fabs(x) < 4503599627370496.0)) return x;               // 2^52: integral, inf or NaN
+  const double t = static_cast<double>(static_cast<long long>(x));  // trunc(x), exact
+  const double frac = x - t;                                        // exact
+  const double r = frac >= 0.5 ? t + 1.0 : (frac <= -0.5 ? t - 1.0 : t);
+  return std::copysign(r, x);  // round(-0.3) = -0, like std::round
+}
 
 /// sin and cos of one angle.
 struct SinCos {

@@ -86,8 +86,13 @@ class LocalPolicy final : public GoalPolicy {
     return seen(static_cast<std::size_t>(k), t);
   }
   /// What robot r captured at its last sensing instant (remembered neighbours included),
-  /// sorted by (distance, id) (tests, diagnostics).
-  const std::vector<Neighbour>& sensed(int r) const { return sensed_[static_cast<std::size_t>(r)]; }
+  /// sorted by (distance, id) (tests, diagnostics). Valid for every robot only after
+  /// retain_captures(true) before initialise(); otherwise only until the next robot's sensing
+  /// once r's update has used it (see `paired_` below).
+  const std::vector<Neighbour>& sensed(int r) const;
+  /// Keep every robot's last capture in its own buffer (tests, diagnostics; slower at large N:
+  /// every capture is then written to memory of its own). Call before initialise().
+  void retain_captures(bool keep) { retain_captures_ = keep; }
   /// Branch counts so far.
   const DecisionCounts& decisions() const { return counts_; }
   /// The parameters.
@@ -103,6 +108,18 @@ class LocalPolicy final : public GoalPolicy {
   std::vector<Published> back_;                 // (robots) published this step (EndOfStep)
   std::vector<int> dirty_;                      // robots that published this step (EndOfStep)
   std::vector<std::vector<Neighbour>> sensed_;  // (robots) capture of the last sensing instant
+  // Why one shared capture: when sensing and updating share one schedule (the thesis's 10 Hz
+  // for both, `paired_`), every update uses the capture made just before it and no capture is
+  // read twice, so writing each robot's capture into its own buffer only moves memory (at
+  // N = 10,000 those buffers span megabytes and every capture missed the cache: +27 % per
+  // update, solvers/local/README.md "Performance"). Paired captures go to `capture_` and are
+  // copied to sensed_[r] only when another robot senses before r's update has used it
+  // (instants tied to the bit), so the rules see the same capture either way.
+  bool retain_captures_ = false;
+  bool paired_ = false;
+  std::vector<Neighbour> capture_;  // the newest paired capture, of robot capture_robot_
+  int capture_robot_ = -1;          // robot of capture_; -1: none
+  bool capture_used_ = true;        // capture_robot_'s update has used capture_
   // observation_memory_s > 0: per robot, the neighbours of its last capture and when each was
   // last observed (LocalParams::observation_memory_s).
   struct Remembered {
@@ -128,7 +145,8 @@ class LocalPolicy final : public GoalPolicy {
                     double t);  // front_[r] = pub, keeps the count and the ring
   void start_robot(std::size_t r, const FormationSpace& fs, SwarmState& state);
   const Published& seen(std::size_t k, double t) const;  // k's publication as seen at t
-  void remember(std::size_t r, double t);                // sensed_[r] += remembered neighbours
+  void remember(std::vector<Neighbour>& out, std::size_t r,
+                double t);  // out (r's capture) += r's remembered neighbours
 };
 
 }  // namespace swarmform::local
