@@ -249,9 +249,11 @@ int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Sc
   if (o.campaign.overwrite) remove_outputs(dest);  // old tables and figures go too
   write_manifest(dest, merged);
   write_records(dest, records);
-  // Report the scenarios present in the records.
+  // Report the scenarios present in the records and those the shards' manifests list: a scenario
+  // of the campaign without records (quick = 0 under --quick) has its row, as in one process.
   std::set<std::string> names;
   for (const auto& r : records) names.insert(r.scenario);
+  for (const ManifestScenario& m : merged.scenarios) names.insert(m.name);
   std::vector<Scenario> used;
   for (const Scenario& s : definitions)
     if (names.count(s.name)) used.push_back(s);

@@ -216,6 +216,38 @@ TEST(Campaign, ShardsPlusMergeEqualOneProcess) {
     EXPECT_EQ(read(single / f), read(merged / f)) << f;
 }
 
+// A scenario of the campaign without records (quick = 0 under --quick, as level-5 in
+// `reproduce --quick`) keeps its table row after shards + merge (found by ci/slurm-one-node).
+TEST(Campaign, MergeKeepsAScenarioWithoutRecords) {
+  std::string text = kLevel;
+  text.replace(text.find("mini-level"), 10, "mini-level-none");
+  text.replace(text.find("quick = 2"), 9, "quick = 0");
+  const std::vector<Scenario> sc = {parse_scenario(kLevel, "mini-level.toml"),
+                                    parse_scenario(text, "mini-level-none.toml")};
+  auto drive_quick = [&](const fs::path& out, const std::string& shard) {
+    DriverOptions d;
+    d.campaign = options(out, 1);
+    d.campaign.quick = true;
+    d.shard_text = shard;
+    d.figures = false;
+    std::ostringstream sink;
+    return drive(sc, d, sink);
+  };
+  const fs::path single = fresh_dir("none-single"), merged = fresh_dir("none-merged");
+  ASSERT_EQ(drive_quick(single, ""), 0);
+  std::vector<fs::path> shards = {fresh_dir("none-shard1"), fresh_dir("none-shard2")};
+  ASSERT_EQ(drive_quick(shards[0], "1/2"), 0);
+  ASSERT_EQ(drive_quick(shards[1], "2/2"), 0);
+  DriverOptions d;
+  d.campaign = options(merged, 1);
+  d.figures = false;
+  std::ostringstream sink;
+  ASSERT_EQ(merge_shards(shards, sc, d, sink), 0);
+  EXPECT_NE(read(single / "table-3-1.csv").find("mini-level-none"), std::string::npos);
+  for (const char* f : {"table-3-1.md", "table-3-1.csv", "table-3-1.tex"})
+    EXPECT_EQ(read(single / f), read(merged / f)) << f;
+}
+
 TEST(Campaign, TablesCarryIntervalsAndTheCaptionNote) {
   const fs::path d = fresh_dir("caption");
   DriverOptions o;
