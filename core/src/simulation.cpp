@@ -43,6 +43,7 @@ void PolicyContext::neighbours_within(int r, double radius_m, std::vector<int>& 
   sim_.neighbours_within(r, radius_m, out);
 }
 bool PolicyContext::takes_part(int r) const { return sim_.takes_part(r); }
+bool PolicyContext::is_obstacle(int r) const { return sim_.is_obstacle(r); }
 const SimulationParams& PolicyContext::params() const { return sim_.params(); }
 
 void FixedGoalPolicy::initialise(const PolicyContext& ctx, SwarmState& state) {
@@ -95,6 +96,7 @@ struct Simulation::Impl {
 
   // Schedules.
   std::vector<double> next_sense_s;
+  std::vector<int> phase_order;  // (robots) ids by (schedule phase, id)
   std::vector<PolicyEvent> events;
 
   ConvergenceDetector detector;
@@ -173,12 +175,24 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   // Per-robot schedule phases: the thesis's run-to-run noise came from the timing of each
   // robot's update; here it is a seeded, per-robot uniform phase in [0, period).
   m.next_sense_s.resize(n);
+  std::vector<double> phases(n);
   for (std::size_t r = 0; r < n; ++r) {
     Rng rng(derive_seed(seed, r, 0x5C4ED));
     const double phase = rng.uniform01();
+    phases[r] = phase;
     state_.next_update_s[r] = phase * params_.update_period_s;
     m.next_sense_s[r] = phase * params_.sensing_period_s;
   }
+  // Robots in order of (phase, id): every robot's instants advance by the same period and
+  // rounding is monotonic, so visiting them in this order emits a step's instants already in
+  // time order (except when the step straddles the end of a period); run_policy_instants()
+  // then sorts only when they are not.
+  m.phase_order.resize(n);
+  for (std::size_t r = 0; r < n; ++r) m.phase_order[r] = static_cast<int>(r);
+  std::sort(m.phase_order.begin(), m.phase_order.end(), [&](int a, int b) {
+    const double pa = phases[static_cast<std::size_t>(a)], pb = phases[static_cast<std::size_t>(b)];
+    return pa < pb || (pa == pb && a < b);
+  });
   // Size every scratch once.
   m.next_speed.resize(n);
   m.next_turn.resize(n);
@@ -312,21 +326,24 @@ void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out
     const double dy = state_.y[static_cast<std::size_t>(id)] - py;
     return dx * dx + dy * dy;
   };
-  std::sort(out.begin(), out.end(), [&](int a, int b) {
+  const auto nearer = [&](int a, int b) {
     const double da = d2(a), db = d2(b);
     return da < db || (da == db && a < b);
-  });
+  };
+  // The Verlet lists are kept in this order after every movement step, and policy instants
+  // come before the next move, so the filtered list is almost always sorted already.
+  if (!std::is_sorted(out.begin(), out.end(), nearer)) std::sort(out.begin(), out.end(), nearer);
 }
 
 void Simulation::run_policy_instants() {
   Impl& m = *impl_;
   const double t = time();
   const double due = t + 1e-9 * dt_;
-  const std::size_t n = state_.size();
   m.events.clear();
   // Robots that do not take part (faults) keep their schedule's phase but get no instants.
   const std::uint8_t* const part = m.robot_faults ? m.part.data() : nullptr;
-  for (std::size_t r = 0; r < n; ++r) {
+  for (const int ri : m.phase_order) {
+    const auto r = static_cast<std::size_t>(ri);
     if (m.next_sense_s[r] <= due) {
       if (!part || part[r]) m.events.push_back({m.next_sense_s[r], 0, static_cast<int>(r)});
       m.next_sense_s[r] += params_.sensing_period_s;
@@ -337,11 +354,13 @@ void Simulation::run_policy_instants() {
     }
   }
   if (m.events.empty()) return;
-  std::sort(m.events.begin(), m.events.end(), [](const PolicyEvent& a, const PolicyEvent& b) {
+  const auto earlier = [](const PolicyEvent& a, const PolicyEvent& b) {
     if (a.instant != b.instant) return a.instant < b.instant;
     if (a.kind != b.kind) return a.kind < b.kind;
     return a.robot < b.robot;
-  });
+  };
+  if (!std::is_sorted(m.events.begin(), m.events.end(), earlier))
+    std::sort(m.events.begin(), m.events.end(), earlier);
   PolicyContext ctx(*this);
   bool changed = false;
   bool any_update = false;
@@ -694,6 +713,11 @@ bool Simulation::formation_reachable() const {
       if (i + 1 == rows && !blocked) ++free_last;
     }
   return free_last >= count - (rows - 1) * nc;
+}
+
+bool Simulation::is_obstacle(int r) const {
+  const Impl& m = *impl_;
+  return m.robot_faults && m.fixed[static_cast<std::size_t>(r)] != 0;
 }
 
 bool Simulation::takes_part(int r) const {

@@ -182,7 +182,8 @@ struct Brute {
   double sum_at_min_longest = 1e300;
 };
 
-Brute brute_last_row_free(const std::vector<Vec2>& robots, const FormationSpace& space) {
+Brute brute_last_row_free(const std::vector<Vec2>& robots, const FormationSpace& space,
+                          const std::vector<char>& blocked = {}) {
   const int n = static_cast<int>(robots.size());
   const int nc = space.columns();
   const int m = (n + nc - 1) / nc * nc;
@@ -203,6 +204,7 @@ Brute brute_last_row_free(const std::vector<Vec2>& robots, const FormationSpace&
     }
     for (int k = 0; k < m; ++k) {
       if (used[static_cast<std::size_t>(k)]) continue;
+      if (!blocked.empty() && blocked[static_cast<std::size_t>(k)]) continue;
       used[static_cast<std::size_t>(k)] = 1;
       const Vec2 d = space.to_world(space.place_of_index(k)) - robots[static_cast<std::size_t>(r)];
       const double c = d.x * d.x + d.y * d.y;
@@ -241,6 +243,72 @@ TEST(AssignmentBaselines, BruteForceOnSmallFormations) {
           << what;
     }
   }
+}
+
+TEST(AssignmentBaselines, StoppedRobotsBlockLastRowPlacesAgainstBruteForce) {
+  // Issue 9: obstacles (robots stopped by a fault) near last-row places. The re-solve must be
+  // the cheapest last-row-free configuration that avoids every place closer than the clearance
+  // to an obstacle (brute force over all assignments), for every baseline asked; with no
+  // blocked place, or a blocked full-row place (no valid configuration avoids it), it is
+  // assign_formation() itself.
+  Rng rng(9009);
+  const double clearance = 0.6;
+  int blocked_cases = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    FormationDef def;
+    def.columns = 2 + static_cast<int>(rng.below(3));
+    const FormationSpace space(def);
+    const int nc = def.columns;
+    const int n = 2 + static_cast<int>(rng.below(5));  // 2..6 robots
+    std::vector<Vec2> robots;
+    for (int r = 0; r < n; ++r) robots.push_back({rng.uniform(-5, 5), rng.uniform(-3, 6)});
+    const int rows = (n + nc - 1) / nc;
+    const int m = rows * nc;
+    const int free_needed = n - (rows - 1) * nc;
+    // One obstacle 0.3 m from a random last-row place, if a configuration can avoid it.
+    const int k_block =
+        (rows - 1) * nc + static_cast<int>(rng.below(static_cast<std::uint64_t>(nc)));
+    const bool avoidable = nc - 1 >= free_needed;
+    const std::vector<Vec2> obstacles = {space.to_world(space.place_of_index(k_block)) +
+                                         Vec2{0.3, 0.0}};
+    std::vector<char> blocked(static_cast<std::size_t>(m), 0);
+    blocked[static_cast<std::size_t>(k_block)] = 1;
+    for (const Baseline b : {Baseline::RowMajor, Baseline::LastRowFree, Baseline::Centred}) {
+      const auto got =
+          assign_formation_avoiding(robots, space, obstacles, clearance, b, Engine::Exact);
+      const std::string what = "trial " + std::to_string(trial) + " " + std::string(to_string(b));
+      if (!avoidable) {
+        EXPECT_EQ(got.goals, assign_formation(robots, space, b, Engine::Exact).goals) << what;
+        continue;
+      }
+      ++blocked_cases;
+      const Brute want = brute_last_row_free(robots, space, blocked);
+      EXPECT_NEAR(got.cost_m2, want.min_sum, 1e-9 * std::max(1.0, want.min_sum)) << what;
+      std::vector<int> gi, gj;
+      for (const Place p : got.goals) {
+        EXPECT_FALSE(space.index(p) == k_block) << what;
+        gi.push_back(p.i);
+        gj.push_back(p.j);
+      }
+      EXPECT_TRUE(is_valid_end_configuration(gi, gj, nc)) << what;
+      EXPECT_EQ(got.baseline, Baseline::LastRowFree) << what;
+    }
+    // Far from every place: nothing is blocked, the baseline's own answer.
+    const std::vector<Vec2> far = {{100.0, 100.0}};
+    EXPECT_EQ(
+        assign_formation_avoiding(robots, space, far, clearance, Baseline::RowMajor, Engine::Exact)
+            .goals,
+        assign_formation(robots, space, Baseline::RowMajor, Engine::Exact).goals);
+    // A blocked full-row place: no valid configuration avoids it.
+    if (rows >= 2) {
+      const std::vector<Vec2> top = {space.to_world(Place{0, 0})};
+      EXPECT_EQ(assign_formation_avoiding(robots, space, top, clearance, Baseline::RowMajor,
+                                          Engine::Exact)
+                    .goals,
+                assign_formation(robots, space, Baseline::RowMajor, Engine::Exact).goals);
+    }
+  }
+  EXPECT_GT(blocked_cases, 30);
 }
 
 TEST(AssignmentBaselines, EmptyAndBadInput) {

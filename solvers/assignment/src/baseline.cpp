@@ -153,6 +153,27 @@ double bottleneck_threshold(const CostMatrix& costs, std::size_t n) {
 
 }  // namespace
 
+namespace {
+
+// The goals, cost (from the unrestricted costs) and wall time of the engine's solution `a`.
+void take_solution(const AssignmentProblem& prob, const Assignment& a, std::size_t n,
+                   std::chrono::steady_clock::time_point start, FormationAssignment& out) {
+  out.stats = a.stats;
+  out.goals.resize(n);
+  double longest_sq = 0.0;
+  for (std::size_t r = 0; r < n; ++r) {
+    const auto k = static_cast<std::size_t>(a.column_of_row[r]);
+    out.goals[r] = prob.places[k];
+    const double c = prob.costs(r, k);
+    out.cost_m2 += c;
+    longest_sq = std::max(longest_sq, c);
+  }
+  out.longest_m = std::sqrt(longest_sq);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
 FormationAssignment assign_formation(std::span<const Vec2> robots, const FormationSpace& space,
                                      Baseline baseline, Engine engine) {
   const auto start = std::chrono::steady_clock::now();
@@ -195,19 +216,38 @@ FormationAssignment assign_formation(std::span<const Vec2> robots, const Formati
       for (double& c : costs.row(r))
         if (c > t) c = kForbidden;
   }
-  const Assignment a = solve(costs, engine);
-  out.stats = a.stats;
-  out.goals.resize(n);
-  double longest_sq = 0.0;
-  for (std::size_t r = 0; r < n; ++r) {
-    const auto k = static_cast<std::size_t>(a.column_of_row[r]);
-    out.goals[r] = prob.places[k];
-    const double c = prob.costs(r, k);
-    out.cost_m2 += c;
-    longest_sq = std::max(longest_sq, c);
+  take_solution(prob, solve(costs, engine), n, start, out);
+  return out;
+}
+
+FormationAssignment assign_formation_avoiding(std::span<const Vec2> robots,
+                                              const FormationSpace& space,
+                                              std::span<const Vec2> obstacles, double clearance_m,
+                                              Baseline baseline, Engine engine) {
+  const std::size_t n = robots.size();
+  if (n == 0 || obstacles.empty()) return assign_formation(robots, space, baseline, engine);
+  const auto start = std::chrono::steady_clock::now();
+  AssignmentProblem prob = build_problem(robots, space, Baseline::LastRowFree);
+  const std::size_t m = prob.places.size();
+  const std::size_t last_row_start = m - static_cast<std::size_t>(space.columns());
+  const double c2 = clearance_m * clearance_m;
+  bool any = false;
+  for (std::size_t k = 0; k < m; ++k) {
+    bool blocked = false;
+    for (const Vec2 o : obstacles) blocked = blocked || abs_sq(prob.place_positions[k] - o) < c2;
+    if (!blocked) continue;
+    if (k < last_row_start) return assign_formation(robots, space, baseline, engine);
+    any = true;
+    for (std::size_t r = 0; r < n; ++r) prob.costs(r, k) = kForbidden;
   }
-  out.longest_m = std::sqrt(longest_sq);
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!any) return assign_formation(robots, space, baseline, engine);
+  std::size_t free_last = 0;  // enough free last-row places for the last row's robots?
+  for (std::size_t k = last_row_start; k < m; ++k) free_last += prob.costs(0, k) != kForbidden;
+  if (free_last < n - last_row_start) return assign_formation(robots, space, baseline, engine);
+  FormationAssignment out;
+  out.baseline = Baseline::LastRowFree;
+  out.engine = engine;
+  take_solution(prob, solve(prob.costs, engine), n, start, out);
   return out;
 }
 

@@ -78,6 +78,9 @@ class PolicyContext {
   /// False for a robot that is removed, stopped or not yet joined (faults.hpp): it runs no
   /// policy instants and is not part of the formation. Always true without such faults.
   bool takes_part(int r) const;
+  /// True for a robot stopped by a fault (faults.hpp): a static disc that takes no part but
+  /// still occupies its position. Always false without stop faults.
+  bool is_obstacle(int r) const;
   /// The run's parameters (faults included).
   const SimulationParams& params() const;
 
@@ -198,6 +201,8 @@ class Simulation {
   void neighbours_within(int r, double radius_m, std::vector<int>& out) const;
   /// See PolicyContext::takes_part.
   bool takes_part(int r) const;
+  /// See PolicyContext::is_obstacle.
+  bool is_obstacle(int r) const;
   /// Heap bytes reserved by the run's scratch (for the no-allocation check).
   std::size_t scratch_capacity_bytes() const;
   /// A 64-bit hash of every column of the state (bitwise), for determinism tests.

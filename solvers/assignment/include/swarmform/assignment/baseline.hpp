@@ -75,6 +75,20 @@ struct FormationAssignment {
 FormationAssignment assign_formation(std::span<const Vec2> robots, const FormationSpace& space,
                                      Baseline baseline, Engine engine);
 
+/// assign_formation() in a formation partly blocked by static discs (robots stopped by a fault,
+/// core/faults.hpp): a place closer than `clearance_m` to an obstacle centre cannot be held.
+/// With no blocked place among the first ceil(n / n_c) rows this is assign_formation(); when
+/// only last-row places are blocked, the robots are assigned over the last-row-free place set
+/// (full rows 0..n_r-2, any n - (n_r-1) n_c free places of the last row: the end
+/// configurations the convergence detector accepts) with the blocked places forbidden, whatever
+/// `baseline` asks (the baseline's own place set may need a blocked place). When a full-row
+/// place is blocked no valid end configuration avoids it: assign_formation() as without
+/// obstacles. Same cost as the last-row-free baseline.
+FormationAssignment assign_formation_avoiding(std::span<const Vec2> robots,
+                                              const FormationSpace& space,
+                                              std::span<const Vec2> obstacles, double clearance_m,
+                                              Baseline baseline, Engine engine);
+
 /// Sum of squared robot-to-goal distances [m^2] of `goals` in `space` (recomputed, robot order).
 double sum_of_squares(std::span<const Vec2> robots, std::span<const Place> goals,
                       const FormationSpace& space);
