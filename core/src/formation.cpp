@@ -1,11 +1,46 @@
 #include "swarmform/core/formation.hpp"
 
 #include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
 #include <stdexcept>
 
+#include "swarmform/core/det_math.hpp"
 #include "validate.hpp"
 
 namespace swarmform {
+
+FormationShape parse_formation_shape(const std::string& name) {
+  if (name == "column") return FormationShape::Column;
+  if (name == "arc") return FormationShape::Arc;
+  if (name == "wedge") return FormationShape::Wedge;
+  throw std::invalid_argument("unknown formation shape '" + name +
+                              "' (allowed column, arc, wedge)");
+}
+
+const char* to_string(FormationShape shape) {
+  switch (shape) {
+    case FormationShape::Column:
+      return "column";
+    case FormationShape::Arc:
+      return "arc";
+    case FormationShape::Wedge:
+      return "wedge";
+  }
+  return "?";
+}
+
+namespace {
+// Angle between neighbouring rows of the arc: the chord of the inner column is exactly d.
+// asin(x) = atan2(x, sqrt(1 - x^2)) through det_atan2: the same bits on every CPU (core
+// README, "Deterministic atan2 / sincos"), as every transcendental of the shapes.
+double arc_dtheta(const FormationDef& f) {
+  const double inner = f.arc_radius_m - 0.5 * (f.columns - 1) * f.spacing_m;
+  const double x = std::min(1.0, f.spacing_m / (2.0 * inner));
+  return 2.0 * det_atan2(x, std::sqrt(std::max(0.0, 1.0 - x * x)));
+}
+}  // namespace
 
 void FormationDef::validate() const {
   using detail::require_range;
@@ -18,6 +53,25 @@ void FormationDef::validate() const {
   detail::require_positive("formation.spacing_m (d)", spacing_m);
   if (columns < 1 || columns > 1000000)
     detail::reject("formation.columns (n_c)", "integers [1, 1000000]", columns);
+  if (shape == FormationShape::Column) return;
+  if (rows < 1 || rows > 1000000) detail::reject("formation.rows", "integers [1, 1000000]", rows);
+  if (shape == FormationShape::Arc) {
+    // The inner column (radius R - (n_c - 1) d / 2) needs a chord of d: radius >= d / 2.
+    require_range("formation.arc_radius_m", arc_radius_m, 0.5 * columns * spacing_m, 1e9, false);
+    const double dtheta = arc_dtheta(*this);
+    const double max_rows = std::floor(2.0 * std::numbers::pi / dtheta);
+    if (rows > max_rows) {
+      std::ostringstream m;
+      m.precision(17);
+      m << "formation.arc_radius_m = " << arc_radius_m << ": the arc closes after " << max_rows
+        << " rows of " << columns << " columns, but " << rows
+        << " rows are needed (allowed: rows <= floor(2 pi / dtheta), "
+           "dtheta = 2 asin(d / (2 (R - (n_c - 1) d / 2))))";
+      throw std::invalid_argument(m.str());
+    }
+  }
+  if (shape == FormationShape::Wedge)
+    require_range("formation.wedge_angle_deg", wedge_angle_deg, 1.0, 180.0, false);
 }
 
 FormationSpace::FormationSpace(const FormationDef& def) : def_(def) {
@@ -30,15 +84,105 @@ FormationSpace::FormationSpace(const FormationDef& def) : def_(def) {
   Eigen::Matrix2d t;
   t << f1_.x, f2_.x, f1_.y, f2_.y;  // columns f1, f2: p_w - t = T (i, j)^T
   t_inverse_ = t.inverse();
+  b1_ = b1;
+  b2_ = b2;
+  if (def_.shape == FormationShape::Arc) {
+    centre_ = def_.origin - def_.arc_radius_m * b2;
+    inner_radius_ = def_.arc_radius_m - 0.5 * (def_.columns - 1) * def_.spacing_m;
+    dtheta_ = arc_dtheta(def_);
+    const double used = (def_.rows - 1) * dtheta_;
+    cut_ = -0.5 * (2.0 * std::numbers::pi - used);  // middle of the unused angle
+  } else if (def_.shape == FormationShape::Wedge) {
+    const double a = 0.5 * def_.wedge_angle_deg * std::numbers::pi / 180.0;
+    const SinCos sc = det_sincos(a);
+    sin_a_ = sc.sin;
+    cos_a_ = sc.cos;
+    row_step_ = def_.spacing_m / sin_a_;
+    flat_ = def_.columns % 2 == 0 ? 0.5 : 0.0;
+  }
+}
+
+Vec2 FormationSpace::wedge_profile(double s) const {
+  // Even n_c: the two middle places (s = -+0.5) are d apart on a flat middle segment, the arms
+  // start there; odd n_c: the apex is the middle place.
+  const double d = def_.spacing_m;
+  const double lift = flat_ * d * cos_a_ / sin_a_;
+  const double u = std::fabs(s);
+  if (u <= flat_) return {s * d, lift};
+  const double sign = s < 0.0 ? -1.0 : 1.0;
+  return {sign * (flat_ * d + (u - flat_) * d * sin_a_), lift + (u - flat_) * d * cos_a_};
+}
+
+Vec2 FormationSpace::shaped_world(double i, double j) const {
+  const double s = j - 0.5 * (def_.columns - 1);
+  if (def_.shape == FormationShape::Arc) {
+    const double radius = inner_radius_ + j * def_.spacing_m;
+    const double phi = i * dtheta_;
+    const SinCos sc = det_sincos(phi);
+    return centre_ + radius * (sc.cos * b2_ + sc.sin * b1_);
+  }
+  const Vec2 q = wedge_profile(s);
+  return def_.origin + q.x * b2_ + (q.y + i * row_step_) * b1_;
 }
 
 Vec2 FormationSpace::to_formation(Vec2 p_w) const {
+  if (def_.shape == FormationShape::Arc) {
+    const Vec2 q = p_w - centre_;
+    double phi = det_atan2(dot(q, b1_), dot(q, b2_));
+    if (phi < cut_) phi += 2.0 * std::numbers::pi;
+    return {phi / dtheta_, (abs(q) - inner_radius_) / def_.spacing_m};
+  }
+  if (def_.shape == FormationShape::Wedge) {
+    const Vec2 q = p_w - def_.origin;
+    const double x = dot(q, b2_), y = dot(q, b1_), d = def_.spacing_m;
+    const double ax = std::fabs(x);
+    const double u = ax <= flat_ * d ? ax / d : flat_ + (ax - flat_ * d) / (d * sin_a_);
+    const double s = x < 0.0 ? -u : u;
+    return {(y - wedge_profile(s).y) / row_step_, s + 0.5 * (def_.columns - 1)};
+  }
   const Vec2 q = p_w - t_;
   return {t_inverse_(0, 0) * q.x + t_inverse_(0, 1) * q.y,
           t_inverse_(1, 0) * q.x + t_inverse_(1, 1) * q.y};
 }
 
 Place FormationSpace::closest_place(Vec2 p_w) const {
+  if (!is_column()) {
+    const double last_row = def_.rows - 1;
+    auto clamp_row = [last_row](double i) {
+      i = std::round(i);
+      if (!(i >= 0.0)) i = 0.0;  // also maps NaN to 0
+      return i > last_row ? last_row : i;
+    };
+    if (def_.shape == FormationShape::Arc) {
+      // |p - c|^2 = r^2 + R_j^2 - 2 r R_j cos(dphi): every column's best row has the smallest
+      // |dphi| (the branch cut lies in the middle of the unused angle, so the clamped rounding
+      // is it), and with that row the best radius is the R_j nearest to r cos(dphi).
+      const Vec2 f = to_formation(p_w);
+      const double i = clamp_row(f.x);
+      const Vec2 q = p_w - centre_;
+      const double phi = det_atan2(dot(q, b1_), dot(q, b2_)) - i * dtheta_;
+      double j = std::round((abs(q) * det_sincos(phi).cos - inner_radius_) / def_.spacing_m);
+      if (!(j >= 0.0)) j = 0.0;
+      if (j > def_.columns - 1) j = def_.columns - 1;
+      return {static_cast<int>(i), static_cast<int>(j)};
+    }
+    // Wedge: column j's places are o + x_j b2 + (y_j + i h) b1, equally spaced along b1.
+    const Vec2 q = p_w - def_.origin;
+    const double x = dot(q, b2_), y = dot(q, b1_);
+    Place best{0, 0};
+    double best_sq = INFINITY;
+    for (int j = 0; j < def_.columns; ++j) {
+      const Vec2 pr = wedge_profile(j - 0.5 * (def_.columns - 1));
+      const double i = clamp_row((y - pr.y) / row_step_);
+      const double dx = x - pr.x, dy = y - pr.y - i * row_step_;
+      const double sq = dx * dx + dy * dy;
+      if (sq < best_sq) {
+        best_sq = sq;
+        best = {static_cast<int>(i), j};
+      }
+    }
+    return best;
+  }
   const Vec2 f = to_formation(p_w);
   // Rounding then clamping each coordinate gives the nearest valid place because the basis
   // is orthogonal with equal lengths: the distance separates into row and column terms.
@@ -49,6 +193,17 @@ Place FormationSpace::closest_place(Vec2 p_w) const {
   if (j > def_.columns - 1) j = def_.columns - 1;
   if (i > 1e9) i = 1e9;
   return {static_cast<int>(i), static_cast<int>(j)};
+}
+
+double FormationSpace::min_place_distance(int rows) const {
+  double best = INFINITY;
+  const long count = static_cast<long>(rows) * def_.columns;
+  for (long a = 0; a < count; ++a) {
+    const Vec2 pa = to_world(place_of_index(a));
+    for (long b = a + 1; b < count; ++b)
+      best = std::min(best, abs(to_world(place_of_index(b)) - pa));
+  }
+  return best;
 }
 
 }  // namespace swarmform

@@ -428,6 +428,17 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
       have_run0 |= r.scenario == sc->name && r.policy == "local" && r.run == 0;
     if (have_run0) strips.push_back({sc, row.optimal_s, ""});
   }
+  // The formation shapes (issue 13) get the same strip for their local run 0, at its paired
+  // optimal time: a figure of the mapped places per shape scenario.
+  for (const Scenario& sc : scenarios) {
+    if (sc.formation.shape == FormationShape::Column) continue;
+    for (const RunRecord& r : records)
+      if (r.scenario == sc.name && r.policy == "local" && r.run == 0) {
+        strips.push_back(
+            {&sc, sc.pairing == Pairing::Paired ? r.optimal_time_s : reports::kUndefined, ""});
+        break;
+      }
+  }
   tbb::task_arena arena(effective_jobs(opt.jobs));
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, strips.size(), [&](std::size_t k) {

@@ -394,6 +394,65 @@ void read_formation(const Reader& r, FormationDef& f, bool& square) {
   } else {
     f.columns = static_cast<int>(r.integer("columns", 1, 1000).value_or(f.columns));
   }
+  // Formation shapes (issue 13): the mapping's parameters belong to their shape only.
+  if (auto sh = r.string("shape", {"column", "arc", "wedge"})) f.shape = parse_formation_shape(*sh);
+  if (square && f.shape != FormationShape::Column)
+    r.fail(*r.node("shape"), "shape",
+           "columns = \"square\" needs shape \"column\" (allowed with arc and wedge: an "
+           "integer columns in [1, 1000])");
+  auto only_for = [&](const char* key, FormationShape needed) {
+    if (r.has(key) && f.shape != needed)
+      r.fail(*r.node(key), key,
+             std::string("only allowed with shape = \"") + to_string(needed) + "\"");
+  };
+  only_for("arc_radius_m", FormationShape::Arc);
+  only_for("wedge_angle_deg", FormationShape::Wedge);
+  if (f.shape == FormationShape::Arc) {
+    // Inner column radius R - (n_c - 1) d / 2 >= d / 2, or its neighbouring places are closer
+    // than d.
+    const double lo = 0.5 * f.columns * f.spacing_m;
+    if (!r.has("arc_radius_m"))
+      r.fail_missing("arc_radius_m", "number in [n_c d / 2, 1e9] m for shape \"arc\"");
+    f.arc_radius_m = *r.number("arc_radius_m", lo, 1e9);
+  }
+  if (f.shape == FormationShape::Wedge)
+    f.wedge_angle_deg = r.number_or("wedge_angle_deg", f.wedge_angle_deg, 1.0, 180.0);
+}
+
+/// Rows a non-column shape is built for, and its spacing check (issue 13): every two places of
+/// those rows at least d apart in the world. The rows cover the largest robot count of the
+/// scenario plus two rows of slack for the local rules' moves below the last row.
+void check_shape(const toml::table& root, const Reader& top, Scenario& sc) {
+  FormationDef& f = sc.formation;
+  if (f.shape == FormationShape::Column) return;
+  long most = sc.robots.count;
+  if (sc.robots.generator == GeneratorKind::Explicit)
+    most = static_cast<long>(sc.robots.positions.size());
+  for (const CountStratum& st : sc.robots.strata) most = std::max<long>(most, st.max_robots);
+  f.rows = static_cast<int>((most + f.columns - 1) / f.columns) + 2;
+  // The error points at the shape's parameter when given (the one to change), else at shape.
+  const char* param = f.shape == FormationShape::Arc ? "arc_radius_m" : "wedge_angle_deg";
+  const toml::table* ft = root.get_as<toml::table>("formation");
+  const bool given = ft && ft->contains(param);
+  const unsigned line = line_of(root, "formation", given ? param : "shape");
+  const std::string key = std::string("formation.") + (given ? param : "shape");
+  try {
+    f.validate();
+  } catch (const std::invalid_argument& e) {
+    top.fail_at(line, key,
+                std::string(e.what()) + " (for up to " + std::to_string(most) + " robots)");
+  }
+  const double closest = FormationSpace(f).min_place_distance(f.rows);
+  // 1e-9 relative: places exactly d apart (the arc's inner column) pass despite rounding.
+  if (closest < f.spacing_m * (1.0 - 1e-9)) {
+    std::ostringstream m;
+    m.precision(6);
+    m << "shape \"" << to_string(f.shape) << "\": two places of rows 0.." << f.rows - 1 << " ("
+      << most << " robots + 2 rows) are " << closest
+      << " m apart, closer than spacing_m = " << f.spacing_m
+      << " m (allowed: every two places >= d apart)";
+    top.fail_at(line, key, m.str());
+  }
 }
 
 void read_simulation(const Reader& r, SimulationParams& p) {
@@ -631,9 +690,10 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   sc.in_reproduce = top.boolean("reproduce").value_or(false);
 
   if (const toml::table* t = top.table("formation"))
-    read_formation(
-        Reader(*t, "formation", source, {"origin", "column_dir", "spacing_m", "columns"}),
-        sc.formation, sc.square_columns);
+    read_formation(Reader(*t, "formation", source,
+                          {"origin", "column_dir", "spacing_m", "columns", "shape", "arc_radius_m",
+                           "wedge_angle_deg"}),
+                   sc.formation, sc.square_columns);
   if (const toml::table* t = top.table("simulation"))
     read_simulation(
         Reader(*t, "simulation", source,
@@ -747,6 +807,7 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
     sc.calibration.tolerance = r.number_or("tolerance", 0.15, 0, 1, true);
     sc.calibration.note = r.string("note").value_or("");
   }
+  check_shape(root, top, sc);
   // Cross-checks of the core validators, re-labelled with this file.
   try {
     sc.formation.validate();

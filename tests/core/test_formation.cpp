@@ -122,3 +122,178 @@ TEST(Formation, ValidateNamesFieldAndRange) {
   def.spacing_m = NAN;
   EXPECT_THROW(def.validate(), std::invalid_argument);
 }
+
+// ---- Formation shapes (issue 13) -------------------------------------------------------
+
+namespace {
+FormationDef shaped(FormationShape shape, int nc, int rows, double param, Vec2 b1 = {0, 1},
+                    Vec2 o = {0, 0}, double d = 1.4) {
+  FormationDef def;
+  def.origin = o;
+  def.column_dir = b1;
+  def.spacing_m = d;
+  def.columns = nc;
+  def.shape = shape;
+  def.rows = rows;
+  if (shape == FormationShape::Arc) def.arc_radius_m = param;
+  if (shape == FormationShape::Wedge) def.wedge_angle_deg = param;
+  return def;
+}
+
+// Brute force: the world-nearest valid place among rows [0, rows), ties to the lower index.
+double nearest_distance(const FormationSpace& fs, Vec2 p, int rows) {
+  double best = INFINITY;
+  for (long k = 0; k < static_cast<long>(rows) * fs.columns(); ++k)
+    best = std::min(best, abs(fs.to_world(fs.place_of_index(k)) - p));
+  return best;
+}
+
+std::vector<FormationDef> random_shapes(Rng& rng, int count) {
+  std::vector<FormationDef> out;
+  for (int t = 0; t < count; ++t) {
+    const double a = rng.uniform(-std::numbers::pi, std::numbers::pi);
+    const int nc = 1 + static_cast<int>(rng.below(12));
+    const int rows = 1 + static_cast<int>(rng.below(25));
+    const double d = rng.uniform(0.5, 3.0);
+    const Vec2 b1{std::cos(a), std::sin(a)}, o{rng.uniform(-50, 50), rng.uniform(-50, 50)};
+    if (t % 2 == 0) {
+      // Radius large enough for `rows` rows: R_0 >= rows d / (2 pi) with margin, and >= d / 2.
+      const double inner = std::max(0.5 * d, 1.2 * rows * d / (2 * std::numbers::pi));
+      out.push_back(shaped(FormationShape::Arc, nc, rows,
+                           inner + 0.5 * (nc - 1) * d + rng.uniform(0.0, 10.0), b1, o, d));
+    } else {
+      out.push_back(shaped(FormationShape::Wedge, nc, rows, rng.uniform(20.0, 180.0), b1, o, d));
+    }
+  }
+  return out;
+}
+}  // namespace
+
+TEST(FormationShapes, RoundTripOfEveryPlace) {
+  Rng rng(13);
+  for (const FormationDef& def : random_shapes(rng, 200)) {
+    const FormationSpace fs(def);
+    for (int i = 0; i < def.rows; ++i)
+      for (int j = 0; j < def.columns; ++j) {
+        const Vec2 f = fs.to_formation(fs.to_world(Place{i, j}));
+        ASSERT_NEAR(f.x, i, 1e-9) << to_string(def.shape) << " nc " << def.columns;
+        ASSERT_NEAR(f.y, j, 1e-9) << to_string(def.shape) << " nc " << def.columns;
+        ASSERT_EQ(fs.closest_place(fs.to_world(Place{i, j})), (Place{i, j}));
+      }
+    // Fractional coordinates inside the built rows round-trip too (the inverse map).
+    for (int k = 0; k < 20; ++k) {
+      const double i = rng.uniform(0.0, def.rows - 1), j = rng.uniform(0.0, def.columns - 1);
+      const Vec2 f = fs.to_formation(fs.to_world(i, j));
+      EXPECT_NEAR(f.x, i, 1e-9);
+      EXPECT_NEAR(f.y, j, 1e-9);
+    }
+  }
+}
+
+TEST(FormationShapes, ClosestPlaceIsTheBruteForceNearest) {
+  Rng rng(17);
+  for (const FormationDef& def : random_shapes(rng, 200)) {
+    const FormationSpace fs(def);
+    // Points around the places and far away (behind the first row, beside the last column,
+    // at the arc centre's side).
+    const Vec2 mid = fs.to_world(0.5 * (def.rows - 1), 0.5 * (def.columns - 1));
+    const double reach = 3.0 * (def.rows + def.columns) * def.spacing_m;
+    for (int k = 0; k < 200; ++k) {
+      const Vec2 p = mid + Vec2{rng.uniform(-reach, reach), rng.uniform(-reach, reach)};
+      const Place c = fs.closest_place(p);
+      ASSERT_TRUE(fs.is_valid(c));
+      ASSERT_LT(c.i, def.rows);
+      ASSERT_NEAR(abs(fs.to_world(c) - p), nearest_distance(fs, p, def.rows), 1e-9)
+          << to_string(def.shape) << " nc " << def.columns << " rows " << def.rows;
+    }
+  }
+}
+
+TEST(FormationShapes, ArcGeometry) {
+  const FormationSpace fs(shaped(FormationShape::Arc, 4, 10, 20.0));
+  const FormationSpace column(shaped(FormationShape::Column, 4, 10, 0.0));
+  // Row 0 is the column's row 0; the centre is R to the left of o (b2 = +x): (-20, 0).
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_NEAR(abs(fs.to_world(Place{0, j}) - column.to_world(Place{0, j})), 0.0, 1e-12);
+    for (int i = 0; i < 10; ++i)  // column j is a circle of radius R + (j - 1.5) d
+      EXPECT_NEAR(abs(fs.to_world(Place{i, j}) - Vec2{-20.0, 0.0}), 20.0 + (j - 1.5) * 1.4, 1e-12);
+  }
+  // Neighbouring places of the inner column are exactly d apart; that is the closest pair.
+  EXPECT_NEAR(abs(fs.to_world(Place{1, 0}) - fs.to_world(Place{0, 0})), 1.4, 1e-12);
+  EXPECT_NEAR(fs.min_place_distance(10), 1.4, 1e-12);
+  // The columns bend towards +y (down b1), around the centre.
+  EXPECT_GT(fs.to_world(Place{1, 0}).y, 0.0);
+  EXPECT_LT(fs.to_world(Place{5, 0}).x, fs.to_world(Place{0, 0}).x);
+}
+
+TEST(FormationShapes, WedgeGeometryAndStraightWedgeIsTheColumn) {
+  // 180 degrees: a straight V is the column shape.
+  for (int nc : {1, 4, 5, 10}) {
+    const FormationSpace w(shaped(FormationShape::Wedge, nc, 8, 180.0, {0.6, 0.8}, {3, -2}));
+    const FormationSpace c(shaped(FormationShape::Column, nc, 8, 0.0, {0.6, 0.8}, {3, -2}));
+    for (int i = 0; i < 8; ++i)
+      for (int j = 0; j < nc; ++j)
+        EXPECT_NEAR(abs(w.to_world(Place{i, j}) - c.to_world(Place{i, j})), 0.0, 1e-12);
+  }
+  // 90 degrees, odd n_c: apex at o, arms at 45 degrees trailing down b1, rows d / sin 45 apart.
+  const FormationSpace fs(shaped(FormationShape::Wedge, 5, 6, 90.0));
+  const double h = 1.4 / std::sin(std::numbers::pi / 4);
+  EXPECT_NEAR(abs(fs.to_world(Place{0, 2})), 0.0, 1e-12);
+  EXPECT_NEAR(abs(fs.to_world(Place{3, 2}) - Vec2{0, 3 * h}), 0.0, 1e-12);
+  const Vec2 arm = fs.to_world(Place{0, 4});  // two places out on the right arm
+  EXPECT_NEAR(arm.x, 2 * 1.4 * std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(arm.y, 2 * 1.4 * std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(fs.to_world(Place{0, 0}).x, -arm.x, 1e-12);
+  // Even n_c: the middle pair is d apart on a flat segment.
+  const FormationSpace even(shaped(FormationShape::Wedge, 4, 6, 90.0));
+  EXPECT_NEAR(abs(even.to_world(Place{2, 2}) - even.to_world(Place{2, 1})), 1.4, 1e-12);
+  EXPECT_GE(even.min_place_distance(6), 1.4 * (1 - 1e-12));
+  EXPECT_GE(fs.min_place_distance(6), 1.4 * (1 - 1e-12));
+}
+
+TEST(FormationShapes, SpacingCheckFindsPlacesCloserThanD) {
+  // Arc: an independent pair check (every pair, not only neighbours) agrees.
+  Rng rng(23);
+  for (const FormationDef& def : random_shapes(rng, 60)) {
+    const FormationSpace fs(def);
+    double brute = INFINITY;
+    for (long a = 0; a < static_cast<long>(def.rows) * def.columns; ++a)
+      for (long b = 0; b < static_cast<long>(def.rows) * def.columns; ++b)
+        if (a != b)
+          brute = std::min(
+              brute, abs(fs.to_world(fs.place_of_index(a)) - fs.to_world(fs.place_of_index(b))));
+    EXPECT_EQ(fs.min_place_distance(def.rows), brute);
+  }
+  // The two places beside a wedge's apex are 2 d sin(alpha / 2) apart: d at 60 degrees, less
+  // below; two columns have no apex (only the flat middle pair), so any angle is spaced.
+  const FormationSpace narrow(shaped(FormationShape::Wedge, 3, 3, 50.0));
+  EXPECT_NEAR(narrow.min_place_distance(3), 2 * 1.4 * std::sin(25 * std::numbers::pi / 180), 1e-12);
+  EXPECT_NEAR(FormationSpace(shaped(FormationShape::Wedge, 7, 5, 60.0)).min_place_distance(5), 1.4,
+              1e-12);
+  EXPECT_NEAR(FormationSpace(shaped(FormationShape::Wedge, 2, 5, 20.0)).min_place_distance(5), 1.4,
+              1e-12);
+}
+
+TEST(FormationShapes, ValidateNamesTheFieldAndRange) {
+  auto message = [](const FormationDef& def) {
+    try {
+      def.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message(shaped(FormationShape::Arc, 10, 3, 6.9)).find("formation.arc_radius_m"),
+            std::string::npos);
+  // R = 7, n_c = 10: R_0 = d / 2, dtheta = pi: the arc closes after 2 rows.
+  const std::string closes = message(shaped(FormationShape::Arc, 10, 3, 7.0));
+  EXPECT_NE(closes.find("closes after 2 rows"), std::string::npos) << closes;
+  EXPECT_EQ(message(shaped(FormationShape::Arc, 10, 2, 7.0)), "");
+  EXPECT_NE(message(shaped(FormationShape::Wedge, 4, 3, 0.5)).find("formation.wedge_angle_deg"),
+            std::string::npos);
+  EXPECT_NE(message(shaped(FormationShape::Wedge, 4, 0, 90.0)).find("formation.rows"),
+            std::string::npos);
+  EXPECT_EQ(message(shaped(FormationShape::Column, 4, 0, 0.0)), "");
+  EXPECT_EQ(parse_formation_shape("wedge"), FormationShape::Wedge);
+  EXPECT_THROW(parse_formation_shape("ring"), std::invalid_argument);
+}

@@ -13,11 +13,14 @@ SelfView self_view(const FormationSpace& fs, Vec2 p_w) {
   SelfView me;
   me.f = fs.to_formation(p_w);
   me.clos = fs.closest_place(p_w);
+  me.w = p_w;
   return me;
 }
 
-// Joining rule (README "Joining the formation"): within V_s of p_clos.
-bool joined(const SelfView& me, double spacing_m, double vs_m) {
+// Joining rule (README "Joining the formation"): within V_s of p_clos, a world distance: in
+// closed form for the column, through the mapping for the other shapes.
+bool joined(const SelfView& me, const FormationSpace& fs, double spacing_m, double vs_m) {
+  if (!fs.is_column()) return abs(me.w - fs.to_world(me.clos)) <= vs_m;
   const double di = me.f.x - me.clos.i;
   const double dj = me.f.y - me.clos.j;
   return spacing_m * std::sqrt(di * di + dj * dj) <= vs_m;
@@ -62,7 +65,7 @@ void LocalPolicy::start_robot(std::size_t r, const FormationSpace& fs, SwarmStat
   // "Each robot starts with p_des = p_clos" (Algorithm 3); robots not yet within V_s of
   // it drive there without publishing a p_des.
   state.set_goal(r, me.clos, fs);
-  if (joined(me, spacing_m_, params_.vision_short_m(spacing_m_))) {
+  if (joined(me, fs, spacing_m_, params_.vision_short_m(spacing_m_))) {
     v.has_desired = true;
     v.desired = me.clos;
   }
@@ -82,6 +85,9 @@ void LocalPolicy::initialise(const PolicyContext& ctx, SwarmState& state) {
     throw std::invalid_argument("LocalPolicy: built for spacing " + std::to_string(spacing_m_) +
                                 " m but the formation has " + std::to_string(fs.spacing()) + " m");
   geometry_.columns = fs.columns();
+  // The simulation's formation outlives the run; the rules measure world distances through it
+  // for non-column shapes.
+  geometry_.space = fs.is_column() ? nullptr : &fs;
   const std::size_t n = state.size();
   vars_.assign(n, RobotVars{});
   front_.assign(n, Published{});
@@ -201,7 +207,7 @@ void LocalPolicy::update(int r, const PolicyContext& ctx, SwarmState& state) {
   const FormationSpace& fs = ctx.formation();
   RobotVars& v = vars_[rr];
   const SelfView me = self_view(fs, state.position(rr));
-  if (!joined(me, spacing_m_, params_.vision_short_m(spacing_m_))) {
+  if (!joined(me, fs, spacing_m_, params_.vision_short_m(spacing_m_))) {
     // Not in the formation yet: head for p_clos. A robot that had joined and was pushed
     // out keeps its p_des (and publishes nothing new) until it is back.
     ++counts_.outside;

@@ -21,10 +21,12 @@ bool elapsed(double since, double t, double delay, const LocalParams& p) {
   return since != kTimerOff && (t - since) + p.delay_tolerance_s >= delay;
 }
 
-// World distance [m] between a continuous formation point and a place.
-double distance_to_place(Vec2 f, Place q, const Geometry& g) {
-  const double di = f.x - q.i;
-  const double dj = f.y - q.j;
+// World distance [m] between R and a place: for the column d |f - q| (Eq. 2.1 is d times a
+// rotation), for the other shapes through the mapping (their formation space is not metric).
+double distance_to_place(const SelfView& me, Place q, const Geometry& g) {
+  if (g.space) return abs(me.w - g.space->to_world(q));
+  const double di = me.f.x - q.i;
+  const double dj = me.f.y - q.j;
   return g.spacing_m * std::sqrt(di * di + dj * dj);
 }
 
@@ -213,7 +215,7 @@ void update_links(RobotVars& self, const SelfView& me, std::span<const Neighbour
 }
 
 bool reached(const RobotVars& self, const SelfView& me, const Geometry& g, const LocalParams& p) {
-  return self.has_desired && distance_to_place(me.f, self.desired, g) < p.reached_m;
+  return self.has_desired && distance_to_place(me, self.desired, g) < p.reached_m;
 }
 
 // Algorithm 2 (the S_new part).
@@ -308,7 +310,7 @@ Improvement improve(RobotVars& self, const SelfView& me, std::span<const Neighbo
                     const Workspace& ws, const Geometry& g, const LocalParams& p, double t) {
   Improvement out;
   if (!self.has_desired ||
-      distance_to_place(me.f, self.desired, g) >= p.improve_distance_d * g.spacing_m) {
+      distance_to_place(me, self.desired, g) >= p.improve_distance_d * g.spacing_m) {
     self.strategy_since = kTimerOff;
     return out;
   }

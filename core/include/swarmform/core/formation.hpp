@@ -15,6 +15,25 @@
 /// Note on data given in a y-up frame (e.g. the shared assignment oracle, whose rows go
 /// towards -y with column 0 at -x): in our y-down convention that is a mirror image; mirror
 /// x (px -> -px) and use b1 = (0, -1) to compare.
+///
+/// Formation shapes (issue 13; thesis, end of chapter 4: "different formation types simply by
+/// changing the mapping from formation space to world space"). The shape changes only the
+/// mapping (i, j) -> p_w and its inverse; the integer places, their validity and the local
+/// rules stay as they are. With s = j - (n_c - 1)/2 the column offset from the middle:
+///  - Column: Eq. 2.1 above (affine; the arithmetic is exactly the original one).
+///  - Arc: the columns are concentric circles around c = o - R b2 (R = arc_radius_m, the
+///    distance from c to o); column j has radius R_j = R + s d, so column 0 is the inner one.
+///    Row i lies on the ray at angle phi_i = i dtheta from b2 towards b1, with
+///    dtheta = 2 asin(d / (2 R_0)): neighbouring places of the inner column are exactly d apart
+///    (chord), outer ones further. p_w = c + R_j (cos phi_i b2 + sin phi_i b1).
+///  - Wedge: every row is a V (a chevron) with its apex (odd n_c; a flat middle segment of
+///    width d for even n_c) at the middle of the row; the arms leave the apex at a = alpha/2
+///    from b1 on either side and trail behind it (alpha = wedge_angle_deg). Row i is row 0
+///    moved by i h b1 with h = d / sin a, so parallel arms of neighbouring rows are d apart;
+///    the two places next to the apex are 2 d sin a apart, so alpha >= 60 deg for n_c >= 3.
+/// Non-column shapes are built for a bounded number of rows (FormationDef::rows): the arc's
+/// inverse puts its branch cut in the middle of the unused angle, and closest_place clamps the
+/// row to rows - 1.
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <string>
@@ -30,15 +49,30 @@ struct Place {
   friend constexpr bool operator==(Place, Place) = default;
 };
 
-/// The tuple (o, b1, d, n_c) of Eq. 2.1; an immutable definition shared by all robots.
+/// The mapping from formation space to world space (see the file comment).
+enum class FormationShape { Column, Arc, Wedge };
+
+/// Parses "column", "arc", "wedge"; throws std::invalid_argument otherwise.
+FormationShape parse_formation_shape(const std::string& name);
+/// The name parse_formation_shape accepts.
+const char* to_string(FormationShape shape);
+
+/// The tuple (o, b1, d, n_c) of Eq. 2.1 plus the shape; an immutable definition shared by all
+/// robots.
 struct FormationDef {
   Vec2 origin{0.0, 0.0};      ///< o: centre of the first row [m]
   Vec2 column_dir{0.0, 1.0};  ///< b1: unit vector down the columns (normalised on use) [-]
   double spacing_m = 1.4;     ///< d: distance between neighbouring places [m], > 0
   int columns = 10;           ///< n_c: number of columns, >= 1
+  FormationShape shape = FormationShape::Column;  ///< the mapping (file comment)
+  double arc_radius_m = 20.0;                     ///< Arc: R, arc centre to o [m], >= n_c d / 2
+  double wedge_angle_deg = 90.0;  ///< Wedge: opening angle alpha of the V [deg], [1, 180]
+  int rows = 0;  ///< rows the shape is built for: non-column shapes [1, 1e6]; column: unused
 
   /// Throws std::invalid_argument naming the field and its allowed range when out of range
-  /// (d <= 0 or not finite, n_c < 1, b1 zero or not finite, o not finite).
+  /// (d <= 0 or not finite, n_c < 1, b1 zero or not finite, o not finite; for non-column
+  /// shapes rows < 1, an arc radius below n_c d / 2 or closing on itself within `rows`, a
+  /// wedge angle outside [1, 180]). The spacing of the places is min_place_distance's check.
   void validate() const;
 };
 
@@ -55,15 +89,29 @@ class FormationSpace {
   Vec2 f2() const { return f2_; }     ///< next-column basis vector d b2 [m]
   Vec2 offset() const { return t_; }  ///< t = o - (n_c-1)/2 f2 [m]
 
-  /// World position of (possibly fractional) formation coordinates (i, j) [m].
-  Vec2 to_world(double i, double j) const { return t_ + i * f1_ + j * f2_; }
+  /// The shape of the mapping.
+  FormationShape shape() const { return def_.shape; }
+  /// True for the affine column shape of Eq. 2.1 (formation distances times d are world ones).
+  bool is_column() const { return def_.shape == FormationShape::Column; }
+  /// World position of (possibly fractional) formation coordinates (i, j) [m]. Column: Eq. 2.1;
+  /// other shapes: the shape's mapping, extended beyond the valid places.
+  Vec2 to_world(double i, double j) const {
+    return is_column() ? t_ + i * f1_ + j * f2_ : shaped_world(i, j);
+  }
   /// World position of a place [m].
   Vec2 to_world(Place p) const { return to_world(p.i, p.j); }
-  /// Continuous formation coordinates (i, j) of a world point, as Vec2{i, j}.
+  /// Continuous formation coordinates (i, j) of a world point, as Vec2{i, j}: the inverse of
+  /// to_world (arc: polar coordinates around the centre; wedge: piecewise affine).
   Vec2 to_formation(Vec2 p_w) const;
-  /// Closest valid place p_f^clos: (i, j) rounded to nearest, then clamped to i >= 0 and
-  /// 0 <= j <= n_c - 1. Since T is d times a rotation, this is the Euclidean-nearest valid place.
+  /// Closest valid place p_f^clos, the world-nearest place with i >= 0, 0 <= j <= n_c - 1
+  /// (non-column shapes: also i < rows). Column: (i, j) rounded, then clamped (T is d times a
+  /// rotation, so this is the Euclidean-nearest place); other shapes: the nearest place of each
+  /// column (its places are equally spaced on a line or circle: project, round, clamp), then
+  /// the nearest column, ties to the lower j. Cost O(n_c) for non-column shapes.
   Place closest_place(Vec2 p_w) const;
+  /// Smallest world distance [m] between two distinct valid places of rows [0, rows) (brute
+  /// force, O((rows n_c)^2)); +inf with fewer than two places. Spacing check of the shapes.
+  double min_place_distance(int rows) const;
   /// True when p is a valid formation place (i >= 0, 0 <= j < n_c).
   bool is_valid(Place p) const { return p.i >= 0 && p.j >= 0 && p.j < def_.columns; }
   /// Row-major index k = i n_c + j of a place (valid places only).
@@ -76,9 +124,21 @@ class FormationSpace {
   int middle_column() const { return (def_.columns - 1) / 2; }
 
  private:
+  Vec2 shaped_world(double i, double j) const;
+  // Wedge: offset of column j's row-0 place from o in (lateral along b2, along b1) [m].
+  Vec2 wedge_profile(double s) const;
+
   FormationDef def_;
   Vec2 f1_, f2_, t_;
   Eigen::Matrix2d t_inverse_;  // T^-1, columns f1 and f2 inverted
+  Vec2 b1_, b2_;               // unit column and row directions
+  Vec2 centre_;                // Arc: c [m]
+  double inner_radius_ = 0.0;  // Arc: R_0 [m]
+  double dtheta_ = 0.0;        // Arc: angle between rows [rad]
+  double cut_ = 0.0;           // Arc: branch cut of the inverse [rad], middle of the unused angle
+  double sin_a_ = 1.0, cos_a_ = 0.0;  // Wedge: half opening angle a
+  double row_step_ = 0.0;             // Wedge: h = d / sin a [m]
+  double flat_ = 0.0;                 // Wedge: half width of the flat middle in s (0 or 0.5)
 };
 
 /// "p is above q" in formation terms: p.i < q.i.

@@ -84,12 +84,16 @@ struct Neighbour {
 struct SelfView {
   Vec2 f{};      ///< position in formation coordinates {i, j} (continuous)
   Place clos{};  ///< closest place p_f^clos (clamped, see README)
+  Vec2 w{};      ///< world position p_w [m] (read only for non-column shapes, Geometry::space)
 };
 
 /// The formation facts the rules need.
 struct Geometry {
   int columns = 10;        ///< n_c, >= 1
   double spacing_m = 1.4;  ///< d [m], > 0
+  /// Non-column formation shape: distances to places are then measured in the world through
+  /// its mapping; nullptr (the column) keeps d |f - p|, the same distance in closed form.
+  const FormationSpace* space = nullptr;
   /// floor((n_c - 1) / 2), the dominance split of Eq. 2.5.
   int middle() const { return (columns - 1) / 2; }
 };

@@ -1,0 +1,28 @@
+# Script mode (cmake -P) body of cli.shapes.errors (shapes.cmake): BIN, DATA, WORK_DIR.
+
+# tests/CMakeLists.txt includes every tests/cli/*.cmake at configure time: this file is a
+# script, not a test list, so it does nothing unless run with -P.
+if(NOT CMAKE_SCRIPT_MODE_FILE)
+  return()
+endif()
+file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR})
+
+# Runs `swarmform run DATA/file --out WORK_DIR/file`; expects exit 2 and `text` in stderr.
+function(expect_error file text)
+  execute_process(COMMAND ${BIN} run ${DATA}/${file} --out ${WORK_DIR}/${file}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+  if(NOT rc STREQUAL "2")
+    message(FATAL_ERROR "${file}: exit ${rc}, expected 2\nstdout: ${o}\nstderr: ${e}")
+  endif()
+  string(FIND "${e}" "swarmform: error: ${DATA}/${file}:${text}" at)
+  if(at LESS 0)
+    message(FATAL_ERROR "${file}: stderr lacks 'swarmform: error: FILE:${text}':\n${e}")
+  endif()
+  message("ok: ${file}\n    ${e}")
+endfunction()
+
+expect_error(arc-radius-too-small.toml
+             "6: key 'formation.arc_radius_m': value 6 is out of range, allowed [7, 1000000000]")
+expect_error(arc-closes.toml "6: key 'formation.arc_radius_m': formation.arc_radius_m = 9: the arc closes after 11 rows")
+expect_error(wedge-too-narrow.toml "6: key 'formation.wedge_angle_deg': shape \"wedge\": two places of rows 0..5")
