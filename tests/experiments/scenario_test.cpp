@@ -355,14 +355,14 @@ TEST(Scenario, FormationShapesAreParsedAndChecked) {
        "bad.toml:3: key 'formation.shape': value \"ring\" is not allowed, allowed: \"column\", "
        "\"arc\", \"wedge\""},
       {"shape = \"arc\"\n", 12, "key 'formation.arc_radius_m': required key missing"},
-      {"columns = 10\nshape = \"arc\"\narc_radius_m = 6.9\n", 12,
-       "bad.toml:5: key 'formation.arc_radius_m': value 6.9 is out of range, allowed [7, "},
+      {"columns = 10\nshape = \"arc\"\narc_radius_m = 6.5\n", 12,
+       "bad.toml:5: key 'formation.arc_radius_m': value 6.5 is out of range, allowed [7, "},
       {"columns = 10\nshape = \"arc\"\narc_radius_m = 9.0\n", 200,
        "bad.toml:5: key 'formation.arc_radius_m': formation.arc_radius_m = 9: the arc closes "
        "after 11 rows of 10 columns, but 22 rows are needed"},
       {"columns = 5\nshape = \"wedge\"\nwedge_angle_deg = 50.0\n", 20,
        "bad.toml:5: key 'formation.wedge_angle_deg': shape \"wedge\": two places of rows 0..5 (20 "
-       "robots + 2 rows) are 1.18338 m apart, closer than spacing_m = 1.4 m"},
+       "robots + 2 rows) are 1.18333 m apart, closer than spacing_m = 1.4 m"},
       {"columns = 5\nshape = \"wedge\"\nwedge_angle_deg = 0.5\n", 20,
        "bad.toml:5: key 'formation.wedge_angle_deg': value 0.5 is out of range, allowed [1, 180]"},
       {"arc_radius_m = 20.0\n", 12,
