@@ -415,8 +415,13 @@ void read_formation(const Reader& r, FormationDef& f, bool& square) {
       r.fail_missing("arc_radius_m", "number in [n_c d / 2, 1e9] m for shape \"arc\"");
     f.arc_radius_m = *r.number("arc_radius_m", lo, 1e9);
   }
-  if (f.shape == FormationShape::Wedge)
-    f.wedge_angle_deg = r.number_or("wedge_angle_deg", f.wedge_angle_deg, 1.0, 180.0);
+  if (f.shape == FormationShape::Wedge) {
+    // Given, as the issue asks (and no default: with the default V_s = 1.4 d a wedge needs
+    // alpha >= 91.2 deg for its rows, d / sin(alpha / 2) apart, to stay inside V_s).
+    if (!r.has("wedge_angle_deg"))
+      r.fail_missing("wedge_angle_deg", "number in [1, 180] deg for shape \"wedge\"");
+    f.wedge_angle_deg = *r.number("wedge_angle_deg", 1.0, 180.0);
+  }
 }
 
 /// Rows a non-column shape is built for, and its spacing check (issue 13): every two places of
@@ -451,6 +456,36 @@ void check_shape(const toml::table& root, const Reader& top, Scenario& sc) {
       << most << " robots + 2 rows) are " << closest
       << " m apart, closer than spacing_m = " << f.spacing_m
       << " m (allowed: every two places >= d apart)";
+    top.fail_at(line, key, m.str());
+  }
+  // The other way round: the rules link a robot only to neighbours inside V_s (Eq. 2.6, 2.7),
+  // as the thesis's 1 < V_s / d < 1.5 (Eq. 2.4) guarantees for the column's neighbours d apart.
+  // A shape that spreads row or column neighbours beyond V_s leaves robots blind to the place
+  // next to theirs (measured: every arc run with n_c = 10, R = 20 m and over 100 robots timed
+  // out, outer columns 2.7 m = 1.9 d apart), so it is rejected.
+  const FormationSpace space(f);
+  const double vs = sc.local.vision_short_m(f.spacing_m);
+  double widest = 0.0;
+  Place at{0, 0}, next{0, 0};
+  for (int i = 0; i < f.rows; ++i)
+    for (int j = 0; j < f.columns; ++j)
+      for (const Place q : {Place{i + 1, j}, Place{i, j + 1}}) {
+        if (q.i >= f.rows || q.j >= f.columns) continue;
+        const double gap = abs(space.to_world(q) - space.to_world(Place{i, j}));
+        if (gap > widest) {
+          widest = gap;
+          at = {i, j};
+          next = q;
+        }
+      }
+  if (widest > vs) {
+    std::ostringstream m;
+    m.precision(6);
+    m << "shape \"" << to_string(f.shape) << "\": neighbouring places (" << at.i << ", " << at.j
+      << ") and (" << next.i << ", " << next.j << ") are " << widest
+      << " m apart, farther than V_s = local.vision_short_d d = " << vs
+      << " m: the local rules link only inside V_s (allowed: row and column neighbours <= V_s "
+         "apart)";
     top.fail_at(line, key, m.str());
   }
 }

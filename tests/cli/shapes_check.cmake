@@ -26,3 +26,4 @@ expect_error(arc-radius-too-small.toml
              "6: key 'formation.arc_radius_m': value 6 is out of range, allowed [7, 1000000000]")
 expect_error(arc-closes.toml "6: key 'formation.arc_radius_m': formation.arc_radius_m = 9: the arc closes after 11 rows")
 expect_error(wedge-too-narrow.toml "6: key 'formation.wedge_angle_deg': shape \"wedge\": two places of rows 0..5")
+expect_error(arc-too-wide.toml "7: key 'formation.arc_radius_m': shape \"arc\": neighbouring places (")

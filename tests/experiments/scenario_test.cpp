@@ -338,9 +338,9 @@ TEST(Scenario, FormationShapesAreParsedAndChecked) {
   EXPECT_EQ(arc.formation.shape, swarmform::FormationShape::Arc);
   EXPECT_DOUBLE_EQ(arc.formation.arc_radius_m, 20.0);
   EXPECT_EQ(arc.formation.rows, 11 + 2);  // ceil(41 / 4) rows + 2 of slack
-  const Scenario wedge =
-      parse_scenario(with_formation("columns = 10\nshape = \"wedge\"\n", 200), "ok.toml");
-  EXPECT_DOUBLE_EQ(wedge.formation.wedge_angle_deg, 90.0);
+  const Scenario wedge = parse_scenario(
+      with_formation("columns = 10\nshape = \"wedge\"\nwedge_angle_deg = 120\n", 200), "ok.toml");
+  EXPECT_DOUBLE_EQ(wedge.formation.wedge_angle_deg, 120.0);
   EXPECT_EQ(wedge.formation.rows, 22);
   // Column scenarios are untouched: no rows.
   EXPECT_EQ(parse_scenario(kMinimal, "ok.toml").formation.rows, 0);
@@ -355,6 +355,7 @@ TEST(Scenario, FormationShapesAreParsedAndChecked) {
        "bad.toml:3: key 'formation.shape': value \"ring\" is not allowed, allowed: \"column\", "
        "\"arc\", \"wedge\""},
       {"shape = \"arc\"\n", 12, "key 'formation.arc_radius_m': required key missing"},
+      {"shape = \"wedge\"\n", 12, "key 'formation.wedge_angle_deg': required key missing"},
       {"columns = 10\nshape = \"arc\"\narc_radius_m = 6.5\n", 12,
        "bad.toml:5: key 'formation.arc_radius_m': value 6.5 is out of range, allowed [7, "},
       {"columns = 10\nshape = \"arc\"\narc_radius_m = 9.0\n", 200,
@@ -363,13 +364,19 @@ TEST(Scenario, FormationShapesAreParsedAndChecked) {
       {"columns = 5\nshape = \"wedge\"\nwedge_angle_deg = 50.0\n", 20,
        "bad.toml:5: key 'formation.wedge_angle_deg': shape \"wedge\": two places of rows 0..5 (20 "
        "robots + 2 rows) are 1.18333 m apart, closer than spacing_m = 1.4 m"},
+      {"columns = 10\nshape = \"arc\"\narc_radius_m = 20.0\n", 200,
+       "bad.toml:5: key 'formation.arc_radius_m': shape \"arc\": neighbouring places ("},
+      {"columns = 10\nshape = \"arc\"\narc_radius_m = 20.0\n", 200,  // outer column chord
+       "9) are 2.68759 m apart, farther than V_s = local.vision_short_d d = 1.96 m"},
+      {"columns = 4\nshape = \"wedge\"\nwedge_angle_deg = 80.0\n", 20,
+       "bad.toml:5: key 'formation.wedge_angle_deg': shape \"wedge\": neighbouring places"},
       {"columns = 5\nshape = \"wedge\"\nwedge_angle_deg = 0.5\n", 20,
        "bad.toml:5: key 'formation.wedge_angle_deg': value 0.5 is out of range, allowed [1, 180]"},
       {"arc_radius_m = 20.0\n", 12,
        "bad.toml:3: key 'formation.arc_radius_m': only allowed with shape = \"arc\""},
       {"shape = \"arc\"\nwedge_angle_deg = 90.0\narc_radius_m = 20.0\n", 12,
        "bad.toml:4: key 'formation.wedge_angle_deg': only allowed with shape = \"wedge\""},
-      {"columns = \"square\"\nshape = \"wedge\"\n", 12,
+      {"columns = \"square\"\nshape = \"wedge\"\nwedge_angle_deg = 120\n", 12,
        "bad.toml:4: key 'formation.shape': columns = \"square\" needs shape \"column\""},
   };
   for (const Bad& b : bad) {
