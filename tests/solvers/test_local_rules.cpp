@@ -660,3 +660,35 @@ TEST(LocalUpdateGoal, ClosestWhenDesiredContested) {
 }
 
 }  // namespace
+
+TEST(LocalShapes, ReachedMeasuresTheWorldDistanceThroughTheMapping) {
+  // A 60-degree wedge: row neighbours are d / sin 30 = 2 d apart in the world, so a robot a
+  // quarter row (0.5 d = 0.7 m) beyond its p_des along b1 is 0.25 away in formation units
+  // (0.35 m times d, the column's closed form) but 0.7 m away in the world.
+  FormationDef def;
+  def.columns = 3;
+  def.shape = FormationShape::Wedge;
+  def.wedge_angle_deg = 60.0;
+  def.rows = 5;
+  const FormationSpace fs(def);
+  Geometry g{3, 1.4};
+  g.space = &fs;
+  LocalParams p;
+  p.reached_m = 0.5;  // between the two distances
+  RobotVars v;
+  v.has_desired = true;
+  v.desired = {2, 1};
+  SelfView me;
+  me.w = fs.to_world(2.25, 1.0);
+  me.f = fs.to_formation(me.w);
+  me.clos = fs.closest_place(me.w);
+  EXPECT_NEAR(me.f.x, 2.25, 1e-12);
+  EXPECT_NEAR(abs(me.w - fs.to_world(v.desired)), 0.7, 1e-12);
+  EXPECT_FALSE(reached(v, me, g, p));  // world: 0.7 m >= 0.5 m
+  g.space = nullptr;                   // the column's closed form d |f - p| = 0.35 m
+  EXPECT_TRUE(reached(v, me, g, p));
+  me.w = fs.to_world(2.1, 1.0);  // 0.28 m in the world
+  me.f = fs.to_formation(me.w);
+  g.space = &fs;
+  EXPECT_TRUE(reached(v, me, g, p));
+}
