@@ -32,6 +32,11 @@ void SimulationParams::validate() const {
   physics.validate();
   convergence.validate();
   faults.validate();
+  motion.validate(orca.max_speed_mps);
+  if (motion.any() && faults.changes_robots())
+    throw std::invalid_argument(
+        "sim.motion with faults that change the robots (remove, stop, join): allowed one or "
+        "the other");
 }
 
 // ---- PolicyContext ---------------------------------------------------------------------
@@ -119,6 +124,16 @@ struct Simulation::Impl {
   bool pending[3] = {false, false, false};
   double fault_time = std::numeric_limits<double>::quiet_NaN();
   double first_convergence = std::numeric_limits<double>::quiet_NaN();
+
+  // Moving formation (motion.hpp); all off / empty without motion.
+  bool motion = false;          // params.motion.any()
+  bool motion_started = false;  // the schedule runs (or has run)
+  bool motion_done = false;     // the schedule has reached its end
+  double motion_start = std::numeric_limits<double>::quiet_NaN();  // [s]
+  double motion_length = 0.0;                                      // duration of the motion [s]
+  FormationDef motion_base;                  // the formation when the motion started
+  long error_every = 1;                      // steps between formation-error samples
+  std::vector<FormationErrorSample> errors;  // reserved once: never grows in the loop
 
   // Recorder.
   double record_period = 0.0;
@@ -209,6 +224,13 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   policy_.initialise(ctx, state_);
   m.detector.goals_changed(state_);
   capture_frame();
+  if (params_.motion.any()) {
+    m.motion = true;
+    m.error_every = std::max(1L, std::lround(params_.sensing_period_s / dt_));
+    const auto max_steps = static_cast<long>(std::ceil(params_.time_limit_s / dt_ - 1e-9));
+    m.errors.reserve(static_cast<std::size_t>(max_steps / m.error_every + 2));
+    sample_formation_error();
+  }
 }
 
 Simulation::~Simulation() = default;
@@ -474,6 +496,7 @@ void Simulation::step() {
   Impl& m = *impl_;
   if (m.finished) return;
   if (m.robot_faults) apply_due_faults();
+  if (m.motion) advance_motion();
   run_policy_instants();
   move_robots();
   // Physics: separate overlapping discs among Verlet pairs near contact.
@@ -514,7 +537,20 @@ void Simulation::step() {
     }
   }
   const double t = time();
-  if (!m.robot_faults) {
+  if (m.motion) {
+    if (step_count_ % m.error_every == 0) sample_formation_error();
+    // The run cannot end before the motion has run (a pending or running motion, as a pending
+    // timed fault); waiting for the first convergence, the detector runs to find it.
+    const bool waiting = !m.motion_started && params_.motion.start_at_convergence;
+    if ((waiting || m.motion_done) && m.detector.observe(state_, t, policy_.settled())) {
+      if (waiting && m.detector.outcome().converged()) {
+        m.first_convergence = m.detector.outcome().convergence_time_s;
+        start_motion();  // the run goes on; the detector starts again after the motion
+      } else {
+        m.finished = true;
+      }
+    }
+  } else if (!m.robot_faults) {
     if (m.detector.observe(state_, t, policy_.settled())) m.finished = true;
   } else if (!(m.pending[0] && !params_.faults.remove_at_convergence) && !m.pending[1] &&
              !m.pending[2]) {
@@ -670,6 +706,52 @@ void Simulation::apply_fault(int kind) {
   m.detector.goals_changed(state_);
 }
 
+// ---- Moving formation (motion.hpp) ------------------------------------------------------
+
+void Simulation::start_motion() {
+  Impl& m = *impl_;
+  m.motion_started = true;
+  m.motion_start = time();
+  m.motion_base = formation_.def();
+  m.motion_length = params_.motion.duration(m.motion_base.origin);
+}
+
+void Simulation::advance_motion() {
+  Impl& m = *impl_;
+  if (m.motion_done) return;
+  if (!m.motion_started) {
+    if (params_.motion.start_at_convergence || params_.motion.start_s > time() + 1e-9 * dt_) return;
+    start_motion();
+  }
+  const double tau = time() - m.motion_start;
+  formation_ = FormationSpace(formation_at(m.motion_base, params_.motion, tau));
+  for (std::size_t r = 0; r < state_.size(); ++r) {
+    const Vec2 w = formation_.to_world(state_.goal(r));
+    state_.goal_x[r] = w.x;
+    state_.goal_y[r] = w.y;
+  }
+  if (tau >= m.motion_length - 1e-9 * dt_) {
+    // At rest from here on: the detector judges the robots again, from this step.
+    m.motion_done = true;
+    m.detector.restart();
+    m.detector.goals_changed(state_);
+  }
+}
+
+void Simulation::sample_formation_error() {
+  Impl& m = *impl_;
+  if (m.errors.size() == m.errors.capacity()) return;  // bounded: the time limit's samples
+  const std::size_t n = state_.size();
+  double sum = 0.0, mx = 0.0;
+  for (std::size_t r = 0; r < n; ++r) {
+    const double dx = state_.x[r] - state_.goal_x[r], dy = state_.y[r] - state_.goal_y[r];
+    const double e = std::sqrt(dx * dx + dy * dy);
+    sum += e;
+    mx = std::max(mx, e);
+  }
+  m.errors.push_back({time(), n > 0 ? sum / static_cast<double>(n) : 0.0, mx});
+}
+
 bool Simulation::formation_reachable() const {
   const Impl& m = *impl_;
   if (!m.robot_faults || m.fault_ids[1].empty()) return true;
@@ -719,6 +801,15 @@ SimulationResult Simulation::result() const {
   res.formation_reachable = formation_reachable();
   for (double len : state_.path_length) res.longest_path_m = std::max(res.longest_path_m, len);
   res.trajectory = m.frames;
+  if (m.motion) {
+    res.formation_error = m.errors;
+    if (m.motion_started) {
+      const double end = m.motion_start + m.motion_length;
+      res.motion = summarise_motion(m.errors, m.motion_start, end,
+                                    motion_change_times(m.motion_base, params_.motion),
+                                    params_.motion.settle_threshold_m, formation_.spacing());
+    }
+  }
   return res;
 }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace swarmform::detail {
 
@@ -15,8 +16,10 @@ namespace swarmform::detail {
   throw std::invalid_argument(s.str());
 }
 
-/// Requires lo < v (open) or lo <= v (closed) and v <= hi, and v finite.
-inline void require_range(const std::string& field, double v, double lo, double hi, bool lo_open,
+/// Requires lo < v (open) or lo <= v (closed) and v <= hi, and v finite. The field is a view
+/// and becomes a string only on failure: validators run in the step loop (a moving formation
+/// builds a FormationSpace every step, motion.hpp) and must not allocate when they pass.
+inline void require_range(std::string_view field, double v, double lo, double hi, bool lo_open,
                           bool hi_open = false) {
   const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
   if (!ok) {
@@ -27,11 +30,11 @@ inline void require_range(const std::string& field, double v, double lo, double 
       r << "inf)";
     else
       r << hi << (hi_open ? ")" : "]");
-    reject(field, r.str(), v);
+    reject(std::string(field), r.str(), v);
   }
 }
 
-inline void require_positive(const std::string& field, double v) {
+inline void require_positive(std::string_view field, double v) {
   require_range(field, v, 0.0, INFINITY, true, true);
 }
 

@@ -159,6 +159,25 @@ TEST(Simulation, NoHeapAllocationPerStepAfterWarmUp) {
   EXPECT_EQ(counting_allocator::allocations.load(), 0);
 }
 
+TEST(Simulation, MovingFormationStepsAllocateNothing) {
+  // The moving formation (motion.hpp) recomputes the formation and samples the error every
+  // sensing period: into a series reserved at construction, so the steps allocate nothing.
+  const MovementScenario sc = formation_scenario(60, 2);
+  WorldGoalPolicy policy(sc.goals);
+  SimulationParams p;
+  p.motion.waypoints = {{5.0, 0.0}};
+  p.motion.speeds_mps = {0.3};
+  p.motion.rotation_dps = 5.0;
+  Simulation sim(default_formation(), p, sc.initial, policy, 1);
+  for (int s = 0; s < 600; ++s) sim.step();
+  counting_allocator::allocations = 0;
+  counting_allocator::armed = true;
+  for (int s = 0; s < 1200; ++s) sim.step();  // 10 s more of motion: 100 error samples
+  counting_allocator::armed = false;
+  EXPECT_EQ(counting_allocator::allocations.load(), 0);
+  EXPECT_EQ(sim.result().formation_error.size(), 1u + 1800u / 12u);
+}
+
 TEST(Simulation, RejectsBadParameters) {
   SimulationParams p;
   p.orca_max_neighbours = 0;

@@ -19,6 +19,10 @@
 /// time has reached theirs (robots removed, stopped, joining) or at the convergence that
 /// triggers them; with every fault off the loop takes exactly the fault-free path (the same
 /// bits; tests/core/test_faults.cpp and the science golden records check it).
+///
+/// A moving formation (SimulationParams::motion, motion.hpp) replaces the formation at the
+/// start of every step while it moves and moves the robots' goal positions with it; with the
+/// motion off the loop takes exactly the static path.
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -31,6 +35,7 @@
 #include "swarmform/core/drive.hpp"
 #include "swarmform/core/faults.hpp"
 #include "swarmform/core/formation.hpp"
+#include "swarmform/core/motion.hpp"
 #include "swarmform/core/neighbours.hpp"
 #include "swarmform/core/orca.hpp"
 #include "swarmform/core/physics.hpp"
@@ -54,6 +59,7 @@ struct SimulationParams {
   PhysicsParams physics;          ///< overlap resolution
   ConvergenceParams convergence;  ///< epsilon, hold time, failure labels
   FaultParams faults;             ///< injected faults (all off by default; faults.hpp)
+  MotionParams motion;            ///< moving formation (off by default; motion.hpp)
   /// Throws std::invalid_argument naming the field and the allowed range.
   void validate() const;
 };
@@ -148,7 +154,8 @@ struct SimulationResult {
   /// Time of the last injected fault that changed the robots [s]; NaN without one. The
   /// re-convergence time is outcome.convergence_time_s - fault_time_s.
   double fault_time_s = std::numeric_limits<double>::quiet_NaN();
-  /// With faults.remove_at_convergence: the convergence that triggered the removal [s] (NaN if
+  /// With faults.remove_at_convergence or motion.start_at_convergence: the convergence that
+  /// triggered the removal or the motion [s] (NaN if
   /// it never came).
   double first_convergence_s = std::numeric_limits<double>::quiet_NaN();
   int robots_taking_part = 0;  ///< robots in the formation at the end (faults.hpp)
@@ -157,6 +164,10 @@ struct SimulationResult {
   /// is closer than 2 r to it); the run then cannot converge.
   bool formation_reachable = true;
   std::vector<TrajectoryFrame> trajectory;  ///< samples if recording was on
+  /// Moving formation only (motion.hpp): the formation error every sensing period from t = 0
+  /// (time ascending; bounded by the time limit); empty otherwise.
+  std::vector<FormationErrorSample> formation_error;
+  MotionSummary motion;  ///< moving formation only: start, end, settling, errors
 };
 
 /// One run: owns its SwarmState and scratch; the definitions are shared read-only.
@@ -212,6 +223,9 @@ class Simulation {
   void setup_faults(std::uint64_t seed);
   void apply_due_faults();
   void apply_fault(int kind);
+  void start_motion();
+  void advance_motion();
+  void sample_formation_error();
   bool formation_reachable() const;
 
   FormationSpace formation_;

@@ -1,0 +1,136 @@
+// The moving-formation schedule and its error summary (see motion.hpp for the design note).
+#include "swarmform/core/motion.hpp"
+
+#include <algorithm>
+#include <numbers>
+#include <string>
+
+#include "swarmform/core/det_math.hpp"
+#include "validate.hpp"
+
+namespace swarmform {
+
+double MotionParams::path_time_s(Vec2 from) const {
+  double t = 0.0;
+  Vec2 at = from;
+  for (std::size_t k = 0; k < waypoints.size(); ++k) {
+    t += abs(waypoints[k] - at) / speeds_mps[k];
+    at = waypoints[k];
+  }
+  return t;
+}
+
+double MotionParams::duration(Vec2 from) const { return std::max(duration_s, path_time_s(from)); }
+
+void MotionParams::validate(double v_max) const {
+  detail::require_range("motion.start_s", start_s, 0.0, 1e7, false);
+  detail::require_range("motion.rotation_dps", rotation_dps, -90.0, 90.0, false);
+  detail::require_range("motion.duration_s", duration_s, 0.0, 1e7, false);
+  detail::require_range("motion.settle_threshold_m", settle_threshold_m, 0.0, 100.0, true);
+  if (speeds_mps.size() != waypoints.size())
+    throw std::invalid_argument("motion.speeds_mps: " + std::to_string(speeds_mps.size()) +
+                                " speeds for " + std::to_string(waypoints.size()) +
+                                " waypoints (allowed: one speed per waypoint)");
+  for (const Vec2 w : waypoints)
+    if (!std::isfinite(w.x) || !std::isfinite(w.y))
+      throw std::invalid_argument("motion.waypoints: a waypoint is not finite");
+  for (const double v : speeds_mps)
+    detail::require_range("motion.speeds_mps (<= orca v_max)", v, 0.0, v_max, true);
+  if (waypoints.empty() && rotation_dps != 0.0 && !(duration_s > 0.0))
+    throw std::invalid_argument(
+        "motion.duration_s = 0 with a rotation and no waypoints: allowed (0, 1e7] (a rotation "
+        "alone needs a duration)");
+}
+
+FormationDef formation_at(const FormationDef& start, const MotionParams& m, double tau) {
+  FormationDef f = start;
+  tau = std::clamp(tau, 0.0, m.duration(start.origin));
+  // o(t): walk the polyline; the segment in progress is interpolated.
+  double left = tau;
+  Vec2 at = start.origin;
+  for (std::size_t k = 0; k < m.waypoints.size(); ++k) {
+    const Vec2 seg = m.waypoints[k] - at;
+    const double len = abs(seg);
+    const double need = len / m.speeds_mps[k];
+    if (left < need) {
+      at = at + (left * m.speeds_mps[k] / len) * seg;
+      left = 0.0;
+      break;
+    }
+    left -= need;
+    at = m.waypoints[k];
+  }
+  f.origin = at;
+  if (m.rotation_dps != 0.0) {
+    const SinCos a = det_sincos(m.rotation_dps * (std::numbers::pi / 180.0) * tau);
+    const Vec2 b = start.column_dir;
+    f.column_dir = {a.cos * b.x - a.sin * b.y, a.sin * b.x + a.cos * b.y};
+  }
+  return f;
+}
+
+std::vector<double> motion_change_times(const FormationDef& start, const MotionParams& m) {
+  std::vector<double> out{0.0};
+  double t = 0.0;
+  Vec2 at = start.origin;
+  for (std::size_t k = 0; k + 1 < m.waypoints.size(); ++k) {
+    t += abs(m.waypoints[k] - at) / m.speeds_mps[k];
+    at = m.waypoints[k];
+    if (t > out.back()) out.push_back(t);
+  }
+  const double end = m.duration(start.origin);
+  if (end > out.back()) out.push_back(end);
+  return out;
+}
+
+MotionSummary summarise_motion(const std::vector<FormationErrorSample>& series, double start_s,
+                               double end_s, const std::vector<double>& changes, double threshold_m,
+                               double spacing_m) {
+  MotionSummary s;
+  if (!std::isfinite(start_s)) return s;
+  s.start_s = start_s;
+  s.end_s = end_s;
+  // First sample time in [from, to) after which every sample in the interval is below the
+  // threshold; NaN when the interval's last sample is not (or the interval has none).
+  const auto settle_in = [&](double from, double to) {
+    double since = MotionSummary::kNaN;
+    for (const FormationErrorSample& e : series) {
+      if (e.time_s < from - 1e-9 || e.time_s >= to - 1e-9) continue;
+      if (e.mean_m < threshold_m) {
+        if (std::isnan(since)) since = e.time_s;
+      } else {
+        since = MotionSummary::kNaN;
+      }
+    }
+    return since - from;
+  };
+  s.settle_s = settle_in(start_s, end_s + 1e-6);
+  s.worst_settle_s = 0.0;
+  for (std::size_t k = 0; k < changes.size(); ++k) {
+    const double from = start_s + changes[k];
+    const double to =
+        k + 1 < changes.size() ? start_s + changes[k + 1] : std::numeric_limits<double>::infinity();
+    const double st = settle_in(from, to);
+    s.worst_settle_s = std::isnan(st) ? st : std::max(s.worst_settle_s, st);
+    if (std::isnan(s.worst_settle_s)) break;
+  }
+  double sum = 0.0, mx = 0.0, all_max = 0.0;
+  long count = 0;
+  for (const FormationErrorSample& e : series) {
+    if (e.time_s < start_s - 1e-9 || e.time_s > end_s + 1e-9) continue;
+    all_max = std::max(all_max, e.max_m);
+    if (std::isnan(s.settle_s) || e.time_s < start_s + s.settle_s - 1e-9) continue;
+    sum += e.mean_m;
+    mx = std::max(mx, e.max_m);
+    ++count;
+  }
+  s.moving_max_m = all_max;
+  if (count > 0) {
+    s.settled_mean_m = sum / static_cast<double>(count);
+    s.settled_max_m = mx;
+  }
+  s.lost = std::isnan(s.settle_s) || !(s.settled_max_m <= 0.5 * spacing_m);
+  return s;
+}
+
+}  // namespace swarmform
