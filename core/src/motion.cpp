@@ -6,6 +6,7 @@
 #include <string>
 
 #include "swarmform/core/det_math.hpp"
+#include "swarmform/core/reorganise.hpp"
 #include "validate.hpp"
 
 namespace swarmform {
@@ -40,6 +41,13 @@ void MotionParams::validate(double v_max) const {
     throw std::invalid_argument(
         "motion.duration_s = 0 with a rotation and no waypoints: allowed (0, 1e7] (a rotation "
         "alone needs a duration)");
+}
+
+void ReorganiseParams::validate() const {
+  detail::require_range("reorganise.at_s", at_s, 0.0, 1e7, false);
+  if (columns < 0 || columns > 1000)
+    detail::reject("reorganise.columns", "0 (unchanged) or integers [1, 1000]", columns);
+  if (spacing_m != 0.0) detail::require_range("reorganise.spacing_m", spacing_m, 0.0, 100.0, true);
 }
 
 FormationDef formation_at(const FormationDef& start, const MotionParams& m, double tau) {

@@ -33,6 +33,11 @@ void SimulationParams::validate() const {
   convergence.validate();
   faults.validate();
   motion.validate(orca.max_speed_mps);
+  reorganise.validate();
+  if (reorganise.any() && (motion.any() || faults.changes_robots()))
+    throw std::invalid_argument(
+        "sim.reorganise with a motion or with faults that change the robots: allowed one of "
+        "them");
   if (motion.any() && faults.changes_robots())
     throw std::invalid_argument(
         "sim.motion with faults that change the robots (remove, stop, join): allowed one or "
@@ -49,6 +54,10 @@ void PolicyContext::neighbours_within(int r, double radius_m, std::vector<int>& 
 }
 bool PolicyContext::takes_part(int r) const { return sim_.takes_part(r); }
 const SimulationParams& PolicyContext::params() const { return sim_.params(); }
+
+void GoalPolicy::formation_changed(const PolicyContext& ctx, SwarmState& state) {
+  for (std::size_t r = 0; r < state.size(); ++r) state.set_goal(r, state.goal(r), ctx.formation());
+}
 
 void FixedGoalPolicy::initialise(const PolicyContext& ctx, SwarmState& state) {
   if (goals_.size() != state.size())
@@ -134,6 +143,12 @@ struct Simulation::Impl {
   FormationDef motion_base;                  // the formation when the motion started
   long error_every = 1;                      // steps between formation-error samples
   std::vector<FormationErrorSample> errors;  // reserved once: never grows in the loop
+
+  // Reorganisation (reorganise.hpp); off without one.
+  bool reorganise = false;   // params.reorganise.any()
+  bool reorganised = false;  // the change has happened
+  double reorganise_time = std::numeric_limits<double>::quiet_NaN();
+  InitialConfiguration reorganise_at;
 
   // Recorder.
   double record_period = 0.0;
@@ -224,6 +239,7 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   policy_.initialise(ctx, state_);
   m.detector.goals_changed(state_);
   capture_frame();
+  m.reorganise = params_.reorganise.any();
   if (params_.motion.any()) {
     m.motion = true;
     m.error_every = std::max(1L, std::lround(params_.sensing_period_s / dt_));
@@ -497,6 +513,9 @@ void Simulation::step() {
   if (m.finished) return;
   if (m.robot_faults) apply_due_faults();
   if (m.motion) advance_motion();
+  if (m.reorganise && !m.reorganised && !params_.reorganise.at_convergence &&
+      params_.reorganise.at_s <= time() + 1e-9 * dt_)
+    apply_reorganise();
   run_policy_instants();
   move_robots();
   // Physics: separate overlapping discs among Verlet pairs near contact.
@@ -546,6 +565,17 @@ void Simulation::step() {
       if (waiting && m.detector.outcome().converged()) {
         m.first_convergence = m.detector.outcome().convergence_time_s;
         start_motion();  // the run goes on; the detector starts again after the motion
+      } else {
+        m.finished = true;
+      }
+    }
+  } else if (m.reorganise) {
+    // As the motion: no end before the change; at the first convergence when so configured.
+    const bool waiting = !m.reorganised && params_.reorganise.at_convergence;
+    if ((waiting || m.reorganised) && m.detector.observe(state_, t, policy_.settled())) {
+      if (waiting && m.detector.outcome().converged()) {
+        m.first_convergence = m.detector.outcome().convergence_time_s;
+        apply_reorganise();
       } else {
         m.finished = true;
       }
@@ -738,6 +768,36 @@ void Simulation::advance_motion() {
   }
 }
 
+void Simulation::apply_reorganise() {
+  Impl& m = *impl_;
+  const std::size_t n = state_.size();
+  m.reorganised = true;
+  m.reorganise_time = time();
+  m.reorganise_at.positions.resize(n);
+  m.reorganise_at.headings = state_.heading;
+  for (std::size_t r = 0; r < n; ++r) m.reorganise_at.positions[r] = state_.position(r);
+  FormationDef def = formation_.def();
+  if (params_.reorganise.columns > 0) def.columns = params_.reorganise.columns;
+  if (params_.reorganise.spacing_m > 0.0) def.spacing_m = params_.reorganise.spacing_m;
+  formation_ = FormationSpace(def);
+  PolicyContext ctx(*this);
+  policy_.formation_changed(ctx, state_);
+  // The policy's sensing radius may have changed with d: new reach, room and Verlet lists.
+  m.reach = std::max(params_.orca_neighbour_distance_m, policy_.sensing_radius());
+  m.verlet_radius = m.reach + params_.verlet_skin_m;
+  const double rad = params_.robot_radius_m;
+  const double reach = m.verlet_radius + rad;  // the constructor's packing bound
+  const std::size_t bound = std::min<std::size_t>(
+      n, static_cast<std::size_t>(std::ceil(reach * reach / (rad * rad))) + 1);
+  m.verlet_ids.reserve(n * bound);
+  m.query.reserve(n + 1);
+  if (m.near.size() < bound) m.near.resize(bound);
+  if (m.pairs.size() < m.verlet_ids.capacity() + 1) m.pairs.resize(m.verlet_ids.capacity() + 1);
+  rebuild_neighbour_lists();
+  m.detector = ConvergenceDetector(params_.convergence, formation_.columns(), n);
+  m.detector.goals_changed(state_);
+}
+
 void Simulation::sample_formation_error() {
   Impl& m = *impl_;
   if (m.errors.size() == m.errors.capacity()) return;  // bounded: the time limit's samples
@@ -801,6 +861,8 @@ SimulationResult Simulation::result() const {
   res.formation_reachable = formation_reachable();
   for (double len : state_.path_length) res.longest_path_m = std::max(res.longest_path_m, len);
   res.trajectory = m.frames;
+  res.reorganise_time_s = m.reorganise_time;
+  res.reorganise_at = m.reorganise_at;
   if (m.motion) {
     res.formation_error = m.errors;
     if (m.motion_started) {

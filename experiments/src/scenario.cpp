@@ -374,6 +374,103 @@ void read_faults(const Reader& r, const SimulationParams& sim, FaultParams& f) {
   }
 }
 
+/// The [motion] table (core/motion.hpp; ranges in experiments/README.md "Moving formation").
+/// After [simulation] and [faults]: the speeds are bounded by v_max, the motion by the time
+/// limit, and robot faults exclude a motion.
+void read_motion(const Reader& r, const SimulationParams& sim, const FormationDef& formation,
+                 MotionParams& m) {
+  const double v_max = sim.orca.max_speed_mps;
+  const double limit = sim.time_limit_s;
+  m.start_at_convergence = r.boolean("start_at_convergence").value_or(false);
+  if (m.start_at_convergence && r.has("start_s"))
+    r.fail(*r.node("start_at_convergence"), "start_at_convergence",
+           "excludes motion.start_s (start either at a time or at the first convergence)");
+  m.start_s = r.number_or("start_s", 0.0, 0.0, limit, false, true);
+  if (const toml::array* a = r.array("waypoints")) {
+    if (a->empty() || a->size() > 1000)
+      r.fail(*a, "waypoints", "must hold [1, 1000] waypoints [x, y] [m]");
+    for (const toml::node& e : *a) m.waypoints.push_back(r.vec2_of(e, "waypoints", 1e6));
+  }
+  const std::string speed_range =
+      range_text(0.0, v_max, true, false) + " m/s (simulation.max_speed_mps, v_max)";
+  if (const toml::node* n = r.node("speed_mps")) {
+    if (m.waypoints.empty()) r.fail(*n, "speed_mps", "only allowed with motion.waypoints");
+    if (const toml::array* a = n->as_array()) {
+      if (a->size() != m.waypoints.size())
+        r.fail(*n, "speed_mps",
+               std::to_string(a->size()) + " speeds for " + std::to_string(m.waypoints.size()) +
+                   " waypoints (allowed: one number for every segment, or one per waypoint)");
+      for (const toml::node& e : *a) {
+        const auto v = e.value<double>();
+        if (!v || !(*v > 0.0 && *v <= v_max)) {
+          std::ostringstream s;
+          s.precision(10);
+          s << "speed " << (v ? *v : NAN) << " is out of range, allowed " << speed_range;
+          r.fail(e, "speed_mps", s.str());
+        }
+        m.speeds_mps.push_back(*v);
+      }
+    } else {
+      const double v = *r.number("speed_mps", 0.0, 1e6, true);
+      if (v > v_max) {
+        std::ostringstream s;
+        s.precision(10);
+        s << "value " << v << " is out of range, allowed " << speed_range;
+        r.fail(*n, "speed_mps", s.str());
+      }
+      m.speeds_mps.assign(m.waypoints.size(), v);
+    }
+  } else if (!m.waypoints.empty()) {
+    r.fail_missing("speed_mps", "number or array of speeds in " + speed_range);
+  }
+  m.rotation_dps = r.number_or("rotation_dps", 0.0, -90.0, 90.0);
+  m.duration_s = r.number_or("duration_s", 0.0, 0.0, limit);
+  m.settle_threshold_m = r.number_or("settle_threshold_m", 0.2, 0.0, 100.0, true);
+  if (!m.any()) r.fail_missing("waypoints", "waypoints or a non-zero rotation_dps");
+  if (m.waypoints.empty() && !(m.duration_s > 0.0))
+    r.fail_missing("duration_s", "a rotation alone needs a duration in (0, time_limit_s]");
+  if (sim.faults.changes_robots())
+    r.fail_at(r.line(), "waypoints",
+              "a moving formation excludes faults that change the robots ([faults] "
+              "remove/stop/join_fraction): allowed one or the other");
+  const double length = m.duration(formation.origin);
+  if (!m.start_at_convergence && !(m.start_s + length < limit)) {
+    std::ostringstream s;
+    s.precision(10);
+    s << "the motion runs from " << m.start_s << " s for " << length
+      << " s, past simulation.time_limit_s = " << limit << " s (allowed: ends before it)";
+    r.fail_at(r.line(), r.has("duration_s") ? "duration_s" : "waypoints", s.str());
+  }
+}
+
+/// The [reorganise] table (core/reorganise.hpp; experiments/README.md "Reorganisation"). After
+/// [simulation], [faults], [motion] and [local]: the time is bounded by the time limit, the
+/// new d by the local method's parameters, and a motion or robot faults exclude it.
+void read_reorganise(const Reader& r, const Scenario& sc, ReorganiseParams& g) {
+  g.at_convergence = r.boolean("at_convergence").value_or(false);
+  if (g.at_convergence && r.has("at_s"))
+    r.fail(*r.node("at_convergence"), "at_convergence",
+           "excludes reorganise.at_s (change either at a time or at the first convergence)");
+  g.at_s = r.number_or("at_s", 0.0, 0.0, sc.simulation.time_limit_s, false, true);
+  g.columns = static_cast<int>(r.integer("columns", 1, 1000).value_or(0));
+  g.spacing_m = r.number_or("spacing_m", 0.0, 0.0, 100.0, true);
+  if (!g.any()) r.fail_missing("columns", "columns and/or spacing_m: the new formation");
+  if (g.columns > 0 && sc.square_columns)
+    r.fail(*r.node("columns"), "columns", "excludes formation.columns = \"square\"");
+  if (sc.simulation.motion.any() || sc.simulation.faults.changes_robots())
+    r.fail_at(r.line(), g.columns > 0 ? "columns" : "spacing_m",
+              "a reorganisation excludes [motion] and faults that change the robots ([faults] "
+              "remove/stop/join_fraction): allowed one of them");
+  if (g.spacing_m > 0.0) {
+    try {
+      sc.local.validate(g.spacing_m);
+    } catch (const std::invalid_argument& e) {
+      r.fail(*r.node("spacing_m"), "spacing_m",
+             std::string("the local method's parameters do not allow this d: ") + e.what());
+    }
+  }
+}
+
 void read_formation(const Reader& r, FormationDef& f, bool& square) {
   f.origin = r.vec2("origin").value_or(f.origin);
   if (auto b = r.vec2("column_dir")) {
@@ -617,9 +714,10 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   Scenario sc;
   sc.source = source;
   sc.text = text;
-  Reader top(root, "", source,
-             {"name", "description", "reproduce", "formation", "robots", "policy", "local", "rules",
-              "simulation", "faults", "runs", "report", "calibration", "sweep"});
+  Reader top(
+      root, "", source,
+      {"name", "description", "reproduce", "formation", "robots", "policy", "local", "rules",
+       "simulation", "faults", "motion", "reorganise", "runs", "report", "calibration", "sweep"});
   const auto name = top.string("name");
   if (!name) top.fail_missing("name", "string of [a-z0-9_-]");
   if (name->empty() || !std::all_of(name->begin(), name->end(), [](char c) {
@@ -649,12 +747,21 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
                {"remove_fraction", "remove_at_s", "remove_at_convergence", "stop_fraction",
                 "stop_at_s", "join_fraction", "join_at_s", "dropout_probability", "stale_delay_s"}),
         sc.simulation, sc.simulation.faults);
+  if (const toml::table* t = top.table("motion"))  // after [simulation] and [faults]
+    read_motion(Reader(*t, "motion", source,
+                       {"start_s", "start_at_convergence", "waypoints", "speed_mps", "rotation_dps",
+                        "duration_s", "settle_threshold_m"}),
+                sc.simulation, sc.formation, sc.simulation.motion);
   if (const toml::table* t = top.table("local"))
     read_local(Reader(*t, "local", source,
                       {"vision_short_d", "vision_large_d", "improve_distance_d", "delay_full_s",
                        "delay_unsure_s", "delay_strategy_s", "delay_indicator_s", "reached_m",
                        "middle_column_tiebreak", "observation_memory_s"}),
                sc.local);
+  if (const toml::table* t = top.table("reorganise"))  // after [local]: checks the new d
+    read_reorganise(
+        Reader(*t, "reorganise", source, {"at_s", "at_convergence", "columns", "spacing_m"}), sc,
+        sc.simulation.reorganise);
   bool last_row_explicit = false;
   if (const toml::table* t = top.table("rules"))
     read_rules(Reader(*t, "rules", source,

@@ -19,3 +19,15 @@ set_tests_properties(cli.fault_table.smoke PROPERTIES LABELS "cli" TIMEOUT 120
 add_test(NAME cli.fault_table.bad_runs COMMAND swarmform fault-table --runs 0)
 set_tests_properties(cli.fault_table.bad_runs PROPERTIES LABELS "cli"
   PASS_REGULAR_EXPRESSION "swarmform: error: fault-table: --runs: allowed \\[1, 100000\\]")
+
+# `swarmform motion-table` and `reorganise-table` (issue 13): one-run smoke tests of the
+# built-ins (run 0 of each policy converges, moves or changes, and does not lose its formation).
+add_test(NAME cli.motion_table.smoke COMMAND swarmform motion-table --runs 1 --jobs 2)
+set_tests_properties(cli.motion_table.smoke PROPERTIES LABELS "cli" TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "\\| local \\| 1 \\| 1 \\| 1 \\| 0 \\|.*\\| optimal \\| 1 \\| 1 \\| 1 \\| 0 \\|")
+add_test(NAME cli.reorganise_table.smoke COMMAND swarmform reorganise-table --runs 1 --jobs 2)
+set_tests_properties(cli.reorganise_table.smoke PROPERTIES LABELS "cli" TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "\\(a\\) local, going on through the change \\| 1 \\| 1 \\|")
+add_test(NAME cli.motion_table.bad_runs COMMAND swarmform motion-table --runs -1)
+set_tests_properties(cli.motion_table.bad_runs PROPERTIES LABELS "cli"
+  PASS_REGULAR_EXPRESSION "swarmform: error: motion-table: --runs: allowed \\[0, 100000\\]")

@@ -7,7 +7,7 @@ if(NOT CMAKE_SCRIPT_MODE_FILE)
 endif()
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
-set(verbs "assign, bench-compare, bench-history, fault-table, list, merge, movement, orca, report, reproduce, run, science-check, show, sweep")
+set(verbs "assign, bench-compare, bench-history, fault-table, list, merge, motion-table, movement, orca, reorganise-table, report, reproduce, run, science-check, show, sweep")
 
 # Runs ARGN, expects exit status `code` and `text` at the start of a line of stderr (code 2) or
 # anywhere in stdout (code 0).
@@ -34,6 +34,10 @@ function(expect code text)
 endfunction()
 
 if(MODE STREQUAL "errors")
+  # A moving formation faster than v_max (issue 13): FILE:LINE: key, exit 2.
+  file(WRITE ${WORK_DIR}/fast.toml "name = \"fast\"\n[robots]\ngenerator = \"disc\"\ncount = 4\n[motion]\nwaypoints = [[5.0, 0.0]]\nspeed_mps = 1.2\n")
+  expect(2 "swarmform: error: fast.toml:7: key 'motion.speed_mps': value 1.2 is out of range, allowed (0, 1.1"
+         ${BIN} run fast.toml --quiet --out fast-out)
   expect(2 "swarmform: error: no command given; commands: ${verbs}" ${BIN})
   expect(2 "swarmform: error: unknown command 'bogus'; commands: ${verbs}" ${BIN} bogus)
   expect(2 "swarmform: error: unknown option '--bogus' (a command's options go after it); commands: ${verbs}"

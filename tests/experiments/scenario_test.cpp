@@ -291,7 +291,7 @@ TEST(Scenario, NonAsciiBareKeyIsRejectedBeforeTomlxx) {
   EXPECT_EQ(error_of("name = \"t\"\n\"cl\xC3\xA9\" = 1\n"),
             "bad.toml:2: key 'cl\xC3\xA9': unknown key (allowed in the top level: name, "
             "description, reproduce, formation, robots, policy, local, rules, simulation, faults, "
-            "runs, report, calibration, sweep)");
+            "motion, reorganise, runs, report, calibration, sweep)");
 }
 
 TEST(Scenario, TableHeaderWithoutAKeyIsRejectedBeforeTomlxx) {

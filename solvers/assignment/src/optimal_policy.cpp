@@ -10,6 +10,10 @@ void OptimalPolicy::robots_changed(const PolicyContext& ctx, SwarmState& state) 
   solve(ctx, state);
 }
 
+void OptimalPolicy::formation_changed(const PolicyContext& ctx, SwarmState& state) {
+  solve(ctx, state);
+}
+
 void OptimalPolicy::solve(const PolicyContext& ctx, SwarmState& state) {
   const std::size_t n = state.size();
   std::vector<Vec2> robots;

@@ -151,6 +151,16 @@ void LocalPolicy::robots_changed(const PolicyContext& ctx, SwarmState& state) {
   }
 }
 
+void LocalPolicy::formation_changed(const PolicyContext& ctx, SwarmState& state) {
+  const double d = ctx.formation().spacing();
+  params_.validate(d);
+  spacing_m_ = d;
+  geometry_.spacing_m = d;
+  const DecisionCounts kept = counts_;
+  initialise(ctx, state);  // sizes are unchanged; the reserves follow the new V_l
+  counts_ = kept;
+}
+
 void LocalPolicy::sense(int r, const PolicyContext& ctx) {
   const FormationSpace& fs = ctx.formation();
   const SwarmState& st = ctx.state();

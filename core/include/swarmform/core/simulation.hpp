@@ -22,7 +22,9 @@
 ///
 /// A moving formation (SimulationParams::motion, motion.hpp) replaces the formation at the
 /// start of every step while it moves and moves the robots' goal positions with it; with the
-/// motion off the loop takes exactly the static path.
+/// motion off the loop takes exactly the static path. A reorganisation
+/// (SimulationParams::reorganise, reorganise.hpp) replaces it once, at a time or at the first
+/// convergence.
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -39,6 +41,7 @@
 #include "swarmform/core/neighbours.hpp"
 #include "swarmform/core/orca.hpp"
 #include "swarmform/core/physics.hpp"
+#include "swarmform/core/reorganise.hpp"
 #include "swarmform/core/swarm_state.hpp"
 
 namespace swarmform {
@@ -60,6 +63,7 @@ struct SimulationParams {
   ConvergenceParams convergence;  ///< epsilon, hold time, failure labels
   FaultParams faults;             ///< injected faults (all off by default; faults.hpp)
   MotionParams motion;            ///< moving formation (off by default; motion.hpp)
+  ReorganiseParams reorganise;    ///< change of n_c / d during the run (off; reorganise.hpp)
   /// Throws std::invalid_argument naming the field and the allowed range.
   void validate() const;
 };
@@ -116,6 +120,10 @@ class GoalPolicy {
     (void)ctx;
     (void)state;
   }
+  /// Called after a reorganisation replaced the formation (reorganise.hpp; PolicyContext::
+  /// formation() is the new one). Not called otherwise. Default: every robot keeps its place
+  /// (i, j), its goal position moves to the new formation's.
+  virtual void formation_changed(const PolicyContext& ctx, SwarmState& state);
   /// True when every robot's own state says it has arrived (the thesis engine's end test,
   /// ConvergenceParams::end_test = Engine). Policies without such a state return true. O(1).
   virtual bool settled() const { return true; }
@@ -168,6 +176,11 @@ struct SimulationResult {
   /// (time ascending; bounded by the time limit); empty otherwise.
   std::vector<FormationErrorSample> formation_error;
   MotionSummary motion;  ///< moving formation only: start, end, settling, errors
+  /// Reorganisation only (reorganise.hpp): the time of the change [s] (NaN without one, or
+  /// when it never came). The re-convergence time is outcome.convergence_time_s minus it.
+  double reorganise_time_s = std::numeric_limits<double>::quiet_NaN();
+  /// Reorganisation only: the robots' positions and headings at the change (empty otherwise).
+  InitialConfiguration reorganise_at;
 };
 
 /// One run: owns its SwarmState and scratch; the definitions are shared read-only.
@@ -224,6 +237,7 @@ class Simulation {
   void apply_due_faults();
   void apply_fault(int kind);
   void start_motion();
+  void apply_reorganise();
   void advance_motion();
   void sample_formation_error();
   bool formation_reachable() const;

@@ -31,6 +31,9 @@ class OptimalPolicy final : public GoalPolicy {
   void update(int, const PolicyContext&, SwarmState&) override {}
   /// Re-solves the assignment for the robots now taking part (one assignment's cost).
   void robots_changed(const PolicyContext& ctx, SwarmState& state) override;
+  /// A reorganisation changed the formation: re-solves the assignment for the new one (the
+  /// optimal reassignment).
+  void formation_changed(const PolicyContext& ctx, SwarmState& state) override;
 
   /// The latest assignment (t = 0, or after the last fault; empty before initialise()); its
   /// goals are indexed by the robots taking part, in id order.

@@ -72,6 +72,10 @@ class LocalPolicy final : public GoalPolicy {
   void end_of_updates(const PolicyContext& ctx) override;
   /// Faults changed who takes part: joiners start afresh; settled() recounts.
   void robots_changed(const PolicyContext& ctx, SwarmState& state) override;
+  /// A reorganisation (core/reorganise.hpp) changed n_c and/or d: every robot starts afresh
+  /// from where it stands, as at t = 0 (its statuses were about the old places); the decision
+  /// counts carry on. Validates the parameters for the new d (std::invalid_argument).
+  void formation_changed(const PolicyContext& ctx, SwarmState& state) override;
   /// Every robot's visible status is C or FULL (the engine's end test). O(1): a counter kept
   /// up to date at every publication.
   bool settled() const override { return settled_count_ == taking_part_; }
