@@ -172,7 +172,10 @@ int run_table(const Args& a) {
           std::string(to_string(work[k].kind)) + ": mean error", colours[p][0], {}};
       reports::ScatterSeries max{
           std::string(to_string(work[k].kind)) + ": max error", colours[p][1], {}};
+      // From 2 s before the motion: the convergence before it would set the y axis.
+      const double from = std::isfinite(res[k].m.start_s) ? res[k].m.start_s - 2.0 : 0.0;
       for (const FormationErrorSample& e : res[k].series) {
+        if (e.time_s < from) continue;
         mean.points.emplace_back(e.time_s, e.mean_m);
         max.points.emplace_back(e.time_s, e.max_m);
       }
@@ -181,7 +184,7 @@ int run_table(const Args& a) {
     }
     std::ofstream f(a.svg);
     f << reports::scatter_svg(sc.name + ", run 0: formation error (motion from convergence)",
-                              "t [s]", "distance to place [m]", plot);
+                              "t [s] (from 2 s before the motion)", "distance to place [m]", plot);
     if (!f) throw std::runtime_error("cannot write " + a.svg);
   }
   if (!a.series.empty()) {
