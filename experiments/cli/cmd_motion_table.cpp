@@ -172,9 +172,11 @@ int run_table(const Args& a) {
           std::string(to_string(work[k].kind)) + ": mean error", colours[p][0], {}};
       reports::ScatterSeries max{
           std::string(to_string(work[k].kind)) + ": max error", colours[p][1], {}};
-      // From 2 s before the motion: the convergence before it would set the y axis.
-      const double from = std::isfinite(res[k].m.start_s) ? res[k].m.start_s - 2.0 : 0.0;
-      for (const FormationErrorSample& e : res[k].series) {
+      // From the motion's start: the convergence before it would set the y axis.
+      const double from = std::isfinite(res[k].m.start_s) ? res[k].m.start_s : 0.0;
+      // Every 5th sample (0.5 s at the default sensing rate): the figure stays small.
+      for (std::size_t q = 0; q < res[k].series.size(); q += 5) {
+        const FormationErrorSample& e = res[k].series[q];
         if (e.time_s < from) continue;
         mean.points.emplace_back(e.time_s, e.mean_m);
         max.points.emplace_back(e.time_s, e.max_m);
@@ -184,7 +186,8 @@ int run_table(const Args& a) {
     }
     std::ofstream f(a.svg);
     f << reports::scatter_svg(sc.name + ", run 0: formation error (motion from convergence)",
-                              "t [s] (from 2 s before the motion)", "distance to place [m]", plot);
+                              "t [s] (from the start of the motion)", "distance to place [m]",
+                              plot);
     if (!f) throw std::runtime_error("cannot write " + a.svg);
   }
   if (!a.series.empty()) {
