@@ -228,6 +228,31 @@ SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_ki
 }
 
 namespace {
+/// The record's FormationChange of a run with [motion] or [reorganise]; empty otherwise.
+std::optional<reports::FormationChange> formation_change(const Scenario& sc,
+                                                         const SimulationResult& res) {
+  const bool motion = sc.simulation.motion.any();
+  if (!motion && !sc.simulation.reorganise.any()) return std::nullopt;
+  reports::FormationChange c;
+  c.kind = motion ? "motion" : "reorganise";
+  if (motion) {
+    const MotionSummary& m = res.motion;
+    c.time_s = m.start_s;
+    c.end_s = m.end_s;
+    c.settle_s = m.settle_s;
+    c.worst_settle_s = m.worst_settle_s;
+    c.settled_mean_m = m.settled_mean_m;
+    c.settled_max_m = m.settled_max_m;
+    c.moving_max_m = m.moving_max_m;
+    c.lost = m.lost;
+  } else {
+    c.time_s = c.end_s = res.reorganise_time_s;
+  }
+  if (res.outcome.converged() && std::isfinite(c.end_s))
+    c.reconvergence_s = res.outcome.convergence_time_s - c.end_s;
+  return c;
+}
+
 /// The process's peak resident set [MiB] (Linux /proc/self/status VmHWM); NaN elsewhere.
 double peak_rss_mb() {
   std::FILE* f = std::fopen("/proc/self/status", "r");
@@ -276,6 +301,10 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
   r.longest_path_m = main.result.longest_path_m;
   r.assignment_cost_m2 = main.assignment_cost_m2;
   r.solve_time_s = main.solve_time_s;
+  r.change = formation_change(sc, main.result);
+  double optimal_reconvergence = r.change && (task.reference || measured == PolicyKind::Optimal)
+                                     ? r.change->reconvergence_s
+                                     : reports::kUndefined;  // none, or another run's (reference)
   if (task.reference || measured == PolicyKind::Optimal) {
     r.optimal_time_s = r.convergence_time_s;
   } else if (sc.pairing == Pairing::Reference) {
@@ -290,7 +319,9 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
                                                       : reports::kUndefined;
     r.assignment_cost_m2 = opt.assignment_cost_m2;
     r.solve_time_s = opt.solve_time_s;
+    if (const auto c = formation_change(sc, opt.result)) optimal_reconvergence = c->reconvergence_s;
   }
+  if (r.change) r.change->optimal_reconvergence_s = optimal_reconvergence;
   r.ratio = reports::defined(r.convergence_time_s) && reports::defined(r.optimal_time_s) &&
                     r.optimal_time_s > 0
                 ? r.convergence_time_s / r.optimal_time_s

@@ -23,6 +23,7 @@ void print_reports(const ReportOutputs& rep, std::ostream& out) {
     out << rep.sweep_markdown << '\n';
   else if (rep.table31_markdown.empty() && rep.table32_markdown.empty())
     out << rep.summary_markdown << '\n';
+  if (!rep.change_markdown.empty()) out << rep.change_markdown << '\n';
 }
 
 }  // namespace

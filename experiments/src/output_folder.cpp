@@ -151,7 +151,8 @@ void remove_outputs(const std::filesystem::path& dir) {
     const bool ours = name == "runs.csv" || name == "runs.jsonl" || name == kManifestFileName ||
                       name == "summary.md" || name == "index.html" ||
                       name.rfind("table-3-", 0) == 0 || name == "sweep.md" || name == "sweep.csv" ||
-                      name == "sweep.tex" || (name.rfind("fig-", 0) == 0 && ends(".svg"));
+                      name == "sweep.tex" || name == "formation-change.md" ||
+                      (name.rfind("fig-", 0) == 0 && ends(".svg"));
     if (ours) doomed.push_back(e.path());
   }
   if (ec) throw std::runtime_error("cannot list the output folder '" + dir.string() + "'");

@@ -169,6 +169,18 @@ std::string to_json_line(const RunRecord& r) {
     s << '}';
   }
   if (!r.replay.empty()) s << ",\"replay\":" << quote(r.replay);
+  if (const auto& c = r.change) {
+    s << ",\"change\":{\"kind\":" << quote(c->kind) << ",\"time_s\":" << json_num(c->time_s)
+      << ",\"end_s\":" << json_num(c->end_s)
+      << ",\"reconvergence_s\":" << json_num(c->reconvergence_s)
+      << ",\"optimal_reconvergence_s\":" << json_num(c->optimal_reconvergence_s)
+      << ",\"settle_s\":" << json_num(c->settle_s)
+      << ",\"worst_settle_s\":" << json_num(c->worst_settle_s)
+      << ",\"settled_mean_m\":" << json_num(c->settled_mean_m)
+      << ",\"settled_max_m\":" << json_num(c->settled_max_m)
+      << ",\"moving_max_m\":" << json_num(c->moving_max_m)
+      << ",\"lost\":" << (c->lost ? "true" : "false") << '}';
+  }
   s << "}";
   return s.str();
 }
@@ -217,6 +229,22 @@ RunRecord parse_json_line(const std::string& line) {
     }
   }
   if (j.contains("replay")) r.replay = get<std::string>(j, "replay");
+  if (const auto it = j.find("change"); it != j.end()) {  // issue 13: optional
+    if (!it->is_object()) throw std::runtime_error("field 'change' must be an object");
+    reports::FormationChange c;
+    c.kind = get<std::string>(*it, "kind");
+    c.time_s = get_double(*it, "time_s");
+    c.end_s = get_double(*it, "end_s");
+    c.reconvergence_s = get_double(*it, "reconvergence_s");
+    c.optimal_reconvergence_s = get_double(*it, "optimal_reconvergence_s");
+    c.settle_s = get_double(*it, "settle_s");
+    c.worst_settle_s = get_double(*it, "worst_settle_s");
+    c.settled_mean_m = get_double(*it, "settled_mean_m");
+    c.settled_max_m = get_double(*it, "settled_max_m");
+    c.moving_max_m = get_double(*it, "moving_max_m");
+    c.lost = get<bool>(*it, "lost");
+    r.change = std::move(c);
+  }
   return r;
 }
 

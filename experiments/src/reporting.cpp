@@ -168,6 +168,63 @@ std::string summary_markdown(std::span<const Scenario> scenarios,
   return s.str();
 }
 
+std::string formation_change_markdown(std::span<const Scenario> scenarios,
+                                      std::span<const RunRecord> records) {
+  std::ostringstream s;
+  bool any = false;
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? reports::kUndefined : reports::percentile_sorted(v, 0.5);
+  };
+  const auto largest = [](const std::vector<double>& v) {
+    return v.empty() ? reports::kUndefined : *std::max_element(v.begin(), v.end());
+  };
+  for (const Scenario& sc : scenarios) {
+    if (!sc.simulation.motion.any() && !sc.simulation.reorganise.any()) continue;
+    if (!any)
+      s << "| Scenario | Change | Policy | Runs | Changed | Settled | Lost | Settle median [s] | "
+           "Mean error after settling [m] | Largest error after settling [m] | Largest error "
+           "moving [m] | Re-convergence median [s] | Optimal re-convergence median [s] |\n"
+           "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    any = true;
+    for (const char* policy : {"optimal", "local"}) {
+      int runs = 0, changed = 0, settled = 0, lost = 0;
+      std::vector<double> settle, mean_err, max_err, moving, reconv, opt_reconv;
+      for (const RunRecord& r : records) {
+        if (r.scenario != sc.name || r.policy != policy || !r.change) continue;
+        const reports::FormationChange& c = *r.change;
+        ++runs;
+        if (!reports::defined(c.time_s)) continue;
+        ++changed;
+        if (reports::defined(c.reconvergence_s)) reconv.push_back(c.reconvergence_s);
+        if (reports::defined(c.optimal_reconvergence_s))
+          opt_reconv.push_back(c.optimal_reconvergence_s);
+        if (c.kind != "motion") continue;
+        lost += c.lost ? 1 : 0;
+        moving.push_back(c.moving_max_m);
+        if (!reports::defined(c.settle_s)) continue;
+        ++settled;
+        settle.push_back(c.settle_s);
+        mean_err.push_back(c.settled_mean_m);
+        max_err.push_back(c.settled_max_m);
+      }
+      if (runs == 0) continue;
+      const bool motion = sc.simulation.motion.any();
+      const auto cell = [&](double v, int digits) {
+        return motion ? reports::fixed(v, digits) : std::string("-");
+      };
+      s << "| " << sc.name << " | " << (motion ? "motion" : "reorganise") << " | " << policy
+        << " | " << runs << " | " << changed << " | "
+        << (motion ? std::to_string(settled) : std::string("-")) << " | "
+        << (motion ? std::to_string(lost) : std::string("-")) << " | " << cell(median(settle), 2)
+        << " | " << cell(reports::mean(mean_err), 3) << " | " << cell(largest(max_err), 3) << " | "
+        << cell(largest(moving), 3) << " | " << reports::fixed(median(reconv), 2) << " | "
+        << reports::fixed(median(opt_reconv), 2) << " |\n";
+    }
+  }
+  return any ? s.str() : std::string();
+}
+
 namespace {
 
 bool swept(const std::string& name, std::span<const RunRecord> records) {
@@ -297,6 +354,9 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
   out.summary_markdown = summary_markdown(scenarios, records);
   write_file(opt.out / "summary.md", out.summary_markdown, out);
   write_sweep_report(scenarios, records, opt, out);
+  out.change_markdown = formation_change_markdown(scenarios, records);
+  if (!out.change_markdown.empty())
+    write_file(opt.out / "formation-change.md", out.change_markdown, out);
 
   // Thesis columns only for scenarios with the thesis's geometry and protocol; the others get
   // "-" there and a caption note naming what differs.

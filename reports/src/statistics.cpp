@@ -54,7 +54,19 @@ bool same_result(const RunRecord& a, const RunRecord& b) {
          std::equal(a.sweep.begin(), a.sweep.end(), b.sweep.begin(),
                     [](const auto& x, const auto& y) {
                       return x.first == y.first && same_double(x.second, y.second);
-                    });
+                    }) &&
+         a.change.has_value() == b.change.has_value() &&
+         (!a.change ||
+          (a.change->kind == b.change->kind && same_double(a.change->time_s, b.change->time_s) &&
+           same_double(a.change->end_s, b.change->end_s) &&
+           same_double(a.change->reconvergence_s, b.change->reconvergence_s) &&
+           same_double(a.change->optimal_reconvergence_s, b.change->optimal_reconvergence_s) &&
+           same_double(a.change->settle_s, b.change->settle_s) &&
+           same_double(a.change->worst_settle_s, b.change->worst_settle_s) &&
+           same_double(a.change->settled_mean_m, b.change->settled_mean_m) &&
+           same_double(a.change->settled_max_m, b.change->settled_max_m) &&
+           same_double(a.change->moving_max_m, b.change->moving_max_m) &&
+           a.change->lost == b.change->lost));
 }
 
 double percentile_sorted(std::span<const double> sorted, double p) {

@@ -8,7 +8,10 @@
 
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/campaign.hpp"
+#include "swarmform/experiments/records_io.hpp"
+#include "swarmform/experiments/reporting.hpp"
 #include "swarmform/experiments/scenario.hpp"
+#include "swarmform/reports/statistics.hpp"
 
 using namespace swarmform;
 using namespace swarmform::experiments;
@@ -166,4 +169,51 @@ TEST(ReorganiseScenario, BuiltinReconvergesAndItsComparisonRunsStartWhereItChang
       EXPECT_LE(abs(p - fs.to_world(q)), sc.simulation.convergence.epsilon_m + 1e-9);
     }
   }
+}
+
+TEST(FormationChangeRecord, CampaignRecordsCarryTheChangeAndRoundTrip) {
+  // `swarmform run moving-formation` / `run reorganise`: every record carries the change's
+  // measurements; they equal the simulation's and survive runs.jsonl bit for bit.
+  for (const char* name : {"moving-formation", "reorganise"}) {
+    const Scenario sc = load_builtin(name);
+    const reports::RunRecord r =
+        execute_task(sc, Task{0, 0, false, 0.0, 0}, kDefaultCampaignSeed, reports::kUndefined);
+    ASSERT_TRUE(r.change.has_value()) << name;
+    const reports::FormationChange& c = *r.change;
+    const SimulationOutput local = simulate_run(sc, 0, PolicyKind::Local, kDefaultCampaignSeed);
+    const SimulationOutput opt = simulate_run(sc, 0, PolicyKind::Optimal, kDefaultCampaignSeed);
+    const bool motion = std::string(name) == "moving-formation";
+    EXPECT_EQ(c.kind, motion ? "motion" : "reorganise");
+    const double end = motion ? local.result.motion.end_s : local.result.reorganise_time_s;
+    EXPECT_EQ(c.end_s, end) << name;
+    EXPECT_EQ(c.reconvergence_s, local.result.outcome.convergence_time_s - end) << name;
+    const double opt_end = motion ? opt.result.motion.end_s : opt.result.reorganise_time_s;
+    EXPECT_EQ(c.optimal_reconvergence_s, opt.result.outcome.convergence_time_s - opt_end);
+    if (motion) {
+      EXPECT_EQ(c.settled_max_m, local.result.motion.settled_max_m);
+      EXPECT_FALSE(c.lost);
+    } else {
+      EXPECT_TRUE(std::isnan(c.settle_s));
+    }
+    const reports::RunRecord back = parse_json_line(to_json_line(r));
+    EXPECT_TRUE(reports::same_result(r, back)) << to_json_line(r);
+    reports::FormationChange moved = c;  // same_result looks at the change too
+    moved.reconvergence_s = c.reconvergence_s + 1e-9;
+    reports::RunRecord other = r;
+    other.change = moved;
+    EXPECT_FALSE(reports::same_result(r, other));
+    // The table the campaign prints: one row per policy that has records.
+    const std::string md = formation_change_markdown(std::span(&sc, 1), std::span(&r, 1));
+    EXPECT_NE(md.find(std::string("| ") + name + " | " + (motion ? "motion" : "reorganise") +
+                      " | local | 1 | 1 |"),
+              std::string::npos)
+        << md;
+  }
+  // Records of other scenarios have no change (the golden records stay as they are).
+  const Scenario plain = load_builtin("example-explicit");
+  const reports::RunRecord r =
+      execute_task(plain, Task{0, 0, false, 0.0, 0}, kDefaultCampaignSeed, reports::kUndefined);
+  EXPECT_FALSE(r.change.has_value());
+  EXPECT_EQ(to_json_line(r).find("change"), std::string::npos);
+  EXPECT_EQ(formation_change_markdown(std::span(&plain, 1), std::span(&r, 1)), "");
 }

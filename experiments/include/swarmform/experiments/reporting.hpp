@@ -50,10 +50,13 @@ struct ReportOptions {
 
 /// What write_reports() produced.
 struct ReportOutputs {
-  std::string table31_markdown;              ///< empty when no scenario feeds Table 3.1
-  std::string table32_markdown;              ///< empty when no scenario feeds Table 3.2
-  std::string summary_markdown;              ///< per-scenario summary (every campaign)
-  std::string sweep_markdown;                ///< sweep report; empty unless records are swept
+  std::string table31_markdown;  ///< empty when no scenario feeds Table 3.1
+  std::string table32_markdown;  ///< empty when no scenario feeds Table 3.2
+  std::string summary_markdown;  ///< per-scenario summary (every campaign)
+  std::string sweep_markdown;    ///< sweep report; empty unless records are swept
+  /// Moving formation / reorganisation table (formation-change.md); empty unless a scenario
+  /// has [motion] or [reorganise].
+  std::string change_markdown;
   std::vector<std::filesystem::path> files;  ///< files written, in order
 };
 
@@ -65,6 +68,13 @@ std::string markdown_cell(const std::string& text);
 /// mean ratio; as a Markdown table.
 std::string summary_markdown(std::span<const Scenario> scenarios,
                              std::span<const reports::RunRecord> records);
+
+/// Moving formation / reorganisation (issue 13): per scenario with [motion] or [reorganise]
+/// and policy, from the records' FormationChange: runs, changed, settled, lost, median settling
+/// time, mean and largest error after settling, largest error moving, median re-convergence of
+/// the run and of its paired optimal run. "" when no scenario has either table.
+std::string formation_change_markdown(std::span<const Scenario> scenarios,
+                                      std::span<const reports::RunRecord> records);
 
 /// Writes tables, summary and figures for `scenarios` from `records` into options.out.
 /// Throws std::runtime_error naming the file when one cannot be written.

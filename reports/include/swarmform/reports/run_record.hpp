@@ -20,6 +20,23 @@ namespace swarmform::reports {
 /// Not-a-number: marks an undefined time or ratio (written as an empty CSV field / JSON null).
 inline constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
 
+/// What a moving formation or a reorganisation measured in one run (issue 13; core/motion.hpp,
+/// core/reorganise.hpp). NaN where undefined (e.g. the change never came: no first convergence).
+struct FormationChange {
+  std::string kind;                     ///< "motion" or "reorganise"
+  double time_s = kUndefined;           ///< motion start / time of the reorganisation [s]
+  double end_s = kUndefined;            ///< motion end [s]; reorganise: time_s
+  double reconvergence_s = kUndefined;  ///< convergence_time_s - end_s [s]
+  /// The paired optimal run's reconvergence_s (its own change and end times) [s].
+  double optimal_reconvergence_s = kUndefined;
+  double settle_s = kUndefined;        ///< motion: settling time after the start [s]
+  double worst_settle_s = kUndefined;  ///< motion: longest settling time over the changes [s]
+  double settled_mean_m = kUndefined;  ///< motion: mean formation error after settling [m]
+  double settled_max_m = kUndefined;   ///< motion: largest formation error after settling [m]
+  double moving_max_m = kUndefined;    ///< motion: largest formation error while moving [m]
+  bool lost = false;                   ///< motion: never settled, or an error > d/2 after it
+};
+
 /// One row of runs.csv / one line of runs.jsonl.
 struct RunRecord {
   std::string scenario;    ///< scenario name (e.g. "level-1", "random-nc10")
@@ -70,6 +87,9 @@ struct RunRecord {
   /// and in records written before the field existed (issue 12). Derived from the record's
   /// identity and the campaign's options, so same_result() does not compare it.
   std::string replay;
+  /// Scenarios with [motion] or [reorganise] only: what the change measured (runs.jsonl only,
+  /// as the object "change"; runs.csv keeps its columns). Empty otherwise.
+  std::optional<FormationChange> change;
 
   /// The identity of a record in a campaign: (scenario, policy, run).
   std::tuple<const std::string&, const std::string&, long> key() const {
