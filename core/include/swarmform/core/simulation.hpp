@@ -19,6 +19,12 @@
 /// time has reached theirs (robots removed, stopped, joining) or at the convergence that
 /// triggers them; with every fault off the loop takes exactly the fault-free path (the same
 /// bits; tests/core/test_faults.cpp and the science golden records check it).
+///
+/// A moving formation (SimulationParams::motion, motion.hpp) replaces the formation at the
+/// start of every step while it moves and moves the robots' goal positions with it; with the
+/// motion off the loop takes exactly the static path. A reorganisation
+/// (SimulationParams::reorganise, reorganise.hpp) replaces it once, at a time or at the first
+/// convergence.
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -31,9 +37,11 @@
 #include "swarmform/core/drive.hpp"
 #include "swarmform/core/faults.hpp"
 #include "swarmform/core/formation.hpp"
+#include "swarmform/core/motion.hpp"
 #include "swarmform/core/neighbours.hpp"
 #include "swarmform/core/orca.hpp"
 #include "swarmform/core/physics.hpp"
+#include "swarmform/core/reorganise.hpp"
 #include "swarmform/core/swarm_state.hpp"
 
 namespace swarmform {
@@ -54,6 +62,8 @@ struct SimulationParams {
   PhysicsParams physics;          ///< overlap resolution
   ConvergenceParams convergence;  ///< epsilon, hold time, failure labels
   FaultParams faults;             ///< injected faults (all off by default; faults.hpp)
+  MotionParams motion;            ///< moving formation (off by default; motion.hpp)
+  ReorganiseParams reorganise;    ///< change of n_c / d during the run (off; reorganise.hpp)
   /// Throws std::invalid_argument naming the field and the allowed range.
   void validate() const;
 };
@@ -113,6 +123,10 @@ class GoalPolicy {
     (void)ctx;
     (void)state;
   }
+  /// Called after a reorganisation replaced the formation (reorganise.hpp; PolicyContext::
+  /// formation() is the new one). Not called otherwise. Default: every robot keeps its place
+  /// (i, j), its goal position moves to the new formation's.
+  virtual void formation_changed(const PolicyContext& ctx, SwarmState& state);
   /// True when every robot's own state says it has arrived (the thesis engine's end test,
   /// ConvergenceParams::end_test = Engine). Policies without such a state return true. O(1).
   virtual bool settled() const { return true; }
@@ -151,7 +165,8 @@ struct SimulationResult {
   /// Time of the last injected fault that changed the robots [s]; NaN without one. The
   /// re-convergence time is outcome.convergence_time_s - fault_time_s.
   double fault_time_s = std::numeric_limits<double>::quiet_NaN();
-  /// With faults.remove_at_convergence: the convergence that triggered the removal [s] (NaN if
+  /// With faults.remove_at_convergence or motion.start_at_convergence: the convergence that
+  /// triggered the removal or the motion [s] (NaN if
   /// it never came).
   double first_convergence_s = std::numeric_limits<double>::quiet_NaN();
   int robots_taking_part = 0;  ///< robots in the formation at the end (faults.hpp)
@@ -160,6 +175,15 @@ struct SimulationResult {
   /// is closer than 2 r to it); the run then cannot converge.
   bool formation_reachable = true;
   std::vector<TrajectoryFrame> trajectory;  ///< samples if recording was on
+  /// Moving formation only (motion.hpp): the formation error every sensing period from t = 0
+  /// (time ascending; bounded by the time limit); empty otherwise.
+  std::vector<FormationErrorSample> formation_error;
+  MotionSummary motion;  ///< moving formation only: start, end, settling, errors
+  /// Reorganisation only (reorganise.hpp): the time of the change [s] (NaN without one, or
+  /// when it never came). The re-convergence time is outcome.convergence_time_s minus it.
+  double reorganise_time_s = std::numeric_limits<double>::quiet_NaN();
+  /// Reorganisation only: the robots' positions and headings at the change (empty otherwise).
+  InitialConfiguration reorganise_at;
 };
 
 /// One run: owns its SwarmState and scratch; the definitions are shared read-only.
@@ -217,6 +241,10 @@ class Simulation {
   void setup_faults(std::uint64_t seed);
   void apply_due_faults();
   void apply_fault(int kind);
+  void start_motion();
+  void apply_reorganise();
+  void advance_motion();
+  void sample_formation_error();
   bool formation_reachable() const;
 
   FormationSpace formation_;
