@@ -21,6 +21,10 @@ const swarmform::cli::CommandRegistration registration{
           std::printf("%-18s %-6s %5d %-10s %s\n", sc.name.c_str(), table, sc.runs,
                       sc.in_reproduce ? "yes" : "no", sc.description.c_str());
         }
+        for (const BuiltinGroup& g : builtin_groups())
+          std::printf("%-18.*s %-6s %5s %-10s %.*s\n", static_cast<int>(g.name.size()),
+                      g.name.data(), "-", "", "no", static_cast<int>(g.description.size()),
+                      g.description.data());
         std::printf(
             "\n`swarmform show NAME > my.toml` prints one as a file to copy and edit; "
             "`swarmform run my.toml` runs it.\n");

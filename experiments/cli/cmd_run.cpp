@@ -19,7 +19,8 @@ const swarmform::cli::CommandRegistration registration{
       add_campaign_options(*cmd, *opts);
       cmd->callback([opts, files] {
         std::vector<Scenario> scenarios;
-        for (const std::string& f : *files) scenarios.push_back(resolve_scenario(f));
+        for (const std::string& f : *files)
+          for (Scenario& s : resolve_scenarios(f)) scenarios.push_back(std::move(s));
         opts->campaign.command_line = swarmform::cli::invocation();
         const int status = drive(scenarios, *opts, std::cout);
         if (status != 0) throw swarmform::cli::UsageError("campaign stopped early");

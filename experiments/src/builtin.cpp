@@ -49,6 +49,28 @@ std::vector<Scenario> reproduce_scenarios() {
   return out;
 }
 
+namespace {
+constexpr std::string_view kArcMembers[] = {"shape-arc-nc4", "shape-arc-nc10"};
+constexpr std::string_view kWedgeMembers[] = {"shape-wedge-nc4", "shape-wedge-nc10"};
+constexpr BuiltinGroup kGroups[] = {
+    {"shape-arc", "group: shape-arc-nc4 + shape-arc-nc10 (500 runs, 4 to 200 robots)", kArcMembers},
+    {"shape-wedge", "group: shape-wedge-nc4 + shape-wedge-nc10 (500 runs, 4 to 200 robots)",
+     kWedgeMembers},
+};
+}  // namespace
+
+std::span<const BuiltinGroup> builtin_groups() { return kGroups; }
+
+std::vector<Scenario> resolve_scenarios(const std::string& name_or_path) {
+  for (const BuiltinGroup& g : kGroups) {
+    if (g.name != name_or_path) continue;
+    std::vector<Scenario> out;
+    for (const std::string_view m : g.members) out.push_back(load_builtin(m));
+    return out;
+  }
+  return {resolve_scenario(name_or_path)};
+}
+
 Scenario resolve_scenario(const std::string& name_or_path) {
   std::error_code ec;
   if (std::filesystem::is_regular_file(name_or_path, ec) ||

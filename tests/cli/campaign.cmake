@@ -2,7 +2,7 @@
 # sweep, and bad input (non-zero exit status with a message naming file, line and key).
 set(swarmform_campaign_out ${CMAKE_BINARY_DIR}/test-campaign)
 add_test(NAME cli.campaign.list COMMAND swarmform list)
-set_tests_properties(cli.campaign.list PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "level-5.*random-nc4")
+set_tests_properties(cli.campaign.list PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "level-5.*random-nc4.*shape-arc  .*group: shape-arc-nc4")
 add_test(NAME cli.campaign.show COMMAND swarmform show level-1)
 set_tests_properties(cli.campaign.show PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "name = \"level-1\"")
 add_test(NAME cli.campaign.reproduce_quick

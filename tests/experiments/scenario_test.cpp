@@ -46,6 +46,31 @@ TEST(Scenario, BuiltinsParseAndMatchTheirFileNames) {
   EXPECT_THROW(load_builtin("no-such"), ScenarioError);
 }
 
+TEST(Scenario, BuiltinGroupsRunTheirMembers) {
+  // `swarmform run shape-arc` (issue 13's name) runs both arc series; a plain name one scenario.
+  const std::vector<Scenario> arc = resolve_scenarios("shape-arc");
+  ASSERT_EQ(arc.size(), 2u);
+  EXPECT_EQ(arc[0].name, "shape-arc-nc4");
+  EXPECT_EQ(arc[1].name, "shape-arc-nc10");
+  int runs = 0;
+  for (const Scenario& sc : arc) {
+    EXPECT_EQ(sc.formation.shape, swarmform::FormationShape::Arc);
+    runs += sc.runs;
+  }
+  EXPECT_GE(runs, 500);
+  const std::vector<Scenario> wedge = resolve_scenarios("shape-wedge");
+  ASSERT_EQ(wedge.size(), 2u);
+  for (const Scenario& sc : wedge) EXPECT_EQ(sc.formation.shape, swarmform::FormationShape::Wedge);
+  for (const BuiltinGroup& g : builtin_groups()) {
+    EXPECT_EQ(find_builtin(g.name), nullptr) << g.name;  // a group never hides a scenario
+    for (const std::string_view m : g.members) EXPECT_NE(find_builtin(m), nullptr) << m;
+  }
+  const std::vector<Scenario> one = resolve_scenarios("level-1");
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0].name, "level-1");
+  EXPECT_THROW(resolve_scenarios("no-such"), ScenarioError);
+}
+
 TEST(Scenario, TestLevelsAndSeriesFollowTheThesis) {
   const int counts[] = {41, 50, 60, 20, 150};
   const double optimal[] = {8.08, 5.83, 5.68, 12.92, 15.02};

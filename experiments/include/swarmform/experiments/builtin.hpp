@@ -30,4 +30,18 @@ std::vector<Scenario> reproduce_scenarios();
 /// A scenario file path if such a file exists, else a built-in name.
 Scenario resolve_scenario(const std::string& name_or_path);
 
+/// A named group of built-ins that `swarmform run NAME` runs together (issue 13: `shape-arc`
+/// = the arc series at n_c = 4 and 10, `shape-wedge` likewise; each member is its own
+/// scenario because n_c and the arc radius are formation-wide).
+struct BuiltinGroup {
+  std::string_view name;                      ///< the group's name
+  std::string_view description;               ///< one line for `swarmform list`
+  std::span<const std::string_view> members;  ///< built-in names, in run order
+};
+/// Every built-in group.
+std::span<const BuiltinGroup> builtin_groups();
+/// The scenarios `swarmform run` runs for one argument: a group's members, else
+/// resolve_scenario(name_or_path).
+std::vector<Scenario> resolve_scenarios(const std::string& name_or_path);
+
 }  // namespace swarmform::experiments
