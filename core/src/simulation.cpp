@@ -798,6 +798,8 @@ void Simulation::apply_reorganise() {
   FormationDef def = formation_.def();
   if (params_.reorganise.columns > 0) def.columns = params_.reorganise.columns;
   if (params_.reorganise.spacing_m > 0.0) def.spacing_m = params_.reorganise.spacing_m;
+  // Fewer columns need more rows: a shape's closest_place() clamps to the rows it was built for.
+  def.rows = reorganised_rows(formation_.def(), def.columns, static_cast<long>(n));
   formation_ = FormationSpace(def);
   PolicyContext ctx(*this);
   policy_.formation_changed(ctx, state_);

@@ -521,36 +521,25 @@ void read_formation(const Reader& r, FormationDef& f, bool& square) {
   }
 }
 
-/// Rows a non-column shape is built for, and its spacing check (issue 13): every two places of
-/// those rows at least d apart in the world. The rows cover the largest robot count of the
-/// scenario plus two rows of slack for the local rules' moves below the last row.
-void check_shape(const toml::table& root, const Reader& top, Scenario& sc) {
-  FormationDef& f = sc.formation;
-  if (f.shape == FormationShape::Column) return;
-  long most = sc.robots.count;
-  if (sc.robots.generator == GeneratorKind::Explicit)
-    most = static_cast<long>(sc.robots.positions.size());
-  for (const CountStratum& st : sc.robots.strata) most = std::max<long>(most, st.max_robots);
-  f.rows = static_cast<int>((most + f.columns - 1) / f.columns) + 2;
-  // The error points at the shape's parameter when given (the one to change), else at shape.
-  const char* param = f.shape == FormationShape::Arc ? "arc_radius_m" : "wedge_angle_deg";
-  const toml::table* ft = root.get_as<toml::table>("formation");
-  const bool given = ft && ft->contains(param);
-  const unsigned line = line_of(root, "formation", given ? param : "shape");
-  const std::string key = std::string("formation.") + (given ? param : "shape");
+/// The spacing checks of a non-column shape built for `f.rows` rows (issue 13): every two places
+/// at least d apart in the world, and row and column neighbours within V_s. Errors at `line`,
+/// `key`; `what` says which formation (the file's, or the one after [reorganise]).
+void check_shape_places(const Reader& top, const Scenario& sc, const FormationDef& f, long most,
+                        unsigned line, const std::string& key, const std::string& what) {
   try {
     f.validate();
   } catch (const std::invalid_argument& e) {
-    top.fail_at(line, key,
-                std::string(e.what()) + " (for up to " + std::to_string(most) + " robots)");
+    top.fail_at(
+        line, key,
+        std::string(e.what()) + " (for up to " + std::to_string(most) + " robots" + what + ")");
   }
   const double closest = FormationSpace(f).min_place_distance(f.rows);
   // 1e-9 relative: places exactly d apart (the arc's inner column) pass despite rounding.
   if (closest < f.spacing_m * (1.0 - 1e-9)) {
     std::ostringstream m;
     m.precision(6);
-    m << "shape \"" << to_string(f.shape) << "\": two places of rows 0.." << f.rows - 1 << " ("
-      << most << " robots + 2 rows) are " << closest
+    m << "shape \"" << to_string(f.shape) << "\"" << what << ": two places of rows 0.."
+      << f.rows - 1 << " (" << most << " robots + 2 rows) are " << closest
       << " m apart, closer than spacing_m = " << f.spacing_m
       << " m (allowed: every two places >= d apart)";
     top.fail_at(line, key, m.str());
@@ -578,13 +567,42 @@ void check_shape(const toml::table& root, const Reader& top, Scenario& sc) {
   if (widest > vs) {
     std::ostringstream m;
     m.precision(6);
-    m << "shape \"" << to_string(f.shape) << "\": neighbouring places (" << at.i << ", " << at.j
-      << ") and (" << next.i << ", " << next.j << ") are " << widest
+    m << "shape \"" << to_string(f.shape) << "\"" << what << ": neighbouring places (" << at.i
+      << ", " << at.j << ") and (" << next.i << ", " << next.j << ") are " << widest
       << " m apart, farther than V_s = local.vision_short_d d = " << vs
       << " m: the local rules link only inside V_s (allowed: row and column neighbours <= V_s "
          "apart)";
     top.fail_at(line, key, m.str());
   }
+}
+
+/// Rows a non-column shape is built for, and its spacing checks (check_shape_places), for the
+/// file's formation and for the one a [reorganise] changes it into. The rows cover the largest
+/// robot count of the scenario plus two rows of slack for the local rules' moves below the last
+/// row.
+void check_shape(const toml::table& root, const Reader& top, Scenario& sc) {
+  FormationDef& f = sc.formation;
+  if (f.shape == FormationShape::Column) return;
+  long most = sc.robots.count;
+  if (sc.robots.generator == GeneratorKind::Explicit)
+    most = static_cast<long>(sc.robots.positions.size());
+  for (const CountStratum& st : sc.robots.strata) most = std::max<long>(most, st.max_robots);
+  f.rows = static_cast<int>((most + f.columns - 1) / f.columns) + 2;
+  // The error points at the shape's parameter when given (the one to change), else at shape.
+  const char* param = f.shape == FormationShape::Arc ? "arc_radius_m" : "wedge_angle_deg";
+  const toml::table* ft = root.get_as<toml::table>("formation");
+  const bool given = ft && ft->contains(param);
+  check_shape_places(top, sc, f, most, line_of(root, "formation", given ? param : "shape"),
+                     std::string("formation.") + (given ? param : "shape"), "");
+  const ReorganiseParams& g = sc.simulation.reorganise;
+  if (!g.any()) return;
+  FormationDef after = f;  // what Simulation::apply_reorganise() builds
+  if (g.columns > 0) after.columns = g.columns;
+  if (g.spacing_m > 0.0) after.spacing_m = g.spacing_m;
+  after.rows = reorganised_rows(f, after.columns, most);
+  const char* changed = g.columns > 0 ? "columns" : "spacing_m";
+  check_shape_places(top, sc, after, most, line_of(root, "reorganise", changed),
+                     std::string("reorganise.") + changed, " after the reorganisation");
 }
 
 void read_simulation(const Reader& r, SimulationParams& p) {

@@ -353,6 +353,39 @@ TEST(Scenario, DirectoriesAndDevicesAreNotScenarioFiles) {
   }
 }
 
+TEST(Scenario, ReorganisedShapesAreCheckedAndGetTheirRows) {
+  // A [reorganise] of a non-column shape builds a new formation: it gets the same checks as
+  // the file's (errors at the [reorganise] key) and, with fewer columns, more rows.
+  auto text = [](const std::string& reorganise) {
+    return "name = \"t\"\n[formation]\ncolumns = 4\nshape = \"arc\"\narc_radius_m = 20.0\n"
+           "[robots]\ngenerator = \"disc\"\ncount = 40\n[reorganise]\nat_s = 5.0\n" +
+           reorganise;
+  };
+  EXPECT_NO_THROW(parse_scenario(text("columns = 5\n"), "ok.toml"));
+  // 6 columns put the outer column 1.99 m apart along the arc, beyond V_s = 1.96 m.
+  const std::string e6 = error_of(text("columns = 6\n"));
+  EXPECT_TRUE(contains(e6,
+                       "bad.toml:11: key 'reorganise.columns': shape \"arc\" after the "
+                       "reorganisation: neighbouring places"))
+      << e6;
+  // 30 columns of 1.4 m need R >= 21 m.
+  const std::string e = error_of(text("columns = 30\n"));
+  EXPECT_TRUE(contains(e, "bad.toml:11: key 'reorganise.columns'") &&
+              contains(e, "after the reorganisation"))
+      << e;
+  // 4 columns of 11 m need R >= 22 m.
+  const std::string e2 = error_of(text("spacing_m = 11.0\n"));
+  EXPECT_TRUE(contains(e2, "key 'reorganise.spacing_m'")) << e2;
+  swarmform::FormationDef before;
+  before.shape = swarmform::FormationShape::Wedge;
+  before.columns = 4;
+  before.rows = 12;                                           // 40 robots
+  EXPECT_EQ(swarmform::reorganised_rows(before, 2, 40), 22);  // ceil(40 / 2) + 2
+  EXPECT_EQ(swarmform::reorganised_rows(before, 8, 40), 12);  // never fewer than before
+  swarmform::FormationDef column;
+  EXPECT_EQ(swarmform::reorganised_rows(column, 2, 40), 0);  // the column has no row bound
+}
+
 TEST(Scenario, FormationShapesAreParsedAndChecked) {
   auto with_formation = [](const std::string& formation, int count) {
     return "name = \"t\"\n[formation]\n" + formation +

@@ -13,6 +13,10 @@
 /// SimulationResult::reorganise_time_s is the change's time, from which the re-convergence
 /// time is measured, and reorganise_at the robots' poses then (the start of the comparison
 /// runs: a fresh start and the optimal policy from the same positions).
+#include <algorithm>
+
+#include "swarmform/core/formation.hpp"
+
 namespace swarmform {
 
 /// When and into what the formation changes (off by default).
@@ -27,5 +31,14 @@ struct ReorganiseParams {
   /// Throws std::invalid_argument naming the field and the allowed range.
   void validate() const;
 };
+
+/// Rows a non-column shape is built for after a reorganisation into `columns` columns, for up
+/// to `robots` robots: at least ceil(robots / columns) + 2 (the rule of the scenario reader,
+/// experiments/scenario.cpp) and never fewer than before; the column shape has no row bound.
+inline int reorganised_rows(const FormationDef& before, int columns, long robots) {
+  if (before.shape == FormationShape::Column || columns < 1) return before.rows;
+  const long need = (robots + columns - 1) / columns + 2;
+  return static_cast<int>(std::max<long>(before.rows, need));
+}
 
 }  // namespace swarmform
