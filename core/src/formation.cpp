@@ -1,5 +1,6 @@
 #include "swarmform/core/formation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -15,8 +16,9 @@ FormationShape parse_formation_shape(const std::string& name) {
   if (name == "column") return FormationShape::Column;
   if (name == "arc") return FormationShape::Arc;
   if (name == "wedge") return FormationShape::Wedge;
+  if (name == "path") return FormationShape::Path;
   throw std::invalid_argument("unknown formation shape '" + name +
-                              "' (allowed column, arc, wedge)");
+                              "' (allowed column, arc, wedge, path)");
 }
 
 const char* to_string(FormationShape shape) {
@@ -27,6 +29,8 @@ const char* to_string(FormationShape shape) {
       return "arc";
     case FormationShape::Wedge:
       return "wedge";
+    case FormationShape::Path:
+      return "path";
   }
   return "?";
 }
@@ -72,6 +76,26 @@ void FormationDef::validate() const {
   }
   if (shape == FormationShape::Wedge)
     require_range("formation.wedge_angle_deg", wedge_angle_deg, 1.0, 180.0, false);
+  if (shape == FormationShape::Path) {
+    if (path.size() < 2 || path.size() > 1000) {
+      std::ostringstream m;
+      m << "formation.path has " << path.size()
+        << " points (allowed: 2 to 1000 waypoints [x, y], one segment or more)";
+      throw std::invalid_argument(m.str());
+    }
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      require_range("formation.path.x", path[k].x, -1e9, 1e9, false);
+      require_range("formation.path.y", path[k].y, -1e9, 1e9, false);
+      if (k > 0 && !(abs(path[k] - path[k - 1]) > 1e-9)) {
+        std::ostringstream m;
+        m.precision(10);
+        m << "formation.path: segment " << k - 1 << " from [" << path[k - 1].x << ", "
+          << path[k - 1].y << "] to [" << path[k].x << ", " << path[k].y
+          << "] has zero length (allowed: consecutive points > 1e-9 m apart)";
+        throw std::invalid_argument(m.str());
+      }
+    }
+  }
 }
 
 FormationSpace::FormationSpace(const FormationDef& def) : def_(def) {
@@ -99,7 +123,35 @@ FormationSpace::FormationSpace(const FormationDef& def) : def_(def) {
     cos_a_ = sc.cos;
     row_step_ = def_.spacing_m / sin_a_;
     flat_ = def_.columns % 2 == 0 ? 0.5 : 0.0;
+  } else if (def_.shape == FormationShape::Path) {
+    // The polyline is rigid in (o, b1): move it so P_0 is o and its first segment runs along
+    // b1 (a [motion] carries it this way). The loader sets o = P_0, b1 = P_1 - P_0: then the
+    // points are used as given, bit for bit.
+    const Vec2 p0 = def_.path[0];
+    const Vec2 u0 = normalize(def_.path[1] - p0);
+    if (!(p0 == def_.origin && u0 == b1)) {
+      const double c = dot(u0, b1), sn = u0.x * b1.y - u0.y * b1.x;
+      for (Vec2& p : def_.path) {
+        const Vec2 q = p - p0;
+        p = def_.origin + Vec2{c * q.x - sn * q.y, sn * q.x + c * q.y};
+      }
+      def_.path[0] = def_.origin;
+    }
+    double start = 0.0;
+    for (std::size_t k = 0; k + 1 < def_.path.size(); ++k) {
+      const Vec2 seg = def_.path[k + 1] - def_.path[k];
+      seg_dir_.push_back(normalize(seg));
+      seg_start_.push_back(start);
+      start += abs(seg);
+    }
   }
+}
+
+std::size_t FormationSpace::path_segment(double sigma) const {
+  // The last segment whose start lies strictly before sigma (segment 0 for sigma <= 0): at a
+  // waypoint the earlier segment holds it. O(log m).
+  const auto it = std::lower_bound(seg_start_.begin() + 1, seg_start_.end(), sigma);
+  return static_cast<std::size_t>(it - seg_start_.begin()) - 1;
 }
 
 Vec2 FormationSpace::wedge_profile(double s) const {
@@ -121,6 +173,13 @@ Vec2 FormationSpace::shaped_world(double i, double j) const {
     const SinCos sc = det_sincos(phi);
     return centre_ + radius * (sc.cos * b2_ + sc.sin * b1_);
   }
+  if (def_.shape == FormationShape::Path) {
+    const double sigma = i * def_.spacing_m;
+    const std::size_t k = path_segment(sigma);
+    const Vec2 u = seg_dir_[k];
+    const Vec2 b2{u.y, -u.x};  // as the column's b2 from b1 = u
+    return def_.path[k] + (sigma - seg_start_[k]) * u + (s * def_.spacing_m) * b2;
+  }
   const Vec2 q = wedge_profile(s);
   return def_.origin + q.x * b2_ + (q.y + i * row_step_) * b1_;
 }
@@ -139,6 +198,26 @@ Vec2 FormationSpace::to_formation(Vec2 p_w) const {
     const double u = ax <= flat_ * d ? ax / d : flat_ + (ax - flat_ * d) / (d * sin_a_);
     const double s = x < 0.0 ? -u : u;
     return {(y - wedge_profile(s).y) / row_step_, s + 0.5 * (def_.columns - 1)};
+  }
+  if (def_.shape == FormationShape::Path) {
+    // Nearest point of the polyline (segment 0 extended backwards, the last one forwards).
+    const std::size_t m = seg_dir_.size();
+    double best_sq = INFINITY, sigma = 0.0, lateral = 0.0;
+    for (std::size_t k = 0; k < m; ++k) {
+      const Vec2 q = p_w - def_.path[k];
+      const double len = (k + 1 < m ? seg_start_[k + 1] : INFINITY) - seg_start_[k];
+      double t = dot(q, seg_dir_[k]);
+      if (k > 0 && t < 0.0) t = 0.0;
+      if (t > len) t = len;
+      const Vec2 r = q - t * seg_dir_[k];
+      const double sq = dot(r, r);
+      if (sq < best_sq) {
+        best_sq = sq;
+        sigma = seg_start_[k] + t;
+        lateral = dot(q, Vec2{seg_dir_[k].y, -seg_dir_[k].x});
+      }
+    }
+    return {sigma / def_.spacing_m, lateral / def_.spacing_m + 0.5 * (def_.columns - 1)};
   }
   const Vec2 q = p_w - t_;
   return {t_inverse_(0, 0) * q.x + t_inverse_(0, 1) * q.y,
@@ -165,6 +244,20 @@ Place FormationSpace::closest_place(Vec2 p_w) const {
       if (!(j >= 0.0)) j = 0.0;
       if (j > def_.columns - 1) j = def_.columns - 1;
       return {static_cast<int>(i), static_cast<int>(j)};
+    }
+    if (def_.shape == FormationShape::Path) {
+      Place best{0, 0};
+      double best_sq = INFINITY;
+      const long count = static_cast<long>(def_.rows) * def_.columns;
+      for (long k = 0; k < count; ++k) {
+        const Vec2 r = to_world(place_of_index(k)) - p_w;
+        const double sq = dot(r, r);
+        if (sq < best_sq) {
+          best_sq = sq;
+          best = place_of_index(k);
+        }
+      }
+      return best;
     }
     // Wedge: column j's places are o + x_j b2 + (y_j + i h) b1, equally spaced along b1.
     const Vec2 q = p_w - def_.origin;

@@ -492,10 +492,11 @@ void read_formation(const Reader& r, FormationDef& f, bool& square) {
     f.columns = static_cast<int>(r.integer("columns", 1, 1000).value_or(f.columns));
   }
   // Formation shapes (issue 13): the mapping's parameters belong to their shape only.
-  if (auto sh = r.string("shape", {"column", "arc", "wedge"})) f.shape = parse_formation_shape(*sh);
+  if (auto sh = r.string("shape", {"column", "arc", "wedge", "path"}))
+    f.shape = parse_formation_shape(*sh);
   if (square && f.shape != FormationShape::Column)
     r.fail(*r.node("shape"), "shape",
-           "columns = \"square\" needs shape \"column\" (allowed with arc and wedge: an "
+           "columns = \"square\" needs shape \"column\" (allowed with arc, wedge and path: an "
            "integer columns in [1, 1000])");
   auto only_for = [&](const char* key, FormationShape needed) {
     if (r.has(key) && f.shape != needed)
@@ -504,6 +505,7 @@ void read_formation(const Reader& r, FormationDef& f, bool& square) {
   };
   only_for("arc_radius_m", FormationShape::Arc);
   only_for("wedge_angle_deg", FormationShape::Wedge);
+  only_for("path", FormationShape::Path);
   if (f.shape == FormationShape::Arc) {
     // Inner column radius R - (n_c - 1) d / 2 >= d / 2, or its neighbouring places are closer
     // than d.
@@ -519,6 +521,36 @@ void read_formation(const Reader& r, FormationDef& f, bool& square) {
       r.fail_missing("wedge_angle_deg", "number in [1, 180] deg for shape \"wedge\"");
     f.wedge_angle_deg = *r.number("wedge_angle_deg", 1.0, 180.0);
   }
+  if (f.shape == FormationShape::Path) {
+    // The path's first point is o and its first segment b1: origin and column_dir would say it
+    // twice, so they are refused rather than silently overridden.
+    for (const char* key : {"origin", "column_dir"})
+      if (r.has(key))
+        r.fail(*r.node(key), key,
+               "not allowed with shape = \"path\" (o is the first point of formation.path, b1 "
+               "the direction of its first segment)");
+    const toml::array* a = r.array("path");
+    if (!a) r.fail_missing("path", "array of 2 to 1000 waypoints [x, y] [m] for shape \"path\"");
+    if (a->size() < 2 || a->size() > 1000)
+      r.fail(*a, "path",
+             "has " + std::to_string(a->size()) +
+                 " points (allowed: 2 to 1000 waypoints [x, y] [m], one segment or more)");
+    f.path.clear();
+    for (const toml::node& e : *a) {
+      const Vec2 p = r.vec2_of(e, "path", 1e6);
+      if (!f.path.empty() && !(abs(p - f.path.back()) > 1e-9)) {
+        std::ostringstream m;
+        m.precision(10);
+        m << "segment " << f.path.size() - 1 << " from [" << f.path.back().x << ", "
+          << f.path.back().y << "] to [" << p.x << ", " << p.y
+          << "] has zero length (allowed: consecutive points > 1e-9 m apart)";
+        r.fail(e, "path", m.str());
+      }
+      f.path.push_back(p);
+    }
+    f.origin = f.path[0];
+    f.column_dir = f.path[1] - f.path[0];
+  }
 }
 
 /// Rows a non-column shape is built for, and its spacing check (issue 13): every two places of
@@ -533,7 +565,9 @@ void check_shape(const toml::table& root, const Reader& top, Scenario& sc) {
   for (const CountStratum& st : sc.robots.strata) most = std::max<long>(most, st.max_robots);
   f.rows = static_cast<int>((most + f.columns - 1) / f.columns) + 2;
   // The error points at the shape's parameter when given (the one to change), else at shape.
-  const char* param = f.shape == FormationShape::Arc ? "arc_radius_m" : "wedge_angle_deg";
+  const char* param = f.shape == FormationShape::Arc     ? "arc_radius_m"
+                      : f.shape == FormationShape::Wedge ? "wedge_angle_deg"
+                                                         : "path";
   const toml::table* ft = root.get_as<toml::table>("formation");
   const bool given = ft && ft->contains(param);
   const unsigned line = line_of(root, "formation", given ? param : "shape");
@@ -825,7 +859,7 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   if (const toml::table* t = top.table("formation"))
     read_formation(Reader(*t, "formation", source,
                           {"origin", "column_dir", "spacing_m", "columns", "shape", "arc_radius_m",
-                           "wedge_angle_deg"}),
+                           "wedge_angle_deg", "path"}),
                    sc.formation, sc.square_columns);
   if (const toml::table* t = top.table("simulation"))
     read_simulation(

@@ -297,3 +297,157 @@ TEST(FormationShapes, ValidateNamesTheFieldAndRange) {
   EXPECT_EQ(parse_formation_shape("wedge"), FormationShape::Wedge);
   EXPECT_THROW(parse_formation_shape("ring"), std::invalid_argument);
 }
+
+// ---- Path shape (issue 13) -------------------------------------------------------------
+
+namespace {
+// A path definition as the loader builds it: o = P_0, b1 = P_1 - P_0.
+FormationDef path_def(const std::vector<Vec2>& points, int nc, int rows, double d = 1.4) {
+  FormationDef def;
+  def.shape = FormationShape::Path;
+  def.path = points;
+  def.origin = points[0];
+  def.column_dir = points[1] - points[0];
+  def.spacing_m = d;
+  def.columns = nc;
+  def.rows = rows;
+  return def;
+}
+
+// A random polyline without self-intersection: 2 to 5 segments of 2 d to 12 d, each turning by
+// at most 45 degrees the same way (total turn < 180 degrees).
+std::vector<Vec2> random_path(Rng& rng, double d) {
+  double heading = rng.uniform(-std::numbers::pi, std::numbers::pi);
+  const double sign = rng.below(2) == 0 ? 1.0 : -1.0;
+  std::vector<Vec2> p{{rng.uniform(-50, 50), rng.uniform(-50, 50)}};
+  const int segments = 1 + static_cast<int>(rng.below(4));
+  for (int k = 0; k < segments; ++k) {
+    const double len = rng.uniform(2.0, 12.0) * d;
+    p.push_back(p.back() + len * Vec2{std::cos(heading), std::sin(heading)});
+    heading += sign * rng.uniform(0.0, std::numbers::pi / 4);
+  }
+  return p;
+}
+}  // namespace
+
+TEST(FormationPath, StraightPathIsTheColumn) {
+  // A straight path along b1 (split into collinear segments) reproduces the column's places,
+  // as the 180-degree wedge does; the default b1 = +y case included.
+  for (const Vec2 b1 : {Vec2{0.0, 1.0}, Vec2{0.6, 0.8}, Vec2{-0.28, -0.96}})
+    for (int nc : {1, 4, 5, 10}) {
+      const Vec2 o{3, -2};
+      const FormationSpace p(path_def({o, o + 4.0 * b1, o + 9.5 * b1, o + 30.0 * b1}, nc, 12));
+      const FormationSpace c(shaped(FormationShape::Column, nc, 12, 0.0, b1, o));
+      for (int i = 0; i < 30; ++i)  // also beyond the last waypoint (the last segment extended)
+        for (int j = 0; j < nc; ++j)
+          EXPECT_NEAR(abs(p.to_world(Place{i, j}) - c.to_world(Place{i, j})), 0.0, 1e-12)
+              << "nc " << nc << " place " << i << ", " << j;
+      EXPECT_NEAR(p.min_place_distance(12), 1.4, 1e-12);
+    }
+}
+
+TEST(FormationPath, RowsFollowThePolylineAndTheLastSegmentExtends) {
+  // An L: 7 m (5 rows) down +y, then towards -x. Row i is centred at arc length 1.4 i.
+  const FormationSpace fs(path_def({{0, 0}, {0, 7}, {-20, 7}}, 1, 30));
+  EXPECT_NEAR(abs(fs.to_world(Place{5, 0}) - Vec2{0, 7}), 0.0, 1e-12);  // the corner
+  EXPECT_NEAR(abs(fs.to_world(Place{6, 0}) - Vec2{-1.4, 7}), 0.0, 1e-12);
+  EXPECT_NEAR(abs(fs.to_world(Place{20, 0}) - Vec2{-21.0, 7}), 0.0, 1e-9);  // beyond P_2
+  // n_c = 3 on the first segment: b2 = (u.y, -u.x) = +x, column 0 on the left (-x) as the
+  // column shape's.
+  const FormationSpace three(path_def({{0, 0}, {0, 7}, {-20, 7}}, 3, 4));
+  EXPECT_NEAR(abs(three.to_world(Place{1, 0}) - Vec2{-1.4, 1.4}), 0.0, 1e-12);
+  EXPECT_NEAR(abs(three.to_world(Place{1, 2}) - Vec2{1.4, 1.4}), 0.0, 1e-12);
+  // Rigid in (o, b1): moving o and turning b1 by 90 degrees moves every place the same way.
+  FormationDef moved = path_def({{0, 0}, {0, 7}, {-20, 7}}, 1, 30);
+  moved.origin = {10, 10};
+  moved.column_dir = {-1, 0};  // +y turned by +90 degrees (towards -x)
+  const FormationSpace m(moved);
+  EXPECT_NEAR(abs(m.to_world(Place{6, 0}) - Vec2{10 - 7, 10 - 1.4}), 0.0, 1e-9);
+}
+
+TEST(FormationPath, RoundTripOfEveryPlace) {
+  Rng rng(19);
+  for (int t = 0; t < 200; ++t) {
+    const double d = rng.uniform(0.5, 3.0);
+    const std::vector<Vec2> pts = random_path(rng, d);
+    // Bent paths with one column (its places lie on the polyline), straight ones with many.
+    const bool straight = t % 2 == 0;
+    const int nc = straight ? 1 + static_cast<int>(rng.below(12)) : 1;
+    std::vector<Vec2> line = pts;
+    if (straight)  // the same segment lengths, all along the first segment's direction
+      for (std::size_t k = 2; k < line.size(); ++k)
+        line[k] = line[k - 1] + abs(pts[k] - pts[k - 1]) * normalize(pts[1] - pts[0]);
+    const int rows = 1 + static_cast<int>(rng.below(30));
+    const FormationSpace fs(path_def(line, nc, rows, d));
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j < nc; ++j) {
+        const Vec2 f = fs.to_formation(fs.to_world(Place{i, j}));
+        ASSERT_NEAR(f.x, i, 1e-9) << "t " << t;
+        ASSERT_NEAR(f.y, j, 1e-9) << "t " << t;
+        ASSERT_EQ(fs.closest_place(fs.to_world(Place{i, j})), (Place{i, j}));
+      }
+    for (int k = 0; k < 20; ++k) {
+      const double i = rng.uniform(0.0, rows - 1), j = rng.uniform(0.0, nc - 1);
+      const Vec2 f = fs.to_formation(fs.to_world(i, j));
+      EXPECT_NEAR(f.x, i, 1e-9);
+      EXPECT_NEAR(f.y, j, 1e-9);
+    }
+  }
+}
+
+TEST(FormationPath, ClosestPlaceIsTheBruteForceNearest) {
+  Rng rng(23);
+  for (int t = 0; t < 200; ++t) {
+    const double d = rng.uniform(0.5, 3.0);
+    const int nc = 1 + static_cast<int>(rng.below(12)), rows = 1 + static_cast<int>(rng.below(25));
+    const FormationSpace fs(path_def(random_path(rng, d), nc, rows, d));
+    const Vec2 mid = fs.to_world(0.5 * (rows - 1), 0.5 * (nc - 1));
+    const double reach = 3.0 * (rows + nc) * d;
+    for (int k = 0; k < 100; ++k) {
+      const Vec2 p = mid + Vec2{rng.uniform(-reach, reach), rng.uniform(-reach, reach)};
+      const Place c = fs.closest_place(p);
+      ASSERT_TRUE(fs.is_valid(c));
+      ASSERT_LT(c.i, rows);
+      ASSERT_NEAR(abs(fs.to_world(c) - p), nearest_distance(fs, p, rows), 1e-12);
+    }
+  }
+}
+
+TEST(FormationPath, SpacingCheckSeesCorners) {
+  // One column: rows i - 1 and i + 1 around a corner of turn theta are 2 d cos(theta / 2)
+  // apart, >= d up to 120 degrees.
+  auto turn = [](double deg, int nc) {
+    const double a = deg * std::numbers::pi / 180.0;
+    return FormationSpace(
+        path_def({{0, 0}, {0, 7}, {7 * std::sin(a), 7 + 7 * std::cos(a)}}, nc, 12));
+  };
+  EXPECT_NEAR(turn(30.0, 1).min_place_distance(12), 1.4, 1e-12);
+  EXPECT_NEAR(turn(150.0, 1).min_place_distance(12),
+              2 * 1.4 * std::cos(75 * std::numbers::pi / 180), 1e-9);
+  // Several columns: the segment's normal turns at the corner and the inner side closes up
+  // (about d - (n_c - 1)/2 d sin theta): even a 10-degree corner inside the rows is rejected.
+  EXPECT_LT(turn(10.0, 4).min_place_distance(12), 1.4 * (1 - 1e-9));
+  // ... while a corner beyond the rows built does not matter.
+  EXPECT_NEAR(turn(10.0, 4).min_place_distance(5), 1.4, 1e-12);
+}
+
+TEST(FormationPath, ValidateNamesTheField) {
+  auto message = [](const FormationDef& def) {
+    try {
+      def.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  FormationDef one = path_def({{0, 0}, {0, 1}}, 4, 3);
+  one.path.pop_back();
+  EXPECT_NE(message(one).find("formation.path has 1 points"), std::string::npos) << message(one);
+  const std::string zero = message(path_def({{0, 0}, {0, 5}, {0, 5}, {3, 5}}, 4, 3));
+  EXPECT_NE(zero.find("formation.path: segment 1 from [0, 5] to [0, 5] has zero length"),
+            std::string::npos)
+      << zero;
+  EXPECT_EQ(message(path_def({{0, 0}, {0, 5}}, 4, 3)), "");
+  EXPECT_EQ(parse_formation_shape("path"), FormationShape::Path);
+  EXPECT_STREQ(to_string(FormationShape::Path), "path");
+}

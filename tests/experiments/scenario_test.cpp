@@ -65,6 +65,10 @@ TEST(Scenario, BuiltinGroupsRunTheirMembers) {
     EXPECT_EQ(find_builtin(g.name), nullptr) << g.name;  // a group never hides a scenario
     for (const std::string_view m : g.members) EXPECT_NE(find_builtin(m), nullptr) << m;
   }
+  const std::vector<Scenario> path = resolve_scenarios("shape-path");
+  ASSERT_EQ(path.size(), 1u);
+  EXPECT_EQ(path[0].name, "shape-path-nc4");
+  EXPECT_EQ(path[0].formation.shape, swarmform::FormationShape::Path);
   const std::vector<Scenario> one = resolve_scenarios("level-1");
   ASSERT_EQ(one.size(), 1u);
   EXPECT_EQ(one[0].name, "level-1");
@@ -367,6 +371,15 @@ TEST(Scenario, FormationShapesAreParsedAndChecked) {
       with_formation("columns = 10\nshape = \"wedge\"\nwedge_angle_deg = 120\n", 200), "ok.toml");
   EXPECT_DOUBLE_EQ(wedge.formation.wedge_angle_deg, 120.0);
   EXPECT_EQ(wedge.formation.rows, 22);
+  // Path: o = P_0, b1 = P_1 - P_0; a corner beyond the rows built is allowed.
+  const Scenario path = parse_scenario(
+      with_formation("columns = 4\nshape = \"path\"\npath = [[1, 2], [1, 40], [30, 60]]\n", 80),
+      "ok.toml");
+  EXPECT_EQ(path.formation.shape, swarmform::FormationShape::Path);
+  ASSERT_EQ(path.formation.path.size(), 3u);
+  EXPECT_EQ(path.formation.origin, (swarmform::Vec2{1, 2}));
+  EXPECT_EQ(path.formation.column_dir, (swarmform::Vec2{0, 38}));
+  EXPECT_EQ(path.formation.rows, 22);
   // Column scenarios are untouched: no rows.
   EXPECT_EQ(parse_scenario(kMinimal, "ok.toml").formation.rows, 0);
 
@@ -401,6 +414,20 @@ TEST(Scenario, FormationShapesAreParsedAndChecked) {
        "bad.toml:3: key 'formation.arc_radius_m': only allowed with shape = \"arc\""},
       {"shape = \"arc\"\nwedge_angle_deg = 90.0\narc_radius_m = 20.0\n", 12,
        "bad.toml:4: key 'formation.wedge_angle_deg': only allowed with shape = \"wedge\""},
+      {"shape = \"path\"\n", 12, "key 'formation.path': required key missing"},
+      {"shape = \"path\"\npath = [[0, 0]]\n", 12,
+       "bad.toml:4: key 'formation.path': has 1 points (allowed: 2 to 1000 waypoints"},
+      {"shape = \"path\"\npath = [[0, 0], [0, 5],\n  [0, 5]]\n", 12,
+       "bad.toml:5: key 'formation.path': segment 1 from [0, 5] to [0, 5] has zero length"},
+      {"shape = \"path\"\npath = [[0, 0], [0, 5, 1]]\n", 12,
+       "bad.toml:4: key 'formation.path': must be an array of two numbers [x, y]"},
+      {"path = [[0, 0], [0, 5]]\n", 12,
+       "bad.toml:3: key 'formation.path': only allowed with shape = \"path\""},
+      {"origin = [1, 1]\nshape = \"path\"\npath = [[0, 0], [0, 5]]\n", 12,
+       "bad.toml:3: key 'formation.origin': not allowed with shape = \"path\""},
+      {"columns = 4\nshape = \"path\"\npath = [[0, 0], [0, 7], [2, 20]]\n", 40,
+       "bad.toml:5: key 'formation.path': shape \"path\": two places of rows 0..11 (40 robots + 2 "
+       "rows) are "},
       {"columns = \"square\"\nshape = \"wedge\"\nwedge_angle_deg = 120\n", 12,
        "bad.toml:4: key 'formation.shape': columns = \"square\" needs shape \"column\""},
   };

@@ -31,12 +31,23 @@
 ///    from b1 on either side and trail behind it (alpha = wedge_angle_deg). Row i is row 0
 ///    moved by i h b1 with h = d / sin a, so parallel arms of neighbouring rows are d apart;
 ///    the two places next to the apex are 2 d sin a apart, so alpha >= 60 deg for n_c >= 3.
+///  - Path: rows along a polyline of waypoints P_0..P_m (formation.path, world frame, m >= 1
+///    segments, none of zero length), rigid in (o, b1): it is moved so that P_0 is o and its
+///    first segment runs along b1 (the loader sets o = P_0 and b1 = P_1 - P_0, so a file's
+///    points are used as given, and a [motion] carries the path along). Row i is centred at arc length sigma = i d along the polyline
+///    (before P_0 the first segment, beyond P_m the last segment extended straight); with u the
+///    unit direction of the segment containing sigma (the earlier one at a waypoint) and
+///    b2 = (u.y, -u.x) as for the column, p_w = C(sigma) + s d b2. A straight path along b1
+///    reproduces the column's places (up to rounding). A corner inside the rows built
+///    compresses the inner side (place distance about d - (n_c - 1)/2 d sin theta for a turn
+///    theta), so for n_c >= 2 the spacing check rejects it; n_c = 1 paths may turn.
 /// Non-column shapes are built for a bounded number of rows (FormationDef::rows): the arc's
 /// inverse puts its branch cut in the middle of the unused angle, and closest_place clamps the
 /// row to rows - 1.
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <string>
+#include <vector>
 
 #include "swarmform/core/vec2.hpp"
 
@@ -50,9 +61,9 @@ struct Place {
 };
 
 /// The mapping from formation space to world space (see the file comment).
-enum class FormationShape { Column, Arc, Wedge };
+enum class FormationShape { Column, Arc, Wedge, Path };
 
-/// Parses "column", "arc", "wedge"; throws std::invalid_argument otherwise.
+/// Parses "column", "arc", "wedge", "path"; throws std::invalid_argument otherwise.
 FormationShape parse_formation_shape(const std::string& name);
 /// The name parse_formation_shape accepts.
 const char* to_string(FormationShape shape);
@@ -67,16 +78,21 @@ struct FormationDef {
   FormationShape shape = FormationShape::Column;  ///< the mapping (file comment)
   double arc_radius_m = 20.0;                     ///< Arc: R, arc centre to o [m], >= n_c d / 2
   double wedge_angle_deg = 90.0;  ///< Wedge: opening angle alpha of the V [deg], [1, 180]
+  /// Path: waypoints P_0..P_m [m], 2 to 1000 points, no zero-length segment; moved rigidly
+  /// so that P_0 = o and P_1 - P_0 runs along b1 (file comment).
+  std::vector<Vec2> path{};
   int rows = 0;  ///< rows the shape is built for: non-column shapes [1, 1e6]; column: unused
 
   /// Throws std::invalid_argument naming the field and its allowed range when out of range
   /// (d <= 0 or not finite, n_c < 1, b1 zero or not finite, o not finite; for non-column
   /// shapes rows < 1, an arc radius below n_c d / 2 or closing on itself within `rows`, a
-  /// wedge angle outside [1, 180]). The spacing of the places is min_place_distance's check.
+  /// wedge angle outside [1, 180], a path with fewer than two points, a point not finite or
+  /// a zero-length segment). The spacing of the places is min_place_distance's check.
   void validate() const;
 };
 
-/// Change of basis between world and formation coordinates (Eq. 2.1). Cheap to copy.
+/// Change of basis between world and formation coordinates (Eq. 2.1). Cheap to copy (the
+/// path shape copies its segment tables, O(m)).
 class FormationSpace {
  public:
   /// Builds the basis from a validated definition (calls def.validate()).
@@ -101,13 +117,17 @@ class FormationSpace {
   /// World position of a place [m].
   Vec2 to_world(Place p) const { return to_world(p.i, p.j); }
   /// Continuous formation coordinates (i, j) of a world point, as Vec2{i, j}: the inverse of
-  /// to_world (arc: polar coordinates around the centre; wedge: piecewise affine).
+  /// to_world (arc: polar coordinates around the centre; wedge: piecewise affine; path: the
+  /// nearest point of the polyline, first and last segments extended, ties to the earlier
+  /// segment, gives i = sigma / d and the signed offset along that segment's b2 gives j; the
+  /// inverse wherever the map is one-to-one, i.e. away from corners). Path: O(m).
   Vec2 to_formation(Vec2 p_w) const;
   /// Closest valid place p_f^clos, the world-nearest place with i >= 0, 0 <= j <= n_c - 1
   /// (non-column shapes: also i < rows). Column: (i, j) rounded, then clamped (T is d times a
   /// rotation, so this is the Euclidean-nearest place); other shapes: the nearest place of each
   /// column (its places are equally spaced on a line or circle: project, round, clamp), then
-  /// the nearest column, ties to the lower j. Cost O(n_c) for non-column shapes.
+  /// the nearest column, ties to the lower j. Cost O(n_c) for arc and wedge; path: brute
+  /// force over every place of rows [0, rows), ties to the lower row-major index, O(rows n_c).
   Place closest_place(Vec2 p_w) const;
   /// Smallest world distance [m] between two distinct valid places of rows [0, rows) (brute
   /// force, O((rows n_c)^2)); +inf with fewer than two places. Spacing check of the shapes.
@@ -139,6 +159,10 @@ class FormationSpace {
   double sin_a_ = 1.0, cos_a_ = 0.0;  // Wedge: half opening angle a
   double row_step_ = 0.0;             // Wedge: h = d / sin a [m]
   double flat_ = 0.0;                 // Wedge: half width of the flat middle in s (0 or 0.5)
+  std::vector<Vec2> seg_dir_;         // Path: unit direction u_k of segment k
+  std::vector<double> seg_start_;     // Path: arc length of P_k [m], seg_start_[0] = 0
+  // Path: segment holding arc length sigma (the earlier one at a waypoint; first/last extend).
+  std::size_t path_segment(double sigma) const;
 };
 
 /// "p is above q" in formation terms: p.i < q.i.
