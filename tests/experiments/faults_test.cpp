@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/scenario_errors.hpp"
 #include "swarmform/assignment/optimal_policy.hpp"
 #include "swarmform/core/convergence.hpp"
 #include "swarmform/core/faults.hpp"
@@ -48,17 +49,10 @@ time_limit_s = 200.0
 }
 
 std::string error_of(const std::string& text) {
-  try {
-    parse_scenario(text, "f.toml");
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
+  return swarmform::test::scenario_error(text, "f.toml");
 }
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using swarmform::test::contains;
 
 /// One run of `sc` (run 0) stepped by hand.
 struct FaultRun {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "../support/scenario_errors.hpp"
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/campaign.hpp"
 #include "swarmform/experiments/records_io.hpp"
@@ -26,16 +27,9 @@ time_limit_s = 200.0
 )";
 
 std::string error_of(const std::string& text) {
-  try {
-    parse_scenario(text, "bad.toml");
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
+  return swarmform::test::scenario_error(text, "bad.toml");
 }
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using swarmform::test::contains;
 }  // namespace
 
 TEST(MotionScenario, KeysReachTheSimulationParameters) {

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <string>
 
+#include "../support/scenario_errors.hpp"
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/initial_configuration.hpp"
 #include "swarmform/experiments/scenario.hpp"
@@ -20,19 +21,11 @@ generator = "disc"
 count = 12
 )";
 
-/// The ScenarioError message of parsing `text`, or "" if it parses.
 std::string error_of(const std::string& text) {
-  try {
-    parse_scenario(text, "bad.toml");
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
+  return swarmform::test::scenario_error(text, "bad.toml");
 }
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using swarmform::test::contains;
 
 }  // namespace
 

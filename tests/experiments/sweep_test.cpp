@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "../support/scenario_errors.hpp"
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/campaign.hpp"
 #include "swarmform/experiments/records_io.hpp"
@@ -47,9 +48,7 @@ std::vector<Scenario> variants(const Scenario& base, std::vector<std::string> se
   return sweep_variants(base, axes, o);
 }
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using swarmform::test::contains;
 
 }  // namespace
 

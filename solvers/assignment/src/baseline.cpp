@@ -155,16 +155,19 @@ double bottleneck_threshold(const CostMatrix& costs, std::size_t n) {
 
 namespace {
 
-// The goals, cost (from the unrestricted costs) and wall time of the engine's solution `a`.
+// The goals, cost and wall time of the engine's solution `a`; `cost(r, k)` is the unrestricted
+// squared distance (the stored matrix, or GeometricCosts computing it from the positions).
+template <class Cost>
 void take_solution(const AssignmentProblem& prob, const Assignment& a, std::size_t n,
-                   std::chrono::steady_clock::time_point start, FormationAssignment& out) {
+                   std::chrono::steady_clock::time_point start, const Cost& cost,
+                   FormationAssignment& out) {
   out.stats = a.stats;
   out.goals.resize(n);
   double longest_sq = 0.0;
   for (std::size_t r = 0; r < n; ++r) {
     const auto k = static_cast<std::size_t>(a.column_of_row[r]);
     out.goals[r] = prob.places[k];
-    const double c = prob.costs(r, k);
+    const double c = cost(r, k);
     out.cost_m2 += c;
     longest_sq = std::max(longest_sq, c);
   }
@@ -189,19 +192,7 @@ FormationAssignment assign_formation(std::span<const Vec2> robots, const Formati
       (baseline == Baseline::RowMajor || baseline == Baseline::Centred)) {
     const AssignmentProblem prob = build_problem(robots, space, baseline, false);
     const GeometricCosts geo(prob.robots, prob.place_positions);
-    const Assignment a = solve_jonker_volgenant(geo);
-    out.stats = a.stats;
-    out.goals.resize(n);
-    double longest_sq = 0.0;
-    for (std::size_t r = 0; r < n; ++r) {
-      const auto k = static_cast<std::size_t>(a.column_of_row[r]);
-      out.goals[r] = prob.places[k];
-      const double c = geo(r, k);
-      out.cost_m2 += c;
-      longest_sq = std::max(longest_sq, c);
-    }
-    out.longest_m = std::sqrt(longest_sq);
-    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    take_solution(prob, solve_jonker_volgenant(geo), n, start, geo, out);
     return out;
   }
   AssignmentProblem prob = build_problem(robots, space, baseline);
@@ -216,7 +207,7 @@ FormationAssignment assign_formation(std::span<const Vec2> robots, const Formati
       for (double& c : costs.row(r))
         if (c > t) c = kForbidden;
   }
-  take_solution(prob, solve(costs, engine), n, start, out);
+  take_solution(prob, solve(costs, engine), n, start, prob.costs, out);
   return out;
 }
 
@@ -247,7 +238,7 @@ FormationAssignment assign_formation_avoiding(std::span<const Vec2> robots,
   FormationAssignment out;
   out.baseline = Baseline::LastRowFree;
   out.engine = engine;
-  take_solution(prob, solve(prob.costs, engine), n, start, out);
+  take_solution(prob, solve(prob.costs, engine), n, start, prob.costs, out);
   return out;
 }
 
