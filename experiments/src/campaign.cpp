@@ -58,7 +58,8 @@ std::uint64_t fnv1a(const std::string& s) {
 }
 
 std::uint64_t run_seed(const Scenario& sc, long run, std::uint64_t campaign_seed) {
-  const std::uint64_t stream = derive_seed(campaign_seed, fnv1a(sc.name), sc.seed);
+  const std::uint64_t stream =
+      derive_seed(campaign_seed, fnv1a(sc.seed_name.empty() ? sc.name : sc.seed_name), sc.seed);
   return derive_seed(stream, static_cast<std::uint64_t>(run));
 }
 

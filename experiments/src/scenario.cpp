@@ -930,9 +930,12 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
               sc);
   if (const toml::table* t = top.table("policy")) {
     Reader r(*t, "policy", source, {"kind", "baseline", "pairing", "engine"});
-    sc.policy = r.string("kind", {"local", "optimal"}).value_or("local") == "local"
-                    ? PolicyKind::Local
-                    : PolicyKind::Optimal;
+    const std::string kind =
+        r.string("kind", {"local", "local-crowd", "optimal"}).value_or("local");
+    sc.policy = kind == "optimal" ? PolicyKind::Optimal : PolicyKind::Local;
+    // local-crowd: the local method with the crowd rule (LocalParams::crowd_inward); its
+    // records are the local method's ("local"), the scenario and its manifest say which.
+    sc.local.crowd_inward = kind == "local-crowd";
     sc.baseline = r.string("baseline", {"row-major", "last-row-free", "bottleneck", "centred"})
                       .value_or("row-major");
     if (last_row_explicit && sc.rules.optimal_last_row == RuleChoice::Engine && r.has("baseline") &&
@@ -960,7 +963,7 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
     return s;
   }();
   if (const toml::table* t = top.table("runs")) {
-    Reader r(*t, "runs", source, {"count", "quick", "seed"});
+    Reader r(*t, "runs", source, {"count", "quick", "seed", "seed_name"});
     if (auto c = r.integer("count", 1, kMaxRuns)) {
       if (strata_runs > 0 && *c != strata_runs)
         r.fail(*r.node("count"), "count",
@@ -972,6 +975,11 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
       r.fail(*r.node("quick"), "quick", "not allowed with robots.strata (set quick per stratum)");
     sc.quick_runs = static_cast<int>(r.integer("quick", 0, sc.runs).value_or(std::min(sc.runs, 1)));
     sc.seed = static_cast<std::uint64_t>(r.integer("seed", 0, INT64_MAX).value_or(0));
+    if (r.has("seed_name")) {
+      sc.seed_name = r.string("seed_name").value_or("");
+      if (sc.seed_name.empty() || sc.seed_name.size() > 200)
+        r.fail(*r.node("seed_name"), "seed_name", "must be a scenario name of 1 to 200 characters");
+    }
   } else if (strata_runs > 0) {
     sc.runs = strata_runs;
   }

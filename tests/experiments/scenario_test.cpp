@@ -7,6 +7,7 @@
 
 #include "../support/scenario_errors.hpp"
 #include "swarmform/experiments/builtin.hpp"
+#include "swarmform/experiments/campaign.hpp"
 #include "swarmform/experiments/initial_configuration.hpp"
 #include "swarmform/experiments/scenario.hpp"
 
@@ -68,6 +69,70 @@ TEST(Scenario, BuiltinGroupsRunTheirMembers) {
   EXPECT_THROW(resolve_scenarios("no-such"), ScenarioError);
 }
 
+TEST(Scenario, LocalCrowdKindSetsTheCrowdRuleOnly) {
+  const Scenario plain = parse_scenario(kMinimal, "f.toml");
+  EXPECT_EQ(plain.policy, PolicyKind::Local);
+  EXPECT_FALSE(plain.local.crowd_inward);
+  const Scenario crowd = parse_scenario(kMinimal + "[policy]\nkind = \"local-crowd\"\n", "f.toml");
+  EXPECT_EQ(crowd.policy, PolicyKind::Local);
+  EXPECT_TRUE(crowd.local.crowd_inward);
+  EXPECT_FALSE(
+      parse_scenario(kMinimal + "[policy]\nkind = \"local\"\n", "f.toml").local.crowd_inward);
+  const Scenario opt = parse_scenario(kMinimal + "[policy]\nkind = \"optimal\"\n", "f.toml");
+  EXPECT_EQ(opt.policy, PolicyKind::Optimal);
+  EXPECT_FALSE(opt.local.crowd_inward);
+}
+
+TEST(Scenario, SeedNameDrawsAnotherScenariosRunSeeds) {
+  const Scenario a = parse_scenario(kMinimal, "a.toml");
+  const Scenario b = parse_scenario(R"(name = "u"
+[robots]
+generator = "disc"
+count = 12
+[runs]
+seed_name = "t"
+)",
+                                    "b.toml");
+  const Scenario c = parse_scenario(R"(name = "u"
+[robots]
+generator = "disc"
+count = 12
+)",
+                                    "c.toml");
+  EXPECT_EQ(b.seed_name, "t");
+  for (long run = 0; run < 50; ++run) {
+    EXPECT_EQ(run_seed(a, run, 77), run_seed(b, run, 77)) << run;
+    EXPECT_NE(run_seed(a, run, 77), run_seed(c, run, 77)) << run;  // by name otherwise
+  }
+  const std::string e = error_of(kMinimal + "[runs]\nseed_name = \"\"\n");
+  EXPECT_TRUE(contains(e, "bad.toml:6: key 'runs.seed_name'")) << e;
+}
+
+TEST(Scenario, CrowdBuiltinsAreTheirFaithfulTwinWithTheCrowdRule) {
+  // `swarmform run level-5 level-5-crowd` compares the two policies run by run: the same
+  // robots, starts and update phases; only LocalParams::crowd_inward differs.
+  const std::vector<Scenario> crowd = resolve_scenarios("crowd");
+  ASSERT_EQ(crowd.size(), 3u);
+  for (const Scenario& k : crowd) {
+    const std::string twin = k.name.substr(0, k.name.size() - std::string("-crowd").size());
+    ASSERT_EQ(k.name, twin + "-crowd");
+    const Scenario f = load_builtin(twin);
+    EXPECT_TRUE(k.local.crowd_inward) << k.name;
+    EXPECT_FALSE(f.local.crowd_inward) << twin;
+    EXPECT_EQ(k.policy, f.policy);
+    EXPECT_EQ(k.pairing, f.pairing);
+    EXPECT_EQ(k.baseline, f.baseline);
+    EXPECT_EQ(k.runs, f.runs);
+    EXPECT_EQ(k.formation.columns, f.formation.columns);
+    EXPECT_FALSE(k.in_reproduce);
+    for (long run = 0; run < k.runs; run += 7) {
+      const std::uint64_t s = run_seed(k, run, 201706);
+      ASSERT_EQ(s, run_seed(f, run, 201706)) << k.name << " run " << run;
+      EXPECT_EQ(k.robot_count(run, s), f.robot_count(run, s)) << k.name << " run " << run;
+    }
+  }
+}
+
 TEST(Scenario, TestLevelsAndSeriesFollowTheThesis) {
   const int counts[] = {41, 50, 60, 20, 150};
   const double optimal[] = {8.08, 5.83, 5.68, 12.92, 15.02};
@@ -121,7 +186,7 @@ TEST(Scenario, OutOfRangeNamesTheAllowedRange) {
   EXPECT_TRUE(contains(v, "local.vision_short_d")) << v;
   EXPECT_TRUE(contains(v, "(1, 1.5)")) << v;
   const std::string c = error_of(kMinimal + "[policy]\nkind = \"greedy\"\n");
-  EXPECT_TRUE(contains(c, "\"local\", \"optimal\"")) << c;
+  EXPECT_TRUE(contains(c, "\"local\", \"local-crowd\", \"optimal\"")) << c;
 }
 
 TEST(Scenario, StructuralErrors) {

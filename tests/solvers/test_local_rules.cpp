@@ -572,15 +572,55 @@ TEST(LocalImprove, AgainstStrategyWaitsDm) {
 TEST(LocalBackup, SidesByStrategyElseDown) {
   const SelfView me = self_at({3, 2});
   RobotVars self = robot(0, {3, 2});
-  EXPECT_EQ(backup(self, me, kG10), (Place{4, 2}));  // both false: down
+  EXPECT_EQ(backup(self, me, kG10, kP), (Place{4, 2}));  // both false: down
   self.b_right = true;
-  EXPECT_EQ(backup(self, me, kG10), (Place{3, 3}));
+  EXPECT_EQ(backup(self, me, kG10, kP), (Place{3, 3}));
   EXPECT_EQ(self.strategy, Strategy::Right);
   self.b_left = true;
-  EXPECT_EQ(backup(self, me, kG10), (Place{3, 3}));  // M = Right now
+  EXPECT_EQ(backup(self, me, kG10, kP), (Place{3, 3}));  // M = Right now
   self.strategy = Strategy::Default;
-  EXPECT_EQ(backup(self, me, kG10), (Place{3, 1}));  // Default, left half: outside first
+  EXPECT_EQ(backup(self, me, kG10, kP), (Place{3, 1}));  // Default, left half: outside first
   EXPECT_EQ(self.strategy, Strategy::Left);
+}
+
+// local-crowd (LocalParams::crowd_inward): only a robot beside the formation with no free side
+// changes its backup, to one row down and one column towards the centre.
+TEST(LocalBackup, CrowdInwardOnlyBesideTheFormation) {
+  LocalParams crowd;
+  crowd.crowd_inward = true;
+  struct Case {
+    Vec2 f;
+    const Geometry* g;
+    Place want;
+  };
+  const Case cases[] = {
+      {{3.0, -0.8}, &kG10, {4, 1}},  // beside column 0: down and right
+      {{3.2, 9.9}, &kG10, {4, 8}},   // beside column 9: down and left
+      {{3.0, -0.4}, &kG10, {4, 0}},  // within 0.45 d of column 0: straight down (Eq. 2.9)
+      {{3.0, 0.0}, &kG10, {4, 0}},   // on its place in the border column: Eq. 2.9
+      {{3.0, 2.0}, &kG10, {4, 2}},   // inside: Eq. 2.9
+      {{3.0, -1.0}, &kG4, {4, 1}},   // n_c = 4: centre 1.5
+      {{3.0, 4.0}, &kG4, {4, 2}},
+  };
+  for (const Case& c : cases) {
+    const SelfView me = self_at(c.f, *c.g);
+    RobotVars self = robot(0, me.clos);
+    EXPECT_EQ(backup(self, me, *c.g, crowd), c.want) << c.f.x << "," << c.f.y;
+    RobotVars plain = robot(0, me.clos);
+    EXPECT_EQ(backup(plain, me, *c.g, kP), (Place{me.clos.i + 1, me.clos.j}));  // the thesis
+  }
+  // A free side still wins over the crowd rule (Eq. 2.9's first branch is untouched).
+  const SelfView me = self_at({3.0, -0.8});
+  RobotVars self = robot(0, me.clos);
+  self.b_right = true;
+  EXPECT_EQ(backup(self, me, kG10, crowd), (Place{3, 1}));
+  // One and two columns: there is no centre to go to; straight down.
+  for (int columns : {1, 2}) {
+    const Geometry g{columns, 1.4};
+    const SelfView side = self_at({2.0, -1.0}, g);
+    RobotVars r = robot(0, side.clos);
+    EXPECT_EQ(backup(r, side, g, crowd), (Place{3, 0})) << columns;
+  }
 }
 
 // -------------------------------------------------------------------------------- Algorithm 4

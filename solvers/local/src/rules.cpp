@@ -45,6 +45,20 @@ Place side_place(Place clos, Strategy side) {
   return {clos.i, clos.j + (side == Strategy::Left ? -1 : 1)};
 }
 
+// local-crowd: one column towards the centre, 0 in the middle column(s) (and for n_c <= 2).
+int inwards(int j, const Geometry& g) {
+  const double centre = (g.columns - 1) / 2.0;
+  if (j < centre - 0.5) return 1;
+  if (j > centre + 0.5) return -1;
+  return 0;
+}
+
+// local-crowd: R stands beside the formation, beyond a border column, by more than
+// kCrowdOutside (formation units, i.e. multiples of d).
+constexpr double kCrowdOutside = 0.45;
+bool outside_columns(const SelfView& me, const Geometry& g) {
+  return me.f.y < -kCrowdOutside || me.f.y > g.columns - 1 + kCrowdOutside;
+}
 }  // namespace
 
 std::string_view to_string(Status s) {
@@ -358,8 +372,12 @@ Improvement improve(RobotVars& self, const SelfView& me, std::span<const Neighbo
 }
 
 // Eq. 2.9.
-Place backup(RobotVars& self, const SelfView& me, const Geometry& g) {
-  if (!self.b_left && !self.b_right) return {me.clos.i + 1, me.clos.j};
+Place backup(RobotVars& self, const SelfView& me, const Geometry& g, const LocalParams& p) {
+  if (!self.b_left && !self.b_right) {
+    if (p.crowd_inward && outside_columns(me, g))
+      return {me.clos.i + 1, me.clos.j + inwards(me.clos.j, g)};
+    return {me.clos.i + 1, me.clos.j};
+  }
   for (Strategy s : side_order(self.strategy, me.clos.j, g)) {
     if ((s == Strategy::Left && self.b_left) || (s == Strategy::Right && self.b_right)) {
       self.strategy = s;
@@ -426,7 +444,7 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
     self.desired = me.clos;
     d = Decision::Closest;
   } else {
-    self.desired = backup(self, me, g);  // Eq. 2.9
+    self.desired = backup(self, me, g, p);  // Eq. 2.9
     d = Decision::Backup;
   }
   self.last_row = me.clos.i;

@@ -147,9 +147,12 @@ struct Scenario {
   int runs = 1;                       ///< number of runs (sum of strata runs for stratified Disc)
   int quick_runs = 1;                 ///< runs executed by --quick (first ones / per stratum)
   std::uint64_t seed = 0;             ///< scenario seed, mixed into every run seed
-  ReportSpec report;                  ///< table and thesis values
-  Calibration calibration;            ///< calibration record (test levels)
-  bool in_reproduce = false;          ///< part of `swarmform reproduce`'s default campaign
+  /// Run seeds are drawn as for a scenario of this name (empty: the scenario's own name), so
+  /// two scenarios that differ only in their policy run the same starts and update phases.
+  std::string seed_name;
+  ReportSpec report;          ///< table and thesis values
+  Calibration calibration;    ///< calibration record (test levels)
+  bool in_reproduce = false;  ///< part of `swarmform reproduce`'s default campaign
   /// Findings that do not make the file invalid but that the user should see before a campaign
   /// (each "FILE:LINE: key 'K': ..."; the campaign commands print them as `swarmform: warning:`).
   /// Today: formation.spacing_m below 4 x robot radius, where a robot enclosed by four filled

@@ -199,7 +199,10 @@ Improvement improve(RobotVars& self, const SelfView& me, std::span<const Neighbo
                     const Workspace& ws, const Geometry& g, const LocalParams& p, double t);
 
 /// Eq. 2.9: side place among those with B_X in the order of M (sets M), else p_down.
-Place backup(RobotVars& self, const SelfView& me, const Geometry& g);
+/// With LocalParams::crowd_inward (policy "local-crowd"), a robot that stands beside the
+/// formation, more than 0.45 d beyond a border column, takes instead of p_down the place one
+/// row down and one column towards the centre (the middle column(s): straight down).
+Place backup(RobotVars& self, const SelfView& me, const Geometry& g, const LocalParams& p);
 
 /// Algorithm 4: is place q contested? (a robot in D desires q; or q is at or above the
 /// Top-link's row; or a dominant Left/Right link desires a column beyond q). A link without
