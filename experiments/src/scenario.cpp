@@ -933,9 +933,9 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
     const std::string kind =
         r.string("kind", {"local", "local-crowd", "optimal"}).value_or("local");
     sc.policy = kind == "optimal" ? PolicyKind::Optimal : PolicyKind::Local;
-    // local-crowd: the local method with the crowd rule (LocalParams::crowd_inward); its
+    // local-crowd: the local method with the crowd rule (LocalParams::crowd); its
     // records are the local method's ("local"), the scenario and its manifest say which.
-    sc.local.crowd_inward = kind == "local-crowd";
+    sc.local.crowd = kind == "local-crowd";
     sc.baseline = r.string("baseline", {"row-major", "last-row-free", "bottleneck", "centred"})
                       .value_or("row-major");
     if (last_row_explicit && sc.rules.optimal_last_row == RuleChoice::Engine && r.has("baseline") &&

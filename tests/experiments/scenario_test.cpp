@@ -72,15 +72,14 @@ TEST(Scenario, BuiltinGroupsRunTheirMembers) {
 TEST(Scenario, LocalCrowdKindSetsTheCrowdRuleOnly) {
   const Scenario plain = parse_scenario(kMinimal, "f.toml");
   EXPECT_EQ(plain.policy, PolicyKind::Local);
-  EXPECT_FALSE(plain.local.crowd_inward);
+  EXPECT_FALSE(plain.local.crowd);
   const Scenario crowd = parse_scenario(kMinimal + "[policy]\nkind = \"local-crowd\"\n", "f.toml");
   EXPECT_EQ(crowd.policy, PolicyKind::Local);
-  EXPECT_TRUE(crowd.local.crowd_inward);
-  EXPECT_FALSE(
-      parse_scenario(kMinimal + "[policy]\nkind = \"local\"\n", "f.toml").local.crowd_inward);
+  EXPECT_TRUE(crowd.local.crowd);
+  EXPECT_FALSE(parse_scenario(kMinimal + "[policy]\nkind = \"local\"\n", "f.toml").local.crowd);
   const Scenario opt = parse_scenario(kMinimal + "[policy]\nkind = \"optimal\"\n", "f.toml");
   EXPECT_EQ(opt.policy, PolicyKind::Optimal);
-  EXPECT_FALSE(opt.local.crowd_inward);
+  EXPECT_FALSE(opt.local.crowd);
 }
 
 TEST(Scenario, SeedNameDrawsAnotherScenariosRunSeeds) {
@@ -110,15 +109,15 @@ count = 12
 
 TEST(Scenario, CrowdBuiltinsAreTheirFaithfulTwinWithTheCrowdRule) {
   // `swarmform run level-5 level-5-crowd` compares the two policies run by run: the same
-  // robots, starts and update phases; only LocalParams::crowd_inward differs.
+  // robots, starts and update phases; only LocalParams::crowd differs.
   const std::vector<Scenario> crowd = resolve_scenarios("crowd");
   ASSERT_EQ(crowd.size(), 3u);
   for (const Scenario& k : crowd) {
     const std::string twin = k.name.substr(0, k.name.size() - std::string("-crowd").size());
     ASSERT_EQ(k.name, twin + "-crowd");
     const Scenario f = load_builtin(twin);
-    EXPECT_TRUE(k.local.crowd_inward) << k.name;
-    EXPECT_FALSE(f.local.crowd_inward) << twin;
+    EXPECT_TRUE(k.local.crowd) << k.name;
+    EXPECT_FALSE(f.local.crowd) << twin;
     EXPECT_EQ(k.policy, f.policy);
     EXPECT_EQ(k.pairing, f.pairing);
     EXPECT_EQ(k.baseline, f.baseline);

@@ -583,11 +583,11 @@ TEST(LocalBackup, SidesByStrategyElseDown) {
   EXPECT_EQ(self.strategy, Strategy::Left);
 }
 
-// local-crowd (LocalParams::crowd_inward): only a robot beside the formation with no free side
+// local-crowd (LocalParams::crowd): only a robot beside the formation with no free side
 // changes its backup, to one row down and one column towards the centre.
 TEST(LocalBackup, CrowdInwardOnlyBesideTheFormation) {
   LocalParams crowd;
-  crowd.crowd_inward = true;
+  crowd.crowd = true;
   struct Case {
     Vec2 f;
     const Geometry* g;
@@ -621,6 +621,102 @@ TEST(LocalBackup, CrowdInwardOnlyBesideTheFormation) {
     RobotVars r = robot(0, side.clos);
     EXPECT_EQ(backup(r, side, g, crowd), (Place{3, 0})) << columns;
   }
+}
+
+// local-crowd rule 2 (crowd_slide): pressure comes only from dominant robots inside V_s; a
+// pressed robot slides down when nothing stays below it and it has no room or follows.
+TEST(LocalCrowdSlide, PressureFromDominantNeighboursOnly) {
+  LocalParams crowd;
+  crowd.crowd = true;
+  const SelfView me = self_at({3, 2});  // left half (middle column 4)
+  Published pressing = pub_at({2, 2});
+  pressing.crowd = true;
+  struct Case {
+    Vec2 at;
+    bool pressure;
+  };
+  const Case cases[] = {
+      {{2.0, 2.0}, true},   // above (Top): dominates
+      {{3.0, 1.0}, true},   // outer side (Left, j <= middle): dominates
+      {{3.0, 3.0}, false},  // inner side (Right, j < middle): does not
+      {{4.0, 2.5}, false},  // below (Down): never
+      {{1.5, 2.0}, false},  // above but beyond V_s (1.5 d > 1.4 d)
+  };
+  for (const Case& c : cases) {
+    RobotVars self = robot(0, {3, 2});
+    self.status = Status::Full;
+    const std::vector<Neighbour> s = {nb(1, me, c.at, pressing)};
+    EXPECT_EQ(crowd_slide(self, me, s, kG10, crowd), c.pressure) << c.at.x << "," << c.at.y;
+    EXPECT_EQ(self.crowd, c.pressure) << c.at.x << "," << c.at.y;
+    EXPECT_EQ(self.desired, (c.pressure ? Place{4, 2} : Place{3, 2}));
+  }
+  // The same neighbour without P presses nothing.
+  RobotVars self = robot(0, {3, 2});
+  self.status = Status::Full;
+  EXPECT_FALSE(crowd_slide(self, me, std::vector<Neighbour>{nb(1, me, {2, 2}, pub_at({2, 2}))},
+                           kG10, crowd));
+  EXPECT_FALSE(self.crowd);
+}
+
+TEST(LocalCrowdSlide, SlidesOnlyWithNothingStayingBelowAndNoRoomOrALeader) {
+  LocalParams crowd;
+  crowd.crowd = true;
+  const SelfView me = self_at({3, 2});
+  Published pressing = pub_at({2, 2});
+  pressing.crowd = true;
+  const Neighbour above = nb(1, me, {2, 2}, pressing);
+  auto slides = [&](Status status, bool room, std::vector<Neighbour> s) {
+    RobotVars self = robot(0, {3, 2});
+    self.status = status;
+    self.b_left = room;
+    s.push_back(above);
+    return crowd_slide(self, me, s, kG10, crowd);
+  };
+  const Neighbour staying = nb(2, me, {4, 2}, pub_at({4, 2}));    // p_des = its p_clos
+  const Neighbour leaving = nb(2, me, {4, 2}, pub_at({5, 2}));    // heading one row down
+  const Neighbour aside = nb(2, me, {4, 2.6}, pub_at({4, 3}));    // below, but 0.6 d aside
+  EXPECT_TRUE(slides(Status::Full, false, {}));                   // full row, nothing below
+  EXPECT_TRUE(slides(Status::ULeft, false, {}));                  // B_left = B_right = false
+  EXPECT_FALSE(slides(Status::CLeft, true, {}));                  // room beside: no start
+  EXPECT_FALSE(slides(Status::Full, false, {staying}));           // a robot stays below
+  EXPECT_TRUE(slides(Status::CLeft, true, {leaving}));            // follows the one below
+  EXPECT_TRUE(slides(Status::Full, false, {aside}));              // not straight below
+  EXPECT_FALSE(slides(Status::Full, false, {staying, leaving}));  // one stays: blocked
+}
+
+TEST(LocalCrowdSlide, FaithfulMethodIgnoresCrowdBitsAndCrowdRobotsStartPressure) {
+  // Without LocalParams::crowd, update_goal never slides and never publishes P.
+  const SelfView me = self_at({3, 2});
+  Published pressing = pub_at({2, 2});
+  pressing.crowd = true;
+  const std::vector<Neighbour> s = {nb(1, me, {2, 2}, pressing)};
+  Workspace ws;
+  RobotVars plain = robot(0, {3, 2});
+  plain.status = Status::Full;
+  EXPECT_NE(update_goal(plain, me, s, kG10, kP, 1.0, ws), Decision::CrowdSlide);
+  EXPECT_FALSE(plain.crowd);
+  EXPECT_FALSE(plain.publish().crowd);
+  LocalParams crowd;
+  crowd.crowd = true;
+  RobotVars pressed = robot(0, {3, 2});
+  pressed.status = Status::Full;
+  EXPECT_EQ(update_goal(pressed, me, s, kG10, crowd, 1.0, ws), Decision::CrowdSlide);
+  EXPECT_EQ(pressed.desired, (Place{4, 2}));
+  EXPECT_TRUE(pressed.publish().crowd);
+  // A robot beside the formation whose place and closest place a dominant robot above claims,
+  // with no free side: rule 1 (one row down, one column in) and it becomes a source of P.
+  const SelfView side = self_at({3.0, -0.8});
+  const std::vector<Neighbour> claim = {nb(1, side, {2.3, -0.8}, pub_at({3, 0}))};
+  RobotVars source = robot(0, {3, 0});
+  source.last_row = 3;
+  EXPECT_EQ(update_goal(source, side, claim, kG10, crowd, 1.0, ws), Decision::Backup);
+  EXPECT_EQ(source.desired, (Place{4, 1}));
+  EXPECT_TRUE(source.crowd);
+  RobotVars faithful = robot(0, {3, 0});
+  faithful.last_row = 3;
+  EXPECT_EQ(update_goal(faithful, side, claim, kG10, kP, 1.0, ws), Decision::Backup);
+  EXPECT_EQ(faithful.desired, (Place{4, 0}));
+  EXPECT_FALSE(faithful.crowd);
 }
 
 // -------------------------------------------------------------------------------- Algorithm 4

@@ -263,6 +263,9 @@ void LocalPolicy::update(int r, const PolicyContext& ctx, SwarmState& state) {
     case Decision::Backup:
       ++counts_.backup;
       break;
+    case Decision::CrowdSlide:
+      ++counts_.crowd_slide;
+      break;
   }
   if (state.goal(rr) != v.desired) state.set_goal(rr, v.desired, fs);
   if (visibility_ == Visibility::AfterUpdate) {

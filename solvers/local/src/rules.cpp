@@ -53,13 +53,15 @@ int inwards(int j, const Geometry& g) {
   return 0;
 }
 
-// local-crowd: R stands beside the formation, beyond a border column, by more than
-// kCrowdOutside (formation units, i.e. multiples of d).
-constexpr double kCrowdOutside = 0.45;
-bool outside_columns(const SelfView& me, const Geometry& g) {
-  return me.f.y < -kCrowdOutside || me.f.y > g.columns - 1 + kCrowdOutside;
-}
+// local-crowd: how far beyond a border column R must stand to count as beside the formation
+// [d]. Well past the 0.07 d of LocalParams::reached_m, so a robot on a border place never
+// counts; below the 0.5 d from which its p_clos would be clamped from outside the formation.
+constexpr double kBesideFormation = 0.45;
 }  // namespace
+
+bool beside_formation(const SelfView& me, const Geometry& g) {
+  return me.f.y < -kBesideFormation || me.f.y > g.columns - 1 + kBesideFormation;
+}
 
 std::string_view to_string(Status s) {
   switch (s) {
@@ -92,6 +94,7 @@ Published RobotVars::publish() const {
   out.b_left = b_left;
   out.b_right = b_right;
   out.b_top = b_top;
+  out.crowd = crowd;
   return out;
 }
 
@@ -374,7 +377,8 @@ Improvement improve(RobotVars& self, const SelfView& me, std::span<const Neighbo
 // Eq. 2.9.
 Place backup(RobotVars& self, const SelfView& me, const Geometry& g, const LocalParams& p) {
   if (!self.b_left && !self.b_right) {
-    if (p.crowd_inward && outside_columns(me, g))
+    // local-crowd rule 1: enter over the width instead of queueing down the border column.
+    if (p.crowd && beside_formation(me, g))
       return {me.clos.i + 1, me.clos.j + inwards(me.clos.j, g)};
     return {me.clos.i + 1, me.clos.j};
   }
@@ -421,6 +425,30 @@ bool is_contested(Place q, const RobotVars& self, std::span<const Neighbour> sen
   return false;
 }
 
+// local-crowd rule 2.
+bool crowd_slide(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
+                 const Geometry& g, const LocalParams& p) {
+  const double vs = p.vision_short_m(g.spacing_m);
+  bool pressure = false;
+  bool blocked = false;    // a robot straight below that stays
+  bool following = false;  // a robot straight below that is heading down
+  for (const Neighbour& k : sensed) {
+    if (k.distance_m > vs) continue;
+    const Quartile q = quartile(me.f, k.f);
+    if (k.pub.crowd && dominates(q, me.clos.j, g)) pressure = true;
+    if (q != Quartile::Down || std::abs(k.f.y - me.f.y) >= 0.5) continue;
+    if (k.pub.has_desired && k.pub.desired.i > k.clos.i)
+      following = true;
+    else
+      blocked = true;
+  }
+  self.crowd = pressure;
+  const bool no_room = self.status == Status::Full || (!self.b_left && !self.b_right);
+  if (!pressure || blocked || !(following || no_room)) return false;
+  self.desired = {me.clos.i + 1, me.clos.j};
+  return true;
+}
+
 // Algorithm 3.
 Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
                      const Geometry& g, const LocalParams& p, double t, Workspace& ws) {
@@ -429,7 +457,9 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
   update_indicators(self, me, sensed, ws, g, p, t);                 // line 11, Eq. 2.7
   const Improvement impr = improve(self, me, sensed, ws, g, p, t);  // line 12, Eq. 2.8
   Decision d;
-  if (impr.has_vertical && !is_contested(impr.vertical, self, sensed, ws, p.contested)) {
+  if (p.crowd && crowd_slide(self, me, sensed, g, p)) {  // local-crowd rule 2, before line 13
+    d = Decision::CrowdSlide;
+  } else if (impr.has_vertical && !is_contested(impr.vertical, self, sensed, ws, p.contested)) {
     self.desired = impr.vertical;
     d = Decision::ImproveVertical;
   } else if (impr.has_horizontal && !is_contested(impr.horizontal, self, sensed, ws, p.contested)) {
@@ -446,6 +476,8 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
   } else {
     self.desired = backup(self, me, g, p);  // Eq. 2.9
     d = Decision::Backup;
+    // local-crowd: a robot beside the formation with no room is where crowd pressure starts.
+    if (p.crowd && !self.b_left && !self.b_right && beside_formation(me, g)) self.crowd = true;
   }
   self.last_row = me.clos.i;
   return d;

@@ -42,12 +42,11 @@ struct LocalParams {
   /// instant is kept, as last observed, if it was observed within this many seconds [s],
   /// [0, 10]. 0 (the default, the thesis's method): every instant uses only what it observed.
   double observation_memory_s = 0.0;
-  /// Not in the thesis (issue 13, policy.kind = "local-crowd"): when Eq. 2.9 would send a robot
-  /// straight down (its row has no free side) and the robot stands beside the formation,
-  /// beyond a border column, it goes one row down and one column towards the centre instead.
-  /// The crowd then enters the formation over its width instead of queueing down the border
-  /// columns (thesis section 3.3, level 5). False (the default): the thesis's Eq. 2.9.
-  bool crowd_inward = false;
+  /// Not in the thesis (issue 13, policy.kind = "local-crowd"): the two crowd rules of
+  /// rules.hpp (`backup` inwards beside the formation; crowd pressure and `crowd_slide`),
+  /// for crowds the border columns alone would carry down (thesis section 3.3, level 5;
+  /// solvers/local/README.md "local-crowd"). False (the default): the thesis's method.
+  bool crowd = false;
 
   /// Throws std::invalid_argument naming the field and its allowed range when a value is out
   /// of range or NaN; `spacing_m` is the formation spacing d [m] (> 0).

@@ -44,6 +44,7 @@ struct DecisionCounts {
   long keep = 0;                ///< p_des kept
   long closest = 0;             ///< p_des <- p_clos
   long backup = 0;              ///< p_des <- p_back (Eq. 2.9)
+  long crowd_slide = 0;         ///< local-crowd: p_des <- p_clos one row down (rules.hpp)
   long outside = 0;             ///< updates of robots not yet within V_s of p_clos
 };
 

@@ -69,6 +69,7 @@ struct Published {
   bool b_left = false;                                               ///< B_left
   bool b_right = false;                                              ///< B_right
   bool b_top = false;                                                ///< B_top
+  bool crowd = false;  ///< local-crowd: crowd pressure P (`crowd_slide`); false otherwise
 };
 
 /// One sensed neighbour as seen by robot R at its sensing instant.
@@ -117,7 +118,8 @@ struct RobotVars {
   double strategy_since = kTimerOff;     ///< d_M timer: since when a move against M is wished [s]
   double left_since = kTimerOff;         ///< d_B timer for B_left false -> true [s]
   double right_since = kTimerOff;        ///< d_B timer for B_right false -> true [s]
-  int last_row = -1;  ///< row of p_f^clos at the previous update (d_B, see README)
+  int last_row = -1;   ///< row of p_f^clos at the previous update (d_B, see README)
+  bool crowd = false;  ///< local-crowd: crowd pressure P (`crowd_slide`); false otherwise
 
   /// The state R publishes after its update.
   Published publish() const;
@@ -199,10 +201,30 @@ Improvement improve(RobotVars& self, const SelfView& me, std::span<const Neighbo
                     const Workspace& ws, const Geometry& g, const LocalParams& p, double t);
 
 /// Eq. 2.9: side place among those with B_X in the order of M (sets M), else p_down.
-/// With LocalParams::crowd_inward (policy "local-crowd"), a robot that stands beside the
-/// formation, more than 0.45 d beyond a border column, takes instead of p_down the place one
-/// row down and one column towards the centre (the middle column(s): straight down).
+/// local-crowd (LocalParams::crowd), rule 1: a robot that stands beside the formation, more
+/// than 0.45 d beyond a border column, takes instead of p_down the place one row down and one
+/// column towards the centre (from a middle column, and with n_c <= 2: straight down).
 Place backup(RobotVars& self, const SelfView& me, const Geometry& g, const LocalParams& p);
+
+/// True when R stands beside the formation: more than 0.45 d beyond a border column
+/// (formation coordinate j < -0.45 or j > n_c - 1 + 0.45). local-crowd's notion of "outside".
+bool beside_formation(const SelfView& me, const Geometry& g);
+
+/// local-crowd (LocalParams::crowd), rule 2: crowd pressure and the slide. Runs in
+/// `update_goal` after the indicators, before the improvement.
+/// - Pressure P (published): R has P when a neighbour inside V_s that dominates R (Eq. 2.5:
+///   above it, or on its outer side) publishes P. `update_goal` makes R a source of P when
+///   it ends in rule 1 (beside the formation, no free side). P runs down the columns and
+///   from the borders inwards only, so it cannot circulate: it dies within a few updates of
+///   its last source.
+/// - Slide: R with P slides (p_des = p_clos one row down) when nothing inside V_s stands
+///   straight below it (Down quartile, less than d/2 to the side) except a robot that is
+///   itself heading down (its published p_des below its p_clos), and R either follows such a
+///   robot or has no room beside it (S = FULL, or B_left = B_right = false). A column thus
+///   moves down as one while a crowd presses, and a crowd that fits beside it never starts one.
+/// Returns true when R slides (its p_des is then set). Sets `self.crowd` to P.
+bool crowd_slide(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
+                 const Geometry& g, const LocalParams& p);
 
 /// Algorithm 4: is place q contested? (a robot in D desires q; or q is at or above the
 /// Top-link's row; or a dominant Left/Right link desires a column beyond q). A link without
@@ -212,7 +234,15 @@ bool is_contested(Place q, const RobotVars& self, std::span<const Neighbour> sen
                   const Workspace& ws, RuleChoice comparisons = RuleChoice::Text);
 
 /// Which branch of Algorithm 3 chose p_des.
-enum class Decision : std::uint8_t { ImproveVertical, ImproveHorizontal, Keep, Closest, Backup };
+/// CrowdSlide: local-crowd's slide (`crowd_slide`), taken before the improvement.
+enum class Decision : std::uint8_t {
+  ImproveVertical,
+  ImproveHorizontal,
+  Keep,
+  Closest,
+  Backup,
+  CrowdSlide
+};
 
 /// Algorithm 3: the complete goal update at time t [s]. R must have p_des (has_desired).
 Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
