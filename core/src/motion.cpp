@@ -48,6 +48,44 @@ void ReorganiseParams::validate() const {
   if (columns < 0 || columns > 1000)
     detail::reject("reorganise.columns", "0 (unchanged) or integers [1, 1000]", columns);
   if (spacing_m != 0.0) detail::require_range("reorganise.spacing_m", spacing_m, 0.0, 100.0, true);
+  if (arc_radius_m != 0.0)
+    detail::require_range("reorganise.arc_radius_m", arc_radius_m, 0.0, 1e9, true);
+  if (wedge_angle_deg != 0.0)
+    detail::require_range("reorganise.wedge_angle_deg", wedge_angle_deg, 1.0, 180.0, false);
+  if (!path.empty() && (path.size() < 2 || path.size() > 1000))
+    throw std::invalid_argument("reorganise.path has " + std::to_string(path.size()) +
+                                " points (allowed: none, or 2 to 1000 waypoints [x, y])");
+}
+
+FormationDef reorganised_formation(const FormationDef& before, const ReorganiseParams& g,
+                                   long robots) {
+  FormationDef def = before;
+  if (g.columns > 0) def.columns = g.columns;
+  if (g.spacing_m > 0.0) def.spacing_m = g.spacing_m;
+  if (g.shape) def.shape = *g.shape;
+  // A parameter of another shape would be silently ignored: refused instead.
+  const auto only_for = [&](bool given, const char* key, FormationShape needed) {
+    if (given && def.shape != needed)
+      throw std::invalid_argument(std::string("reorganise.") + key +
+                                  " is only allowed when the "
+                                  "shape after the change is \"" +
+                                  to_string(needed) + "\" (it is \"" + to_string(def.shape) +
+                                  "\")");
+  };
+  only_for(g.arc_radius_m > 0.0, "arc_radius_m", FormationShape::Arc);
+  only_for(g.wedge_angle_deg > 0.0, "wedge_angle_deg", FormationShape::Wedge);
+  only_for(!g.path.empty(), "path", FormationShape::Path);
+  if (g.arc_radius_m > 0.0) def.arc_radius_m = g.arc_radius_m;
+  if (g.wedge_angle_deg > 0.0) def.wedge_angle_deg = g.wedge_angle_deg;
+  if (!g.path.empty()) {
+    // As the scenario reader does for formation.path: o = P_0, b1 along the first segment.
+    def.path = g.path;
+    def.origin = g.path[0];
+    def.column_dir = g.path[1] - g.path[0];
+  }
+  // Fewer columns need more rows: a shape's closest_place() clamps to the rows it was built for.
+  def.rows = reorganised_rows(before, def.shape, def.columns, robots);
+  return def;
 }
 
 FormationDef formation_at(const FormationDef& start, const MotionParams& m, double tau) {

@@ -193,6 +193,9 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
     state_.heading_sin[r] = h.sin;
     state_.radius[r] = params_.robot_radius_m;
   }
+  if (params_.reorganise.any())  // the formation after the change must be valid too (validate())
+    (void)FormationSpace(
+        reorganised_formation(formation_.def(), params_.reorganise, static_cast<long>(n)));
   impl_ = std::make_unique<Impl>(params_, n);
   impl_->detector = ConvergenceDetector(params_.convergence, formation_.columns(), n);
   Impl& m = *impl_;
@@ -795,12 +798,9 @@ void Simulation::apply_reorganise() {
   m.reorganise_at.positions.resize(n);
   m.reorganise_at.headings = state_.heading;
   for (std::size_t r = 0; r < n; ++r) m.reorganise_at.positions[r] = state_.position(r);
-  FormationDef def = formation_.def();
-  if (params_.reorganise.columns > 0) def.columns = params_.reorganise.columns;
-  if (params_.reorganise.spacing_m > 0.0) def.spacing_m = params_.reorganise.spacing_m;
-  // Fewer columns need more rows: a shape's closest_place() clamps to the rows it was built for.
-  def.rows = reorganised_rows(formation_.def(), def.columns, static_cast<long>(n));
-  formation_ = FormationSpace(def);
+  // Checked in the constructor: a bad change fails before the run, not in the middle of it.
+  formation_ = FormationSpace(
+      reorganised_formation(formation_.def(), params_.reorganise, static_cast<long>(n)));
   PolicyContext ctx(*this);
   policy_.formation_changed(ctx, state_);
   // The policy's sensing radius may have changed with d: new reach, room and Verlet lists.

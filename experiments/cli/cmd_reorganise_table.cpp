@@ -57,11 +57,9 @@ double fresh_start(const Scenario& sc, long run, int n, const InitialConfigurati
                    PolicyKind kind) {
   const std::uint64_t seed = run_seed(sc, run, kDefaultCampaignSeed);
   Scenario after = sc;
-  const ReorganiseParams& g = sc.simulation.reorganise;
-  if (g.spacing_m > 0.0) after.formation.spacing_m = g.spacing_m;
-  FormationDef def = sc.formation_for(n);
-  if (g.columns > 0) def.columns = g.columns;
-  if (g.spacing_m > 0.0) def.spacing_m = g.spacing_m;
+  // The formation the going-on run changes into (the same function builds it there).
+  const FormationDef def = reorganised_formation(sc.formation_for(n), sc.simulation.reorganise, n);
+  after.formation = def;  // the local method's parameters scale with the new d
   after.simulation.reorganise = ReorganiseParams{};
   std::unique_ptr<GoalPolicy> policy = make_policy(kind, after, seed);
   Simulation sim(FormationSpace(def), after.simulation, at, *policy, derive_seed(seed, 0x51A));
@@ -119,10 +117,11 @@ int run_table(const Args& a) {
     rows[r].t[3] = parts[2 * r + 1].t[3];
     rows[r].change_optimal_s = parts[2 * r + 1].change_optimal_s;
   }
-  std::printf("Reorganisation `%s`: %ld runs, change %s into n_c = %d, d = %.2f m\n\n",
+  const int n0 = rows.empty() || rows[0].n < 1 ? 1 : rows[0].n;  // run 0's formation
+  const FormationDef to = reorganised_formation(sc.formation_for(n0), g, n0);
+  std::printf("Reorganisation `%s`: %ld runs, change %s into shape %s, n_c = %d, d = %.2f m\n\n",
               sc.name.c_str(), runs, g.at_convergence ? "at the first convergence" : "at a time",
-              g.columns > 0 ? g.columns : sc.formation.columns,
-              g.spacing_m > 0.0 ? g.spacing_m : sc.formation.spacing_m);
+              to_string(to.shape), to.columns, to.spacing_m);
   std::printf(
       "| variant | runs changed | converged | re-convergence median [s] | p90 | max | "
       "median ratio to (c) |\n|---|---|---|---|---|---|---|\n");

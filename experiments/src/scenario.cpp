@@ -443,6 +443,12 @@ void read_motion(const Reader& r, const SimulationParams& sim, const FormationDe
   }
 }
 
+void read_shape(const Reader& r, FormationDef& f, bool square, const std::string& what);
+
+/// The [reorganise] keys that say what changes, in the order a message names the first given.
+constexpr const char* kReorganiseChanges[] = {"columns",      "spacing_m",       "shape",
+                                              "arc_radius_m", "wedge_angle_deg", "path"};
+
 /// The [reorganise] table (core/reorganise.hpp; experiments/README.md "Reorganisation"). After
 /// [simulation], [faults], [motion] and [local]: the time is bounded by the time limit, the
 /// new d by the local method's parameters, and a motion or robot faults exclude it.
@@ -454,11 +460,25 @@ void read_reorganise(const Reader& r, const Scenario& sc, ReorganiseParams& g) {
   g.at_s = r.number_or("at_s", 0.0, 0.0, sc.simulation.time_limit_s, false, true);
   g.columns = static_cast<int>(r.integer("columns", 1, 1000).value_or(0));
   g.spacing_m = r.number_or("spacing_m", 0.0, 0.0, 100.0, true);
-  if (!g.any()) r.fail_missing("columns", "columns and/or spacing_m: the new formation");
   if (g.columns > 0 && sc.square_columns)
     r.fail(*r.node("columns"), "columns", "excludes formation.columns = \"square\"");
+  // The shape keys through the formation's own reader, applied to the formation after the
+  // new n_c and d (reorganised_formation() builds the same at run time).
+  FormationDef after = sc.formation;
+  if (g.columns > 0) after.columns = g.columns;
+  if (g.spacing_m > 0.0) after.spacing_m = g.spacing_m;
+  read_shape(r, after, sc.square_columns, " after the reorganisation");
+  if (r.has("shape")) g.shape = after.shape;
+  if (r.has("arc_radius_m")) g.arc_radius_m = after.arc_radius_m;
+  if (r.has("wedge_angle_deg")) g.wedge_angle_deg = after.wedge_angle_deg;
+  if (r.has("path")) g.path = after.path;
+  if (!g.any())
+    r.fail_missing("columns",
+                   "columns, spacing_m and/or shape (or a shape's parameter): the new formation");
+  const char* first = *std::find_if(std::begin(kReorganiseChanges), std::end(kReorganiseChanges),
+                                    [&](const char* k) { return r.has(k); });
   if (sc.simulation.motion.any() || sc.simulation.faults.changes_robots())
-    r.fail_at(r.line(), g.columns > 0 ? "columns" : "spacing_m",
+    r.fail_at(r.line(), first,
               "a reorganisation excludes [motion] and faults that change the robots ([faults] "
               "remove/stop/join_fraction): allowed one of them");
   if (g.spacing_m > 0.0) {
@@ -491,7 +511,16 @@ void read_formation(const Reader& r, FormationDef& f, bool& square) {
   } else {
     f.columns = static_cast<int>(r.integer("columns", 1, 1000).value_or(f.columns));
   }
-  // Formation shapes (issue 13): the mapping's parameters belong to their shape only.
+  read_shape(r, f, square, "");
+}
+
+/// The shape keys `shape`, `arc_radius_m`, `wedge_angle_deg` and `path` of [formation] or
+/// [reorganise] (issue 13) into `f`, which holds the formation before them (n_c and d already
+/// final: the arc radius's range depends on them). A shape's parameter is required when the
+/// shape changes into it (the file's default is the column) and may be given only when the
+/// resulting shape is its own; `what` tells which formation the message is about.
+void read_shape(const Reader& r, FormationDef& f, bool square, const std::string& what) {
+  const FormationShape before = f.shape;
   if (auto sh = r.string("shape", {"column", "arc", "wedge", "path"}))
     f.shape = parse_formation_shape(*sh);
   if (square && f.shape != FormationShape::Column)
@@ -501,12 +530,16 @@ void read_formation(const Reader& r, FormationDef& f, bool& square) {
   auto only_for = [&](const char* key, FormationShape needed) {
     if (r.has(key) && f.shape != needed)
       r.fail(*r.node(key), key,
-             std::string("only allowed with shape = \"") + to_string(needed) + "\"");
+             std::string("only allowed with shape = \"") + to_string(needed) + "\"" +
+                 (what.empty()
+                      ? ""
+                      : std::string(" (the shape") + what + " is \"" + to_string(f.shape) + "\")"));
   };
   only_for("arc_radius_m", FormationShape::Arc);
   only_for("wedge_angle_deg", FormationShape::Wedge);
   only_for("path", FormationShape::Path);
-  if (f.shape == FormationShape::Arc) {
+  const bool changed = f.shape != before;
+  if (f.shape == FormationShape::Arc && (changed || r.has("arc_radius_m"))) {
     // Inner column radius R - (n_c - 1) d / 2 >= d / 2, or its neighbouring places are closer
     // than d.
     const double lo = 0.5 * f.columns * f.spacing_m;
@@ -514,14 +547,14 @@ void read_formation(const Reader& r, FormationDef& f, bool& square) {
       r.fail_missing("arc_radius_m", "number in [n_c d / 2, 1e9] m for shape \"arc\"");
     f.arc_radius_m = *r.number("arc_radius_m", lo, 1e9);
   }
-  if (f.shape == FormationShape::Wedge) {
+  if (f.shape == FormationShape::Wedge && (changed || r.has("wedge_angle_deg"))) {
     // Given, as the issue asks (and no default: with the default V_s = 1.4 d a wedge needs
     // alpha >= 91.2 deg for its rows, d / sin(alpha / 2) apart, to stay inside V_s).
     if (!r.has("wedge_angle_deg"))
       r.fail_missing("wedge_angle_deg", "number in [1, 180] deg for shape \"wedge\"");
     f.wedge_angle_deg = *r.number("wedge_angle_deg", 1.0, 180.0);
   }
-  if (f.shape == FormationShape::Path) {
+  if (f.shape == FormationShape::Path && (changed || r.has("path"))) {
     // The path's first point is o and its first segment b1: origin and column_dir would say it
     // twice, so they are refused rather than silently overridden.
     for (const char* key : {"origin", "column_dir"})
@@ -614,29 +647,44 @@ void check_shape_places(const Reader& top, const Scenario& sc, const FormationDe
 /// row.
 void check_shape(const toml::table& root, const Reader& top, Scenario& sc) {
   FormationDef& f = sc.formation;
-  if (f.shape == FormationShape::Column) return;
+  const ReorganiseParams& g = sc.simulation.reorganise;
   long most = sc.robots.count;
   if (sc.robots.generator == GeneratorKind::Explicit)
     most = static_cast<long>(sc.robots.positions.size());
   for (const CountStratum& st : sc.robots.strata) most = std::max<long>(most, st.max_robots);
-  f.rows = static_cast<int>((most + f.columns - 1) / f.columns) + 2;
-  // The error points at the shape's parameter when given (the one to change), else at shape.
-  const char* param = f.shape == FormationShape::Arc     ? "arc_radius_m"
-                      : f.shape == FormationShape::Wedge ? "wedge_angle_deg"
+  // The error points at the shape's parameter when given in `table` (the one to change), else
+  // at `fallback`.
+  const auto key_in = [&](const char* table, FormationShape shape, const char* fallback) {
+    const char* param = shape == FormationShape::Arc     ? "arc_radius_m"
+                        : shape == FormationShape::Wedge ? "wedge_angle_deg"
                                                          : "path";
-  const toml::table* ft = root.get_as<toml::table>("formation");
-  const bool given = ft && ft->contains(param);
-  check_shape_places(top, sc, f, most, line_of(root, "formation", given ? param : "shape"),
-                     std::string("formation.") + (given ? param : "shape"), "");
-  const ReorganiseParams& g = sc.simulation.reorganise;
+    const toml::table* t = root.get_as<toml::table>(table);
+    return t && t->contains(param) ? param : fallback;
+  };
+  if (f.shape != FormationShape::Column) {
+    f.rows = static_cast<int>((most + f.columns - 1) / f.columns) + 2;
+    const char* key = key_in("formation", f.shape, "shape");
+    check_shape_places(top, sc, f, most, line_of(root, "formation", key),
+                       std::string("formation.") + key, "");
+  }
   if (!g.any()) return;
-  FormationDef after = f;  // what Simulation::apply_reorganise() builds
-  if (g.columns > 0) after.columns = g.columns;
-  if (g.spacing_m > 0.0) after.spacing_m = g.spacing_m;
-  after.rows = reorganised_rows(f, after.columns, most);
-  const char* changed = g.columns > 0 ? "columns" : "spacing_m";
-  check_shape_places(top, sc, after, most, line_of(root, "reorganise", changed),
-                     std::string("reorganise.") + changed, " after the reorganisation");
+  const toml::table* rt = root.get_as<toml::table>("reorganise");
+  const char* changed = "columns";
+  for (const char* k : kReorganiseChanges)
+    if (rt && rt->contains(k)) {
+      changed = k;
+      break;
+    }
+  const char* key = key_in("reorganise", g.shape.value_or(f.shape), changed);
+  FormationDef after;  // what Simulation::apply_reorganise() builds
+  try {
+    after = reorganised_formation(f, g, most);
+  } catch (const std::invalid_argument& e) {  // read_shape has refused these already
+    top.fail_at(line_of(root, "reorganise", key), std::string("reorganise.") + key, e.what());
+  }
+  if (after.shape == FormationShape::Column) return;
+  check_shape_places(top, sc, after, most, line_of(root, "reorganise", key),
+                     std::string("reorganise.") + key, " after the reorganisation");
 }
 
 void read_simulation(const Reader& r, SimulationParams& p) {
@@ -906,9 +954,10 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
                        "middle_column_tiebreak", "observation_memory_s"}),
                sc.local);
   if (const toml::table* t = top.table("reorganise"))  // after [local]: checks the new d
-    read_reorganise(
-        Reader(*t, "reorganise", source, {"at_s", "at_convergence", "columns", "spacing_m"}), sc,
-        sc.simulation.reorganise);
+    read_reorganise(Reader(*t, "reorganise", source,
+                           {"at_s", "at_convergence", "columns", "spacing_m", "shape",
+                            "arc_radius_m", "wedge_angle_deg", "path"}),
+                    sc, sc.simulation.reorganise);
   bool last_row_explicit = false;
   if (const toml::table* t = top.table("rules"))
     read_rules(Reader(*t, "rules", source,

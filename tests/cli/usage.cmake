@@ -28,6 +28,10 @@ set_tests_properties(cli.motion_table.smoke PROPERTIES LABELS "cli" TIMEOUT 300
 add_test(NAME cli.reorganise_table.smoke COMMAND swarmform reorganise-table --runs 1 --jobs 2)
 set_tests_properties(cli.reorganise_table.smoke PROPERTIES LABELS "cli" TIMEOUT 300
   PASS_REGULAR_EXPRESSION "\\(a\\) local, going on through the change \\| 1 \\| 1 \\|")
+add_test(NAME cli.reorganise_table.shape_smoke
+         COMMAND swarmform reorganise-table reorganise-shape --runs 1 --jobs 2)
+set_tests_properties(cli.reorganise_table.shape_smoke PROPERTIES LABELS "cli" TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "into shape arc, n_c = 4.*\\(a\\) local, going on through the change \\| 1 \\| 1 \\|.*\\(c\\) optimal, fresh start at the change \\| 1 \\| 1 \\|")
 add_test(NAME cli.motion_table.bad_runs COMMAND swarmform motion-table --runs -1)
 set_tests_properties(cli.motion_table.bad_runs PROPERTIES LABELS "cli"
   PASS_REGULAR_EXPRESSION "swarmform: error: motion-table: --runs: allowed \\[0, 100000\\]")

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "swarmform/core/simulation.hpp"
 
@@ -42,15 +43,21 @@ InitialConfiguration on_places(const FormationDef& def, int n) {
   }
   return init;
 }
+
+// A 60 s run whose formation changes at t = 1 s (into what the test sets).
+SimulationParams change_at_one_second() {
+  SimulationParams p;
+  p.time_limit_s = 60.0;
+  p.reorganise.at_s = 1.0;
+  return p;
+}
 }  // namespace
 
 TEST(Reorganise, AtATimeTheRobotsFillTheNewFormation) {
   FormationDef def;
   def.columns = 3;
   const InitialConfiguration init = on_places(def, 6);
-  SimulationParams p;
-  p.time_limit_s = 60.0;
-  p.reorganise.at_s = 1.0;
+  SimulationParams p = change_at_one_second();
   p.reorganise.columns = 2;
   p.reorganise.spacing_m = 2.0;
   RowMajorPolicy policy;
@@ -127,4 +134,86 @@ TEST(Reorganise, ValidatorRejectsBadValuesAndCombinations) {
   p.motion.rotation_dps = 1.0;
   p.motion.duration_s = 1.0;
   EXPECT_THROW(p.validate(), std::invalid_argument);  // one formation change at a time
+}
+
+TEST(Reorganise, AShapeChangeCountsAndBuildsTheNewShape) {
+  ReorganiseParams g;
+  EXPECT_FALSE(g.any());
+  g.shape = FormationShape::Wedge;
+  EXPECT_TRUE(g.any());
+  g.shape.reset();
+  g.path = {{2.0, 0.0}, {2.0, 10.0}};
+  EXPECT_TRUE(g.any());  // a parameter alone counts too
+  // A column moved onto a straight path 2 m to the right: o = P_0, b1 along the first segment,
+  // so every place is the column's place moved by (2, 0).
+  FormationDef before;
+  before.columns = 3;
+  g.shape = FormationShape::Path;
+  const FormationDef after = reorganised_formation(before, g, 6);
+  EXPECT_EQ(after.shape, FormationShape::Path);
+  EXPECT_EQ(after.rows, 4);  // ceil(6 / 3) + 2
+  const FormationSpace old_space(before), new_space(after);
+  for (long k = 0; k < 6; ++k) {
+    const Vec2 moved = old_space.to_world(old_space.place_of_index(k)) + Vec2{2.0, 0.0};
+    EXPECT_LT(abs(new_space.to_world(new_space.place_of_index(k)) - moved), 1e-9) << k;
+  }
+  // A parameter of another shape is refused, naming it.
+  ReorganiseParams bad;
+  bad.arc_radius_m = 15.0;  // the shape stays the column
+  try {
+    (void)reorganised_formation(before, bad, 6);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("reorganise.arc_radius_m"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Reorganise, AtATimeTheRobotsFillTheNewShape) {
+  // A column of 3 becomes a wedge of 120 deg: the outer columns fall back by d cos 60 deg.
+  FormationDef def;
+  def.columns = 3;
+  const InitialConfiguration init = on_places(def, 6);
+  SimulationParams p = change_at_one_second();
+  p.reorganise.shape = FormationShape::Wedge;
+  p.reorganise.wedge_angle_deg = 120.0;
+  RowMajorPolicy policy;
+  Simulation sim(FormationSpace(def), p, init, policy, 5);
+  const SimulationResult res = sim.run();
+  EXPECT_EQ(policy.changes, 1);
+  EXPECT_EQ(sim.formation().shape(), FormationShape::Wedge);
+  ASSERT_TRUE(res.outcome.converged());
+  EXPECT_GT(res.outcome.convergence_time_s, res.reorganise_time_s);
+  // Independent: the wedge's places, from a definition built here.
+  FormationDef wedge = def;
+  wedge.shape = FormationShape::Wedge;
+  wedge.wedge_angle_deg = 120.0;
+  wedge.rows = 4;
+  const FormationSpace fs(wedge);
+  const SwarmState& st = sim.state();
+  for (std::size_t r = 0; r < st.size(); ++r) {
+    const Vec2 w = fs.to_world(fs.place_of_index(static_cast<long>(r)));
+    EXPECT_LE(abs(st.position(r) - w), p.convergence.epsilon_m + 1e-12) << r;
+  }
+  // The outer robots have left their column places (the check above can fail).
+  EXPECT_GT(abs(st.position(0) - init.positions[0]), 0.5);
+}
+
+TEST(Reorganise, ABadShapeChangeFailsBeforeTheRun) {
+  FormationDef def;
+  def.columns = 3;
+  SimulationParams p;
+  p.reorganise.at_s = 1.0;
+  p.reorganise.shape = FormationShape::Arc;
+  p.reorganise.arc_radius_m = 1.0;  // below n_c d / 2 = 2.1 m
+  RowMajorPolicy policy;
+  EXPECT_THROW(Simulation(FormationSpace(def), p, on_places(def, 6), policy, 5),
+               std::invalid_argument);
+  p.reorganise.arc_radius_m = -1.0;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p.reorganise.arc_radius_m = 0.0;
+  p.reorganise.wedge_angle_deg = 200.0;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p.reorganise.wedge_angle_deg = 0.0;
+  p.reorganise.path = {{0.0, 0.0}};
+  EXPECT_THROW(p.validate(), std::invalid_argument);
 }

@@ -3,8 +3,10 @@
 // built-in `moving-formation` meets issue 13's target on its quick runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "../support/scenario_errors.hpp"
 #include "swarmform/experiments/builtin.hpp"
@@ -136,6 +138,155 @@ TEST(ReorganiseScenario, KeysAndBadInput) {
   EXPECT_TRUE(contains(error_of(kBase + "[motion]\nrotation_dps = 1.0\nduration_s = 5.0\n"
                                         "[reorganise]\ncolumns = 3\n"),
                        "a reorganisation excludes [motion]"));
+}
+
+TEST(ReorganiseScenario, ShapeKeysReachTheParameters) {
+  // kBase: the default column formation, 10 columns of d = 1.4 m; [reorganise] opens at line 7.
+  const Scenario arc = parse_scenario(
+      kBase + "[reorganise]\nat_convergence = true\nshape = \"arc\"\narc_radius_m = 40.0\n",
+      "ok.toml");
+  const ReorganiseParams& g = arc.simulation.reorganise;
+  EXPECT_TRUE(g.any());  // the shape alone is a change
+  EXPECT_EQ(g.columns, 0);
+  ASSERT_TRUE(g.shape.has_value());
+  EXPECT_EQ(*g.shape, FormationShape::Arc);
+  EXPECT_EQ(g.arc_radius_m, 40.0);
+  const Scenario wedge = parse_scenario(
+      kBase + "[reorganise]\nat_s = 5.0\ncolumns = 4\nshape = \"wedge\"\nwedge_angle_deg = 120\n",
+      "ok.toml");
+  EXPECT_EQ(*wedge.simulation.reorganise.shape, FormationShape::Wedge);
+  EXPECT_EQ(wedge.simulation.reorganise.wedge_angle_deg, 120.0);
+  const Scenario path = parse_scenario(
+      kBase + "[reorganise]\nat_s = 5.0\nshape = \"path\"\npath = [[1.0, 0.0], [1.0, 30.0]]\n",
+      "ok.toml");
+  EXPECT_EQ(path.simulation.reorganise.path, (std::vector<Vec2>{{1.0, 0.0}, {1.0, 30.0}}));
+  // An arc keeps its shape and takes a new radius alone.
+  const Scenario radius = parse_scenario(
+      "name = \"t\"\n[formation]\ncolumns = 4\nshape = \"arc\"\narc_radius_m = 20.0\n"
+      "[robots]\ngenerator = \"disc\"\ncount = 12\n[reorganise]\nat_s = 5.0\n"
+      "arc_radius_m = 25.0\n",
+      "ok.toml");
+  EXPECT_FALSE(radius.simulation.reorganise.shape.has_value());
+  EXPECT_EQ(radius.simulation.reorganise.arc_radius_m, 25.0);
+}
+
+TEST(ReorganiseScenario, BadShapeInputNamesFileLineKeyAndRange) {
+  const std::string head = kBase + "[reorganise]\nat_s = 5.0\n";  // the next key is line 9
+  struct Case {
+    std::string text, expected;
+  };
+  const Case cases[] = {
+      {"shape = \"circle\"\n",
+       "bad.toml:9: key 'reorganise.shape': value \"circle\" is not allowed, allowed: "
+       "\"column\", \"arc\", \"wedge\", \"path\""},
+      {"shape = \"arc\"\n", "key 'reorganise.arc_radius_m': required key missing"},
+      // 10 columns of 1.4 m need R >= 7 m; 4 columns of the change need 2.8 m.
+      {"shape = \"arc\"\narc_radius_m = 6.0\n",
+       "bad.toml:10: key 'reorganise.arc_radius_m': value 6 is out of range, allowed [7, "
+       "1000000000]"},
+      {"columns = 4\nshape = \"arc\"\narc_radius_m = 2.0\n",
+       "bad.toml:11: key 'reorganise.arc_radius_m': value 2 is out of range, allowed [2.8, "},
+      // R = 7 m: the inner column's radius is 0.7 m, the arc closes after 2 rows of the 4.
+      {"shape = \"arc\"\narc_radius_m = 7.0\n",
+       "bad.toml:10: key 'reorganise.arc_radius_m': formation.arc_radius_m = 7: the arc closes"},
+      // R = 10 m: the outer column's neighbours 6.2 m apart, beyond V_s.
+      {"shape = \"arc\"\narc_radius_m = 10.0\n",
+       "bad.toml:10: key 'reorganise.arc_radius_m': shape \"arc\" after the reorganisation: "
+       "neighbouring places"},
+      {"shape = \"wedge\"\nwedge_angle_deg = 200.0\n",
+       "bad.toml:10: key 'reorganise.wedge_angle_deg': value 200 is out of range, allowed [1, "
+       "180]"},
+      // 3 columns at 40 deg: the places next to the apex are 2 d sin 20 deg = 0.96 m apart.
+      {"columns = 3\nshape = \"wedge\"\nwedge_angle_deg = 40.0\n",
+       "bad.toml:11: key 'reorganise.wedge_angle_deg': shape \"wedge\" after the "
+       "reorganisation: two places of rows 0..5"},
+      {"shape = \"path\"\npath = [[0.0, 0.0]]\n",
+       "bad.toml:10: key 'reorganise.path': has 1 points (allowed: 2 to 1000 waypoints"},
+      {"shape = \"path\"\npath = [[0.0, 0.0], [0.0, 5.0],\n[0.0, 5.0]]\n",
+       "bad.toml:11: key 'reorganise.path': segment 1 from [0, 5] to [0, 5] has zero length"},
+      {"arc_radius_m = 15.0\n",
+       "bad.toml:9: key 'reorganise.arc_radius_m': only allowed with shape = \"arc\" (the shape "
+       "after the reorganisation is \"column\")"},
+      {"shape = \"wedge\"\nwedge_angle_deg = 120.0\npath = [[0.0, 0.0], [0.0, 5.0]]\n",
+       "bad.toml:11: key 'reorganise.path': only allowed with shape = \"path\""},
+      {"shape = \"column\"\nwedge_angle_deg = 120.0\n",
+       "bad.toml:10: key 'reorganise.wedge_angle_deg': only allowed with shape = \"wedge\""},
+  };
+  for (const Case& c : cases) {
+    const std::string e = error_of(head + c.text);
+    EXPECT_TRUE(contains(e, c.expected)) << c.text << "\n -> " << e;
+  }
+  // 90 deg puts the rows d / sin 45 deg = 1.98 m apart, beyond V_s = 1.96 m.
+  EXPECT_TRUE(contains(
+      error_of(head + "columns = 3\nshape = \"wedge\"\nwedge_angle_deg = 90.0\n"),
+      "bad.toml:11: key 'reorganise.wedge_angle_deg': shape \"wedge\" after the reorganisation: "
+      "neighbouring places"));
+  // formation.columns = "square" stays a column.
+  EXPECT_TRUE(contains(error_of("name = \"t\"\n[formation]\ncolumns = \"square\"\n[robots]\n"
+                                "generator = \"disc\"\ncount = 12\n[reorganise]\nat_s = 5.0\n"
+                                "shape = \"arc\"\narc_radius_m = 30.0\n"),
+                       "bad.toml:9: key 'reorganise.shape': columns = \"square\" needs shape"));
+}
+
+TEST(ReorganiseScenario, ShapeChangeReconvergesOnTheNewShapesPlaces) {
+  // 12 robots in 4 columns of 1.4 m converge, then the formation becomes an arc of 15 m; both
+  // policies must end on places of the arc (computed here from its definition, not read back
+  // from the simulation).
+  const Scenario sc = parse_scenario(R"(name = "t"
+[formation]
+columns = 4
+[robots]
+generator = "disc"
+count = 12
+radius_min_m = 4.0
+radius_max_m = 8.0
+min_separation_m = 0.8
+[simulation]
+time_limit_s = 200.0
+[reorganise]
+at_convergence = true
+shape = "arc"
+arc_radius_m = 15.0
+)",
+                                     "ok.toml");
+  FormationDef arc;  // o = (0, 0), b1 = (0, 1), d = 1.4 as the file's formation
+  arc.columns = 4;
+  arc.shape = FormationShape::Arc;
+  arc.arc_radius_m = 15.0;
+  arc.rows = 5;  // ceil(12 / 4) + 2
+  const FormationSpace fs(arc);
+  FormationDef column;
+  column.columns = 4;
+  const FormationSpace old_space(column);
+  const double eps = sc.simulation.convergence.epsilon_m;
+  for (const PolicyKind kind : {PolicyKind::Local, PolicyKind::Optimal}) {
+    const SimulationOutput out = simulate_run(sc, 0, kind, kDefaultCampaignSeed);
+    const SimulationResult& res = out.result;
+    ASSERT_TRUE(std::isfinite(res.reorganise_time_s)) << to_string(kind);
+    ASSERT_TRUE(res.outcome.converged()) << to_string(kind);
+    EXPECT_GT(res.outcome.convergence_time_s, res.reorganise_time_s) << to_string(kind);
+    ASSERT_EQ(out.final_positions.size(), 12u);
+    std::vector<long> taken;
+    int off_the_column = 0;
+    for (const Vec2 p : out.final_positions) {
+      long nearest = -1;
+      double best = INFINITY;
+      for (long k = 0; k < 5L * 4; ++k) {
+        const double e = abs(p - fs.to_world(fs.place_of_index(k)));
+        if (e < best) {
+          best = e;
+          nearest = k;
+        }
+      }
+      EXPECT_LE(best, eps + 1e-9) << to_string(kind) << " at " << p.x << ", " << p.y;
+      EXPECT_EQ(std::count(taken.begin(), taken.end(), nearest), 0) << to_string(kind);
+      taken.push_back(nearest);
+      const Place q = old_space.closest_place(p);
+      if (abs(p - old_space.to_world(q)) > eps) ++off_the_column;
+    }
+    // The arc's places differ from the column's: the robots did move to the new shape.
+    EXPECT_GT(off_the_column, 0) << to_string(kind);
+  }
 }
 
 TEST(ReorganiseScenario, BuiltinReconvergesAndItsComparisonRunsStartWhereItChanged) {

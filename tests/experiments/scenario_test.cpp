@@ -376,11 +376,14 @@ TEST(Scenario, ReorganisedShapesAreCheckedAndGetTheirRows) {
   swarmform::FormationDef before;
   before.shape = swarmform::FormationShape::Wedge;
   before.columns = 4;
-  before.rows = 12;                                           // 40 robots
-  EXPECT_EQ(swarmform::reorganised_rows(before, 2, 40), 22);  // ceil(40 / 2) + 2
-  EXPECT_EQ(swarmform::reorganised_rows(before, 8, 40), 12);  // never fewer than before
+  before.rows = 12;  // 40 robots
+  const auto wedge = swarmform::FormationShape::Wedge;
+  EXPECT_EQ(swarmform::reorganised_rows(before, wedge, 2, 40), 22);  // ceil(40 / 2) + 2
+  EXPECT_EQ(swarmform::reorganised_rows(before, wedge, 8, 40), 12);  // never fewer than before
   swarmform::FormationDef column;
-  EXPECT_EQ(swarmform::reorganised_rows(column, 2, 40), 0);  // the column has no row bound
+  // The column has no row bound; a column changing into an arc gets the rows it needs.
+  EXPECT_EQ(swarmform::reorganised_rows(column, swarmform::FormationShape::Column, 2, 40), 0);
+  EXPECT_EQ(swarmform::reorganised_rows(column, swarmform::FormationShape::Arc, 4, 40), 12);
 }
 
 TEST(Scenario, FormationShapesAreParsedAndChecked) {

@@ -1,7 +1,8 @@
 #pragma once
 /// \file reorganise.hpp
 /// Reorganisation into a different formation during a run (issue 13): at a given time, or at
-/// the first convergence, n_c and/or d change (o and b1 stay).
+/// the first convergence, n_c, d and/or the shape change (o and b1 stay, except that a new
+/// path shape sets them from its points as formation.path does).
 ///
 /// Design note. At the change the simulation replaces its FormationSpace, recomputes the
 /// neighbour reach (the local method's V_l scales with d) and rebuilds the Verlet lists, tells
@@ -13,7 +14,13 @@
 /// SimulationResult::reorganise_time_s is the change's time, from which the re-convergence
 /// time is measured, and reorganise_at the robots' poses then (the start of the comparison
 /// runs: a fresh start and the optimal policy from the same positions).
+///
+/// Allocation. The change builds one new FormationSpace, once per run: with a path shape (old
+/// or new) that copies the waypoint and segment tables, a few allocations at the change
+/// instant; the physics steps before and after it allocate nothing.
 #include <algorithm>
+#include <optional>
+#include <vector>
 
 #include "swarmform/core/formation.hpp"
 
@@ -25,20 +32,44 @@ struct ReorganiseParams {
   double at_s = 0.0;            ///< time of the change [s], [0, 1e7]
   int columns = 0;              ///< new n_c, [1, 1000]; 0 = unchanged
   double spacing_m = 0.0;       ///< new d [m], (0, 100]; 0 = unchanged
+  /// New shape (formation.hpp); unset = unchanged. Its parameters below are those of
+  /// FormationDef, with the same ranges; each is allowed only when the shape after the change
+  /// (this one, else the formation's) is its own.
+  std::optional<FormationShape> shape;
+  double arc_radius_m = 0.0;     ///< new R [m] (arc), [n_c d / 2, 1e9]; 0 = unchanged
+  double wedge_angle_deg = 0.0;  ///< new alpha [deg] (wedge), [1, 180]; 0 = unchanged
+  /// New waypoints [m] (path), 2 to 1000, none of zero length; empty = unchanged. As for
+  /// formation.path, o becomes P_0 and b1 becomes P_1 - P_0, so the points are used as given.
+  std::vector<Vec2> path{};
 
-  /// True when a change is configured.
-  bool any() const { return columns > 0 || spacing_m > 0.0; }
-  /// Throws std::invalid_argument naming the field and the allowed range.
+  /// True when a change is configured (of n_c, d, the shape or a shape parameter).
+  bool any() const {
+    return columns > 0 || spacing_m > 0.0 || shape.has_value() || arc_radius_m > 0.0 ||
+           wedge_angle_deg > 0.0 || !path.empty();
+  }
+  /// Throws std::invalid_argument naming the field and the allowed range (the ranges that do
+  /// not depend on the formation; reorganised_formation() checks the rest).
   void validate() const;
 };
 
-/// Rows a non-column shape is built for after a reorganisation into `columns` columns, for up
+/// Rows a `shape` formation of `columns` columns is built for after a reorganisation, for up
 /// to `robots` robots: at least ceil(robots / columns) + 2 (the rule of the scenario reader,
-/// experiments/scenario.cpp) and never fewer than before; the column shape has no row bound.
-inline int reorganised_rows(const FormationDef& before, int columns, long robots) {
-  if (before.shape == FormationShape::Column || columns < 1) return before.rows;
+/// experiments/scenario.cpp) and never fewer than before; the column shape has no row bound
+/// (keeps before.rows, unused).
+inline int reorganised_rows(const FormationDef& before, FormationShape shape, int columns,
+                            long robots) {
+  if (shape == FormationShape::Column || columns < 1) return before.rows;
   const long need = (robots + columns - 1) / columns + 2;
   return static_cast<int>(std::max<long>(before.rows, need));
 }
+
+/// The formation `before` becomes under `g` for up to `robots` robots: what
+/// Simulation::apply_reorganise() builds, and what the scenario reader checks. Throws
+/// std::invalid_argument when a shape parameter of `g` does not belong to the shape after the
+/// change; the result's ranges (e.g. an arc radius below n_c d / 2) are FormationDef::
+/// validate()'s, which the FormationSpace built from it calls. Copies `before` (and its path,
+/// if any): call it at the change, not per step.
+FormationDef reorganised_formation(const FormationDef& before, const ReorganiseParams& g,
+                                   long robots);
 
 }  // namespace swarmform

@@ -63,7 +63,7 @@ struct SimulationParams {
   ConvergenceParams convergence;  ///< epsilon, hold time, failure labels
   FaultParams faults;             ///< injected faults (all off by default; faults.hpp)
   MotionParams motion;            ///< moving formation (off by default; motion.hpp)
-  ReorganiseParams reorganise;    ///< change of n_c / d during the run (off; reorganise.hpp)
+  ReorganiseParams reorganise;    ///< change of n_c / d / shape in the run (off; reorganise.hpp)
   /// Throws std::invalid_argument naming the field and the allowed range.
   void validate() const;
 };
