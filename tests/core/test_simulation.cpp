@@ -178,6 +178,25 @@ TEST(Simulation, MovingFormationStepsAllocateNothing) {
   EXPECT_EQ(sim.result().formation_error.size(), 1u + 1800u / 12u);
 }
 
+TEST(Simulation, StepsAfterAShapeChangeAllocateNothing) {
+  // A reorganisation into a path (reorganise.hpp) copies the path's tables once, at the
+  // change (t = 1 s, inside the warm-up); the steps after it allocate nothing.
+  const MovementScenario sc = formation_scenario(60, 2);
+  WorldGoalPolicy policy(sc.goals);
+  SimulationParams p;
+  p.reorganise.at_s = 1.0;
+  p.reorganise.shape = FormationShape::Path;
+  p.reorganise.path = {{0.0, 0.0}, {0.0, 20.0}, {10.0, 40.0}};
+  Simulation sim(default_formation(), p, sc.initial, policy, 1);
+  for (int s = 0; s < 600; ++s) sim.step();
+  ASSERT_EQ(sim.formation().shape(), FormationShape::Path);
+  counting_allocator::allocations = 0;
+  counting_allocator::armed = true;
+  for (int s = 0; s < 1200; ++s) sim.step();
+  counting_allocator::armed = false;
+  EXPECT_EQ(counting_allocator::allocations.load(), 0);
+}
+
 TEST(Simulation, RejectsBadParameters) {
   SimulationParams p;
   p.orca_max_neighbours = 0;
