@@ -229,10 +229,22 @@ TEST(ReorganiseScenario, BadShapeInputNamesFileLineKeyAndRange) {
 }
 
 TEST(ReorganiseScenario, ShapeChangeReconvergesOnTheNewShapesPlaces) {
-  // 12 robots in 4 columns of 1.4 m converge, then the formation becomes an arc of 15 m; both
-  // policies must end on places of the arc (computed here from its definition, not read back
-  // from the simulation).
-  const Scenario sc = parse_scenario(R"(name = "t"
+  // 12 robots in 4 columns of 1.4 m converge, then the formation becomes an arc of 15 m, or a
+  // wedge of 120 deg; both policies must end on distinct places of the new shape (computed
+  // here from its definition, not read back from the simulation).
+  struct Case {
+    const char* keys;  // the [reorganise] shape keys
+    FormationShape shape;
+    double radius_m, angle_deg;
+  };
+  const Case cases[] = {
+      {"shape = \"arc\"\narc_radius_m = 15.0\n", FormationShape::Arc, 15.0, 0.0},
+      {"shape = \"wedge\"\nwedge_angle_deg = 120.0\n", FormationShape::Wedge, 0.0, 120.0}};
+  FormationDef column;  // o = (0, 0), b1 = (0, 1), d = 1.4 as the file's formation
+  column.columns = 4;
+  const FormationSpace old_space(column);
+  for (const Case& c : cases) {
+    const Scenario sc = parse_scenario(std::string(R"(name = "t"
 [formation]
 columns = 4
 [robots]
@@ -245,47 +257,44 @@ min_separation_m = 0.8
 time_limit_s = 200.0
 [reorganise]
 at_convergence = true
-shape = "arc"
-arc_radius_m = 15.0
-)",
-                                     "ok.toml");
-  FormationDef arc;  // o = (0, 0), b1 = (0, 1), d = 1.4 as the file's formation
-  arc.columns = 4;
-  arc.shape = FormationShape::Arc;
-  arc.arc_radius_m = 15.0;
-  arc.rows = 5;  // ceil(12 / 4) + 2
-  const FormationSpace fs(arc);
-  FormationDef column;
-  column.columns = 4;
-  const FormationSpace old_space(column);
-  const double eps = sc.simulation.convergence.epsilon_m;
-  for (const PolicyKind kind : {PolicyKind::Local, PolicyKind::Optimal}) {
-    const SimulationOutput out = simulate_run(sc, 0, kind, kDefaultCampaignSeed);
-    const SimulationResult& res = out.result;
-    ASSERT_TRUE(std::isfinite(res.reorganise_time_s)) << to_string(kind);
-    ASSERT_TRUE(res.outcome.converged()) << to_string(kind);
-    EXPECT_GT(res.outcome.convergence_time_s, res.reorganise_time_s) << to_string(kind);
-    ASSERT_EQ(out.final_positions.size(), 12u);
-    std::vector<long> taken;
-    int off_the_column = 0;
-    for (const Vec2 p : out.final_positions) {
-      long nearest = -1;
-      double best = INFINITY;
-      for (long k = 0; k < 5L * 4; ++k) {
-        const double e = abs(p - fs.to_world(fs.place_of_index(k)));
-        if (e < best) {
-          best = e;
-          nearest = k;
+)") + c.keys,
+                                       "ok.toml");
+    FormationDef def = column;
+    def.shape = c.shape;
+    if (c.radius_m > 0.0) def.arc_radius_m = c.radius_m;
+    if (c.angle_deg > 0.0) def.wedge_angle_deg = c.angle_deg;
+    def.rows = 5;  // ceil(12 / 4) + 2
+    const FormationSpace fs(def);
+    const double eps = sc.simulation.convergence.epsilon_m;
+    for (const PolicyKind kind : {PolicyKind::Local, PolicyKind::Optimal}) {
+      const std::string what = std::string(to_string(c.shape)) + " " + to_string(kind);
+      const SimulationOutput out = simulate_run(sc, 0, kind, kDefaultCampaignSeed);
+      const SimulationResult& res = out.result;
+      ASSERT_TRUE(std::isfinite(res.reorganise_time_s)) << what;
+      ASSERT_TRUE(res.outcome.converged()) << what;
+      EXPECT_GT(res.outcome.convergence_time_s, res.reorganise_time_s) << what;
+      ASSERT_EQ(out.final_positions.size(), 12u);
+      std::vector<long> taken;
+      int off_the_column = 0;
+      for (const Vec2 p : out.final_positions) {
+        long nearest = -1;
+        double best = INFINITY;
+        for (long k = 0; k < 5L * 4; ++k) {
+          const double e = abs(p - fs.to_world(fs.place_of_index(k)));
+          if (e < best) {
+            best = e;
+            nearest = k;
+          }
         }
+        EXPECT_LE(best, eps + 1e-9) << what << " at " << p.x << ", " << p.y;
+        EXPECT_EQ(std::count(taken.begin(), taken.end(), nearest), 0) << what;
+        taken.push_back(nearest);
+        const Place q = old_space.closest_place(p);
+        if (abs(p - old_space.to_world(q)) > eps) ++off_the_column;
       }
-      EXPECT_LE(best, eps + 1e-9) << to_string(kind) << " at " << p.x << ", " << p.y;
-      EXPECT_EQ(std::count(taken.begin(), taken.end(), nearest), 0) << to_string(kind);
-      taken.push_back(nearest);
-      const Place q = old_space.closest_place(p);
-      if (abs(p - old_space.to_world(q)) > eps) ++off_the_column;
+      // The new shape's places differ from the column's: the robots did move to it.
+      EXPECT_GT(off_the_column, 0) << what;
     }
-    // The arc's places differ from the column's: the robots did move to the new shape.
-    EXPECT_GT(off_the_column, 0) << to_string(kind);
   }
 }
 
