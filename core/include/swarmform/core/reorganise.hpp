@@ -34,7 +34,9 @@ struct ReorganiseParams {
   double spacing_m = 0.0;       ///< new d [m], (0, 100]; 0 = unchanged
   /// New shape (formation.hpp); unset = unchanged. Its parameters below are those of
   /// FormationDef, with the same ranges; each is allowed only when the shape after the change
-  /// (this one, else the formation's) is its own.
+  /// (this one, else the formation's) is its own. "Unchanged" keeps the formation's value,
+  /// which for a shape the formation did not have is FormationDef's default (the scenario
+  /// reader requires the parameter when the shape changes into its shape).
   std::optional<FormationShape> shape;
   double arc_radius_m = 0.0;     ///< new R [m] (arc), [n_c d / 2, 1e9]; 0 = unchanged
   double wedge_angle_deg = 0.0;  ///< new alpha [deg] (wedge), [1, 180]; 0 = unchanged
