@@ -630,7 +630,7 @@ TEST(LocalCrowdSlide, PressureFromDominantNeighboursOnly) {
   crowd.crowd = true;
   const SelfView me = self_at({3, 2});  // left half (middle column 4)
   Published pressing = pub_at({2, 2});
-  pressing.crowd = true;
+  pressing.crowd = 1;
   struct Case {
     Vec2 at;
     bool pressure;
@@ -647,7 +647,7 @@ TEST(LocalCrowdSlide, PressureFromDominantNeighboursOnly) {
     self.status = Status::Full;
     const std::vector<Neighbour> s = {nb(1, me, c.at, pressing)};
     EXPECT_EQ(crowd_slide(self, me, s, kG10, crowd), c.pressure) << c.at.x << "," << c.at.y;
-    EXPECT_EQ(self.crowd, c.pressure) << c.at.x << "," << c.at.y;
+    EXPECT_EQ(self.crowd, c.pressure ? 2 : 0) << c.at.x << "," << c.at.y;
     EXPECT_EQ(self.desired, (c.pressure ? Place{4, 2} : Place{3, 2}));
   }
   // The same neighbour without P presses nothing.
@@ -658,12 +658,55 @@ TEST(LocalCrowdSlide, PressureFromDominantNeighboursOnly) {
   EXPECT_FALSE(self.crowd);
 }
 
+TEST(LocalCrowdSlide, PressureIsAHopCountThatEndsAtTheCap) {
+  // P = 1 + the smallest dominant P; past kCrowdMaxHops there is none, so a loop of robots
+  // that press each other without a source dies out.
+  LocalParams crowd;
+  crowd.crowd = true;
+  const SelfView me = self_at({3, 2});
+  auto pressed = [&](int top, int left) {
+    Published a = pub_at({2, 2});
+    a.crowd = static_cast<std::uint8_t>(top);
+    Published b = pub_at({3, 1});
+    b.crowd = static_cast<std::uint8_t>(left);
+    RobotVars self = robot(0, {3, 2});
+    self.status = Status::Full;
+    crowd_slide(self, me, std::vector<Neighbour>{nb(1, me, {2, 2}, a), nb(2, me, {3, 1}, b)}, kG10,
+                crowd);
+    return static_cast<int>(self.crowd);
+  };
+  EXPECT_EQ(pressed(5, 3), 4);
+  EXPECT_EQ(pressed(0, 7), 8);
+  EXPECT_EQ(pressed(0, 0), 0);
+  EXPECT_EQ(pressed(kCrowdMaxHops - 1, 0), kCrowdMaxHops);
+  EXPECT_EQ(pressed(kCrowdMaxHops, 0), 0);
+  EXPECT_EQ(pressed(kCrowdMaxHops, kCrowdMaxHops), 0);
+  // A loop of two robots pressing each other (both in the middle column, side by side: Eq. 2.5
+  // makes each dominate the other) with no source: P grows every update until it is gone.
+  const SelfView ma = self_at({3.0, 4.0});
+  const SelfView mbm = self_at({3.0, 4.4});  // 0.56 m to the right, p_clos also (3, 4)
+  RobotVars ra = robot(0, {3, 4});
+  RobotVars rb = robot(1, {3, 4});
+  ra.crowd = 1;
+  rb.crowd = 1;
+  int updates = 0;
+  while ((ra.crowd > 0 || rb.crowd > 0) && updates < 1000) {
+    const Published pa = ra.publish();
+    const Published pb = rb.publish();
+    crowd_slide(ra, ma, std::vector<Neighbour>{nb(1, ma, mbm.f, pb)}, kG10, crowd);
+    crowd_slide(rb, mbm, std::vector<Neighbour>{nb(0, mbm, ma.f, pa)}, kG10, crowd);
+    ++updates;
+  }
+  EXPECT_LE(updates, kCrowdMaxHops);
+  EXPECT_GE(updates, kCrowdMaxHops / 2);  // it did circulate before the cap ended it
+}
+
 TEST(LocalCrowdSlide, SlidesOnlyWithNothingStayingBelowAndNoRoomOrALeader) {
   LocalParams crowd;
   crowd.crowd = true;
   const SelfView me = self_at({3, 2});
   Published pressing = pub_at({2, 2});
-  pressing.crowd = true;
+  pressing.crowd = 1;
   const Neighbour above = nb(1, me, {2, 2}, pressing);
   auto slides = [&](Status status, bool room, std::vector<Neighbour> s) {
     RobotVars self = robot(0, {3, 2});
@@ -688,7 +731,7 @@ TEST(LocalCrowdSlide, FaithfulMethodIgnoresCrowdBitsAndCrowdRobotsStartPressure)
   // Without LocalParams::crowd, update_goal never slides and never publishes P.
   const SelfView me = self_at({3, 2});
   Published pressing = pub_at({2, 2});
-  pressing.crowd = true;
+  pressing.crowd = 1;
   const std::vector<Neighbour> s = {nb(1, me, {2, 2}, pressing)};
   Workspace ws;
   RobotVars plain = robot(0, {3, 2});
@@ -702,7 +745,7 @@ TEST(LocalCrowdSlide, FaithfulMethodIgnoresCrowdBitsAndCrowdRobotsStartPressure)
   pressed.status = Status::Full;
   EXPECT_EQ(update_goal(pressed, me, s, kG10, crowd, 1.0, ws), Decision::CrowdSlide);
   EXPECT_EQ(pressed.desired, (Place{4, 2}));
-  EXPECT_TRUE(pressed.publish().crowd);
+  EXPECT_EQ(pressed.publish().crowd, 2);
   // A robot beside the formation whose place and closest place a dominant robot above claims,
   // with no free side: rule 1 (one row down, one column in) and it becomes a source of P.
   const SelfView side = self_at({3.0, -0.8});
@@ -711,7 +754,7 @@ TEST(LocalCrowdSlide, FaithfulMethodIgnoresCrowdBitsAndCrowdRobotsStartPressure)
   source.last_row = 3;
   EXPECT_EQ(update_goal(source, side, claim, kG10, crowd, 1.0, ws), Decision::Backup);
   EXPECT_EQ(source.desired, (Place{4, 1}));
-  EXPECT_TRUE(source.crowd);
+  EXPECT_EQ(source.crowd, 1);  // a source
   RobotVars faithful = robot(0, {3, 0});
   faithful.last_row = 3;
   EXPECT_EQ(update_goal(faithful, side, claim, kG10, kP, 1.0, ws), Decision::Backup);

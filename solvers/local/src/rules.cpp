@@ -10,6 +10,7 @@
 //    one update period (d_M = 0.1 s at f_update = 10 Hz) takes one period despite rounding.
 #include "swarmform/local/rules.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace swarmform::local {
@@ -429,22 +430,24 @@ bool is_contested(Place q, const RobotVars& self, std::span<const Neighbour> sen
 bool crowd_slide(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
                  const Geometry& g, const LocalParams& p) {
   const double vs = p.vision_short_m(g.spacing_m);
-  bool pressure = false;
-  bool blocked = false;    // a robot straight below that stays
-  bool following = false;  // a robot straight below that is heading down
+  int pressure = kCrowdMaxHops + 1;  // 1 + the smallest dominant P seen
+  bool blocked = false;              // a robot straight below that stays
+  bool following = false;            // a robot straight below that is heading down
   for (const Neighbour& k : sensed) {
     if (k.distance_m > vs) continue;
     const Quartile q = quartile(me.f, k.f);
-    if (k.pub.crowd && dominates(q, me.clos.j, g)) pressure = true;
+    if (k.pub.crowd > 0 && dominates(q, me.clos.j, g))
+      pressure = std::min(pressure, k.pub.crowd + 1);
     if (q != Quartile::Down || std::abs(k.f.y - me.f.y) >= 0.5) continue;
     if (k.pub.has_desired && k.pub.desired.i > k.clos.i)
       following = true;
     else
       blocked = true;
   }
-  self.crowd = pressure;
+  const bool pressed = pressure <= kCrowdMaxHops;
+  self.crowd = pressed ? static_cast<std::uint8_t>(pressure) : 0;
   const bool no_room = self.status == Status::Full || (!self.b_left && !self.b_right);
-  if (!pressure || blocked || !(following || no_room)) return false;
+  if (!pressed || blocked || !(following || no_room)) return false;
   self.desired = {me.clos.i + 1, me.clos.j};
   return true;
 }
@@ -477,7 +480,7 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
     self.desired = backup(self, me, g, p);  // Eq. 2.9
     d = Decision::Backup;
     // local-crowd: a robot beside the formation with no room is where crowd pressure starts.
-    if (p.crowd && !self.b_left && !self.b_right && beside_formation(me, g)) self.crowd = true;
+    if (p.crowd && !self.b_left && !self.b_right && beside_formation(me, g)) self.crowd = 1;
   }
   self.last_row = me.clos.i;
   return d;

@@ -69,7 +69,9 @@ struct Published {
   bool b_left = false;                                               ///< B_left
   bool b_right = false;                                              ///< B_right
   bool b_top = false;                                                ///< B_top
-  bool crowd = false;  ///< local-crowd: crowd pressure P (`crowd_slide`); false otherwise
+  /// local-crowd: crowd pressure P (`crowd_slide`): 0 none, h >= 1 pressure h - 1 hops from
+  /// a robot with no room; always 0 in the faithful method.
+  std::uint8_t crowd = 0;
 };
 
 /// One sensed neighbour as seen by robot R at its sensing instant.
@@ -118,8 +120,8 @@ struct RobotVars {
   double strategy_since = kTimerOff;     ///< d_M timer: since when a move against M is wished [s]
   double left_since = kTimerOff;         ///< d_B timer for B_left false -> true [s]
   double right_since = kTimerOff;        ///< d_B timer for B_right false -> true [s]
-  int last_row = -1;   ///< row of p_f^clos at the previous update (d_B, see README)
-  bool crowd = false;  ///< local-crowd: crowd pressure P (`crowd_slide`); false otherwise
+  int last_row = -1;       ///< row of p_f^clos at the previous update (d_B, see README)
+  std::uint8_t crowd = 0;  ///< local-crowd: crowd pressure P, as Published::crowd
 
   /// The state R publishes after its update.
   Published publish() const;
@@ -212,17 +214,24 @@ bool beside_formation(const SelfView& me, const Geometry& g);
 
 /// local-crowd (LocalParams::crowd), rule 2: crowd pressure and the slide. Runs in
 /// `update_goal` after the indicators, before the improvement.
-/// - Pressure P (published): R has P when a neighbour inside V_s that dominates R (Eq. 2.5:
-///   above it, or on its outer side) publishes P. `update_goal` makes R a source of P when
-///   it ends in rule 1 (beside the formation, no free side). P runs down the columns and
-///   from the borders inwards only, so it cannot circulate: it dies within a few updates of
-///   its last source.
+/// - Pressure P (published as a hop count): R has P = 1 + the smallest P published by a
+///   neighbour inside V_s that dominates R (Eq. 2.5: above it, or on its outer side), if that
+///   is at most kCrowdMaxHops; `update_goal` makes R a source (P = 1) when it ends in rule 1
+///   (beside the formation, no free side). P runs down the columns and from the borders
+///   inwards. Eq. 2.5 lets two robots of the middle column, or two that see each other in
+///   different quartiles, dominate each other, so P could circulate among robots that no
+///   longer have a source; the hop count ends that: without a source every P in such a loop
+///   grows by at least one per update until it passes kCrowdMaxHops.
 /// - Slide: R with P slides (p_des = p_clos one row down) when nothing inside V_s stands
 ///   straight below it (Down quartile, less than d/2 to the side) except a robot that is
 ///   itself heading down (its published p_des below its p_clos), and R either follows such a
 ///   robot or has no room beside it (S = FULL, or B_left = B_right = false). A column thus
 ///   moves down as one while a crowd presses, and a crowd that fits beside it never starts one.
-/// Returns true when R slides (its p_des is then set). Sets `self.crowd` to P.
+/// Returns true when R slides (its p_des is then set). Sets `self.crowd` to P (0: none).
+/// Farthest a crowd pressure travels from its source, in neighbour hops (`crowd_slide`):
+/// enough for the 50 rows of 200 robots in 4 columns, and a loop without a source dies within
+/// this many updates (4.8 s at 10 Hz).
+inline constexpr int kCrowdMaxHops = 48;
 bool crowd_slide(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
                  const Geometry& g, const LocalParams& p);
 
