@@ -25,6 +25,7 @@
 #include "command.hpp"
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/campaign.hpp"
+#include "swarmform/experiments/reporting.hpp"
 #include "swarmform/reports/statistics.hpp"
 #include "swarmform/reports/svg.hpp"
 
@@ -163,31 +164,13 @@ int run_table(const Args& a) {
     if (!f) throw std::runtime_error("cannot write " + a.csv);
   }
   if (!a.svg.empty()) {
-    const char* const colours[2][2] = {{"#1f77b4", "#aec7e8"}, {"#d62728", "#ff9896"}};
-    std::vector<reports::ScatterSeries> plot;
-    for (std::size_t k = 0; k < work.size(); ++k) {
-      if (res[k].series.empty()) continue;
-      const int p = work[k].kind == PolicyKind::Local ? 0 : 1;
-      reports::ScatterSeries mean{
-          std::string(to_string(work[k].kind)) + ": mean error", colours[p][0], {}};
-      reports::ScatterSeries max{
-          std::string(to_string(work[k].kind)) + ": max error", colours[p][1], {}};
-      // From the motion's start: the convergence before it would set the y axis.
-      const double from = std::isfinite(res[k].m.start_s) ? res[k].m.start_s : 0.0;
-      // Every 5th sample (0.5 s at the default sensing rate): the figure stays small.
-      for (std::size_t q = 0; q < res[k].series.size(); q += 5) {
-        const FormationErrorSample& e = res[k].series[q];
-        if (e.time_s < from) continue;
-        mean.points.emplace_back(e.time_s, e.mean_m);
-        max.points.emplace_back(e.time_s, e.max_m);
-      }
-      plot.push_back(std::move(mean));
-      plot.push_back(std::move(max));
-    }
+    std::vector<FormationErrorRun> runs;
+    for (std::size_t k = 0; k < work.size(); ++k)
+      if (!res[k].series.empty())
+        runs.push_back({work[k].kind, std::isfinite(res[k].m.start_s) ? res[k].m.start_s : 0.0,
+                        &res[k].series});
     std::ofstream f(a.svg);
-    f << reports::scatter_svg(sc.name + ", run 0: formation error (motion from convergence)",
-                              "t [s] (from the start of the motion)", "distance to place [m]",
-                              plot);
+    f << formation_error_svg(sc.name + ", run 0: formation error (motion from convergence)", runs);
     if (!f) throw std::runtime_error("cannot write " + a.svg);
   }
   if (!a.series.empty()) {

@@ -348,6 +348,30 @@ void write_sweep_report(std::span<const Scenario> scenarios, std::span<const Run
 
 }  // namespace
 
+std::string formation_error_svg(const std::string& title, std::span<const FormationErrorRun> runs) {
+  const char* const colours[2][2] = {{"#1f77b4", "#aec7e8"}, {"#d62728", "#ff9896"}};
+  std::vector<reports::ScatterSeries> plot;
+  for (const FormationErrorRun& run : runs) {
+    if (run.series == nullptr || run.series->empty()) continue;
+    const int p = run.policy == PolicyKind::Local ? 0 : 1;
+    reports::ScatterSeries mean{
+        std::string(to_string(run.policy)) + ": mean error", colours[p][0], {}};
+    reports::ScatterSeries max{
+        std::string(to_string(run.policy)) + ": max error", colours[p][1], {}};
+    // From the motion's start: the convergence before it would set the y axis.
+    for (std::size_t q = 0; q < run.series->size(); q += 5) {
+      const FormationErrorSample& e = (*run.series)[q];
+      if (e.time_s < run.start_s) continue;
+      mean.points.emplace_back(e.time_s, e.mean_m);
+      max.points.emplace_back(e.time_s, e.max_m);
+    }
+    plot.push_back(std::move(mean));
+    plot.push_back(std::move(max));
+  }
+  return reports::scatter_svg(title, "t [s] (the run's time, drawn from the start of the motion)",
+                              "distance to place [m]", plot);
+}
+
 ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const RunRecord> records,
                             const ReportOptions& opt) {
   ReportOutputs out;
@@ -555,6 +579,33 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
   });
   for (const Strip& st : strips)
     write_file(opt.out / ("fig-3-1-" + st.sc->name + ".svg"), st.svg, out);
+  // Moving formations (issue 13): run 0's formation error against time, for the measured
+  // policy and, when paired, the optimal baseline (re-simulated as the snapshots are).
+  for (const Scenario& sc : scenarios) {
+    if (!sc.simulation.motion.any()) continue;
+    bool have_run0 = false;
+    for (const RunRecord& r : records) have_run0 |= r.scenario == sc.name && r.run == 0;
+    if (!have_run0) continue;
+    std::vector<PolicyKind> kinds{sc.policy};
+    if (sc.pairing == Pairing::Paired) kinds.push_back(PolicyKind::Optimal);
+    std::vector<SimulationOutput> sims(kinds.size());
+    tbb::task_arena arena(effective_jobs(opt.jobs));
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, kinds.size(), [&](std::size_t k) {
+        sims[k] = simulate_run(sc, 0, kinds[k], opt.campaign_seed);
+      });
+    });
+    std::vector<FormationErrorRun> runs;
+    for (std::size_t k = 0; k < kinds.size(); ++k) {
+      const double start = sims[k].result.motion.start_s;
+      runs.push_back(
+          {kinds[k], std::isfinite(start) ? start : 0.0, &sims[k].result.formation_error});
+    }
+    write_file(
+        opt.out / ("fig-motion-error-" + sc.name + ".svg"),
+        formation_error_svg(sc.name + ", run 0: formation error (" + sc.description + ")", runs),
+        out);
+  }
   return out;
 }
 

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -116,6 +119,43 @@ TEST(MotionScenario, BuiltinMeetsTheTargetOnItsQuickRuns) {
       EXPECT_LT(m.settled_mean_m, 0.2) << run << to_string(kind);
       EXPECT_TRUE(out.result.outcome.converged()) << run << to_string(kind);  // again, at rest
     }
+}
+
+TEST(MotionScenario, RunWritesRun0sFormationErrorFigureForBothPolicies) {
+  // `swarmform run moving-formation` draws run 0's error against time: the figure's points are
+  // the re-simulated run's samples from the motion's start, one series per policy and measure.
+  const Scenario sc = load_builtin("moving-formation");
+  const reports::RunRecord r =
+      execute_task(sc, Task{0, 0, false, 0.0, 0}, kDefaultCampaignSeed, reports::kUndefined);
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "swarmform_motion_error_figure";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  ReportOptions opt;
+  opt.out = dir;
+  opt.campaign_seed = kDefaultCampaignSeed;
+  opt.jobs = 2;
+  const std::vector<Scenario> scenarios{sc};
+  const std::vector<reports::RunRecord> records{r};
+  write_reports(scenarios, records, opt);
+  std::ifstream f(dir / "fig-motion-error-moving-formation.svg");
+  ASSERT_TRUE(f.good());
+  const std::string svg((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  for (const char* legend :
+       {"local: mean error", "local: max error", "optimal: mean error", "optimal: max error"})
+    EXPECT_NE(svg.find(legend), std::string::npos) << legend;
+  // Every 5th sample from the motion's start to the end of the run.
+  const SimulationOutput local = simulate_run(sc, 0, PolicyKind::Local, kDefaultCampaignSeed);
+  std::size_t expected = 0;
+  for (std::size_t q = 0; q < local.result.formation_error.size(); q += 5)
+    expected += local.result.formation_error[q].time_s >= local.result.motion.start_s;
+  const std::string one = R"(fill="#1f77b4")";  // the local mean series' colour
+  std::size_t drawn = 0;
+  for (std::size_t at = svg.find(one); at != std::string::npos; at = svg.find(one, at + 1)) ++drawn;
+  EXPECT_GE(drawn, expected);  // its points (+ the legend mark)
+  EXPECT_LE(drawn, expected + 2);
+  EXPECT_GT(expected, 100u);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ReorganiseScenario, KeysAndBadInput) {

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "swarmform/core/motion.hpp"
 #include "swarmform/experiments/scenario.hpp"
 #include "swarmform/reports/run_record.hpp"
 #include "swarmform/reports/statistics.hpp"
@@ -75,6 +76,19 @@ std::string summary_markdown(std::span<const Scenario> scenarios,
 /// the run and of its paired optimal run. "" when no scenario has either table.
 std::string formation_change_markdown(std::span<const Scenario> scenarios,
                                       std::span<const reports::RunRecord> records);
+
+/// One run's formation error series for formation_error_svg().
+struct FormationErrorRun {
+  PolicyKind policy = PolicyKind::Local;                      ///< which policy ran
+  double start_s = 0.0;                                       ///< the motion's start [s] (x origin)
+  const std::vector<FormationErrorSample>* series = nullptr;  ///< SimulationResult::formation_error
+};
+
+/// Figure of a moving formation's error against time (issue 13): mean and largest distance of
+/// the robots to their places, per run, from the motion's start (every 5th sample, 0.5 s at the
+/// default sensing rate). Used by `swarmform run` (fig-motion-error-NAME.svg) and
+/// `swarmform motion-table --svg`.
+std::string formation_error_svg(const std::string& title, std::span<const FormationErrorRun> runs);
 
 /// Writes tables, summary and figures for `scenarios` from `records` into options.out.
 /// Throws std::runtime_error naming the file when one cannot be written.
