@@ -212,6 +212,11 @@ Place backup(RobotVars& self, const SelfView& me, const Geometry& g, const Local
 /// (formation coordinate j < -0.45 or j > n_c - 1 + 0.45). local-crowd's notion of "outside".
 bool beside_formation(const SelfView& me, const Geometry& g);
 
+/// Farthest a crowd pressure travels from its source, in neighbour hops (`crowd_slide`):
+/// enough for the 50 rows of 200 robots in 4 columns, and a loop without a source dies within
+/// this many updates (4.8 s at 10 Hz).
+inline constexpr int kCrowdMaxHops = 48;
+
 /// local-crowd (LocalParams::crowd), rule 2: crowd pressure and the slide. Runs in
 /// `update_goal` after the indicators, before the improvement.
 /// - Pressure P (published as a hop count): R has P = 1 + the smallest P published by a
@@ -228,10 +233,6 @@ bool beside_formation(const SelfView& me, const Geometry& g);
 ///   robot or has no room beside it (S = FULL, or B_left = B_right = false). A column thus
 ///   moves down as one while a crowd presses, and a crowd that fits beside it never starts one.
 /// Returns true when R slides (its p_des is then set). Sets `self.crowd` to P (0: none).
-/// Farthest a crowd pressure travels from its source, in neighbour hops (`crowd_slide`):
-/// enough for the 50 rows of 200 robots in 4 columns, and a loop without a source dies within
-/// this many updates (4.8 s at 10 Hz).
-inline constexpr int kCrowdMaxHops = 48;
 bool crowd_slide(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
                  const Geometry& g, const LocalParams& p);
 
