@@ -64,6 +64,15 @@ bool beside_formation(const SelfView& me, const Geometry& g) {
   return me.f.y < -kBesideFormation || me.f.y > g.columns - 1 + kBesideFormation;
 }
 
+namespace {
+// local-crowd rule 1 applies: R stands beside the formation and its row has no free side.
+// The same test chooses rule 1's place (backup) and makes R a source of crowd pressure.
+bool enters_inwards(const RobotVars& self, const SelfView& me, const Geometry& g,
+                    const LocalParams& p) {
+  return p.crowd && !self.b_left && !self.b_right && beside_formation(me, g);
+}
+}  // namespace
+
 std::string_view to_string(Status s) {
   switch (s) {
     case Status::Moving:
@@ -379,8 +388,7 @@ Improvement improve(RobotVars& self, const SelfView& me, std::span<const Neighbo
 Place backup(RobotVars& self, const SelfView& me, const Geometry& g, const LocalParams& p) {
   if (!self.b_left && !self.b_right) {
     // local-crowd rule 1: enter over the width instead of queueing down the border column.
-    if (p.crowd && beside_formation(me, g))
-      return {me.clos.i + 1, me.clos.j + inwards(me.clos.j, g)};
+    if (enters_inwards(self, me, g, p)) return {me.clos.i + 1, me.clos.j + inwards(me.clos.j, g)};
     return {me.clos.i + 1, me.clos.j};
   }
   for (Strategy s : side_order(self.strategy, me.clos.j, g)) {
@@ -480,7 +488,7 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
     self.desired = backup(self, me, g, p);  // Eq. 2.9
     d = Decision::Backup;
     // local-crowd: a robot beside the formation with no room is where crowd pressure starts.
-    if (p.crowd && !self.b_left && !self.b_right && beside_formation(me, g)) self.crowd = 1;
+    if (enters_inwards(self, me, g, p)) self.crowd = 1;
   }
   self.last_row = me.clos.i;
   return d;
