@@ -8,7 +8,7 @@
 /// formation (SimulationResult::formation_reachable); the re-convergence time is
 /// t_c - fault_time_s (from t = 0 for dropout and stale publications, which act from the
 /// start). Runs that are reachable and do not converge are listed one per line. Deterministic:
-/// the seeds are the campaign's default (201706). Markdown on stdout; `--explain RUN` (with
+/// the seeds derive from `--seed` (default the campaign's, 201706), as `swarmform run`'s do. Markdown on stdout; `--explain RUN` (with
 /// `--only`) prints one run's final state robot by robot instead.
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -25,6 +25,7 @@
 #include "swarmform/core/rng.hpp"
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/campaign.hpp"
+#include "swarmform/experiments/driver.hpp"
 #include "swarmform/experiments/initial_configuration.hpp"
 #include "swarmform/experiments/policies.hpp"
 #include "swarmform/experiments/scenario.hpp"
@@ -40,6 +41,7 @@ struct Args {
   int jobs = 2;
   std::string scenario = "random-nc4", only, explain_policy = "local";
   long explain_run = -1;
+  std::uint64_t seed = kDefaultCampaignSeed;
 };
 
 struct Cell {
@@ -65,9 +67,9 @@ struct FinishedRun {
   std::unique_ptr<Simulation> sim;
   SimulationResult res;
 };
-FinishedRun run_to_end(const Scenario& sc, long run, PolicyKind kind) {
+FinishedRun run_to_end(const Scenario& sc, long run, PolicyKind kind, std::uint64_t campaign) {
   FinishedRun f;
-  const std::uint64_t seed = run_seed(sc, run, kDefaultCampaignSeed);
+  const std::uint64_t seed = run_seed(sc, run, campaign);
   f.n = sc.robot_count(run, seed);
   const GeneratedConfiguration config = make_initial_configuration(sc, f.n, seed);
   const FormationSpace space(sc.formation_for(f.n));
@@ -79,8 +81,8 @@ FinishedRun run_to_end(const Scenario& sc, long run, PolicyKind kind) {
 }
 
 // Success and re-convergence time of one run.
-Outcome measure(const Scenario& sc, long run, PolicyKind kind) {
-  const FinishedRun f = run_to_end(sc, run, kind);
+Outcome measure(const Scenario& sc, long run, PolicyKind kind, std::uint64_t campaign) {
+  const FinishedRun f = run_to_end(sc, run, kind, campaign);
   const int n = f.n;
   const Simulation& sim = *f.sim;
   const SimulationResult& res = f.res;
@@ -113,8 +115,8 @@ Outcome measure(const Scenario& sc, long run, PolicyKind kind) {
 }
 
 // One run's final state, robot by robot (investigating runs that did not re-converge).
-void explain(const Scenario& sc, long run, PolicyKind kind) {
-  const FinishedRun f = run_to_end(sc, run, kind);
+void explain(const Scenario& sc, long run, PolicyKind kind, std::uint64_t campaign) {
+  const FinishedRun f = run_to_end(sc, run, kind, campaign);
   const int n = f.n;
   const Simulation& sim = *f.sim;
   const SimulationResult& res = f.res;
@@ -195,7 +197,7 @@ int run_table(const Args& a) {
     scenarios.push_back(std::move(sc));
   }
   if (explain_run >= 0) {
-    for (const Scenario& sc : scenarios) explain(sc, explain_run, explain_kind);
+    for (const Scenario& sc : scenarios) explain(sc, explain_run, explain_kind, a.seed);
     return 0;
   }
   struct Job {
@@ -214,7 +216,7 @@ int run_table(const Args& a) {
   tbb::task_arena arena(jobs);
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, work.size(), [&](std::size_t k) {
-      results[k] = measure(scenarios[work[k].cell], work[k].run, work[k].kind);
+      results[k] = measure(scenarios[work[k].cell], work[k].run, work[k].kind, a.seed);
     });
   });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -281,6 +283,9 @@ const swarmform::cli::CommandRegistration registration{
       cmd->add_option("--jobs", a->jobs, "worker threads")->capture_default_str();
       cmd->add_option("--scenario", a->scenario, "built-in random scenario")->capture_default_str();
       cmd->add_option("--only", a->only, "only the cells whose fault name starts with this");
+      cmd->add_option("--seed", a->seed, "campaign seed (the runs' seeds derive from it)")
+          ->capture_default_str()
+          ->check(check_seed_text);
       cmd->add_option("--explain", a->explain_run,
                       "print run RUN's final state robot by robot (with --only)");
       cmd->add_option("--explain-policy", a->explain_policy, "local or optimal")

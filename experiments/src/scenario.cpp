@@ -732,6 +732,9 @@ void read_local(const Reader& r, local::LocalParams& p) {
   p.reached_m = r.number_or("reached_m", p.reached_m, 0, 10, true);
   p.middle_column_tiebreak = r.boolean("middle_column_tiebreak").value_or(p.middle_column_tiebreak);
   p.observation_memory_s = r.number_or("observation_memory_s", p.observation_memory_s, 0, 10);
+  p.avoid_stopped_robots = r.boolean("avoid_stopped_robots").value_or(p.avoid_stopped_robots);
+  p.keep_neighbours_in_range =
+      r.boolean("keep_neighbours_in_range").value_or(p.keep_neighbours_in_range);
 }
 
 // [rules]: the profile first, then the single choices (README "Rules profiles").
@@ -951,7 +954,8 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
     read_local(Reader(*t, "local", source,
                       {"vision_short_d", "vision_large_d", "improve_distance_d", "delay_full_s",
                        "delay_unsure_s", "delay_strategy_s", "delay_indicator_s", "reached_m",
-                       "middle_column_tiebreak", "observation_memory_s"}),
+                       "middle_column_tiebreak", "observation_memory_s", "avoid_stopped_robots",
+                       "keep_neighbours_in_range"}),
                sc.local);
   if (const toml::table* t = top.table("reorganise"))  // after [local]: checks the new d
     read_reorganise(Reader(*t, "reorganise", source,

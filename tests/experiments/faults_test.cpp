@@ -16,6 +16,7 @@
 #include "swarmform/core/physics.hpp"
 #include "swarmform/core/rng.hpp"
 #include "swarmform/core/simulation.hpp"
+#include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/campaign.hpp"
 #include "swarmform/experiments/initial_configuration.hpp"
 #include "swarmform/experiments/policies.hpp"
@@ -360,6 +361,43 @@ stop_fraction = 0.2
   EXPECT_TRUE(checked);
 }
 
+// The local method around stopped robots (LocalParams::avoid_stopped_robots; issue 9: "where
+// the formation is still reachable, every run must re-converge"). The fault table's cell "stop
+// at 10 s, 0.2" on the first stratum of random-nc4 (4 to 16 robots, 91 runs), campaign seed
+// 201706: every reachable run re-converges to a valid end configuration. Runs 55, 73 and 87
+// are the ones the method with unseen stopped robots left stuck (a robot pressing on a
+// blocked place, a robot under a blocked place, a free place on the far side of one): with
+// `avoid_stopped_robots = false` they are reachable and do not converge.
+TEST(Faults, LocalMethodReconvergesAroundStoppedRobots) {
+  const BuiltinScenario* b = find_builtin("random-nc4");
+  ASSERT_NE(b, nullptr);
+  const std::string limit =
+      with_override(std::string(b->text), "builtin:random-nc4", "simulation.time_limit_s", 300.0);
+  const std::string faults = "\n[faults]\nstop_fraction = 0.2\nstop_at_s = 10.0\n";
+  Scenario avoid = parse_scenario(limit + faults, "builtin:random-nc4");
+  Scenario unseen = parse_scenario(limit + faults + "[local]\navoid_stopped_robots = false\n",
+                                   "builtin:random-nc4");
+  avoid.name = unseen.name = "random-nc4";  // the campaign's run seeds (as fault-table)
+  ASSERT_TRUE(avoid.local.avoid_stopped_robots);
+  ASSERT_FALSE(unseen.local.avoid_stopped_robots);
+  int reachable = 0;
+  for (long run = 0; run < 91; ++run) {
+    const SimulationOutput out = simulate_run(avoid, run, PolicyKind::Local, kDefaultCampaignSeed);
+    ASSERT_LE(out.n, 16);
+    if (!out.result.formation_reachable) continue;
+    ++reachable;
+    EXPECT_TRUE(out.result.outcome.converged())
+        << "run " << run << " (n = " << out.n << "): " << to_string(out.result.outcome.label);
+  }
+  EXPECT_GE(reachable, 10);
+  for (long run : {55L, 73L, 87L}) {
+    const SimulationOutput before =
+        simulate_run(unseen, run, PolicyKind::Local, kDefaultCampaignSeed);
+    ASSERT_TRUE(before.result.formation_reachable) << run;
+    EXPECT_FALSE(before.result.outcome.converged()) << run;
+  }
+}
+
 TEST(Faults, LateJoinersAreAbsentThenJoin) {
   FaultRun run(scenario_text("join_fraction = 0.34\njoin_at_s = 5.0\n", "local"));  // 3 of 9
   const std::vector<int> late = run.not_taking_part();
@@ -488,12 +526,13 @@ TEST(Faults, ObservationMemoryKeyAndItsRange) {
 }
 
 TEST(Faults, ObservationMemoryRestoresWhatDropoutHid) {
-  // 3 s of the 3 x 3 block, dropout 0.5: without memory some capture of the centre robot misses
-  // a neighbour it captured before; with a 10 s memory (longer than the run) every capture
+  // 3 s of the 3 x 3 block, dropout 0.5: without memory (nor keeping neighbours in range) some
+  // capture of the centre robot misses a neighbour it captured before; with a 10 s memory (longer than the run) every capture
   // holds every neighbour captured so far, in (distance, id) order.
   for (const bool memory : {false, true}) {
     std::string text = scenario_text("dropout_probability = 0.5\n", "local");
-    if (memory) text += "[local]\nobservation_memory_s = 10.0\n";
+    text += memory ? "[local]\nobservation_memory_s = 10.0\n"
+                   : "[local]\nkeep_neighbours_in_range = false\n";
     FaultRun run(text, /*retain_captures=*/true);
     const auto& local = dynamic_cast<const local::LocalPolicy&>(*run.policy);
     std::set<int> ever;
@@ -514,4 +553,49 @@ TEST(Faults, ObservationMemoryRestoresWhatDropoutHid) {
     ASSERT_GE(ever.size(), 2u);
     EXPECT_EQ(missed, !memory);
   }
+}
+
+TEST(Faults, NeighboursThatCannotHaveLeftAreKeptUnderDropout) {
+  // keep_neighbours_in_range (the default) under dropout 0.5, 10 s of the 3 x 3 block: every
+  // neighbour in a capture of any robot is truly inside V_l (kept only while it cannot have
+  // left; the capture up to a sensing period old), and far fewer neighbours truly inside V_l - 0.5 m that were captured before go
+  // missing than with the rule off. Without dropout the rule keeps nothing: the captures are
+  // the true neighbourhoods.
+  const double vl = local::LocalParams{}.vision_large_m(1.4);
+  // A capture is up to one sensing period old: two robots part by at most 2 v_max in it.
+  const double since_capture = 2.0 * OrcaParams{}.max_speed_mps * 0.1 + 1e-9;
+  auto misses = [&](const std::string& faults, bool keep, bool check_truth) {
+    std::string text = scenario_text(faults, "local");
+    if (!keep) text += "[local]\nkeep_neighbours_in_range = false\n";
+    FaultRun run(text, /*retain_captures=*/true);
+    const auto& local = dynamic_cast<const local::LocalPolicy&>(*run.policy);
+    std::vector<std::set<int>> ever(9);
+    long missed = 0;
+    for (int s = 0; s < 1200; ++s) {
+      run.sim->step();
+      const SwarmState& st = run.sim->state();
+      for (std::size_t r = 0; r < 9; ++r) {
+        std::set<int> ids;
+        for (const auto& nb : local.sensed(static_cast<int>(r))) {
+          ids.insert(nb.id);
+          if (check_truth) {
+            EXPECT_LE(abs(st.position(static_cast<std::size_t>(nb.id)) - st.position(r)),
+                      vl + since_capture)
+                << "robot " << r << " keeps " << nb.id << " at step " << s;
+          }
+        }
+        for (std::size_t k = 0; k < 9; ++k)
+          if (k != r && ever[r].count(static_cast<int>(k)) &&
+              abs(st.position(k) - st.position(r)) < vl - 0.5 && !ids.count(static_cast<int>(k)))
+            ++missed;
+        ever[r].insert(ids.begin(), ids.end());
+      }
+    }
+    return missed;
+  };
+  const long with_rule = misses("dropout_probability = 0.5\n", true, true);
+  const long without = misses("dropout_probability = 0.5\n", false, false);
+  EXPECT_GT(without, 1000);
+  EXPECT_LT(with_rule * 20, without) << with_rule << " vs " << without;
+  EXPECT_EQ(misses("", true, true), 0);
 }

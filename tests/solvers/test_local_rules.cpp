@@ -838,6 +838,152 @@ TEST(LocalUpdateGoal, ClosestWhenDesiredContested) {
   EXPECT_EQ(self.desired, (Place{3, 2}));
 }
 
+// ------------------------------------------------------ stopped robots (LocalParams, issue 9)
+// A stopped robot at formation coordinates f, seen as a silent disc by a robot of radius 0.3 m.
+SilentDisc disc_at(Vec2 f) { return {f, {}, 0.6}; }
+
+TEST(LocalStoppedRobots, APlaceIsBlockedWhenARobotOnItWouldOverlapTheDisc) {
+  // Column, d = 1.4 m: formation distance x d against the clearance 0.6 m.
+  const std::vector<SilentDisc> one = {disc_at({2.0, 3.4})};  // 0.56 m from (2, 3)
+  EXPECT_TRUE(is_blocked({2, 3}, one, kG4));
+  EXPECT_FALSE(is_blocked({2, 2}, one, kG4));
+  EXPECT_FALSE(is_blocked({2, 3}, std::vector<SilentDisc>{disc_at({2.0, 3.45})}, kG4));  // 0.63 m
+  EXPECT_FALSE(is_blocked({2, 3}, {}, kG4));
+  // Two discs: either blocks.
+  const std::vector<SilentDisc> two = {disc_at({5.0, 0.0}), disc_at({2.1, 3.0})};
+  EXPECT_TRUE(is_blocked({2, 3}, two, kG4));
+  EXPECT_TRUE(is_blocked({5, 0}, two, kG4));
+}
+
+TEST(LocalStoppedRobots, ABlockedTopIsFilledDiagonallyTowardsTheCentre) {
+  // R on (3, 3) of 4 columns, nothing sensed: the thesis's rule takes p_top = (2, 3).
+  const SelfView me = self_at({3, 3}, kG4);
+  RobotVars free_top = robot(0, {3, 3});
+  Workspace ws;
+  EXPECT_EQ(update_goal(free_top, me, {}, kG4, kP, 1.0, ws), Decision::ImproveVertical);
+  EXPECT_EQ(free_top.desired, (Place{2, 3}));
+  // A stopped robot on (2, 3): the place diagonally above, towards the centre.
+  const std::vector<SilentDisc> on_top = {disc_at({2.0, 3.0})};
+  RobotVars self = robot(0, {3, 3});
+  EXPECT_EQ(update_goal(self, me, {}, kG4, kP, 1.0, ws, on_top), Decision::ImproveVertical);
+  EXPECT_EQ(self.desired, (Place{2, 2}));
+  // A sensed robot holds (2, 2) and (2, 4) is outside the formation: R moves under that robot,
+  // to (3, 2), in its own row.
+  RobotVars held = robot(0, {3, 3});
+  std::vector<Neighbour> s = {nb(1, me, {2.0, 2.0}, pub_at({2, 2}), kG4)};
+  EXPECT_EQ(update_goal(held, me, s, kG4, kP, 1.0, ws, on_top), Decision::ImproveHorizontal);
+  EXPECT_EQ(held.desired, (Place{3, 2}));
+  EXPECT_EQ(held.strategy, Strategy::Left);
+  // ... and stays when (3, 2) is held too.
+  s.push_back(nb(2, me, {3.0, 2.0}, pub_at({3, 2}), kG4));
+  RobotVars boxed = robot(0, {3, 3});
+  EXPECT_EQ(update_goal(boxed, me, s, kG4, kP, 1.0, ws, on_top), Decision::Keep);
+  EXPECT_EQ(boxed.desired, (Place{3, 3}));
+  // From the left border column the centre is on the right.
+  const SelfView left = self_at({3, 0}, kG4);
+  RobotVars from_left = robot(0, {3, 0});
+  EXPECT_EQ(update_goal(from_left, left, {}, kG4, kP, 1.0, ws,
+                        std::vector<SilentDisc>{disc_at({2.0, 0.0})}),
+            Decision::ImproveVertical);
+  EXPECT_EQ(from_left.desired, (Place{2, 1}));
+}
+
+TEST(LocalStoppedRobots, ABlockedDesiredPlaceIsLeftForAFreeSidePlace) {
+  // R stands 0.28 m off (2, 3) (pushed by the disc) and desires it; the row has room on its
+  // left (B_left); a robot on (1, 3) above it (B_top false: no vertical move).
+  const SelfView me = self_at({2.0, 2.8}, kG4);
+  const std::vector<Neighbour> above = {nb(1, me, {1.0, 3.0}, pub_at({1, 3}), kG4)};
+  RobotVars self = robot(0, {2, 3});
+  self.b_left = true;
+  self.last_row = 2;
+  Workspace ws;
+  const std::vector<SilentDisc> on_it = {disc_at({2.0, 3.3})};
+  EXPECT_EQ(update_goal(self, me, above, kG4, kP, 1.0, ws, on_it), Decision::Backup);
+  EXPECT_EQ(self.desired, (Place{2, 2}));
+  // Without the disc the thesis's rule keeps (2, 3).
+  RobotVars plain = robot(0, {2, 3});
+  plain.b_left = true;
+  plain.last_row = 2;
+  EXPECT_EQ(update_goal(plain, me, above, kG4, kP, 1.0, ws), Decision::Keep);
+  EXPECT_EQ(plain.desired, (Place{2, 3}));
+}
+
+TEST(LocalStoppedRobots, Eq29SkipsABlockedSidePlace) {
+  // R on (2, 2) of 4 columns (right half: M prefers the right), both sides free, (2, 2) and
+  // (2, 3) blocked, a robot on (1, 2) above: Eq. 2.9 takes the left side place instead of the
+  // blocked right one.
+  const SelfView me = self_at({2.0, 2.0}, kG4);
+  const std::vector<Neighbour> above = {nb(1, me, {1.0, 2.0}, pub_at({1, 2}), kG4)};
+  RobotVars self = robot(0, {2, 2});
+  self.b_left = self.b_right = true;
+  self.last_row = 2;
+  Workspace ws;
+  const std::vector<SilentDisc> both = {disc_at({2.0, 2.1}), disc_at({2.0, 3.0})};
+  EXPECT_EQ(update_goal(self, me, above, kG4, kP, 1.0, ws, both), Decision::Backup);
+  EXPECT_EQ(self.desired, (Place{2, 1}));
+  EXPECT_EQ(self.strategy, Strategy::Left);
+  // Only the right side free and blocked: p_down.
+  RobotVars right_only = robot(0, {2, 2});
+  right_only.b_right = true;
+  right_only.last_row = 2;
+  EXPECT_EQ(update_goal(right_only, me, above, kG4, kP, 1.0, ws, both), Decision::Backup);
+  EXPECT_EQ(right_only.desired, (Place{3, 2}));
+}
+
+TEST(LocalStoppedRobots, ASideMovePassesOverABlockedPlace) {
+  // R on (3, 0) with a Down-link of C status (make space, Eq. 2.8) and (3, 1) blocked: the
+  // side move goes to (3, 2), the first free place on the right.
+  const SelfView me = self_at({3.0, 0.0}, kG4);
+  const std::vector<Neighbour> s = {nb(1, me, {2.0, 0.0}, pub_at({2, 0}), kG4),
+                                    nb(2, me, {4.0, 0.0}, pub_at({4, 0}, Status::CRight), kG4)};
+  RobotVars self = robot(0, {3, 0});
+  self.links = {1, kNoRobot, 2, kNoRobot};
+  self.b_right = true;
+  self.status = Status::CRight;
+  self.last_row = 3;
+  Workspace ws;
+  const std::vector<SilentDisc> hole = {disc_at({2.6, 1.0})};  // 0.56 m above (3, 1)
+  EXPECT_EQ(update_goal(self, me, s, kG4, kP, 1.0, ws, hole), Decision::ImproveHorizontal);
+  EXPECT_EQ(self.desired, (Place{3, 2}));
+  EXPECT_TRUE(self.b_right);
+  // Every place to the border blocked: no free space on the right, R stays.
+  RobotVars walled = robot(0, {3, 0});
+  walled.links = {1, kNoRobot, 2, kNoRobot};
+  walled.b_right = true;
+  walled.status = Status::CRight;
+  walled.last_row = 3;
+  const std::vector<SilentDisc> wall = {disc_at({3.0, 1.0}), disc_at({3.0, 2.0}),
+                                        disc_at({3.0, 3.0})};
+  EXPECT_EQ(update_goal(walled, me, s, kG4, kP, 1.0, ws, wall), Decision::Keep);
+  EXPECT_FALSE(walled.b_right);
+}
+
+TEST(LocalStoppedRobots, AFarDesiredPlaceBehindADiscIsGivenUp) {
+  // R beside the formation, right of (5, 3) and 3.4 d from its p_des (2, 2), against a
+  // stopped robot (0.6 m away) on the straight way there: R takes p_clos instead of pressing.
+  const SelfView me = self_at({5.0, 3.6}, kG4);
+  RobotVars self = robot(0, {2, 2});
+  self.last_row = 5;
+  Workspace ws;
+  const std::vector<SilentDisc> in_way = {disc_at({4.64, 3.39})};
+  EXPECT_EQ(update_goal(self, me, {}, kG4, kP, 1.0, ws, in_way), Decision::Closest);
+  EXPECT_EQ(self.desired, (Place{5, 3}));
+  // A disc off the way, a disc on the way but not against R (ORCA passes it), or within V_s
+  // of p_des: p_des is kept.
+  for (const Vec2 f : {Vec2{4.0, 1.0}, Vec2{3.5, 2.8}}) {
+    RobotVars keep = robot(0, {2, 2});
+    keep.last_row = 5;
+    EXPECT_EQ(update_goal(keep, me, {}, kG4, kP, 1.0, ws, std::vector<SilentDisc>{disc_at(f)}),
+              Decision::Keep);
+  }
+  const SelfView near = self_at({2.9, 2.0}, kG4);
+  RobotVars close = robot(0, {2, 2});
+  close.last_row = 3;
+  EXPECT_NE(
+      update_goal(close, near, {}, kG4, kP, 1.0, ws, std::vector<SilentDisc>{disc_at({2.45, 2.0})}),
+      Decision::Closest);
+}
+
 }  // namespace
 
 TEST(LocalShapes, ReachedMeasuresTheWorldDistanceThroughTheMapping) {

@@ -111,7 +111,12 @@ void LocalPolicy::initialise(const PolicyContext& ctx, SwarmState& state) {
   capture_.reserve(bound);
   capture_robot_ = -1;
   capture_used_ = true;
-  if (params_.observation_memory_s > 0.0) {
+  // Keeping neighbours in range needs lost observations to act on: only under dropout.
+  in_range_mps_ = params_.keep_neighbours_in_range && ctx.params().faults.dropout_probability > 0.0
+                      ? ctx.params().orca.max_speed_mps
+                      : 0.0;
+  remembering_ = params_.observation_memory_s > 0.0 || in_range_mps_ > 0.0;
+  if (remembering_) {
     memory_.assign(n, {});
     for (auto& m : memory_) m.reserve(bound);
     fresh_.reserve(bound);
@@ -136,6 +141,7 @@ void LocalPolicy::initialise(const PolicyContext& ctx, SwarmState& state) {
     front_[r] = back_[r] = vars_[r].publish();
     if (ring_ > 0) make_visible(r, front_[r], ctx.time());
   }
+  find_stopped(ctx);
   settled_count_ = 0;
   taking_part_ = 0;
   for (std::size_t r = 0; r < n; ++r) {
@@ -160,6 +166,32 @@ void LocalPolicy::robots_changed(const PolicyContext& ctx, SwarmState& state) {
     taking_part_ += part_[r];
     if (part_[r]) settled_count_ += arrived(front_[r].status) ? 1 : 0;
   }
+  find_stopped(ctx);
+}
+
+void LocalPolicy::find_stopped(const PolicyContext& ctx) {
+  stopped_.clear();
+  if (!params_.avoid_stopped_robots) return;
+  const std::size_t n = part_.size();
+  for (std::size_t r = 0; r < n; ++r)
+    if (ctx.is_obstacle(static_cast<int>(r))) stopped_.push_back(static_cast<int>(r));
+  silent_.reserve(stopped_.size());
+}
+
+std::span<const SilentDisc> LocalPolicy::sense_stopped(std::size_t r, const PolicyContext& ctx) {
+  // A linear pass: stopped robots are few (a fault's share of the swarm), and they never move,
+  // but the formation can ([motion]), so their formation coordinates are taken now.
+  silent_.clear();
+  const SwarmState& st = ctx.state();
+  const Vec2 p = st.position(r);
+  const double vl = sensing_radius();
+  for (int id : stopped_) {
+    const auto k = static_cast<std::size_t>(id);
+    const Vec2 q = st.position(k);
+    if (abs(q - p) > vl) continue;
+    silent_.push_back({ctx.formation().to_formation(q), q, st.radius[r] + st.radius[k]});
+  }
+  return silent_;
 }
 
 void LocalPolicy::formation_changed(const PolicyContext& ctx, SwarmState& state) {
@@ -198,23 +230,34 @@ void LocalPolicy::sense(int r, const PolicyContext& ctx) {
     nb.pub = seen(k, ctx.time());
     out.push_back(nb);
   }
-  if (params_.observation_memory_s > 0.0) remember(out, static_cast<std::size_t>(r), ctx.time());
+  if (remembering_) remember(out, static_cast<std::size_t>(r), ctx.time(), ctx);
 }
 
 const std::vector<Neighbour>& LocalPolicy::sensed(int r) const {
   return paired_ && capture_robot_ == r ? capture_ : sensed_[static_cast<std::size_t>(r)];
 }
 
-void LocalPolicy::remember(std::vector<Neighbour>& out, std::size_t r, double t) {
+void LocalPolicy::remember(std::vector<Neighbour>& out, std::size_t r, double t,
+                           const PolicyContext& ctx) {
   // `out` holds this instant's observations; add the remembered ones of neighbours
-  // missing now that were observed within the memory, as observed then (capped at the
+  // missing now that were observed within the memory or cannot have left V_l since
+  // (keep_neighbours_in_range), as observed then (capped at the
   // reserved size: no allocation), in the (distance, id) order of a fresh capture.
   auto& mem = memory_[r];
   fresh_.clear();
-  for (const Neighbour& nb : out) fresh_.push_back({nb, t});
+  const SwarmState& st = ctx.state();
+  const Vec2 here = st.position(r);
+  for (const Neighbour& nb : out)
+    fresh_.push_back({nb, t, st.position(static_cast<std::size_t>(nb.id))});
   for (const Remembered& m : mem) {
     if (fresh_.size() == fresh_.capacity()) break;
-    if (t - m.observed_s > params_.observation_memory_s + 1e-9) continue;
+    const double age = t - m.observed_s;
+    const bool recent = age <= params_.observation_memory_s + 1e-9;
+    // R knows where it is itself; the neighbour can have gone at most v_max x age from where
+    // it was observed.
+    const bool in_range =
+        in_range_mps_ > 0.0 && abs(m.at_w - here) + in_range_mps_ * age < sensing_radius();
+    if (!recent && !in_range) continue;
     const bool observed_now =
         std::any_of(out.begin(), out.end(), [&](const Neighbour& nb) { return nb.id == m.nb.id; });
     if (!observed_now) fresh_.push_back(m);
@@ -247,7 +290,9 @@ void LocalPolicy::update(int r, const PolicyContext& ctx, SwarmState& state) {
     v.desired = me.clos;
   }
   const auto& sensed = own ? capture_ : sensed_[rr];
-  switch (update_goal(v, me, sensed, geometry_, params_, ctx.time(), ws_)) {
+  const std::span<const SilentDisc> silent =
+      stopped_.empty() ? std::span<const SilentDisc>{} : sense_stopped(rr, ctx);
+  switch (update_goal(v, me, sensed, geometry_, params_, ctx.time(), ws_, silent)) {
     case Decision::ImproveVertical:
       ++counts_.improve_vertical;
       break;

@@ -460,32 +460,145 @@ bool crowd_slide(RobotVars& self, const SelfView& me, std::span<const Neighbour>
   return true;
 }
 
+bool is_blocked(Place q, std::span<const SilentDisc> silent, const Geometry& g) {
+  for (const SilentDisc& s : silent) {
+    SelfView at;
+    at.f = s.f;
+    at.w = s.w;
+    if (distance_to_place(at, q, g) < s.clearance_m) return true;
+  }
+  return false;
+}
+
+namespace {
+
+// Stopped robots: a sensed robot holds or desires place q.
+bool held(Place q, std::span<const Neighbour> sensed) {
+  return std::any_of(sensed.begin(), sensed.end(), [&](const Neighbour& k) {
+    return k.clos == q || (k.pub.has_desired && k.pub.desired == q);
+  });
+}
+
+// Stopped robots: the place diagonally above R instead of a blocked p_top, towards the centre
+// first; false when both are outside the formation, blocked or held.
+bool detour_above(Place& out, const SelfView& me, std::span<const Neighbour> sensed,
+                  std::span<const SilentDisc> silent, const Geometry& g) {
+  const int towards = me.clos.j <= g.middle() ? 1 : -1;
+  for (int s : {towards, -towards}) {
+    const Place q{me.clos.i - 1, me.clos.j + s};
+    if (!column_valid(q.j, g) || is_blocked(q, silent, g) || held(q, sensed)) continue;
+    out = q;
+    return true;
+  }
+  return false;
+}
+
+// Stopped robots: how close to a disc, in clearances, R counts as standing against it: ORCA
+// keeps R at the clearance while R presses on, and a robot passing the disc on its way is
+// farther.
+constexpr double kAgainstDisc = 1.2;
+
+// Stopped robots: the first place beside `clos` on `side` that is not blocked (its column is
+// outside the formation when there is none).
+Place past_blocked(Place clos, Strategy side, std::span<const SilentDisc> silent,
+                   const Geometry& g) {
+  Place q = side_place(clos, side);
+  while (column_valid(q.j, g) && is_blocked(q, silent, g)) q = side_place(q, side);
+  return q;
+}
+
+// Stopped robots: R stands against a silent disc (closer than kAgainstDisc times its
+// clearance) that lies in R's straight way to q (the segment from R to q passes closer than
+// the clearance). Column: in formation coordinates times d (Eq. 2.1 is d times a rotation);
+// other shapes: in the world.
+bool way_blocked(const SelfView& me, Place q, std::span<const SilentDisc> silent,
+                 const Geometry& g) {
+  const Vec2 a = g.space ? me.w : me.f;
+  const Vec2 b =
+      g.space ? g.space->to_world(q) : Vec2{static_cast<double>(q.i), static_cast<double>(q.j)};
+  const double scale = g.space ? 1.0 : g.spacing_m;
+  const Vec2 ab = b - a;
+  const double len2 = dot(ab, ab);
+  for (const SilentDisc& s : silent) {
+    const Vec2 c = g.space ? s.w : s.f;
+    if (scale * abs(c - a) >= kAgainstDisc * s.clearance_m) continue;
+    const double u = len2 > 0.0 ? std::clamp(dot(c - a, ab) / len2, 0.0, 1.0) : 0.0;
+    if (scale * abs(c - (a + u * ab)) < s.clearance_m) return true;
+  }
+  return false;
+}
+
+// Stopped robots: with p_top blocked and the places diagonally above held, R moves one place
+// towards the centre in its own row (B_X, free), under the robot that holds the diagonal
+// place: R then is that robot's Down-link, whose C status lets it make space sideways (Eq.
+// 2.8), and the hole comes to R.
+void under_the_row(Improvement& impr, const RobotVars& self, const SelfView& me,
+                   std::span<const Neighbour> sensed, std::span<const SilentDisc> silent,
+                   const Geometry& g) {
+  const Strategy towards = me.clos.j <= g.middle() ? Strategy::Right : Strategy::Left;
+  const Place q = side_place(me.clos, towards);
+  const bool free_side = towards == Strategy::Left ? self.b_left : self.b_right;
+  if (!free_side || !column_valid(q.j, g) || is_blocked(q, silent, g) || held(q, sensed)) return;
+  impr.has_horizontal = true;
+  impr.horizontal = q;
+  impr.direction = towards;
+}
+
+}  // namespace
+
 // Algorithm 3.
 Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
-                     const Geometry& g, const LocalParams& p, double t, Workspace& ws) {
-  update_links(self, me, sensed, g, p, ws);                         // lines 1-9
-  update_status(self, me, sensed, g, p, t);                         // line 10, Algorithm 2
-  update_indicators(self, me, sensed, ws, g, p, t);                 // line 11, Eq. 2.7
-  const Improvement impr = improve(self, me, sensed, ws, g, p, t);  // line 12, Eq. 2.8
+                     const Geometry& g, const LocalParams& p, double t, Workspace& ws,
+                     std::span<const SilentDisc> silent) {
+  update_links(self, me, sensed, g, p, ws);          // lines 1-9
+  update_status(self, me, sensed, g, p, t);          // line 10, Algorithm 2
+  update_indicators(self, me, sensed, ws, g, p, t);  // line 11, Eq. 2.7
+  // Stopped robots: a side move passes over blocked places to the first free one; with none
+  // before the border, that side has no free space (Eq. 2.7's B_X), so neither Eq. 2.8 nor
+  // Eq. 2.9 takes it, and the row learns of it through R.
+  if (!silent.empty()) {
+    if (!column_valid(past_blocked(me.clos, Strategy::Left, silent, g).j, g)) self.b_left = false;
+    if (!column_valid(past_blocked(me.clos, Strategy::Right, silent, g).j, g)) self.b_right = false;
+  }
+  Improvement impr = improve(self, me, sensed, ws, g, p, t);  // line 12, Eq. 2.8
+  if (!silent.empty() && impr.has_horizontal)
+    impr.horizontal = past_blocked(me.clos, impr.direction, silent, g);
+  // Stopped robots: blocked places are taken like contested ones; without them (always in
+  // fault-free runs) this is Algorithm 4 alone.
+  auto taken = [&](Place q) {
+    return is_contested(q, self, sensed, ws, p.contested) ||
+           (!silent.empty() && is_blocked(q, silent, g));
+  };
+  if (!silent.empty() && impr.has_vertical && is_blocked(impr.vertical, silent, g)) {
+    impr.has_vertical = detour_above(impr.vertical, me, sensed, silent, g);
+    if (!impr.has_vertical && !impr.has_horizontal)
+      under_the_row(impr, self, me, sensed, silent, g);
+  }
   Decision d;
   if (p.crowd && crowd_slide(self, me, sensed, g, p)) {  // local-crowd rule 2, before line 13
     d = Decision::CrowdSlide;
-  } else if (impr.has_vertical && !is_contested(impr.vertical, self, sensed, ws, p.contested)) {
+  } else if (impr.has_vertical && !taken(impr.vertical)) {
     self.desired = impr.vertical;
     d = Decision::ImproveVertical;
-  } else if (impr.has_horizontal && !is_contested(impr.horizontal, self, sensed, ws, p.contested)) {
+  } else if (impr.has_horizontal && !taken(impr.horizontal)) {
     // Interpretation (README "Improve"): a contested p_top falls back to the side candidate.
     self.desired = impr.horizontal;
     self.strategy = impr.direction;  // "the strategy is simply set to the last action taken"
     self.strategy_since = kTimerOff;
     d = Decision::ImproveHorizontal;
-  } else if (!is_contested(self.desired, self, sensed, ws, p.contested)) {
+  } else if (!taken(self.desired) &&
+             (silent.empty() ||
+              distance_to_place(me, self.desired, g) <= p.vision_short_m(g.spacing_m) ||
+              !way_blocked(me, self.desired, silent, g))) {
     d = Decision::Keep;
-  } else if (!is_contested(me.clos, self, sensed, ws, p.contested)) {
+  } else if (!taken(me.clos)) {
     self.desired = me.clos;
     d = Decision::Closest;
   } else {
-    self.desired = backup(self, me, g, p);  // Eq. 2.9
+    self.desired = backup(self, me, g, p);               // Eq. 2.9
+    if (!silent.empty() && self.desired.i == me.clos.i)  // a side place
+      self.desired = past_blocked(
+          me.clos, self.desired.j < me.clos.j ? Strategy::Left : Strategy::Right, silent, g);
     d = Decision::Backup;
     // local-crowd: a robot beside the formation with no room is where crowd pressure starts.
     if (enters_inwards(self, me, g, p)) self.crowd = 1;

@@ -42,6 +42,20 @@ struct LocalParams {
   /// instant is kept, as last observed, if it was observed within this many seconds [s],
   /// [0, 10]. 0 (the default, the thesis's method): every instant uses only what it observed.
   double observation_memory_s = 0.0;
+  /// Not in the thesis (issue 9, for lossy sensing): true (the default) keeps a neighbour
+  /// missing from a sensing instant, as last observed, while it cannot have left V_l since:
+  /// R's distance now to where it was observed, plus v_max x the time since, is below V_l (it
+  /// is there; only its observation was lost).
+  /// Acts only in runs with `faults.dropout_probability` > 0: otherwise no neighbour inside
+  /// V_l goes unobserved, and either value is the thesis's method bit for bit. False: only
+  /// `observation_memory_s` keeps anything.
+  bool keep_neighbours_in_range = true;
+  /// Not in the thesis (issue 9, robots stopped by a fault): true (the default) senses a
+  /// stopped robot as a disc that publishes nothing, and a place it blocks is taken
+  /// (rules.hpp `update_goal`); false: a stopped robot is not sensed at all (the previous
+  /// behaviour). Acts only in runs with `faults.stop_fraction` > 0: without stopped robots
+  /// either value is the thesis's method, bit for bit.
+  bool avoid_stopped_robots = true;
   /// Not in the thesis (issue 13, policy.kind = "local-crowd"): the two crowd rules of
   /// rules.hpp (`backup` inwards beside the formation; crowd pressure and `crowd_slide`),
   /// for crowds the border columns alone would carry down (thesis section 3.3, level 5;

@@ -23,12 +23,14 @@
 /// drives to p_clos (README "Joining the formation").
 ///
 /// Injected faults (core/faults.hpp): the policy sees only what PolicyContext lets it see
-/// (stopped, removed and absent robots are not sensed; dropout removes observations); the
+/// (removed and absent robots are not sensed; a stopped robot only as a disc that publishes
+/// nothing, LocalParams::avoid_stopped_robots; dropout removes observations); the
 /// engine end test (settled()) counts only the robots that take part; a robot that joins late
 /// starts afresh as at t = 0 from its entry position; with `faults.stale_delay_s` = D > 0 a
 /// neighbour's publication is seen as it was D seconds before the sensing instant (each
 /// robot's publications are kept in a ring sized for D at initialise(): no allocation later).
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "swarmform/core/simulation.hpp"
@@ -125,16 +127,23 @@ class LocalPolicy final : public GoalPolicy {
   std::vector<Neighbour> capture_;  // the newest paired capture, of robot capture_robot_
   int capture_robot_ = -1;          // robot of capture_; -1: none
   bool capture_used_ = true;        // capture_robot_'s update has used capture_
-  // observation_memory_s > 0: per robot, the neighbours of its last capture and when each was
-  // last observed (LocalParams::observation_memory_s).
+  // Remembering (LocalParams::observation_memory_s, keep_neighbours_in_range): per robot, the
+  // neighbours of its last capture and when each was last observed.
   struct Remembered {
     Neighbour nb;
     double observed_s;
+    Vec2 at_w;  // where it was observed, in the world [m]
   };
   std::vector<std::vector<Remembered>> memory_;  // (robots)
-  std::vector<Remembered> fresh_;                // scratch of remember()
-  std::vector<int> ids_;                         // neighbour query scratch
-  Workspace ws_;                                 // Algorithm 3 scratch
+  bool remembering_ = false;       // memory_ in use: observation_memory_s > 0, or keep in range
+  double in_range_mps_ = 0.0;      // keep_neighbours_in_range: v_max [m/s]; 0: off
+  std::vector<Remembered> fresh_;  // scratch of remember()
+  // Stopped robots (LocalParams::avoid_stopped_robots): their ids, refreshed whenever the
+  // robots change, and the discs of one update (scratch sized for all of them).
+  std::vector<int> stopped_;
+  std::vector<SilentDisc> silent_;
+  std::vector<int> ids_;  // neighbour query scratch
+  Workspace ws_;          // Algorithm 3 scratch
   DecisionCounts counts_;
   std::size_t settled_count_ = 0;   // robots taking part whose front_ status is C or FULL
   std::size_t taking_part_ = 0;     // robots taking part (all of them without faults)
@@ -150,8 +159,11 @@ class LocalPolicy final : public GoalPolicy {
                     double t);  // front_[r] = pub, keeps the count and the ring
   void start_robot(std::size_t r, const FormationSpace& fs, SwarmState& state);
   const Published& seen(std::size_t k, double t) const;  // k's publication as seen at t
-  void remember(std::vector<Neighbour>& out, std::size_t r,
-                double t);  // out (r's capture) += r's remembered neighbours
+  void remember(std::vector<Neighbour>& out, std::size_t r, double t,
+                const PolicyContext& ctx);      // out (r's capture) += r's remembered neighbours
+  void find_stopped(const PolicyContext& ctx);  // stopped_ and silent_'s capacity
+  // The stopped robots robot r senses (inside V_l), into silent_.
+  std::span<const SilentDisc> sense_stopped(std::size_t r, const PolicyContext& ctx);
 };
 
 }  // namespace swarmform::local

@@ -90,6 +90,15 @@ struct SelfView {
   Vec2 w{};      ///< world position p_w [m] (read only for non-column shapes, Geometry::space)
 };
 
+/// A robot that R senses but that publishes nothing: a robot stopped by a fault
+/// (core/faults.hpp), which R's range sensing sees as a disc (LocalParams::
+/// avoid_stopped_robots). Not in the thesis, which has no failed robots.
+struct SilentDisc {
+  Vec2 f{};                ///< its centre in formation coordinates {i, j}
+  Vec2 w{};                ///< its centre in the world [m]
+  double clearance_m = 0;  ///< R's radius plus the disc's [m]: a place closer is blocked
+};
+
 /// The formation facts the rules need.
 struct Geometry {
   int columns = 10;        ///< n_c, >= 1
@@ -243,6 +252,10 @@ bool crowd_slide(RobotVars& self, const SelfView& me, std::span<const Neighbour>
 bool is_contested(Place q, const RobotVars& self, std::span<const Neighbour> sensed,
                   const Workspace& ws, RuleChoice comparisons = RuleChoice::Text);
 
+/// True when a robot standing on place q would overlap one of the silent discs (its centre is
+/// closer to q than its clearance, measured in the world as `reached` measures).
+bool is_blocked(Place q, std::span<const SilentDisc> silent, const Geometry& g);
+
 /// Which branch of Algorithm 3 chose p_des.
 /// CrowdSlide: local-crowd's slide (`crowd_slide`), taken before the improvement.
 enum class Decision : std::uint8_t {
@@ -255,8 +268,22 @@ enum class Decision : std::uint8_t {
 };
 
 /// Algorithm 3: the complete goal update at time t [s]. R must have p_des (has_desired).
+/// `silent`: the stopped robots R senses (empty without stop faults, and then the thesis's
+/// Algorithm 3 exactly). With them (solvers/local/README.md "Stopped robots"):
+///  - a blocked place (`is_blocked`) counts as contested (Algorithm 4) wherever Algorithm 3
+///    tests a candidate; a side move (Eq. 2.8, Eq. 2.9) passes over blocked places to the
+///    first free one in its row, and with none before the border that side's B_X is false (no
+///    free space there);
+///  - a blocked p_top is replaced by the place diagonally above, towards the centre first,
+///    when no sensed robot holds or desires it; when both are held, R moves one place towards
+///    the centre in its own row (B_X, free), under the robot holding the diagonal place, which
+///    then makes space sideways for it (Eq. 2.8 with a Down-link of C status);
+///  - R gives up a p_des farther than V_s when it stands against a disc (within 1.2 times the
+///    clearance) that lies in its straight way there (R pressed against a stopped robot walled
+///    in by others would wait for ever), and takes p_clos as after a contested p_des.
 Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
-                     const Geometry& g, const LocalParams& p, double t, Workspace& ws);
+                     const Geometry& g, const LocalParams& p, double t, Workspace& ws,
+                     std::span<const SilentDisc> silent = {});
 
 /// The sensed neighbour with id `id`, or nullptr (linear scan; neighbourhoods are small).
 const Neighbour* find_neighbour(std::span<const Neighbour> sensed, int id);
