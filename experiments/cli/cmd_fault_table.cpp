@@ -172,7 +172,7 @@ int run_table(const Args& a) {
   for (const char* f : {"0.1", "0.25", "0.5"})
     cells.push_back(
         {"join at 20 s", f, std::string("join_fraction = ") + f + "\njoin_at_s = 20.0\n", true});
-  for (const char* p : {"0.1", "0.3", "0.5"})
+  for (const char* p : {"0.1", "0.3", "0.5", "0.8"})
     cells.push_back(
         {"sensing dropout", p, std::string("dropout_probability = ") + p + "\n", false});
   for (const char* p : {"0.1", "0.3", "0.5", "0.8"})

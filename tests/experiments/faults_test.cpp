@@ -398,6 +398,35 @@ TEST(Faults, LocalMethodReconvergesAroundStoppedRobots) {
   }
 }
 
+// The local method under sensing dropout (LocalParams::keep_neighbours_in_range; issue 9).
+// The fault table's cell "sensing dropout, 0.3" on the first stratum of random-nc4 (4 to 16
+// robots, 91 runs), campaign seed 201706: every run converges with the default, while with the
+// rule off (the thesis's method as first measured) runs time out among the first 20.
+TEST(Faults, LocalMethodConvergesUnderDropout) {
+  const BuiltinScenario* b = find_builtin("random-nc4");
+  ASSERT_NE(b, nullptr);
+  const std::string text =
+      with_override(std::string(b->text), "builtin:random-nc4", "simulation.time_limit_s", 300.0) +
+      "\n[faults]\ndropout_probability = 0.3\n";
+  Scenario keep = parse_scenario(text, "builtin:random-nc4");
+  Scenario forget =
+      parse_scenario(text + "[local]\nkeep_neighbours_in_range = false\n", "builtin:random-nc4");
+  keep.name = forget.name = "random-nc4";  // the campaign's run seeds (as fault-table)
+  ASSERT_TRUE(keep.local.keep_neighbours_in_range);
+  for (long run = 0; run < 91; ++run) {
+    const SimulationOutput out = simulate_run(keep, run, PolicyKind::Local, kDefaultCampaignSeed);
+    EXPECT_TRUE(out.result.outcome.converged())
+        << "run " << run << " (n = " << out.n << "): " << to_string(out.result.outcome.label);
+  }
+  int failed = 0;
+  for (long run = 0; run < 20; ++run)
+    failed += simulate_run(forget, run, PolicyKind::Local, kDefaultCampaignSeed)
+                      .result.outcome.converged()
+                  ? 0
+                  : 1;
+  EXPECT_GE(failed, 3);
+}
+
 TEST(Faults, LateJoinersAreAbsentThenJoin) {
   FaultRun run(scenario_text("join_fraction = 0.34\njoin_at_s = 5.0\n", "local"));  // 3 of 9
   const std::vector<int> late = run.not_taking_part();

@@ -931,8 +931,9 @@ TEST(LocalStoppedRobots, Eq29SkipsABlockedSidePlace) {
 }
 
 TEST(LocalStoppedRobots, ASideMovePassesOverABlockedPlace) {
-  // R on (3, 0) with a Down-link of C status (make space, Eq. 2.8) and (3, 1) blocked: the
-  // side move goes to (3, 2), the first free place on the right.
+  // R on (3, 0) with a Down-link of C status (make space, Eq. 2.8) and (3, 1) blocked by a
+  // disc between rows 2 and 3: the side move goes to (3, 2), the first free place on the
+  // right, past the disc.
   const SelfView me = self_at({3.0, 0.0}, kG4);
   const std::vector<Neighbour> s = {nb(1, me, {2.0, 0.0}, pub_at({2, 0}), kG4),
                                     nb(2, me, {4.0, 0.0}, pub_at({4, 0}, Status::CRight), kG4)};
@@ -956,6 +957,16 @@ TEST(LocalStoppedRobots, ASideMovePassesOverABlockedPlace) {
                                         disc_at({3.0, 3.0})};
   EXPECT_EQ(update_goal(walled, me, s, kG4, kP, 1.0, ws, wall), Decision::Keep);
   EXPECT_FALSE(walled.b_right);
+  // One disc on the row's line, (3, 2) free: no way along the row past it, R stays.
+  RobotVars on_row = robot(0, {3, 0});
+  on_row.links = {1, kNoRobot, 2, kNoRobot};
+  on_row.b_right = true;
+  on_row.status = Status::CRight;
+  on_row.last_row = 3;
+  EXPECT_EQ(
+      update_goal(on_row, me, s, kG4, kP, 1.0, ws, std::vector<SilentDisc>{disc_at({3.1, 1.0})}),
+      Decision::Keep);
+  EXPECT_FALSE(on_row.b_right);
 }
 
 TEST(LocalStoppedRobots, AFarDesiredPlaceBehindADiscIsGivenUp) {

@@ -498,12 +498,27 @@ bool detour_above(Place& out, const SelfView& me, std::span<const Neighbour> sen
 // farther.
 constexpr double kAgainstDisc = 1.2;
 
+// Stopped robots: a disc closer to a row's line than this many clearances stands in the way
+// along the row; one farther off (between two rows) leaves a robot room to pass beside it.
+constexpr double kOnTheRow = 0.5;
+
 // Stopped robots: the first place beside `clos` on `side` that is not blocked (its column is
-// outside the formation when there is none).
+// outside the formation when there is none, or when a blocking disc stands on the row).
 Place past_blocked(Place clos, Strategy side, std::span<const SilentDisc> silent,
                    const Geometry& g) {
   Place q = side_place(clos, side);
-  while (column_valid(q.j, g) && is_blocked(q, silent, g)) q = side_place(q, side);
+  while (column_valid(q.j, g) && is_blocked(q, silent, g)) {
+    // A disc on the row's line leaves no way along the row: nothing to pass over to.
+    for (const SilentDisc& s : silent) {
+      SelfView at;
+      at.f = s.f;
+      at.w = s.w;
+      if (distance_to_place(at, q, g) < s.clearance_m &&
+          std::fabs(s.f.x - q.i) * g.spacing_m < kOnTheRow * s.clearance_m)
+        return {q.i, -1};
+    }
+    q = side_place(q, side);
+  }
   return q;
 }
 
