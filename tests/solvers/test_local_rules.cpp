@@ -937,32 +937,28 @@ TEST(LocalStoppedRobots, ASideMovePassesOverABlockedPlace) {
   const SelfView me = self_at({3.0, 0.0}, kG4);
   const std::vector<Neighbour> s = {nb(1, me, {2.0, 0.0}, pub_at({2, 0}), kG4),
                                     nb(2, me, {4.0, 0.0}, pub_at({4, 0}, Status::CRight), kG4)};
-  RobotVars self = robot(0, {3, 0});
-  self.links = {1, kNoRobot, 2, kNoRobot};
-  self.b_right = true;
-  self.status = Status::CRight;
-  self.last_row = 3;
+  auto make_space = [] {  // R on (3, 0), linked to both, room on its right
+    RobotVars v = robot(0, {3, 0});
+    v.links = {1, kNoRobot, 2, kNoRobot};
+    v.b_right = true;
+    v.status = Status::CRight;
+    v.last_row = 3;
+    return v;
+  };
+  RobotVars self = make_space();
   Workspace ws;
   const std::vector<SilentDisc> hole = {disc_at({2.6, 1.0})};  // 0.56 m above (3, 1)
   EXPECT_EQ(update_goal(self, me, s, kG4, kP, 1.0, ws, hole), Decision::ImproveHorizontal);
   EXPECT_EQ(self.desired, (Place{3, 2}));
   EXPECT_TRUE(self.b_right);
   // Every place to the border blocked: no free space on the right, R stays.
-  RobotVars walled = robot(0, {3, 0});
-  walled.links = {1, kNoRobot, 2, kNoRobot};
-  walled.b_right = true;
-  walled.status = Status::CRight;
-  walled.last_row = 3;
+  RobotVars walled = make_space();
   const std::vector<SilentDisc> wall = {disc_at({3.0, 1.0}), disc_at({3.0, 2.0}),
                                         disc_at({3.0, 3.0})};
   EXPECT_EQ(update_goal(walled, me, s, kG4, kP, 1.0, ws, wall), Decision::Keep);
   EXPECT_FALSE(walled.b_right);
   // One disc on the row's line, (3, 2) free: no way along the row past it, R stays.
-  RobotVars on_row = robot(0, {3, 0});
-  on_row.links = {1, kNoRobot, 2, kNoRobot};
-  on_row.b_right = true;
-  on_row.status = Status::CRight;
-  on_row.last_row = 3;
+  RobotVars on_row = make_space();
   EXPECT_EQ(
       update_goal(on_row, me, s, kG4, kP, 1.0, ws, std::vector<SilentDisc>{disc_at({3.1, 1.0})}),
       Decision::Keep);

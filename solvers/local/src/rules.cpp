@@ -460,14 +460,21 @@ bool crowd_slide(RobotVars& self, const SelfView& me, std::span<const Neighbour>
   return true;
 }
 
+namespace {
+
+// Stopped robots: a robot on place q would overlap disc s.
+bool blocks(const SilentDisc& s, Place q, const Geometry& g) {
+  SelfView at;
+  at.f = s.f;
+  at.w = s.w;
+  return distance_to_place(at, q, g) < s.clearance_m;
+}
+
+}  // namespace
+
 bool is_blocked(Place q, std::span<const SilentDisc> silent, const Geometry& g) {
-  for (const SilentDisc& s : silent) {
-    SelfView at;
-    at.f = s.f;
-    at.w = s.w;
-    if (distance_to_place(at, q, g) < s.clearance_m) return true;
-  }
-  return false;
+  return std::any_of(silent.begin(), silent.end(),
+                     [&](const SilentDisc& s) { return blocks(s, q, g); });
 }
 
 namespace {
@@ -509,14 +516,9 @@ Place past_blocked(Place clos, Strategy side, std::span<const SilentDisc> silent
   Place q = side_place(clos, side);
   while (column_valid(q.j, g) && is_blocked(q, silent, g)) {
     // A disc on the row's line leaves no way along the row: nothing to pass over to.
-    for (const SilentDisc& s : silent) {
-      SelfView at;
-      at.f = s.f;
-      at.w = s.w;
-      if (distance_to_place(at, q, g) < s.clearance_m &&
-          std::fabs(s.f.x - q.i) * g.spacing_m < kOnTheRow * s.clearance_m)
+    for (const SilentDisc& s : silent)
+      if (blocks(s, q, g) && std::fabs(s.f.x - q.i) * g.spacing_m < kOnTheRow * s.clearance_m)
         return {q.i, -1};
-    }
     q = side_place(q, side);
   }
   return q;
@@ -571,13 +573,16 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
   // Stopped robots: a side move passes over blocked places to the first free one; with none
   // before the border, that side has no free space (Eq. 2.7's B_X), so neither Eq. 2.8 nor
   // Eq. 2.9 takes it, and the row learns of it through R.
+  Place pass_left{}, pass_right{};  // the side places past blocked ones (with discs only)
   if (!silent.empty()) {
-    if (!column_valid(past_blocked(me.clos, Strategy::Left, silent, g).j, g)) self.b_left = false;
-    if (!column_valid(past_blocked(me.clos, Strategy::Right, silent, g).j, g)) self.b_right = false;
+    pass_left = past_blocked(me.clos, Strategy::Left, silent, g);
+    pass_right = past_blocked(me.clos, Strategy::Right, silent, g);
+    if (!column_valid(pass_left.j, g)) self.b_left = false;
+    if (!column_valid(pass_right.j, g)) self.b_right = false;
   }
+  auto pass = [&](Strategy side) { return side == Strategy::Left ? pass_left : pass_right; };
   Improvement impr = improve(self, me, sensed, ws, g, p, t);  // line 12, Eq. 2.8
-  if (!silent.empty() && impr.has_horizontal)
-    impr.horizontal = past_blocked(me.clos, impr.direction, silent, g);
+  if (!silent.empty() && impr.has_horizontal) impr.horizontal = pass(impr.direction);
   // Stopped robots: blocked places are taken like contested ones; without them (always in
   // fault-free runs) this is Algorithm 4 alone.
   auto taken = [&](Place q) {
@@ -612,8 +617,7 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
   } else {
     self.desired = backup(self, me, g, p);               // Eq. 2.9
     if (!silent.empty() && self.desired.i == me.clos.i)  // a side place
-      self.desired = past_blocked(
-          me.clos, self.desired.j < me.clos.j ? Strategy::Left : Strategy::Right, silent, g);
+      self.desired = pass(self.desired.j < me.clos.j ? Strategy::Left : Strategy::Right);
     d = Decision::Backup;
     // local-crowd: a robot beside the formation with no room is where crowd pressure starts.
     if (enters_inwards(self, me, g, p)) self.crowd = 1;
