@@ -105,6 +105,8 @@ Published RobotVars::publish() const {
   out.b_right = b_right;
   out.b_top = b_top;
   out.crowd = crowd;
+  out.walled_left = walled_left;
+  out.walled_right = walled_right;
   return out;
 }
 
@@ -510,15 +512,18 @@ constexpr double kAgainstDisc = 1.2;
 constexpr double kOnTheRow = 0.5;
 
 // Stopped robots: the first place beside `clos` on `side` that is not blocked (its column is
-// outside the formation when there is none, or when a blocking disc stands on the row).
-Place past_blocked(Place clos, Strategy side, std::span<const SilentDisc> silent,
-                   const Geometry& g) {
+// outside the formation when there is none, or when a blocking disc stands on the row; then
+// `on_line` is set, if given).
+Place past_blocked(Place clos, Strategy side, std::span<const SilentDisc> silent, const Geometry& g,
+                   bool* on_line = nullptr) {
   Place q = side_place(clos, side);
   while (column_valid(q.j, g) && is_blocked(q, silent, g)) {
     // A disc on the row's line leaves no way along the row: nothing to pass over to.
     for (const SilentDisc& s : silent)
-      if (blocks(s, q, g) && std::fabs(s.f.x - q.i) * g.spacing_m < kOnTheRow * s.clearance_m)
+      if (blocks(s, q, g) && std::fabs(s.f.x - q.i) * g.spacing_m < kOnTheRow * s.clearance_m) {
+        if (on_line != nullptr) *on_line = true;
         return {q.i, -1};
+      }
     q = side_place(q, side);
   }
   return q;
@@ -549,16 +554,50 @@ bool way_blocked(const SelfView& me, Place q, std::span<const SilentDisc> silent
 // towards the centre in its own row (B_X, free), under the robot that holds the diagonal
 // place: R then is that robot's Down-link, whose C status lets it make space sideways (Eq.
 // 2.8), and the hole comes to R.
+// The side place is the first one past blocked places (`past_blocked`), so a disc beside R
+// in its row (off the row's line) is passed over as Eq. 2.8's side moves pass it.
 void under_the_row(Improvement& impr, const RobotVars& self, const SelfView& me,
                    std::span<const Neighbour> sensed, std::span<const SilentDisc> silent,
                    const Geometry& g) {
   const Strategy towards = me.clos.j <= g.middle() ? Strategy::Right : Strategy::Left;
-  const Place q = side_place(me.clos, towards);
+  const Place q = past_blocked(me.clos, towards, silent, g);
   const bool free_side = towards == Strategy::Left ? self.b_left : self.b_right;
-  if (!free_side || !column_valid(q.j, g) || is_blocked(q, silent, g) || held(q, sensed)) return;
+  if (!free_side || !column_valid(q.j, g) || held(q, sensed)) return;
   impr.has_horizontal = true;
   impr.horizontal = q;
   impr.direction = towards;
+}
+
+// Stopped robots: R's Top-link T reports free space in its row on a side (a C status) that
+// T cannot move to because a stopped robot stands on its row's line on that side (T is
+// walled on it, `Published::walled_left`). The hole cannot come to R, so R goes along its
+// own row towards it (past blocked places, if R's B_X), and finds the hole above once past
+// the disc. T may make space on another side it reports free: then nothing changes. Sides
+// towards the centre first. R need not sense the disc itself.
+void towards_the_hole(Improvement& impr, const RobotVars& self, const SelfView& me,
+                      std::span<const Neighbour> sensed, std::span<const SilentDisc> silent,
+                      const Geometry& g) {
+  const Neighbour* top = find_neighbour(sensed, self.links[idx(Quartile::Top)]);
+  if (top == nullptr || !(top->pub.walled_left || top->pub.walled_right)) return;
+  const Status s = top->pub.status;
+  const bool c_left = s == Status::CLeft || s == Status::CBoth;
+  const bool c_right = s == Status::CRight || s == Status::CBoth;
+  if ((c_left && top->pub.b_left) || (c_right && top->pub.b_right)) return;  // T moves
+  const bool free_left = c_left && top->pub.walled_left;
+  const bool free_right = c_right && top->pub.walled_right;
+  const Strategy centre = me.clos.j <= g.middle() ? Strategy::Right : Strategy::Left;
+  const Strategy outside = centre == Strategy::Left ? Strategy::Right : Strategy::Left;
+  for (Strategy side : {centre, outside}) {
+    const bool hole = side == Strategy::Left ? free_left : free_right;
+    const bool own = side == Strategy::Left ? self.b_left : self.b_right;
+    if (!hole || !own) continue;
+    const Place q = past_blocked(me.clos, side, silent, g);
+    if (!column_valid(q.j, g) || held(q, sensed)) continue;
+    impr.has_horizontal = true;
+    impr.horizontal = q;
+    impr.direction = side;
+    return;
+  }
 }
 
 }  // namespace
@@ -574,12 +613,26 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
   // before the border, that side has no free space (Eq. 2.7's B_X), so neither Eq. 2.8 nor
   // Eq. 2.9 takes it, and the row learns of it through R.
   Place pass_left{}, pass_right{};  // the side places past blocked ones (with discs only)
+  bool walled_left = false, walled_right = false;
   if (!silent.empty()) {
-    pass_left = past_blocked(me.clos, Strategy::Left, silent, g);
-    pass_right = past_blocked(me.clos, Strategy::Right, silent, g);
+    pass_left = past_blocked(me.clos, Strategy::Left, silent, g, &walled_left);
+    pass_right = past_blocked(me.clos, Strategy::Right, silent, g, &walled_right);
     if (!column_valid(pass_left.j, g)) self.b_left = false;
     if (!column_valid(pass_right.j, g)) self.b_right = false;
   }
+  // A robot of R's row on a walled side (inside V_s, R's neighbour set of Eq. 2.7) walls R on
+  // that side too; the flags run along the row away from the disc, never back.
+  for (const Neighbour& k : sensed) {
+    if (!(k.pub.walled_left || k.pub.walled_right) || k.clos.i != me.clos.i ||
+        k.distance_m > p.vision_short_m(g.spacing_m))
+      continue;
+    if (k.f.y < me.f.y)
+      walled_left = walled_left || k.pub.walled_left;
+    else
+      walled_right = walled_right || k.pub.walled_right;
+  }
+  self.walled_left = walled_left;
+  self.walled_right = walled_right;
   auto pass = [&](Strategy side) { return side == Strategy::Left ? pass_left : pass_right; };
   Improvement impr = improve(self, me, sensed, ws, g, p, t);  // line 12, Eq. 2.8
   if (!silent.empty() && impr.has_horizontal) impr.horizontal = pass(impr.direction);
@@ -594,6 +647,8 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
     if (!impr.has_vertical && !impr.has_horizontal)
       under_the_row(impr, self, me, sensed, silent, g);
   }
+  if (!impr.has_vertical && !impr.has_horizontal && reached(self, me, g, p))
+    towards_the_hole(impr, self, me, sensed, silent, g);
   Decision d;
   if (p.crowd && crowd_slide(self, me, sensed, g, p)) {  // local-crowd rule 2, before line 13
     d = Decision::CrowdSlide;

@@ -72,6 +72,12 @@ struct Published {
   /// local-crowd: crowd pressure P (`crowd_slide`): 0 none, h >= 1 pressure h - 1 hops from
   /// a robot with no room; always 0 in the faithful method.
   std::uint8_t crowd = 0;
+  /// Stopped robots (LocalParams::avoid_stopped_robots): B_left (B_right) is false because a
+  /// stopped robot stands on the row's line on that side, between the robot and the row's
+  /// free places, or because a robot of its row on that side says so. Always false without
+  /// stopped robots.
+  bool walled_left = false;
+  bool walled_right = false;
 };
 
 /// One sensed neighbour as seen by robot R at its sensing instant.
@@ -129,8 +135,10 @@ struct RobotVars {
   double strategy_since = kTimerOff;     ///< d_M timer: since when a move against M is wished [s]
   double left_since = kTimerOff;         ///< d_B timer for B_left false -> true [s]
   double right_since = kTimerOff;        ///< d_B timer for B_right false -> true [s]
-  int last_row = -1;       ///< row of p_f^clos at the previous update (d_B, see README)
-  std::uint8_t crowd = 0;  ///< local-crowd: crowd pressure P, as Published::crowd
+  int last_row = -1;          ///< row of p_f^clos at the previous update (d_B, see README)
+  std::uint8_t crowd = 0;     ///< local-crowd: crowd pressure P, as Published::crowd
+  bool walled_left = false;   ///< stopped robots: as Published::walled_left
+  bool walled_right = false;  ///< stopped robots: as Published::walled_right
 
   /// The state R publishes after its update.
   Published publish() const;
