@@ -511,21 +511,31 @@ constexpr double kAgainstDisc = 1.2;
 // along the row; one farther off (between two rows) leaves a robot room to pass beside it.
 constexpr double kOnTheRow = 0.5;
 
-// Stopped robots: the first place beside `clos` on `side` that is not blocked (its column is
-// outside the formation when there is none, or when a blocking disc stands on the row; then
-// `on_line` is set, if given).
-Place past_blocked(Place clos, Strategy side, std::span<const SilentDisc> silent, const Geometry& g,
-                   bool* on_line = nullptr) {
-  Place q = side_place(clos, side);
+// Stopped robots: the first place beside R's p_clos on `side` that is not blocked. Its
+// column is outside the formation when there is none, and when R is walled off on that side
+// (then `walled` is set, if given): a blocking disc stands on the row's line, or the place
+// past blocked ones lies beyond V_l, where R could not see a robot that holds it (R would go,
+// find it held and come back).
+Place past_blocked(const SelfView& me, Strategy side, std::span<const SilentDisc> silent,
+                   const Geometry& g, const LocalParams& p, bool* walled = nullptr,
+                   bool unseen_ok = false) {
+  Place q = side_place(me.clos, side);
+  bool passed = false;
+  auto wall = [&] {
+    if (walled != nullptr) *walled = true;
+    return Place{q.i, -1};
+  };
   while (column_valid(q.j, g) && is_blocked(q, silent, g)) {
     // A disc on the row's line leaves no way along the row: nothing to pass over to.
     for (const SilentDisc& s : silent)
-      if (blocks(s, q, g) && std::fabs(s.f.x - q.i) * g.spacing_m < kOnTheRow * s.clearance_m) {
-        if (on_line != nullptr) *on_line = true;
-        return {q.i, -1};
-      }
+      if (blocks(s, q, g) && std::fabs(s.f.x - q.i) * g.spacing_m < kOnTheRow * s.clearance_m)
+        return wall();
     q = side_place(q, side);
+    passed = true;
   }
+  if (passed && !unseen_ok && column_valid(q.j, g) &&
+      distance_to_place(me, q, g) > p.vision_large_m(g.spacing_m))
+    return wall();
   return q;
 }
 
@@ -550,22 +560,31 @@ bool way_blocked(const SelfView& me, Place q, std::span<const SilentDisc> silent
   return false;
 }
 
-// Stopped robots: with p_top blocked and the places diagonally above held, R moves one place
-// towards the centre in its own row (B_X, free), under the robot that holds the diagonal
-// place: R then is that robot's Down-link, whose C status lets it make space sideways (Eq.
-// 2.8), and the hole comes to R.
-// The side place is the first one past blocked places (`past_blocked`), so a disc beside R
-// in its row (off the row's line) is passed over as Eq. 2.8's side moves pass it.
-void under_the_row(Improvement& impr, const RobotVars& self, const SelfView& me,
+// Stopped robots: with p_top blocked and the places diagonally above held, R moves along its
+// own row (B_X, past blocked places) under the robot D that holds a diagonal place, if D can
+// make space away from R's column (its B_X on that side): R then is D's Down-link, whose C
+// status lets D make space sideways (Eq. 2.8), and the hole comes to R. Towards the centre
+// first. A D that cannot move away would only be pressed towards the blocked place.
+// `row_left`/`row_right` are Eq. 2.7's B_X before any wall (R goes past unseen places here).
+void under_the_row(Improvement& impr, bool row_left, bool row_right, const SelfView& me,
                    std::span<const Neighbour> sensed, std::span<const SilentDisc> silent,
-                   const Geometry& g) {
-  const Strategy towards = me.clos.j <= g.middle() ? Strategy::Right : Strategy::Left;
-  const Place q = past_blocked(me.clos, towards, silent, g);
-  const bool free_side = towards == Strategy::Left ? self.b_left : self.b_right;
-  if (!free_side || !column_valid(q.j, g) || held(q, sensed)) return;
-  impr.has_horizontal = true;
-  impr.horizontal = q;
-  impr.direction = towards;
+                   const Geometry& g, const LocalParams& p) {
+  const Strategy centre = me.clos.j <= g.middle() ? Strategy::Right : Strategy::Left;
+  const Strategy outside = centre == Strategy::Left ? Strategy::Right : Strategy::Left;
+  for (Strategy side : {centre, outside}) {
+    const bool left = side == Strategy::Left;
+    const Place diagonal{me.clos.i - 1, me.clos.j + (left ? -1 : 1)};
+    const bool d_moves = std::any_of(sensed.begin(), sensed.end(), [&](const Neighbour& k) {
+      return k.clos == diagonal && (left ? k.pub.b_left : k.pub.b_right);
+    });
+    if (!d_moves || !(left ? row_left : row_right)) continue;
+    const Place q = past_blocked(me, side, silent, g, p, nullptr, true);
+    if (!column_valid(q.j, g) || held(q, sensed)) continue;
+    impr.has_horizontal = true;
+    impr.horizontal = q;
+    impr.direction = side;
+    return;
+  }
 }
 
 // Stopped robots: R's Top-link T reports free space in its row on a side (a C status) that
@@ -576,7 +595,7 @@ void under_the_row(Improvement& impr, const RobotVars& self, const SelfView& me,
 // towards the centre first. R need not sense the disc itself.
 void towards_the_hole(Improvement& impr, const RobotVars& self, const SelfView& me,
                       std::span<const Neighbour> sensed, std::span<const SilentDisc> silent,
-                      const Geometry& g) {
+                      const Geometry& g, const LocalParams& p) {
   const Neighbour* top = find_neighbour(sensed, self.links[idx(Quartile::Top)]);
   if (top == nullptr || !(top->pub.walled_left || top->pub.walled_right)) return;
   const Status s = top->pub.status;
@@ -591,7 +610,7 @@ void towards_the_hole(Improvement& impr, const RobotVars& self, const SelfView& 
     const bool hole = side == Strategy::Left ? free_left : free_right;
     const bool own = side == Strategy::Left ? self.b_left : self.b_right;
     if (!hole || !own) continue;
-    const Place q = past_blocked(me.clos, side, silent, g);
+    const Place q = past_blocked(me, side, silent, g, p);
     if (!column_valid(q.j, g) || held(q, sensed)) continue;
     impr.has_horizontal = true;
     impr.horizontal = q;
@@ -614,9 +633,10 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
   // Eq. 2.9 takes it, and the row learns of it through R.
   Place pass_left{}, pass_right{};  // the side places past blocked ones (with discs only)
   bool walled_left = false, walled_right = false;
+  const bool row_left = self.b_left, row_right = self.b_right;  // Eq. 2.7's, before walls
   if (!silent.empty()) {
-    pass_left = past_blocked(me.clos, Strategy::Left, silent, g, &walled_left);
-    pass_right = past_blocked(me.clos, Strategy::Right, silent, g, &walled_right);
+    pass_left = past_blocked(me, Strategy::Left, silent, g, p, &walled_left);
+    pass_right = past_blocked(me, Strategy::Right, silent, g, p, &walled_right);
     if (!column_valid(pass_left.j, g)) self.b_left = false;
     if (!column_valid(pass_right.j, g)) self.b_right = false;
   }
@@ -645,10 +665,10 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
   if (!silent.empty() && impr.has_vertical && is_blocked(impr.vertical, silent, g)) {
     impr.has_vertical = detour_above(impr.vertical, me, sensed, silent, g);
     if (!impr.has_vertical && !impr.has_horizontal)
-      under_the_row(impr, self, me, sensed, silent, g);
+      under_the_row(impr, row_left, row_right, me, sensed, silent, g, p);
   }
   if (!impr.has_vertical && !impr.has_horizontal && reached(self, me, g, p))
-    towards_the_hole(impr, self, me, sensed, silent, g);
+    towards_the_hole(impr, self, me, sensed, silent, g, p);
   Decision d;
   if (p.crowd && crowd_slide(self, me, sensed, g, p)) {  // local-crowd rule 2, before line 13
     d = Decision::CrowdSlide;
