@@ -398,6 +398,35 @@ TEST(Faults, LocalMethodReconvergesAroundStoppedRobots) {
   }
 }
 
+// Stopped robots that cut a row (issue 9): random-nc10 (10 columns), "stop at 10 s, 0.2",
+// campaign seed 201706. Run 43 (11 robots): a stopped robot on (0, 7) walls the robots on its
+// right off from the row's free places, and another sits under (0, 6); run 30 (24 robots): a
+// stopped robot off row 1's line, where a robot passing over it aimed at a place it could not
+// see was held (it went and came back for ever). Both deadlocked or oscillated before the
+// walls (Published::walled_left/right) and the moves towards the hole. Campaign seed 9972,
+// run 38 (10 robots): stopped robots on (0, 7) and (0, 8), one robot left below them in row
+// 1; it had to go two columns along its row to come under a place it could fill.
+TEST(Faults, LocalMethodReconvergesWhereAStoppedRobotCutsARow) {
+  const BuiltinScenario* b = find_builtin("random-nc10");
+  ASSERT_NE(b, nullptr);
+  Scenario sc = parse_scenario(
+      with_override(std::string(b->text), "builtin:random-nc10", "simulation.time_limit_s", 300.0) +
+          "\n[faults]\nstop_fraction = 0.2\nstop_at_s = 10.0\n",
+      "builtin:random-nc10");
+  sc.name = "random-nc10";  // the campaign's run seeds (as fault-table)
+  struct Case {
+    long run;
+    std::uint64_t campaign;
+  };
+  for (const Case c :
+       {Case{30, kDefaultCampaignSeed}, Case{43, kDefaultCampaignSeed}, Case{38, 9972}}) {
+    const SimulationOutput out = simulate_run(sc, c.run, PolicyKind::Local, c.campaign);
+    ASSERT_TRUE(out.result.formation_reachable) << c.run;
+    EXPECT_TRUE(out.result.outcome.converged())
+        << "run " << c.run << " (n = " << out.n << "): " << to_string(out.result.outcome.label);
+  }
+}
+
 // The local method under sensing dropout (LocalParams::keep_neighbours_in_range; issue 9).
 // The fault table's cell "sensing dropout, 0.3" on the first stratum of random-nc4 (4 to 16
 // robots, 91 runs), campaign seed 201706: every run converges with the default, while with the

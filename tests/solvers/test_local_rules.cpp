@@ -867,13 +867,28 @@ TEST(LocalStoppedRobots, ABlockedTopIsFilledDiagonallyTowardsTheCentre) {
   RobotVars self = robot(0, {3, 3});
   EXPECT_EQ(update_goal(self, me, {}, kG4, kP, 1.0, ws, on_top), Decision::ImproveVertical);
   EXPECT_EQ(self.desired, (Place{2, 2}));
-  // A sensed robot holds (2, 2) and (2, 4) is outside the formation: R moves under that robot,
-  // to (3, 2), in its own row.
+  // A sensed robot holds (2, 2) and (2, 4) is outside the formation. That robot cannot make
+  // space on its left (B_left false): R stays, for moving under it would press nobody.
+  Published cannot = pub_at({2, 2});
+  RobotVars stays = robot(0, {3, 3});
+  std::vector<Neighbour> s = {nb(1, me, {2.0, 2.0}, cannot, kG4)};
+  EXPECT_EQ(update_goal(stays, me, s, kG4, kP, 1.0, ws, on_top), Decision::Keep);
+  EXPECT_EQ(stays.desired, (Place{3, 3}));
+  // It can (B_left): R moves under it, to (3, 2), in its own row.
+  Published can = cannot;
+  can.b_left = true;
+  s = {nb(1, me, {2.0, 2.0}, can, kG4)};
   RobotVars held = robot(0, {3, 3});
-  std::vector<Neighbour> s = {nb(1, me, {2.0, 2.0}, pub_at({2, 2}), kG4)};
   EXPECT_EQ(update_goal(held, me, s, kG4, kP, 1.0, ws, on_top), Decision::ImproveHorizontal);
   EXPECT_EQ(held.desired, (Place{3, 2}));
   EXPECT_EQ(held.strategy, Strategy::Left);
+  // (2, 2) blocked too, (2, 4) outside: R goes two columns along its row to (3, 1), past
+  // (3, 2), whose place above is blocked, to come under (2, 1) (3.1 m away: R sees no robot
+  // there, and a robot there could make space).
+  const std::vector<SilentDisc> two_above = {disc_at({2.0, 3.0}), disc_at({2.0, 2.0})};
+  RobotVars further = robot(0, {3, 3});
+  EXPECT_EQ(update_goal(further, me, {}, kG4, kP, 1.0, ws, two_above), Decision::ImproveHorizontal);
+  EXPECT_EQ(further.desired, (Place{3, 1}));
   // ... and stays when (3, 2) is held too.
   s.push_back(nb(2, me, {3.0, 2.0}, pub_at({3, 2}), kG4));
   RobotVars boxed = robot(0, {3, 3});
@@ -931,10 +946,10 @@ TEST(LocalStoppedRobots, Eq29SkipsABlockedSidePlace) {
 }
 
 TEST(LocalStoppedRobots, ASideMovePassesOverABlockedPlace) {
-  // R on (3, 0) with a Down-link of C status (make space, Eq. 2.8) and (3, 1) blocked by a
-  // disc between rows 2 and 3: the side move goes to (3, 2), the first free place on the
-  // right, past the disc.
-  const SelfView me = self_at({3.0, 0.0}, kG4);
+  // R 0.42 m right of (3, 0) with a Down-link of C status (make space, Eq. 2.8) and (3, 1)
+  // blocked by a disc between rows 2 and 3: the side move goes to (3, 2), the first free place
+  // on the right, past the disc (2.38 m away: inside V_l, R would see a robot holding it).
+  const SelfView me = self_at({3.0, 0.3}, kG4);
   const std::vector<Neighbour> s = {nb(1, me, {2.0, 0.0}, pub_at({2, 0}), kG4),
                                     nb(2, me, {4.0, 0.0}, pub_at({4, 0}, Status::CRight), kG4)};
   auto make_space = [] {  // R on (3, 0), linked to both, room on its right
@@ -963,6 +978,86 @@ TEST(LocalStoppedRobots, ASideMovePassesOverABlockedPlace) {
       update_goal(on_row, me, s, kG4, kP, 1.0, ws, std::vector<SilentDisc>{disc_at({3.1, 1.0})}),
       Decision::Keep);
   EXPECT_FALSE(on_row.b_right);
+}
+
+TEST(LocalStoppedRobots, ARobotWalledOffFromItsRowSaysSoAndItsRowPassesItOn) {
+  // R on (0, 8) of 10 columns, a stopped robot on (0, 7), on the row's line: no way along the
+  // row to the left (B_left false), and R publishes that a disc walls it off there.
+  const SelfView me = self_at({0.0, 8.0});
+  Workspace ws;
+  RobotVars self = robot(0, {0, 8});
+  self.b_left = self.b_right = true;
+  self.last_row = 0;
+  update_goal(self, me, {}, kG10, kP, 1.0, ws, std::vector<SilentDisc>{disc_at({0.0, 7.0})});
+  EXPECT_FALSE(self.b_left);
+  EXPECT_TRUE(self.publish().walled_left);
+  EXPECT_FALSE(self.publish().walled_right);
+  // The robot on (0, 9), which does not sense the disc, learns it from R (inside V_s, same row,
+  // on its left); R's Right-side robot would not pass a left wall back.
+  const SelfView right = self_at({0.0, 9.0});
+  RobotVars next = robot(1, {0, 9});
+  next.last_row = 0;
+  update_goal(next, right, std::vector<Neighbour>{nb(0, right, {0.0, 8.0}, self.publish())}, kG10,
+              kP, 1.0, ws);
+  EXPECT_TRUE(next.walled_left);
+  EXPECT_FALSE(next.walled_right);
+  const SelfView left = self_at({0.0, 6.0});
+  RobotVars beyond = robot(2, {0, 6});
+  beyond.last_row = 0;
+  update_goal(beyond, left, std::vector<Neighbour>{nb(0, left, {0.0, 8.0}, self.publish())}, kG10,
+              kP, 1.0, ws);
+  EXPECT_FALSE(beyond.walled_left || beyond.walled_right);
+  // A disc off the line (0.49 m) blocks (0, 7); the place past it, (0, 6), is 2.8 m away,
+  // beyond V_l (2.66 m), where R could not see a robot holding it: a wall as well. From 2.24 m
+  // R would see it: a side move may pass over.
+  const std::vector<SilentDisc> off = {disc_at({0.35, 7.0})};
+  for (const double j : {8.0, 7.6}) {
+    const bool visible = j < 8.0;
+    RobotVars v = robot(0, {0, 8});
+    v.b_left = true;
+    v.last_row = 0;
+    update_goal(v, self_at({0.0, j}), {}, kG10, kP, 1.0, ws, off);
+    EXPECT_EQ(v.b_left, visible) << j;
+    EXPECT_EQ(v.walled_left, !visible) << j;
+  }
+}
+
+TEST(LocalStoppedRobots, TheRobotBelowAWalledRobotGoesAlongItsRowTowardsTheHole) {
+  // R on (1, 9), the last row, below T on (0, 9). T reports free space on its left (C_LEFT)
+  // that it cannot reach (walled off on its left, B_left false): R goes left along its row.
+  const SelfView me = self_at({1.0, 9.0});
+  Published t = pub_at({0, 9}, Status::CLeft);
+  t.walled_left = true;
+  auto below = [] {
+    RobotVars v = robot(0, {1, 9});
+    v.b_left = true;
+    v.last_row = 1;
+    return v;
+  };
+  Workspace ws;
+  RobotVars self = below();
+  EXPECT_EQ(
+      update_goal(self, me, std::vector<Neighbour>{nb(1, me, {0.0, 9.0}, t)}, kG10, kP, 1.0, ws),
+      Decision::ImproveHorizontal);
+  EXPECT_EQ(self.links[static_cast<int>(Quartile::Top)], 1);
+  EXPECT_EQ(self.desired, (Place{1, 8}));
+  // T not walled off (the thesis's case), or T able to make space itself: R keeps its place.
+  Published plain = pub_at({0, 9}, Status::CLeft);
+  Published moves = t;
+  moves.b_left = true;
+  for (const Published& other : {plain, moves}) {
+    RobotVars keep = below();
+    EXPECT_EQ(update_goal(keep, me, std::vector<Neighbour>{nb(1, me, {0.0, 9.0}, other)}, kG10, kP,
+                          1.0, ws),
+              Decision::Keep);
+    EXPECT_EQ(keep.desired, (Place{1, 9}));
+  }
+  // No room on R's own left (B_left false): R stays too.
+  RobotVars boxed = below();
+  boxed.b_left = false;
+  const std::vector<Neighbour> full = {nb(1, me, {0.0, 9.0}, t),
+                                       nb(2, me, {1.0, 8.0}, pub_at({1, 8}))};
+  EXPECT_EQ(update_goal(boxed, me, full, kG10, kP, 1.0, ws), Decision::Keep);
 }
 
 TEST(LocalStoppedRobots, AFarDesiredPlaceBehindADiscIsGivenUp) {

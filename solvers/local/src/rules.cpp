@@ -560,30 +560,40 @@ bool way_blocked(const SelfView& me, Place q, std::span<const SilentDisc> silent
   return false;
 }
 
-// Stopped robots: with p_top blocked and the places diagonally above held, R moves along its
-// own row (B_X, past blocked places) under the robot D that holds a diagonal place, if D can
-// make space away from R's column (its B_X on that side): R then is D's Down-link, whose C
-// status lets D make space sideways (Eq. 2.8), and the hole comes to R. Towards the centre
-// first. A D that cannot move away would only be pressed towards the blocked place.
-// `row_left`/`row_right` are Eq. 2.7's B_X before any wall (R goes past unseen places here).
+// Stopped robots: with p_top blocked and the places diagonally above held or blocked, R moves
+// along its own row (Eq. 2.7's B_X) to the first column, on that side, whose place above is
+// not blocked: under a free place (a hole: R goes up next), or under the robot D that holds
+// it if D can make space away from R's column (D's published B_X on that side); D then makes
+// space sideways for R (Eq. 2.8: a Down-link with a C status). Places of R's row that are
+// blocked off the row's line are passed over (a disc on the line ends the way); a held one
+// ends it. Towards the centre first. A D that cannot move away would be pressed only towards
+// the blocked place; R then stays. The target may lie beyond V_l: the hole is above it.
+// `row_left`/`row_right` are Eq. 2.7's B_X before any wall.
 void under_the_row(Improvement& impr, bool row_left, bool row_right, const SelfView& me,
                    std::span<const Neighbour> sensed, std::span<const SilentDisc> silent,
-                   const Geometry& g, const LocalParams& p) {
+                   const Geometry& g) {
   const Strategy centre = me.clos.j <= g.middle() ? Strategy::Right : Strategy::Left;
   const Strategy outside = centre == Strategy::Left ? Strategy::Right : Strategy::Left;
   for (Strategy side : {centre, outside}) {
     const bool left = side == Strategy::Left;
-    const Place diagonal{me.clos.i - 1, me.clos.j + (left ? -1 : 1)};
-    const bool d_moves = std::any_of(sensed.begin(), sensed.end(), [&](const Neighbour& k) {
-      return k.clos == diagonal && (left ? k.pub.b_left : k.pub.b_right);
-    });
-    if (!d_moves || !(left ? row_left : row_right)) continue;
-    const Place q = past_blocked(me, side, silent, g, p, nullptr, true);
-    if (!column_valid(q.j, g) || held(q, sensed)) continue;
-    impr.has_horizontal = true;
-    impr.horizontal = q;
-    impr.direction = side;
-    return;
+    if (!(left ? row_left : row_right)) continue;
+    for (Place q = side_place(me.clos, side); column_valid(q.j, g); q = side_place(q, side)) {
+      if (held(q, sensed)) break;
+      const bool on_line = std::any_of(silent.begin(), silent.end(), [&](const SilentDisc& s) {
+        return blocks(s, q, g) && std::fabs(s.f.x - q.i) * g.spacing_m < kOnTheRow * s.clearance_m;
+      });
+      if (on_line) break;
+      const Place above{q.i - 1, q.j};
+      if (is_blocked(q, silent, g) || is_blocked(above, silent, g)) continue;
+      const bool d_moves = std::any_of(sensed.begin(), sensed.end(), [&](const Neighbour& k) {
+        return k.clos == above && (left ? k.pub.b_left : k.pub.b_right);
+      });
+      if (held(above, sensed) && !d_moves) break;
+      impr.has_horizontal = true;
+      impr.horizontal = q;
+      impr.direction = side;
+      return;
+    }
   }
 }
 
@@ -665,7 +675,7 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
   if (!silent.empty() && impr.has_vertical && is_blocked(impr.vertical, silent, g)) {
     impr.has_vertical = detour_above(impr.vertical, me, sensed, silent, g);
     if (!impr.has_vertical && !impr.has_horizontal)
-      under_the_row(impr, row_left, row_right, me, sensed, silent, g, p);
+      under_the_row(impr, row_left, row_right, me, sensed, silent, g);
   }
   if (!impr.has_vertical && !impr.has_horizontal && reached(self, me, g, p))
     towards_the_hole(impr, self, me, sensed, silent, g, p);

@@ -277,15 +277,21 @@ enum class Decision : std::uint8_t {
 
 /// Algorithm 3: the complete goal update at time t [s]. R must have p_des (has_desired).
 /// `silent`: the stopped robots R senses (empty without stop faults, and then the thesis's
-/// Algorithm 3 exactly). With them (solvers/local/README.md "Stopped robots"):
+/// Algorithm 3 exactly, as long as no neighbour publishes a wall). With them
+/// (solvers/local/README.md "Stopped robots"):
 ///  - a blocked place (`is_blocked`) counts as contested (Algorithm 4) wherever Algorithm 3
 ///    tests a candidate; a side move (Eq. 2.8, Eq. 2.9) passes over blocked places to the
-///    first free one in its row, and with none before the border that side's B_X is false (no
-///    free space there);
+///    first free one in its row; with none before the border, a blocking disc on the row's
+///    line, or that place beyond V_l, that side's B_X is false (no free space R can reach);
+///    the last two make R walled off on that side (`Published::walled_left`/`walled_right`),
+///    and a robot of its row on the far side, inside V_s, publishes the wall too;
 ///  - a blocked p_top is replaced by the place diagonally above, towards the centre first,
-///    when no sensed robot holds or desires it; when both are held, R moves one place towards
-///    the centre in its own row (B_X, free), under the robot holding the diagonal place, which
-///    then makes space sideways for it (Eq. 2.8 with a Down-link of C status);
+///    when no sensed robot holds or desires it; when both are held, R moves along its own row
+///    (Eq. 2.7's B_X, past blocked places) under a robot holding a diagonal place that can
+///    make space away from R's column, which then makes space sideways for it (Eq. 2.8 with
+///    a Down-link of C status);
+///  - R at its p_des whose Top-link reports free space (C status) on a side it is walled off
+///    from and cannot make space on goes along its own row towards that side (B_X);
 ///  - R gives up a p_des farther than V_s when it stands against a disc (within 1.2 times the
 ///    clearance) that lies in its straight way there (R pressed against a stopped robot walled
 ///    in by others would wait for ever), and takes p_clos as after a contested p_des.
