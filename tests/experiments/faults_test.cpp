@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -398,6 +399,21 @@ TEST(Faults, LocalMethodReconvergesAroundStoppedRobots) {
   }
 }
 
+// The fault table's cell "stop at 10 s, FRACTION" of random-nc10 (10 columns), with the
+// campaign's run seeds (as fault-table).
+namespace {
+Scenario nc10_stopping(const std::string& fraction) {
+  const BuiltinScenario* b = find_builtin("random-nc10");
+  if (b == nullptr) throw std::logic_error("random-nc10 is not built in");
+  Scenario sc = parse_scenario(
+      with_override(std::string(b->text), "builtin:random-nc10", "simulation.time_limit_s", 300.0) +
+          "\n[faults]\nstop_fraction = " + fraction + "\nstop_at_s = 10.0\n",
+      "builtin:random-nc10");
+  sc.name = "random-nc10";  // run_seed hashes the name
+  return sc;
+}
+}  // namespace
+
 // Stopped robots that cut a row (issue 9): random-nc10 (10 columns), "stop at 10 s, 0.2",
 // campaign seed 201706. Run 43 (11 robots): a stopped robot on (0, 7) walls the robots on its
 // right off from the row's free places, and another sits under (0, 6); run 30 (24 robots): a
@@ -407,13 +423,7 @@ TEST(Faults, LocalMethodReconvergesAroundStoppedRobots) {
 // run 38 (10 robots): stopped robots on (0, 7) and (0, 8), one robot left below them in row
 // 1; it had to go two columns along its row to come under a place it could fill.
 TEST(Faults, LocalMethodReconvergesWhereAStoppedRobotCutsARow) {
-  const BuiltinScenario* b = find_builtin("random-nc10");
-  ASSERT_NE(b, nullptr);
-  Scenario sc = parse_scenario(
-      with_override(std::string(b->text), "builtin:random-nc10", "simulation.time_limit_s", 300.0) +
-          "\n[faults]\nstop_fraction = 0.2\nstop_at_s = 10.0\n",
-      "builtin:random-nc10");
-  sc.name = "random-nc10";  // the campaign's run seeds (as fault-table)
+  const Scenario sc = nc10_stopping("0.2");
   struct Case {
     long run;
     std::uint64_t campaign;
@@ -425,6 +435,26 @@ TEST(Faults, LocalMethodReconvergesWhereAStoppedRobotCutsARow) {
     EXPECT_TRUE(out.result.outcome.converged())
         << "run " << c.run << " (n = " << out.n << "): " << to_string(out.result.outcome.label);
   }
+}
+
+// A pocket between two stopped robots (issue 9, rules.hpp pocket_exit): random-nc10, "stop
+// at 10 s, 0.05", campaign seed 201706, run 77 robots: a robot beside the formation drove
+// into the gap between two stopped robots 1.07 m apart, its place on the far side, and ORCA
+// held it there until the deadlock detector stopped the run. It now drives out round the
+// pair first; the test also checks that it had to (a way out was taken).
+TEST(Faults, LocalMethodDrivesOutOfAPocketBetweenStoppedRobots) {
+  const Scenario sc = nc10_stopping("0.05");
+  long exits = 0;
+  const RunWatch count_exits = [&](const Simulation&, const GoalPolicy& policy) {
+    if (const auto* local = dynamic_cast<const local::LocalPolicy*>(&policy))
+      exits = local->decisions().pocket_exits;
+  };
+  const SimulationOutput out =
+      simulate_run(sc, 73, PolicyKind::Local, kDefaultCampaignSeed, {}, nullptr, count_exits);
+  ASSERT_EQ(out.n, 77);
+  ASSERT_TRUE(out.result.formation_reachable);
+  EXPECT_TRUE(out.result.outcome.converged()) << to_string(out.result.outcome.label);
+  EXPECT_GE(exits, 1);
 }
 
 // The local method under sensing dropout (LocalParams::keep_neighbours_in_range; issue 9).

@@ -1060,6 +1060,31 @@ TEST(LocalStoppedRobots, TheRobotBelowAWalledRobotGoesAlongItsRowTowardsTheHole)
   EXPECT_EQ(update_goal(boxed, me, full, kG10, kP, 1.0, ws), Decision::Keep);
 }
 
+TEST(LocalStoppedRobots, APocketBetweenTwoStoppedRobotsIsLeftRoundTheNearerEnd) {
+  // World coordinates [m]: discs at (0, 0) and (1, 0), clearance 0.6 m each, 1.0 m apart
+  // (a robot needs 1.2 m to pass between them). R at (0.5, -0.45) is 0.67 m from both (against
+  // both: < 1.2 x 0.6), its goal behind the pair.
+  auto disc = [](Vec2 w) { return SilentDisc{{}, w, 0.6}; };
+  const std::vector<SilentDisc> pair = {disc({0.0, 0.0}), disc({1.0, 0.0})};
+  const Vec2 at{0.5, -0.45};
+  const std::optional<Vec2> left = pocket_exit(at, {0.2, 3.0}, pair);
+  ASSERT_TRUE(left.has_value());
+  // Beside the end nearer the goal's way, 1.25 clearances beyond it and one out on R's side.
+  EXPECT_NEAR(left->x, -0.75, 1e-12);
+  EXPECT_NEAR(left->y, -0.6, 1e-12);
+  for (const SilentDisc& d : pair) EXPECT_GT(abs(*left - d.w), d.clearance_m);
+  const std::optional<Vec2> right = pocket_exit(at, {0.8, 3.0}, pair);
+  ASSERT_TRUE(right.has_value());
+  EXPECT_NEAR(right->x, 1.75, 1e-12);
+  EXPECT_NEAR(right->y, -0.6, 1e-12);
+  // No pocket: a gap R passes (1.3 m), a goal not behind the pair, R not against both.
+  EXPECT_FALSE(pocket_exit({0.65, -0.45}, {0.65, 3.0},
+                           std::vector<SilentDisc>{disc({0.0, 0.0}), disc({1.3, 0.0})}));
+  EXPECT_FALSE(pocket_exit(at, {0.5, -3.0}, pair));
+  EXPECT_FALSE(pocket_exit({0.5, -1.5}, {0.5, 3.0}, pair));
+  EXPECT_FALSE(pocket_exit(at, {0.5, 3.0}, std::vector<SilentDisc>{disc({0.0, 0.0})}));
+}
+
 TEST(LocalStoppedRobots, AFarDesiredPlaceBehindADiscIsGivenUp) {
   // R beside the formation, right of (5, 3) and 3.4 d from its p_des (2, 2), against a
   // stopped robot (0.6 m away) on the straight way there: R takes p_clos instead of pressing.

@@ -176,6 +176,11 @@ void LocalPolicy::find_stopped(const PolicyContext& ctx) {
   for (std::size_t r = 0; r < n; ++r)
     if (ctx.is_obstacle(static_cast<int>(r))) stopped_.push_back(static_cast<int>(r));
   silent_.reserve(stopped_.size());
+  if (!stopped_.empty()) {
+    exiting_.resize(n, 0);
+    exit_.resize(n);
+    exit_for_.resize(n);
+  }
 }
 
 std::span<const SilentDisc> LocalPolicy::sense_stopped(std::size_t r, const PolicyContext& ctx) {
@@ -192,6 +197,27 @@ std::span<const SilentDisc> LocalPolicy::sense_stopped(std::size_t r, const Poli
     silent_.push_back({ctx.formation().to_formation(q), q, st.radius[r] + st.radius[k]});
   }
   return silent_;
+}
+
+void LocalPolicy::drive_out_of_pockets(std::size_t r, Vec2 here, std::span<const SilentDisc> silent,
+                                       const FormationSpace& fs, SwarmState& state) {
+  const Place want = vars_[r].desired;
+  // The way out is left when reached (within R's radius) or when p_des changes.
+  if (exiting_[r] && (exit_for_[r] != want || abs(exit_[r] - here) < state.radius[r]))
+    exiting_[r] = 0;
+  if (!exiting_[r]) {
+    if (const std::optional<Vec2> out = pocket_exit(here, fs.to_world(want), silent)) {
+      exiting_[r] = 1;
+      exit_[r] = *out;
+      exit_for_[r] = want;
+      ++counts_.pocket_exits;
+    }
+  }
+  state.set_goal(r, want, fs);  // p_des, and its world position unless R is on its way out
+  if (exiting_[r]) {
+    state.goal_x[r] = exit_[r].x;
+    state.goal_y[r] = exit_[r].y;
+  }
 }
 
 void LocalPolicy::formation_changed(const PolicyContext& ctx, SwarmState& state) {
@@ -312,7 +338,11 @@ void LocalPolicy::update(int r, const PolicyContext& ctx, SwarmState& state) {
       ++counts_.crowd_slide;
       break;
   }
-  if (state.goal(rr) != v.desired) state.set_goal(rr, v.desired, fs);
+  if (stopped_.empty()) {
+    if (state.goal(rr) != v.desired) state.set_goal(rr, v.desired, fs);
+  } else {
+    drive_out_of_pockets(rr, state.position(rr), silent, fs, state);
+  }
   if (visibility_ == Visibility::AfterUpdate) {
     make_visible(rr, v.publish(), ctx.time());
   } else {

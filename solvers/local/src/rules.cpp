@@ -631,6 +631,35 @@ void towards_the_hole(Improvement& impr, const RobotVars& self, const SelfView& 
 
 }  // namespace
 
+std::optional<Vec2> pocket_exit(Vec2 at, Vec2 goal, std::span<const SilentDisc> silent) {
+  auto against = [&](const SilentDisc& s) { return abs(s.w - at) < kAgainstDisc * s.clearance_m; };
+  auto in_way = [&](const SilentDisc& s) {
+    const Vec2 ab = goal - at;
+    const double len2 = dot(ab, ab);
+    const double u = len2 > 0.0 ? std::clamp(dot(s.w - at, ab) / len2, 0.0, 1.0) : 0.0;
+    return abs(s.w - (at + u * ab)) < s.clearance_m;
+  };
+  for (std::size_t a = 0; a < silent.size(); ++a) {
+    const SilentDisc& A = silent[a];
+    if (!against(A)) continue;
+    for (std::size_t b = a + 1; b < silent.size(); ++b) {
+      const SilentDisc& B = silent[b];
+      const double gap = abs(B.w - A.w);
+      if (!against(B) || gap >= A.clearance_m + B.clearance_m || gap <= 0.0) continue;
+      if (!in_way(A) && !in_way(B)) continue;
+      const Vec2 along = (B.w - A.w) / gap;  // from A to B
+      Vec2 out{-along.y, along.x};           // perpendicular, turned to R's side
+      if (dot(at - A.w, out) < 0.0) out = -1.0 * out;
+      const Vec2 past_a = A.w - 1.25 * A.clearance_m * along + A.clearance_m * out;
+      const Vec2 past_b = B.w + 1.25 * B.clearance_m * along + B.clearance_m * out;
+      const double via_a = abs(past_a - at) + abs(goal - past_a);
+      const double via_b = abs(past_b - at) + abs(goal - past_b);
+      return via_a <= via_b ? past_a : past_b;
+    }
+  }
+  return std::nullopt;
+}
+
 // Algorithm 3.
 Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
                      const Geometry& g, const LocalParams& p, double t, Workspace& ws,

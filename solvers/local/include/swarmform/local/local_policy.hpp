@@ -48,6 +48,7 @@ struct DecisionCounts {
   long backup = 0;              ///< p_des <- p_back (Eq. 2.9)
   long crowd_slide = 0;         ///< local-crowd: p_des <- p_clos one row down (rules.hpp)
   long outside = 0;             ///< updates of robots not yet within V_s of p_clos
+  long pocket_exits = 0;        ///< stopped robots: ways out of a pocket taken (pocket_exit)
 };
 
 /// When a robot's publication becomes visible to its neighbours (see the design note).
@@ -142,8 +143,13 @@ class LocalPolicy final : public GoalPolicy {
   // robots change, and the discs of one update (scratch sized for all of them).
   std::vector<int> stopped_;
   std::vector<SilentDisc> silent_;
-  std::vector<int> ids_;  // neighbour query scratch
-  Workspace ws_;          // Algorithm 3 scratch
+  // Pockets between stopped robots (rules.hpp `pocket_exit`): per robot the way-out point R
+  // drives to instead of p_des, and the p_des it was found for; sized with stopped_.
+  std::vector<std::uint8_t> exiting_;  // (robots) driving to exit_
+  std::vector<Vec2> exit_;             // (robots) [m]
+  std::vector<Place> exit_for_;        // (robots)
+  std::vector<int> ids_;               // neighbour query scratch
+  Workspace ws_;                       // Algorithm 3 scratch
   DecisionCounts counts_;
   std::size_t settled_count_ = 0;   // robots taking part whose front_ status is C or FULL
   std::size_t taking_part_ = 0;     // robots taking part (all of them without faults)
@@ -162,6 +168,10 @@ class LocalPolicy final : public GoalPolicy {
   void remember(std::vector<Neighbour>& out, std::size_t r, double t,
                 const PolicyContext& ctx);      // out (r's capture) += r's remembered neighbours
   void find_stopped(const PolicyContext& ctx);  // stopped_ and silent_'s capacity
+  // With stopped robots: sets r's goal to p_des, or to the way out of a pocket (pocket_exit)
+  // while r drives there.
+  void drive_out_of_pockets(std::size_t r, Vec2 here, std::span<const SilentDisc> silent,
+                            const FormationSpace& fs, SwarmState& state);
   // The stopped robots robot r senses (inside V_l), into silent_.
   std::span<const SilentDisc> sense_stopped(std::size_t r, const PolicyContext& ctx);
 };

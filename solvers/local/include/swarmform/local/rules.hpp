@@ -15,6 +15,7 @@
 /// (each is marked "Interpretation" below).
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -263,6 +264,16 @@ bool is_contested(Place q, const RobotVars& self, std::span<const Neighbour> sen
 /// True when a robot standing on place q would overlap one of the silent discs (its centre is
 /// closer to q than its clearance, measured in the world as `reached` measures).
 bool is_blocked(Place q, std::span<const SilentDisc> silent, const Geometry& g);
+
+/// Stopped robots: R at world position `at` [m], heading for `goal` [m], stands in a pocket:
+/// against two silent discs A and B (each closer than 1.2 times its clearance) that stand too
+/// close together for R to pass between them (|A - B| < both clearances) while its straight
+/// way to the goal passes one of them (closer than its clearance). ORCA is local and would
+/// hold R there for ever. Returns the way out: the point beside the end of the pair (A or B,
+/// whichever makes R's way to the goal through it shorter), 1.25 clearances beyond the end
+/// along the pair and 1 clearance out on R's side; nullopt when R is in no pocket. World
+/// coordinates throughout (LocalPolicy drives R there before it heads for p_des again).
+std::optional<Vec2> pocket_exit(Vec2 at, Vec2 goal, std::span<const SilentDisc> silent);
 
 /// Which branch of Algorithm 3 chose p_des.
 /// CrowdSlide: local-crowd's slide (`crowd_slide`), taken before the improvement.
