@@ -511,14 +511,32 @@ constexpr double kAgainstDisc = 1.2;
 // along the row; one farther off (between two rows) leaves a robot room to pass beside it.
 constexpr double kOnTheRow = 0.5;
 
+// Stopped robots: disc s blocks place q and stands on q's row line: no way along the row.
+bool on_the_row_line(const SilentDisc& s, Place q, const Geometry& g) {
+  return blocks(s, q, g) && std::fabs(s.f.x - q.i) * g.spacing_m < kOnTheRow * s.clearance_m;
+}
+
+// Distance from c to the segment from a to b (any one space).
+double distance_to_segment(Vec2 a, Vec2 b, Vec2 c) {
+  const Vec2 ab = b - a;
+  const double len2 = dot(ab, ab);
+  const double u = len2 > 0.0 ? std::clamp(dot(c - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return abs(c - (a + u * ab));
+}
+
+// Stopped robots: the two sides of R's row, towards the centre first.
+std::array<Strategy, 2> centre_first(const SelfView& me, const Geometry& g) {
+  return me.clos.j <= g.middle() ? std::array{Strategy::Right, Strategy::Left}
+                                 : std::array{Strategy::Left, Strategy::Right};
+}
+
 // Stopped robots: the first place beside R's p_clos on `side` that is not blocked. Its
 // column is outside the formation when there is none, and when R is walled off on that side
 // (then `walled` is set, if given): a blocking disc stands on the row's line, or the place
 // past blocked ones lies beyond V_l, where R could not see a robot that holds it (R would go,
 // find it held and come back).
 Place past_blocked(const SelfView& me, Strategy side, std::span<const SilentDisc> silent,
-                   const Geometry& g, const LocalParams& p, bool* walled = nullptr,
-                   bool unseen_ok = false) {
+                   const Geometry& g, const LocalParams& p, bool* walled) {
   Place q = side_place(me.clos, side);
   bool passed = false;
   auto wall = [&] {
@@ -528,13 +546,11 @@ Place past_blocked(const SelfView& me, Strategy side, std::span<const SilentDisc
   while (column_valid(q.j, g) && is_blocked(q, silent, g)) {
     // A disc on the row's line leaves no way along the row: nothing to pass over to.
     for (const SilentDisc& s : silent)
-      if (blocks(s, q, g) && std::fabs(s.f.x - q.i) * g.spacing_m < kOnTheRow * s.clearance_m)
-        return wall();
+      if (on_the_row_line(s, q, g)) return wall();
     q = side_place(q, side);
     passed = true;
   }
-  if (passed && !unseen_ok && column_valid(q.j, g) &&
-      distance_to_place(me, q, g) > p.vision_large_m(g.spacing_m))
+  if (passed && column_valid(q.j, g) && distance_to_place(me, q, g) > p.vision_large_m(g.spacing_m))
     return wall();
   return q;
 }
@@ -549,15 +565,11 @@ bool way_blocked(const SelfView& me, Place q, std::span<const SilentDisc> silent
   const Vec2 b =
       g.space ? g.space->to_world(q) : Vec2{static_cast<double>(q.i), static_cast<double>(q.j)};
   const double scale = g.space ? 1.0 : g.spacing_m;
-  const Vec2 ab = b - a;
-  const double len2 = dot(ab, ab);
-  for (const SilentDisc& s : silent) {
+  return std::any_of(silent.begin(), silent.end(), [&](const SilentDisc& s) {
     const Vec2 c = g.space ? s.w : s.f;
-    if (scale * abs(c - a) >= kAgainstDisc * s.clearance_m) continue;
-    const double u = len2 > 0.0 ? std::clamp(dot(c - a, ab) / len2, 0.0, 1.0) : 0.0;
-    if (scale * abs(c - (a + u * ab)) < s.clearance_m) return true;
-  }
-  return false;
+    return scale * abs(c - a) < kAgainstDisc * s.clearance_m &&
+           scale * distance_to_segment(a, b, c) < s.clearance_m;
+  });
 }
 
 // Stopped robots: with p_top blocked and the places diagonally above held or blocked, R moves
@@ -572,17 +584,14 @@ bool way_blocked(const SelfView& me, Place q, std::span<const SilentDisc> silent
 void under_the_row(Improvement& impr, bool row_left, bool row_right, const SelfView& me,
                    std::span<const Neighbour> sensed, std::span<const SilentDisc> silent,
                    const Geometry& g) {
-  const Strategy centre = me.clos.j <= g.middle() ? Strategy::Right : Strategy::Left;
-  const Strategy outside = centre == Strategy::Left ? Strategy::Right : Strategy::Left;
-  for (Strategy side : {centre, outside}) {
+  for (Strategy side : centre_first(me, g)) {
     const bool left = side == Strategy::Left;
     if (!(left ? row_left : row_right)) continue;
     for (Place q = side_place(me.clos, side); column_valid(q.j, g); q = side_place(q, side)) {
       if (held(q, sensed)) break;
-      const bool on_line = std::any_of(silent.begin(), silent.end(), [&](const SilentDisc& s) {
-        return blocks(s, q, g) && std::fabs(s.f.x - q.i) * g.spacing_m < kOnTheRow * s.clearance_m;
-      });
-      if (on_line) break;
+      if (std::any_of(silent.begin(), silent.end(),
+                      [&](const SilentDisc& s) { return on_the_row_line(s, q, g); }))
+        break;
       const Place above{q.i - 1, q.j};
       if (is_blocked(q, silent, g) || is_blocked(above, silent, g)) continue;
       const bool d_moves = std::any_of(sensed.begin(), sensed.end(), [&](const Neighbour& k) {
@@ -603,9 +612,10 @@ void under_the_row(Improvement& impr, bool row_left, bool row_right, const SelfV
 // own row towards it (past blocked places, if R's B_X), and finds the hole above once past
 // the disc. T may make space on another side it reports free: then nothing changes. Sides
 // towards the centre first. R need not sense the disc itself.
+// `pass_left`/`pass_right`: past_blocked's places (the side places without discs).
 void towards_the_hole(Improvement& impr, const RobotVars& self, const SelfView& me,
-                      std::span<const Neighbour> sensed, std::span<const SilentDisc> silent,
-                      const Geometry& g, const LocalParams& p) {
+                      std::span<const Neighbour> sensed, Place pass_left, Place pass_right,
+                      const Geometry& g) {
   const Neighbour* top = find_neighbour(sensed, self.links[idx(Quartile::Top)]);
   if (top == nullptr || !(top->pub.walled_left || top->pub.walled_right)) return;
   const Status s = top->pub.status;
@@ -614,13 +624,10 @@ void towards_the_hole(Improvement& impr, const RobotVars& self, const SelfView& 
   if ((c_left && top->pub.b_left) || (c_right && top->pub.b_right)) return;  // T moves
   const bool free_left = c_left && top->pub.walled_left;
   const bool free_right = c_right && top->pub.walled_right;
-  const Strategy centre = me.clos.j <= g.middle() ? Strategy::Right : Strategy::Left;
-  const Strategy outside = centre == Strategy::Left ? Strategy::Right : Strategy::Left;
-  for (Strategy side : {centre, outside}) {
-    const bool hole = side == Strategy::Left ? free_left : free_right;
-    const bool own = side == Strategy::Left ? self.b_left : self.b_right;
-    if (!hole || !own) continue;
-    const Place q = past_blocked(me, side, silent, g, p);
+  for (Strategy side : centre_first(me, g)) {
+    const bool left = side == Strategy::Left;
+    if (!(left ? free_left && self.b_left : free_right && self.b_right)) continue;
+    const Place q = left ? pass_left : pass_right;
     if (!column_valid(q.j, g) || held(q, sensed)) continue;
     impr.has_horizontal = true;
     impr.horizontal = q;
@@ -634,10 +641,7 @@ void towards_the_hole(Improvement& impr, const RobotVars& self, const SelfView& 
 std::optional<Vec2> pocket_exit(Vec2 at, Vec2 goal, std::span<const SilentDisc> silent) {
   auto against = [&](const SilentDisc& s) { return abs(s.w - at) < kAgainstDisc * s.clearance_m; };
   auto in_way = [&](const SilentDisc& s) {
-    const Vec2 ab = goal - at;
-    const double len2 = dot(ab, ab);
-    const double u = len2 > 0.0 ? std::clamp(dot(s.w - at, ab) / len2, 0.0, 1.0) : 0.0;
-    return abs(s.w - (at + u * ab)) < s.clearance_m;
+    return distance_to_segment(at, goal, s.w) < s.clearance_m;
   };
   for (std::size_t a = 0; a < silent.size(); ++a) {
     const SilentDisc& A = silent[a];
@@ -670,7 +674,9 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
   // Stopped robots: a side move passes over blocked places to the first free one; with none
   // before the border, that side has no free space (Eq. 2.7's B_X), so neither Eq. 2.8 nor
   // Eq. 2.9 takes it, and the row learns of it through R.
-  Place pass_left{}, pass_right{};  // the side places past blocked ones (with discs only)
+  // The side places past blocked ones (without discs: the side places).
+  Place pass_left = side_place(me.clos, Strategy::Left);
+  Place pass_right = side_place(me.clos, Strategy::Right);
   bool walled_left = false, walled_right = false;
   const bool row_left = self.b_left, row_right = self.b_right;  // Eq. 2.7's, before walls
   if (!silent.empty()) {
@@ -707,7 +713,7 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
       under_the_row(impr, row_left, row_right, me, sensed, silent, g);
   }
   if (!impr.has_vertical && !impr.has_horizontal && reached(self, me, g, p))
-    towards_the_hole(impr, self, me, sensed, silent, g, p);
+    towards_the_hole(impr, self, me, sensed, pass_left, pass_right, g);
   Decision d;
   if (p.crowd && crowd_slide(self, me, sensed, g, p)) {  // local-crowd rule 2, before line 13
     d = Decision::CrowdSlide;
