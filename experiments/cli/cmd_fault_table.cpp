@@ -172,16 +172,20 @@ int run_table(const Args& a) {
   for (const char* f : {"0.1", "0.25", "0.5"})
     cells.push_back(
         {"join at 20 s", f, std::string("join_fraction = ") + f + "\njoin_at_s = 20.0\n", true});
-  for (const char* p : {"0.1", "0.3", "0.5", "0.8"})
+  for (const char* p : {"0.1", "0.3", "0.5", "0.8", "0.9"})
     cells.push_back(
         {"sensing dropout", p, std::string("dropout_probability = ") + p + "\n", false});
-  for (const char* p : {"0.1", "0.3", "0.5", "0.8"})
+  // What each keeping rule adds (solvers/local/README.md "Lost observations"): the sound
+  // rule alone, and a fixed memory in place of the adaptive one.
+  for (const char* p : {"0.5", "0.8", "0.9"})
     cells.push_back(
-        {"dropout, 1 s memory", p,
-         std::string("dropout_probability = ") + p + "\n[local]\nobservation_memory_s = 1.0\n",
+        {"dropout, sound rule alone", p,
+         std::string("dropout_probability = ") + p + "\n[local]\nlost_sight_probability = 0\n",
          false});
-  cells.push_back({"dropout, 3 s memory", "0.8",
-                   "dropout_probability = 0.8\n[local]\nobservation_memory_s = 3.0\n", false});
+  cells.push_back({"dropout, 3 s memory instead", "0.8",
+                   "dropout_probability = 0.8\n[local]\nlost_sight_probability = "
+                   "0\nobservation_memory_s = 3.0\n",
+                   false});
   for (const char* d : {"0.3", "1.0", "3.0"})
     cells.push_back({"stale publications", d + std::string(" s"),
                      std::string("stale_delay_s = ") + d + "\n", false});

@@ -735,6 +735,8 @@ void read_local(const Reader& r, local::LocalParams& p) {
   p.avoid_stopped_robots = r.boolean("avoid_stopped_robots").value_or(p.avoid_stopped_robots);
   p.keep_neighbours_in_range =
       r.boolean("keep_neighbours_in_range").value_or(p.keep_neighbours_in_range);
+  p.lost_sight_probability =
+      r.number_or("lost_sight_probability", p.lost_sight_probability, 0, 0.5);
 }
 
 // [rules]: the profile first, then the single choices (README "Rules profiles").
@@ -955,7 +957,7 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
                       {"vision_short_d", "vision_large_d", "improve_distance_d", "delay_full_s",
                        "delay_unsure_s", "delay_strategy_s", "delay_indicator_s", "reached_m",
                        "middle_column_tiebreak", "observation_memory_s", "avoid_stopped_robots",
-                       "keep_neighbours_in_range"}),
+                       "keep_neighbours_in_range", "lost_sight_probability"}),
                sc.local);
   if (const toml::table* t = top.table("reorganise"))  // after [local]: checks the new d
     read_reorganise(Reader(*t, "reorganise", source,

@@ -4,6 +4,7 @@
 // counted, what "converged" means afterwards).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -457,20 +458,27 @@ TEST(Faults, LocalMethodDrivesOutOfAPocketBetweenStoppedRobots) {
   EXPECT_GE(exits, 1);
 }
 
+// random-nc4 as the fault table runs it under dropout p, plus `local` ([local] keys), with the
+// campaign's run seeds (its name, as fault-table).
+Scenario nc4_under_dropout(const std::string& p, const std::string& local = "") {
+  const BuiltinScenario* b = find_builtin("random-nc4");
+  if (b == nullptr) throw std::logic_error("random-nc4 is not built in");
+  Scenario sc = parse_scenario(
+      with_override(std::string(b->text), "builtin:random-nc4", "simulation.time_limit_s", 300.0) +
+          "\n[faults]\ndropout_probability = " + p + "\n" +
+          (local.empty() ? "" : "[local]\n" + local),
+      "builtin:random-nc4");
+  sc.name = "random-nc4";
+  return sc;
+}
+
 // The local method under sensing dropout (LocalParams::keep_neighbours_in_range; issue 9).
 // The fault table's cell "sensing dropout, 0.3" on the first stratum of random-nc4 (4 to 16
 // robots, 91 runs), campaign seed 201706: every run converges with the default, while with the
 // rule off (the thesis's method as first measured) runs time out among the first 20.
 TEST(Faults, LocalMethodConvergesUnderDropout) {
-  const BuiltinScenario* b = find_builtin("random-nc4");
-  ASSERT_NE(b, nullptr);
-  const std::string text =
-      with_override(std::string(b->text), "builtin:random-nc4", "simulation.time_limit_s", 300.0) +
-      "\n[faults]\ndropout_probability = 0.3\n";
-  Scenario keep = parse_scenario(text, "builtin:random-nc4");
-  Scenario forget =
-      parse_scenario(text + "[local]\nkeep_neighbours_in_range = false\n", "builtin:random-nc4");
-  keep.name = forget.name = "random-nc4";  // the campaign's run seeds (as fault-table)
+  const Scenario keep = nc4_under_dropout("0.3");
+  const Scenario forget = nc4_under_dropout("0.3", "keep_neighbours_in_range = false\n");
   ASSERT_TRUE(keep.local.keep_neighbours_in_range);
   for (long run = 0; run < 91; ++run) {
     const SimulationOutput out = simulate_run(keep, run, PolicyKind::Local, kDefaultCampaignSeed);
@@ -611,6 +619,11 @@ TEST(Faults, ObservationMemoryKeyAndItsRange) {
   const std::string e = error_of(scenario_text("") + "[local]\nobservation_memory_s = 11\n");
   EXPECT_TRUE(contains(e, "f.toml:15: key 'local.observation_memory_s'") && contains(e, "[0, 10]"))
       << e;
+  EXPECT_EQ(parse_scenario(scenario_text(""), "f.toml").local.lost_sight_probability, 1e-3);
+  const std::string f = error_of(scenario_text("") + "[local]\nlost_sight_probability = 0.7\n");
+  EXPECT_TRUE(contains(f, "f.toml:15: key 'local.lost_sight_probability'") &&
+              contains(f, "[0, 0.5]"))
+      << f;
 }
 
 TEST(Faults, ObservationMemoryRestoresWhatDropoutHid) {
@@ -654,7 +667,9 @@ TEST(Faults, NeighboursThatCannotHaveLeftAreKeptUnderDropout) {
   const double since_capture = 2.0 * OrcaParams{}.max_speed_mps * 0.1 + 1e-9;
   auto misses = [&](const std::string& faults, bool keep, bool check_truth) {
     std::string text = scenario_text(faults, "local");
-    if (!keep) text += "[local]\nkeep_neighbours_in_range = false\n";
+    // The sound rule alone: lost_sight_probability keeps neighbours that may have gone.
+    text += keep ? "[local]\nlost_sight_probability = 0\n"
+                 : "[local]\nkeep_neighbours_in_range = false\n";
     FaultRun run(text, /*retain_captures=*/true);
     const auto& local = dynamic_cast<const local::LocalPolicy&>(*run.policy);
     std::vector<std::set<int>> ever(9);
@@ -686,4 +701,81 @@ TEST(Faults, NeighboursThatCannotHaveLeftAreKeptUnderDropout) {
   EXPECT_GT(without, 1000);
   EXPECT_LT(with_rule * 20, without) << with_rule << " vs " << without;
   EXPECT_EQ(misses("", true, true), 0);
+}
+
+// ---- LocalParams::lost_sight_probability: keeping neighbours while they are likely there ------
+
+TEST(Faults, RobotsMeasureTheirObservationLossRate) {
+  // The 3 x 3 block to convergence: every robot's measured loss rate is the dropout probability
+  // (each robot has 300 to 800 samples: within 0.08 is over 2.5 standard deviations), and
+  // exactly 0 without dropout.
+  for (const double p : {0.0, 0.2, 0.5, 0.8}) {
+    FaultRun run(scenario_text("dropout_probability = " + std::to_string(p) + "\n", "local"));
+    for (int s = 0; s < 1200; ++s) run.sim->step();  // stops early once converged
+    const auto& local = dynamic_cast<const local::LocalPolicy&>(*run.policy);
+    for (int r = 0; r < 9; ++r) {
+      if (p == 0.0)
+        EXPECT_EQ(local.measured_loss_rate(r), 0.0);
+      else
+        EXPECT_NEAR(local.measured_loss_rate(r), p, 0.08) << "robot " << r << ", p = " << p;
+    }
+  }
+}
+
+TEST(Faults, ANeighbourOutOfSightIsKeptWhileLikelyThereThenDropped) {
+  // Dropout 0.8; 2 of the 9 robots removed at 6 s (no robot observes them after). Each robot
+  // keeps a removed one, as last observed, while its measured loss rate q gives q^k above
+  // 10^-3, k the instants since it was last observed: the last capture holding a removed robot
+  // is at most 6 s + k_max periods (k_max from the rates, by logarithms here), later than
+  // the sound rule alone can keep it.
+  const double tolerance = 1e-3;
+  auto last_ghost = [&](bool likely) {
+    std::string text = scenario_text(
+        "dropout_probability = 0.8\nremove_fraction = 0.25\nremove_at_s = 6.0\n", "local");
+    if (!likely) text += "[local]\nlost_sight_probability = 0\n";
+    FaultRun run(text, /*retain_captures=*/true);
+    const auto& local = dynamic_cast<const local::LocalPolicy&>(*run.policy);
+    run.step_until(6.0 + 1e-6);
+    const std::vector<int> removed = run.not_taking_part();
+    EXPECT_EQ(removed.size(), 2u);
+    double last = -1.0;
+    long k_max = 0;
+    for (int s = 0; s < 14 * 120; ++s) {  // to 20 s, or to convergence after the removal
+      run.sim->step();
+      for (int r = 0; r < 9; ++r) {
+        if (!run.sim->takes_part(r)) continue;
+        const double q = local.measured_loss_rate(r);
+        if (q > 0.0)
+          k_max = std::max(k_max, std::lround(std::ceil(std::log(tolerance) / std::log(q))) - 1);
+        for (const auto& nb : local.sensed(r))
+          if (std::count(removed.begin(), removed.end(), nb.id)) last = run.sim->time();
+      }
+    }
+    return std::pair{last - 6.0, k_max};
+  };
+  const auto [kept_for, k_max] = last_ghost(true);
+  EXPECT_GT(k_max, 20);  // q near 0.8: about 30 instants
+  EXPECT_LE(kept_for, 0.1 * static_cast<double>(k_max) + 0.1 + 1e-9) << k_max;
+  // The sound rule keeps a robot observed d_o away for at most (V_l - d_o) / v_max, d_o >= 2 r.
+  const double sound_bound = (local::LocalParams{}.vision_large_m(1.4) - 0.6) / 1.0 + 0.1;
+  EXPECT_GT(kept_for, sound_bound) << kept_for;
+  const auto [sound_only, unused] = last_ghost(false);
+  (void)unused;
+  EXPECT_GT(sound_only, 0.0);
+  EXPECT_LE(sound_only, sound_bound + 1e-9);
+}
+
+TEST(Faults, LocalMethodConvergesUnderHeavyDropout) {
+  // The fault table's cell "sensing dropout, 0.8" (random-nc4, campaign seed 201706): runs
+  // 95, 103, 119 and 127 (20 to 23 robots) timed out at 300 s with the sound rule alone (as
+  // 53 other runs of the 120), and converge with lost_sight_probability's default.
+  const Scenario likely = nc4_under_dropout("0.8");
+  const Scenario sound = nc4_under_dropout("0.8", "lost_sight_probability = 0\n");
+  for (const long run : {95L, 103L, 119L, 127L}) {
+    const SimulationOutput a = simulate_run(likely, run, PolicyKind::Local, kDefaultCampaignSeed);
+    EXPECT_TRUE(a.result.outcome.converged())
+        << "run " << run << " (n = " << a.n << "): " << to_string(a.result.outcome.label);
+    const SimulationOutput b2 = simulate_run(sound, run, PolicyKind::Local, kDefaultCampaignSeed);
+    EXPECT_FALSE(b2.result.outcome.converged()) << "run " << run;
+  }
 }

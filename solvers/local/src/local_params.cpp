@@ -43,6 +43,9 @@ void LocalParams::validate(double spacing_m) const {
   if (!std::isfinite(observation_memory_s) ||
       !(observation_memory_s >= 0.0 && observation_memory_s <= 10.0))
     fail("observation_memory_s", observation_memory_s, "[0, 10] [s]");
+  if (!std::isfinite(lost_sight_probability) ||
+      !(lost_sight_probability >= 0.0 && lost_sight_probability <= 0.5))
+    fail("lost_sight_probability", lost_sight_probability, "[0, 0.5]");
 }
 
 }  // namespace swarmform::local

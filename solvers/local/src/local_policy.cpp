@@ -120,6 +120,8 @@ void LocalPolicy::initialise(const PolicyContext& ctx, SwarmState& state) {
     memory_.assign(n, {});
     for (auto& m : memory_) m.reserve(bound);
     fresh_.reserve(bound);
+    sighted_.assign(n, 0.0);
+    missed_.assign(n, 0.0);
   }
   ids_.reserve(bound);
   ws_.classified.reserve(bound);
@@ -275,18 +277,22 @@ void LocalPolicy::remember(std::vector<Neighbour>& out, std::size_t r, double t,
   const Vec2 here = st.position(r);
   for (const Neighbour& nb : out)
     fresh_.push_back({nb, t, st.position(static_cast<std::size_t>(nb.id))});
+  const double period = ctx.params().sensing_period_s;
+  const long likely_instants = likely_there_instants(r, period);
   for (const Remembered& m : mem) {
-    if (fresh_.size() == fresh_.capacity()) break;
     const double age = t - m.observed_s;
     const bool recent = age <= params_.observation_memory_s + 1e-9;
     // R knows where it is itself; the neighbour can have gone at most v_max x age from where
     // it was observed.
     const bool in_range =
         in_range_mps_ > 0.0 && abs(m.at_w - here) + in_range_mps_ * age < sensing_radius();
-    if (!recent && !in_range) continue;
     const bool observed_now =
         std::any_of(out.begin(), out.end(), [&](const Neighbour& nb) { return nb.id == m.nb.id; });
-    if (!observed_now) fresh_.push_back(m);
+    if (in_range) (observed_now ? sighted_[r] : missed_[r]) += 1.0;
+    if (observed_now || fresh_.size() == fresh_.capacity()) continue;
+    // Instants since it was last observed (ages are whole sensing periods up to rounding).
+    const bool likely = std::lround(age / period) <= likely_instants;
+    if (recent || in_range || likely) fresh_.push_back(m);
   }
   std::sort(fresh_.begin(), fresh_.end(), [](const Remembered& a, const Remembered& b) {
     return a.nb.distance_m < b.nb.distance_m ||
@@ -295,6 +301,26 @@ void LocalPolicy::remember(std::vector<Neighbour>& out, std::size_t r, double t,
   out.clear();
   for (const Remembered& m : fresh_) out.push_back(m.nb);
   mem.assign(fresh_.begin(), fresh_.end());
+}
+
+double LocalPolicy::measured_loss_rate(int r) const {
+  if (missed_.empty()) return 0.0;
+  const auto rr = static_cast<std::size_t>(r);
+  const double all = sighted_[rr] + missed_[rr];
+  return all > 0.0 ? missed_[rr] / all : 0.0;
+}
+
+long LocalPolicy::likely_there_instants(std::size_t r, double period_s) const {
+  // The largest k with loss^k > lost_sight_probability (capped at 10 s of instants), by
+  // repeated products rather than logarithms: the same bits on every CPU (libm's log takes
+  // other paths on CPUs without FMA; issue 14).
+  const double tolerance = params_.lost_sight_probability;
+  if (in_range_mps_ <= 0.0 || tolerance <= 0.0 || missed_[r] <= 0.0) return 0;
+  const double loss = measured_loss_rate(static_cast<int>(r));
+  const long cap = std::lround(10.0 / period_s);
+  long k = 0;
+  for (double chance = loss; chance > tolerance && k < cap; chance *= loss) ++k;
+  return k;
 }
 
 void LocalPolicy::update(int r, const PolicyContext& ctx, SwarmState& state) {

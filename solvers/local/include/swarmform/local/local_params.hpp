@@ -50,6 +50,17 @@ struct LocalParams {
   /// V_l goes unobserved, and either value is the thesis's method bit for bit. False: only
   /// `observation_memory_s` keeps anything.
   bool keep_neighbours_in_range = true;
+  /// Not in the thesis (issue 9, for lossy sensing): a neighbour missing from a sensing
+  /// instant, and no longer certain to be in V_l (`keep_neighbours_in_range`), is still kept,
+  /// as last observed, while it is likely to be there: while `p^k` stays above this value,
+  /// p the observation loss rate R has measured itself (of the neighbours certain to be in
+  /// V_l, the fraction it did not observe) and k the sensing instants since the neighbour was
+  /// last observed. The chance that a neighbour still there goes unseen k instants in a row
+  /// is p^k; below this value R takes it as gone. [0, 0.5]; 0 turns it off; default 1e-3
+  /// (p = 0.8: kept up to 3.0 s; p = 0.5: 0.9 s; p = 0.1: 0.2 s). Not sound: a neighbour
+  /// that did leave is kept until then. Acts only with `keep_neighbours_in_range` in runs with
+  /// `faults.dropout_probability` > 0 (without dropout R measures p = 0 and keeps nothing).
+  double lost_sight_probability = 1e-3;
   /// Not in the thesis (issue 9, robots stopped by a fault): true (the default) senses a
   /// stopped robot as a disc that publishes nothing, and a place it blocks is taken
   /// (rules.hpp `update_goal`); false: a stopped robot is not sensed at all (the previous

@@ -101,6 +101,10 @@ class LocalPolicy final : public GoalPolicy {
   /// Keep every robot's last capture in its own buffer (tests, diagnostics; slower at large N:
   /// every capture is then written to memory of its own). Call before initialise().
   void retain_captures(bool keep) { retain_captures_ = keep; }
+  /// The observation loss rate robot r has measured so far: of the neighbours certain to be
+  /// inside V_l at its sensing instants, the fraction it did not observe (0 before any; always
+  /// 0 unless `keep_neighbours_in_range` acts, i.e. under dropout).
+  double measured_loss_rate(int r) const;
   /// Branch counts so far.
   const DecisionCounts& decisions() const { return counts_; }
   /// The parameters.
@@ -139,6 +143,12 @@ class LocalPolicy final : public GoalPolicy {
   bool remembering_ = false;       // memory_ in use: observation_memory_s > 0, or keep in range
   double in_range_mps_ = 0.0;      // keep_neighbours_in_range: v_max [m/s]; 0: off
   std::vector<Remembered> fresh_;  // scratch of remember()
+  // LocalParams::lost_sight_probability: per robot, how many times a neighbour certain to be
+  // in V_l was observed, and was not, at its sensing instants (its measured loss rate).
+  std::vector<double> sighted_;  // (robots)
+  std::vector<double> missed_;   // (robots)
+  // Sensing instants up to which robot r keeps an unobserved neighbour as likely there.
+  long likely_there_instants(std::size_t r, double period_s) const;
   // Stopped robots (LocalParams::avoid_stopped_robots): their ids, refreshed whenever the
   // robots change, and the discs of one update (scratch sized for all of them).
   std::vector<int> stopped_;
