@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -93,6 +94,25 @@ bool valid_for_participants(const Simulation& sim) {
       gj.push_back(sim.state().goal_j[r]);
     }
   return is_valid_end_configuration(gi, gj, sim.formation().columns());
+}
+
+/// Which robots a fault hits is drawn from the run seed: runs `check` on a fresh simulation of
+/// `text` (5 robots) with the first seed in [1, 200) for which robot `robot`, after one step,
+/// takes part (`takes_part`) or not; false when no seed does.
+bool with_seed_where(const std::string& text, int robot, bool takes_part,
+                     const std::function<void(Simulation&, const GoalPolicy&)>& check) {
+  const Scenario sc = parse_scenario(text, "f.toml");
+  const FormationSpace space(sc.formation);
+  const GeneratedConfiguration config = make_initial_configuration(sc, 5, 1);
+  for (std::uint64_t seed = 1; seed < 200; ++seed) {
+    auto policy = make_policy(sc.policy, sc, seed);
+    Simulation sim(space, sc.simulation, config.initial, *policy, seed);
+    sim.step();
+    if (sim.takes_part(robot) != takes_part) continue;
+    check(sim, *policy);
+    return true;
+  }
+  return false;
 }
 
 /// A policy that records what every sensing instant saw (and drives nowhere).
@@ -345,22 +365,12 @@ time_limit_s = 60.0
 [faults]
 stop_fraction = 0.2
 )";
-  // Which robot stops is drawn from the seed: find a seed that stops robot 0 (on place (0, 1)).
-  const Scenario sc = parse_scenario(text, "f.toml");
-  const FormationSpace space(sc.formation);
-  const GeneratedConfiguration config = make_initial_configuration(sc, 5, 1);
-  bool checked = false;
-  for (std::uint64_t seed = 1; seed < 50 && !checked; ++seed) {
-    auto policy = make_policy(sc.policy, sc, seed);
-    Simulation sim(space, sc.simulation, config.initial, *policy, seed);
-    sim.step();
-    if (sim.takes_part(0)) continue;
+  // Which robot stops is drawn from the seed: a seed that stops robot 0 (on place (0, 1)).
+  EXPECT_TRUE(with_seed_where(text, 0, false, [](Simulation& sim, const GoalPolicy&) {
     const SimulationResult res = sim.run();
     EXPECT_FALSE(res.formation_reachable);  // 4 robots need row 0 full: (0, 1) is blocked
     EXPECT_FALSE(res.outcome.converged());
-    checked = true;
-  }
-  EXPECT_TRUE(checked);
+  }));
 }
 
 // The local method around stopped robots (LocalParams::avoid_stopped_robots; issue 9: "where
@@ -456,6 +466,39 @@ TEST(Faults, LocalMethodDrivesOutOfAPocketBetweenStoppedRobots) {
   ASSERT_TRUE(out.result.formation_reachable);
   EXPECT_TRUE(out.result.outcome.converged()) << to_string(out.result.outcome.label);
   EXPECT_GE(exits, 1);
+}
+
+// A pocket of more than two stopped robots: four stopped robots form a U (two side by side
+// 1.0 m apart, two arms 1.04 m from them, every gap narrower than the 1.2 m a robot needs),
+// the one robot still moving (robot 4) inside it, the formation's first row behind the U's
+// bottom. The way out of the bottom pair's pocket beside either end lies inside an arm (the
+// pair rule alone drove the robot into the arm and held it there); the robot must leave
+// through the U's open side and go round an arm (rules.hpp way_round).
+TEST(Faults, LocalMethodLeavesAUShapedPocketOfStoppedRobots) {
+  const std::string text = R"(name = "u-pocket"
+[formation]
+columns = 3
+[robots]
+generator = "explicit"
+positions = [[-0.5, -2.5], [0.5, -2.5], [-1.1, -3.35], [1.1, -3.35], [0.0, -3.0]]
+min_separation_m = 0.65
+heading_rad = 0.0
+[policy]
+kind = "local"
+[simulation]
+time_limit_s = 120.0
+[faults]
+stop_fraction = 0.8
+)";
+  // The seed draws which robot keeps moving: robot 4.
+  EXPECT_TRUE(with_seed_where(text, 4, true, [](Simulation& sim, const GoalPolicy& policy) {
+    const SimulationResult res = sim.run();
+    ASSERT_TRUE(res.formation_reachable);
+    EXPECT_TRUE(res.outcome.converged()) << to_string(res.outcome.label) << ", robot 4 at "
+                                         << sim.state().x[4] << ", " << sim.state().y[4];
+    EXPECT_TRUE(valid_for_participants(sim));
+    EXPECT_GE(dynamic_cast<const local::LocalPolicy&>(policy).decisions().pocket_exits, 1);
+  }));
 }
 
 // random-nc4 as the fault table runs it under dropout p, plus `local` ([local] keys), with the

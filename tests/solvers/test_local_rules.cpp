@@ -1085,6 +1085,58 @@ TEST(LocalStoppedRobots, APocketBetweenTwoStoppedRobotsIsLeftRoundTheNearerEnd) 
   EXPECT_FALSE(pocket_exit(at, {0.5, 3.0}, std::vector<SilentDisc>{disc({0.0, 0.0})}));
 }
 
+// Distance from c to the segment a-b, by sampling 10^4 points of it (independent of rules.cpp).
+double segment_distance(Vec2 a, Vec2 b, Vec2 c) {
+  double best = INFINITY;
+  for (int k = 0; k <= 10000; ++k) best = std::min(best, abs(a + (k / 10000.0) * (b - a) - c));
+  return best;
+}
+
+TEST(LocalStoppedRobots, AUShapedPocketIsLeftThroughItsOpenSideAndRound) {
+  // World [m], clearance 0.6: a U of four discs, every gap narrower than 1.2 m; R inside,
+  // against the bottom pair, its goal behind the bottom. The pair's way out beside either end
+  // lies inside an arm; with the grid, pocket_exit gives way_round's first waypoint instead.
+  auto disc = [](Vec2 w) { return SilentDisc{{}, w, 0.6}; };
+  const std::vector<SilentDisc> u = {disc({-0.5, -2.5}), disc({0.5, -2.5}), disc({-1.1, -3.35}),
+                                     disc({1.1, -3.35})};
+  const Vec2 goal{0.0, 0.0};
+  Vec2 at{0.0, -2.9};
+  const std::optional<Vec2> pair = pocket_exit(at, goal, u);
+  ASSERT_TRUE(pair.has_value());
+  bool inside_a_disc = false;
+  for (const SilentDisc& d : u) inside_a_disc = inside_a_disc || abs(*pair - d.w) < d.clearance_m;
+  EXPECT_TRUE(inside_a_disc);  // why the pair rule alone failed here
+  PocketGrid grid;
+  std::optional<Vec2> leg = pocket_exit(at, goal, u, &grid);
+  ASSERT_TRUE(leg.has_value());
+  // Follow the legs as LocalPolicy does (R arrives at each): every leg is a clear straight
+  // segment ending clear of every disc, and within a few legs the straight way to the goal is
+  // clear (way_round: nullopt), after a way no longer than round an arm.
+  double length = 0.0;
+  int legs = 0;
+  while (leg && legs < 10) {
+    for (const SilentDisc& d : u) {
+      EXPECT_GE(abs(*leg - d.w), d.clearance_m) << legs;
+      EXPECT_GE(segment_distance(at, *leg, d.w), d.clearance_m - 0.05 - 1e-12) << legs;
+    }
+    length += abs(*leg - at);
+    at = *leg;
+    ++legs;
+    leg = way_round(at, goal, u, grid);
+  }
+  EXPECT_LE(legs, 4);
+  for (const SilentDisc& d : u) EXPECT_GE(segment_distance(at, goal, d.w), d.clearance_m);
+  EXPECT_LT(length + abs(goal - at), 7.0);  // out of the U and round an arm: about 5.5 m
+  // A clear straight way needs no way round; the two-disc pocket keeps its pair exit.
+  EXPECT_FALSE(way_round({3.0, -3.0}, {3.0, 0.0}, u, grid).has_value());
+  const std::vector<SilentDisc> two = {disc({0.0, 0.0}), disc({1.0, 0.0})};
+  const std::optional<Vec2> a = pocket_exit({0.5, -0.45}, {0.2, 3.0}, two);
+  const std::optional<Vec2> b = pocket_exit({0.5, -0.45}, {0.2, 3.0}, two, &grid);
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->x, b->x);
+  EXPECT_EQ(a->y, b->y);
+}
+
 TEST(LocalStoppedRobots, AFarDesiredPlaceBehindADiscIsGivenUp) {
   // R beside the formation, right of (5, 3) and 3.4 d from its p_des (2, 2), against a
   // stopped robot (0.6 m away) on the straight way there: R takes p_clos instead of pressing.

@@ -182,6 +182,7 @@ void LocalPolicy::find_stopped(const PolicyContext& ctx) {
     exiting_.resize(n, 0);
     exit_.resize(n);
     exit_for_.resize(n);
+    pocket_grid_.reserve();
   }
 }
 
@@ -201,15 +202,28 @@ std::span<const SilentDisc> LocalPolicy::sense_stopped(std::size_t r, const Poli
   return silent_;
 }
 
-void LocalPolicy::drive_out_of_pockets(std::size_t r, Vec2 here, std::span<const SilentDisc> silent,
-                                       const FormationSpace& fs, SwarmState& state) {
-  const Place want = vars_[r].desired;
-  // The way out is left when reached (within R's radius) or when p_des changes.
-  if (exiting_[r] && (exit_for_[r] != want || abs(exit_[r] - here) < state.radius[r]))
+void LocalPolicy::drive_out_of_pockets(std::size_t r, Place want, Vec2 here,
+                                       std::span<const SilentDisc> silent, const FormationSpace& fs,
+                                       SwarmState& state) {
+  const Vec2 goal = fs.to_world(want);
+  // The way out is left when reached (within R's radius) or when p_des changes. A way round
+  // (several legs) goes on, from where R reached or to the new p_des, until R's straight way
+  // is clear: a new p_des seen from inside a U would lead R straight back in.
+  if (exiting_[r] && (exit_for_[r] != want || abs(exit_[r] - here) < state.radius[r])) {
+    const bool round = exiting_[r] == 2;
     exiting_[r] = 0;
+    if (round) {
+      if (const std::optional<Vec2> next = way_round(here, goal, silent, pocket_grid_)) {
+        exiting_[r] = 2;
+        exit_[r] = *next;
+        exit_for_[r] = want;
+      }
+    }
+  }
   if (!exiting_[r]) {
-    if (const std::optional<Vec2> out = pocket_exit(here, fs.to_world(want), silent)) {
-      exiting_[r] = 1;
+    if (const std::optional<Vec2> out = pocket_exit(here, goal, silent, &pocket_grid_)) {
+      const std::optional<Vec2> pair = pocket_exit(here, goal, silent);
+      exiting_[r] = pair && *pair == *out ? 1 : 2;
       exit_[r] = *out;
       exit_for_[r] = want;
       ++counts_.pocket_exits;
@@ -334,6 +348,15 @@ void LocalPolicy::update(int r, const PolicyContext& ctx, SwarmState& state) {
     // Not in the formation yet: head for p_clos. A robot that had joined and was pushed
     // out keeps its p_des (and publishes nothing new) until it is back.
     ++counts_.outside;
+    if (!stopped_.empty()) {  // a pocket of stopped robots can hold a robot outside too
+      const std::span<const SilentDisc> silent = sense_stopped(rr, ctx);
+      const Place want = v.has_desired ? v.desired : me.clos;
+      const Vec2 here = state.position(rr);
+      if (exiting_[rr] || pocket_exit(here, fs.to_world(want), silent)) {
+        drive_out_of_pockets(rr, want, here, silent, fs, state);
+        return;
+      }
+    }
     if (!v.has_desired && state.goal(rr) != me.clos) state.set_goal(rr, me.clos, fs);
     return;
   }
@@ -367,7 +390,7 @@ void LocalPolicy::update(int r, const PolicyContext& ctx, SwarmState& state) {
   if (stopped_.empty()) {
     if (state.goal(rr) != v.desired) state.set_goal(rr, v.desired, fs);
   } else {
-    drive_out_of_pockets(rr, state.position(rr), silent, fs, state);
+    drive_out_of_pockets(rr, v.desired, state.position(rr), silent, fs, state);
   }
   if (visibility_ == Visibility::AfterUpdate) {
     make_visible(rr, v.publish(), ctx.time());

@@ -638,7 +638,115 @@ void towards_the_hole(Improvement& impr, const RobotVars& self, const SelfView& 
 
 }  // namespace
 
-std::optional<Vec2> pocket_exit(Vec2 at, Vec2 goal, std::span<const SilentDisc> silent) {
+namespace {
+
+// The disc margin of way_round's free cells [m]: its ways keep this far off the clearance.
+constexpr double kGridMargin_m = 0.05;
+
+// No disc's centre is nearer the segment a-b than its clearance less `slack` [m].
+bool segment_clear(Vec2 a, Vec2 b, std::span<const SilentDisc> silent, double slack) {
+  for (const SilentDisc& s : silent)
+    if (distance_to_segment(a, b, s.w) < s.clearance_m - slack) return false;
+  return true;
+}
+
+}  // namespace
+
+void PocketGrid::reserve() {
+  const auto cells = static_cast<std::size_t>(kSide) * kSide;
+  parent.resize(cells);
+  steps.resize(cells);
+  queue.resize(cells);
+  free.resize(cells);
+}
+
+std::optional<Vec2> way_round(Vec2 at, Vec2 goal, std::span<const SilentDisc> silent,
+                              PocketGrid& grid) {
+  if (segment_clear(at, goal, silent, 0.0)) return std::nullopt;
+  grid.reserve();
+  constexpr int side = PocketGrid::kSide;
+  constexpr double h = PocketGrid::kCell_m;
+  auto centre = [&](int c) {
+    return Vec2{at.x + (c % side - PocketGrid::kHalf) * h,
+                at.y + (c / side - PocketGrid::kHalf) * h};
+  };
+  const int start = PocketGrid::kHalf * side + PocketGrid::kHalf;
+  for (int c = 0; c < side * side; ++c) {
+    const Vec2 q = centre(c);
+    bool clear = true;
+    for (const SilentDisc& s : silent)
+      clear = clear && abs(q - s.w) >= s.clearance_m + kGridMargin_m;
+    grid.free[static_cast<std::size_t>(c)] = clear || c == start ? 1 : 0;
+    grid.parent[static_cast<std::size_t>(c)] = -1;
+  }
+  // Breadth-first from R; the best cell minimises steps x h + its straight distance to the
+  // goal over the cells whose straight way to the goal is clear. Cells are popped by steps,
+  // so the search ends once steps x h alone exceeds the best.
+  int head = 0, tail = 0, best = -1;
+  double best_cost = INFINITY;
+  grid.queue[static_cast<std::size_t>(tail++)] = start;
+  grid.parent[static_cast<std::size_t>(start)] = start;
+  grid.steps[static_cast<std::size_t>(start)] = 0;
+  while (head < tail) {
+    const int c = grid.queue[static_cast<std::size_t>(head++)];
+    const double way = grid.steps[static_cast<std::size_t>(c)] * h;
+    if (way > best_cost) break;
+    const Vec2 q = centre(c);
+    if (c != start && segment_clear(q, goal, silent, 0.0)) {
+      const double cost = way + abs(goal - q);
+      if (cost < best_cost) {
+        best_cost = cost;
+        best = c;
+      }
+      continue;  // a way from here needs no detour further on
+    }
+    const int x = c % side, y = c / side;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((dx == 0 && dy == 0) || x + dx < 0 || x + dx >= side || y + dy < 0 || y + dy >= side)
+          continue;
+        const int n = c + dy * side + dx;
+        if (!grid.free[static_cast<std::size_t>(n)] ||
+            grid.parent[static_cast<std::size_t>(n)] >= 0)
+          continue;
+        // No corner cutting: a diagonal step needs both cells beside it free.
+        if (dx != 0 && dy != 0 &&
+            (!grid.free[static_cast<std::size_t>(c + dx)] ||
+             !grid.free[static_cast<std::size_t>(c + dy * side)]))
+          continue;
+        grid.parent[static_cast<std::size_t>(n)] = c;
+        grid.steps[static_cast<std::size_t>(n)] = grid.steps[static_cast<std::size_t>(c)] + 1;
+        grid.queue[static_cast<std::size_t>(tail++)] = n;
+      }
+  }
+  if (best < 0) return std::nullopt;
+  // The farthest cell of the way that R sees straight: walk from the best cell back to R and
+  // keep the first one (nearest the best) with a clear segment from R. R stands against discs
+  // (at its clearance, within contact tolerance): slack of the margin.
+  int waypoint = best;
+  for (int c = best; c != start; c = grid.parent[static_cast<std::size_t>(c)]) {
+    if (segment_clear(at, centre(c), silent, kGridMargin_m)) {
+      waypoint = c;
+      break;
+    }
+    waypoint = c;  // the cell next to R when none is seen straight
+  }
+  return centre(waypoint);
+}
+
+std::optional<Vec2> pocket_exit(Vec2 at, Vec2 goal, std::span<const SilentDisc> silent,
+                                PocketGrid* grid) {
+  if (grid != nullptr) {
+    const std::optional<Vec2> pair = pocket_exit(at, goal, silent, nullptr);
+    if (!pair) return std::nullopt;
+    // The pair's way out runs along the pair (ORCA slides R along it): only its end point
+    // must be clear.
+    bool clear = true;
+    for (const SilentDisc& s : silent) clear = clear && abs(*pair - s.w) >= s.clearance_m;
+    if (clear) return pair;
+    const std::optional<Vec2> round = way_round(at, goal, silent, *grid);
+    return round ? round : pair;
+  }
   auto against = [&](const SilentDisc& s) { return abs(s.w - at) < kAgainstDisc * s.clearance_m; };
   auto in_way = [&](const SilentDisc& s) {
     return distance_to_segment(at, goal, s.w) < s.clearance_m;

@@ -155,7 +155,8 @@ class LocalPolicy final : public GoalPolicy {
   std::vector<SilentDisc> silent_;
   // Pockets between stopped robots (rules.hpp `pocket_exit`): per robot the way-out point R
   // drives to instead of p_des, and the p_des it was found for; sized with stopped_.
-  std::vector<std::uint8_t> exiting_;  // (robots) driving to exit_
+  std::vector<std::uint8_t> exiting_;  // (robots) driving to exit_: 1 a pair's end, 2 way_round
+  PocketGrid pocket_grid_;             // way_round's scratch, sized with stopped_
   std::vector<Vec2> exit_;             // (robots) [m]
   std::vector<Place> exit_for_;        // (robots)
   std::vector<int> ids_;               // neighbour query scratch
@@ -178,10 +179,11 @@ class LocalPolicy final : public GoalPolicy {
   void remember(std::vector<Neighbour>& out, std::size_t r, double t,
                 const PolicyContext& ctx);      // out (r's capture) += r's remembered neighbours
   void find_stopped(const PolicyContext& ctx);  // stopped_ and silent_'s capacity
-  // With stopped robots: sets r's goal to p_des, or to the way out of a pocket (pocket_exit)
-  // while r drives there.
-  void drive_out_of_pockets(std::size_t r, Vec2 here, std::span<const SilentDisc> silent,
-                            const FormationSpace& fs, SwarmState& state);
+  // With stopped robots: sets r's goal to `want` (p_des; p_clos outside the formation), or to
+  // the way out of a pocket (pocket_exit, then way_round's legs) while r drives there.
+  void drive_out_of_pockets(std::size_t r, Place want, Vec2 here,
+                            std::span<const SilentDisc> silent, const FormationSpace& fs,
+                            SwarmState& state);
   // The stopped robots robot r senses (inside V_l), into silent_.
   std::span<const SilentDisc> sense_stopped(std::size_t r, const PolicyContext& ctx);
 };

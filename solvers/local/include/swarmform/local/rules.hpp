@@ -265,6 +265,18 @@ bool is_contested(Place q, const RobotVars& self, std::span<const Neighbour> sen
 /// closer to q than its clearance, measured in the world as `reached` measures).
 bool is_blocked(Place q, std::span<const SilentDisc> silent, const Geometry& g);
 
+/// Scratch of way_round: a square grid around R (sized once, so searching allocates nothing).
+struct PocketGrid {
+  static constexpr int kHalf = 40;        ///< cells from the centre to an edge
+  static constexpr double kCell_m = 0.1;  ///< cell size [m]: the window is 8.1 m wide
+  static constexpr int kSide = 2 * kHalf + 1;
+  std::vector<int> parent;         ///< (cells) BFS parent; -1: unreached
+  std::vector<int> steps;          ///< (cells) BFS steps from R
+  std::vector<int> queue;          ///< (cells) BFS queue
+  std::vector<std::uint8_t> free;  ///< (cells) clear of every disc
+  void reserve();                  ///< sizes every array (idempotent)
+};
+
 /// Stopped robots: R at world position `at` [m], heading for `goal` [m], stands in a pocket:
 /// against two silent discs A and B (each closer than 1.2 times its clearance) that stand too
 /// close together for R to pass between them (|A - B| < both clearances) while its straight
@@ -273,7 +285,20 @@ bool is_blocked(Place q, std::span<const SilentDisc> silent, const Geometry& g);
 /// whichever makes R's way to the goal through it shorter), 1.25 clearances beyond the end
 /// along the pair and 1 clearance out on R's side; nullopt when R is in no pocket. World
 /// coordinates throughout (LocalPolicy drives R there before it heads for p_des again).
-std::optional<Vec2> pocket_exit(Vec2 at, Vec2 goal, std::span<const SilentDisc> silent);
+/// With `grid`: a way out that is not clear (the point within another disc's clearance, as in
+/// a U of three or more discs) is replaced by way_round's first waypoint.
+std::optional<Vec2> pocket_exit(Vec2 at, Vec2 goal, std::span<const SilentDisc> silent,
+                                PocketGrid* grid = nullptr);
+
+/// Stopped robots: a way for R at `at` [m] round the silent discs to `goal` [m] when its
+/// straight way passes one of them (closer than its clearance): nullopt when the straight way
+/// is clear, or when no way is found in the window. Otherwise the first waypoint of the
+/// shortest grid way (8-neighbour breadth-first search over the cells clear of every disc by
+/// 0.05 m, no corner cutting) to the cell that minimises the way's length plus the straight
+/// distance to the goal from a cell whose straight way to the goal is clear: the farthest
+/// cell of that way that R sees straight (a clear segment). R drives there, then asks again.
+std::optional<Vec2> way_round(Vec2 at, Vec2 goal, std::span<const SilentDisc> silent,
+                              PocketGrid& grid);
 
 /// Which branch of Algorithm 3 chose p_des.
 /// CrowdSlide: local-crowd's slide (`crowd_slide`), taken before the improvement.
