@@ -389,7 +389,24 @@ void read_motion(const Reader& r, const SimulationParams& sim, const FormationDe
   if (const toml::array* a = r.array("waypoints")) {
     if (a->empty() || a->size() > 1000)
       r.fail(*a, "waypoints", "must hold [1, 1000] waypoints [x, y] [m]");
-    for (const toml::node& e : *a) m.waypoints.push_back(r.vec2_of(e, "waypoints", 1e6));
+    for (const toml::node& e : *a) {
+      const Vec2 p = r.vec2_of(e, "waypoints", 1e6);
+      // A zero-length move does nothing; as with formation.path, it is taken for a typo.
+      const Vec2 from = m.waypoints.empty() ? formation.origin : m.waypoints.back();
+      if (!(abs(p - from) > 1e-9)) {
+        std::ostringstream msg;
+        msg.precision(10);
+        msg << "waypoint " << m.waypoints.size() << " [" << p.x << ", " << p.y << "] equals ";
+        if (m.waypoints.empty())
+          msg << "o (formation.origin)";
+        else
+          msg << "the waypoint before it";
+        msg << ": a zero-length move (allowed: each waypoint > 1e-9 m from the one before, the "
+               "first from o)";
+        r.fail(e, "waypoints", msg.str());
+      }
+      m.waypoints.push_back(p);
+    }
   }
   const std::string speed_range =
       range_text(0.0, v_max, true, false) + " m/s (simulation.max_speed_mps, v_max)";

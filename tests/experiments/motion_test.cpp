@@ -102,6 +102,15 @@ TEST(MotionScenario, OtherBadInput) {
                                         "1.0\nduration_s = 5.0\n"),
                        "excludes faults that change the robots"));
   EXPECT_TRUE(contains(error_of(kBase + "[motion]\nbogus = 1\n"), "unknown key"));
+  // Zero-length moves: a waypoint repeated, or the first one at o.
+  const std::string twice =
+      error_of(kBase + "[motion]\nwaypoints = [[4.0, 0.0], [4.0, 0.0]]\nspeed_mps = 0.3\n");
+  EXPECT_TRUE(contains(twice,
+                       "bad.toml:8: key 'motion.waypoints': waypoint 1 [4, 0] equals the "
+                       "waypoint before it"))
+      << twice;
+  EXPECT_TRUE(contains(error_of(kBase + "[motion]\nwaypoints = [[0.0, 0.0]]\nspeed_mps = 0.3\n"),
+                       "waypoint 0 [0, 0] equals o (formation.origin)"));
 }
 
 TEST(MotionScenario, BuiltinMeetsTheTargetOnItsQuickRuns) {
