@@ -3,7 +3,7 @@
 ///
 /// Every cell runs the same runs of a built-in random scenario (default random-nc4, RUNS runs
 /// spread over its strata: 4 to 80 robots) with one [faults] setting and the time limit raised
-/// to 300 s, the local method and, for the faults that change the robots, the optimal baseline
+/// to 300 s (or the scenario's own, when longer; `--time-limit` sets it), the local method and, for the faults that change the robots, the optimal baseline
 /// (which re-solves at the fault). A run counts as reachable unless stopped robots block the
 /// formation (SimulationResult::formation_reachable); the re-convergence time is
 /// t_c - fault_time_s (from t = 0 for dropout and stale publications, which act from the
@@ -42,6 +42,7 @@ struct Args {
   std::string scenario = "random-nc4", only, explain_policy = "local";
   long explain_run = -1;
   std::uint64_t seed = kDefaultCampaignSeed;
+  double time_limit_s = 0.0;  // 0: max(300 s, the scenario's own limit)
 };
 
 struct Cell {
@@ -155,8 +156,11 @@ int run_table(const Args& a) {
   std::vector<long> run_ids;
   for (long k = 0; k < runs; ++k) run_ids.push_back(k * plain.runs / runs);
   run_ids.erase(std::unique(run_ids.begin(), run_ids.end()), run_ids.end());
+  // Never below the scenario's own limit: slow shapes (the wedge's 600 s) keep their time.
+  const double limit =
+      a.time_limit_s > 0.0 ? a.time_limit_s : std::max(300.0, plain.simulation.time_limit_s);
   const std::string text600 =
-      with_override(std::string(b->text), "builtin:" + base, "simulation.time_limit_s", 300.0);
+      with_override(std::string(b->text), "builtin:" + base, "simulation.time_limit_s", limit);
 
   std::vector<Cell> cells = {{"none", "-", "", true}};
   for (const char* f : {"0.1", "0.25", "0.5"})
@@ -290,6 +294,9 @@ const swarmform::cli::CommandRegistration registration{
       cmd->add_option("--seed", a->seed, "campaign seed (the runs' seeds derive from it)")
           ->capture_default_str()
           ->check(check_seed_text);
+      cmd->add_option("--time-limit", a->time_limit_s,
+                      "simulated seconds per run [1, 100000]; default max(300, the scenario's "
+                      "simulation.time_limit_s)");
       cmd->add_option("--explain", a->explain_run,
                       "print run RUN's final state robot by robot (with --only)");
       cmd->add_option("--explain-policy", a->explain_policy, "local or optimal")
@@ -297,6 +304,8 @@ const swarmform::cli::CommandRegistration registration{
       cmd->callback([a] {
         if (a->runs < 1 || a->runs > 100000)
           throw swarmform::cli::UsageError("fault-table: --runs: allowed [1, 100000]");
+        if (a->time_limit_s != 0.0 && !(a->time_limit_s >= 1.0 && a->time_limit_s <= 100000.0))
+          throw swarmform::cli::UsageError("fault-table: --time-limit: allowed [1, 100000] s");
         if (a->jobs < 1 || a->jobs > 1024)
           throw swarmform::cli::UsageError("fault-table: --jobs: allowed [1, 1024]");
         if (a->explain_policy != "local" && a->explain_policy != "optimal")

@@ -19,6 +19,9 @@ set_tests_properties(cli.fault_table.smoke PROPERTIES LABELS "cli" TIMEOUT 120
 add_test(NAME cli.fault_table.bad_runs COMMAND swarmform fault-table --runs 0)
 set_tests_properties(cli.fault_table.bad_runs PROPERTIES LABELS "cli"
   PASS_REGULAR_EXPRESSION "swarmform: error: fault-table: --runs: allowed \\[1, 100000\\]")
+add_test(NAME cli.fault_table.bad_time_limit COMMAND swarmform fault-table --time-limit 0.5)
+set_tests_properties(cli.fault_table.bad_time_limit PROPERTIES LABELS "cli"
+  PASS_REGULAR_EXPRESSION "swarmform: error: fault-table: --time-limit: allowed \\[1, 100000\\] s")
 add_test(NAME cli.fault_table.bad_seed COMMAND swarmform fault-table --seed -1)
 set_tests_properties(cli.fault_table.bad_seed PROPERTIES LABELS "cli"
   PASS_REGULAR_EXPRESSION "swarmform: error: fault-table: --seed: .*not an integer in \\[0, 18446744073709551615\\]")
