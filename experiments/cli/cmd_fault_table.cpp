@@ -3,8 +3,9 @@
 ///
 /// Every cell runs the same runs of a built-in random scenario (default random-nc4, RUNS runs
 /// spread over its strata: 4 to 80 robots) with one [faults] setting and the time limit raised
-/// to 300 s (or the scenario's own, when longer; `--time-limit` sets it), the local method and, for the faults that change the robots, the optimal baseline
-/// (which re-solves at the fault). A run counts as reachable unless stopped robots block the
+/// to 300 s (or the scenario's own, when longer; `--time-limit` sets it), the local method
+/// and, for the faults that change the robots, the optimal baseline (which re-solves at the
+/// fault). A run counts as reachable unless stopped robots block the
 /// formation (SimulationResult::formation_reachable); the re-convergence time is
 /// t_c - fault_time_s (from t = 0 for dropout and stale publications, which act from the
 /// start). Runs that are reachable and do not converge are listed one per line. Deterministic:
@@ -159,7 +160,7 @@ int run_table(const Args& a) {
   // Never below the scenario's own limit: slow shapes (the wedge's 600 s) keep their time.
   const double limit =
       a.time_limit_s > 0.0 ? a.time_limit_s : std::max(300.0, plain.simulation.time_limit_s);
-  const std::string text600 =
+  const std::string limited_text =
       with_override(std::string(b->text), "builtin:" + base, "simulation.time_limit_s", limit);
 
   std::vector<Cell> cells = {{"none", "-", "", true}};
@@ -200,7 +201,7 @@ int run_table(const Args& a) {
 
   std::vector<Scenario> scenarios;
   for (const Cell& c : cells) {
-    Scenario sc = parse_scenario(text600 + "\n[faults]\n" + c.toml, "builtin:" + base);
+    Scenario sc = parse_scenario(limited_text + "\n[faults]\n" + c.toml, "builtin:" + base);
     sc.name = plain.name;  // the campaign's run seeds (run_seed hashes the name)
     scenarios.push_back(std::move(sc));
   }

@@ -221,9 +221,10 @@ void LocalPolicy::drive_out_of_pockets(std::size_t r, Place want, Vec2 here,
     }
   }
   if (!exiting_[r]) {
-    if (const std::optional<Vec2> out = pocket_exit(here, goal, silent, &pocket_grid_)) {
-      const std::optional<Vec2> pair = pocket_exit(here, goal, silent);
-      exiting_[r] = pair && *pair == *out ? 1 : 2;
+    bool went_round = false;
+    if (const std::optional<Vec2> out =
+            pocket_exit(here, goal, silent, &pocket_grid_, &went_round)) {
+      exiting_[r] = went_round ? 2 : 1;
       exit_[r] = *out;
       exit_for_[r] = want;
       ++counts_.pocket_exits;
@@ -292,6 +293,7 @@ void LocalPolicy::remember(std::vector<Neighbour>& out, std::size_t r, double t,
   for (const Neighbour& nb : out)
     fresh_.push_back({nb, t, st.position(static_cast<std::size_t>(nb.id))});
   const double period = ctx.params().sensing_period_s;
+  // From the counts before this instant's (the loop below adds to them).
   const long likely_instants = likely_there_instants(r, period);
   for (const Remembered& m : mem) {
     const double age = t - m.observed_s;
@@ -304,9 +306,11 @@ void LocalPolicy::remember(std::vector<Neighbour>& out, std::size_t r, double t,
         std::any_of(out.begin(), out.end(), [&](const Neighbour& nb) { return nb.id == m.nb.id; });
     if (in_range) (observed_now ? sighted_[r] : missed_[r]) += 1.0;
     if (observed_now || fresh_.size() == fresh_.capacity()) continue;
-    // Instants since it was last observed (ages are whole sensing periods up to rounding).
-    const bool likely = std::lround(age / period) <= likely_instants;
-    if (recent || in_range || likely) fresh_.push_back(m);
+    if (!recent && !in_range) {
+      // Instants since it was last observed (ages are whole sensing periods up to rounding).
+      if (std::lround(age / period) > likely_instants) continue;
+    }
+    fresh_.push_back(m);
   }
   std::sort(fresh_.begin(), fresh_.end(), [](const Remembered& a, const Remembered& b) {
     return a.nb.distance_m < b.nb.distance_m ||

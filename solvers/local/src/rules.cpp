@@ -645,9 +645,15 @@ constexpr double kGridMargin_m = 0.05;
 
 // No disc's centre is nearer the segment a-b than its clearance less `slack` [m].
 bool segment_clear(Vec2 a, Vec2 b, std::span<const SilentDisc> silent, double slack) {
-  for (const SilentDisc& s : silent)
-    if (distance_to_segment(a, b, s.w) < s.clearance_m - slack) return false;
-  return true;
+  return std::none_of(silent.begin(), silent.end(), [&](const SilentDisc& s) {
+    return distance_to_segment(a, b, s.w) < s.clearance_m - slack;
+  });
+}
+
+// No disc's centre is nearer q than its clearance plus `margin` [m].
+bool point_clear(Vec2 q, std::span<const SilentDisc> silent, double margin) {
+  return std::none_of(silent.begin(), silent.end(),
+                      [&](const SilentDisc& s) { return abs(q - s.w) < s.clearance_m + margin; });
 }
 
 }  // namespace
@@ -672,11 +678,8 @@ std::optional<Vec2> way_round(Vec2 at, Vec2 goal, std::span<const SilentDisc> si
   };
   const int start = PocketGrid::kHalf * side + PocketGrid::kHalf;
   for (int c = 0; c < side * side; ++c) {
-    const Vec2 q = centre(c);
-    bool clear = true;
-    for (const SilentDisc& s : silent)
-      clear = clear && abs(q - s.w) >= s.clearance_m + kGridMargin_m;
-    grid.free[static_cast<std::size_t>(c)] = clear || c == start ? 1 : 0;
+    grid.free[static_cast<std::size_t>(c)] =
+        c == start || point_clear(centre(c), silent, kGridMargin_m) ? 1 : 0;
     grid.parent[static_cast<std::size_t>(c)] = -1;
   }
   // Breadth-first from R; the best cell minimises steps x h + its straight distance to the
@@ -723,28 +726,24 @@ std::optional<Vec2> way_round(Vec2 at, Vec2 goal, std::span<const SilentDisc> si
   // The farthest cell of the way that R sees straight: walk from the best cell back to R and
   // keep the first one (nearest the best) with a clear segment from R. R stands against discs
   // (at its clearance, within contact tolerance): slack of the margin.
+  // None seen straight: the cell next to R.
   int waypoint = best;
-  for (int c = best; c != start; c = grid.parent[static_cast<std::size_t>(c)]) {
-    if (segment_clear(at, centre(c), silent, kGridMargin_m)) {
-      waypoint = c;
-      break;
-    }
-    waypoint = c;  // the cell next to R when none is seen straight
-  }
+  while (waypoint != start && grid.parent[static_cast<std::size_t>(waypoint)] != start &&
+         !segment_clear(at, centre(waypoint), silent, kGridMargin_m))
+    waypoint = grid.parent[static_cast<std::size_t>(waypoint)];
   return centre(waypoint);
 }
 
 std::optional<Vec2> pocket_exit(Vec2 at, Vec2 goal, std::span<const SilentDisc> silent,
-                                PocketGrid* grid) {
+                                PocketGrid* grid, bool* went_round) {
+  if (went_round != nullptr) *went_round = false;
   if (grid != nullptr) {
-    const std::optional<Vec2> pair = pocket_exit(at, goal, silent, nullptr);
-    if (!pair) return std::nullopt;
+    const std::optional<Vec2> pair = pocket_exit(at, goal, silent);
     // The pair's way out runs along the pair (ORCA slides R along it): only its end point
     // must be clear.
-    bool clear = true;
-    for (const SilentDisc& s : silent) clear = clear && abs(*pair - s.w) >= s.clearance_m;
-    if (clear) return pair;
+    if (!pair || point_clear(*pair, silent, 0.0)) return pair;
     const std::optional<Vec2> round = way_round(at, goal, silent, *grid);
+    if (went_round != nullptr) *went_round = round.has_value();
     return round ? round : pair;
   }
   auto against = [&](const SilentDisc& s) { return abs(s.w - at) < kAgainstDisc * s.clearance_m; };

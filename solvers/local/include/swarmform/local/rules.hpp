@@ -286,9 +286,10 @@ struct PocketGrid {
 /// along the pair and 1 clearance out on R's side; nullopt when R is in no pocket. World
 /// coordinates throughout (LocalPolicy drives R there before it heads for p_des again).
 /// With `grid`: a way out that is not clear (the point within another disc's clearance, as in
-/// a U of three or more discs) is replaced by way_round's first waypoint.
+/// a U of three or more discs) is replaced by way_round's first waypoint; `went_round`, if
+/// given, says whether it was.
 std::optional<Vec2> pocket_exit(Vec2 at, Vec2 goal, std::span<const SilentDisc> silent,
-                                PocketGrid* grid = nullptr);
+                                PocketGrid* grid = nullptr, bool* went_round = nullptr);
 
 /// Stopped robots: a way for R at `at` [m] round the silent discs to `goal` [m] when its
 /// straight way passes one of them (closer than its clearance): nullopt when the straight way
