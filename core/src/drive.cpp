@@ -29,11 +29,17 @@ DriveControls nonholonomic_controls(Vec2 v_holonomic, double heading_rad,
 }
 
 DriveControls nonholonomic_controls(Vec2 v_holonomic, Vec2 heading_dir, const DriveParams& params) {
-  const double speed = abs(v_holonomic);
+  const HeadingError e = heading_error_of(v_holonomic, heading_dir);
+  if (e.speed == 0.0) return {0.0, 0.0};
+  return controls_for_heading_error(e, det_atan2(e.across, e.along), params);
+}
+
+DriveControls controls_for_heading_error(const HeadingError& e, double theta,
+                                         const DriveParams& params) {
+  const double speed = e.speed;
   if (speed == 0.0) return {0.0, 0.0};
-  const double c = dot(heading_dir, v_holonomic);  // |v| cos(theta)
-  const double s = det(heading_dir, v_holonomic);  // |v| sin(theta)
-  const double theta = det_atan2(s, c);            // signed heading error in [-pi, pi]
+  const double c = e.along;   // |v| cos(theta)
+  const double s = e.across;  // |v| sin(theta)
   const double abs_theta = std::fabs(theta);
   if (abs_theta > params.max_angular_speed_rps * params.orientation_time_s) {
     // The heading error cannot be closed within T: turn in place, at full rate (Eq. 2.11

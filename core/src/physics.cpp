@@ -33,13 +33,15 @@ Pose integrate_unicycle(Pose start, double v, double w, double dt) {
 }
 
 DirectedPose integrate_unicycle_directed(const DirectedPose& start, double v, double w, double dt) {
-  constexpr double pi = 3.14159265358979323846;
-  const double dh = w * dt;
-  double h1 = start.heading + dh;
-  if (h1 > pi) h1 -= 2.0 * pi;
-  if (h1 <= -pi) h1 += 2.0 * pi;
+  const double h1 = end_heading(start.heading, w, dt);
   const SinCos d1 = det_sincos(h1);
-  DirectedPose end{start.position, h1, {d1.cos, d1.sin}};
+  return integrate_unicycle_directed(start, v, w, dt, h1, {d1.cos, d1.sin});
+}
+
+DirectedPose integrate_unicycle_directed(const DirectedPose& start, double v, double w, double dt,
+                                         double h1, Vec2 end_direction) {
+  const double dh = w * dt;
+  DirectedPose end{start.position, h1, end_direction};
   if (dh == 0.0) {
     end.position.x += v * dt * start.direction.x;
     end.position.y += v * dt * start.direction.y;

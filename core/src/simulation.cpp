@@ -105,6 +105,10 @@ struct Simulation::Impl {
   std::vector<OrcaNeighbour> orca_neighbours;
   OrcaScratch orca_scratch;
   std::vector<double> next_speed, next_turn;
+  // The drive and the arc as passes over the robots (issue 14): per robot the products of
+  // Eq. 2.11 (|v_cf|, dot and det with the heading), then every heading error in one det_atan2
+  // pass, the controls and end headings, every end direction in one det_sincos pass.
+  std::vector<double> err_speed, err_along, err_across, theta, end_heading, end_sin, end_cos;
   std::vector<CandidatePair> pairs;
   std::vector<std::uint64_t> touching, touching_prev;
 
@@ -229,6 +233,9 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   // Size every scratch once.
   m.next_speed.resize(n);
   m.next_turn.resize(n);
+  for (std::vector<double>* column : {&m.err_speed, &m.err_along, &m.err_across, &m.theta,
+                                      &m.end_heading, &m.end_sin, &m.end_cos})
+    column->resize(n);
   m.anchor_x.resize(n);
   m.anchor_y.resize(n);
   m.verlet_start.resize(n + 1);
@@ -492,8 +499,9 @@ void Simulation::move_robots() {
       within += near[c].d2 <= orca_d2 ? 1 : 0;
     }
     if (still && still[r]) {  // its pairs are collected above; it has no controls
-      m.next_speed[r] = 0.0;
-      m.next_turn[r] = 0.0;
+      m.err_speed[r] = 0.0;   // |v_cf| = 0: controls (0, 0), as the drive gives
+      m.err_along[r] = 0.0;
+      m.err_across[r] = 0.0;
       continue;
     }
     const std::size_t found = std::min(within, max_k);
@@ -505,17 +513,30 @@ void Simulation::move_robots() {
     const Vec2 v_cf =
         orca_velocity(p, state_.velocity(r), state_.radius[r], v_pref,
                       std::span<const OrcaNeighbour>(nb, found), params_.orca, m.orca_scratch);
-    const DriveControls c = nonholonomic_controls(
-        v_cf, Vec2{state_.heading_cos[r], state_.heading_sin[r]}, params_.drive);
+    const HeadingError e =
+        heading_error_of(v_cf, Vec2{state_.heading_cos[r], state_.heading_sin[r]});
+    m.err_speed[r] = e.speed;
+    m.err_along[r] = e.along;
+    m.err_across[r] = e.across;
+  }
+  // The drive (Eq. 2.11) and the arc over all robots: the same operations as
+  // nonholonomic_controls and integrate_unicycle_directed robot by robot (the span forms of
+  // det_math are bit-identical to its scalar calls), two robots per SLEEF call.
+  det_atan2(m.err_across, m.err_along, m.theta);
+  for (std::size_t r = 0; r < n; ++r) {
+    const DriveControls c = controls_for_heading_error(
+        HeadingError{m.err_speed[r], m.err_along[r], m.err_across[r]}, m.theta[r], params_.drive);
     m.next_speed[r] = c.linear_mps;
     m.next_turn[r] = c.angular_rps;
+    m.end_heading[r] = end_heading(state_.heading[r], c.angular_rps, dt_);
   }
+  det_sincos(m.end_heading, m.end_sin, m.end_cos);
   // ... then commits: integrate every robot over the step.
   for (std::size_t r = 0; r < n; ++r) {
     const DirectedPose end = integrate_unicycle_directed(
         DirectedPose{
             state_.position(r), state_.heading[r], {state_.heading_cos[r], state_.heading_sin[r]}},
-        m.next_speed[r], m.next_turn[r], dt_);
+        m.next_speed[r], m.next_turn[r], dt_, m.end_heading[r], {m.end_cos[r], m.end_sin[r]});
     state_.x[r] = end.position.x;
     state_.y[r] = end.position.y;
     state_.heading[r] = end.heading;

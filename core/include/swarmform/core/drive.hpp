@@ -54,6 +54,23 @@ DriveControls nonholonomic_controls(Vec2 v_holonomic, double heading_rad,
 /// (|theta| <= omega_max T < pi there, so 1 + cos(theta) > 0).
 DriveControls nonholonomic_controls(Vec2 v_holonomic, Vec2 heading_dir, const DriveParams& params);
 
+/// The inputs of Eq. 2.11 that the hot loop computes for every robot before the heading errors
+/// of all robots are taken in one pass of det_atan2 (two lanes per call).
+struct HeadingError {
+  double speed;   ///< |v_H| [m/s]
+  double along;   ///< dot(h, v_H) = |v_H| cos(theta)
+  double across;  ///< det(h, v_H) = |v_H| sin(theta)
+};
+/// The products of the direction form above, without the atan2.
+inline HeadingError heading_error_of(Vec2 v_holonomic, Vec2 heading_dir) {
+  return {abs(v_holonomic), dot(heading_dir, v_holonomic), det(heading_dir, v_holonomic)};
+}
+/// The direction form's controls from its products and theta = det_atan2(e.across, e.along):
+/// nonholonomic_controls(v, h, p) == controls_for_heading_error(heading_error_of(v, h), theta, p)
+/// bit for bit (the direction form is exactly this composition).
+DriveControls controls_for_heading_error(const HeadingError& e, double theta,
+                                         const DriveParams& params);
+
 /// Wraps an angle to (-pi, pi].
 double wrap_angle(double a);
 

@@ -43,6 +43,22 @@ struct DirectedPose {
 DirectedPose integrate_unicycle_directed(const DirectedPose& start, double linear_mps,
                                          double angular_rps, double dt_s);
 
+/// The two halves of integrate_unicycle_directed, for the hot loop that takes the sincos of
+/// every robot's end heading in one pass (det_sincos over a column, two lanes per call):
+/// `end_heading` is the heading after the step, wrapped to (-pi, pi]; the second form is the
+/// rest, given (cos, sin) of that heading. Composed they equal integrate_unicycle_directed bit
+/// for bit (it is this composition).
+inline double end_heading(double heading, double angular_rps, double dt_s) {
+  constexpr double pi = 3.14159265358979323846;
+  double h1 = heading + angular_rps * dt_s;
+  if (h1 > pi) h1 -= 2.0 * pi;
+  if (h1 <= -pi) h1 += 2.0 * pi;
+  return h1;
+}
+DirectedPose integrate_unicycle_directed(const DirectedPose& start, double linear_mps,
+                                         double angular_rps, double dt_s, double end_heading_rad,
+                                         Vec2 end_direction);
+
 /// A pair of robots (i < j) that may touch, from the neighbour lists.
 struct CandidatePair {
   int i;
