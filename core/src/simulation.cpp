@@ -472,6 +472,14 @@ void Simulation::move_robots() {
     // the margin after the move is among them.
     const std::uint32_t seg = start[r];
     const std::size_t len = start[r + 1] - seg;
+    // Entries within the ORCA distance (a count: the same in any order) and whether the
+    // segment is still in (distance, id) order, both found in this pass; in most steps it is
+    // (66 % of the lists at formation-200, 83 % at formation-1000), and then the sort and the
+    // write-back are skipped.
+    std::size_t within = 0;
+    bool out_of_order = false;
+    double prev_d2 = -1.0;
+    int prev_id = -1;
     for (std::size_t c = 0; c < len; ++c) {
       const int id = ids[seg + c];
       const double dx = xs[id] - p.x;
@@ -481,23 +489,25 @@ void Simulation::move_robots() {
       const double reach = radii[r] + radii[id] + contact_margin;
       pairs[pair_count] = {static_cast<int>(r), id};  // branch-free: "id > r" is a coin flip
       pair_count += (id > static_cast<int>(r)) & (d2 < reach * reach);
+      within += d2 <= orca_d2 ? 1 : 0;
+      out_of_order |= (d2 < prev_d2) | ((d2 == prev_d2) & (id < prev_id));
+      prev_d2 = d2;
+      prev_id = id;
     }
-    for (std::size_t c = 1; c < len; ++c) {
-      const Near e = near[c];
-      std::size_t q = c;
-      while (q > 0 &&
-             (e.d2 < near[q - 1].d2 || (e.d2 == near[q - 1].d2 && e.id < near[q - 1].id))) {
-        near[q] = near[q - 1];
-        --q;
+    if (out_of_order) {
+      for (std::size_t c = 1; c < len; ++c) {
+        const Near e = near[c];
+        std::size_t q = c;
+        while (q > 0 &&
+               (e.d2 < near[q - 1].d2 || (e.d2 == near[q - 1].d2 && e.id < near[q - 1].id))) {
+          near[q] = near[q - 1];
+          --q;
+        }
+        near[q] = e;
       }
-      near[q] = e;
+      for (std::size_t c = 0; c < len; ++c) ids[seg + c] = near[c].id;
     }
-    // Sorted, so the entries within the ORCA distance are a prefix: count them, cap at k.
-    std::size_t within = 0;
-    for (std::size_t c = 0; c < len; ++c) {
-      ids[seg + c] = near[c].id;
-      within += near[c].d2 <= orca_d2 ? 1 : 0;
-    }
+    // Sorted, so the entries within the ORCA distance are a prefix of `within` entries.
     if (still && still[r]) {  // its pairs are collected above; it has no controls
       m.err_speed[r] = 0.0;   // |v_cf| = 0: controls (0, 0), as the drive gives
       m.err_along[r] = 0.0;
