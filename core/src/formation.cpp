@@ -44,6 +44,35 @@ double arc_dtheta(const FormationDef& f) {
   const double x = std::min(1.0, f.spacing_m / (2.0 * inner));
   return 2.0 * det_atan2(x, std::sqrt(std::max(0.0, 1.0 - x * x)));
 }
+
+// Rounded path corners: the turn theta_k in (-pi, pi] at every inner waypoint P_k (k = 1..m-1;
+// entry 0 and m stay 0) and its tangent length rho tan(|theta_k| / 2).
+struct Corner {
+  double theta = 0.0;
+  double tangent_m = 0.0;
+};
+std::vector<Corner> path_corners(const FormationDef& f) {
+  std::vector<Corner> out(f.path.size());
+  for (std::size_t k = 1; k + 1 < f.path.size(); ++k) {
+    const Vec2 a = normalize(f.path[k] - f.path[k - 1]), b = normalize(f.path[k + 1] - f.path[k]);
+    const double theta = det_atan2(det(a, b), dot(a, b));
+    const SinCos half = det_sincos(0.5 * std::fabs(theta));
+    out[k] = {theta, f.path_corner_radius_m * half.sin / half.cos};
+  }
+  return out;
+}
+
+// Angle between neighbouring rows on a rounded corner, dphi = asin(d / r) with r the inner
+// column's radius: its chord is d / cos(dphi / 2) >= d, and a place on a straight piece b of a
+// row before the arc and the next place on the arc are >= d apart as well. Their distance
+// along the straight piece alone is (1 - b) d + r sin(b dphi) >= (1 - b) d + b r sin(dphi) = d
+// (sin is concave on [0, pi]). The arc shape's 2 asin(d / (2 r)) makes the inner chord exactly
+// d, but such a pair then comes up to 6e-5 d closer than d (measured: 1.39992 m for d = 1.4 m).
+double corner_dphi(const FormationDef& f) {
+  const double inner = f.path_corner_radius_m - 0.5 * (f.columns - 1) * f.spacing_m;
+  const double x = std::min(1.0, f.spacing_m / inner);
+  return det_atan2(x, std::sqrt(std::max(0.0, 1.0 - x * x)));
+}
 }  // namespace
 
 void FormationDef::validate() const {
@@ -57,6 +86,8 @@ void FormationDef::validate() const {
   detail::require_positive("formation.spacing_m (d)", spacing_m);
   if (columns < 1 || columns > 1000000)
     detail::reject("formation.columns (n_c)", "integers [1, 1000000]", columns);
+  if (path_corner_radius_m != 0.0 && shape != FormationShape::Path)
+    throw std::invalid_argument("formation.path_corner_radius_m: only allowed with shape path");
   if (shape == FormationShape::Column) return;
   if (rows < 1 || rows > 1000000) detail::reject("formation.rows", "integers [1, 1000000]", rows);
   if (shape == FormationShape::Arc) {
@@ -93,6 +124,25 @@ void FormationDef::validate() const {
           << path[k - 1].y << "] to [" << path[k].x << ", " << path[k].y
           << "] has zero length (allowed: consecutive points > 1e-9 m apart)";
         throw std::invalid_argument(m.str());
+      }
+    }
+    if (path_corner_radius_m != 0.0) {
+      require_range("formation.path_corner_radius_m", path_corner_radius_m,
+                    0.5 * (columns + 1) * spacing_m, 1e9, false);
+      const std::vector<Corner> corners = path_corners(*this);
+      for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+        const double need = corners[k].tangent_m + corners[k + 1].tangent_m;
+        const double len = abs(path[k + 1] - path[k]);
+        if (!(need <= len * (1.0 + 1e-12))) {
+          std::ostringstream m;
+          m.precision(6);
+          m << "formation.path_corner_radius_m = " << path_corner_radius_m
+            << ": the rounded corners need " << need << " m of segment " << k
+            << " (rho tan(|theta| / 2) at each end"
+            << "), which is " << len
+            << " m long (allowed: the tangent lengths of a segment's corners fit on it)";
+          throw std::invalid_argument(m.str());
+        }
       }
     }
   }
@@ -144,7 +194,94 @@ FormationSpace::FormationSpace(const FormationDef& def) : def_(def) {
       seg_start_.push_back(start);
       start += abs(seg);
     }
+    if (def_.path_corner_radius_m > 0.0) {
+      // The centre line as pieces: segment k without the tangent lengths of its corners, then
+      // the arc of corner k + 1 (none where the path goes straight on).
+      const double rho = def_.path_corner_radius_m, d = def_.spacing_m;
+      const double arc_rate = rho * corner_dphi(def_);
+      const std::vector<Corner> corners = path_corners(def_);
+      const std::size_t m = seg_dir_.size();
+      double row = 0.0;
+      for (std::size_t k = 0; k < m; ++k) {
+        const Vec2 u = seg_dir_[k];
+        PathPiece line;
+        line.start = def_.path[k] + corners[k].tangent_m * u;
+        line.dir = u;
+        line.length =
+            abs(def_.path[k + 1] - def_.path[k]) - corners[k].tangent_m - corners[k + 1].tangent_m;
+        line.row0 = row;
+        line.rate = d;
+        pieces_.push_back(line);
+        row += line.length / d;
+        if (k + 1 == m || corners[k + 1].theta == 0.0) continue;
+        PathPiece arc;
+        arc.start = def_.path[k + 1] - corners[k + 1].tangent_m * u;
+        arc.dir = u;
+        arc.turn = corners[k + 1].theta > 0.0 ? 1.0 : -1.0;
+        arc.centre = arc.start + (arc.turn * rho) * Vec2{-u.y, u.x};
+        arc.length = rho * std::fabs(corners[k + 1].theta);
+        arc.row0 = row;
+        arc.rate = arc_rate;
+        pieces_.push_back(arc);
+        row += arc.length / arc_rate;
+      }
+      for (const PathPiece& pc : pieces_) piece_row0_.push_back(pc.row0);
+    }
   }
+}
+
+Vec2 FormationSpace::rounded_world(double i, double s) const {
+  // The last piece starting strictly before row i (piece 0 for i <= 0; the first and the last
+  // piece, both straight, extend beyond the ends).
+  const auto it = std::lower_bound(piece_row0_.begin() + 1, piece_row0_.end(), i);
+  const PathPiece& pc = pieces_[static_cast<std::size_t>(it - piece_row0_.begin()) - 1];
+  const double along = (i - pc.row0) * pc.rate;
+  Vec2 u = pc.dir, c = pc.start + along * pc.dir;
+  if (pc.turn != 0.0) {
+    const double rho = def_.path_corner_radius_m;
+    const SinCos r = det_sincos(pc.turn * along / rho);
+    u = {pc.dir.x * r.cos - pc.dir.y * r.sin, pc.dir.x * r.sin + pc.dir.y * r.cos};
+    c = pc.centre - (pc.turn * rho) * Vec2{-u.y, u.x};
+  }
+  return c + (s * def_.spacing_m) * Vec2{u.y, -u.x};
+}
+
+Vec2 FormationSpace::rounded_formation(Vec2 p_w) const {
+  // The nearest point of the centre line: of each line piece (the first extended backwards, the
+  // last forwards) and of each arc where p's angle lies within it (else an end of the arc,
+  // which the neighbouring line has); ties to the earlier piece.
+  const double rho = def_.path_corner_radius_m, d = def_.spacing_m;
+  double best_sq = INFINITY, row = 0.0, lateral = 0.0;
+  for (std::size_t k = 0; k < pieces_.size(); ++k) {
+    const PathPiece& pc = pieces_[k];
+    if (pc.turn == 0.0) {
+      const Vec2 q = p_w - pc.start;
+      double t = dot(q, pc.dir);
+      if (k > 0 && t < 0.0) t = 0.0;
+      if (k + 1 < pieces_.size() && t > pc.length) t = pc.length;
+      const Vec2 r = q - t * pc.dir;
+      const double sq = dot(r, r);
+      if (sq < best_sq) {
+        best_sq = sq;
+        row = pc.row0 + t / pc.rate;
+        lateral = dot(q, Vec2{pc.dir.y, -pc.dir.x});
+      }
+      continue;
+    }
+    const Vec2 v = p_w - pc.centre;
+    const double radius = abs(v);
+    if (!(radius > 0.0)) continue;
+    const Vec2 a0 = pc.start - pc.centre;  // radial direction at the start, length rho
+    const double psi = det_atan2(pc.turn * det(a0, v), dot(a0, v));
+    if (psi < 0.0 || psi * rho > pc.length) continue;
+    const double sq = (radius - rho) * (radius - rho);
+    if (sq < best_sq) {
+      best_sq = sq;
+      row = pc.row0 + psi * rho / pc.rate;
+      lateral = pc.turn * (radius - rho);
+    }
+  }
+  return {row, lateral / d + 0.5 * (def_.columns - 1)};
 }
 
 std::size_t FormationSpace::path_segment(double sigma) const {
@@ -174,6 +311,7 @@ Vec2 FormationSpace::shaped_world(double i, double j) const {
     return centre_ + radius * (sc.cos * b2_ + sc.sin * b1_);
   }
   if (def_.shape == FormationShape::Path) {
+    if (!pieces_.empty()) return rounded_world(i, s);
     const double sigma = i * def_.spacing_m;
     const std::size_t k = path_segment(sigma);
     const Vec2 u = seg_dir_[k];
@@ -200,6 +338,7 @@ Vec2 FormationSpace::to_formation(Vec2 p_w) const {
     return {(y - wedge_profile(s).y) / row_step_, s + 0.5 * (def_.columns - 1)};
   }
   if (def_.shape == FormationShape::Path) {
+    if (!pieces_.empty()) return rounded_formation(p_w);
     // Nearest point of the polyline (segment 0 extended backwards, the last one forwards).
     const std::size_t m = seg_dir_.size();
     double best_sq = INFINITY, sigma = 0.0, lateral = 0.0;

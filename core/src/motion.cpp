@@ -83,6 +83,9 @@ FormationDef reorganised_formation(const FormationDef& before, const ReorganiseP
     def.origin = g.path[0];
     def.column_dir = g.path[1] - g.path[0];
   }
+  // Rounded corners belong to the formation's path: kept for a path (also a new one), gone
+  // with any other shape.
+  if (def.shape != FormationShape::Path) def.path_corner_radius_m = 0.0;
   // Fewer columns need more rows: a shape's closest_place() clamps to the rows it was built for.
   def.rows = reorganised_rows(before, def.shape, def.columns, robots);
   return def;

@@ -52,14 +52,17 @@ std::vector<Scenario> reproduce_scenarios() {
 namespace {
 constexpr std::string_view kArcMembers[] = {"shape-arc-nc4", "shape-arc-nc10"};
 constexpr std::string_view kWedgeMembers[] = {"shape-wedge-nc4", "shape-wedge-nc10"};
-constexpr std::string_view kPathMembers[] = {"shape-path-nc4"};
+constexpr std::string_view kPathMembers[] = {"shape-path-nc4", "shape-path-bend-nc4",
+                                             "shape-path-nc10"};
 constexpr std::string_view kCrowdMembers[] = {"level-5-crowd", "random-nc10-crowd",
                                               "random-nc4-crowd"};
 constexpr BuiltinGroup kGroups[] = {
     {"shape-arc", "group: shape-arc-nc4 + shape-arc-nc10 (500 runs, 4 to 200 robots)", kArcMembers},
     {"shape-wedge", "group: shape-wedge-nc4 + shape-wedge-nc10 (500 runs, 4 to 200 robots)",
      kWedgeMembers},
-    {"shape-path", "group: shape-path-nc4 (160 runs, 4 to 80 robots)", kPathMembers},
+    {"shape-path",
+     "group: shape-path-nc4 + shape-path-bend-nc4 + shape-path-nc10 (660 runs, 4 to 200 robots)",
+     kPathMembers},
     {"crowd",
      "group: level-5-crowd + random-nc10-crowd + random-nc4-crowd (the local-crowd policy, 525 "
      "runs)",

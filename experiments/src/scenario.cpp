@@ -166,7 +166,13 @@ class Reader {
   std::optional<long long> integer(const std::string& key, long long lo, long long hi) const {
     const toml::node* n = node(key);
     if (!n) return std::nullopt;
-    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    // Appended piece by piece: "[" + std::to_string(lo) trips GCC 12's false -Wrestrict
+    // (GCC bug 105329) once this is inlined.
+    std::string range = "[";
+    range += std::to_string(lo);
+    range += ", ";
+    range += std::to_string(hi);
+    range += "]";
     auto i = n->as_integer();
     if (!i) fail(*n, key, "must be an integer in " + range + ", got " + type_name(*n));
     if (i->get() < lo || i->get() > hi)
@@ -601,6 +607,21 @@ void read_shape(const Reader& r, FormationDef& f, bool square, const std::string
     f.origin = f.path[0];
     f.column_dir = f.path[1] - f.path[0];
   }
+  // Rounded path corners ([formation] only: a [reorganise] into a path keeps the formation's
+  // corners, which are sharp unless the formation is a path itself; its reader has no such key).
+  if (r.has("path_corner_radius_m")) {
+    only_for("path_corner_radius_m", FormationShape::Path);
+    const double lo = 0.5 * (f.columns + 1) * f.spacing_m;
+    const double v = *r.number("path_corner_radius_m", 0.0, 1e9);
+    if (v != 0.0 && v < lo) {
+      std::ostringstream m;
+      m.precision(10);
+      m << "value " << v << " is out of range, allowed 0 (sharp corners) or [" << lo
+        << ", 1e9] m ((n_c + 1) d / 2: the inner column's radius must be at least d)";
+      r.fail(*r.node("path_corner_radius_m"), "path_corner_radius_m", m.str());
+    }
+    f.path_corner_radius_m = v;
+  }
 }
 
 /// The spacing checks of a non-column shape built for `f.rows` rows (issue 13): every two places
@@ -676,6 +697,8 @@ void check_shape(const toml::table& root, const Reader& top, Scenario& sc) {
                         : shape == FormationShape::Wedge ? "wedge_angle_deg"
                                                          : "path";
     const toml::table* t = root.get_as<toml::table>(table);
+    if (shape == FormationShape::Path && t && t->contains("path_corner_radius_m"))
+      return "path_corner_radius_m";
     return t && t->contains(param) ? param : fallback;
   };
   if (f.shape != FormationShape::Column) {
@@ -947,7 +970,7 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   if (const toml::table* t = top.table("formation"))
     read_formation(Reader(*t, "formation", source,
                           {"origin", "column_dir", "spacing_m", "columns", "shape", "arc_radius_m",
-                           "wedge_angle_deg", "path"}),
+                           "wedge_angle_deg", "path", "path_corner_radius_m"}),
                    sc.formation, sc.square_columns);
   if (const toml::table* t = top.table("simulation"))
     read_simulation(

@@ -30,4 +30,5 @@ expect_error(arc-too-wide.toml "7: key 'formation.arc_radius_m': shape \"arc\": 
 expect_error(path-one-point.toml "6: key 'formation.path': has 1 points (allowed: 2 to 1000 waypoints")
 expect_error(path-zero-segment.toml "7: key 'formation.path': segment 1 from [0, 10] to [0, 10] has zero length")
 expect_error(path-corner-too-sharp.toml "7: key 'formation.path': shape \"path\": two places of rows 0..11 (40 robots + 2 rows) are ")
+expect_error(path-corner-radius-too-large.toml "8: key 'formation.path_corner_radius_m': formation.path_corner_radius_m = 20: the rounded corners need 8.28427 m of segment 0")
 expect_error(reorganise-arc-key-without-arc.toml "8: key 'reorganise.arc_radius_m': only allowed with shape = \"arc\" (the shape after the reorganisation is \"column\")")

@@ -20,6 +20,18 @@ FormationSpace make(Vec2 o, Vec2 b1, double d, int nc) {
 }
 }  // namespace
 
+namespace {
+// validate()'s message, "" when the definition is valid.
+std::string validation_message(const FormationDef& def) {
+  try {
+    def.validate();
+  } catch (const std::invalid_argument& e) {
+    return std::string(e.what());
+  }
+  return std::string();
+}
+}  // namespace
+
 TEST(Formation, DefaultBasisMatchesFigure21) {
   // y down, b1 = (0, 1): f1 points down the columns, f2 = b1 rotated 270 deg points right.
   const FormationSpace fs = make({0, 0}, {0, 1}, 1.4, 6);
@@ -275,14 +287,7 @@ TEST(FormationShapes, SpacingCheckFindsPlacesCloserThanD) {
 }
 
 TEST(FormationShapes, ValidateNamesTheFieldAndRange) {
-  auto message = [](const FormationDef& def) {
-    try {
-      def.validate();
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  const auto message = validation_message;
   EXPECT_NE(message(shaped(FormationShape::Arc, 10, 3, 6.9)).find("formation.arc_radius_m"),
             std::string::npos);
   // R = 7, n_c = 10: R_0 = d / 2, dtheta = pi: the arc closes after 2 rows.
@@ -432,14 +437,7 @@ TEST(FormationPath, SpacingCheckSeesCorners) {
 }
 
 TEST(FormationPath, ValidateNamesTheField) {
-  auto message = [](const FormationDef& def) {
-    try {
-      def.validate();
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  const auto message = validation_message;
   FormationDef one = path_def({{0, 0}, {0, 1}}, 4, 3);
   one.path.pop_back();
   EXPECT_NE(message(one).find("formation.path has 1 points"), std::string::npos) << message(one);
@@ -450,4 +448,105 @@ TEST(FormationPath, ValidateNamesTheField) {
   EXPECT_EQ(message(path_def({{0, 0}, {0, 5}}, 4, 3)), "");
   EXPECT_EQ(parse_formation_shape("path"), FormationShape::Path);
   EXPECT_STREQ(to_string(FormationShape::Path), "path");
+}
+
+// Rounded corners (formation.path_corner_radius_m): a 90-degree turn from +y to +x at (0, 20),
+// rho = 10 m, n_c = 4, d = 1.4. Independently of the implementation: the corner's arc runs
+// from A = (0, 10) to B = (10, 20) around c = (10, 10) (clockwise in x-y, so the columns with
+// s > 0 are on the inside); rows on it are dphi = asin(d / (rho - 1.5 d)) apart.
+TEST(FormationPathRounded, PlacesFollowTheLinesAndTheCornerArc) {
+  const double d = 1.4, rho = 10.0, h = 1.5 * d, pi = std::numbers::pi;
+  FormationDef def = path_def({{0, 0}, {0, 20}, {20, 20}}, 4, 30);
+  def.path_corner_radius_m = rho;
+  const FormationSpace fs(def);
+  const double dphi = std::asin(d / (rho - h));
+  const double row_a = 10.0 / d;                               // row coordinate of A
+  const double row_b = row_a + (rho * pi / 2) / (rho * dphi);  // of B
+  int on_arc = 0;
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 4; ++j) {
+      const double s = j - 1.5;
+      const Vec2 p = fs.to_world(Place{i, j});
+      if (i <= row_a) {  // first segment: the column's places
+        EXPECT_NEAR(p.x, s * d, 1e-12);
+        EXPECT_NEAR(p.y, i * d, 1e-12);
+      } else if (i < row_b) {  // on the arc: radius rho - s d around c, angle (i - row_a) dphi
+        ++on_arc;
+        const Vec2 q = p - Vec2{10, 10};
+        EXPECT_NEAR(abs(q), rho - s * d, 1e-9) << i << " " << j;
+        const double angle = std::atan2(q.y, -q.x);  // 0 at A, pi / 2 at B
+        EXPECT_NEAR(angle, (i - row_a) * dphi, 1e-9) << i << " " << j;
+      } else {  // second segment, along +x from B, b2 = (0, -1)
+        EXPECT_NEAR(p.x, 10.0 + (i - row_b) * d, 1e-9);
+        EXPECT_NEAR(p.y, 20.0 - s * d, 1e-12);
+      }
+    }
+  EXPECT_EQ(on_arc, 4 * (static_cast<int>(row_b) - static_cast<int>(row_a)));
+  EXPECT_GE(on_arc, 4 * 7);
+  // Neighbours on the arc: chords 2 r sin(dphi / 2) of the inner column (r = rho - h, d /
+  // cos(dphi / 2)) and the outer one (r = rho + h); every two places at least d apart, also
+  // across the line-arc junctions (sharp: far closer).
+  EXPECT_NEAR(abs(fs.to_world(Place{10, 3}) - fs.to_world(Place{11, 3})), d / std::cos(dphi / 2),
+              1e-12);
+  EXPECT_NEAR(abs(fs.to_world(Place{10, 0}) - fs.to_world(Place{11, 0})),
+              2 * (rho + h) * std::sin(dphi / 2), 1e-12);
+  EXPECT_GE(fs.min_place_distance(30), d * (1 - 1e-12));
+  EXPECT_LT(FormationSpace(path_def({{0, 0}, {0, 20}, {20, 20}}, 4, 30)).min_place_distance(30),
+            0.5 * d);
+}
+
+TEST(FormationPathRounded, InverseRoundTripsAndStraightPathsStayColumns) {
+  Rng rng(20261221);
+  for (const int nc : {1, 4, 10}) {
+    // Three corners turning both ways; rho = 2 n_c d keeps |s| d < rho.
+    const double d = 1.4, rho = 2.0 * nc * d;
+    FormationDef def = path_def({{0, 0}, {0, 40}, {40, 70}, {40, 130}, {0, 170}}, nc, 120);
+    def.path_corner_radius_m = rho;
+    const FormationSpace fs(def);
+    for (int k = 0; k < 2000; ++k) {
+      const double i = rng.uniform(0.0, 110.0), j = rng.uniform(0.0, nc - 1.0);
+      const Vec2 f = fs.to_formation(fs.to_world(i, j));
+      ASSERT_NEAR(f.x, i, 1e-9) << nc << " " << i << " " << j;
+      ASSERT_NEAR(f.y, j, 1e-9) << nc << " " << i << " " << j;
+    }
+    EXPECT_GE(fs.min_place_distance(60), d * (1 - 1e-12)) << nc;
+    // Moved rigidly with (o, b1), as a [motion] moves it: the places turn and shift with it.
+    FormationDef moved = def;
+    moved.origin = {5, -3};
+    moved.column_dir = {std::sin(0.5), std::cos(0.5)};
+    const FormationSpace ms(moved);
+    for (int i = 0; i < 110; i += 7)
+      for (int j = 0; j < nc; ++j) {
+        const Vec2 a = fs.to_world(Place{i, j}), b = ms.to_world(Place{i, j});
+        const Vec2 r{a.x * std::cos(0.5) + a.y * std::sin(0.5),
+                     -a.x * std::sin(0.5) + a.y * std::cos(0.5)};
+        EXPECT_NEAR(b.x, 5 + r.x, 1e-9);
+        EXPECT_NEAR(b.y, -3 + r.y, 1e-9);
+      }
+  }
+  // No turn (a straight path, also with a collinear waypoint): rho changes nothing.
+  FormationDef straight = path_def({{0, 0}, {0, 7}, {0, 30}}, 4, 20);
+  const FormationSpace sharp(straight);
+  straight.path_corner_radius_m = 20.0;
+  const FormationSpace round(straight);
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 4; ++j) {
+      EXPECT_NEAR(round.to_world(Place{i, j}).x, sharp.to_world(Place{i, j}).x, 1e-12);
+      EXPECT_NEAR(round.to_world(Place{i, j}).y, sharp.to_world(Place{i, j}).y, 1e-12);
+    }
+}
+
+TEST(FormationPathRounded, ValidateNamesTheField) {
+  const auto message = validation_message;
+  FormationDef def = path_def({{0, 0}, {0, 10}, {10, 20}}, 4, 12);
+  def.path_corner_radius_m = 3.4;  // below (n_c + 1) d / 2 = 3.5
+  EXPECT_NE(message(def).find("formation.path_corner_radius_m"), std::string::npos) << message(def);
+  def.path_corner_radius_m = 25.0;  // tangent 25 tan(22.5 deg) = 10.36 m > 10 m
+  EXPECT_NE(message(def).find("the rounded corners need 10.3553 m of segment 0"), std::string::npos)
+      << message(def);
+  def.path_corner_radius_m = 24.0;  // 9.94 m: fits
+  EXPECT_EQ(message(def), "");
+  FormationDef column;
+  column.path_corner_radius_m = 5.0;
+  EXPECT_NE(message(column).find("only allowed with shape path"), std::string::npos);
 }

@@ -60,9 +60,25 @@ TEST(Scenario, BuiltinGroupsRunTheirMembers) {
     for (const std::string_view m : g.members) EXPECT_NE(find_builtin(m), nullptr) << m;
   }
   const std::vector<Scenario> path = resolve_scenarios("shape-path");
-  ASSERT_EQ(path.size(), 1u);
+  ASSERT_EQ(path.size(), 3u);
   EXPECT_EQ(path[0].name, "shape-path-nc4");
-  EXPECT_EQ(path[0].formation.shape, swarmform::FormationShape::Path);
+  EXPECT_EQ(path[1].name, "shape-path-bend-nc4");
+  EXPECT_EQ(path[2].name, "shape-path-nc10");
+  runs = 0;
+  for (const Scenario& sc : path) {
+    EXPECT_EQ(sc.formation.shape, swarmform::FormationShape::Path);
+    runs += sc.runs;
+  }
+  EXPECT_GE(runs, 500);
+  // The two bends lie inside the rows in use: rounded, and rejected with sharp corners.
+  for (const Scenario* sc : {&path[1], &path[2]}) {
+    EXPECT_GT(sc->formation.path_corner_radius_m, 0.0) << sc->name;
+    swarmform::FormationDef sharp = sc->formation;
+    sharp.path_corner_radius_m = 0.0;
+    EXPECT_LT(swarmform::FormationSpace(sharp).min_place_distance(sharp.rows),
+              sharp.spacing_m * (1 - 1e-9))
+        << sc->name;
+  }
   const std::vector<Scenario> one = resolve_scenarios("level-1");
   ASSERT_EQ(one.size(), 1u);
   EXPECT_EQ(one[0].name, "level-1");
@@ -473,6 +489,14 @@ TEST(Scenario, FormationShapesAreParsedAndChecked) {
   EXPECT_EQ(path.formation.origin, (swarmform::Vec2{1, 2}));
   EXPECT_EQ(path.formation.column_dir, (swarmform::Vec2{0, 38}));
   EXPECT_EQ(path.formation.rows, 22);
+  // Rounded corners: the same path's corner inside the rows, rejected sharp (below), passes.
+  const Scenario rounded = parse_scenario(
+      with_formation("columns = 4\nshape = \"path\"\npath = [[0, 0], [0, 10], [26, 25]]\n"
+                     "path_corner_radius_m = 15\n",
+                     80),
+      "ok.toml");
+  EXPECT_DOUBLE_EQ(rounded.formation.path_corner_radius_m, 15.0);
+  EXPECT_DOUBLE_EQ(path.formation.path_corner_radius_m, 0.0);  // sharp by default
   // Column scenarios are untouched: no rows.
   EXPECT_EQ(parse_scenario(kMinimal, "ok.toml").formation.rows, 0);
 
@@ -518,9 +542,29 @@ TEST(Scenario, FormationShapesAreParsedAndChecked) {
        "bad.toml:3: key 'formation.path': only allowed with shape = \"path\""},
       {"origin = [1, 1]\nshape = \"path\"\npath = [[0, 0], [0, 5]]\n", 12,
        "bad.toml:3: key 'formation.origin': not allowed with shape = \"path\""},
+      {"columns = 4\nshape = \"path\"\npath = [[0, 0], [0, 10], [26, 25]]\n", 80,
+       "bad.toml:5: key 'formation.path': shape \"path\": two places of rows 0..21"},
       {"columns = 4\nshape = \"path\"\npath = [[0, 0], [0, 7], [2, 20]]\n", 40,
        "bad.toml:5: key 'formation.path': shape \"path\": two places of rows 0..11 (40 robots + 2 "
        "rows) are "},
+      // Rounded path corners: 0 or [(n_c + 1) d / 2, 1e9]; only with a path; the tangent lengths
+      // rho tan(|theta| / 2) must fit on the segments.
+      {"columns = 4\nshape = \"path\"\npath = [[0, 0], [0, 10], [26, 25]]\n"
+       "path_corner_radius_m = 2.0\n",
+       40,
+       "bad.toml:6: key 'formation.path_corner_radius_m': value 2 is out of range, allowed 0 "
+       "(sharp corners) or [3.5, 1e9] m"},
+      {"path_corner_radius_m = 15.0\n", 12,
+       "bad.toml:3: key 'formation.path_corner_radius_m': only allowed with shape = \"path\""},
+      {"columns = 4\nshape = \"path\"\npath = [[0, 0], [0, 10], [26, 25]]\n"
+       "path_corner_radius_m = 40.0\n",
+       40,
+       "bad.toml:6: key 'formation.path_corner_radius_m': formation.path_corner_radius_m = 40: the "
+       "rounded corners need 23.1026 m of segment 0"},
+      {"columns = 4\nshape = \"path\"\npath = [[0, 0], [0, 10], [26, 25]]\n"
+       "path_corner_radius_m = 8.0\n",  // the outer column's chord on the arc
+       80,
+       "bad.toml:6: key 'formation.path_corner_radius_m': shape \"path\": neighbouring places ("},
       {"columns = \"square\"\nshape = \"wedge\"\nwedge_angle_deg = 120\n", 12,
        "bad.toml:4: key 'formation.shape': columns = \"square\" needs shape \"column\""},
   };

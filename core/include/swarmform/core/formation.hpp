@@ -41,6 +41,19 @@
 ///    reproduces the column's places (up to rounding). A corner inside the rows built
 ///    compresses the inner side (place distance about d - (n_c - 1)/2 d sin theta for a turn
 ///    theta), so for n_c >= 2 the spacing check rejects it; n_c = 1 paths may turn.
+///    Rounded corners (path_corner_radius_m = rho > 0): every turn theta_k at an inner waypoint
+///    P_k becomes a circular arc of the centre line, radius rho, tangent to both segments
+///    rho tan(|theta_k| / 2) from P_k (both segments must have that much left). On an arc
+///    piece the rows are dphi = asin(d / r) apart, r = rho - (n_c - 1) d / 2 the inner column's
+///    radius (rho >= (n_c + 1) d / 2, so r >= d): the inner column's neighbouring places are
+///    d / cos(dphi / 2) >= d apart, the outer ones further, and so are a place on a straight
+///    piece and the next one on the arc (formation.cpp `corner_dphi` has the proof; the arc
+///    shape's 2 asin(d / (2 r)) would bring such a pair 6e-5 d closer than d). On the straight
+///    pieces the rows are d apart. The
+///    row coordinate i is therefore piecewise linear in the centre line's arc length sigma
+///    (slope d, or rho dphi on arcs), u is the centre line's tangent at sigma and
+///    p_w = C(sigma) + s d b2(u) as above. rho = 0 (the default) keeps the sharp corners, bit
+///    for bit.
 /// Non-column shapes are built for a bounded number of rows (FormationDef::rows): the arc's
 /// inverse puts its branch cut in the middle of the unused angle, and closest_place clamps the
 /// row to rows - 1.
@@ -81,6 +94,10 @@ struct FormationDef {
   /// Path: waypoints P_0..P_m [m], 2 to 1000 points, no zero-length segment; moved rigidly
   /// so that P_0 = o and P_1 - P_0 runs along b1 (file comment).
   std::vector<Vec2> path{};
+  /// Path: centre-line radius rho of the rounded corners [m]; 0 = sharp corners (the
+  /// default), else [(n_c + 1) d / 2, 1e9] (the inner column's radius >= d) and every corner's
+  /// tangent length rho tan(|theta| / 2) must fit on its two segments (file comment).
+  double path_corner_radius_m = 0.0;
   int rows = 0;  ///< rows the shape is built for: non-column shapes [1, 1e6]; column: unused
 
   /// Throws std::invalid_argument naming the field and its allowed range when out of range
@@ -163,6 +180,20 @@ class FormationSpace {
   std::vector<double> seg_start_;     // Path: arc length of P_k [m], seg_start_[0] = 0
   // Path: segment holding arc length sigma (the earlier one at a waypoint; first/last extend).
   std::size_t path_segment(double sigma) const;
+  // Path with rounded corners: the centre line as straight and circular pieces, in order.
+  struct PathPiece {
+    Vec2 start;           // centre-line point where the piece begins [m]
+    Vec2 dir;             // unit tangent at the start (lines: everywhere)
+    Vec2 centre;          // arcs: centre of the circle [m]
+    double turn = 0.0;    // arcs: +1 counter-clockwise (towards (-u.y, u.x)), -1 clockwise; 0 line
+    double length = 0.0;  // centre-line length [m] (arcs: rho |theta|)
+    double row0 = 0.0;    // row coordinate i at the start
+    double rate = 0.0;    // centre-line metres per row: d (lines) or rho dphi (arcs)
+  };
+  std::vector<PathPiece> pieces_;   // empty unless path_corner_radius_m > 0
+  std::vector<double> piece_row0_;  // pieces_[k].row0, for the search by row
+  Vec2 rounded_world(double i, double s) const;
+  Vec2 rounded_formation(Vec2 p_w) const;
 };
 
 /// "p is above q" in formation terms: p.i < q.i.
