@@ -38,25 +38,6 @@ DirectedPose integrate_unicycle_directed(const DirectedPose& start, double v, do
   return integrate_unicycle_directed(start, v, w, dt, h1, {d1.cos, d1.sin});
 }
 
-DirectedPose integrate_unicycle_directed(const DirectedPose& start, double v, double w, double dt,
-                                         double h1, Vec2 end_direction) {
-  const double dh = w * dt;
-  DirectedPose end{start.position, h1, end_direction};
-  if (dh == 0.0) {
-    end.position.x += v * dt * start.direction.x;
-    end.position.y += v * dt * start.direction.y;
-  } else if (std::fabs(dh) < 1e-9) {
-    const SinCos m = det_sincos(start.heading + 0.5 * dh);
-    end.position.x += v * dt * m.cos;
-    end.position.y += v * dt * m.sin;
-  } else {
-    const double rho = v / w;
-    end.position.x += rho * (end.direction.y - start.direction.y);
-    end.position.y -= rho * (end.direction.x - start.direction.x);
-  }
-  return end;
-}
-
 OverlapStats resolve_overlaps(std::span<double> xs, std::span<double> ys,
                               std::span<const double> radii, std::span<const CandidatePair> pairs,
                               const PhysicsParams& params, std::span<const std::uint8_t> fixed) {

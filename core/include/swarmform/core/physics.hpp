@@ -8,10 +8,12 @@
 /// line of centres, half the overlap each (equal masses), in Gauss-Seidel sweeps over the
 /// pairs in (i, j) order until no pair overlaps more than `overlap_tolerance_m` or
 /// `max_iterations` sweeps are done. Deterministic: fixed pair order.
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include "swarmform/core/det_math.hpp"
 #include "swarmform/core/vec2.hpp"
 
 namespace swarmform {
@@ -55,9 +57,29 @@ inline double end_heading(double heading, double angular_rps, double dt_s) {
   if (h1 <= -pi) h1 += 2.0 * pi;
   return h1;
 }
-DirectedPose integrate_unicycle_directed(const DirectedPose& start, double linear_mps,
-                                         double angular_rps, double dt_s, double end_heading_rad,
-                                         Vec2 end_direction);
+/// Inline, and computed in locals rather than in the returned struct's fields: the fields
+/// written one double at a time and read back as a pair stalled store-to-load forwarding
+/// (perf: 30 % of this function's samples on one store, 6.5 % of `reproduce`).
+inline DirectedPose integrate_unicycle_directed(const DirectedPose& start, double linear_mps,
+                                                double angular_rps, double dt_s,
+                                                double end_heading_rad, Vec2 end_direction) {
+  const double v = linear_mps, w = angular_rps, dt = dt_s;
+  const double dh = w * dt;
+  double x = start.position.x, y = start.position.y;
+  if (dh == 0.0) {
+    x += v * dt * start.direction.x;
+    y += v * dt * start.direction.y;
+  } else if (std::fabs(dh) < 1e-9) {
+    const SinCos m = det_sincos(start.heading + 0.5 * dh);
+    x += v * dt * m.cos;
+    y += v * dt * m.sin;
+  } else {
+    const double rho = v / w;
+    x += rho * (end_direction.y - start.direction.y);
+    y -= rho * (end_direction.x - start.direction.x);
+  }
+  return {{x, y}, end_heading_rad, end_direction};
+}
 
 /// A pair of robots (i < j) that may touch, from the neighbour lists.
 struct CandidatePair {
