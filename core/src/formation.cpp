@@ -45,21 +45,18 @@ double arc_dtheta(const FormationDef& f) {
   return 2.0 * det_atan2(x, std::sqrt(std::max(0.0, 1.0 - x * x)));
 }
 
-// Rounded path corners: the turn theta_k in (-pi, pi] at every inner waypoint P_k (k = 1..m-1;
-// entry 0 and m stay 0) and its tangent length rho tan(|theta_k| / 2).
+// Rounded path corners: the turn theta_k in (-pi, pi] at waypoint P_k and its tangent length
+// rho tan(|theta_k| / 2); zero at the ends (k = 0 and m), which are no corners.
 struct Corner {
   double theta = 0.0;
   double tangent_m = 0.0;
 };
-std::vector<Corner> path_corners(const FormationDef& f) {
-  std::vector<Corner> out(f.path.size());
-  for (std::size_t k = 1; k + 1 < f.path.size(); ++k) {
-    const Vec2 a = normalize(f.path[k] - f.path[k - 1]), b = normalize(f.path[k + 1] - f.path[k]);
-    const double theta = det_atan2(det(a, b), dot(a, b));
-    const SinCos half = det_sincos(0.5 * std::fabs(theta));
-    out[k] = {theta, f.path_corner_radius_m * half.sin / half.cos};
-  }
-  return out;
+Corner path_corner(const FormationDef& f, std::size_t k) {
+  if (k == 0 || k + 1 >= f.path.size()) return {};
+  const Vec2 a = normalize(f.path[k] - f.path[k - 1]), b = normalize(f.path[k + 1] - f.path[k]);
+  const double theta = det_atan2(det(a, b), dot(a, b));
+  const SinCos half = det_sincos(0.5 * std::fabs(theta));
+  return {theta, f.path_corner_radius_m * half.sin / half.cos};
 }
 
 // Angle between neighbouring rows on a rounded corner, dphi = asin(d / r) with r the inner
@@ -129,9 +126,8 @@ void FormationDef::validate() const {
     if (path_corner_radius_m != 0.0) {
       require_range("formation.path_corner_radius_m", path_corner_radius_m,
                     0.5 * (columns + 1) * spacing_m, 1e9, false);
-      const std::vector<Corner> corners = path_corners(*this);
       for (std::size_t k = 0; k + 1 < path.size(); ++k) {
-        const double need = corners[k].tangent_m + corners[k + 1].tangent_m;
+        const double need = path_corner(*this, k).tangent_m + path_corner(*this, k + 1).tangent_m;
         const double len = abs(path[k + 1] - path[k]);
         if (!(need <= len * (1.0 + 1e-12))) {
           std::ostringstream m;
@@ -148,8 +144,15 @@ void FormationDef::validate() const {
   }
 }
 
-FormationSpace::FormationSpace(const FormationDef& def) : def_(def) {
+FormationSpace::FormationSpace(const FormationDef& def) { assign(def); }
+
+void FormationSpace::assign(const FormationDef& def) {
+  def_ = def;  // the path's storage is reused when it is large enough
   def_.validate();
+  seg_dir_.clear();
+  seg_start_.clear();
+  pieces_.clear();
+  piece_row0_.clear();
   const Vec2 b1 = normalize(def_.column_dir);
   const Vec2 b2{b1.y, -b1.x};  // b1 rotated by 270 degrees (thesis section 2.1)
   f1_ = def_.spacing_m * b1;
@@ -199,27 +202,30 @@ FormationSpace::FormationSpace(const FormationDef& def) : def_(def) {
       // the arc of corner k + 1 (none where the path goes straight on).
       const double rho = def_.path_corner_radius_m, d = def_.spacing_m;
       const double arc_rate = rho * corner_dphi(def_);
-      const std::vector<Corner> corners = path_corners(def_);
       const std::size_t m = seg_dir_.size();
       double row = 0.0;
+      Corner before = path_corner(def_, 0);
       for (std::size_t k = 0; k < m; ++k) {
+        const Corner after = path_corner(def_, k + 1);
+        const Corner corners[2] = {before, after};  // at P_k and at P_k+1
+        before = after;
         const Vec2 u = seg_dir_[k];
         PathPiece line;
-        line.start = def_.path[k] + corners[k].tangent_m * u;
+        line.start = def_.path[k] + corners[0].tangent_m * u;
         line.dir = u;
         line.length =
-            abs(def_.path[k + 1] - def_.path[k]) - corners[k].tangent_m - corners[k + 1].tangent_m;
+            abs(def_.path[k + 1] - def_.path[k]) - corners[0].tangent_m - corners[1].tangent_m;
         line.row0 = row;
         line.rate = d;
         pieces_.push_back(line);
         row += line.length / d;
-        if (k + 1 == m || corners[k + 1].theta == 0.0) continue;
+        if (k + 1 == m || corners[1].theta == 0.0) continue;
         PathPiece arc;
-        arc.start = def_.path[k + 1] - corners[k + 1].tangent_m * u;
+        arc.start = def_.path[k + 1] - corners[1].tangent_m * u;
         arc.dir = u;
-        arc.turn = corners[k + 1].theta > 0.0 ? 1.0 : -1.0;
+        arc.turn = corners[1].theta > 0.0 ? 1.0 : -1.0;
         arc.centre = arc.start + (arc.turn * rho) * Vec2{-u.y, u.x};
-        arc.length = rho * std::fabs(corners[k + 1].theta);
+        arc.length = rho * std::fabs(corners[1].theta);
         arc.row0 = row;
         arc.rate = arc_rate;
         pieces_.push_back(arc);

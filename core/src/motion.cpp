@@ -93,6 +93,14 @@ FormationDef reorganised_formation(const FormationDef& before, const ReorganiseP
 
 FormationDef formation_at(const FormationDef& start, const MotionParams& m, double tau) {
   FormationDef f = start;
+  const FormationPose pose = formation_pose_at(start, m, tau);
+  f.origin = pose.origin;
+  f.column_dir = pose.column_dir;
+  return f;
+}
+
+FormationPose formation_pose_at(const FormationDef& start, const MotionParams& m, double tau) {
+  FormationPose f{start.origin, start.column_dir};
   tau = std::clamp(tau, 0.0, m.duration(start.origin));
   // o(t): walk the polyline; the segment in progress is interpolated.
   double left = tau;

@@ -147,6 +147,7 @@ struct Simulation::Impl {
   double motion_start = std::numeric_limits<double>::quiet_NaN();  // [s]
   double motion_length = 0.0;                                      // duration of the motion [s]
   FormationDef motion_base;                  // the formation when the motion started
+  FormationDef moving;                       // motion_base at the current pose (reused)
   long error_every = 1;                      // steps between formation-error samples
   std::vector<FormationErrorSample> errors;  // reserved once: never grows in the loop
 
@@ -796,6 +797,7 @@ void Simulation::start_motion() {
   m.motion_started = true;
   m.motion_start = time();
   m.motion_base = formation_.def();
+  m.moving = m.motion_base;
   m.motion_length = params_.motion.duration(m.motion_base.origin);
 }
 
@@ -807,7 +809,10 @@ void Simulation::advance_motion() {
     start_motion();
   }
   const double tau = time() - m.motion_start;
-  formation_ = FormationSpace(formation_at(m.motion_base, params_.motion, tau));
+  const FormationPose pose = formation_pose_at(m.motion_base, params_.motion, tau);
+  m.moving.origin = pose.origin;
+  m.moving.column_dir = pose.column_dir;
+  formation_.assign(m.moving);  // as FormationSpace(formation_at(...)), without allocating
   for (std::size_t r = 0; r < state_.size(); ++r) {
     const Vec2 w = formation_.to_world(state_.goal(r));
     state_.goal_x[r] = w.x;

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "swarmform/core/motion.hpp"
 #include "swarmform/core/movement_scenarios.hpp"
 #include "swarmform/core/neighbours.hpp"
 #include "swarmform/core/rng.hpp"
@@ -176,6 +177,40 @@ TEST(Simulation, MovingFormationStepsAllocateNothing) {
   counting_allocator::armed = false;
   EXPECT_EQ(counting_allocator::allocations.load(), 0);
   EXPECT_EQ(sim.result().formation_error.size(), 1u + 1800u / 12u);
+}
+
+TEST(Simulation, MovingPathFormationStepsAllocateNothing) {
+  // A path with a rounded corner moves (o and b1 every step): the formation is rebuilt in place
+  // (FormationSpace::assign), reusing its tables, so the steps allocate nothing either; and it
+  // is the formation formation_at() gives.
+  const MovementScenario sc = formation_scenario(60, 2);
+  WorldGoalPolicy policy(sc.goals);
+  SimulationParams p;
+  p.motion.waypoints = {{5.0, 0.0}};
+  p.motion.speeds_mps = {0.3};
+  p.motion.rotation_dps = 5.0;
+  FormationDef def;
+  def.shape = FormationShape::Path;
+  def.columns = 4;
+  def.rows = 20;
+  def.path = {{0.0, 0.0}, {0.0, 10.0}, {25.98076211353316, 25.0}};
+  def.origin = def.path[0];
+  def.column_dir = def.path[1] - def.path[0];
+  def.path_corner_radius_m = 15.0;
+  Simulation sim(FormationSpace(def), p, sc.initial, policy, 1);
+  for (int s = 0; s < 600; ++s) sim.step();
+  counting_allocator::allocations = 0;
+  counting_allocator::armed = true;
+  for (int s = 0; s < 1200; ++s) sim.step();
+  counting_allocator::armed = false;
+  EXPECT_EQ(counting_allocator::allocations.load(), 0);
+  // The last step moved the formation to tau = its start time (the motion starts at t = 0).
+  const FormationSpace want(formation_at(def, p.motion, sim.time() - 1.0 / 120.0));
+  for (int i = 0; i < 20; i += 3)
+    for (int j = 0; j < 4; ++j) {
+      EXPECT_NEAR(sim.formation().to_world(Place{i, j}).x, want.to_world(Place{i, j}).x, 1e-9);
+      EXPECT_NEAR(sim.formation().to_world(Place{i, j}).y, want.to_world(Place{i, j}).y, 1e-9);
+    }
 }
 
 TEST(Simulation, StepsAfterAShapeChangeAllocateNothing) {

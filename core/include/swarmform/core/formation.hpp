@@ -114,6 +114,9 @@ class FormationSpace {
  public:
   /// Builds the basis from a validated definition (calls def.validate()).
   explicit FormationSpace(const FormationDef& def);
+  /// The same in place (what the constructor does), reusing the path's tables: a moving
+  /// formation rebuilt every step allocates nothing once they have their size.
+  void assign(const FormationDef& def);
 
   const FormationDef& def() const { return def_; }
   int columns() const { return def_.columns; }

@@ -56,6 +56,13 @@ struct MotionParams {
 /// The formation `tau` seconds after the motion started from `start` (tau clamped to
 /// [0, duration]). Pure; deterministic (det_sincos).
 FormationDef formation_at(const FormationDef& start, const MotionParams& m, double tau);
+/// What formation_at changes: o and b1 at tau (the rest of `start` stays). The simulation sets
+/// these two in a definition it keeps, so the moving formation's steps copy no path.
+struct FormationPose {
+  Vec2 origin;
+  Vec2 column_dir;
+};
+FormationPose formation_pose_at(const FormationDef& start, const MotionParams& m, double tau);
 
 /// Times after the start at which the motion changes [s]: 0, each interior waypoint's arrival,
 /// and the end of the motion (ascending, distinct).
