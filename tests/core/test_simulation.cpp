@@ -160,15 +160,23 @@ TEST(Simulation, NoHeapAllocationPerStepAfterWarmUp) {
   EXPECT_EQ(counting_allocator::allocations.load(), 0);
 }
 
+namespace {
+// A motion of 5 m along +x at 0.3 m/s, turning at 5 deg/s (16.7 s), from t = 0.
+SimulationParams moving_params() {
+  SimulationParams p;
+  p.motion.waypoints = {{5.0, 0.0}};
+  p.motion.speeds_mps = {0.3};
+  p.motion.rotation_dps = 5.0;
+  return p;
+}
+}  // namespace
+
 TEST(Simulation, MovingFormationStepsAllocateNothing) {
   // The moving formation (motion.hpp) recomputes the formation and samples the error every
   // sensing period: into a series reserved at construction, so the steps allocate nothing.
   const MovementScenario sc = formation_scenario(60, 2);
   WorldGoalPolicy policy(sc.goals);
-  SimulationParams p;
-  p.motion.waypoints = {{5.0, 0.0}};
-  p.motion.speeds_mps = {0.3};
-  p.motion.rotation_dps = 5.0;
+  const SimulationParams p = moving_params();
   Simulation sim(default_formation(), p, sc.initial, policy, 1);
   for (int s = 0; s < 600; ++s) sim.step();
   counting_allocator::allocations = 0;
@@ -185,10 +193,7 @@ TEST(Simulation, MovingPathFormationStepsAllocateNothing) {
   // is the formation formation_at() gives.
   const MovementScenario sc = formation_scenario(60, 2);
   WorldGoalPolicy policy(sc.goals);
-  SimulationParams p;
-  p.motion.waypoints = {{5.0, 0.0}};
-  p.motion.speeds_mps = {0.3};
-  p.motion.rotation_dps = 5.0;
+  const SimulationParams p = moving_params();
   FormationDef def;
   def.shape = FormationShape::Path;
   def.columns = 4;
