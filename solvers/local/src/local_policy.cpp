@@ -265,13 +265,16 @@ void LocalPolicy::sense(int r, const PolicyContext& ctx) {
   for (int id : ids_) {  // sorted by (distance, id)
     const auto k = static_cast<std::size_t>(id);
     const Vec2 q = st.position(k);
-    Neighbour nb;
+    // Filled in place (capacity reserved: no allocation). A Neighbour built on the stack and
+    // then copied read its publication back in 16-byte pieces across the narrower stores that
+    // had just written it: store-to-load forwarding failed on every neighbour (perf: 38 % of
+    // sense()'s samples on that load at N = 10,000).
+    Neighbour& nb = out.emplace_back();
     nb.id = id;
     nb.distance_m = abs(q - p);
     nb.f = fs.to_formation(q);
     nb.clos = fs.closest_place(q);
     nb.pub = seen(k, ctx.time());
-    out.push_back(nb);
   }
   if (remembering_) remember(out, static_cast<std::size_t>(r), ctx.time(), ctx);
 }

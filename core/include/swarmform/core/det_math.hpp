@@ -45,11 +45,15 @@ namespace swarmform {
 /// libm call of ~20 instructions, and closest_place() runs two per sensed neighbour (13 % of the
 /// local policy's instructions). For |x| < 2^52 the fraction x - trunc(x) is exact, so comparing
 /// it with +-0.5 decides the tie exactly; larger |x| are integers (or inf/NaN) already.
+/// The tie steps are added as 0 or 1 rather than chosen by a branch: the fraction is random
+/// in the local method's calls, and the two branches mispredicted about once per call (perf:
+/// most of closest_place()'s samples at N = 10,000). t + 0 = t exactly, and a -0 that t + 0
+/// turns into +0 gets its sign back from copysign.
 inline double det_round(double x) {
   if (!(std::fabs(x) < 4503599627370496.0)) return x;               // 2^52: integral, inf or NaN
   const double t = static_cast<double>(static_cast<long long>(x));  // trunc(x), exact
   const double frac = x - t;                                        // exact
-  const double r = frac >= 0.5 ? t + 1.0 : (frac <= -0.5 ? t - 1.0 : t);
+  const double r = t + static_cast<double>(frac >= 0.5) - static_cast<double>(frac <= -0.5);
   return std::copysign(r, x);  // round(-0.3) = -0, like std::round
 }
 
