@@ -142,9 +142,14 @@ bool dominates(Quartile q, int own_clos_column, const Geometry& g) {
   return false;
 }
 
-Classified classify(const RobotVars& self, const SelfView& me, const Neighbour& k,
-                    const Geometry& g, const LocalParams& p) {
-  Classified c;
+namespace {
+// classify(), writing into `c` in place: update_links() classifies straight into its
+// workspace. Returned by value, the 3-byte result was put together from byte stores and read
+// back as a word, which stalled store-to-load forwarding on every neighbour (perf: two thirds
+// of classify()'s samples at N = 200, as many of update_links()'s at the copy).
+inline void classify_into(Classified& c, const RobotVars& self, const SelfView& me,
+                          const Neighbour& k, const Geometry& g, const LocalParams& p) {
+  c = Classified{};
   c.link = quartile(me.f, k.f);
   c.dominant = dominates(c.link, me.clos.j, g);
   if (p.middle_column_tiebreak && (c.link == Quartile::Left || c.link == Quartile::Right) &&
@@ -185,6 +190,13 @@ Classified classify(const RobotVars& self, const SelfView& me, const Neighbour& 
       c.eq26 = inside_vs;
       break;
   }
+}
+}  // namespace
+
+Classified classify(const RobotVars& self, const SelfView& me, const Neighbour& k,
+                    const Geometry& g, const LocalParams& p) {
+  Classified c;
+  classify_into(c, self, me, k, g, p);
   return c;
 }
 
@@ -227,8 +239,8 @@ void update_links(RobotVars& self, const SelfView& me, std::span<const Neighbour
       ws.classified[n] = Classified{};
       continue;
     }
-    const Classified c = classify(self, me, k, g, p);  // line 4
-    ws.classified[n] = c;
+    Classified& c = ws.classified[n];
+    classify_into(c, self, me, k, g, p);                         // line 4
     if (c.dominant) ws.dominant.push_back(static_cast<int>(n));  // line 5
     // Algorithm 1, Require: R_1 cleared any link with R_2 that is not l.
     for (int q = 0; q < 4; ++q)
