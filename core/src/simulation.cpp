@@ -108,6 +108,8 @@ struct Simulation::Impl {
   // The drive and the arc as passes over the robots (issue 14): per robot the products of
   // Eq. 2.11 (|v_cf|, dot and det with the heading), then every heading error in one det_atan2
   // pass, the controls and end headings, every end direction in one det_sincos pass.
+  // Columns (robots), all written by move_robots() and read in the same step:
+  // err_speed, err_along, err_across [m/s]; theta, end_heading [rad]; end_sin, end_cos [-].
   std::vector<double> err_speed, err_along, err_across, theta, end_heading, end_sin, end_cos;
   std::vector<CandidatePair> pairs;
   std::vector<std::uint64_t> touching, touching_prev;
