@@ -36,13 +36,18 @@ const char* to_string(FormationShape shape) {
 }
 
 namespace {
+// asin(min(x, 1)) for x >= 0, as atan2(x, sqrt(1 - x^2)) through det_atan2.
+double det_asin(double x) {
+  x = std::min(1.0, x);
+  return det_atan2(x, std::sqrt(std::max(0.0, 1.0 - x * x)));
+}
+
 // Angle between neighbouring rows of the arc: the chord of the inner column is exactly d.
 // asin(x) = atan2(x, sqrt(1 - x^2)) through det_atan2: the same bits on every CPU (core
 // README, "Deterministic atan2 / sincos"), as every transcendental of the shapes.
 double arc_dtheta(const FormationDef& f) {
   const double inner = f.arc_radius_m - 0.5 * (f.columns - 1) * f.spacing_m;
-  const double x = std::min(1.0, f.spacing_m / (2.0 * inner));
-  return 2.0 * det_atan2(x, std::sqrt(std::max(0.0, 1.0 - x * x)));
+  return 2.0 * det_asin(f.spacing_m / (2.0 * inner));
 }
 
 // Rounded path corners: the turn theta_k in (-pi, pi] at waypoint P_k and its tangent length
@@ -67,8 +72,7 @@ Corner path_corner(const FormationDef& f, std::size_t k) {
 // d, but such a pair then comes up to 6e-5 d closer than d (measured: 1.39992 m for d = 1.4 m).
 double corner_dphi(const FormationDef& f) {
   const double inner = f.path_corner_radius_m - 0.5 * (f.columns - 1) * f.spacing_m;
-  const double x = std::min(1.0, f.spacing_m / inner);
-  return det_atan2(x, std::sqrt(std::max(0.0, 1.0 - x * x)));
+  return det_asin(f.spacing_m / inner);
 }
 }  // namespace
 
@@ -126,8 +130,11 @@ void FormationDef::validate() const {
     if (path_corner_radius_m != 0.0) {
       require_range("formation.path_corner_radius_m", path_corner_radius_m,
                     0.5 * (columns + 1) * spacing_m, 1e9, false);
+      Corner before = path_corner(*this, 0);
       for (std::size_t k = 0; k + 1 < path.size(); ++k) {
-        const double need = path_corner(*this, k).tangent_m + path_corner(*this, k + 1).tangent_m;
+        const Corner after = path_corner(*this, k + 1);
+        const double need = before.tangent_m + after.tangent_m;
+        before = after;
         const double len = abs(path[k + 1] - path[k]);
         if (!(need <= len * (1.0 + 1e-12))) {
           std::ostringstream m;
