@@ -2,6 +2,7 @@
 #include "swarmform/core/simulation.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -74,9 +75,49 @@ namespace {
 /// pairs that the pushes bring into contact are resolved in the same step [m].
 constexpr double kContactMargin = 0.05;
 struct Near {
-  double d2;  // squared distance [m^2]
+  std::uint64_t d2_bits;  // bit pattern of the squared distance [m^2] (finite, >= +0)
   int id;
 };
+/// (distance, id) order: the nearer first, ties by the smaller id.
+inline bool nearer(const Near& a, const Near& b) {
+  return a.d2_bits < b.d2_bits || (a.d2_bits == b.d2_bits && a.id < b.id);
+}
+/// The movement step's first pass over robot r's movement list ids[0 .. len): appends the
+/// contact candidates (r, id > r) closer than r_r + r_id + margin (or, with kUniform, than the
+/// constant reach sqrt(reach_sq)) to pairs[pair_count ..], counts the entries within the ORCA
+/// distance, and tells whether the segment is still in (distance, id) order. Branch-free: "id >
+/// r" and "in order" are coin flips a branch would mispredict.
+template <bool kUniform>
+inline void scan_segment(const int* ids, std::size_t len, const double* xs, const double* ys,
+                         const double* radii, std::size_t r, Vec2 p, double reach_sq,
+                         double contact_margin, double orca_d2, CandidatePair* pairs,
+                         std::size_t& pair_count, std::size_t& within, bool& out_of_order) {
+  std::size_t count = pair_count, in_orca = 0;
+  bool unordered = false;
+  double prev_d2 = -1.0;
+  int prev_id = -1;
+  const int self = static_cast<int>(r);
+  for (std::size_t c = 0; c < len; ++c) {
+    const int id = ids[c];
+    const double dx = xs[id] - p.x;
+    const double dy = ys[id] - p.y;
+    const double d2 = dx * dx + dy * dy;
+    double limit_sq = reach_sq;
+    if constexpr (!kUniform) {
+      const double reach = radii[r] + radii[id] + contact_margin;
+      limit_sq = reach * reach;
+    }
+    pairs[count] = {self, id};
+    count += static_cast<std::size_t>((id > self) & (d2 < limit_sq));
+    in_orca += d2 <= orca_d2 ? 1 : 0;
+    unordered |= (d2 < prev_d2) | ((d2 == prev_d2) & (id < prev_id));
+    prev_d2 = d2;
+    prev_id = id;
+  }
+  pair_count = count;
+  within = in_orca;
+  out_of_order = unordered;
+}
 struct PolicyEvent {
   double instant;
   int kind;  // 0 = sense, 1 = update (sense first at equal instants)
@@ -90,18 +131,29 @@ struct Simulation::Impl {
 
   std::unique_ptr<NeighbourIndex> index;
   // Verlet lists in CSR form: robot r's candidates are ids[start[r] .. start[r+1]), in the
-  // index's order after a rebuild and by (distance, id) after every movement step.
+  // index's order after a rebuild and by (distance, id) after each of r's sensing instants
+  // (sort_sensing_list()).
   std::vector<std::uint32_t> verlet_start;
   std::vector<int> verlet_ids;
+  // Movement lists, also CSR: robot r's movement candidates are move_ids[move_start[r] ..
+  // move_start[r + 1]), the entries of its Verlet segment that can be among its ORCA neighbours
+  // or contact candidates before the next rebuild (build_movement_lists() says why), in the
+  // Verlet segment's order after a rebuild and by (distance, id) after every movement step.
+  std::vector<std::uint32_t> move_start, previous_move_start;
+  std::vector<int> move_ids, previous_move_ids;  // previous_*: the lists of the last rebuild
+  bool have_move_lists = false;
+  bool senses = false;  // the policy senses (sensing radius > 0): keep the Verlet order for it
+  std::vector<double> select_d2;           // scratch: one Verlet segment's squared anchor distances
   std::vector<double> anchor_x, anchor_y;  // positions at the last rebuild
   double verlet_radius = 0.0;              // query radius used (reach + skin)
   double reach = 0.0;                      // largest exact query radius allowed
   std::vector<int> query;                  // scratch for index queries
 
   // Movement scratch (reused every step).
-  double max_radius = 0.0;     // largest robot radius [m]
-  std::size_t pair_count = 0;  // contact candidates in pairs[0 .. pair_count)
-  std::vector<Near> near;      // one robot's Verlet candidates with distances (longest list)
+  double max_radius = 0.0;      // largest robot radius [m]
+  bool uniform_radius = false;  // every robot has radius[0] (set at each Verlet rebuild)
+  std::size_t pair_count = 0;   // contact candidates in pairs[0 .. pair_count)
+  std::vector<Near> near;       // one robot's Verlet candidates with distances (longest list)
   std::vector<OrcaNeighbour> orca_neighbours;
   OrcaScratch orca_scratch;
   std::vector<double> next_speed, next_turn;
@@ -211,6 +263,7 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   if (!(sensing >= 0.0) || !std::isfinite(sensing))
     throw std::invalid_argument("policy sensing radius must be finite and >= 0");
   m.reach = std::max(params_.orca_neighbour_distance_m, sensing);
+  m.senses = sensing > 0.0;
   m.verlet_radius = m.reach + params_.verlet_skin_m;
   // Per-robot schedule phases: the thesis's run-to-run noise came from the timing of each
   // robot's update; here it is a seeded, per-robot uniform phase in [0, period).
@@ -242,6 +295,8 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   m.anchor_x.resize(n);
   m.anchor_y.resize(n);
   m.verlet_start.resize(n + 1);
+  m.move_start.resize(n + 1);
+  m.previous_move_start.resize(n + 1);
   const auto k = static_cast<std::size_t>(params_.orca_max_neighbours);
   m.orca_neighbours.resize(k);
   m.orca_scratch.reserve(k);
@@ -255,8 +310,11 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
         n, static_cast<std::size_t>(std::ceil((reach + rad) * (reach + rad) / (rad * rad))) + 1);
   };
   m.verlet_ids.reserve(n * per_robot(m.verlet_radius));
+  m.move_ids.reserve(m.verlet_ids.capacity());
+  m.previous_move_ids.reserve(m.verlet_ids.capacity());
   m.query.reserve(per_robot(m.verlet_radius) + 1);
   m.near.resize(per_robot(m.verlet_radius));
+  m.select_d2.resize(per_robot(m.verlet_radius));
   m.pairs.resize(m.verlet_ids.capacity() + 1);
   m.touching.reserve(n * per_robot(2.0 * rad + 0.05));
   m.touching_prev.reserve(n * per_robot(2.0 * rad + 0.05));
@@ -338,11 +396,112 @@ void Simulation::rebuild_neighbour_lists() {
     }
   }
   m.verlet_start[n] = static_cast<std::uint32_t>(m.verlet_ids.size());
+  m.uniform_radius = n > 0 && std::all_of(state_.radius.begin(), state_.radius.end(),
+                                          [&](double rad) { return rad == state_.radius[0]; });
   std::size_t longest = 0;
   for (std::size_t r = 0; r < n; ++r)
     longest = std::max<std::size_t>(longest, m.verlet_start[r + 1] - m.verlet_start[r]);
   if (longest > m.near.size()) m.near.resize(longest);  // only beyond the packing bound
+  if (longest > m.select_d2.size()) m.select_d2.resize(longest);
+  build_movement_lists();
   if (m.verlet_ids.size() + 1 > m.pairs.size()) m.pairs.resize(m.verlet_ids.size() + 1);
+}
+
+void Simulation::build_movement_lists() {
+  // Why a movement list may leave out most of a Verlet segment. Until the next rebuild no robot
+  // is more than h = skin / 2 from its anchor (step() rebuilds as soon as one is). Let D_k be
+  // r's distance at the anchors to its k-th nearest Verlet entry (k = orca_max_neighbours).
+  // Those k robots stay within D_k + 2 h of r, so r's k nearest at any step are within
+  // D_k + 2 h, hence were within D_k + 4 h = D_k + 2 skin at the anchors. A contact candidate
+  // (r_r + r_j + margin apart before a move) was within 2 r_max + margin + skin. Every robot
+  // the ORCA neighbourhood (the k nearest within the ORCA distance, ties by id) or the contact
+  // pairs can take is therefore in the list of entries within
+  //   rho = max(D_k + 2 skin, 2 r_max + margin + skin),
+  // and both are computed from the list exactly as from the whole segment: the same robots in
+  // the same (distance, id) order, and the pairs in the order the whole segment, kept in the
+  // same order, would give them (the list is its subsequence). In a crowd this drops a third of the
+  // entries the movement step scans (formation-200: 20.6 -> 14.2 on average); in a sparse
+  // swarm or with fewer than k entries rho reaches the Verlet radius and nothing is dropped.
+  // D_k need not be exact: any k distinct robots of the segment bound it from above by their
+  // largest distance. The previous movement list's first k entries, r's k nearest at the last
+  // step, give a bound that is almost always exact at O(k) cost; the first build (no previous
+  // list) and runs with faults (a robot of that list may have left) select D_k instead.
+  Impl& m = *impl_;
+  const std::size_t n = state_.size();
+  const auto k = static_cast<std::size_t>(params_.orca_max_neighbours);
+  const double skin = params_.verlet_skin_m;
+  const double contact_rho = 2.0 * m.max_radius + kContactMargin +
+                             2.0 * params_.orca.max_speed_mps * dt_ * (1.0 + 1e-9) + 1e-12 + skin;
+  std::swap(m.move_ids, m.previous_move_ids);
+  std::swap(m.move_start, m.previous_move_start);
+  const bool previous = m.have_move_lists && !m.robot_faults;
+  m.move_ids.clear();
+  const double* const xs = state_.x.data();
+  const double* const ys = state_.y.data();
+  const auto dist_sq = [&](std::size_t r, int id) {
+    const double dx = xs[static_cast<std::size_t>(id)] - xs[r];
+    const double dy = ys[static_cast<std::size_t>(id)] - ys[r];
+    return dx * dx + dy * dy;
+  };
+  for (std::size_t r = 0; r < n; ++r) {
+    m.move_start[r] = static_cast<std::uint32_t>(m.move_ids.size());
+    const std::uint32_t seg = m.verlet_start[r];
+    const std::size_t len = m.verlet_start[r + 1] - seg;
+    const int* const ids = m.verlet_ids.data() + seg;
+    if (len <= k) {  // every entry may be an ORCA neighbour
+      m.move_ids.insert(m.move_ids.end(), ids, ids + len);
+      continue;
+    }
+    double dk_sq = std::numeric_limits<double>::infinity();
+    if (previous && m.previous_move_start[r + 1] - m.previous_move_start[r] >= k) {
+      const int* const old = m.previous_move_ids.data() + m.previous_move_start[r];
+      dk_sq = 0.0;
+      for (std::size_t c = 0; c < k; ++c) dk_sq = std::max(dk_sq, dist_sq(r, old[c]));
+    } else {
+      double* const d2 = m.select_d2.data();
+      for (std::size_t c = 0; c < len; ++c) d2[c] = dist_sq(r, ids[c]);
+      std::nth_element(d2, d2 + (k - 1), d2 + len);
+      dk_sq = d2[k - 1];
+    }
+    const double rho = std::max(std::sqrt(dk_sq) + 2.0 * skin, contact_rho);
+    if (rho >= m.verlet_radius) {
+      m.move_ids.insert(m.move_ids.end(), ids, ids + len);
+      continue;
+    }
+    // A relative 1e-9 more than rho: far above the rounding of these distances.
+    const double rho_sq = rho * rho * (1.0 + 1e-9);
+    for (std::size_t c = 0; c < len; ++c)
+      if (dist_sq(r, ids[c]) <= rho_sq) m.move_ids.push_back(ids[c]);
+  }
+  m.have_move_lists = true;
+  m.move_start[n] = static_cast<std::uint32_t>(m.move_ids.size());
+}
+
+void Simulation::sort_sensing_list(std::size_t r) {
+  Impl& m = *impl_;
+  const std::uint32_t seg = m.verlet_start[r];
+  const std::size_t len = m.verlet_start[r + 1] - seg;
+  int* const ids = m.verlet_ids.data() + seg;
+  Near* const near = m.near.data();
+  const double px = state_.x[r], py = state_.y[r];
+  bool out_of_order = false;
+  for (std::size_t c = 0; c < len; ++c) {
+    const double dx = state_.x[static_cast<std::size_t>(ids[c])] - px;
+    const double dy = state_.y[static_cast<std::size_t>(ids[c])] - py;
+    near[c] = {std::bit_cast<std::uint64_t>(dx * dx + dy * dy), ids[c]};
+    out_of_order |= c > 0 && nearer(near[c], near[c - 1]);
+  }
+  if (!out_of_order) return;
+  for (std::size_t c = 1; c < len; ++c) {  // nearly sorted: 12 steps since r's last instant
+    const Near e = near[c];
+    std::size_t q = c;
+    while (q > 0 && nearer(e, near[q - 1])) {
+      near[q] = near[q - 1];
+      --q;
+    }
+    near[q] = e;
+  }
+  for (std::size_t c = 0; c < len; ++c) ids[c] = near[c].id;
 }
 
 void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out) const {
@@ -381,8 +540,8 @@ void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out
     const double da = d2(a), db = d2(b);
     return da < db || (da == db && a < b);
   };
-  // The Verlet lists are kept in this order after every movement step, and policy instants
-  // come before the next move, so the filtered list is almost always sorted already.
+  // run_policy_instants() puts r's Verlet segment in this order at r's sensing instants, so
+  // there the filtered list is sorted already; any other caller pays for the sort.
   if (!std::is_sorted(out.begin(), out.end(), nearer)) std::sort(out.begin(), out.end(), nearer);
 }
 
@@ -418,6 +577,7 @@ void Simulation::run_policy_instants() {
   for (const PolicyEvent& e : m.events) {
     if (e.kind == 0) {
       if (m.dropout) ++m.sense_tick[static_cast<std::size_t>(e.robot)];
+      if (m.senses) sort_sensing_list(static_cast<std::size_t>(e.robot));
       policy_.sense(e.robot, ctx);
     } else {
       any_update = true;
@@ -452,8 +612,13 @@ void Simulation::move_robots() {
   std::size_t pair_count = 0;
   const double contact_margin =
       kContactMargin + 2.0 * params_.orca.max_speed_mps * dt_ * (1.0 + 1e-9) + 1e-12;
-  int* const ids = m.verlet_ids.data();
-  const std::uint32_t* const start = m.verlet_start.data();
+  // Every robot the same radius (the usual case): the contact reach is one constant, and the
+  // scan need not load the neighbour's radius. (r + r) + margin is the per-pair expression's
+  // value for equal radii, so the candidates are the same; -1 means "per pair".
+  const double uniform_reach = m.uniform_radius ? (radii[0] + radii[0]) + contact_margin : -1.0;
+  const double uniform_reach_sq = m.uniform_radius ? uniform_reach * uniform_reach : -1.0;
+  int* const ids = m.move_ids.data();
+  const std::uint32_t* const start = m.move_start.data();
   // Scratch as long as the longest Verlet list (sized at rebuild).
   Near* const near = m.near.data();
   // Robots that do not move (faults: removed, not yet joined, stopped); nullptr without faults.
@@ -464,7 +629,8 @@ void Simulation::move_robots() {
     const Vec2 goal{state_.goal_x[r], state_.goal_y[r]};
     const Vec2 v_pref = preferred_velocity(p, goal, params_.drive);
     // The ORCA neighbourhood: the k nearest within the ORCA distance, ties by smaller id, in
-    // order of (distance, id). Each robot's Verlet segment is kept sorted by (distance, id)
+    // order of (distance, id). Each robot's movement list (a subsequence of its Verlet segment
+    // that holds every candidate, build_movement_lists()) is kept sorted by (distance, id)
     // from the previous step; robots move little per step, so re-sorting it by insertion is
     // close to linear and nearly branch-predictable. The strict order makes the result
     // independent of the previous order (determinism).
@@ -481,28 +647,25 @@ void Simulation::move_robots() {
     // write-back are skipped.
     std::size_t within = 0;
     bool out_of_order = false;
-    double prev_d2 = -1.0;
-    int prev_id = -1;
-    for (std::size_t c = 0; c < len; ++c) {
-      const int id = ids[seg + c];
-      const double dx = xs[id] - p.x;
-      const double dy = ys[id] - p.y;
-      const double d2 = dx * dx + dy * dy;
-      near[c] = {d2, id};
-      const double reach = radii[r] + radii[id] + contact_margin;
-      pairs[pair_count] = {static_cast<int>(r), id};  // branch-free: "id > r" is a coin flip
-      pair_count += (id > static_cast<int>(r)) & (d2 < reach * reach);
-      within += d2 <= orca_d2 ? 1 : 0;
-      out_of_order |= (d2 < prev_d2) | ((d2 == prev_d2) & (id < prev_id));
-      prev_d2 = d2;
-      prev_id = id;
-    }
+    if (uniform_reach_sq >= 0.0)
+      scan_segment<true>(ids + seg, len, xs, ys, radii, r, p, uniform_reach_sq, contact_margin,
+                         orca_d2, pairs, pair_count, within, out_of_order);
+    else
+      scan_segment<false>(ids + seg, len, xs, ys, radii, r, p, uniform_reach_sq, contact_margin,
+                          orca_d2, pairs, pair_count, within, out_of_order);
     if (out_of_order) {
-      for (std::size_t c = 1; c < len; ++c) {
-        const Near e = near[c];
+      // The distances again (the same operations, so the same bits; storing them in the scan
+      // costs more than recomputing them for the 17-34 % of segments that need the sort),
+      // inserted as they come. The order compares integer keys: a squared distance is finite
+      // and >= +0, and such doubles order as their bit patterns, so (distance, id) is one
+      // integer comparison chain with no NaN branches.
+      for (std::size_t c = 0; c < len; ++c) {
+        const int id = ids[seg + c];
+        const double dx = xs[id] - p.x;
+        const double dy = ys[id] - p.y;
+        const Near e{std::bit_cast<std::uint64_t>(dx * dx + dy * dy), id};
         std::size_t q = c;
-        while (q > 0 &&
-               (e.d2 < near[q - 1].d2 || (e.d2 == near[q - 1].d2 && e.id < near[q - 1].id))) {
+        while (q > 0 && nearer(e, near[q - 1])) {
           near[q] = near[q - 1];
           --q;
         }
@@ -520,7 +683,7 @@ void Simulation::move_robots() {
     const std::size_t found = std::min(within, max_k);
     OrcaNeighbour* const nb = m.orca_neighbours.data();
     for (std::size_t c = 0; c < found; ++c) {
-      const auto j = static_cast<std::size_t>(near[c].id);
+      const auto j = static_cast<std::size_t>(ids[seg + c]);
       nb[c] = {{xs[j], ys[j]}, {vxs[j], vys[j]}, radii[j]};
     }
     const Vec2 v_cf =
@@ -843,14 +1006,18 @@ void Simulation::apply_reorganise() {
   policy_.formation_changed(ctx, state_);
   // The policy's sensing radius may have changed with d: new reach, room and Verlet lists.
   m.reach = std::max(params_.orca_neighbour_distance_m, policy_.sensing_radius());
+  m.senses = policy_.sensing_radius() > 0.0;
   m.verlet_radius = m.reach + params_.verlet_skin_m;
   const double rad = params_.robot_radius_m;
   const double reach = m.verlet_radius + rad;  // the constructor's packing bound
   const std::size_t bound = std::min<std::size_t>(
       n, static_cast<std::size_t>(std::ceil(reach * reach / (rad * rad))) + 1);
   m.verlet_ids.reserve(n * bound);
+  m.move_ids.reserve(m.verlet_ids.capacity());
+  m.previous_move_ids.reserve(m.verlet_ids.capacity());
   m.query.reserve(n + 1);
   if (m.near.size() < bound) m.near.resize(bound);
+  if (m.select_d2.size() < bound) m.select_d2.resize(bound);
   if (m.pairs.size() < m.verlet_ids.capacity() + 1) m.pairs.resize(m.verlet_ids.capacity() + 1);
   rebuild_neighbour_lists();
   m.detector = ConvergenceDetector(params_.convergence, formation_.columns(), n);
@@ -939,9 +1106,20 @@ SimulationResult Simulation::result() const {
   return res;
 }
 
+std::span<const int> Simulation::movement_candidates(int r) const {
+  const Impl& m = *impl_;
+  const auto rr = static_cast<std::size_t>(r);
+  if (r < 0 || rr >= state_.size())
+    throw std::out_of_range("movement_candidates: robot " + std::to_string(r) + " of " +
+                            std::to_string(state_.size()));
+  return {m.move_ids.data() + m.move_start[rr], m.move_start[rr + 1] - m.move_start[rr]};
+}
+
 std::size_t Simulation::scratch_capacity_bytes() const {
   const Impl& m = *impl_;
   return m.verlet_start.capacity() * 4 + m.verlet_ids.capacity() * 4 + m.query.capacity() * 4 +
+         m.move_start.capacity() * 4 + m.move_ids.capacity() * 4 + m.select_d2.capacity() * 8 +
+         m.previous_move_start.capacity() * 4 + m.previous_move_ids.capacity() * 4 +
          m.near.capacity() * sizeof(Near) + m.orca_neighbours.capacity() * sizeof(OrcaNeighbour) +
          m.orca_scratch.lines.capacity() * sizeof(OrcaLine) +
          m.orca_scratch.projected.capacity() * sizeof(OrcaLine) +

@@ -4,6 +4,7 @@
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -263,4 +264,54 @@ TEST(Simulation, RecorderCapturesRequestedTimes) {
   EXPECT_NEAR(r.trajectory[1].time_s, 1.0, 1e-9);
   EXPECT_NEAR(r.trajectory[2].time_s, 2.5, 1e-9);
   EXPECT_EQ(r.trajectory[3].positions.size(), 10u);
+}
+
+TEST(Simulation, MovementListsHoldEveryOrcaNeighbourAndContactCandidate) {
+  // build_movement_lists() keeps per robot only the Verlet entries within D_k + 2 skin (and the
+  // contact reach). Brute force over all robots before every movement step: each robot's k
+  // nearest within the ORCA distance (ties by id) and every robot within r_i + r_j + 0.05 m +
+  // 2 v_max dt (the contact candidates) must be in its movement list. The formation-200 start
+  // is a dense crowd that jams, where the lists drop about a third of the Verlet entries (the
+  // second check makes sure the test sees pruned lists at all). Two skins: rebuilt often and
+  // rarely.
+  const MovementScenario sc = formation_scenario(200, 3);
+  for (const double skin : {0.3, 0.1}) {
+    WorldGoalPolicy policy(sc.goals);
+    SimulationParams p;
+    p.verlet_skin_m = skin;
+    Simulation sim(default_formation(), p, sc.initial, policy, 3);
+    const auto k = static_cast<std::size_t>(p.orca_max_neighbours);
+    const double contact = 2.0 * p.robot_radius_m + 0.05 + 2.0 * p.orca.max_speed_mps * sim.dt();
+    long missing = 0, checked = 0, pruned = 0;
+    std::vector<std::pair<double, int>> all;
+    sim.observe(3, [&](const Simulation& s) {  // every third step: the test's own cost
+      const SwarmState& st = s.state();
+      const int n = static_cast<int>(st.size());
+      for (int r = 0; r < n; ++r) {
+        const std::span<const int> list = s.movement_candidates(r);
+        const auto in_list = [&](int j) {
+          return std::find(list.begin(), list.end(), j) != list.end();
+        };
+        all.clear();
+        for (int j = 0; j < n; ++j)
+          if (j != r) all.push_back({abs_sq(st.position(j) - st.position(r)), j});
+        std::sort(all.begin(), all.end());
+        for (std::size_t c = 0; c < all.size(); ++c) {
+          const bool orca =
+              c < k && all[c].first <= p.orca_neighbour_distance_m * p.orca_neighbour_distance_m;
+          const bool touch = all[c].first < contact * contact;
+          if ((orca || touch) && !in_list(all[c].second)) ++missing;
+        }
+        std::size_t verlet = 0;  // Verlet entries: everyone within reach + skin
+        for (const auto& [d2, j] : all)
+          if (d2 <= (3.0 + skin) * (3.0 + skin)) ++verlet;
+        pruned += list.size() + 2 < verlet ? 1 : 0;
+        ++checked;
+      }
+    });
+    for (int step = 0; step < 1200; ++step) sim.step();
+    EXPECT_EQ(missing, 0) << "skin " << skin;
+    EXPECT_EQ(checked, 200L * 401);  // at observe() and after every third step
+    EXPECT_GT(pruned, checked / 10) << "skin " << skin << ": the lists were hardly pruned";
+  }
 }

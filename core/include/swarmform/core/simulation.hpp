@@ -227,6 +227,10 @@ class Simulation {
   bool takes_part(int r) const;
   /// See PolicyContext::is_obstacle.
   bool is_obstacle(int r) const;
+  /// Robot r's movement list: the robots the next movement step scans for r's ORCA neighbours
+  /// and contact pairs, a subset of its Verlet candidates (build_movement_lists() in
+  /// simulation.cpp says which may be left out and why). For tests and diagnostics.
+  std::span<const int> movement_candidates(int r) const;
   /// Heap bytes reserved by the run's scratch (for the no-allocation check).
   std::size_t scratch_capacity_bytes() const;
   /// A 64-bit hash of every column of the state (bitwise), for determinism tests.
@@ -235,6 +239,8 @@ class Simulation {
  private:
   struct Impl;
   void rebuild_neighbour_lists();
+  void build_movement_lists();
+  void sort_sensing_list(std::size_t r);
   void run_policy_instants();
   void move_robots();
   void capture_frame();
