@@ -163,6 +163,7 @@ struct Simulation::Impl {
   // Columns (robots), all written by move_robots() and read in the same step:
   // err_speed, err_along, err_across [m/s]; theta, end_heading [rad]; end_sin, end_cos [-].
   std::vector<double> err_speed, err_along, err_across, theta, end_heading, end_sin, end_cos;
+  std::vector<double> pref_x, pref_y;  // (robots) v_pref of Eq. 2.10 [m/s], written per step
   std::vector<CandidatePair> pairs;
   std::vector<std::uint64_t> touching, touching_prev;
 
@@ -290,7 +291,7 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   m.next_speed.resize(n);
   m.next_turn.resize(n);
   for (std::vector<double>* column : {&m.err_speed, &m.err_along, &m.err_across, &m.theta,
-                                      &m.end_heading, &m.end_sin, &m.end_cos})
+                                      &m.end_heading, &m.end_sin, &m.end_cos, &m.pref_x, &m.pref_y})
     column->resize(n);
   m.anchor_x.resize(n);
   m.anchor_y.resize(n);
@@ -623,11 +624,18 @@ void Simulation::move_robots() {
   Near* const near = m.near.data();
   // Robots that do not move (faults: removed, not yet joined, stopped); nullptr without faults.
   const std::uint8_t* const still = m.robot_faults ? m.still.data() : nullptr;
-  // Compute: every robot reads the current columns ...
+  // Compute: every robot reads the current columns ... First Eq. 2.10 for all robots, as its
+  // own pass: each robot's sqrt and two divisions form a chain of ~60 cycles that the CPU
+  // overlaps across robots here but not inside the neighbour pass, whose work depends on it.
+  for (std::size_t r = 0; r < n; ++r) {
+    const Vec2 v =
+        preferred_velocity({xs[r], ys[r]}, {state_.goal_x[r], state_.goal_y[r]}, params_.drive);
+    m.pref_x[r] = v.x;
+    m.pref_y[r] = v.y;
+  }
   for (std::size_t r = 0; r < n; ++r) {
     const Vec2 p{xs[r], ys[r]};
-    const Vec2 goal{state_.goal_x[r], state_.goal_y[r]};
-    const Vec2 v_pref = preferred_velocity(p, goal, params_.drive);
+    const Vec2 v_pref{m.pref_x[r], m.pref_y[r]};
     // The ORCA neighbourhood: the k nearest within the ORCA distance, ties by smaller id, in
     // order of (distance, id). Each robot's movement list (a subsequence of its Verlet segment
     // that holds every candidate, build_movement_lists()) is kept sorted by (distance, id)
