@@ -397,13 +397,17 @@ void OrcaScratch::reserve(std::size_t max_neighbours) {
   projected.reserve(max_neighbours);
 }
 
-Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred,
-                   std::span<const OrcaNeighbour> neighbours, const OrcaParams& params,
-                   OrcaScratch& scratch) {
+namespace {
+
+/// orca_velocity() over n neighbours, neighbour(c) giving the c-th as an OrcaNeighbour: from a
+/// span, or built from the swarm's columns, which the inlined call reads straight into
+/// registers.
+template <class NeighbourAt>
+Vec2 orca_velocity_of(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred, std::size_t n,
+                      NeighbourAt neighbour, const OrcaParams& params, OrcaScratch& scratch) {
   const double inv_tau = 1.0 / params.time_horizon_s;
   const double v_max = params.max_speed_mps;
 
-  const std::size_t n = neighbours.size();
   const auto scalar = [&](const OrcaNeighbour& nb) {
     return half_plane(nb.position - position, velocity - nb.velocity, radius_m + nb.radius_m,
                       velocity, inv_tau, params.time_step_s);
@@ -414,14 +418,14 @@ Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred
   std::size_t j = 0;
 #if defined(__SSE2__)
   for (; j + 2 <= n; j += 2) {
-    if (!half_planes_pair(neighbours[j], neighbours[j + 1], position, velocity, radius_m, inv_tau,
-                          out + j)) {
-      out[j] = scalar(neighbours[j]);
-      out[j + 1] = scalar(neighbours[j + 1]);
+    const OrcaNeighbour a = neighbour(j), b = neighbour(j + 1);
+    if (!half_planes_pair(a, b, position, velocity, radius_m, inv_tau, out + j)) {
+      out[j] = scalar(a);
+      out[j + 1] = scalar(b);
     }
   }
 #endif
-  for (; j < n; ++j) out[j] = scalar(neighbours[j]);
+  for (; j < n; ++j) out[j] = scalar(neighbour(j));
 
   const OrcaLine* lines = out;
   Vec2 result;
@@ -431,6 +435,29 @@ Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred
     solve_least_violation(lines, n, failed, v_max, scratch.projected, result);
   }
   return result;
+}
+
+}  // namespace
+
+Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred,
+                   std::span<const OrcaNeighbour> neighbours, const OrcaParams& params,
+                   OrcaScratch& scratch) {
+  return orca_velocity_of(
+      position, velocity, radius_m, preferred, neighbours.size(),
+      [&](std::size_t c) -> const OrcaNeighbour& { return neighbours[c]; }, params, scratch);
+}
+
+Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred,
+                   std::span<const int> neighbour_ids, const OrcaColumns& columns,
+                   const OrcaParams& params, OrcaScratch& scratch) {
+  return orca_velocity_of(
+      position, velocity, radius_m, preferred, neighbour_ids.size(),
+      [&](std::size_t c) {
+        const auto k = static_cast<std::size_t>(neighbour_ids[c]);
+        return OrcaNeighbour{
+            {columns.x[k], columns.y[k]}, {columns.vx[k], columns.vy[k]}, columns.radius[k]};
+      },
+      params, scratch);
 }
 
 }  // namespace swarmform

@@ -154,7 +154,6 @@ struct Simulation::Impl {
   bool uniform_radius = false;  // every robot has radius[0] (set at each Verlet rebuild)
   std::size_t pair_count = 0;   // contact candidates in pairs[0 .. pair_count)
   std::vector<Near> near;       // one robot's Verlet candidates with distances (longest list)
-  std::vector<OrcaNeighbour> orca_neighbours;
   OrcaScratch orca_scratch;
   std::vector<double> next_speed, next_turn;
   // The drive and the arc as passes over the robots (issue 14): per robot the products of
@@ -299,7 +298,6 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   m.move_start.resize(n + 1);
   m.previous_move_start.resize(n + 1);
   const auto k = static_cast<std::size_t>(params_.orca_max_neighbours);
-  m.orca_neighbours.resize(k);
   m.orca_scratch.reserve(k);
   m.events.reserve(2 * n);
   // Non-overlapping discs of radius r: at most (R + r)^2 / r^2 centres lie within R of a robot,
@@ -607,12 +605,12 @@ void Simulation::move_robots() {
   const double* const vxs = state_.vx.data();
   const double* const vys = state_.vy.data();
   const double* const radii = state_.radius.data();
-  m.orca_neighbours.resize(max_k);
   // Room for every Verlet entry (at most one pair each), sized at rebuild.
   CandidatePair* const pairs = m.pairs.data();
   std::size_t pair_count = 0;
   const double contact_margin =
       kContactMargin + 2.0 * params_.orca.max_speed_mps * dt_ * (1.0 + 1e-9) + 1e-12;
+  const OrcaColumns columns{xs, ys, vxs, vys, radii};
   // Every robot the same radius (the usual case): the contact reach is one constant, and the
   // scan need not load the neighbour's radius. (r + r) + margin is the per-pair expression's
   // value for equal radii, so the candidates are the same; -1 means "per pair".
@@ -689,14 +687,11 @@ void Simulation::move_robots() {
       continue;
     }
     const std::size_t found = std::min(within, max_k);
-    OrcaNeighbour* const nb = m.orca_neighbours.data();
-    for (std::size_t c = 0; c < found; ++c) {
-      const auto j = static_cast<std::size_t>(ids[seg + c]);
-      nb[c] = {{xs[j], ys[j]}, {vxs[j], vys[j]}, radii[j]};
-    }
-    const Vec2 v_cf =
-        orca_velocity(p, state_.velocity(r), state_.radius[r], v_pref,
-                      std::span<const OrcaNeighbour>(nb, found), params_.orca, m.orca_scratch);
+    // ORCA reads the neighbours from the columns: copying them into OrcaNeighbour structs
+    // first cost 16 % of this function's samples at formation-200 (perf).
+    const Vec2 v_cf = orca_velocity(p, state_.velocity(r), state_.radius[r], v_pref,
+                                    std::span<const int>(ids + seg, found), columns, params_.orca,
+                                    m.orca_scratch);
     const HeadingError e =
         heading_error_of(v_cf, Vec2{state_.heading_cos[r], state_.heading_sin[r]});
     m.err_speed[r] = e.speed;
@@ -1128,8 +1123,7 @@ std::size_t Simulation::scratch_capacity_bytes() const {
   return m.verlet_start.capacity() * 4 + m.verlet_ids.capacity() * 4 + m.query.capacity() * 4 +
          m.move_start.capacity() * 4 + m.move_ids.capacity() * 4 + m.select_d2.capacity() * 8 +
          m.previous_move_start.capacity() * 4 + m.previous_move_ids.capacity() * 4 +
-         m.near.capacity() * sizeof(Near) + m.orca_neighbours.capacity() * sizeof(OrcaNeighbour) +
-         m.orca_scratch.lines.capacity() * sizeof(OrcaLine) +
+         m.near.capacity() * sizeof(Near) + m.orca_scratch.lines.capacity() * sizeof(OrcaLine) +
          m.orca_scratch.projected.capacity() * sizeof(OrcaLine) +
          m.pairs.capacity() * sizeof(CandidatePair) + m.touching.capacity() * 8 +
          m.touching_prev.capacity() * 8 + m.events.capacity() * sizeof(PolicyEvent);

@@ -422,3 +422,70 @@ TEST(Orca, PairedLanesEqualTheScalarPath) {
 
 }  // namespace
 }  // namespace swarmform
+
+namespace swarmform {
+namespace {
+
+TEST(Orca, ColumnFormEqualsTheSpanForm) {
+  // orca_velocity(ids, columns): the movement step's form. Scenes of 0-14 neighbours drawn in
+  // a crowd (arc, leg and overlapping pairs, feasible and infeasible LPs, both infeasible
+  // choices), the neighbours stored in columns in a shuffled order: the result and every
+  // half-plane must be bit for bit those of the span form on the same neighbours.
+  Rng rng(20261222);
+  auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  OrcaScratch span_scratch, column_scratch;
+  int infeasible = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    OrcaParams params;
+    params.infeasible = trial % 2 == 0 ? RuleChoice::Text : RuleChoice::Engine;
+    const Vec2 position{rng.uniform(-5, 5), rng.uniform(-5, 5)};
+    const Vec2 velocity{rng.uniform(-1.2, 1.2), rng.uniform(-1.2, 1.2)};
+    const Vec2 preferred{rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)};
+    const auto count = static_cast<std::size_t>(trial % 15);
+    std::vector<OrcaNeighbour> nb(count);
+    std::vector<double> x(count + 3), y(count + 3), vx(count + 3), vy(count + 3), radius(count + 3);
+    std::vector<int> ids(count);
+    for (std::size_t c = 0; c < count; ++c) {
+      const double dist = rng.uniform01() < 0.05 ? rng.uniform(0.01, 0.59) : rng.uniform(0.61, 3.0);
+      const double angle = rng.uniform(-3.14159, 3.14159);
+      nb[c] = {{position.x + dist * std::cos(angle), position.y + dist * std::sin(angle)},
+               {rng.uniform(-1.2, 1.2), rng.uniform(-1.2, 1.2)},
+               rng.uniform(0.25, 0.35)};
+    }
+    std::vector<int> slots(count + 3);  // distinct column slots in a shuffled order
+    for (std::size_t k = 0; k < slots.size(); ++k) slots[k] = static_cast<int>(k);
+    for (std::size_t k = slots.size() - 1; k > 0; --k)
+      std::swap(
+          slots[k],
+          slots[static_cast<std::size_t>(rng.uniform01() * static_cast<double>(k + 1)) % (k + 1)]);
+    for (std::size_t c = 0; c < count; ++c) ids[c] = slots[c];
+    for (std::size_t c = 0; c < count; ++c) {
+      const auto k = static_cast<std::size_t>(ids[c]);
+      x[k] = nb[c].position.x;
+      y[k] = nb[c].position.y;
+      vx[k] = nb[c].velocity.x;
+      vy[k] = nb[c].velocity.y;
+      radius[k] = nb[c].radius_m;
+    }
+    const Vec2 a = orca_velocity(position, velocity, 0.3, preferred, nb, params, span_scratch);
+    const Vec2 b = orca_velocity(position, velocity, 0.3, preferred, ids,
+                                 {x.data(), y.data(), vx.data(), vy.data(), radius.data()}, params,
+                                 column_scratch);
+    ASSERT_TRUE(same_bits(a.x, b.x) && same_bits(a.y, b.y)) << "trial " << trial;
+    ASSERT_EQ(span_scratch.lines.size(), column_scratch.lines.size());
+    for (std::size_t c = 0; c < count; ++c) {
+      const OrcaLine& p = span_scratch.lines[c];
+      const OrcaLine& q = column_scratch.lines[c];
+      ASSERT_TRUE(same_bits(p.point.x, q.point.x) && same_bits(p.point.y, q.point.y) &&
+                  same_bits(p.direction.x, q.direction.x) &&
+                  same_bits(p.direction.y, q.direction.y))
+          << "trial " << trial << " line " << c;
+    }
+    if (params.infeasible == RuleChoice::Engine && a.x == 0.0 && a.y == 0.0 && count > 0)
+      ++infeasible;
+  }
+  EXPECT_GT(infeasible, 20);  // the fallback choice was exercised
+}
+
+}  // namespace
+}  // namespace swarmform

@@ -60,4 +60,22 @@ Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred
                    std::span<const OrcaNeighbour> neighbours, const OrcaParams& params,
                    OrcaScratch& scratch);
 
+/// The neighbours' columns of a structure-of-arrays swarm [m, m/s, m]: neighbour id k is at
+/// (x[k], y[k]) with velocity (vx[k], vy[k]) and radius radius[k].
+struct OrcaColumns {
+  const double* x;
+  const double* y;
+  const double* vx;
+  const double* vy;
+  const double* radius;
+};
+
+/// orca_velocity() with the neighbours given as ids into `columns`, in that order: the
+/// movement step's form, which reads each neighbour where it is instead of copying it into an
+/// OrcaNeighbour first. The same operations in the same order, so the same bits as the span
+/// form on the same neighbours (tests/core/test_orca.cpp).
+Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred,
+                   std::span<const int> neighbour_ids, const OrcaColumns& columns,
+                   const OrcaParams& params, OrcaScratch& scratch);
+
 }  // namespace swarmform
