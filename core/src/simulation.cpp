@@ -143,6 +143,8 @@ struct Simulation::Impl {
   std::vector<int> move_ids, previous_move_ids;  // previous_*: the lists of the last rebuild
   bool have_move_lists = false;
   bool senses = false;  // the policy senses (sensing radius > 0): keep the Verlet order for it
+  // (robots) step count at which r's Verlet segment was last sorted (-1: not since a rebuild)
+  std::vector<long> sensing_sorted_at;
   std::vector<double> select_d2;           // scratch: one Verlet segment's squared anchor distances
   std::vector<double> anchor_x, anchor_y;  // positions at the last rebuild
   double verlet_radius = 0.0;              // query radius used (reach + skin)
@@ -297,6 +299,7 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   m.verlet_start.resize(n + 1);
   m.move_start.resize(n + 1);
   m.previous_move_start.resize(n + 1);
+  m.sensing_sorted_at.assign(n, -1);
   const auto k = static_cast<std::size_t>(params_.orca_max_neighbours);
   m.orca_scratch.reserve(k);
   m.events.reserve(2 * n);
@@ -395,6 +398,7 @@ void Simulation::rebuild_neighbour_lists() {
     }
   }
   m.verlet_start[n] = static_cast<std::uint32_t>(m.verlet_ids.size());
+  std::fill(m.sensing_sorted_at.begin(), m.sensing_sorted_at.end(), -1L);
   m.uniform_radius = n > 0 && std::all_of(state_.radius.begin(), state_.radius.end(),
                                           [&](double rad) { return rad == state_.radius[0]; });
   std::size_t longest = 0;
@@ -478,6 +482,7 @@ void Simulation::build_movement_lists() {
 
 void Simulation::sort_sensing_list(std::size_t r) {
   Impl& m = *impl_;
+  m.sensing_sorted_at[r] = step_count_;
   const std::uint32_t seg = m.verlet_start[r];
   const std::size_t len = m.verlet_start[r + 1] - seg;
   int* const ids = m.verlet_ids.data() + seg;
@@ -513,11 +518,17 @@ void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out
   const auto rr = static_cast<std::size_t>(r);
   const double r2 = radius_m * radius_m;
   const double px = state_.x[rr], py = state_.y[rr];
+  // Sorted at this step (r's sensing instant, sort_sensing_list()): the robots within the
+  // radius are a prefix of the segment, already in (distance, id) order.
+  const bool sorted = m.sensing_sorted_at[rr] == step_count_;
   for (std::uint32_t s = m.verlet_start[rr]; s < m.verlet_start[rr + 1]; ++s) {
     const int id = m.verlet_ids[s];
     const double dx = state_.x[static_cast<std::size_t>(id)] - px;
     const double dy = state_.y[static_cast<std::size_t>(id)] - py;
-    if (dx * dx + dy * dy <= r2) out.push_back(id);
+    if (dx * dx + dy * dy <= r2)
+      out.push_back(id);
+    else if (sorted)
+      break;
   }
   if (m.robot_faults || m.dropout) {  // what the faults let r see (faults.hpp)
     const std::uint64_t tick = m.dropout ? m.sense_tick[rr] : 0;
@@ -539,9 +550,9 @@ void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out
     const double da = d2(a), db = d2(b);
     return da < db || (da == db && a < b);
   };
-  // run_policy_instants() puts r's Verlet segment in this order at r's sensing instants, so
-  // there the filtered list is sorted already; any other caller pays for the sort.
-  if (!std::is_sorted(out.begin(), out.end(), nearer)) std::sort(out.begin(), out.end(), nearer);
+  // Any other caller (not at r's sensing instant) pays for the sort.
+  if (!sorted && !std::is_sorted(out.begin(), out.end(), nearer))
+    std::sort(out.begin(), out.end(), nearer);
 }
 
 void Simulation::run_policy_instants() {
