@@ -63,11 +63,11 @@ Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred
 /// The neighbours' columns of a structure-of-arrays swarm [m, m/s, m]: neighbour id k is at
 /// (x[k], y[k]) with velocity (vx[k], vy[k]) and radius radius[k].
 struct OrcaColumns {
-  const double* x;
-  const double* y;
-  const double* vx;
-  const double* vy;
-  const double* radius;
+  const double* x;       ///< (robots) position x [m]
+  const double* y;       ///< (robots) position y [m]
+  const double* vx;      ///< (robots) current velocity x [m/s]
+  const double* vy;      ///< (robots) current velocity y [m/s]
+  const double* radius;  ///< (robots) disc radius [m]
 };
 
 /// orca_velocity() with the neighbours given as ids into `columns`, in that order: the
