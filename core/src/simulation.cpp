@@ -82,6 +82,29 @@ struct Near {
 inline bool nearer(const Near& a, const Near& b) {
   return a.d2_bits < b.d2_bits || (a.d2_bits == b.d2_bits && a.id < b.id);
 }
+/// Sorts ids[0 .. len) by (distance from (px, py), id), in place, by insertion: the lists it
+/// sorts are nearly sorted already, so this is close to linear. The distances are computed
+/// here with the same operations as in every other pass (the same bits); the order compares
+/// integer keys: a squared distance is finite and >= +0, and such doubles order as their bit
+/// patterns, so (distance, id) is one integer comparison chain with no NaN branches.
+/// `near` is scratch for len entries.
+inline void sort_by_distance(int* ids, std::size_t len, const double* xs, const double* ys,
+                             double px, double py, Near* near) {
+  for (std::size_t c = 0; c < len; ++c) {
+    const int id = ids[c];
+    const double dx = xs[id] - px;
+    const double dy = ys[id] - py;
+    const Near e{std::bit_cast<std::uint64_t>(dx * dx + dy * dy), id};
+    std::size_t q = c;
+    while (q > 0 && nearer(e, near[q - 1])) {
+      near[q] = near[q - 1];
+      --q;
+    }
+    near[q] = e;
+  }
+  for (std::size_t c = 0; c < len; ++c) ids[c] = near[c].id;
+}
+
 /// The movement step's first pass over robot r's movement list ids[0 .. len): appends the
 /// contact candidates (r, id > r) closer than r_r + r_id + margin (or, with kUniform, than the
 /// constant reach sqrt(reach_sq)) to pairs[pair_count ..], counts the entries within the ORCA
@@ -153,7 +176,7 @@ struct Simulation::Impl {
 
   // Movement scratch (reused every step).
   double max_radius = 0.0;      // largest robot radius [m]
-  bool uniform_radius = false;  // every robot has radius[0] (set at each Verlet rebuild)
+  bool uniform_radius = false;  // every robot has radius[0] (radii are set once, at construction)
   std::size_t pair_count = 0;   // contact candidates in pairs[0 .. pair_count)
   std::vector<Near> near;       // one robot's Verlet candidates with distances (longest list)
   OrcaScratch orca_scratch;
@@ -261,6 +284,8 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   impl_->detector = ConvergenceDetector(params_.convergence, formation_.columns(), n);
   Impl& m = *impl_;
   for (double rad : state_.radius) m.max_radius = std::max(m.max_radius, rad);
+  m.uniform_radius = n > 0 && std::all_of(state_.radius.begin(), state_.radius.end(),
+                                          [&](double rad) { return rad == state_.radius[0]; });
   const double sensing = policy_.sensing_radius();
   if (!(sensing >= 0.0) || !std::isfinite(sensing))
     throw std::invalid_argument("policy sensing radius must be finite and >= 0");
@@ -399,8 +424,6 @@ void Simulation::rebuild_neighbour_lists() {
   }
   m.verlet_start[n] = static_cast<std::uint32_t>(m.verlet_ids.size());
   std::fill(m.sensing_sorted_at.begin(), m.sensing_sorted_at.end(), -1L);
-  m.uniform_radius = n > 0 && std::all_of(state_.radius.begin(), state_.radius.end(),
-                                          [&](double rad) { return rad == state_.radius[0]; });
   std::size_t longest = 0;
   for (std::size_t r = 0; r < n; ++r)
     longest = std::max<std::size_t>(longest, m.verlet_start[r + 1] - m.verlet_start[r]);
@@ -408,6 +431,12 @@ void Simulation::rebuild_neighbour_lists() {
   if (longest > m.select_d2.size()) m.select_d2.resize(longest);
   build_movement_lists();
   if (m.verlet_ids.size() + 1 > m.pairs.size()) m.pairs.resize(m.verlet_ids.size() + 1);
+}
+
+double Simulation::contact_margin_m() const {
+  // No robot moves more than v_max dt in a step, so a pair within kContactMargin after the move
+  // was within this before it.
+  return kContactMargin + 2.0 * params_.orca.max_speed_mps * dt_ * (1.0 + 1e-9) + 1e-12;
 }
 
 void Simulation::build_movement_lists() {
@@ -433,8 +462,7 @@ void Simulation::build_movement_lists() {
   const std::size_t n = state_.size();
   const auto k = static_cast<std::size_t>(params_.orca_max_neighbours);
   const double skin = params_.verlet_skin_m;
-  const double contact_rho = 2.0 * m.max_radius + kContactMargin +
-                             2.0 * params_.orca.max_speed_mps * dt_ * (1.0 + 1e-9) + 1e-12 + skin;
+  const double contact_rho = 2.0 * m.max_radius + contact_margin_m() + skin;
   std::swap(m.move_ids, m.previous_move_ids);
   std::swap(m.move_start, m.previous_move_start);
   const bool previous = m.have_move_lists && !m.robot_faults;
@@ -486,26 +514,20 @@ void Simulation::sort_sensing_list(std::size_t r) {
   const std::uint32_t seg = m.verlet_start[r];
   const std::size_t len = m.verlet_start[r + 1] - seg;
   int* const ids = m.verlet_ids.data() + seg;
-  Near* const near = m.near.data();
-  const double px = state_.x[r], py = state_.y[r];
+  const double* const xs = state_.x.data();
+  const double* const ys = state_.y.data();
+  const double px = xs[r], py = ys[r];
+  // Nearly sorted (12 steps since r's last instant), and often still in order: check first.
   bool out_of_order = false;
+  Near prev{0, -1};
   for (std::size_t c = 0; c < len; ++c) {
-    const double dx = state_.x[static_cast<std::size_t>(ids[c])] - px;
-    const double dy = state_.y[static_cast<std::size_t>(ids[c])] - py;
-    near[c] = {std::bit_cast<std::uint64_t>(dx * dx + dy * dy), ids[c]};
-    out_of_order |= c > 0 && nearer(near[c], near[c - 1]);
+    const double dx = xs[static_cast<std::size_t>(ids[c])] - px;
+    const double dy = ys[static_cast<std::size_t>(ids[c])] - py;
+    const Near e{std::bit_cast<std::uint64_t>(dx * dx + dy * dy), ids[c]};
+    out_of_order |= c > 0 && nearer(e, prev);
+    prev = e;
   }
-  if (!out_of_order) return;
-  for (std::size_t c = 1; c < len; ++c) {  // nearly sorted: 12 steps since r's last instant
-    const Near e = near[c];
-    std::size_t q = c;
-    while (q > 0 && nearer(e, near[q - 1])) {
-      near[q] = near[q - 1];
-      --q;
-    }
-    near[q] = e;
-  }
-  for (std::size_t c = 0; c < len; ++c) ids[c] = near[c].id;
+  if (out_of_order) sort_by_distance(ids, len, xs, ys, px, py, m.near.data());
 }
 
 void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out) const {
@@ -619,8 +641,7 @@ void Simulation::move_robots() {
   // Room for every Verlet entry (at most one pair each), sized at rebuild.
   CandidatePair* const pairs = m.pairs.data();
   std::size_t pair_count = 0;
-  const double contact_margin =
-      kContactMargin + 2.0 * params_.orca.max_speed_mps * dt_ * (1.0 + 1e-9) + 1e-12;
+  const double contact_margin = contact_margin_m();
   const OrcaColumns columns{xs, ys, vxs, vys, radii};
   // Every robot the same radius (the usual case): the contact reach is one constant, and the
   // scan need not load the neighbour's radius. (r + r) + margin is the per-pair expression's
@@ -670,26 +691,9 @@ void Simulation::move_robots() {
     else
       scan_segment<false>(ids + seg, len, xs, ys, radii, r, p, uniform_reach_sq, contact_margin,
                           orca_d2, pairs, pair_count, within, out_of_order);
-    if (out_of_order) {
-      // The distances again (the same operations, so the same bits; storing them in the scan
-      // costs more than recomputing them for the 17-34 % of segments that need the sort),
-      // inserted as they come. The order compares integer keys: a squared distance is finite
-      // and >= +0, and such doubles order as their bit patterns, so (distance, id) is one
-      // integer comparison chain with no NaN branches.
-      for (std::size_t c = 0; c < len; ++c) {
-        const int id = ids[seg + c];
-        const double dx = xs[id] - p.x;
-        const double dy = ys[id] - p.y;
-        const Near e{std::bit_cast<std::uint64_t>(dx * dx + dy * dy), id};
-        std::size_t q = c;
-        while (q > 0 && nearer(e, near[q - 1])) {
-          near[q] = near[q - 1];
-          --q;
-        }
-        near[q] = e;
-      }
-      for (std::size_t c = 0; c < len; ++c) ids[seg + c] = near[c].id;
-    }
+    // The scan stores no distances: recomputing them costs less, for the 17-34 % of lists
+    // that need the sort.
+    if (out_of_order) sort_by_distance(ids + seg, len, xs, ys, p.x, p.y, near);
     // Sorted, so the entries within the ORCA distance are a prefix of `within` entries.
     if (still && still[r]) {  // its pairs are collected above; it has no controls
       m.err_speed[r] = 0.0;   // |v_cf| = 0: controls (0, 0), as the drive gives

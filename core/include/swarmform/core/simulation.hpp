@@ -240,6 +240,8 @@ class Simulation {
   struct Impl;
   void rebuild_neighbour_lists();
   void build_movement_lists();
+  /// Contact candidates are pairs closer than r_i + r_j + this before a move [m].
+  double contact_margin_m() const;
   void sort_sensing_list(std::size_t r);
   void run_policy_instants();
   void move_robots();
