@@ -1,6 +1,10 @@
 // The simulation loop (see simulation.hpp for the step order and the Verlet-list contract).
 #include "swarmform/core/simulation.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -82,14 +86,69 @@ struct Near {
 inline bool nearer(const Near& a, const Near& b) {
   return a.d2_bits < b.d2_bits || (a.d2_bits == b.d2_bits && a.id < b.id);
 }
-/// Sorts ids[0 .. len) by (distance from (px, py), id), in place, by insertion: the lists it
-/// sorts are nearly sorted already, so this is close to linear. The distances are computed
-/// here with the same operations as in every other pass (the same bits); the order compares
-/// integer keys: a squared distance is finite and >= +0, and such doubles order as their bit
-/// patterns, so (distance, id) is one integer comparison chain with no NaN branches.
-/// `near` is scratch for len entries.
+/// Longest list sorted by rank (rank_by_distance); longer ones, rare (dense crowds, faults),
+/// by insertion. 64 entries keep the rank pass's scratch on the stack (1 KiB).
+constexpr std::size_t kRankSortMax = 64;
+
+/// Writes ids[0 .. len) in (distance, id) order by rank: each entry's place is the number of
+/// entries nearer than it. The keys are unique (the ids are), so the ranks are a permutation
+/// and the order is the one any correct sort gives. Why not insertion: between two sorts of a
+/// Verlet list (12 steps) the robots of a crowd swap places often, and insertion's inner loop
+/// then mispredicts once per moved entry (perf, 10,000-robot scaling run: the insertion sort
+/// was 14 % of the run, its loop branch the hottest instruction). The rank pass has no
+/// data-dependent branch: len^2 / 2 two-lane comparisons. d2 >= +0 and finite, so comparing
+/// the doubles orders as comparing their bits (the integer keys of `nearer`).
+inline void rank_by_distance(int* ids, std::size_t len, const double* d2, const double* idd) {
+#if defined(__SSE2__)
+  const std::size_t even = len + (len & 1);  // the pad entry (+inf) is never nearer
+  for (std::size_t c = 0; c < len; ++c) {
+    const __m128d dc = _mm_set1_pd(d2[c]);
+    const __m128d ic = _mm_set1_pd(idd[c]);
+    __m128i count = _mm_setzero_si128();
+    for (std::size_t j = 0; j < even; j += 2) {
+      const __m128d dj = _mm_load_pd(d2 + j);
+      const __m128d ij = _mm_load_pd(idd + j);
+      const __m128d less =
+          _mm_or_pd(_mm_cmplt_pd(dj, dc), _mm_and_pd(_mm_cmpeq_pd(dj, dc), _mm_cmplt_pd(ij, ic)));
+      count = _mm_sub_epi64(count, _mm_castpd_si128(less));  // a true lane is -1
+    }
+    const auto rank = static_cast<std::size_t>(_mm_cvtsi128_si64(count) +
+                                               _mm_cvtsi128_si64(_mm_unpackhi_epi64(count, count)));
+    ids[rank] = static_cast<int>(idd[c]);
+  }
+#else
+  for (std::size_t c = 0; c < len; ++c) {
+    std::size_t rank = 0;
+    for (std::size_t j = 0; j < len; ++j)
+      rank += static_cast<std::size_t>((d2[j] < d2[c]) | ((d2[j] == d2[c]) & (idd[j] < idd[c])));
+    ids[rank] = static_cast<int>(idd[c]);
+  }
+#endif
+}
+
+/// Sorts ids[0 .. len) by (distance from (px, py), id), in place: by rank up to kRankSortMax
+/// entries, by insertion beyond (the lists are nearly sorted, so insertion is close to linear
+/// there). The distances are computed here with the same operations as in every other pass
+/// (the same bits); insertion compares integer keys: a squared distance is finite and >= +0,
+/// and such doubles order as their bit patterns, so (distance, id) is one integer comparison
+/// chain with no NaN branches. `near` is scratch for len entries.
 inline void sort_by_distance(int* ids, std::size_t len, const double* xs, const double* ys,
                              double px, double py, Near* near) {
+  if (len <= kRankSortMax) {
+    alignas(16) double d2[kRankSortMax + 1];
+    alignas(16) double idd[kRankSortMax + 1];
+    for (std::size_t c = 0; c < len; ++c) {
+      const int id = ids[c];
+      const double dx = xs[id] - px;
+      const double dy = ys[id] - py;
+      d2[c] = dx * dx + dy * dy;
+      idd[c] = static_cast<double>(id);
+    }
+    d2[len] = std::numeric_limits<double>::infinity();
+    idd[len] = 0.0;
+    rank_by_distance(ids, len, d2, idd);
+    return;
+  }
   for (std::size_t c = 0; c < len; ++c) {
     const int id = ids[c];
     const double dx = xs[id] - px;
@@ -172,6 +231,7 @@ struct Simulation::Impl {
   std::vector<double> anchor_x, anchor_y;  // positions at the last rebuild
   double verlet_radius = 0.0;              // query radius used (reach + skin)
   double reach = 0.0;                      // largest exact query radius allowed
+  double sensing_sq = 0.0;                 // the policy's sensing radius squared [m^2]
   std::vector<int> query;                  // scratch for index queries
 
   // Movement scratch (reused every step).
@@ -291,6 +351,7 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
     throw std::invalid_argument("policy sensing radius must be finite and >= 0");
   m.reach = std::max(params_.orca_neighbour_distance_m, sensing);
   m.senses = sensing > 0.0;
+  m.sensing_sq = sensing * sensing;
   m.verlet_radius = m.reach + params_.verlet_skin_m;
   // Per-robot schedule phases: the thesis's run-to-run noise came from the timing of each
   // robot's update; here it is a seeded, per-robot uniform phase in [0, period).
@@ -517,17 +578,44 @@ void Simulation::sort_sensing_list(std::size_t r) {
   const double* const xs = state_.x.data();
   const double* const ys = state_.y.data();
   const double px = xs[r], py = ys[r];
-  // Nearly sorted (12 steps since r's last instant), and often still in order: check first.
-  bool out_of_order = false;
-  Near prev{0, -1};
-  for (std::size_t c = 0; c < len; ++c) {
-    const double dx = xs[static_cast<std::size_t>(ids[c])] - px;
-    const double dy = ys[static_cast<std::size_t>(ids[c])] - py;
-    const Near e{std::bit_cast<std::uint64_t>(dx * dx + dy * dy), ids[c]};
-    out_of_order |= c > 0 && nearer(e, prev);
-    prev = e;
+  if (len > kRankSortMax) {  // beyond the packing bound's usual lists: sort all of it
+    sort_by_distance(ids, len, xs, ys, px, py, m.near.data());
+    return;
   }
-  if (out_of_order) sort_by_distance(ids, len, xs, ys, px, py, m.near.data());
+  // The policy reads only the robots within its sensing radius, nearest first
+  // (neighbours_within): those go to the front in (distance, id) order, the rest follow in
+  // their old order. In a crowd a third or more of the list lies beyond that radius (the
+  // list's radius is the ORCA distance plus the skin), so the rank pass sorts fewer entries.
+  // One branch-free pass splits the list and tells whether the front is already sorted and
+  // a prefix (most lists at most instants: 12 steps since r's last instant).
+  alignas(16) double d2[kRankSortMax + 1];
+  alignas(16) double idd[kRankSortMax + 1];
+  Near* const beyond = m.near.data();
+  std::size_t in = 0, out = 0;
+  bool changed = false;
+  double last_d2 = -1.0;
+  int last_id = -1;
+  for (std::size_t c = 0; c < len; ++c) {
+    const int id = ids[c];
+    const double dx = xs[static_cast<std::size_t>(id)] - px;
+    const double dy = ys[static_cast<std::size_t>(id)] - py;
+    const double e = dx * dx + dy * dy;
+    const bool inside = e <= m.sensing_sq;
+    d2[in] = e;
+    idd[in] = static_cast<double>(id);
+    beyond[out].id = id;
+    // Inside after an outside entry, or before the last inside one in (distance, id) order.
+    changed |= inside & ((out > 0) | (e < last_d2) | ((e == last_d2) & (id < last_id)));
+    last_d2 = inside ? e : last_d2;
+    last_id = inside ? id : last_id;
+    in += inside ? 1 : 0;
+    out += inside ? 0 : 1;
+  }
+  if (!changed) return;
+  d2[in] = std::numeric_limits<double>::infinity();
+  idd[in] = 0.0;
+  rank_by_distance(ids, in, d2, idd);
+  for (std::size_t q = 0; q < out; ++q) ids[in + q] = beyond[q].id;
 }
 
 void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out) const {
@@ -541,8 +629,9 @@ void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out
   const double r2 = radius_m * radius_m;
   const double px = state_.x[rr], py = state_.y[rr];
   // Sorted at this step (r's sensing instant, sort_sensing_list()): the robots within the
-  // radius are a prefix of the segment, already in (distance, id) order.
-  const bool sorted = m.sensing_sorted_at[rr] == step_count_;
+  // sensing radius, and so within any radius up to it, are a prefix of the segment, already
+  // in (distance, id) order.
+  const bool sorted = m.sensing_sorted_at[rr] == step_count_ && r2 <= m.sensing_sq;
   for (std::uint32_t s = m.verlet_start[rr]; s < m.verlet_start[rr + 1]; ++s) {
     const int id = m.verlet_ids[s];
     const double dx = state_.x[static_cast<std::size_t>(id)] - px;

@@ -135,6 +135,78 @@ TEST(Simulation, VerletQueriesAreExact) {
   EXPECT_GT(policy.queries, 80 * 19);
 }
 
+// Checks every neighbours_within() answer, at the sensing radius and at half of it, against
+// brute force in exact (distance, id) order: the squared distance as the simulation computes
+// it, ties by the smaller id. The goals come from an inner policy.
+class OrderCheckingPolicy final : public GoalPolicy {
+ public:
+  OrderCheckingPolicy(GoalPolicy& inner, double radius_m) : inner_(inner), radius_(radius_m) {}
+  double sensing_radius() const override { return radius_; }
+  void initialise(const PolicyContext& ctx, SwarmState& s) override { inner_.initialise(ctx, s); }
+  void update(int r, const PolicyContext& ctx, SwarmState& s) override {
+    const SwarmState& st = ctx.state();
+    const auto rr = static_cast<std::size_t>(r);
+    for (const double q : {radius_, 0.5 * radius_}) {
+      ctx.neighbours_within(r, q, got_);
+      want_.clear();
+      for (std::size_t k = 0; k < st.size(); ++k) {
+        const double dx = st.x[k] - st.x[rr];
+        const double dy = st.y[k] - st.y[rr];
+        const double d2 = dx * dx + dy * dy;
+        if (k != rr && d2 <= q * q) want_.push_back({d2, static_cast<int>(k)});
+      }
+      std::sort(want_.begin(), want_.end());
+      bool same = want_.size() == got_.size();
+      for (std::size_t k = 0; same && k < got_.size(); ++k) same = want_[k].second == got_[k];
+      if (!same) ++mismatches;
+      longest = std::max(longest, got_.size());
+      ties +=
+          static_cast<long>(std::adjacent_find(want_.begin(), want_.end(), [](auto& a, auto& b) {
+                              return a.first == b.first;
+                            }) != want_.end());
+      ++queries;
+    }
+    inner_.update(r, ctx, s);
+  }
+  int mismatches = 0;
+  long queries = 0;
+  long ties = 0;            // answers with two robots at exactly the same distance
+  std::size_t longest = 0;  // the longest answer
+
+ private:
+  GoalPolicy& inner_;
+  double radius_;
+  std::vector<int> got_;
+  std::vector<std::pair<double, int>> want_;
+};
+
+TEST(Simulation, SensingQueriesAreInExactDistanceIdOrder) {
+  // A still lattice (goals = the start positions, 1 m apart): exact ties at every instant,
+  // and at a 6 m sensing radius lists longer than the rank sort takes (the insertion path).
+  InitialConfiguration lattice;
+  for (int a = 0; a < 18; ++a)
+    for (int b = 0; b < 18; ++b) lattice.positions.push_back({1.0 * a, 1.0 * b});
+  for (const double radius : {2.66, 6.0}) {
+    WorldGoalPolicy still(lattice.positions);
+    OrderCheckingPolicy policy(still, radius);
+    Simulation sim(default_formation(), SimulationParams{}, lattice, policy, 3);
+    for (int s = 0; s < 240; ++s) sim.step();
+    EXPECT_EQ(policy.mismatches, 0) << "radius " << radius;
+    EXPECT_GT(policy.ties, policy.queries / 2) << "radius " << radius;
+    if (radius > 5.0) {
+      EXPECT_GT(policy.longest, 64u);
+    }
+  }
+  // A crowd crossing into its formation: the lists reorder between two instants.
+  const MovementScenario sc = formation_scenario(200, 4);
+  WorldGoalPolicy moving(sc.goals);
+  OrderCheckingPolicy policy(moving, 2.66);
+  Simulation sim(default_formation(), SimulationParams{}, sc.initial, policy, 4);
+  for (int s = 0; s < 1800; ++s) sim.step();
+  EXPECT_EQ(policy.mismatches, 0);
+  EXPECT_GT(policy.queries, 2 * 200 * 140);
+}
+
 TEST(Simulation, ScheduleIsTenHertzPerRobot) {
   struct Counter final : GoalPolicy {
     double sensing_radius() const override { return 0; }
