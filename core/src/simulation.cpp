@@ -89,6 +89,7 @@ inline bool nearer(const Near& a, const Near& b) {
 /// Longest list sorted by rank (rank_by_distance); longer ones, rare (dense crowds, faults),
 /// by insertion. 64 entries keep the rank pass's scratch on the stack (1 KiB).
 constexpr std::size_t kRankSortMax = 64;
+constexpr std::size_t kInsertionMax = 16;
 
 /// Writes ids[0 .. len) in (distance, id) order by rank: each entry's place is the number of
 /// entries nearer than it. The keys are unique (the ids are), so the ranks are a permutation
@@ -632,14 +633,64 @@ void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out
   // sensing radius, and so within any radius up to it, are a prefix of the segment, already
   // in (distance, id) order.
   const bool sorted = m.sensing_sorted_at[rr] == step_count_ && r2 <= m.sensing_sq;
-  for (std::uint32_t s = m.verlet_start[rr]; s < m.verlet_start[rr + 1]; ++s) {
-    const int id = m.verlet_ids[s];
-    const double dx = state_.x[static_cast<std::size_t>(id)] - px;
-    const double dy = state_.y[static_cast<std::size_t>(id)] - py;
-    if (dx * dx + dy * dy <= r2)
-      out.push_back(id);
-    else if (sorted)
-      break;
+  const std::uint32_t seg = m.verlet_start[rr];
+  const std::size_t len = m.verlet_start[rr + 1] - seg;
+  bool in_order = sorted;
+  if (!sorted && len <= kRankSortMax) {
+    // Any other caller (not at r's sensing instant): the entries within the radius, put in
+    // order by the branch-free rank pass (sort_by_distance).
+    alignas(16) double d2[kRankSortMax + 1];
+    alignas(16) double idd[kRankSortMax + 1];
+    // The list is often still in order since r's last instant: then no rank pass.
+    std::size_t in = 0;
+    bool unordered = false;
+    double last_d2 = -1.0;
+    int last_id = -1;
+    for (std::size_t c = 0; c < len; ++c) {
+      const int id = m.verlet_ids[seg + c];
+      const double dx = state_.x[static_cast<std::size_t>(id)] - px;
+      const double dy = state_.y[static_cast<std::size_t>(id)] - py;
+      const double e = dx * dx + dy * dy;
+      const bool inside = e <= r2;
+      d2[in] = e;
+      idd[in] = static_cast<double>(id);
+      unordered |= inside & ((e < last_d2) | ((e == last_d2) & (id < last_id)));
+      last_d2 = inside ? e : last_d2;
+      last_id = inside ? id : last_id;
+      in += inside ? 1 : 0;
+    }
+    out.resize(in);
+    if (unordered && in <= kInsertionMax) {
+      for (std::size_t c = 0; c < in; ++c) {
+        std::size_t q = c;
+        const double e = d2[c], id = idd[c];
+        while (q > 0 && (e < d2[q - 1] || (e == d2[q - 1] && id < idd[q - 1]))) {
+          d2[q] = d2[q - 1];
+          idd[q] = idd[q - 1];
+          --q;
+        }
+        d2[q] = e;
+        idd[q] = id;
+      }
+      for (std::size_t c = 0; c < in; ++c) out[c] = static_cast<int>(idd[c]);
+    } else if (unordered) {
+      d2[in] = std::numeric_limits<double>::infinity();
+      idd[in] = 0.0;
+      rank_by_distance(out.data(), in, d2, idd);
+    } else {
+      for (std::size_t c = 0; c < in; ++c) out[c] = static_cast<int>(idd[c]);
+    }
+    in_order = true;
+  } else {
+    for (std::size_t c = 0; c < len; ++c) {
+      const int id = m.verlet_ids[seg + c];
+      const double dx = state_.x[static_cast<std::size_t>(id)] - px;
+      const double dy = state_.y[static_cast<std::size_t>(id)] - py;
+      if (dx * dx + dy * dy <= r2)
+        out.push_back(id);
+      else if (sorted)
+        break;
+    }
   }
   if (m.robot_faults || m.dropout) {  // what the faults let r see (faults.hpp)
     const std::uint64_t tick = m.dropout ? m.sense_tick[rr] : 0;
@@ -661,8 +712,8 @@ void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out
     const double da = d2(a), db = d2(b);
     return da < db || (da == db && a < b);
   };
-  // Any other caller (not at r's sensing instant) pays for the sort.
-  if (!sorted && !std::is_sorted(out.begin(), out.end(), nearer))
+  // A list longer than the rank pass takes, off r's sensing instant: sorted here.
+  if (!in_order && !std::is_sorted(out.begin(), out.end(), nearer))
     std::sort(out.begin(), out.end(), nearer);
 }
 

@@ -205,6 +205,28 @@ TEST(Simulation, SensingQueriesAreInExactDistanceIdOrder) {
   for (int s = 0; s < 1800; ++s) sim.step();
   EXPECT_EQ(policy.mismatches, 0);
   EXPECT_GT(policy.queries, 2 * 200 * 140);
+  // Off the robots' sensing instants (another caller, e.g. a benchmark): the same answers.
+  const SwarmState& st = sim.state();
+  std::vector<int> got;
+  std::vector<std::pair<double, int>> want;
+  int off_instant_mismatches = 0;
+  for (const double q : {2.66, 1.33}) {
+    for (std::size_t r = 0; r < st.size(); ++r) {
+      sim.neighbours_within(static_cast<int>(r), q, got);
+      want.clear();
+      for (std::size_t k = 0; k < st.size(); ++k) {
+        const double dx = st.x[k] - st.x[r];
+        const double dy = st.y[k] - st.y[r];
+        const double d2 = dx * dx + dy * dy;
+        if (k != r && d2 <= q * q) want.push_back({d2, static_cast<int>(k)});
+      }
+      std::sort(want.begin(), want.end());
+      bool same = want.size() == got.size();
+      for (std::size_t k = 0; same && k < got.size(); ++k) same = want[k].second == got[k];
+      off_instant_mismatches += same ? 0 : 1;
+    }
+  }
+  EXPECT_EQ(off_instant_mismatches, 0);
 }
 
 TEST(Simulation, ScheduleIsTenHertzPerRobot) {

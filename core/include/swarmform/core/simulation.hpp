@@ -83,7 +83,10 @@ class PolicyContext {
   /// Ids of the robots other than r within `radius_m` of robot r (|d|^2 <= r^2), sorted by
   /// (distance, id). radius_m must not exceed the policy's sensing_radius(). Exact. Under
   /// injected faults only what the faults let r see: robots that take part (takes_part()),
-  /// minus the observations lost to dropout at r's current sensing tick.
+  /// minus the observations lost to dropout at r's current sensing tick. Cost: at r's sensing
+  /// instant the in-radius prefix of r's list, put in order by that instant's
+  /// sort_sensing_list(); at any other time a scan of r's Verlet list and, when the answer is
+  /// out of order, a sort of it (insertion up to 16 entries, a branch-free rank pass beyond).
   void neighbours_within(int r, double radius_m, std::vector<int>& out) const;
   /// False for a robot that is removed, stopped or not yet joined (faults.hpp): it runs no
   /// policy instants and is not part of the formation. Always true without such faults.
