@@ -371,9 +371,7 @@ Vec2 FormationSpace::to_formation(Vec2 p_w) const {
     }
     return {sigma / def_.spacing_m, lateral / def_.spacing_m + 0.5 * (def_.columns - 1)};
   }
-  const Vec2 q = p_w - t_;
-  return {t_inverse_(0, 0) * q.x + t_inverse_(0, 1) * q.y,
-          t_inverse_(1, 0) * q.x + t_inverse_(1, 1) * q.y};
+  return column_formation(p_w);
 }
 
 Place FormationSpace::closest_place(Vec2 p_w) const {
@@ -428,16 +426,19 @@ Place FormationSpace::closest_place(Vec2 p_w) const {
     }
     return best;
   }
-  const Vec2 f = to_formation(p_w);
-  // Rounding then clamping each coordinate gives the nearest valid place because the basis
-  // is orthogonal with equal lengths: the distance separates into row and column terms.
-  double i = det_round(f.x);
-  double j = det_round(f.y);
-  if (!(i >= 0.0)) i = 0.0;  // also maps NaN to 0
-  if (!(j >= 0.0)) j = 0.0;
-  if (j > def_.columns - 1) j = def_.columns - 1;
-  if (i > 1e9) i = 1e9;
-  return {static_cast<int>(i), static_cast<int>(j)};
+  Place out;
+  column_closest(column_formation(p_w), out);
+  return out;
+}
+
+void FormationSpace::locate(Vec2 p_w, Vec2& f, Place& clos) const {
+  if (!is_column()) {
+    f = to_formation(p_w);
+    clos = closest_place(p_w);
+    return;
+  }
+  f = column_formation(p_w);
+  column_closest(f, clos);
 }
 
 double FormationSpace::min_place_distance(int rows) const {

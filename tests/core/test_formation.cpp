@@ -1,7 +1,9 @@
 // Formation space (Eq. 2.1): round trips, the geometry of Figure 2.1, clamping, validation.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "swarmform/core/formation.hpp"
@@ -549,4 +551,42 @@ TEST(FormationPathRounded, ValidateNamesTheField) {
   FormationDef column;
   column.path_corner_radius_m = 5.0;
   EXPECT_NE(message(column).find("only allowed with shape path"), std::string::npos);
+}
+
+TEST(FormationShapes, LocateIsToFormationAndClosestPlaceBitForBit) {
+  // locate() computes the column's coordinates once: its answer must be the two calls' bits,
+  // for every shape, inside and far outside the formation, and for NaN input.
+  Rng rng(29);
+  std::vector<FormationDef> defs = random_shapes(rng, 40);
+  for (int t = 0; t < 20; ++t) {
+    const double a = rng.uniform(-std::numbers::pi, std::numbers::pi);
+    defs.push_back(shaped(FormationShape::Column, 1 + static_cast<int>(rng.below(12)), 1, 0.0,
+                          {std::cos(a), std::sin(a)}, {rng.uniform(-50, 50), rng.uniform(-50, 50)},
+                          rng.uniform(0.5, 3.0)));
+  }
+  FormationDef path;
+  path.columns = 4;
+  path.shape = FormationShape::Path;
+  path.rows = 12;
+  path.path = {{0, 0}, {0, 8}, {8, 16}};
+  defs.push_back(path);
+  long checked = 0;
+  for (const FormationDef& def : defs) {
+    const FormationSpace fs(def);
+    const Vec2 mid = fs.to_world(0.5 * (def.rows - 1), 0.5 * (def.columns - 1));
+    const double reach = 3.0 * (def.rows + def.columns) * def.spacing_m;
+    for (int k = 0; k < 300; ++k) {
+      const Vec2 p = k == 0 ? Vec2{NAN, 1.0}
+                            : mid + Vec2{rng.uniform(-reach, reach), rng.uniform(-reach, reach)};
+      Vec2 f;
+      Place clos;
+      fs.locate(p, f, clos);
+      const Vec2 want_f = fs.to_formation(p);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(f.x), std::bit_cast<std::uint64_t>(want_f.x));
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(f.y), std::bit_cast<std::uint64_t>(want_f.y));
+      ASSERT_EQ(clos, fs.closest_place(p)) << to_string(def.shape);
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 61 * 300);
 }

@@ -11,8 +11,7 @@ namespace {
 
 SelfView self_view(const FormationSpace& fs, Vec2 p_w) {
   SelfView me;
-  me.f = fs.to_formation(p_w);
-  me.clos = fs.closest_place(p_w);
+  fs.locate(p_w, me.f, me.clos);
   me.w = p_w;
   return me;
 }
@@ -272,8 +271,7 @@ void LocalPolicy::sense(int r, const PolicyContext& ctx) {
     Neighbour& nb = out.emplace_back();
     nb.id = id;
     nb.distance_m = abs(q - p);
-    nb.f = fs.to_formation(q);
-    nb.clos = fs.closest_place(q);
+    fs.locate(q, nb.f, nb.clos);
     nb.pub = seen(k, ctx.time());
   }
   if (remembering_) remember(out, static_cast<std::size_t>(r), ctx.time(), ctx);

@@ -62,6 +62,7 @@
 #include <string>
 #include <vector>
 
+#include "swarmform/core/det_math.hpp"
 #include "swarmform/core/vec2.hpp"
 
 namespace swarmform {
@@ -149,6 +150,14 @@ class FormationSpace {
   /// the nearest column, ties to the lower j. Cost O(n_c) for arc and wedge; path: brute
   /// force over every place of rows [0, rows), ties to the lower row-major index, O(rows n_c).
   Place closest_place(Vec2 p_w) const;
+  /// to_formation(p_w) into `f` and closest_place(p_w) into `clos` in one call, bit for bit the
+  /// two calls' values. Column: the coordinates are computed once (the local method locates
+  /// every sensed neighbour: the two calls were a quarter of `BM_LocalUpdate/1000`); other
+  /// shapes: the two calls. Written in place: a returned {f, clos} was assembled from two
+  /// 4-byte stores and read back as one 8-byte load, which store-to-load forwarding cannot serve
+  /// (perf: a fifth of the local method's sense() on that load). Out of line on purpose:
+  /// inlined into sense() it was 10 % slower at N = 10,000.
+  void locate(Vec2 p_w, Vec2& f, Place& clos) const;
   /// Smallest world distance [m] between two distinct valid places of rows [0, rows) (brute
   /// force, O((rows n_c)^2)); +inf with fewer than two places. Spacing check of the shapes.
   double min_place_distance(int rows) const;
@@ -164,6 +173,25 @@ class FormationSpace {
   int middle_column() const { return (def_.columns - 1) / 2; }
 
  private:
+  // Column shape (Eq. 2.1 inverted): f = T^-1 (p_w - t).
+  Vec2 column_formation(Vec2 p_w) const {
+    const Vec2 q = p_w - t_;
+    return {t_inverse_(0, 0) * q.x + t_inverse_(0, 1) * q.y,
+            t_inverse_(1, 0) * q.x + t_inverse_(1, 1) * q.y};
+  }
+  // Column shape: rounding then clamping each coordinate gives the nearest valid place because
+  // the basis is orthogonal with equal lengths (the distance separates into row and column
+  // terms).
+  void column_closest(Vec2 f, Place& out) const {
+    double i = det_round(f.x);
+    double j = det_round(f.y);
+    if (!(i >= 0.0)) i = 0.0;  // also maps NaN to 0
+    if (!(j >= 0.0)) j = 0.0;
+    if (j > def_.columns - 1) j = def_.columns - 1;
+    if (i > 1e9) i = 1e9;
+    out.i = static_cast<int>(i);
+    out.j = static_cast<int>(j);
+  }
   Vec2 shaped_world(double i, double j) const;
   // Wedge: offset of column j's row-0 place from o in (lateral along b2, along b1) [m].
   Vec2 wedge_profile(double s) const;
