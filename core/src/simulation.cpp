@@ -89,6 +89,7 @@ inline bool nearer(const Near& a, const Near& b) {
 /// Longest list sorted by rank (rank_by_distance); longer ones, rare (dense crowds, faults),
 /// by insertion. 64 entries keep the rank pass's scratch on the stack (1 KiB).
 constexpr std::size_t kRankSortMax = 64;
+/// neighbours_within's answers off a sensing instant up to this length are sorted by insertion.
 constexpr std::size_t kInsertionMax = 16;
 
 /// Writes ids[0 .. len) in (distance, id) order by rank: each entry's place is the number of
@@ -637,11 +638,12 @@ void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out
   const std::size_t len = m.verlet_start[rr + 1] - seg;
   bool in_order = sorted;
   if (!sorted && len <= kRankSortMax) {
-    // Any other caller (not at r's sensing instant): the entries within the radius, put in
-    // order by the branch-free rank pass (sort_by_distance).
+    // Any other caller (not at r's sensing instant): the entries within the radius, checked
+    // for order in the same branch-free pass (often still in order since r's last instant),
+    // and sorted only if not: by insertion up to kInsertionMax entries (it beat the rank pass
+    // on such short answers, BM_LocalUpdate/200), by the rank pass beyond.
     alignas(16) double d2[kRankSortMax + 1];
     alignas(16) double idd[kRankSortMax + 1];
-    // The list is often still in order since r's last instant: then no rank pass.
     std::size_t in = 0;
     bool unordered = false;
     double last_d2 = -1.0;
