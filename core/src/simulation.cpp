@@ -89,7 +89,8 @@ inline bool nearer(const Near& a, const Near& b) {
 /// Longest list sorted by rank (rank_by_distance); longer ones, rare (dense crowds, faults),
 /// by insertion. 64 entries keep the rank pass's scratch on the stack (1 KiB).
 constexpr std::size_t kRankSortMax = 64;
-/// neighbours_within's answers off a sensing instant up to this length are sorted by insertion.
+/// Answers of neighbours_within off a sensing instant up to this length: sorted by insertion
+/// (order_by_distance).
 constexpr std::size_t kInsertionMax = 16;
 
 /// Writes ids[0 .. len) in (distance, id) order by rank: each entry's place is the number of
@@ -99,10 +100,13 @@ constexpr std::size_t kInsertionMax = 16;
 /// then mispredicts once per moved entry (perf, 10,000-robot scaling run: the insertion sort
 /// was 14 % of the run, its loop branch the hottest instruction). The rank pass has no
 /// data-dependent branch: len^2 / 2 two-lane comparisons. d2 >= +0 and finite, so comparing
-/// the doubles orders as comparing their bits (the integer keys of `nearer`).
-inline void rank_by_distance(int* ids, std::size_t len, const double* d2, const double* idd) {
+/// the doubles orders as comparing their bits (the integer keys of `nearer`). d2 and idd hold
+/// len + 1 entries: the last is the pad of an odd length.
+inline void rank_by_distance(int* ids, std::size_t len, double* d2, double* idd) {
+  d2[len] = std::numeric_limits<double>::infinity();  // the pad is never nearer
+  idd[len] = 0.0;
 #if defined(__SSE2__)
-  const std::size_t even = len + (len & 1);  // the pad entry (+inf) is never nearer
+  const std::size_t even = len + (len & 1);
   for (std::size_t c = 0; c < len; ++c) {
     const __m128d dc = _mm_set1_pd(d2[c]);
     const __m128d ic = _mm_set1_pd(idd[c]);
@@ -128,6 +132,28 @@ inline void rank_by_distance(int* ids, std::size_t len, const double* d2, const 
 #endif
 }
 
+/// Writes ids[0 .. len) in (distance, id) order from the keys d2, idd (len + 1 entries): by
+/// insertion up to kInsertionMax entries (it beat the rank pass on such short answers,
+/// BM_LocalUpdate/200), by the rank pass beyond. Reorders d2 and idd.
+inline void order_by_distance(int* ids, std::size_t len, double* d2, double* idd) {
+  if (len > kInsertionMax) {
+    rank_by_distance(ids, len, d2, idd);
+    return;
+  }
+  for (std::size_t c = 0; c < len; ++c) {
+    std::size_t q = c;
+    const double e = d2[c], id = idd[c];
+    while (q > 0 && (e < d2[q - 1] || (e == d2[q - 1] && id < idd[q - 1]))) {
+      d2[q] = d2[q - 1];
+      idd[q] = idd[q - 1];
+      --q;
+    }
+    d2[q] = e;
+    idd[q] = id;
+  }
+  for (std::size_t c = 0; c < len; ++c) ids[c] = static_cast<int>(idd[c]);
+}
+
 /// Sorts ids[0 .. len) by (distance from (px, py), id), in place: by rank up to kRankSortMax
 /// entries, by insertion beyond (the lists are nearly sorted, so insertion is close to linear
 /// there). The distances are computed here with the same operations as in every other pass
@@ -146,8 +172,6 @@ inline void sort_by_distance(int* ids, std::size_t len, const double* xs, const 
       d2[c] = dx * dx + dy * dy;
       idd[c] = static_cast<double>(id);
     }
-    d2[len] = std::numeric_limits<double>::infinity();
-    idd[len] = 0.0;
     rank_by_distance(ids, len, d2, idd);
     return;
   }
@@ -614,8 +638,6 @@ void Simulation::sort_sensing_list(std::size_t r) {
     out += inside ? 0 : 1;
   }
   if (!changed) return;
-  d2[in] = std::numeric_limits<double>::infinity();
-  idd[in] = 0.0;
   rank_by_distance(ids, in, d2, idd);
   for (std::size_t q = 0; q < out; ++q) ids[in + q] = beyond[q].id;
 }
@@ -640,8 +662,7 @@ void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out
   if (!sorted && len <= kRankSortMax) {
     // Any other caller (not at r's sensing instant): the entries within the radius, checked
     // for order in the same branch-free pass (often still in order since r's last instant),
-    // and sorted only if not: by insertion up to kInsertionMax entries (it beat the rank pass
-    // on such short answers, BM_LocalUpdate/200), by the rank pass beyond.
+    // and sorted (order_by_distance) only if not.
     alignas(16) double d2[kRankSortMax + 1];
     alignas(16) double idd[kRankSortMax + 1];
     std::size_t in = 0;
@@ -662,23 +683,8 @@ void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out
       in += inside ? 1 : 0;
     }
     out.resize(in);
-    if (unordered && in <= kInsertionMax) {
-      for (std::size_t c = 0; c < in; ++c) {
-        std::size_t q = c;
-        const double e = d2[c], id = idd[c];
-        while (q > 0 && (e < d2[q - 1] || (e == d2[q - 1] && id < idd[q - 1]))) {
-          d2[q] = d2[q - 1];
-          idd[q] = idd[q - 1];
-          --q;
-        }
-        d2[q] = e;
-        idd[q] = id;
-      }
-      for (std::size_t c = 0; c < in; ++c) out[c] = static_cast<int>(idd[c]);
-    } else if (unordered) {
-      d2[in] = std::numeric_limits<double>::infinity();
-      idd[in] = 0.0;
-      rank_by_distance(out.data(), in, d2, idd);
+    if (unordered) {
+      order_by_distance(out.data(), in, d2, idd);
     } else {
       for (std::size_t c = 0; c < in; ++c) out[c] = static_cast<int>(idd[c]);
     }

@@ -135,30 +135,43 @@ TEST(Simulation, VerletQueriesAreExact) {
   EXPECT_GT(policy.queries, 80 * 19);
 }
 
+namespace {
+// Brute force: the (squared distance, id) of every robot other than r within radius q of r,
+// in exact (distance, id) order, the squared distance computed as the simulation computes it.
+void in_exact_order(const SwarmState& st, std::size_t r, double q,
+                    std::vector<std::pair<double, int>>& want) {
+  want.clear();
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    const double dx = st.x[k] - st.x[r];
+    const double dy = st.y[k] - st.y[r];
+    const double d2 = dx * dx + dy * dy;
+    if (k != r && d2 <= q * q) want.push_back({d2, static_cast<int>(k)});
+  }
+  std::sort(want.begin(), want.end());
+}
+
+// True when `got` lists exactly the ids of `want`, in its order.
+bool same_ids(const std::vector<int>& got, const std::vector<std::pair<double, int>>& want) {
+  if (got.size() != want.size()) return false;
+  for (std::size_t k = 0; k < got.size(); ++k)
+    if (want[k].second != got[k]) return false;
+  return true;
+}
+}  // namespace
+
 // Checks every neighbours_within() answer, at the sensing radius and at half of it, against
-// brute force in exact (distance, id) order: the squared distance as the simulation computes
-// it, ties by the smaller id. The goals come from an inner policy.
+// brute force in exact (distance, id) order (ties by the smaller id). The goals come from an
+// inner policy.
 class OrderCheckingPolicy final : public GoalPolicy {
  public:
   OrderCheckingPolicy(GoalPolicy& inner, double radius_m) : inner_(inner), radius_(radius_m) {}
   double sensing_radius() const override { return radius_; }
   void initialise(const PolicyContext& ctx, SwarmState& s) override { inner_.initialise(ctx, s); }
   void update(int r, const PolicyContext& ctx, SwarmState& s) override {
-    const SwarmState& st = ctx.state();
-    const auto rr = static_cast<std::size_t>(r);
     for (const double q : {radius_, 0.5 * radius_}) {
       ctx.neighbours_within(r, q, got_);
-      want_.clear();
-      for (std::size_t k = 0; k < st.size(); ++k) {
-        const double dx = st.x[k] - st.x[rr];
-        const double dy = st.y[k] - st.y[rr];
-        const double d2 = dx * dx + dy * dy;
-        if (k != rr && d2 <= q * q) want_.push_back({d2, static_cast<int>(k)});
-      }
-      std::sort(want_.begin(), want_.end());
-      bool same = want_.size() == got_.size();
-      for (std::size_t k = 0; same && k < got_.size(); ++k) same = want_[k].second == got_[k];
-      if (!same) ++mismatches;
+      in_exact_order(ctx.state(), static_cast<std::size_t>(r), q, want_);
+      if (!same_ids(got_, want_)) ++mismatches;
       longest = std::max(longest, got_.size());
       ties +=
           static_cast<long>(std::adjacent_find(want_.begin(), want_.end(), [](auto& a, auto& b) {
@@ -213,17 +226,8 @@ TEST(Simulation, SensingQueriesAreInExactDistanceIdOrder) {
   for (const double q : {2.66, 1.33}) {
     for (std::size_t r = 0; r < st.size(); ++r) {
       sim.neighbours_within(static_cast<int>(r), q, got);
-      want.clear();
-      for (std::size_t k = 0; k < st.size(); ++k) {
-        const double dx = st.x[k] - st.x[r];
-        const double dy = st.y[k] - st.y[r];
-        const double d2 = dx * dx + dy * dy;
-        if (k != r && d2 <= q * q) want.push_back({d2, static_cast<int>(k)});
-      }
-      std::sort(want.begin(), want.end());
-      bool same = want.size() == got.size();
-      for (std::size_t k = 0; same && k < got.size(); ++k) same = want[k].second == got[k];
-      off_instant_mismatches += same ? 0 : 1;
+      in_exact_order(st, r, q, want);
+      off_instant_mismatches += same_ids(got, want) ? 0 : 1;
     }
   }
   EXPECT_EQ(off_instant_mismatches, 0);
