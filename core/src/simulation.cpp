@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <numbers>
@@ -191,15 +192,15 @@ inline void sort_by_distance(int* ids, std::size_t len, const double* xs, const 
 }
 
 /// The movement step's first pass over robot r's movement list ids[0 .. len): appends the
-/// contact candidates (r, id > r) closer than r_r + r_id + margin (or, with kUniform, than the
-/// constant reach sqrt(reach_sq)) to pairs[pair_count ..], counts the entries within the ORCA
-/// distance, and tells whether the segment is still in (distance, id) order. Branch-free: "id >
-/// r" and "in order" are coin flips a branch would mispredict.
-template <bool kUniform>
+/// contact candidates (r, id > r) closer than r_r + r_id + margin to pairs[pair_count ..],
+/// counts the entries within the ORCA distance, and tells whether the segment is still in
+/// (distance, id) order. Branch-free: "id > r" and "in order" are coin flips a branch would
+/// mispredict. This is the per-pair form, for swarms of mixed radii; scan_segment_uniform is the
+/// usual case.
 inline void scan_segment(const int* ids, std::size_t len, const double* xs, const double* ys,
-                         const double* radii, std::size_t r, Vec2 p, double reach_sq,
-                         double contact_margin, double orca_d2, CandidatePair* pairs,
-                         std::size_t& pair_count, std::size_t& within, bool& out_of_order) {
+                         const double* radii, std::size_t r, Vec2 p, double contact_margin,
+                         double orca_d2, CandidatePair* pairs, std::size_t& pair_count,
+                         std::size_t& within, bool& out_of_order) {
   std::size_t count = pair_count, in_orca = 0;
   bool unordered = false;
   double prev_d2 = -1.0;
@@ -210,13 +211,9 @@ inline void scan_segment(const int* ids, std::size_t len, const double* xs, cons
     const double dx = xs[id] - p.x;
     const double dy = ys[id] - p.y;
     const double d2 = dx * dx + dy * dy;
-    double limit_sq = reach_sq;
-    if constexpr (!kUniform) {
-      const double reach = radii[r] + radii[id] + contact_margin;
-      limit_sq = reach * reach;
-    }
+    const double reach = radii[r] + radii[id] + contact_margin;
     pairs[count] = {self, id};
-    count += static_cast<std::size_t>((id > self) & (d2 < limit_sq));
+    count += static_cast<std::size_t>((id > self) & (d2 < reach * reach));
     in_orca += d2 <= orca_d2 ? 1 : 0;
     unordered |= (d2 < prev_d2) | ((d2 == prev_d2) & (id < prev_id));
     prev_d2 = d2;
@@ -225,6 +222,70 @@ inline void scan_segment(const int* ids, std::size_t len, const double* xs, cons
   pair_count = count;
   within = in_orca;
   out_of_order = unordered;
+}
+
+/// scan_segment when every robot has the same radius: one constant contact reach
+/// (reach_sq = ((r + r) + margin)^2), and two entries per SSE2 instruction. The distances are
+/// the scalar expression's, lane by lane (dx * dx + dy * dy, no FMA: -ffp-contract=off and
+/// separate multiply and add), and every comparison is the scalar one (ids compared as doubles,
+/// exact below 2^53), so the candidates, the count and the order flag are the same as
+/// scan_segment's; the pass is 38 instructions per entry in scalar form and 49 % of
+/// move_robots' samples in `reproduce` (perf).
+inline void scan_segment_uniform(const int* ids, std::size_t len, const double* xs,
+                                 const double* ys, std::size_t r, Vec2 p, double reach_sq,
+                                 double orca_d2, CandidatePair* pairs, std::size_t& pair_count,
+                                 std::size_t& within, bool& out_of_order) {
+  std::size_t count = pair_count;
+  const int self = static_cast<int>(r);
+  const __m128d px = _mm_set1_pd(p.x), py = _mm_set1_pd(p.y);
+  const __m128d reach = _mm_set1_pd(reach_sq), orca = _mm_set1_pd(orca_d2);
+  const __m128d self_d = _mm_set1_pd(static_cast<double>(self));
+  __m128i in_orca = _mm_setzero_si128();  // per lane: minus the number of entries within
+  __m128d unordered = _mm_setzero_pd();   // per lane: an entry out of order (all-ones)
+  // Lane 1 holds the previous entry's distance and id; -1 before the first (below any d2, id).
+  __m128d prev_d2 = _mm_set1_pd(-1.0), prev_id = _mm_set1_pd(-1.0);
+  std::size_t c = 0;
+  for (; c + 2 <= len; c += 2) {
+    const int i0 = ids[c], i1 = ids[c + 1];
+    const __m128d id = _mm_cvtepi32_pd(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(ids + c)));
+    const __m128d dx = _mm_sub_pd(_mm_loadh_pd(_mm_load_sd(xs + i0), xs + i1), px);
+    const __m128d dy = _mm_sub_pd(_mm_loadh_pd(_mm_load_sd(ys + i0), ys + i1), py);
+    const __m128d d2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
+    const int contact =
+        _mm_movemask_pd(_mm_and_pd(_mm_cmpgt_pd(id, self_d), _mm_cmplt_pd(d2, reach)));
+    pairs[count] = {self, i0};
+    count += static_cast<std::size_t>(contact & 1);
+    pairs[count] = {self, i1};
+    count += static_cast<std::size_t>(contact >> 1);
+    in_orca = _mm_add_epi64(in_orca, _mm_castpd_si128(_mm_cmple_pd(d2, orca)));
+    // Each lane against the entry before it: (previous lane 1, this lane 0).
+    const __m128d before_d2 = _mm_shuffle_pd(prev_d2, d2, 1);
+    const __m128d before_id = _mm_shuffle_pd(prev_id, id, 1);
+    unordered = _mm_or_pd(
+        unordered, _mm_or_pd(_mm_cmplt_pd(d2, before_d2),
+                             _mm_and_pd(_mm_cmpeq_pd(d2, before_d2), _mm_cmplt_pd(id, before_id))));
+    prev_d2 = d2;
+    prev_id = id;
+  }
+  alignas(16) std::int64_t lanes[2];
+  _mm_store_si128(reinterpret_cast<__m128i*>(lanes), in_orca);
+  std::size_t in = static_cast<std::size_t>(-(lanes[0] + lanes[1]));
+  bool out = _mm_movemask_pd(unordered) != 0;
+  if (c < len) {  // an odd length: the last entry in scalar form, against lane 1
+    const int i = ids[c];
+    const double dx = xs[i] - p.x;
+    const double dy = ys[i] - p.y;
+    const double d2 = dx * dx + dy * dy;
+    const double last_d2 = _mm_cvtsd_f64(_mm_unpackhi_pd(prev_d2, prev_d2));
+    const double last_id = _mm_cvtsd_f64(_mm_unpackhi_pd(prev_id, prev_id));
+    pairs[count] = {self, i};
+    count += static_cast<std::size_t>((i > self) & (d2 < reach_sq));
+    in += d2 <= orca_d2 ? 1 : 0;
+    out = out || (d2 < last_d2) || (d2 == last_d2 && static_cast<double>(i) < last_id);
+  }
+  pair_count = count;
+  within = in;
+  out_of_order = out;
 }
 struct PolicyEvent {
   double instant;
@@ -834,11 +895,11 @@ void Simulation::move_robots() {
     std::size_t within = 0;
     bool out_of_order = false;
     if (uniform_reach_sq >= 0.0)
-      scan_segment<true>(ids + seg, len, xs, ys, radii, r, p, uniform_reach_sq, contact_margin,
-                         orca_d2, pairs, pair_count, within, out_of_order);
+      scan_segment_uniform(ids + seg, len, xs, ys, r, p, uniform_reach_sq, orca_d2, pairs,
+                           pair_count, within, out_of_order);
     else
-      scan_segment<false>(ids + seg, len, xs, ys, radii, r, p, uniform_reach_sq, contact_margin,
-                          orca_d2, pairs, pair_count, within, out_of_order);
+      scan_segment(ids + seg, len, xs, ys, radii, r, p, contact_margin, orca_d2, pairs, pair_count,
+                   within, out_of_order);
     // The scan stores no distances: recomputing them costs less, for the 17-34 % of lists
     // that need the sort.
     if (out_of_order) sort_by_distance(ids + seg, len, xs, ys, p.x, p.y, near);
