@@ -10,12 +10,14 @@
 #include <string>
 #include <vector>
 
+#include "../support/scratch_dir.hpp"
 #include "swarmform/experiments/campaign.hpp"
 #include "swarmform/experiments/driver.hpp"
 #include "swarmform/experiments/records_io.hpp"
 #include "swarmform/experiments/scenario.hpp"
 
 using namespace swarmform::experiments;
+
 namespace reports = swarmform::reports;
 namespace fs = std::filesystem;
 
@@ -85,9 +87,7 @@ std::vector<Scenario> scenarios() {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("swarmform-campaign-test-" + name);
-  fs::remove_all(d);
-  return d;
+  return swarmform::testing::scratch_dir("campaign-" + name);
 }
 
 CampaignOptions options(const fs::path& out, int jobs) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../support/scenario_errors.hpp"
+#include "../support/scratch_dir.hpp"
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/campaign.hpp"
 #include "swarmform/experiments/records_io.hpp"
@@ -136,9 +137,7 @@ TEST(MotionScenario, RunWritesRun0sFormationErrorFigureForBothPolicies) {
   const Scenario sc = load_builtin("moving-formation");
   const reports::RunRecord r =
       execute_task(sc, Task{0, 0, false, 0.0, 0}, kDefaultCampaignSeed, reports::kUndefined);
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / "swarmform_motion_error_figure";
-  std::filesystem::remove_all(dir);
+  const std::filesystem::path dir = swarmform::testing::scratch_dir("motion-error-figure");
   std::filesystem::create_directories(dir);
   ReportOptions opt;
   opt.out = dir;

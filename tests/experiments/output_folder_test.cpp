@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/scratch_dir.hpp"
 #include "swarmform/experiments/campaign.hpp"
 #include "swarmform/experiments/driver.hpp"
 #include "swarmform/experiments/output_folder.hpp"
@@ -72,10 +73,7 @@ std::vector<Scenario> both() {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("swarmform-of-test-" + std::to_string(getpid()) + "-" + name);
-  fs::remove_all(d);
-  return d;
+  return swarmform::testing::scratch_dir("of-" + name);
 }
 
 std::string read(const fs::path& p) {

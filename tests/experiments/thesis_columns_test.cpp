@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "../support/scratch_dir.hpp"
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/driver.hpp"
 #include "swarmform/experiments/reporting.hpp"
@@ -59,8 +60,7 @@ TEST(ThesisColumns, TablesOfAnEditedLevelShowDashesAndSayWhy) {
                               "spacing_m = 1.4", "spacing_m = 2.0");
   text = replaced(text, "count = 30", "count = 2");
   const Scenario edited = parse_scenario(text, "copy.toml");
-  const fs::path d = fs::temp_directory_path() / "swarmform_thesis_columns";
-  fs::remove_all(d);
+  const fs::path d = swarmform::testing::scratch_dir("thesis-columns");
   DriverOptions o;
   o.campaign.out = d;
   o.campaign.quiet = true;

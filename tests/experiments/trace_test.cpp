@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 
+#include "../support/scratch_dir.hpp"
 #include "swarmform/experiments/campaign.hpp"
 #include "swarmform/experiments/html_report.hpp"
 #include "swarmform/experiments/initial_configuration.hpp"
@@ -38,9 +39,7 @@ count = 2
 )";
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("swarmform_trace_test_" + name);
-  fs::remove_all(d);
-  return d;
+  return swarmform::testing::scratch_dir("trace-" + name);
 }
 
 }  // namespace
