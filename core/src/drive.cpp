@@ -1,5 +1,7 @@
 #include "swarmform/core/drive.hpp"
 
+#include <emmintrin.h>
+
 #include <cmath>
 #include <numbers>
 
@@ -7,6 +9,33 @@
 #include "validate.hpp"
 
 namespace swarmform {
+
+void preferred_velocities(const double* x, const double* y, const double* goal_x,
+                          const double* goal_y, std::size_t n, const DriveParams& params,
+                          double* vx, double* vy) {
+  const __m128d K = _mm_set1_pd(params.slowdown_distance_m);
+  const __m128d V = _mm_set1_pd(params.preferred_speed_mps);
+  const __m128d one = _mm_set1_pd(1.0);
+  const __m128d zero = _mm_setzero_pd();
+  std::size_t r = 0;
+  for (; r + 2 <= n; r += 2) {
+    const __m128d tx = _mm_sub_pd(_mm_loadu_pd(goal_x + r), _mm_loadu_pd(x + r));
+    const __m128d ty = _mm_sub_pd(_mm_loadu_pd(goal_y + r), _mm_loadu_pd(y + r));
+    const __m128d dist = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(tx, tx), _mm_mul_pd(ty, ty)));
+    const __m128d near = _mm_cmplt_pd(dist, K);  // false for NaN, as the scalar test
+    const __m128d scale =
+        _mm_or_pd(_mm_and_pd(near, _mm_div_pd(dist, K)), _mm_andnot_pd(near, one));
+    const __m128d f = _mm_div_pd(_mm_mul_pd(V, scale), dist);
+    const __m128d moving = _mm_cmpneq_pd(dist, zero);  // dist == 0: (+0, +0); NaN moves on
+    _mm_storeu_pd(vx + r, _mm_and_pd(moving, _mm_mul_pd(f, tx)));
+    _mm_storeu_pd(vy + r, _mm_and_pd(moving, _mm_mul_pd(f, ty)));
+  }
+  for (; r < n; ++r) {
+    const Vec2 v = preferred_velocity({x[r], y[r]}, {goal_x[r], goal_y[r]}, params);
+    vx[r] = v.x;
+    vy[r] = v.y;
+  }
+}
 
 void DriveParams::validate(double max_speed_mps) const {
   detail::require_range("drive.preferred_speed_mps (V)", preferred_speed_mps, 0.0, max_speed_mps,

@@ -866,12 +866,8 @@ void Simulation::move_robots() {
   // Compute: every robot reads the current columns ... First Eq. 2.10 for all robots, as its
   // own pass: each robot's sqrt and two divisions form a chain of ~60 cycles that the CPU
   // overlaps across robots here but not inside the neighbour pass, whose work depends on it.
-  for (std::size_t r = 0; r < n; ++r) {
-    const Vec2 v =
-        preferred_velocity({xs[r], ys[r]}, {state_.goal_x[r], state_.goal_y[r]}, params_.drive);
-    m.pref_x[r] = v.x;
-    m.pref_y[r] = v.y;
-  }
+  preferred_velocities(xs, ys, state_.goal_x.data(), state_.goal_y.data(), n, params_.drive,
+                       m.pref_x.data(), m.pref_y.data());
   for (std::size_t r = 0; r < n; ++r) {
     const Vec2 p{xs[r], ys[r]};
     const Vec2 v_pref{m.pref_x[r], m.pref_y[r]};

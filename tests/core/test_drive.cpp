@@ -1,8 +1,13 @@
 // Preferred velocity (Eq. 2.10) and non-holonomic controls (Eq. 2.11).
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
+#include <random>
+#include <vector>
 
 #include "swarmform/core/drive.hpp"
 
@@ -17,6 +22,55 @@ TEST(Drive, PreferredVelocityClosedForm) {
   v = preferred_velocity({0, 0}, {0.1, 0}, p);  // inside K: V |g - p| / K = 0.5
   EXPECT_NEAR(v.x, 0.5, 1e-15);
   EXPECT_EQ(preferred_velocity({1, 1}, {1, 1}, p), (Vec2{0, 0}));
+}
+
+// The movement step's span form against the scalar Eq. 2.10, bit for bit: distances from 0
+// (goal == position) through subnormal, inside K, at K exactly and far away, NaN and infinite
+// coordinates, every length 0..9 (the odd last robot is scalar) and 2 x 10^5 robots; two
+// parameter sets.
+TEST(Drive, PreferredVelocitiesEqualTheScalarCallBitForBit) {
+  std::mt19937_64 rng(20261223);
+  std::uniform_real_distribution<double> pos(-50.0, 50.0), unit(-1.0, 1.0);
+  std::uniform_int_distribution<int> kind(0, 9), special(0, 47);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  DriveParams odd;
+  odd.preferred_speed_mps = 0.73;
+  odd.slowdown_distance_m = 1.3;
+  long compared = 0;
+  for (const DriveParams& p : {DriveParams{}, odd}) {
+    for (std::size_t n : {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 200000}) {
+      std::vector<double> x(n), y(n), gx(n), gy(n), vx(n, 7.0), vy(n, 7.0);
+      for (std::size_t r = 0; r < n; ++r) {
+        x[r] = pos(rng);
+        y[r] = pos(rng);
+        // Goal offsets: 0 (at the goal), subnormal, 1 nm, inside K, around K, far.
+        constexpr double kOffsets[] = {0.0, 1e-310, 1e-9, 0.5, 1.0, 10.0, 10.0, 10.0, 10.0, 10.0};
+        const double k = kOffsets[kind(rng)];
+        const double scale = (k == 0.5 || k == 1.0) ? k * p.slowdown_distance_m : k;
+        gx[r] = x[r] + scale * unit(rng);
+        gy[r] = y[r] + scale * unit(rng);
+        const int nonfinite = special(rng);  // 1 robot in 16 gets a non-finite coordinate
+        if (nonfinite == 0) gx[r] = nan;
+        if (nonfinite == 1) y[r] = inf;
+        if (nonfinite == 2) gy[r] = -inf;
+        if (r % 97 == 5) {  // exactly K away along an axis
+          gx[r] = x[r] + p.slowdown_distance_m;
+          gy[r] = y[r];
+        }
+      }
+      preferred_velocities(x.data(), y.data(), gx.data(), gy.data(), n, p, vx.data(), vy.data());
+      for (std::size_t r = 0; r < n; ++r) {
+        const Vec2 want = preferred_velocity({x[r], y[r]}, {gx[r], gy[r]}, p);
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(vx[r]), std::bit_cast<std::uint64_t>(want.x))
+            << "n " << n << " robot " << r << ": " << vx[r] << " vs " << want.x;
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(vy[r]), std::bit_cast<std::uint64_t>(want.y))
+            << "n " << n << " robot " << r << ": " << vy[r] << " vs " << want.y;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 2 * (45 + 200000));
 }
 
 TEST(Drive, ZeroHeadingErrorKeepsFullSpeed) {

@@ -4,6 +4,7 @@
 /// robot tracking a holonomic velocity (Eq. 2.11; J. Alonso-Mora, A. Breitenmoser, M. Rufli,
 /// P. Beardsley, R. Siegwart, "Optimal reciprocal collision avoidance for multiple
 /// non-holonomic robots", DARS 2010).
+#include <cstddef>
 #include "swarmform/core/rule_choice.hpp"
 #include "swarmform/core/vec2.hpp"
 
@@ -33,6 +34,15 @@ inline Vec2 preferred_velocity(Vec2 position, Vec2 goal, const DriveParams& para
   const double scale = dist < params.slowdown_distance_m ? dist / params.slowdown_distance_m : 1.0;
   return (params.preferred_speed_mps * scale / dist) * to_goal;
 }
+
+/// preferred_velocity for robots 0 .. n-1 of the columns x, y (positions) and goal_x, goal_y,
+/// into vx, vy: bit for bit the scalar call robot by robot (the same IEEE operations in the
+/// same order, two robots per SSE2 instruction; a zero distance gives (+0, +0), NaN inputs give
+/// the scalar call's NaN). The movement step's first pass: its sqrt and two divisions per
+/// robot were 12 % of the step's samples in scalar form (perf on `reproduce`).
+void preferred_velocities(const double* x, const double* y, const double* goal_x,
+                          const double* goal_y, std::size_t n, const DriveParams& params,
+                          double* vx, double* vy);
 
 /// Linear speed along the heading [m/s] and angular speed [rad/s] of a differential drive.
 struct DriveControls {
