@@ -22,6 +22,15 @@ if(SWARMFORM_BUILD_TESTS)
                            PROPERTIES LABELS ${suite})
     endif()
   endforeach()
+  # det_math's span forms at each capped width (the discovered tests run at the CPU's widest):
+  # the same bits as the scalar calls, and the cap honoured.
+  foreach(cap sse2 avx)
+    add_test(NAME DetMath.SpanFormsAtWidth.${cap}
+             COMMAND swarmform_core_tests
+                     --gtest_filter=DetMath.SpanFormsEqualTheScalarFormBitForBit:DetMath.WidthIsTheWidestTheCpuRunsUnlessCapped)
+    set_tests_properties(DetMath.SpanFormsAtWidth.${cap} PROPERTIES LABELS core
+                         ENVIRONMENT SWARMFORM_DET_MATH=${cap})
+  endforeach()
   file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cmake)
   foreach(f ${cli_tests})
     include(${f})

@@ -1,11 +1,15 @@
 // Deterministic atan2 / sincos (see det_math.hpp for the contract and the accuracy bounds).
 //
-// Every function here calls one fixed SLEEF `cinz` SSE2 entry point: SSE2 is part of the
-// x86-64 baseline, so the same machine code runs on every CPU, and `cinz` code uses neither
-// FMA nor flush-to-zero. SLEEF's dispatching names (no ISA suffix) would choose SSE4.1 where
-// present; also deterministic by SLEEF's contract, but a fixed choice leaves nothing to trust.
-// Lanes are independent (SLEEF selects each lane's reduction from that lane's argument), so a
-// scalar call in lane 0 gives the same bits as the same argument in either lane of a pair.
+// The scalar functions call one fixed SLEEF `cinz` SSE2 entry point: SSE2 is part of the
+// x86-64 baseline, and `cinz` code uses neither FMA nor flush-to-zero. The span forms (the
+// movement step's, over all robots) take the widest of SLEEF's cinz AVX-512F (no FMA), AVX and
+// SSE2 entry points that the CPU runs, then the narrower ones for the tail. By SLEEF's cinz
+// contract (the same operation sequence in every extension, its `hash_cinz.txt` list) they give
+// the same bits; tests/core/test_det_math.cpp checks that extension against extension and span
+// against scalar, and tests/cli/determinism_check.cmake checks whole run records with
+// SWARMFORM_DET_MATH forcing each narrower width. SLEEF's own dispatching names (no ISA suffix)
+// are never used. Lanes are independent (SLEEF selects each lane's reduction from that lane's
+// argument), so an argument gives the same bits in any lane of any width.
 #include "swarmform/core/det_math.hpp"
 
 #include <emmintrin.h>
@@ -13,8 +17,97 @@
 
 #include <cassert>
 #include <cstddef>
+#include <cstdlib>
+#include <string_view>
+
+#include "sleef_wide.hpp"
 
 namespace swarmform {
+namespace {
+
+// The span forms' widest width: 8 (AVX-512F), 4 (AVX) or 2 (SSE2). Chosen once, from what the
+// CPU and the OS support (__builtin_cpu_supports checks the OS's register state too).
+int choose_lanes() {
+  __builtin_cpu_init();
+  int lanes = 2;
+  if (__builtin_cpu_supports("avx")) lanes = 4;
+  if (__builtin_cpu_supports("avx512f")) lanes = 8;
+  if (const char* force = std::getenv("SWARMFORM_DET_MATH")) {
+    const std::string_view f(force);
+    if (f == "sse2") lanes = 2;
+    if (f == "avx" && lanes > 4) lanes = 4;
+  }
+  return lanes;
+}
+
+// A NaN result of the wide entry points can carry another payload than the SSE2 one (AVX-512
+// gave cos(NaN) = 0xffff'ffff'f800'0000 where SSE2 gives all ones); IEEE leaves payloads open,
+// but the span forms promise the scalar call's bits, so the lanes of a block with a NaN are taken from the
+// SSE2 entry point again. Never in a simulation (no NaN or infinite heading reaches it).
+void sse2_nans(const double* a, std::size_t i, std::size_t lanes, double* s, double* c) {
+  for (std::size_t k = i; k < i + lanes; ++k) {
+    const Sleef___m128d_2 r = Sleef_cinz_sincosd2_u10sse2(_mm_set_sd(a[k]));
+    s[k] = _mm_cvtsd_f64(r.x);
+    c[k] = _mm_cvtsd_f64(r.y);
+  }
+}
+
+void sse2_nans(const double* y, const double* x, std::size_t i, std::size_t lanes, double* out) {
+  for (std::size_t k = i; k < i + lanes; ++k)
+    out[k] = _mm_cvtsd_f64(Sleef_cinz_atan2d2_u35sse2(_mm_set_sd(y[k]), _mm_set_sd(x[k])));
+}
+
+__attribute__((target("avx512f"))) std::size_t sincos8(const double* a, std::size_t n, double* s,
+                                                       double* c) {
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const SleefM512d2 r = Sleef_cinz_sincosd8_u10avx512fnofma(_mm512_loadu_pd(a + i));
+    _mm512_storeu_pd(s + i, r.x);
+    _mm512_storeu_pd(c + i, r.y);
+    if (_mm512_cmp_pd_mask(r.x, r.y, _CMP_UNORD_Q) != 0) sse2_nans(a, i, 8, s, c);
+  }
+  return i;
+}
+
+__attribute__((target("avx"))) std::size_t sincos4(const double* a, std::size_t i, std::size_t n,
+                                                   double* s, double* c) {
+  for (; i + 4 <= n; i += 4) {
+    const SleefM256d2 r = Sleef_cinz_sincosd4_u10avx(_mm256_loadu_pd(a + i));
+    _mm256_storeu_pd(s + i, r.x);
+    _mm256_storeu_pd(c + i, r.y);
+    if (_mm256_movemask_pd(_mm256_cmp_pd(r.x, r.y, _CMP_UNORD_Q)) != 0) sse2_nans(a, i, 4, s, c);
+  }
+  return i;
+}
+
+__attribute__((target("avx512f"))) std::size_t atan2_8(const double* y, const double* x,
+                                                       std::size_t n, double* out) {
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const __m512d r =
+        Sleef_cinz_atan2d8_u35avx512fnofma(_mm512_loadu_pd(y + i), _mm512_loadu_pd(x + i));
+    _mm512_storeu_pd(out + i, r);
+    if (_mm512_cmp_pd_mask(r, r, _CMP_UNORD_Q) != 0) sse2_nans(y, x, i, 8, out);
+  }
+  return i;
+}
+
+__attribute__((target("avx"))) std::size_t atan2_4(const double* y, const double* x, std::size_t i,
+                                                   std::size_t n, double* out) {
+  for (; i + 4 <= n; i += 4) {
+    const __m256d r = Sleef_cinz_atan2d4_u35avx(_mm256_loadu_pd(y + i), _mm256_loadu_pd(x + i));
+    _mm256_storeu_pd(out + i, r);
+    if (_mm256_movemask_pd(_mm256_cmp_pd(r, r, _CMP_UNORD_Q)) != 0) sse2_nans(y, x, i, 4, out);
+  }
+  return i;
+}
+
+}  // namespace
+
+int det_math_lanes() {
+  static const int lanes = choose_lanes();
+  return lanes;
+}
 
 SinCos det_sincos(double a) {
   const Sleef___m128d_2 r = Sleef_cinz_sincosd2_u10sse2(_mm_set_sd(a));
@@ -28,7 +121,9 @@ double det_atan2(double y, double x) {
 void det_sincos(std::span<const double> a, std::span<double> sin_out, std::span<double> cos_out) {
   assert(sin_out.size() == a.size() && cos_out.size() == a.size());
   const std::size_t n = a.size();
-  std::size_t i = 0;
+  const int lanes = det_math_lanes();
+  std::size_t i = lanes >= 8 ? sincos8(a.data(), n, sin_out.data(), cos_out.data()) : 0;
+  if (lanes >= 4) i = sincos4(a.data(), i, n, sin_out.data(), cos_out.data());
   for (; i + 2 <= n; i += 2) {
     const Sleef___m128d_2 r = Sleef_cinz_sincosd2_u10sse2(_mm_loadu_pd(a.data() + i));
     _mm_storeu_pd(sin_out.data() + i, r.x);
@@ -44,7 +139,9 @@ void det_sincos(std::span<const double> a, std::span<double> sin_out, std::span<
 void det_atan2(std::span<const double> y, std::span<const double> x, std::span<double> out) {
   assert(x.size() == y.size() && out.size() == y.size());
   const std::size_t n = y.size();
-  std::size_t i = 0;
+  const int lanes = det_math_lanes();
+  std::size_t i = lanes >= 8 ? atan2_8(y.data(), x.data(), n, out.data()) : 0;
+  if (lanes >= 4) i = atan2_4(y.data(), x.data(), i, n, out.data());
   for (; i + 2 <= n; i += 2)
     _mm_storeu_pd(out.data() + i, Sleef_cinz_atan2d2_u35sse2(_mm_loadu_pd(y.data() + i),
                                                              _mm_loadu_pd(x.data() + i)));

@@ -16,24 +16,31 @@ if(NOT DEFINED STEPS)
   set(STEPS 600)
 endif()
 
-# The environments: the CPU's own path first (the reference), then the masked ones.
-set(envs "native" "glibc.cpu.hwcaps=-AVX2,-FMA")
+# The environments: the CPU's own paths first (the reference), then the masked ones: glibc's
+# libm paths (GLIBC_TUNABLES), and the widths of det_math's SLEEF span forms
+# (SWARMFORM_DET_MATH caps them at SSE2 or AVX; natively AVX-512F where the CPU has it).
+set(envs "native" "GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA" "SWARMFORM_DET_MATH=sse2")
 set(has_avx512f FALSE)
 if(EXISTS /proc/cpuinfo)
   file(STRINGS /proc/cpuinfo _flags REGEX "^flags" LIMIT_COUNT 1)
   if(_flags MATCHES " avx512f( |$)")
     set(has_avx512f TRUE)
-    list(APPEND envs "glibc.cpu.hwcaps=-AVX2,-FMA,-AVX512F")
+    list(APPEND envs "GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA,-AVX512F")
+  endif()
+  if(_flags MATCHES " avx( |$)")
+    list(APPEND envs "SWARMFORM_DET_MATH=avx")
   endif()
 endif()
 
-# Runs BIN with ARGN under tunables `tun` ("native": unchanged environment); fails on a non-zero
-# exit status.
+# Runs BIN with ARGN in environment `tun` ("native": both variables unset, else NAME=VALUE);
+# fails on a non-zero exit status.
 function(run_in tun out_var)
   if(tun STREQUAL "native")
-    set(cmd ${CMAKE_COMMAND} -E env --unset=GLIBC_TUNABLES ${BIN} ${ARGN})
+    set(cmd ${CMAKE_COMMAND} -E env --unset=GLIBC_TUNABLES --unset=SWARMFORM_DET_MATH ${BIN}
+            ${ARGN})
   else()
-    set(cmd ${CMAKE_COMMAND} -E env GLIBC_TUNABLES=${tun} ${BIN} ${ARGN})
+    set(cmd ${CMAKE_COMMAND} -E env --unset=GLIBC_TUNABLES --unset=SWARMFORM_DET_MATH ${tun}
+            ${BIN} ${ARGN})
   endif()
   execute_process(COMMAND ${cmd} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)

@@ -12,32 +12,21 @@
 #include <immintrin.h>
 #include <sleef.h>
 
+#include <algorithm>
 #include <bit>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
+#include "../../core/src/sleef_wide.hpp"
 #include "swarmform/core/det_math.hpp"
 #include "swarmform/core/rng.hpp"
-
-// SLEEF's AVX entry points, declared here because sleef.h hides them unless the whole file is
-// compiled for AVX; only called from functions compiled for that ISA (see the cross-ISA test).
-struct SleefM256d2 {
-  __m256d x, y;
-};
-struct SleefM512d2 {
-  __m512d x, y;
-};
-extern "C" {
-SleefM256d2 Sleef_cinz_sincosd4_u10avx(__m256d);
-__m256d Sleef_cinz_atan2d4_u35avx(__m256d, __m256d);
-SleefM512d2 Sleef_cinz_sincosd8_u10avx512fnofma(__m512d);
-__m512d Sleef_cinz_atan2d8_u35avx512fnofma(__m512d, __m512d);
-}
 
 namespace swarmform {
 namespace {
@@ -256,7 +245,8 @@ std::vector<double> mixed_args(std::size_t n) {
 }
 
 TEST(DetMath, SpanFormsEqualTheScalarFormBitForBit) {
-  for (std::size_t n : {0u, 1u, 2u, 7u, 100'001u}) {
+  // Lengths that end in every mix of the 8-, 4- and 2-lane blocks and the scalar tail.
+  for (std::size_t n : {0u, 1u, 2u, 3u, 4u, 5u, 7u, 8u, 9u, 13u, 15u, 16u, 17u, 100'001u}) {
     const std::vector<double> a = mixed_args(n), b = mixed_args(n + 1);
     std::vector<double> s(n), c(n), t(n);
     det_sincos(a, s, c);
@@ -268,6 +258,18 @@ TEST(DetMath, SpanFormsEqualTheScalarFormBitForBit) {
       ASSERT_EQ(bits(t[i]), bits(det_atan2(a[i], b[i + 1]))) << a[i] << ", " << b[i + 1];
     }
   }
+}
+
+// The span forms' width: the widest the CPU runs, capped by SWARMFORM_DET_MATH (ctest runs the
+// span test again with each cap: tests/CMakeLists.txt).
+TEST(DetMath, WidthIsTheWidestTheCpuRunsUnlessCapped) {
+  int widest = 2;
+  if (__builtin_cpu_supports("avx")) widest = 4;
+  if (__builtin_cpu_supports("avx512f")) widest = 8;
+  const char* cap = std::getenv("SWARMFORM_DET_MATH");
+  const std::string c = cap ? cap : "";
+  const int want = c == "sse2" ? 2 : (c == "avx" ? std::min(widest, 4) : widest);
+  EXPECT_EQ(det_math_lanes(), want) << "SWARMFORM_DET_MATH=" << c;
 }
 
 // SLEEF's other cinz entry points: det_math calls the SSE2 one; SLEEF's contract says every

@@ -14,12 +14,18 @@
 /// Standard Mathematical Functions", IEEE TPDS 31(6), 2020), its *deterministic* `cinz`
 /// variants (SLEEF PR #204; `finz` is the FMA family): no FMA, the same operation sequence in
 /// every build, so bitwise-identical results across all vector extensions and the scalar
-/// build (SLEEF's `hash_cinz.txt` test list). We call one fixed
-/// variant, the SSE2 one (every x86-64 CPU has SSE2), never SLEEF's run-time dispatcher, so
-/// the result does not even depend on that promise; `tests/core/test_det_math.cpp` checks it
-/// anyway (SSE2 = SSE4.1 = AVX = AVX-512-no-FMA = pure C, bit for bit) and pins a golden hash
-/// of the outputs, so a SLEEF upgrade that moved one bit fails a test instead of silently
-/// changing records.
+/// build (SLEEF's `hash_cinz.txt` test list). The scalar calls use one fixed variant, the SSE2
+/// one (every x86-64 CPU has SSE2), never SLEEF's run-time dispatcher. The span forms, which
+/// the movement step calls over all robots, use the widest cinz variant the CPU runs
+/// (AVX-512F without FMA: 8 lanes, AVX: 4, SSE2: 2; `det_math_lanes()`), then the narrower ones
+/// for the tail: -8 % on `swarmform reproduce` against SSE2 alone (core/README.md). That relies
+/// on the cinz promise, so it is tested three ways: `tests/core/test_det_math.cpp` compares the
+/// extensions with each other (SSE2 = SSE4.1 = AVX = AVX-512-no-FMA = pure C, bit for bit) and
+/// the span forms with the scalar SSE2 calls, and pins a golden hash of the outputs, so a SLEEF
+/// upgrade that moved one bit fails a test instead of silently changing records; the CLI test
+/// `cli.determinism.cpu_paths` runs `reproduce --quick` and a formation-1000 state hash with
+/// `SWARMFORM_DET_MATH=sse2` and `=avx` (force at most that width) and requires the records of
+/// the native width, byte for byte.
 ///
 /// Accuracy, measured against a `long double` reference on 10^7 inputs per function over the
 /// whole domain by tests/core/test_det_math.cpp (SLEEF's documented bound in brackets):
@@ -32,9 +38,9 @@
 ///               needs the heading error to ~1e-15 rad.
 /// Cost (callgrind, one scalar call incl. the wrapper): det_atan2 ~137 instructions, det_sincos
 /// ~148 for sin and cos together (glibc's FMA path: atan2 ~122, sincos ~115); throughput on
-/// the AMD EPYC dev machine ~13 ns per det_atan2 (glibc ~22 ns). The span forms run two lanes
-/// per SSE2 call, about half the cost per element.
-/// Thread-safe, no allocation, no global state, no errno.
+/// the AMD EPYC dev machine ~13 ns per det_atan2 (glibc ~22 ns). The span forms run 2, 4 or 8
+/// lanes per SLEEF call (above).
+/// Thread-safe, no allocation, no errno; the only global state is the width, chosen once.
 #include <cmath>
 #include <span>
 
@@ -74,11 +80,16 @@ double det_atan2(double y, double x);
 
 /// Element-wise det_sincos over a column: sin_out[i], cos_out[i] = det_sincos(a[i]), bit-
 /// identical to the scalar call. All three spans have the same size; `a` may alias neither
-/// output. Two lanes per SSE2 call: about half the scalar cost per element.
+/// output. Up to `det_math_lanes()` lanes per SLEEF call.
 void det_sincos(std::span<const double> a, std::span<double> sin_out, std::span<double> cos_out);
 
 /// Element-wise det_atan2 over columns: out[i] = det_atan2(y[i], x[i]), bit-identical to the
-/// scalar call. All spans have the same size. Two lanes per SSE2 call.
+/// scalar call. All spans have the same size. Up to `det_math_lanes()` lanes per SLEEF call.
 void det_atan2(std::span<const double> y, std::span<const double> x, std::span<double> out);
+
+/// The span forms' widest SLEEF width on this CPU: 8 (AVX-512F), 4 (AVX) or 2 (SSE2), chosen at
+/// the first call. The environment variable SWARMFORM_DET_MATH = `sse2` or `avx` caps it (a
+/// diagnostic for the determinism test; the results are the same bits at every width).
+int det_math_lanes();
 
 }  // namespace swarmform
