@@ -22,12 +22,13 @@ if(SWARMFORM_BUILD_TESTS)
                            PROPERTIES LABELS ${suite})
     endif()
   endforeach()
-  # det_math's span forms at each capped width (the discovered tests run at the CPU's widest):
-  # the same bits as the scalar calls, and the cap honoured.
-  foreach(cap sse2 avx)
+  # det_math's span forms at each selectable width (the discovered tests run at the default
+  # one): the same bits as the scalar calls, and the selection honoured (a width the CPU lacks
+  # falls back to the default, which the test expects too).
+  foreach(cap sse2 avx avx512)
     add_test(NAME DetMath.SpanFormsAtWidth.${cap}
              COMMAND swarmform_core_tests
-                     --gtest_filter=DetMath.SpanFormsEqualTheScalarFormBitForBit:DetMath.WidthIsTheWidestTheCpuRunsUnlessCapped)
+                     --gtest_filter=DetMath.SpanFormsEqualTheScalarFormBitForBit:DetMath.WidthFollowsTheCpuUnlessSelected)
     set_tests_properties(DetMath.SpanFormsAtWidth.${cap} PROPERTIES LABELS core
                          ENVIRONMENT SWARMFORM_DET_MATH=${cap})
   endforeach()

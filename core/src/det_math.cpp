@@ -27,16 +27,21 @@ namespace swarmform {
 namespace {
 
 // The span forms' widest width: 8 (AVX-512F), 4 (AVX) or 2 (SSE2). Chosen once, from what the
-// CPU and the OS support (__builtin_cpu_supports checks the OS's register state too).
+// CPU and the OS support (__builtin_cpu_supports checks the OS's register state too). AVX-512 by
+// default only on AMD CPUs: on Intel server cores up to Cascade Lake, 512-bit multiplies every
+// step would hold the core at a lower clock for the whole run (glibc prefers no AVX-512 on Intel
+// for the same reason); SWARMFORM_DET_MATH=avx512 asks for it anyway. The bits are the same at
+// every width, so this is a speed choice only.
 int choose_lanes() {
   __builtin_cpu_init();
-  int lanes = 2;
-  if (__builtin_cpu_supports("avx")) lanes = 4;
-  if (__builtin_cpu_supports("avx512f")) lanes = 8;
+  const bool avx = __builtin_cpu_supports("avx") != 0;
+  const bool avx512 = __builtin_cpu_supports("avx512f") != 0;
+  int lanes = avx512 && __builtin_cpu_is("amd") ? 8 : (avx ? 4 : 2);
   if (const char* force = std::getenv("SWARMFORM_DET_MATH")) {
     const std::string_view f(force);
     if (f == "sse2") lanes = 2;
-    if (f == "avx" && lanes > 4) lanes = 4;
+    if (f == "avx" && avx) lanes = 4;
+    if (f == "avx512" && avx512) lanes = 8;
   }
   return lanes;
 }

@@ -18,7 +18,7 @@ endif()
 
 # The environments: the CPU's own paths first (the reference), then the masked ones: glibc's
 # libm paths (GLIBC_TUNABLES), and the widths of det_math's SLEEF span forms
-# (SWARMFORM_DET_MATH caps them at SSE2 or AVX; natively AVX-512F where the CPU has it).
+# (SWARMFORM_DET_MATH selects SSE2, AVX or AVX-512F; natively AVX-512F on AMD, else AVX).
 set(envs "native" "GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA" "SWARMFORM_DET_MATH=sse2")
 set(has_avx512f FALSE)
 if(EXISTS /proc/cpuinfo)
@@ -29,6 +29,9 @@ if(EXISTS /proc/cpuinfo)
   endif()
   if(_flags MATCHES " avx( |$)")
     list(APPEND envs "SWARMFORM_DET_MATH=avx")
+  endif()
+  if(has_avx512f)
+    list(APPEND envs "SWARMFORM_DET_MATH=avx512")
   endif()
 endif()
 

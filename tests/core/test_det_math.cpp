@@ -260,16 +260,17 @@ TEST(DetMath, SpanFormsEqualTheScalarFormBitForBit) {
   }
 }
 
-// The span forms' width: the widest the CPU runs, capped by SWARMFORM_DET_MATH (ctest runs the
-// span test again with each cap: tests/CMakeLists.txt).
-TEST(DetMath, WidthIsTheWidestTheCpuRunsUnlessCapped) {
-  int widest = 2;
-  if (__builtin_cpu_supports("avx")) widest = 4;
-  if (__builtin_cpu_supports("avx512f")) widest = 8;
-  const char* cap = std::getenv("SWARMFORM_DET_MATH");
-  const std::string c = cap ? cap : "";
-  const int want = c == "sse2" ? 2 : (c == "avx" ? std::min(widest, 4) : widest);
-  EXPECT_EQ(det_math_lanes(), want) << "SWARMFORM_DET_MATH=" << c;
+// The span forms' width: AVX-512 on AMD, else AVX, else SSE2, unless SWARMFORM_DET_MATH selects
+// a width the CPU has (ctest runs the span test again at each: tests/CMakeLists.txt).
+TEST(DetMath, WidthFollowsTheCpuUnlessSelected) {
+  const bool avx = __builtin_cpu_supports("avx"), avx512 = __builtin_cpu_supports("avx512f");
+  int want = avx512 && __builtin_cpu_is("amd") ? 8 : (avx ? 4 : 2);
+  const char* env = std::getenv("SWARMFORM_DET_MATH");
+  const std::string e = env ? env : "";
+  if (e == "sse2") want = 2;
+  if (e == "avx" && avx) want = 4;
+  if (e == "avx512" && avx512) want = 8;
+  EXPECT_EQ(det_math_lanes(), want) << "SWARMFORM_DET_MATH=" << e;
 }
 
 // SLEEF's other cinz entry points: det_math calls the SSE2 one; SLEEF's contract says every

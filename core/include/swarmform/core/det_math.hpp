@@ -16,16 +16,16 @@
 /// every build, so bitwise-identical results across all vector extensions and the scalar
 /// build (SLEEF's `hash_cinz.txt` test list). The scalar calls use one fixed variant, the SSE2
 /// one (every x86-64 CPU has SSE2), never SLEEF's run-time dispatcher. The span forms, which
-/// the movement step calls over all robots, use the widest cinz variant the CPU runs
-/// (AVX-512F without FMA: 8 lanes, AVX: 4, SSE2: 2; `det_math_lanes()`), then the narrower ones
-/// for the tail: -8 % on `swarmform reproduce` against SSE2 alone (core/README.md). That relies
-/// on the cinz promise, so it is tested three ways: `tests/core/test_det_math.cpp` compares the
-/// extensions with each other (SSE2 = SSE4.1 = AVX = AVX-512-no-FMA = pure C, bit for bit) and
-/// the span forms with the scalar SSE2 calls, and pins a golden hash of the outputs, so a SLEEF
-/// upgrade that moved one bit fails a test instead of silently changing records; the CLI test
-/// `cli.determinism.cpu_paths` runs `reproduce --quick` and a formation-1000 state hash with
-/// `SWARMFORM_DET_MATH=sse2` and `=avx` (force at most that width) and requires the records of
-/// the native width, byte for byte.
+/// the movement step calls over all robots, use a wider cinz variant where the CPU has it
+/// (`det_math_lanes()`: AVX-512F without FMA, 8 lanes, by default on AMD CPUs; AVX, 4 lanes;
+/// else SSE2, 2), a zero-padded last block for the tail: -8 % on `swarmform reproduce` against
+/// SSE2 alone (core/README.md). That relies on the cinz promise, so it is tested three ways:
+/// `tests/core/test_det_math.cpp` compares the extensions with each other (SSE2 = SSE4.1 = AVX =
+/// AVX-512-no-FMA = pure C, bit for bit) and the span forms with the scalar SSE2 calls at every
+/// width, and pins a golden hash of the outputs, so a SLEEF upgrade that moved one bit fails a
+/// test instead of silently changing records; the CLI test `cli.determinism.cpu_paths` runs
+/// `reproduce --quick` and a formation-1000 state hash at every width the CPU has
+/// (`SWARMFORM_DET_MATH`) and requires the same records, byte for byte.
 ///
 /// Accuracy, measured against a `long double` reference on 10^7 inputs per function over the
 /// whole domain by tests/core/test_det_math.cpp (SLEEF's documented bound in brackets):
@@ -87,9 +87,11 @@ void det_sincos(std::span<const double> a, std::span<double> sin_out, std::span<
 /// scalar call. All spans have the same size. Up to `det_math_lanes()` lanes per SLEEF call.
 void det_atan2(std::span<const double> y, std::span<const double> x, std::span<double> out);
 
-/// The span forms' widest SLEEF width on this CPU: 8 (AVX-512F), 4 (AVX) or 2 (SSE2), chosen at
-/// the first call. The environment variable SWARMFORM_DET_MATH = `sse2` or `avx` caps it (a
-/// diagnostic for the determinism test; the results are the same bits at every width).
+/// The span forms' SLEEF width on this CPU: 8 (AVX-512F; by default on AMD only, as Intel
+/// server cores up to Cascade Lake lower their clock under 512-bit multiplies), 4 (AVX) or 2
+/// (SSE2), chosen at the first call. The environment variable SWARMFORM_DET_MATH = `sse2`,
+/// `avx` or `avx512` selects a width the CPU has (for the determinism test, or to try AVX-512 on
+/// Intel); the results are the same bits at every width.
 int det_math_lanes();
 
 }  // namespace swarmform
