@@ -17,7 +17,7 @@ Pose integrate_unicycle(Pose start, double v, double w, double dt) {
   const double h0 = start.heading;
   const double dh = w * dt;
   Pose end{start.position, h0 + dh};
-  if (std::fabs(dh) < 1e-9) {
+  if (std::fabs(dh) < kChordTurn) {
     // Straight-line limit of the arc, with the first-order heading change:
     // the chord direction is h0 + dh/2 (exact to O(dh^3)).
     const SinCos m = det_sincos(h0 + 0.5 * dh);

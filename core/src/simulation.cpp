@@ -334,7 +334,14 @@ struct Simulation::Impl {
   // Columns (robots), all written by move_robots() and read in the same step:
   // err_speed, err_along, err_across [m/s]; theta, end_heading [rad]; end_sin, end_cos [-].
   std::vector<double> err_speed, err_along, err_across, theta, end_heading, end_sin, end_cos;
-  std::vector<double> pref_x, pref_y;  // (robots) v_pref of Eq. 2.10 [m/s], written per step
+  // The robots whose turn this step is below 1e-9 rad but not zero move along the chord, whose
+  // direction is the sincos of the mid heading (integrate_unicycle_directed): robots settling on
+  // their places, every step. Their ids and mid headings are gathered, their sincos taken in one
+  // det_sincos pass (as scalar calls, 2.7 % of `reproduce`), and scattered to chord_cos/sin.
+  std::vector<int> chord_ids;
+  std::vector<double> chord_heading, chord_sin, chord_cos;  // (robots; the first `chords` used)
+  std::vector<double> chord_x, chord_y;  // (robots) the chord direction, chord robots only
+  std::vector<double> pref_x, pref_y;    // (robots) v_pref of Eq. 2.10 [m/s], written per step
   std::vector<CandidatePair> pairs;
   std::vector<std::uint64_t> touching, touching_prev;
 
@@ -464,9 +471,11 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   // Size every scratch once.
   m.next_speed.resize(n);
   m.next_turn.resize(n);
-  for (std::vector<double>* column : {&m.err_speed, &m.err_along, &m.err_across, &m.theta,
-                                      &m.end_heading, &m.end_sin, &m.end_cos, &m.pref_x, &m.pref_y})
+  for (std::vector<double>* column :
+       {&m.err_speed, &m.err_along, &m.err_across, &m.theta, &m.end_heading, &m.end_sin, &m.end_cos,
+        &m.pref_x, &m.pref_y, &m.chord_heading, &m.chord_sin, &m.chord_cos, &m.chord_x, &m.chord_y})
     column->resize(n);
+  m.chord_ids.resize(n);
   m.anchor_x.resize(n);
   m.anchor_y.resize(n);
   m.verlet_start.resize(n + 1);
@@ -930,12 +939,29 @@ void Simulation::move_robots() {
     m.end_heading[r] = end_heading(state_.heading[r], c.angular_rps, dt_);
   }
   det_sincos(m.end_heading, m.end_sin, m.end_cos);
+  // Chord directions, for the robots integrate_unicycle_directed sends along the chord.
+  std::size_t chords = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    const double dh = m.next_turn[r] * dt_;
+    m.chord_ids[chords] = static_cast<int>(r);
+    m.chord_heading[chords] = state_.heading[r] + 0.5 * dh;
+    chords += static_cast<std::size_t>(dh != 0.0 && std::fabs(dh) < kChordTurn);
+  }
+  det_sincos(std::span<const double>(m.chord_heading.data(), chords),
+             std::span<double>(m.chord_sin.data(), chords),
+             std::span<double>(m.chord_cos.data(), chords));
+  for (std::size_t k = 0; k < chords; ++k) {
+    const auto r = static_cast<std::size_t>(m.chord_ids[k]);
+    m.chord_x[r] = m.chord_cos[k];
+    m.chord_y[r] = m.chord_sin[k];
+  }
   // ... then commits: integrate every robot over the step.
   for (std::size_t r = 0; r < n; ++r) {
     const DirectedPose end = integrate_unicycle_directed(
         DirectedPose{
             state_.position(r), state_.heading[r], {state_.heading_cos[r], state_.heading_sin[r]}},
-        m.next_speed[r], m.next_turn[r], dt_, m.end_heading[r], {m.end_cos[r], m.end_sin[r]});
+        m.next_speed[r], m.next_turn[r], dt_, m.end_heading[r], {m.end_cos[r], m.end_sin[r]},
+        {m.chord_x[r], m.chord_y[r]});
     state_.x[r] = end.position.x;
     state_.y[r] = end.position.y;
     state_.heading[r] = end.heading;

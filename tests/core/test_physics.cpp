@@ -1,9 +1,12 @@
 // Unicycle integration (closed form) and overlap resolution (invariants).
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
+#include "swarmform/core/det_math.hpp"
 #include "swarmform/core/physics.hpp"
 #include "swarmform/core/rng.hpp"
 
@@ -96,4 +99,36 @@ TEST(Physics, DirectedFormMatchesAngleForm) {
     EXPECT_LE(b.heading, std::numbers::pi);
     EXPECT_NEAR(b.direction.x, std::cos(b.heading), 1e-15);
   }
+}
+
+// The chord branch (0 < |w dt| < kChordTurn): the form that takes the chord direction, given
+// det_sincos of the mid heading, is bit for bit the form that computes it, and on the chord
+// both are the angle form's straight step exactly; turns just above the limit take the arc.
+TEST(Physics, ChordDirectionFormEqualsTheComputingForm) {
+  Rng rng(9);
+  const double dt = 1.0 / 120;
+  int chords = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double h = rng.uniform(-3.14159, 3.14159), v = rng.uniform(0, 1.1);
+    const double dh = (rng.below(2) == 0 ? -1.0 : 1.0) * std::pow(10.0, rng.uniform(-15, -8.5));
+    const double w = dh / dt;
+    const SinCos s0 = det_sincos(h);
+    const DirectedPose start{{1, 2}, h, {s0.cos, s0.sin}};
+    const double h1 = end_heading(h, w, dt);
+    const SinCos e = det_sincos(h1), mid = det_sincos(h + 0.5 * (w * dt));
+    const DirectedPose a = integrate_unicycle_directed(start, v, w, dt, h1, {e.cos, e.sin});
+    const DirectedPose b =
+        integrate_unicycle_directed(start, v, w, dt, h1, {e.cos, e.sin}, {mid.cos, mid.sin});
+    const auto bits = [](double d) { return std::bit_cast<std::uint64_t>(d); };
+    ASSERT_EQ(bits(a.position.x), bits(b.position.x)) << "dh " << w * dt;
+    ASSERT_EQ(bits(a.position.y), bits(b.position.y)) << "dh " << w * dt;
+    if (std::fabs(w * dt) < kChordTurn) {
+      ++chords;
+      const Pose c = integrate_unicycle({{1, 2}, h}, v, w, dt);
+      ASSERT_EQ(bits(a.position.x), bits(c.position.x)) << "dh " << w * dt;
+      ASSERT_EQ(bits(a.position.y), bits(c.position.y)) << "dh " << w * dt;
+    }
+  }
+  EXPECT_GT(chords, 1500);  // most draws are on the chord branch, some on the arc
+  EXPECT_LT(chords, 2000);
 }

@@ -57,28 +57,47 @@ inline double end_heading(double heading, double angular_rps, double dt_s) {
   if (h1 <= -pi) h1 += 2.0 * pi;
   return h1;
 }
+/// Below this heading change per step [rad] (and above zero) a robot moves along the chord of
+/// its arc, in the direction of the mid heading: the arc formula would divide by ~0.
+constexpr double kChordTurn = 1e-9;
+
 /// Inline, and computed in locals rather than in the returned struct's fields: the fields
 /// written one double at a time and read back as a pair stalled store-to-load forwarding
 /// (perf: 30 % of this function's samples on one store, 6.5 % of `reproduce`).
+/// `chord_direction` is (cos, sin) of heading + w dt / 2, read only on the chord branch
+/// (0 < |w dt| < kChordTurn): the movement step takes those sincos in one det_sincos pass.
 inline DirectedPose integrate_unicycle_directed(const DirectedPose& start, double linear_mps,
                                                 double angular_rps, double dt_s,
-                                                double end_heading_rad, Vec2 end_direction) {
+                                                double end_heading_rad, Vec2 end_direction,
+                                                Vec2 chord_direction) {
   const double v = linear_mps, w = angular_rps, dt = dt_s;
   const double dh = w * dt;
   double x = start.position.x, y = start.position.y;
   if (dh == 0.0) {
     x += v * dt * start.direction.x;
     y += v * dt * start.direction.y;
-  } else if (std::fabs(dh) < 1e-9) {
-    const SinCos m = det_sincos(start.heading + 0.5 * dh);
-    x += v * dt * m.cos;
-    y += v * dt * m.sin;
+  } else if (std::fabs(dh) < kChordTurn) {
+    x += v * dt * chord_direction.x;
+    y += v * dt * chord_direction.y;
   } else {
     const double rho = v / w;
     x += rho * (end_direction.y - start.direction.y);
     y -= rho * (end_direction.x - start.direction.x);
   }
   return {{x, y}, end_heading_rad, end_direction};
+}
+/// The same with the chord direction computed here (det_sincos of the mid heading).
+inline DirectedPose integrate_unicycle_directed(const DirectedPose& start, double linear_mps,
+                                                double angular_rps, double dt_s,
+                                                double end_heading_rad, Vec2 end_direction) {
+  const double dh = angular_rps * dt_s;
+  Vec2 chord{};
+  if (dh != 0.0 && std::fabs(dh) < kChordTurn) {
+    const SinCos m = det_sincos(start.heading + 0.5 * dh);
+    chord = {m.cos, m.sin};
+  }
+  return integrate_unicycle_directed(start, linear_mps, angular_rps, dt_s, end_heading_rad,
+                                     end_direction, chord);
 }
 
 /// A pair of robots (i < j) that may touch, from the neighbour lists.
