@@ -68,8 +68,22 @@ std::string replay_command(const Scenario& sc, long run, std::uint64_t campaign_
   const std::string builtin = "builtin:";
   const std::string src =
       sc.source.rfind(builtin, 0) == 0 ? sc.source.substr(builtin.size()) : sc.source;
-  std::string cmd = "swarmform run " + src + " --seed " + std::to_string(campaign_seed) +
-                    " --run " + std::to_string(run);
+  std::string cmd = "swarmform run " + src;
+  if (!sc.sweep.empty() && !sc.sweep_base.empty()) {
+    // A sweep variant exists only inside its sweep: replay it as the one-point sweep of its
+    // values, with the same runs per point (the strata, hence run I's robot count, depend on
+    // it). The values at the 12 digits its name and text were written with.
+    const std::string base =
+        sc.sweep_base.rfind(builtin, 0) == 0 ? sc.sweep_base.substr(builtin.size()) : sc.sweep_base;
+    cmd = "swarmform sweep " + base;
+    for (const auto& [key, value] : sc.sweep) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.12g", value);
+      cmd += " --set " + key + "=" + buf;
+    }
+    cmd += " --runs " + std::to_string(sc.runs);
+  }
+  cmd += " --seed " + std::to_string(campaign_seed) + " --run " + std::to_string(run);
   if (!rules_option.empty()) cmd += " --rules " + rules_option;
   return cmd + " --jobs 1 --out replay-" + sc.name + "-" + std::to_string(run);
 }

@@ -225,6 +225,7 @@ std::vector<Scenario> sweep_variants(const Scenario& base, std::span<const Sweep
       s << root << '\n';
       Scenario sc = parse_scenario(s.str(), where);
       sc.sweep = std::move(point);
+      sc.sweep_base = base.source;
       sc.in_reproduce = false;
       out.push_back(std::move(sc));
     } catch (const ScenarioError& e) {

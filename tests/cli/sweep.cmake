@@ -1,5 +1,5 @@
 # `swarmform sweep` end to end (issue 10): tests/cli/sweep_check.sh has what each mode checks.
-foreach(_sweep_mode grid rules bad)
+foreach(_sweep_mode grid rules replay bad)
   add_test(NAME cli.sweep.${_sweep_mode}
            COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/sweep_check.sh $<TARGET_FILE:swarmform>
                    ${_sweep_mode} ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep/${_sweep_mode})

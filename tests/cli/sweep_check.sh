@@ -7,6 +7,8 @@
 #            which the names "...-n-10" < "...-n-4" would not give), the three figures, the
 #            computed description, no per-variant time-vs-robots figure
 #   rules    --rules text keeps the swept values (the variants are re-read)
+#   replay   a failed run of a sweep variant (a stratified scenario, the strata scaled to
+#            --runs) is replayed by the command its record carries, to the same record
 #   bad      every bad --set / --runs / --max-points: exit 2, "swarmform: error:" naming the
 #            argument, and no output folder
 set -u
@@ -45,6 +47,25 @@ rules)
     > "$W/stdout" || fail "exit status $?"
   [ "$(tail -n +2 "$W/r/sweep.csv" | cut -d, -f1 | tr '\n' ' ')" = "4 5 " ] ||
     fail "sweep.csv: $(cat "$W/r/sweep.csv")"
+  ;;
+replay)
+  "$BIN" sweep random-nc4 --set simulation.time_limit_s=1.5,2 --runs 5 --jobs 2 --quiet \
+    --no-figures --out "$W/s" > /dev/null || fail "exit status $?"
+  rec=$(grep '"run":3,' "$W/s/runs.jsonl" | grep 'time_limit_s-2"' | grep '"policy":"local"')
+  [ -n "$rec" ] || fail "no record of run 3 at time_limit_s = 2"
+  cmd=$(echo "$rec" | sed 's/.*"replay":"\([^"]*\)".*/\1/')
+  echo "$cmd" | grep -q '^swarmform sweep random-nc4 --set simulation.time_limit_s=2 --runs 5 ' ||
+    fail "replay command: $cmd"
+  # Run it as printed, with this build and into the work folder, quietly.
+  args=$(echo "$cmd" | sed 's/^swarmform //; s/--out [^ ]*$//')
+  (cd "$W" && "$BIN" $args --quiet --no-figures --out "$W/replay" > /dev/null) ||
+    fail "the replay command failed: $cmd"
+  strip() { sed 's/,"\(wall_time_s\|solve_time_s\|paired_wall_time_s\|peak_memory_mb\)":[^,}]*//g'; }
+  want=$(echo "$rec" | strip)
+  got=$(grep '"policy":"local"' "$W/replay/runs.jsonl" | strip)
+  [ "$want" = "$got" ] || fail "replayed record differs:
+  $want
+  $got"
   ;;
 bad)
   for args in "--set n=10:5" "--set n=10:60:0" "--set n=ten" "--set n=" "--set robots.colour=1:2" \

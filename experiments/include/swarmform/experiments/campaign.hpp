@@ -67,7 +67,8 @@ struct CampaignOptions {
 };
 
 /// The command that replays run `run` of `scenario` exactly: `swarmform run SRC --seed S
-/// --run I [--rules P] --jobs 1 --out replay-NAME-I` (SRC: the file, or the built-in's name).
+/// --run I [--rules P] --jobs 1 --out replay-NAME-I` (SRC: the file, or the built-in's name);
+/// for a sweep variant `swarmform sweep BASE --set KEY=VALUE ... --runs R --seed S --run I ...`.
 std::string replay_command(const Scenario& scenario, long run, std::uint64_t campaign_seed,
                            const std::string& rules_option);
 

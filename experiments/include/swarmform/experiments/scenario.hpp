@@ -166,6 +166,10 @@ struct Scenario {
   /// empty for any other scenario. Copied into every record (RunRecord::sweep). Not part of
   /// the TOML text: the sweep command sets it (and merge recovers it from the records).
   std::vector<std::pair<std::string, double>> sweep;
+  /// A sweep variant's base scenario (its file, or "builtin:NAME"), for the command that
+  /// replays one of its runs (`swarmform sweep BASE --set KEY=VALUE ... --runs R --run I`);
+  /// empty for any other scenario.
+  std::string sweep_base;
   /// `[sweep] set = ["KEY=VALUES", ...]`: the grid `swarmform sweep` runs when given no --set
   /// (experiments/sweep.hpp has the forms); empty: --set is required.
   std::vector<std::string> sweep_set;
