@@ -2,14 +2,15 @@
 //
 // The scalar functions call one fixed SLEEF `cinz` SSE2 entry point: SSE2 is part of the
 // x86-64 baseline, and `cinz` code uses neither FMA nor flush-to-zero. The span forms (the
-// movement step's, over all robots) take the widest of SLEEF's cinz AVX-512F (no FMA), AVX and
-// SSE2 entry points that the CPU runs, then the narrower ones for the tail. By SLEEF's cinz
-// contract (the same operation sequence in every extension, its `hash_cinz.txt` list) they give
-// the same bits; tests/core/test_det_math.cpp checks that extension against extension and span
-// against scalar, and tests/cli/determinism_check.cmake checks whole run records with
-// SWARMFORM_DET_MATH forcing each narrower width. SLEEF's own dispatching names (no ISA suffix)
-// are never used. Lanes are independent (SLEEF selects each lane's reduction from that lane's
-// argument), so an argument gives the same bits in any lane of any width.
+// movement step's, over all robots) call SLEEF's cinz AVX-512F (no FMA) or AVX entry point where
+// choose_lanes() picks it, whole blocks and then one zero-padded block for the tail, else SSE2
+// pairs. By SLEEF's cinz contract (the same operation sequence in every extension, its
+// `hash_cinz.txt` list) every width gives the same bits; tests/core/test_det_math.cpp checks
+// extension against extension and span against scalar at every width, and
+// tests/cli/determinism_check.cmake checks whole run records with SWARMFORM_DET_MATH selecting
+// each width. SLEEF's own dispatching names (no ISA suffix) are never used. Lanes are
+// independent (SLEEF selects each lane's reduction from that lane's argument), so an argument
+// gives the same bits in any lane of any width.
 #include "swarmform/core/det_math.hpp"
 
 #include <emmintrin.h>
@@ -26,7 +27,7 @@
 namespace swarmform {
 namespace {
 
-// The span forms' widest width: 8 (AVX-512F), 4 (AVX) or 2 (SSE2). Chosen once, from what the
+// The span forms' width: 8 (AVX-512F), 4 (AVX) or 2 (SSE2). Chosen once, from what the
 // CPU and the OS support (__builtin_cpu_supports checks the OS's register state too). AVX-512 by
 // default only on AMD CPUs: on Intel server cores up to Cascade Lake, 512-bit multiplies every
 // step would hold the core at a lower clock for the whole run (glibc prefers no AVX-512 on Intel
