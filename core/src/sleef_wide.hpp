@@ -11,9 +11,11 @@ struct SleefM256d2 {
 struct SleefM512d2 {
   __m512d x, y;
 };
+// Declared with their extension as a target attribute: the vector arguments are passed in
+// that extension's registers, and clang rejects the call otherwise ("changes the ABI").
 extern "C" {
-SleefM256d2 Sleef_cinz_sincosd4_u10avx(__m256d);
-__m256d Sleef_cinz_atan2d4_u35avx(__m256d, __m256d);
-SleefM512d2 Sleef_cinz_sincosd8_u10avx512fnofma(__m512d);
-__m512d Sleef_cinz_atan2d8_u35avx512fnofma(__m512d, __m512d);
+__attribute__((target("avx"))) SleefM256d2 Sleef_cinz_sincosd4_u10avx(__m256d);
+__attribute__((target("avx"))) __m256d Sleef_cinz_atan2d4_u35avx(__m256d, __m256d);
+__attribute__((target("avx512f"))) SleefM512d2 Sleef_cinz_sincosd8_u10avx512fnofma(__m512d);
+__attribute__((target("avx512f"))) __m512d Sleef_cinz_atan2d8_u35avx512fnofma(__m512d, __m512d);
 }
