@@ -49,8 +49,10 @@ int choose_lanes() {
 
 // A NaN result of the wide entry points can carry another payload than the SSE2 one (AVX-512
 // gave cos(NaN) = 0xffff'ffff'f800'0000 where SSE2 gives all ones); IEEE leaves payloads open,
-// but the span forms promise the scalar call's bits, so the lanes of a block with a NaN are taken from the
-// SSE2 entry point again. Never in a simulation (no NaN or infinite heading reaches it).
+// but the span forms promise the scalar call's bits, so the lanes of a block with a NaN are
+// taken from the SSE2 entry point again. Never in a simulation (no NaN or infinite heading
+// reaches it). The four block functions below differ only in their extension's types and
+// intrinsics, which is why they are written out.
 void sse2_nans(const double* a, std::size_t i, std::size_t lanes, double* s, double* c) {
   for (std::size_t k = i; k < i + lanes; ++k) {
     const Sleef___m128d_2 r = Sleef_cinz_sincosd2_u10sse2(_mm_set_sd(a[k]));

@@ -9,7 +9,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -22,6 +21,7 @@
 #include "swarmform/experiments/initial_configuration.hpp"
 #include "swarmform/experiments/policies.hpp"
 #include "swarmform/experiments/records_io.hpp"
+#include "swarmform/experiments/sweep.hpp"
 
 namespace swarmform::experiments {
 
@@ -65,22 +65,18 @@ std::uint64_t run_seed(const Scenario& sc, long run, std::uint64_t campaign_seed
 
 std::string replay_command(const Scenario& sc, long run, std::uint64_t campaign_seed,
                            const std::string& rules_option) {
-  const std::string builtin = "builtin:";
-  const std::string src =
-      sc.source.rfind(builtin, 0) == 0 ? sc.source.substr(builtin.size()) : sc.source;
-  std::string cmd = "swarmform run " + src;
+  const auto as_given = [](const std::string& source) {  // the file, or the built-in's name
+    const std::string builtin = "builtin:";
+    return source.rfind(builtin, 0) == 0 ? source.substr(builtin.size()) : source;
+  };
+  std::string cmd = "swarmform run " + as_given(sc.source);
   if (!sc.sweep.empty() && !sc.sweep_base.empty()) {
     // A sweep variant exists only inside its sweep: replay it as the one-point sweep of its
     // values, with the same runs per point (the strata, hence run I's robot count, depend on
-    // it). The values at the 12 digits its name and text were written with.
-    const std::string base =
-        sc.sweep_base.rfind(builtin, 0) == 0 ? sc.sweep_base.substr(builtin.size()) : sc.sweep_base;
-    cmd = "swarmform sweep " + base;
-    for (const auto& [key, value] : sc.sweep) {
-      char buf[40];
-      std::snprintf(buf, sizeof buf, "%.12g", value);
-      cmd += " --set " + key + "=" + buf;
-    }
+    // it).
+    cmd = "swarmform sweep " + as_given(sc.sweep_base);
+    for (const auto& [key, value] : sc.sweep)
+      cmd += " --set " + key + "=" + sweep_value_text(value);
     cmd += " --runs " + std::to_string(sc.runs);
   }
   cmd += " --seed " + std::to_string(campaign_seed) + " --run " + std::to_string(run);

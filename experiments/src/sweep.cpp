@@ -42,12 +42,6 @@ double canonical_value(double v, bool integral) {
   return std::strtod(buf, nullptr);
 }
 
-std::string value_text(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  return buf;
-}
-
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
   std::size_t start = 0;
@@ -93,6 +87,12 @@ void scale_strata(toml::array& strata, int runs) {
 }
 
 }  // namespace
+
+std::string sweep_value_text(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return buf;
+}
 
 SweepAxis parse_sweep_axis(const std::string& text) {
   const auto eq = text.find('=');
@@ -172,7 +172,7 @@ std::vector<Scenario> sweep_variants(const Scenario& base, std::span<const Sweep
   double points = 1;
   for (const SweepAxis& a : grid) points *= static_cast<double>(a.values.size());
   if (points > static_cast<double>(o.max_points))
-    throw SweepError("--set: the grid has " + value_text(points) + " points, more than " +
+    throw SweepError("--set: the grid has " + sweep_value_text(points) + " points, more than " +
                      "--max-points " + std::to_string(o.max_points) +
                      " (raise --max-points or use fewer values)");
   const int runs = o.runs > 0 ? o.runs : base.runs;
@@ -192,11 +192,11 @@ std::vector<Scenario> sweep_variants(const Scenario& base, std::span<const Sweep
         where += ' ';
         where += grid[a].key;
         where += '=';
-        where += value_text(v);
+        where += sweep_value_text(v);
         if (!desc.empty()) desc += ", ";
         desc += grid[a].key;
         desc += " = ";
-        desc += value_text(v);
+        desc += sweep_value_text(v);
       }
       where += ")";
       current = nullptr;

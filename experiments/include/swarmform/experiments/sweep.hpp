@@ -57,6 +57,10 @@ struct SweepOptions {
 /// with an empty or repeated entry, or more than 10^6 values.
 SweepAxis parse_sweep_axis(const std::string& text);
 
+/// A swept value as a variant's name, TOML text and replay command write it: 12 significant
+/// digits (`%.12g`), so that the text read back gives the variant's value again.
+std::string sweep_value_text(double v);
+
 /// The grid's variants of `base`, in grid order (first axis slowest). Throws SweepError when
 /// two axes share a key, the grid has more than options.max_points points, options.runs < 0,
 /// or a variant is invalid (unknown key, value out of the key's range, non-integer value of
