@@ -31,6 +31,13 @@ if(SWARMFORM_BUILD_TESTS)
                      --gtest_filter=DetMath.SpanFormsEqualTheScalarFormBitForBit:DetMath.WidthFollowsTheCpuUnlessSelected)
     set_tests_properties(DetMath.SpanFormsAtWidth.${cap} PROPERTIES LABELS core
                          ENVIRONMENT SWARMFORM_DET_MATH=${cap})
+    # The core's rank pass (movement and sensing lists) follows the same width (eight lanes
+    # with AVX-512F): the same order, ties included.
+    add_test(NAME Simulation.RankOrderAtWidth.${cap}
+             COMMAND swarmform_core_tests
+                     --gtest_filter=Simulation.SensingQueriesAreInExactDistanceIdOrder)
+    set_tests_properties(Simulation.RankOrderAtWidth.${cap} PROPERTIES LABELS core
+                         ENVIRONMENT SWARMFORM_DET_MATH=${cap})
   endforeach()
   file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cmake)
   foreach(f ${cli_tests})

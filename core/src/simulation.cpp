@@ -4,6 +4,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <bit>
@@ -94,6 +97,58 @@ constexpr std::size_t kRankSortMax = 64;
 /// (order_by_distance).
 constexpr std::size_t kInsertionMax = 16;
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SWARMFORM_RANK_AVX512 1
+/// rank_by_distance's pass with eight comparisons per AVX-512F instruction: the ranks of eight
+/// entries at a time, each lane counting the entries nearer than its own. The same comparisons,
+/// so the same ranks (they are exact; only their grouping differs). Counting eight ranks per
+/// pass over the list, rather than one rank per pass over eight entries at a time, needs no
+/// horizontal sum per entry: perf put that form at 10.1 % of formation-200's samples, this one
+/// at 7.2 %.
+// GCC 12's avx512fintrin.h starts some intrinsics from _mm512_undefined_*(), a self-initialised
+// variable that -Wmaybe-uninitialized reports at every use.
+#if !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+__attribute__((target("avx512f"))) void rank_by_distance_8(int* ids, std::size_t len,
+                                                           const double* d2, const double* idd) {
+  const __m512d inf = _mm512_set1_pd(std::numeric_limits<double>::infinity());
+  const __m512i one = _mm512_set1_epi64(1);
+  alignas(64) std::int64_t rank[8];
+  for (std::size_t c = 0; c < len; c += 8) {
+    // Eight entries at once, one per lane; every entry j is compared with all eight. Lanes past
+    // the end read +inf and are not written.
+    const std::size_t lanes = std::min<std::size_t>(8, len - c);
+    const auto valid = static_cast<__mmask8>((1u << lanes) - 1u);
+    const __m512d dc = _mm512_mask_loadu_pd(inf, valid, d2 + c);
+    const __m512d ic = _mm512_mask_loadu_pd(inf, valid, idd + c);
+    __m512i count = _mm512_setzero_si512();
+    for (std::size_t j = 0; j < len; ++j) {
+      const __m512d dj = _mm512_set1_pd(d2[j]);
+      const __m512d ij = _mm512_set1_pd(idd[j]);
+      const __mmask8 nearer =
+          _mm512_cmp_pd_mask(dj, dc, _CMP_LT_OQ) |
+          (_mm512_cmp_pd_mask(dj, dc, _CMP_EQ_OQ) & _mm512_cmp_pd_mask(ij, ic, _CMP_LT_OQ));
+      count = _mm512_mask_add_epi64(count, nearer, count, one);
+    }
+    _mm512_store_si512(rank, count);
+    for (std::size_t k = 0; k < lanes; ++k) ids[rank[k]] = static_cast<int>(idd[c + k]);
+  }
+}
+#if !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
+/// Whether the rank pass goes eight lanes at a time: when the process's SIMD width
+/// (det_math_lanes(), once per process, SWARMFORM_DET_MATH) is AVX-512F. Same ranks either way.
+bool rank_eight_lanes() {
+  static const bool eight = det_math_lanes() == 8;
+  return eight;
+}
+#endif
+
 /// Writes ids[0 .. len) in (distance, id) order by rank: each entry's place is the number of
 /// entries nearer than it. The keys are unique (the ids are), so the ranks are a permutation
 /// and the order is the one any correct sort gives. Why not insertion: between two sorts of a
@@ -102,8 +157,15 @@ constexpr std::size_t kInsertionMax = 16;
 /// was 14 % of the run, its loop branch the hottest instruction). The rank pass has no
 /// data-dependent branch: len^2 / 2 two-lane comparisons. d2 >= +0 and finite, so comparing
 /// the doubles orders as comparing their bits (the integer keys of `nearer`). d2 and idd hold
-/// len + 1 entries: the last is the pad of an odd length.
+/// len + 1 entries: the last is the pad of an odd length. From 8 entries on, with AVX-512F,
+/// rank_by_distance_8 (the same ranks).
 inline void rank_by_distance(int* ids, std::size_t len, double* d2, double* idd) {
+#if defined(SWARMFORM_RANK_AVX512)
+  if (len >= 8 && rank_eight_lanes()) {
+    rank_by_distance_8(ids, len, d2, idd);
+    return;
+  }
+#endif
   d2[len] = std::numeric_limits<double>::infinity();  // the pad is never nearer
   idd[len] = 0.0;
 #if defined(__SSE2__)
