@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "orca_kernel.hpp"
 #include "swarmform/core/det_math.hpp"
 #include "swarmform/core/rng.hpp"
 #include "validate.hpp"
@@ -980,9 +981,9 @@ void Simulation::move_robots() {
     const std::size_t found = std::min(within, max_k);
     // ORCA reads the neighbours from the columns: copying them into OrcaNeighbour structs
     // first cost 16 % of this function's samples at formation-200 (perf).
-    const Vec2 v_cf = orca_velocity(p, state_.velocity(r), state_.radius[r], v_pref,
-                                    std::span<const int>(ids + seg, found), columns, params_.orca,
-                                    m.orca_scratch);
+    const Vec2 v_cf = orca_detail::orca_velocity_columns(
+        p, state_.velocity(r), state_.radius[r], v_pref, std::span<const int>(ids + seg, found),
+        columns, params_.orca, m.orca_scratch);
     const HeadingError e =
         heading_error_of(v_cf, Vec2{state_.heading_cos[r], state_.heading_sin[r]});
     m.err_speed[r] = e.speed;
