@@ -382,8 +382,10 @@ inline void solve_least_violation(const OrcaLine* lines, std::size_t n, std::siz
 /// span, or built from the swarm's columns, which the inlined call reads straight into
 /// registers.
 template <class NeighbourAt>
-Vec2 orca_velocity_of(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred, std::size_t n,
-                      NeighbourAt neighbour, const OrcaParams& params, OrcaScratch& scratch) {
+[[gnu::always_inline]] inline Vec2 orca_velocity_of(Vec2 position, Vec2 velocity, double radius_m,
+                                                    Vec2 preferred, std::size_t n,
+                                                    NeighbourAt neighbour, const OrcaParams& params,
+                                                    OrcaScratch& scratch) {
   const double inv_tau = 1.0 / params.time_horizon_s;
   const double v_max = params.max_speed_mps;
 
