@@ -33,6 +33,12 @@ if(SWARMFORM_BUILD_TESTS)
                          ENVIRONMENT SWARMFORM_DET_MATH=${cap})
     # The core's rank pass (movement and sensing lists) follows the same width (eight lanes
     # with AVX-512F): the same order, ties included.
+    # preferred_velocities (Eq. 2.10 over all robots) likewise: eight lanes with AVX-512F.
+    add_test(NAME Drive.PreferredVelocitiesAtWidth.${cap}
+             COMMAND swarmform_core_tests
+                     --gtest_filter=Drive.PreferredVelocitiesEqualTheScalarCallBitForBit)
+    set_tests_properties(Drive.PreferredVelocitiesAtWidth.${cap} PROPERTIES LABELS core
+                         ENVIRONMENT SWARMFORM_DET_MATH=${cap})
     add_test(NAME Simulation.RankOrderAtWidth.${cap}
              COMMAND swarmform_core_tests
                      --gtest_filter=Simulation.SensingQueriesAreInExactDistanceIdOrder)

@@ -1,14 +1,54 @@
 #include "swarmform/core/drive.hpp"
 
 #include <emmintrin.h>
+#include <immintrin.h>
 
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 
 #include "swarmform/core/det_math.hpp"
 #include "validate.hpp"
 
 namespace swarmform {
+
+namespace {
+
+#if !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+/// preferred_velocities' loop, eight robots per AVX-512F instruction, for robots [0, n8) (n8 a
+/// multiple of 8): the SSE2 loop's operations lane by lane (sqrt and division are correctly
+/// rounded at every width; the masks select as its and/or do, a cleared lane giving +0).
+__attribute__((target("avx512f"))) void preferred_velocities_8(const double* x, const double* y,
+                                                               const double* goal_x,
+                                                               const double* goal_y, std::size_t n8,
+                                                               const DriveParams& params,
+                                                               double* vx, double* vy) {
+  const __m512d K = _mm512_set1_pd(params.slowdown_distance_m);
+  const __m512d V = _mm512_set1_pd(params.preferred_speed_mps);
+  const __m512d one = _mm512_set1_pd(1.0);
+  const __m512d zero = _mm512_setzero_pd();
+  for (std::size_t r = 0; r < n8; r += 8) {
+    const __m512d tx = _mm512_sub_pd(_mm512_loadu_pd(goal_x + r), _mm512_loadu_pd(x + r));
+    const __m512d ty = _mm512_sub_pd(_mm512_loadu_pd(goal_y + r), _mm512_loadu_pd(y + r));
+    const __m512d dist =
+        _mm512_sqrt_pd(_mm512_add_pd(_mm512_mul_pd(tx, tx), _mm512_mul_pd(ty, ty)));
+    const __mmask8 near = _mm512_cmp_pd_mask(dist, K, _CMP_LT_OS);  // false for NaN
+    const __m512d scale = _mm512_mask_blend_pd(near, one, _mm512_div_pd(dist, K));
+    const __m512d f = _mm512_div_pd(_mm512_mul_pd(V, scale), dist);
+    const __mmask8 moving = _mm512_cmp_pd_mask(dist, zero, _CMP_NEQ_UQ);  // NaN moves on
+    _mm512_storeu_pd(vx + r, _mm512_maskz_mov_pd(moving, _mm512_mul_pd(f, tx)));
+    _mm512_storeu_pd(vy + r, _mm512_maskz_mov_pd(moving, _mm512_mul_pd(f, ty)));
+  }
+}
+#if !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
+}  // namespace
 
 void preferred_velocities(const double* x, const double* y, const double* goal_x,
                           const double* goal_y, std::size_t n, const DriveParams& params,
@@ -18,6 +58,13 @@ void preferred_velocities(const double* x, const double* y, const double* goal_x
   const __m128d one = _mm_set1_pd(1.0);
   const __m128d zero = _mm_setzero_pd();
   std::size_t r = 0;
+  // Eight lanes with AVX-512F when the process's SIMD width says so (det_math_lanes()); the same
+  // bits at every width.
+  static const bool eight = det_math_lanes() == 8;
+  if (eight) {
+    r = n & ~std::size_t{7};
+    preferred_velocities_8(x, y, goal_x, goal_y, r, params, vx, vy);
+  }
   for (; r + 2 <= n; r += 2) {
     const __m128d tx = _mm_sub_pd(_mm_loadu_pd(goal_x + r), _mm_loadu_pd(x + r));
     const __m128d ty = _mm_sub_pd(_mm_loadu_pd(goal_y + r), _mm_loadu_pd(y + r));

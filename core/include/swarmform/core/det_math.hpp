@@ -91,9 +91,10 @@ void det_atan2(std::span<const double> y, std::span<const double> x, std::span<d
 /// server cores up to Cascade Lake lower their clock under 512-bit multiplies), 4 (AVX) or 2
 /// (SSE2), chosen at the first call. The environment variable SWARMFORM_DET_MATH = `sse2`,
 /// `avx` or `avx512` selects a width the CPU has (for the determinism test, or to try AVX-512 on
-/// Intel); the results are the same bits at every width. The movement core's other wide pass,
-/// the rank sort of the neighbour lists (core/src/simulation.cpp), takes eight lanes when this
-/// is 8 and two (SSE2) otherwise: the same order at every width.
+/// Intel); the results are the same bits at every width. The movement core's other wide
+/// passes, the rank sort of the neighbour lists (core/src/simulation.cpp) and Eq. 2.10's
+/// preferred_velocities (core/src/drive.cpp), take eight lanes when this is 8 and two (SSE2)
+/// otherwise: the same results at every width.
 int det_math_lanes();
 
 }  // namespace swarmform
