@@ -14,6 +14,8 @@ namespace swarmform {
 
 namespace {
 
+// GCC 12's avx512fintrin.h starts _mm512_sqrt_pd from _mm512_undefined_pd(), a self-initialised
+// variable that -Wmaybe-uninitialized reports at every use.
 #if !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
@@ -60,8 +62,7 @@ void preferred_velocities(const double* x, const double* y, const double* goal_x
   std::size_t r = 0;
   // Eight lanes with AVX-512F when the process's SIMD width says so (det_math_lanes()); the same
   // bits at every width.
-  static const bool eight = det_math_lanes() == 8;
-  if (eight) {
+  if (det_math_lanes() == 8) {
     r = n & ~std::size_t{7};
     preferred_velocities_8(x, y, goal_x, goal_y, r, params, vx, vy);
   }

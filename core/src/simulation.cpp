@@ -142,12 +142,6 @@ __attribute__((target("avx512f"))) void rank_by_distance_8(int* ids, std::size_t
 #pragma GCC diagnostic pop
 #endif
 
-/// Whether the rank pass goes eight lanes at a time: when the process's SIMD width
-/// (det_math_lanes(), once per process, SWARMFORM_DET_MATH) is AVX-512F. Same ranks either way.
-bool rank_eight_lanes() {
-  static const bool eight = det_math_lanes() == 8;
-  return eight;
-}
 #endif
 
 /// Writes ids[0 .. len) in (distance, id) order by rank: each entry's place is the number of
@@ -162,7 +156,7 @@ bool rank_eight_lanes() {
 /// rank_by_distance_8 (the same ranks).
 inline void rank_by_distance(int* ids, std::size_t len, double* d2, double* idd) {
 #if defined(SWARMFORM_RANK_AVX512)
-  if (len >= 8 && rank_eight_lanes()) {
+  if (len >= 8 && det_math_lanes() == 8) {  // the process's SIMD width, chosen once
     rank_by_distance_8(ids, len, d2, idd);
     return;
   }
