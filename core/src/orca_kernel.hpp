@@ -378,6 +378,98 @@ inline void solve_least_violation(const OrcaLine* lines, std::size_t n, std::siz
   }
 }
 
+/// Relative margin of the feasibility certificate below: it certifies only half-planes that
+/// v_pref clears by at least this times the magnitudes involved (m/s), a million times the
+/// rounding error of the half-plane and violation arithmetic (a few dozen ulps of them).
+constexpr double kCertificateMargin = 1e-9;
+
+/// The certificate for one neighbour, two at once: lanes where the pair is apart, the nearest
+/// boundary piece is the cut-off arc (classified with half_plane()'s own operations, so the
+/// same answer), and v_pref lies inside that arc's half-plane by the margin. With s = |w|,
+/// n = w / s and e = v_pref - v_A, the arc's violation is -(L - (R/tau)/2 s) / s with
+/// L = e.w + s^2/2, so "violation <= -mu" is L >= (R/tau/2 + mu) s, tested squared (no sqrt,
+/// no division): L > 0 and L^2 > (R/tau/2 + mu)^2 s^2. NaN or overflow fails every comparison.
+#if defined(__SSE2__)
+inline __m128d arc_certified_pair(__m128d px, __m128d py, __m128d vx, __m128d vy, __m128d R,
+                                  __m128d inv_tau, __m128d ex, __m128d ey, __m128d own_scale) {
+  const __m128d dist_sq = _mm_add_pd(_mm_mul_pd(px, px), _mm_mul_pd(py, py));
+  const __m128d R_sq = _mm_mul_pd(R, R);
+  const __m128d wx = _mm_sub_pd(vx, _mm_mul_pd(inv_tau, px));
+  const __m128d wy = _mm_sub_pd(vy, _mm_mul_pd(inv_tau, py));
+  const __m128d w_sq = _mm_add_pd(_mm_mul_pd(wx, wx), _mm_mul_pd(wy, wy));
+  const __m128d w_dot_p = _mm_add_pd(_mm_mul_pd(wx, px), _mm_mul_pd(wy, py));
+  const __m128d zero = _mm_setzero_pd();
+  const __m128d arc =
+      _mm_and_pd(_mm_cmpgt_pd(dist_sq, R_sq),
+                 _mm_and_pd(_mm_cmplt_pd(w_dot_p, zero),
+                            _mm_cmpgt_pd(_mm_mul_pd(w_dot_p, w_dot_p), _mm_mul_pd(R_sq, w_sq))));
+  const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+  const __m128d half = _mm_set1_pd(0.5);
+  const __m128d radius = _mm_mul_pd(R, inv_tau);  // R / tau, the cut-off circle's radius
+  // An upper bound of |v_A| + |v_pref| + R/tau + s (L1 norms), the scale of every term.
+  const __m128d scale = _mm_add_pd(_mm_add_pd(own_scale, radius),
+                                   _mm_add_pd(_mm_and_pd(wx, abs_mask), _mm_and_pd(wy, abs_mask)));
+  const __m128d L =
+      _mm_add_pd(_mm_add_pd(_mm_mul_pd(ex, wx), _mm_mul_pd(ey, wy)), _mm_mul_pd(half, w_sq));
+  const __m128d K =
+      _mm_add_pd(_mm_mul_pd(half, radius), _mm_mul_pd(_mm_set1_pd(kCertificateMargin), scale));
+  const __m128d clear = _mm_and_pd(
+      _mm_cmpgt_pd(L, zero), _mm_cmpgt_pd(_mm_mul_pd(L, L), _mm_mul_pd(_mm_mul_pd(K, K), w_sq)));
+  return _mm_and_pd(arc, clear);
+}
+#endif
+
+/// True only if v_pref lies inside the v_max disc and, with a margin, inside every neighbour's
+/// half-plane, each of them on its cut-off arc. Then orca_velocity_of() returns v_pref bit for
+/// bit (solve_2d starts at v_pref and finds no violated line: each computed violation is
+/// within rounding of the exact one, far below the margin), so it can skip the half-planes.
+/// Sound, not complete: a leg or overlapping pair, or a half-plane that v_pref clears by less
+/// than the margin, answers false and leaves the decision to the full computation. In the
+/// campaign 87 % of the calls return v_pref, and 96 % of those have arc pairs only.
+template <class NeighbourAt>
+[[gnu::always_inline]] inline bool preferred_is_certainly_allowed(Vec2 position, Vec2 velocity,
+                                                                  double radius_m, Vec2 preferred,
+                                                                  std::size_t n,
+                                                                  NeighbourAt neighbour,
+                                                                  const OrcaParams& params) {
+  const double v_max = params.max_speed_mps;
+  if (!(abs_sq(preferred) <= v_max * v_max)) return false;  // solve_2d would scale it
+#if defined(__SSE2__)
+  const double inv_tau = 1.0 / params.time_horizon_s;
+  const __m128d it = _mm_set1_pd(inv_tau);
+  const __m128d ex = _mm_set1_pd(preferred.x - velocity.x);
+  const __m128d ey = _mm_set1_pd(preferred.y - velocity.y);
+  const __m128d own_scale = _mm_set1_pd((std::fabs(velocity.x) + std::fabs(velocity.y)) +
+                                        (std::fabs(preferred.x) + std::fabs(preferred.y)));
+  const __m128d pos_x = _mm_set1_pd(position.x), pos_y = _mm_set1_pd(position.y);
+  const __m128d vel_x = _mm_set1_pd(velocity.x), vel_y = _mm_set1_pd(velocity.y);
+  const __m128d own_r = _mm_set1_pd(radius_m);
+  std::size_t j = 0;
+  for (; j + 2 <= n; j += 2) {
+    const OrcaNeighbour a = neighbour(j), b = neighbour(j + 1);
+    const __m128d ok = arc_certified_pair(_mm_sub_pd(_mm_set_pd(b.position.x, a.position.x), pos_x),
+                                          _mm_sub_pd(_mm_set_pd(b.position.y, a.position.y), pos_y),
+                                          _mm_sub_pd(vel_x, _mm_set_pd(b.velocity.x, a.velocity.x)),
+                                          _mm_sub_pd(vel_y, _mm_set_pd(b.velocity.y, a.velocity.y)),
+                                          _mm_add_pd(own_r, _mm_set_pd(b.radius_m, a.radius_m)), it,
+                                          ex, ey, own_scale);
+    if (_mm_movemask_pd(ok) != 3) return false;
+  }
+  if (j < n) {  // the odd one in lane 0, lane 1 a copy of it
+    const OrcaNeighbour a = neighbour(j);
+    const __m128d ok = arc_certified_pair(
+        _mm_sub_pd(_mm_set1_pd(a.position.x), pos_x), _mm_sub_pd(_mm_set1_pd(a.position.y), pos_y),
+        _mm_sub_pd(vel_x, _mm_set1_pd(a.velocity.x)), _mm_sub_pd(vel_y, _mm_set1_pd(a.velocity.y)),
+        _mm_add_pd(own_r, _mm_set1_pd(a.radius_m)), it, ex, ey, own_scale);
+    if ((_mm_movemask_pd(ok) & 1) == 0) return false;
+  }
+  return true;
+#else
+  (void)position, (void)velocity, (void)radius_m, (void)n, (void)neighbour;
+  return false;
+#endif
+}
+
 /// orca_velocity() over n neighbours, neighbour(c) giving the c-th as an OrcaNeighbour: from a
 /// span, or built from the swarm's columns, which the inlined call reads straight into
 /// registers.
@@ -418,6 +510,15 @@ template <class NeighbourAt>
   return result;
 }
 
+/// neighbour(c) of the column form: the c-th of `neighbour_ids`, read from the columns.
+inline auto column_neighbour(std::span<const int> neighbour_ids, const OrcaColumns& columns) {
+  return [neighbour_ids, &columns](std::size_t c) {
+    const auto k = static_cast<std::size_t>(neighbour_ids[c]);
+    return OrcaNeighbour{
+        {columns.x[k], columns.y[k]}, {columns.vx[k], columns.vy[k]}, columns.radius[k]};
+  };
+}
+
 /// orca_velocity()'s column form (neighbours as ids into the swarm's columns), inlined into
 /// the movement step: a call per robot cost its frame set-up and a store-forwarding stall on
 /// `preferred`, passed in two registers and read back as one 16-byte value.
@@ -427,14 +528,8 @@ template <class NeighbourAt>
                                                          const OrcaColumns& columns,
                                                          const OrcaParams& params,
                                                          OrcaScratch& scratch) {
-  return orca_velocity_of(
-      position, velocity, radius_m, preferred, neighbour_ids.size(),
-      [&](std::size_t c) {
-        const auto k = static_cast<std::size_t>(neighbour_ids[c]);
-        return OrcaNeighbour{
-            {columns.x[k], columns.y[k]}, {columns.vx[k], columns.vy[k]}, columns.radius[k]};
-      },
-      params, scratch);
+  return orca_velocity_of(position, velocity, radius_m, preferred, neighbour_ids.size(),
+                          column_neighbour(neighbour_ids, columns), params, scratch);
 }
 
 }  // namespace swarmform::orca_detail

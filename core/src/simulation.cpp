@@ -974,10 +974,20 @@ void Simulation::move_robots() {
     }
     const std::size_t found = std::min(within, max_k);
     // ORCA reads the neighbours from the columns: copying them into OrcaNeighbour structs
-    // first cost 16 % of this function's samples at formation-200 (perf).
-    const Vec2 v_cf = orca_detail::orca_velocity_columns(
-        p, state_.velocity(r), state_.radius[r], v_pref, std::span<const int>(ids + seg, found),
-        columns, params_.orca, m.orca_scratch);
+    // first cost 16 % of this function's samples at formation-200 (perf). Most robots keep
+    // v_pref (87 % of the campaign's calls); a multiply-only certificate proves that for most
+    // of them (orca_kernel.hpp), and the half-planes and the LP, which would return v_pref bit
+    // for bit, are skipped.
+    const std::span<const int> orca_ids(ids + seg, found);
+    const Vec2 velocity = state_.velocity(r);
+    const double radius = state_.radius[r];
+    const Vec2 v_cf =
+        orca_detail::preferred_is_certainly_allowed(
+            p, velocity, radius, v_pref, found, orca_detail::column_neighbour(orca_ids, columns),
+            params_.orca)
+            ? v_pref
+            : orca_detail::orca_velocity_columns(p, velocity, radius, v_pref, orca_ids, columns,
+                                                 params_.orca, m.orca_scratch);
     const HeadingError e =
         heading_error_of(v_cf, Vec2{state_.heading_cos[r], state_.heading_sin[r]});
     m.err_speed[r] = e.speed;

@@ -20,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "../../core/src/orca_kernel.hpp"
 #include "swarmform/core/orca.hpp"
 #include "swarmform/core/rng.hpp"
 
@@ -485,6 +486,96 @@ TEST(Orca, ColumnFormEqualsTheSpanForm) {
       ++infeasible;
   }
   EXPECT_GT(infeasible, 20);  // the fallback choice was exercised
+}
+
+}  // namespace
+}  // namespace swarmform
+
+namespace swarmform {
+namespace {
+
+// The movement step skips ORCA when orca_detail::preferred_is_certainly_allowed() holds and
+// takes v_pref. The claim: whenever it holds, the full computation returns v_pref bit for bit,
+// because v_pref violates no computed half-plane. Checked on crowd scenes (neighbours moving
+// with the robot, so that most of them are arc pairs that v_pref clears, as in a formation,
+// and some random ones for legs and overlaps), and on adversarial ones: v_pref put on a
+// computed line and moved off it by 1e-16 to 1e-3 m/s to either side, where a certificate
+// without its margin, or without its arc test, certifies velocities that the LP moves.
+TEST(Orca, CertificateImpliesThePreferredVelocityBitForBit) {
+  Rng rng(20261223);
+  auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  OrcaScratch scratch;
+  int certified = 0, certified_near = 0, feasible_arc_scenes = 0, certified_scenes = 0;
+  constexpr double kOffsets[] = {0.0,    1e-16, -1e-16, 1e-14, -1e-14, 1e-12, -1e-12, 1e-10,
+                                 -1e-10, 1e-8,  -1e-8,  1e-6,  -1e-6,  1e-3,  -1e-3};
+  for (int trial = 0; trial < 20000; ++trial) {
+    OrcaParams params;
+    params.time_horizon_s = trial % 3 == 0 ? 2.0 : 1.0;
+    params.infeasible = trial % 2 == 0 ? RuleChoice::Text : RuleChoice::Engine;
+    const Vec2 position{rng.uniform(-5, 5), rng.uniform(-5, 5)};
+    const Vec2 velocity{rng.uniform(-0.8, 0.8), rng.uniform(-0.8, 0.8)};
+    const auto count = static_cast<std::size_t>(trial % 12);
+    const bool crowd = trial % 4 != 0;
+    std::vector<OrcaNeighbour> nb(count);
+    for (OrcaNeighbour& n : nb) {
+      const double dist =
+          (!crowd && rng.uniform01() < 0.1) ? rng.uniform(0.01, 0.59) : rng.uniform(0.61, 3.0);
+      const double angle = rng.uniform(-3.14159, 3.14159);
+      const Vec2 v =
+          crowd ? Vec2{velocity.x + rng.uniform(-0.2, 0.2), velocity.y + rng.uniform(-0.2, 0.2)}
+                : Vec2{rng.uniform(-1.1, 1.1), rng.uniform(-1.1, 1.1)};
+      n = {{position.x + dist * std::cos(angle), position.y + dist * std::sin(angle)},
+           v,
+           rng.uniform(0.25, 0.35)};
+    }
+    const auto neighbour = [&](std::size_t c) -> const OrcaNeighbour& { return nb[c]; };
+    // The lines do not depend on v_pref: compute them once, then probe many v_pref.
+    orca_velocity(position, velocity, 0.3, {0.0, 0.0}, nb, params, scratch);
+    const std::vector<OrcaLine> lines = scratch.lines;
+    std::vector<Vec2> probes;
+    const Vec2 drift = velocity + Vec2{rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)};
+    probes.push_back(drift);
+    probes.push_back({rng.uniform(-1.1, 1.1), rng.uniform(-1.1, 1.1)});
+    if (!lines.empty()) {
+      const OrcaLine& l = lines[static_cast<std::size_t>(trial) % lines.size()];
+      const Vec2 inward{-l.direction.y, l.direction.x};  // towards the allowed side
+      for (double off : kOffsets) probes.push_back(l.point + off * inward);
+    }
+    for (std::size_t k = 0; k < probes.size(); ++k) {
+      const Vec2 pref = probes[k];
+      if (!orca_detail::preferred_is_certainly_allowed(position, velocity, 0.3, pref, count,
+                                                       neighbour, params))
+        continue;
+      ++certified;
+      if (k >= 2 && std::fabs(kOffsets[k - 2]) <= 1e-10) ++certified_near;
+      for (const OrcaLine& l : lines)
+        ASSERT_LE(orca_detail::violation(l, pref), 0.0) << "trial " << trial << " probe " << k;
+      const Vec2 got = orca_velocity(position, velocity, 0.3, pref, nb, params, scratch);
+      ASSERT_TRUE(same_bits(got.x, pref.x) && same_bits(got.y, pref.y))
+          << "trial " << trial << " probe " << k;
+    }
+    // Completeness where it pays: scenes whose v_pref (the drift probe) the LP keeps, with arc
+    // pairs only, should mostly be certified.
+    bool arcs_only = true;
+    for (const OrcaNeighbour& n : nb) {
+      const Vec2 p = n.position - position, v = velocity - n.velocity;
+      const double R = 0.3 + n.radius_m;
+      const Vec2 w = v - (1.0 / params.time_horizon_s) * p;
+      const double wp = dot(w, p);
+      arcs_only = arcs_only && abs_sq(p) > R * R && wp < 0.0 && wp * wp > R * R * abs_sq(w);
+    }
+    const Vec2 kept = orca_velocity(position, velocity, 0.3, drift, nb, params, scratch);
+    if (arcs_only && same_bits(kept.x, drift.x) && same_bits(kept.y, drift.y)) {
+      ++feasible_arc_scenes;
+      if (orca_detail::preferred_is_certainly_allowed(position, velocity, 0.3, drift, count,
+                                                      neighbour, params))
+        ++certified_scenes;
+    }
+  }
+  EXPECT_GT(certified, 10000);
+  EXPECT_EQ(certified_near, 0);  // within 1e-10 m/s of a line: never certified
+  EXPECT_GT(feasible_arc_scenes, 2000);
+  EXPECT_GT(certified_scenes, feasible_arc_scenes * 99 / 100);
 }
 
 }  // namespace
