@@ -383,17 +383,30 @@ inline void solve_least_violation(const OrcaLine* lines, std::size_t n, std::siz
 /// rounding error of the half-plane and violation arithmetic (a few dozen ulps of them).
 constexpr double kCertificateMargin = 1e-9;
 
+#if defined(__SSE2__)
+/// The certificate's bound for neighbours of combined radius R (two lanes): K^2 with
+/// K = (R/tau)/2 + margin (|v_A|_1 + |v_pref|_1 + R/tau); `own_scale` is the first two terms.
+inline __m128d certificate_bound(__m128d R, __m128d inv_tau, __m128d own_scale) {
+  const __m128d radius = _mm_mul_pd(R, inv_tau);  // R / tau, the cut-off circle's radius
+  const __m128d K =
+      _mm_add_pd(_mm_mul_pd(_mm_set1_pd(0.5), radius),
+                 _mm_mul_pd(_mm_set1_pd(kCertificateMargin), _mm_add_pd(own_scale, radius)));
+  return _mm_mul_pd(K, K);
+}
+
 /// The certificate for one neighbour, two at once: lanes where the pair is apart, the nearest
 /// boundary piece is the cut-off arc (classified with half_plane()'s own operations, so the
-/// same answer), and v_pref lies inside that arc's half-plane by the margin. With s = |w|,
-/// n = w / s and e = v_pref - v_A, the arc's violation is -(L - (R/tau)/2 s) / s with
-/// L = e.w + s^2/2, so "violation <= -mu" is L >= (R/tau/2 + mu) s, tested squared (no sqrt,
-/// no division): L > 0 and L^2 > (R/tau/2 + mu)^2 s^2. NaN or overflow fails every comparison.
-#if defined(__SSE2__)
-inline __m128d arc_certified_pair(__m128d px, __m128d py, __m128d vx, __m128d vy, __m128d R,
-                                  __m128d inv_tau, __m128d ex, __m128d ey, __m128d own_scale) {
+/// same answer), and v_pref lies inside that arc's half-plane by the margin.
+///
+/// With s = |w|, n = w / s and e = v_pref - v_A, the arc's line has the violation
+/// -(L - (R/tau)/2 s) / s at v_pref, L = e.w + s^2/2. It is at most -mu, with
+/// mu = margin (|v_A|_1 + |v_pref|_1 + R/tau + s) (an upper bound of every magnitude in the
+/// line's arithmetic), exactly when L' = e.w + (1/2 - margin) s^2 >= K s, K as in
+/// certificate_bound(). That is tested squared, with no sqrt and no division: L' > 0 and
+/// L'^2 > K^2 s^2. NaN or overflow fails every comparison. `R_sq` is R^2, `K_sq` the bound.
+inline __m128d arc_certified_pair(__m128d px, __m128d py, __m128d vx, __m128d vy, __m128d R_sq,
+                                  __m128d inv_tau, __m128d ex, __m128d ey, __m128d K_sq) {
   const __m128d dist_sq = _mm_add_pd(_mm_mul_pd(px, px), _mm_mul_pd(py, py));
-  const __m128d R_sq = _mm_mul_pd(R, R);
   const __m128d wx = _mm_sub_pd(vx, _mm_mul_pd(inv_tau, px));
   const __m128d wy = _mm_sub_pd(vy, _mm_mul_pd(inv_tau, py));
   const __m128d w_sq = _mm_add_pd(_mm_mul_pd(wx, wx), _mm_mul_pd(wy, wy));
@@ -403,18 +416,10 @@ inline __m128d arc_certified_pair(__m128d px, __m128d py, __m128d vx, __m128d vy
       _mm_and_pd(_mm_cmpgt_pd(dist_sq, R_sq),
                  _mm_and_pd(_mm_cmplt_pd(w_dot_p, zero),
                             _mm_cmpgt_pd(_mm_mul_pd(w_dot_p, w_dot_p), _mm_mul_pd(R_sq, w_sq))));
-  const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
-  const __m128d half = _mm_set1_pd(0.5);
-  const __m128d radius = _mm_mul_pd(R, inv_tau);  // R / tau, the cut-off circle's radius
-  // An upper bound of |v_A| + |v_pref| + R/tau + s (L1 norms), the scale of every term.
-  const __m128d scale = _mm_add_pd(_mm_add_pd(own_scale, radius),
-                                   _mm_add_pd(_mm_and_pd(wx, abs_mask), _mm_and_pd(wy, abs_mask)));
-  const __m128d L =
-      _mm_add_pd(_mm_add_pd(_mm_mul_pd(ex, wx), _mm_mul_pd(ey, wy)), _mm_mul_pd(half, w_sq));
-  const __m128d K =
-      _mm_add_pd(_mm_mul_pd(half, radius), _mm_mul_pd(_mm_set1_pd(kCertificateMargin), scale));
-  const __m128d clear = _mm_and_pd(
-      _mm_cmpgt_pd(L, zero), _mm_cmpgt_pd(_mm_mul_pd(L, L), _mm_mul_pd(_mm_mul_pd(K, K), w_sq)));
+  const __m128d L = _mm_add_pd(_mm_add_pd(_mm_mul_pd(ex, wx), _mm_mul_pd(ey, wy)),
+                               _mm_mul_pd(_mm_set1_pd(0.5 - kCertificateMargin), w_sq));
+  const __m128d clear =
+      _mm_and_pd(_mm_cmpgt_pd(L, zero), _mm_cmpgt_pd(_mm_mul_pd(L, L), _mm_mul_pd(K_sq, w_sq)));
   return _mm_and_pd(arc, clear);
 }
 #endif
@@ -426,12 +431,12 @@ inline __m128d arc_certified_pair(__m128d px, __m128d py, __m128d vx, __m128d vy
 /// Sound, not complete: a leg or overlapping pair, or a half-plane that v_pref clears by less
 /// than the margin, answers false and leaves the decision to the full computation. In the
 /// campaign 87 % of the calls return v_pref, and 96 % of those have arc pairs only.
+/// `uniform_R` >= 0 says that every neighbour's radius_m + r_j is this value (all robots of one
+/// radius: the bound is computed once per call); -1 computes it per neighbour.
 template <class NeighbourAt>
-[[gnu::always_inline]] inline bool preferred_is_certainly_allowed(Vec2 position, Vec2 velocity,
-                                                                  double radius_m, Vec2 preferred,
-                                                                  std::size_t n,
-                                                                  NeighbourAt neighbour,
-                                                                  const OrcaParams& params) {
+[[gnu::always_inline]] inline bool preferred_is_certainly_allowed(
+    Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred, std::size_t n,
+    NeighbourAt neighbour, const OrcaParams& params, double uniform_R = -1.0) {
   const double v_max = params.max_speed_mps;
   if (!(abs_sq(preferred) <= v_max * v_max)) return false;  // solve_2d would scale it
 #if defined(__SSE2__)
@@ -444,28 +449,34 @@ template <class NeighbourAt>
   const __m128d pos_x = _mm_set1_pd(position.x), pos_y = _mm_set1_pd(position.y);
   const __m128d vel_x = _mm_set1_pd(velocity.x), vel_y = _mm_set1_pd(velocity.y);
   const __m128d own_r = _mm_set1_pd(radius_m);
+  const bool uniform = uniform_R >= 0.0;
+  const __m128d uniform_R_v = _mm_set1_pd(uniform_R);
+  const __m128d uniform_R_sq = _mm_mul_pd(uniform_R_v, uniform_R_v);
+  const __m128d uniform_K_sq = certificate_bound(uniform_R_v, it, own_scale);
+  // A pair's verdict, from the lanes' neighbours a (lane 0) and b (lane 1).
+  const auto verdict = [&](const OrcaNeighbour& a, const OrcaNeighbour& b) {
+    __m128d R_sq = uniform_R_sq, K_sq = uniform_K_sq;
+    if (!uniform) {
+      const __m128d R = _mm_add_pd(own_r, _mm_set_pd(b.radius_m, a.radius_m));
+      R_sq = _mm_mul_pd(R, R);
+      K_sq = certificate_bound(R, it, own_scale);
+    }
+    return _mm_movemask_pd(arc_certified_pair(
+        _mm_sub_pd(_mm_set_pd(b.position.x, a.position.x), pos_x),
+        _mm_sub_pd(_mm_set_pd(b.position.y, a.position.y), pos_y),
+        _mm_sub_pd(vel_x, _mm_set_pd(b.velocity.x, a.velocity.x)),
+        _mm_sub_pd(vel_y, _mm_set_pd(b.velocity.y, a.velocity.y)), R_sq, it, ex, ey, K_sq));
+  };
   std::size_t j = 0;
-  for (; j + 2 <= n; j += 2) {
-    const OrcaNeighbour a = neighbour(j), b = neighbour(j + 1);
-    const __m128d ok = arc_certified_pair(_mm_sub_pd(_mm_set_pd(b.position.x, a.position.x), pos_x),
-                                          _mm_sub_pd(_mm_set_pd(b.position.y, a.position.y), pos_y),
-                                          _mm_sub_pd(vel_x, _mm_set_pd(b.velocity.x, a.velocity.x)),
-                                          _mm_sub_pd(vel_y, _mm_set_pd(b.velocity.y, a.velocity.y)),
-                                          _mm_add_pd(own_r, _mm_set_pd(b.radius_m, a.radius_m)), it,
-                                          ex, ey, own_scale);
-    if (_mm_movemask_pd(ok) != 3) return false;
-  }
-  if (j < n) {  // the odd one in lane 0, lane 1 a copy of it
+  for (; j + 2 <= n; j += 2)
+    if (verdict(neighbour(j), neighbour(j + 1)) != 3) return false;
+  if (j < n) {  // the odd one in both lanes
     const OrcaNeighbour a = neighbour(j);
-    const __m128d ok = arc_certified_pair(
-        _mm_sub_pd(_mm_set1_pd(a.position.x), pos_x), _mm_sub_pd(_mm_set1_pd(a.position.y), pos_y),
-        _mm_sub_pd(vel_x, _mm_set1_pd(a.velocity.x)), _mm_sub_pd(vel_y, _mm_set1_pd(a.velocity.y)),
-        _mm_add_pd(own_r, _mm_set1_pd(a.radius_m)), it, ex, ey, own_scale);
-    if ((_mm_movemask_pd(ok) & 1) == 0) return false;
+    if (verdict(a, a) != 3) return false;
   }
   return true;
 #else
-  (void)position, (void)velocity, (void)radius_m, (void)n, (void)neighbour;
+  (void)position, (void)velocity, (void)radius_m, (void)n, (void)neighbour, (void)uniform_R;
   return false;
 #endif
 }

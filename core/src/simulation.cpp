@@ -923,6 +923,8 @@ void Simulation::move_robots() {
   // value for equal radii, so the candidates are the same; -1 means "per pair".
   const double uniform_reach = m.uniform_radius ? (radii[0] + radii[0]) + contact_margin : -1.0;
   const double uniform_reach_sq = m.uniform_radius ? uniform_reach * uniform_reach : -1.0;
+  // ORCA's combined radius r_r + r_j of every pair when all radii are equal (-1: per pair).
+  const double uniform_R = m.uniform_radius ? radii[0] + radii[0] : -1.0;
   int* const ids = m.move_ids.data();
   const std::uint32_t* const start = m.move_start.data();
   // Scratch as long as the longest Verlet list (sized at rebuild).
@@ -984,7 +986,7 @@ void Simulation::move_robots() {
     const Vec2 v_cf =
         orca_detail::preferred_is_certainly_allowed(
             p, velocity, radius, v_pref, found, orca_detail::column_neighbour(orca_ids, columns),
-            params_.orca)
+            params_.orca, uniform_R)
             ? v_pref
             : orca_detail::orca_velocity_columns(p, velocity, radius, v_pref, orca_ids, columns,
                                                  params_.orca, m.orca_scratch);

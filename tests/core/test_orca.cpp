@@ -500,7 +500,8 @@ namespace {
 // with the robot, so that most of them are arc pairs that v_pref clears, as in a formation,
 // and some random ones for legs and overlaps), and on adversarial ones: v_pref put on a
 // computed line and moved off it by 1e-16 to 1e-3 m/s to either side, where a certificate
-// without its margin, or without its arc test, certifies velocities that the LP moves.
+// without its margin, or without its arc test, certifies velocities that the LP moves. Scenes
+// of one radius also ask the form that takes the combined radius once (the movement step's).
 TEST(Orca, CertificateImpliesThePreferredVelocityBitForBit) {
   Rng rng(20261223);
   auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
@@ -524,10 +525,12 @@ TEST(Orca, CertificateImpliesThePreferredVelocityBitForBit) {
       const Vec2 v =
           crowd ? Vec2{velocity.x + rng.uniform(-0.2, 0.2), velocity.y + rng.uniform(-0.2, 0.2)}
                 : Vec2{rng.uniform(-1.1, 1.1), rng.uniform(-1.1, 1.1)};
+      // Every fifth scene of one radius, where the movement step passes the combined radius.
       n = {{position.x + dist * std::cos(angle), position.y + dist * std::sin(angle)},
            v,
-           rng.uniform(0.25, 0.35)};
+           trial % 5 == 0 ? 0.3 : rng.uniform(0.25, 0.35)};
     }
+    const double uniform_R = trial % 5 == 0 ? 0.3 + 0.3 : -1.0;
     const auto neighbour = [&](std::size_t c) -> const OrcaNeighbour& { return nb[c]; };
     // The lines do not depend on v_pref: compute them once, then probe many v_pref.
     orca_velocity(position, velocity, 0.3, {0.0, 0.0}, nb, params, scratch);
@@ -543,9 +546,14 @@ TEST(Orca, CertificateImpliesThePreferredVelocityBitForBit) {
     }
     for (std::size_t k = 0; k < probes.size(); ++k) {
       const Vec2 pref = probes[k];
-      if (!orca_detail::preferred_is_certainly_allowed(position, velocity, 0.3, pref, count,
-                                                       neighbour, params))
-        continue;
+      const bool verdict = orca_detail::preferred_is_certainly_allowed(
+          position, velocity, 0.3, pref, count, neighbour, params);
+      if (uniform_R > 0.0) {  // the one-radius form decides alike
+        ASSERT_EQ(verdict, orca_detail::preferred_is_certainly_allowed(
+                               position, velocity, 0.3, pref, count, neighbour, params, uniform_R))
+            << "trial " << trial << " probe " << k;
+      }
+      if (!verdict) continue;
       ++certified;
       if (k >= 2 && std::fabs(kOffsets[k - 2]) <= 1e-10) ++certified_near;
       for (const OrcaLine& l : lines)
