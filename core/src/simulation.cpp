@@ -399,6 +399,8 @@ struct Simulation::Impl {
   std::vector<double> chord_heading, chord_sin, chord_cos;  // (robots; the first `chords` used)
   std::vector<double> chord_x, chord_y;  // (robots) the chord direction, chord robots only
   std::vector<double> pref_x, pref_y;    // (robots) v_pref of Eq. 2.10 [m/s], written per step
+  // (robots) 1: try ORCA's feasibility certificate first (ORCA returned v_pref last time).
+  std::vector<std::uint8_t> try_certificate;
   std::vector<CandidatePair> pairs;
   std::vector<std::uint64_t> touching, touching_prev;
 
@@ -533,6 +535,7 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
         &m.pref_x, &m.pref_y, &m.chord_heading, &m.chord_sin, &m.chord_cos, &m.chord_x, &m.chord_y})
     column->resize(n);
   m.chord_ids.resize(n);
+  m.try_certificate.assign(n, 1);
   m.anchor_x.resize(n);
   m.anchor_y.resize(n);
   m.verlet_start.resize(n + 1);
@@ -931,6 +934,7 @@ void Simulation::move_robots() {
   Near* const near = m.near.data();
   // Robots that do not move (faults: removed, not yet joined, stopped); nullptr without faults.
   const std::uint8_t* const still = m.robot_faults ? m.still.data() : nullptr;
+  std::uint8_t* const try_certificate = m.try_certificate.data();
   // Compute: every robot reads the current columns ... First Eq. 2.10 for all robots, as its
   // own pass: each robot's sqrt and two divisions form a chain of ~60 cycles that the CPU
   // overlaps across robots here but not inside the neighbour pass, whose work depends on it.
@@ -983,13 +987,18 @@ void Simulation::move_robots() {
     const std::span<const int> orca_ids(ids + seg, found);
     const Vec2 velocity = state_.velocity(r);
     const double radius = state_.radius[r];
-    const Vec2 v_cf =
-        orca_detail::preferred_is_certainly_allowed(
+    // A robot that ORCA constrained in the last step is likely constrained again: it skips
+    // the certificate until ORCA returns its v_pref again (a guess that costs only time, never
+    // bits: both ways give the same velocity).
+    Vec2 v_cf = v_pref;
+    if (!try_certificate[r] ||
+        !orca_detail::preferred_is_certainly_allowed(
             p, velocity, radius, v_pref, found, orca_detail::column_neighbour(orca_ids, columns),
-            params_.orca, uniform_R)
-            ? v_pref
-            : orca_detail::orca_velocity_columns(p, velocity, radius, v_pref, orca_ids, columns,
-                                                 params_.orca, m.orca_scratch);
+            params_.orca, uniform_R)) {
+      v_cf = orca_detail::orca_velocity_columns(p, velocity, radius, v_pref, orca_ids, columns,
+                                                params_.orca, m.orca_scratch);
+      try_certificate[r] = v_cf.x == v_pref.x && v_cf.y == v_pref.y;
+    }
     const HeadingError e =
         heading_error_of(v_cf, Vec2{state_.heading_cos[r], state_.heading_sin[r]});
     m.err_speed[r] = e.speed;
