@@ -60,6 +60,10 @@
 /// same candidates (hence the same values; only a tie between +0 and -0 could pick the other
 /// zero), and emptiness is tested once at the end (the bounds only ever tighten), so it returns
 /// what the line-by-line loop returns, without a data-dependent branch per line.
+/// The movement step asks preferred_is_certainly_allowed() first: most robots keep v_pref, and
+/// a multiply-only test with a margin proves it for most of them, so that the half-planes and
+/// the LP, which would return v_pref bit for bit, are skipped. The public entry points always
+/// build the half-planes (they promise them in scratch.lines).
 #pragma once
 
 #include <algorithm>
