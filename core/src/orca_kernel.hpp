@@ -155,6 +155,25 @@ inline OrcaLine half_plane(Vec2 p, Vec2 v, double R, Vec2 own_velocity, double i
 }
 
 #if defined(__SSE2__)
+/// What decides half_plane()'s case for two apart pairs, one per SSE2 lane, with its IEEE
+/// operations in its order: w = v - p/tau, |w|^2, w.p, and the arc test (w.p < 0 and
+/// (w.p)^2 > R^2 |w|^2; all-ones where the nearest boundary piece is the cut-off arc). Shared by
+/// half_planes_pair() and the certificate, so that both classify every pair alike.
+struct PairGeometry {
+  __m128d wx, wy, w_sq, w_dot_p, arc;
+};
+inline PairGeometry pair_geometry(__m128d px, __m128d py, __m128d vx, __m128d vy, __m128d R_sq,
+                                  __m128d inv_tau) {
+  PairGeometry g;
+  g.wx = _mm_sub_pd(vx, _mm_mul_pd(inv_tau, px));
+  g.wy = _mm_sub_pd(vy, _mm_mul_pd(inv_tau, py));
+  g.w_sq = _mm_add_pd(_mm_mul_pd(g.wx, g.wx), _mm_mul_pd(g.wy, g.wy));
+  g.w_dot_p = _mm_add_pd(_mm_mul_pd(g.wx, px), _mm_mul_pd(g.wy, py));
+  g.arc = _mm_and_pd(_mm_cmplt_pd(g.w_dot_p, _mm_setzero_pd()),
+                     _mm_cmpgt_pd(_mm_mul_pd(g.w_dot_p, g.w_dot_p), _mm_mul_pd(R_sq, g.w_sq)));
+  return g;
+}
+
 /// Half-planes of two neighbours at once, one per SSE2 lane, when both pairs are apart (the
 /// overlapping case is rare and stays scalar). Each lane computes both of half_plane()'s
 /// apart-case answers, the cut-off arc and the leg on w's side, with exactly its IEEE
@@ -175,13 +194,7 @@ inline bool half_planes_pair(const OrcaNeighbour& a, const OrcaNeighbour& b, Vec
   const __m128d R_sq = _mm_mul_pd(R, R);
   if (_mm_movemask_pd(_mm_cmpgt_pd(dist_sq, R_sq)) != 3) return false;
   const __m128d it = _mm_set1_pd(inv_tau);
-  const __m128d wx = _mm_sub_pd(vx, _mm_mul_pd(it, px));
-  const __m128d wy = _mm_sub_pd(vy, _mm_mul_pd(it, py));
-  const __m128d w_sq = _mm_add_pd(_mm_mul_pd(wx, wx), _mm_mul_pd(wy, wy));
-  const __m128d w_dot_p = _mm_add_pd(_mm_mul_pd(wx, px), _mm_mul_pd(wy, py));
-  const __m128d arc =
-      _mm_and_pd(_mm_cmplt_pd(w_dot_p, _mm_setzero_pd()),
-                 _mm_cmpgt_pd(_mm_mul_pd(w_dot_p, w_dot_p), _mm_mul_pd(R_sq, w_sq)));
+  const auto [wx, wy, w_sq, w_dot_p, arc] = pair_geometry(px, py, vx, vy, R_sq, it);
   const __m128d half = _mm_set1_pd(0.5);
   const __m128d sign = _mm_set1_pd(-0.0);
   // Lane 0 -> out[0], lane 1 -> out[1]; OrcaLine is {point.x, point.y, direction.x, direction.y}.
@@ -411,15 +424,10 @@ inline __m128d certificate_bound(__m128d R, __m128d inv_tau, __m128d own_scale) 
 inline __m128d arc_certified_pair(__m128d px, __m128d py, __m128d vx, __m128d vy, __m128d R_sq,
                                   __m128d inv_tau, __m128d ex, __m128d ey, __m128d K_sq) {
   const __m128d dist_sq = _mm_add_pd(_mm_mul_pd(px, px), _mm_mul_pd(py, py));
-  const __m128d wx = _mm_sub_pd(vx, _mm_mul_pd(inv_tau, px));
-  const __m128d wy = _mm_sub_pd(vy, _mm_mul_pd(inv_tau, py));
-  const __m128d w_sq = _mm_add_pd(_mm_mul_pd(wx, wx), _mm_mul_pd(wy, wy));
-  const __m128d w_dot_p = _mm_add_pd(_mm_mul_pd(wx, px), _mm_mul_pd(wy, py));
+  const PairGeometry g = pair_geometry(px, py, vx, vy, R_sq, inv_tau);
+  const __m128d wx = g.wx, wy = g.wy, w_sq = g.w_sq;
   const __m128d zero = _mm_setzero_pd();
-  const __m128d arc =
-      _mm_and_pd(_mm_cmpgt_pd(dist_sq, R_sq),
-                 _mm_and_pd(_mm_cmplt_pd(w_dot_p, zero),
-                            _mm_cmpgt_pd(_mm_mul_pd(w_dot_p, w_dot_p), _mm_mul_pd(R_sq, w_sq))));
+  const __m128d arc = _mm_and_pd(_mm_cmpgt_pd(dist_sq, R_sq), g.arc);
   const __m128d L = _mm_add_pd(_mm_add_pd(_mm_mul_pd(ex, wx), _mm_mul_pd(ey, wy)),
                                _mm_mul_pd(_mm_set1_pd(0.5 - kCertificateMargin), w_sq));
   const __m128d clear =
