@@ -4,8 +4,12 @@
 // that links, statuses and indicators are those of a running formation, then every robot is
 // sensed and updated once per iteration.
 //
-// Issue 10: BM_LocalUpdate/10000 added, and the counter `neighbours`: the mean number of robots
-// in V_l when the iterations start. The cost per update follows that count, not N
+// Issue 10: BM_LocalUpdate/10000 added, and the counters
+//   neighbours         the mean number of robots in V_l when the iterations start;
+//   neighbours_joined  the same over the robots that have joined the formation;
+//   outside            the fraction of updates made by robots outside the formation, which
+//                      capture nothing (they only head for p_clos, LocalPolicy::sense).
+// The cost of a joined robot's update follows its neighbour count, not N
 // (solvers/local/README.md, "Performance").
 #include <benchmark/benchmark.h>
 
@@ -35,10 +39,16 @@ void BM_LocalUpdate(benchmark::State& bench) {
   const PolicyContext ctx(s);
   std::vector<int> ids;
   double seen = 0;
+  double seen_inside = 0, inside = 0;
   for (int r = 0; r < spec.robots; ++r) {
     ctx.neighbours_within(r, policy.sensing_radius(), ids);
     seen += static_cast<double>(ids.size());
+    if (policy.vars(r).has_desired) {
+      seen_inside += static_cast<double>(ids.size());
+      inside += 1;
+    }
   }
+  const long outside_before = policy.decisions().outside;
   for (auto _ : bench) {
     for (int r = 0; r < spec.robots; ++r) {
       policy.sense(r, ctx);
@@ -49,6 +59,9 @@ void BM_LocalUpdate(benchmark::State& bench) {
   }
   bench.SetItemsProcessed(bench.iterations() * spec.robots);
   bench.counters["neighbours"] = seen / spec.robots;
+  bench.counters["neighbours_joined"] = inside > 0 ? seen_inside / inside : 0.0;
+  bench.counters["outside"] = static_cast<double>(policy.decisions().outside - outside_before) /
+                              (static_cast<double>(bench.iterations()) * spec.robots);
   // Seconds per robot-update (printed with an SI prefix, e.g. "850n" = 850 ns).
   bench.counters["s_per_robot_update"] =
       benchmark::Counter(static_cast<double>(bench.iterations()) * spec.robots,

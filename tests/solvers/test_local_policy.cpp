@@ -79,6 +79,44 @@ TEST(LocalPolicyWiring, EndConfigurationAndPublishedStateAgree) {
   }
 }
 
+TEST(LocalPolicyWiring, SharedCapturesAndSkippedOutsideCapturesChangeNoBit) {
+  // The default layout shares one capture buffer and does not capture for robots outside the
+  // formation (their update only heads for p_clos); retain_captures(true) captures every
+  // robot into its own buffer. Both must run the same bits: same steps, same decisions, same
+  // final state hash, from starts where many robots are long outside the formation.
+  for (std::uint64_t seed : {3u, 11u, 29u}) {
+    const LocalRunSpec spec = spec_for(60, 4, seed);
+    const FormationSpace fs(formation_of(spec));
+    SimulationParams sim;
+    sim.time_limit_s = spec.time_limit_s;
+    LocalPolicy lean(spec.local, spec.spacing_m);
+    LocalPolicy full(spec.local, spec.spacing_m);
+    full.retain_captures(true);
+    Simulation a(fs, sim, disc_start(fs, spec), lean, derive_seed(spec.seed, 0x5157));
+    Simulation b(fs, sim, disc_start(fs, spec), full, derive_seed(spec.seed, 0x5157));
+    // Part way: the retained captures of robots still outside are real captures.
+    for (int k = 0; k < 240; ++k) {
+      a.step();
+      b.step();
+    }
+    std::size_t outside_with_neighbours = 0;
+    for (int r = 0; r < spec.robots; ++r)
+      if (!full.vars(r).has_desired && !full.sensed(r).empty()) ++outside_with_neighbours;
+    EXPECT_GT(outside_with_neighbours, 0u) << spec.describe();
+    EXPECT_EQ(a.state_hash(), b.state_hash()) << spec.describe();
+    const SimulationResult ra = a.run();
+    const SimulationResult rb = b.run();
+    ASSERT_TRUE(ra.outcome.converged()) << spec.describe();
+    EXPECT_EQ(ra.steps, rb.steps);
+    EXPECT_EQ(a.state_hash(), b.state_hash()) << spec.describe();
+    EXPECT_GT(lean.decisions().outside, 0);
+    EXPECT_EQ(lean.decisions().outside, full.decisions().outside);
+    EXPECT_EQ(lean.decisions().keep, full.decisions().keep);
+    EXPECT_EQ(lean.decisions().improve_vertical, full.decisions().improve_vertical);
+    EXPECT_EQ(lean.decisions().improve_horizontal, full.decisions().improve_horizontal);
+  }
+}
+
 TEST(LocalPolicyWiring, AfterUpdatePublishesImmediately) {
   const FormationSpace fs(FormationDef{{0, 0}, {0, 1}, 1.4, 4});
   InitialConfiguration init;

@@ -249,7 +249,6 @@ void LocalPolicy::formation_changed(const PolicyContext& ctx, SwarmState& state)
 void LocalPolicy::sense(int r, const PolicyContext& ctx) {
   const FormationSpace& fs = ctx.formation();
   const SwarmState& st = ctx.state();
-  ctx.neighbours_within(r, sensing_radius(), ids_);
   std::vector<Neighbour>* target = &sensed_[static_cast<std::size_t>(r)];
   if (paired_) {
     if (!capture_used_ && capture_robot_ != r)  // tied instants: keep the unused capture
@@ -261,6 +260,14 @@ void LocalPolicy::sense(int r, const PolicyContext& ctx) {
   auto& out = *target;
   out.clear();
   const Vec2 p = st.position(static_cast<std::size_t>(r));
+  // A robot outside the formation only heads for p_clos (update()): its capture would be
+  // read by nobody. Paired, its update comes at this same instant, before any movement, so
+  // whether it has joined is decided here as update() will decide it; remembering needs
+  // every instant's observations, so it always captures.
+  if (paired_ && !remembering_ &&
+      !joined(self_view(fs, p), fs, spacing_m_, params_.vision_short_m(spacing_m_)))
+    return;
+  ctx.neighbours_within(r, sensing_radius(), ids_);
   for (int id : ids_) {  // sorted by (distance, id)
     const auto k = static_cast<std::size_t>(id);
     const Vec2 q = st.position(k);

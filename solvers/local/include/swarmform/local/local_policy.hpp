@@ -68,7 +68,10 @@ class LocalPolicy final : public GoalPolicy {
   double sensing_radius() const override;
   /// Sizes all per-robot storage; every robot starts with p_des = p_clos (Algorithm 3).
   void initialise(const PolicyContext& ctx, SwarmState& state) override;
-  /// Captures the neighbours inside V_l and their front-buffer published state.
+  /// Captures the neighbours inside V_l and their front-buffer published state. With the
+  /// shared capture (sensing and updating on one schedule, no memory, no retain_captures) a
+  /// robot outside the formation captures nothing: its update at this same instant only heads
+  /// for p_clos and reads no capture, so the run's bits are the same either way.
   void sense(int r, const PolicyContext& ctx) override;
   /// Algorithm 3 for robot r on what it sensed; publishes into the back buffer.
   void update(int r, const PolicyContext& ctx, SwarmState& state) override;
@@ -96,7 +99,8 @@ class LocalPolicy final : public GoalPolicy {
   /// What robot r captured at its last sensing instant (remembered neighbours included),
   /// sorted by (distance, id) (tests, diagnostics). Valid for every robot only after
   /// retain_captures(true) before initialise(); otherwise only until the next robot's sensing
-  /// once r's update has used it (see `paired_` below).
+  /// once r's update has used it (see `paired_` below), and empty for a robot outside the
+  /// formation (see sense()).
   const std::vector<Neighbour>& sensed(int r) const;
   /// Keep every robot's last capture in its own buffer (tests, diagnostics; slower at large N:
   /// every capture is then written to memory of its own). Call before initialise().
