@@ -1333,9 +1333,18 @@ std::string with_override(const std::string& text, const std::string& source,
     value_text << value;
   }
   const std::string base_name = root["name"].value_or(std::string("scenario"));
-  std::string short_key =
+  std::string suffix =
       dotted_key.substr(dotted_key.rfind('.') == std::string::npos ? 0 : dotted_key.rfind('.') + 1);
-  root.insert_or_assign("name", base_name + "-" + short_key + "-" + value_text.str());
+  suffix += "-" + value_text.str();
+  // A name holds only [a-z0-9_.-]: a key typed in capitals (an unknown key, reported below by
+  // the strict parser) or a value such as 1e+20 must not fail as a bad *name*.
+  for (char& c : suffix) {
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' || c == '-';
+    if (!ok) c = '_';
+  }
+  root.insert_or_assign("name", base_name + "-" + suffix);
   std::ostringstream out;
   out << root << '\n';
   const std::string new_text = out.str();

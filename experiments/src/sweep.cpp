@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <sstream>
 
 namespace swarmform::experiments {
@@ -104,17 +105,21 @@ SweepAxis parse_sweep_axis(const std::string& text) {
   const std::string v = text.substr(eq + 1);
   if (v.empty()) fail(text, "no values after '='");
   if (v.find(',') != std::string::npos) {
+    a.typed = true;
+    std::set<double> seen;
     for (const std::string& item : split(v, ',')) {
       const double x = number(text, item, "list value");
-      if (std::find(a.values.begin(), a.values.end(), x) != a.values.end())
-        fail(text, "the value " + item + " appears twice");
+      if (!seen.insert(x).second) fail(text, "the value " + item + " appears twice");
       a.values.push_back(x);
     }
+    if (a.values.size() > static_cast<std::size_t>(kMaxAxisValues))
+      fail(text, "more than 10^6 values");
     return a;
   }
   const std::vector<std::string> parts = split(v, ':');
   if (parts.size() > 3) fail(text, "more than three ':'-separated fields");
   if (parts.size() == 1) {
+    a.typed = true;
     a.values.push_back(number(text, parts[0], "value"));
     return a;
   }
@@ -163,9 +168,14 @@ std::vector<Scenario> sweep_variants(const Scenario& base, std::span<const Sweep
       throw SweepError("--set '" + grid[a].text + "': " + e.what());
     }
     std::vector<double> vals;
+    std::set<double> seen;  // a range may hold 10^6 values: no quadratic search
     for (const double v : grid[a].values) {
+      if (integral && grid[a].typed && v != std::floor(v))
+        throw SweepError("--set '" + grid[a].text + "': the key '" + grid[a].key +
+                         "' takes whole numbers, and " + sweep_value_text(v) +
+                         " is not one (ranges are rounded; a typed value is not)");
       const double c = canonical_value(v, integral);
-      if (std::find(vals.begin(), vals.end(), c) == vals.end()) vals.push_back(c);
+      if (seen.insert(c).second) vals.push_back(c);
     }
     grid[a].values = std::move(vals);
   }

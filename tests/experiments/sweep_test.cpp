@@ -138,6 +138,37 @@ TEST(Sweep, BadGridsAndKeys) {
   EXPECT_EQ(ns, (std::vector<double>{1, 2, 3, 4}));
 }
 
+TEST(Sweep, TypedValuesOfIntegralKeysMustBeWhole) {
+  const Scenario base = load_builtin("random-nc4");
+  // A typed 2.5 robots is a mistake, not "2": the argument and the value are named.
+  for (const char* bad : {"n=2.5", "n=2,3.5", "formation.columns=2.5"}) {
+    const std::string e = variants_error(base, {bad});
+    EXPECT_TRUE(contains(e, std::string("--set '") + bad + "'")) << e;
+    EXPECT_TRUE(contains(e, "whole numbers")) << e;
+  }
+  // Ranges are rounded (documented): 4, 4.5, 5, 5.5, 6 -> 4, 5 (4.5 to even), 6.
+  std::vector<double> ns;
+  for (const auto& v : variants(base, {"n=4:6:0.5"})) ns.push_back(v.sweep[0].second);
+  EXPECT_EQ(ns, (std::vector<double>{4, 5, 6}));
+}
+
+TEST(Sweep, AKeyInCapitalsIsReportedAsUnknownNotAsABadName) {
+  // Table 2.1 writes d_F; the scenario key is local.delay_full_s. The variant's name is built
+  // from the key, so a capital letter used to fail as "key 'name': must use only [a-z0-9_.-]".
+  const std::string e = variants_error(load_builtin("random-nc10"), {"local.d_F=1"});
+  EXPECT_TRUE(contains(e, "--set 'local.d_F=1'")) << e;
+  EXPECT_TRUE(contains(e, "unknown key")) << e;
+  EXPECT_TRUE(contains(e, "delay_full_s")) << e;  // the allowed keys are listed
+  EXPECT_FALSE(contains(e, "'name'")) << e;
+}
+
+TEST(Sweep, AMillionValueAxisMeetsTheGridLimit) {
+  // The grid limit is checked after rounding and de-duplication, which used a quadratic
+  // search: 10^6 values took minutes before the error.
+  const std::string e = variants_error(load_builtin("random-nc4"), {"n=1:1000000:1"});
+  EXPECT_TRUE(contains(e, "1000000 points, more than --max-points 1000")) << e;
+}
+
 TEST(Sweep, SquareFormationColumns) {
   const Scenario sc = load_builtin("scaling");
   ASSERT_TRUE(sc.square_columns);

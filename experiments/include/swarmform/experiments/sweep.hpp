@@ -7,8 +7,10 @@
 /// F > 1), `KEY=a,b,c` (a list) or `KEY=V` (one value). Several --set options make the full
 /// grid (the first option varies slowest). KEY is `n` (the robot count: drops the scenario's
 /// strata) or a dotted scenario key (`formation.columns`, `simulation.time_limit_s`, ...).
-/// Values of integral keys (n, counts, columns) are rounded to the nearest integer, and
-/// duplicates that rounding makes (a geometric axis at small values) are dropped. Every value
+/// Range values of integral keys (n, counts, columns) are rounded to the nearest integer, and
+/// duplicates that rounding makes (a geometric axis at small values) are dropped; a typed
+/// value (KEY=V, KEY=a,b,c) of an integral key must be a whole number (n=2.5 is an error, not
+/// n = 2). Every value
 /// is kept as the 12-significant-digit number written into the variant's TOML, so records,
 /// names and tables show the same number.
 ///
@@ -17,7 +19,8 @@
 /// by largest remainder (ties to the earlier stratum); a stratum that gets 0 runs is dropped,
 /// its `quick` clipped to its runs. So R is the runs of every grid point whatever the strata.
 ///
-/// Each variant is named NAME-KEY-VALUE... (short key: the part after the last dot), has the
+/// Each variant is named NAME-KEY-VALUE... (short key: the part after the last dot; letters
+/// lower-cased and any character a name may not hold written as '_'), has the
 /// description "NAME, KEY = VALUE, ... (sweep)" computed from its values, feeds no thesis table
 /// (its `[report]` and `reproduce` are removed from its text) and carries its values in
 /// Scenario::sweep, hence in every record (RunRecord::sweep) and in the sweep report.
@@ -40,6 +43,7 @@ struct SweepAxis {
   std::string key;             ///< as given (e.g. "n", "formation.columns")
   std::string text;            ///< the whole argument, for messages
   std::vector<double> values;  ///< the values in grid order (ascending for ranges), non-empty
+  bool typed = false;          ///< values typed one by one (KEY=V, KEY=a,b,c), not a range
 };
 
 /// Default of --max-points: the largest grid a sweep expands without being told otherwise.
@@ -63,8 +67,8 @@ std::string sweep_value_text(double v);
 
 /// The grid's variants of `base`, in grid order (first axis slowest). Throws SweepError when
 /// two axes share a key, the grid has more than options.max_points points, options.runs < 0,
-/// or a variant is invalid (unknown key, value out of the key's range, non-integer value of
-/// an integral key after a list gave one): the message names the --set argument and repeats
+/// or a variant is invalid (unknown key, value out of the key's range, a typed non-integer
+/// value of an integral key): the message names the --set argument and repeats
 /// the scenario parser's FILE:LINE: key message.
 std::vector<Scenario> sweep_variants(const Scenario& base, std::span<const SweepAxis> axes,
                                      const SweepOptions& options);
