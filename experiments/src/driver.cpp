@@ -120,9 +120,46 @@ void resolve_trace_options(DriverOptions& o) {
   t.gzip = o.trace_gzip;
 }
 
+// A run index (--run, --trace-runs) that no given scenario has would run or trace nothing and
+// still exit 0: an error instead, naming the scenarios' ranges. An index that only some of
+// several scenarios have is valid (those run it).
+namespace {
+void check_run_index(std::span<const Scenario> scenarios, long run, bool quick,
+                     const char* option) {
+  std::string ranges;
+  for (const Scenario& sc : scenarios) {
+    if (quick) {
+      const std::vector<long> q = sc.quick_run_indices();
+      if (std::find(q.begin(), q.end(), run) != q.end()) return;
+    } else if (run < sc.runs) {
+      return;
+    }
+    if (!ranges.empty()) ranges += "; ";
+    ranges += sc.name + ": runs ";
+    if (quick) {
+      const std::vector<long> q = sc.quick_run_indices();
+      for (std::size_t k = 0; k < q.size() && k < 8; ++k)
+        ranges += (k ? ", " : "") + std::to_string(q[k]);
+      if (q.size() > 8) ranges += ", ...";
+      if (q.empty()) ranges += "none";
+      ranges += " with --quick";
+    } else {
+      ranges += "0 to " + std::to_string(sc.runs - 1);
+    }
+  }
+  throw std::invalid_argument(std::string(option) + " " + std::to_string(run) +
+                              " is out of range: no scenario has that run (" + ranges + ")");
+}
+}  // namespace
+
 int drive(std::span<const Scenario> given, DriverOptions o, std::ostream& out) {
   const std::vector<Scenario> scenarios = apply_rules_option(given, o.rules);
+  if (o.campaign.only_run >= 0)
+    check_run_index(scenarios, o.campaign.only_run, o.campaign.quick, "--run");
   resolve_trace_options(o);
+  if (o.campaign.only_run < 0)
+    for (const long r : o.campaign.trace.runs)
+      check_run_index(scenarios, r, o.campaign.quick, "--trace-runs");
   o.campaign.rules_option = o.rules;
   if (!o.shard_text.empty()) o.campaign.shard = parse_shard(o.shard_text);
   if (o.campaign.resume && o.campaign.overwrite)
