@@ -207,8 +207,10 @@ class Reader {
 
   Vec2 vec2_of(const toml::node& n, const std::string& key, double bound) const {
     auto a = n.as_array();
-    const std::string what = "must be an array of two numbers [x, y] in [" +
-                             std::to_string(-bound) + ", " + std::to_string(bound) + "] m";
+    std::ostringstream range;  // shortest form: [-1e+06, 1e+06], not [-1000000.000000, ...]
+    range << "[" << -bound << ", " << bound << "]";
+    const std::string what =
+        "must be an array of two finite numbers [x, y], each in " + range.str() + " m";
     if (!a || a->size() != 2) fail(n, key, what);
     double xy[2];
     for (int k = 0; k < 2; ++k) {

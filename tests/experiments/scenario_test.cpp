@@ -537,7 +537,8 @@ TEST(Scenario, FormationShapesAreParsedAndChecked) {
       {"shape = \"path\"\npath = [[0, 0], [0, 5],\n  [0, 5]]\n", 12,
        "bad.toml:5: key 'formation.path': segment 1 from [0, 5] to [0, 5] has zero length"},
       {"shape = \"path\"\npath = [[0, 0], [0, 5, 1]]\n", 12,
-       "bad.toml:4: key 'formation.path': must be an array of two numbers [x, y]"},
+       "bad.toml:4: key 'formation.path': must be an array of two finite numbers [x, y], each in "
+       "[-1e+06, 1e+06] m"},
       {"path = [[0, 0], [0, 5]]\n", 12,
        "bad.toml:3: key 'formation.path': only allowed with shape = \"path\""},
       {"origin = [1, 1]\nshape = \"path\"\npath = [[0, 0], [0, 5]]\n", 12,
