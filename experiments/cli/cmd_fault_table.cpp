@@ -12,7 +12,6 @@
 /// the seeds derive from `--seed` (default the campaign's, 201706), as `swarmform run`'s do. Markdown on stdout; `--explain RUN` (with
 /// `--only`) prints one run's final state robot by robot instead.
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -222,8 +221,7 @@ int run_table(const Args& a) {
     }
   std::vector<Outcome> results(work.size());
   const auto t0 = std::chrono::steady_clock::now();
-  tbb::task_arena arena(jobs);
-  arena.execute([&] {
+  run_on_workers(jobs, [&] {
     tbb::parallel_for(std::size_t{0}, work.size(), [&](std::size_t k) {
       results[k] = measure(scenarios[work[k].cell], work[k].run, work[k].kind, a.seed);
     });
@@ -307,8 +305,9 @@ const swarmform::cli::CommandRegistration registration{
           throw swarmform::cli::UsageError("fault-table: --runs: allowed [1, 100000]");
         if (a->time_limit_s != 0.0 && !(a->time_limit_s >= 1.0 && a->time_limit_s <= 100000.0))
           throw swarmform::cli::UsageError("fault-table: --time-limit: allowed [1, 100000] s");
-        if (a->jobs < 1 || a->jobs > 1024)
-          throw swarmform::cli::UsageError("fault-table: --jobs: allowed [1, 1024]");
+        if (a->jobs < 1 || a->jobs > swarmform::experiments::kMaxJobs)
+          throw swarmform::cli::UsageError("fault-table: --jobs: allowed [1, " +
+                                           std::to_string(swarmform::experiments::kMaxJobs) + "]");
         if (a->explain_policy != "local" && a->explain_policy != "optimal")
           throw swarmform::cli::UsageError(
               "fault-table: --explain-policy: allowed local or optimal");

@@ -24,7 +24,8 @@ const swarmform::cli::CommandRegistration registration{
                       "campaign seed of the shards (default: the one in their manifests)")
           ->capture_default_str()
           ->check(check_seed_text);
-      cmd->add_option("--jobs", opts->campaign.jobs, "threads for the snapshot figures");
+      cmd->add_option("--jobs", opts->campaign.jobs, "threads for the snapshot figures")
+          ->check(check_jobs_text);
       cmd->add_flag("--overwrite", opts->campaign.overwrite,
                     "replace the records and reports already in --out");
       cmd->add_flag("--quiet", opts->campaign.quiet, "no messages on stderr");

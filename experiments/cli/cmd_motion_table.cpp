@@ -11,7 +11,6 @@
 /// one line per run and policy, `--series FILE` run 0's error series (time, mean, max, policy),
 /// `--svg FILE` a figure of it (mean and max error against time, both policies).
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -94,8 +93,7 @@ int run_table(const Args& a) {
     for (const PolicyKind k : {PolicyKind::Local, PolicyKind::Optimal}) work.push_back({r, k});
   std::vector<Measured> res(work.size());
   const auto t0 = std::chrono::steady_clock::now();
-  tbb::task_arena arena(a.jobs);
-  arena.execute([&] {
+  run_on_workers(a.jobs, [&] {
     tbb::parallel_for(std::size_t{0}, work.size(), [&](std::size_t k) {
       res[k] = measure(sc, work[k].run, work[k].kind, work[k].run == 0);
     });
@@ -205,8 +203,9 @@ const swarmform::cli::CommandRegistration registration{
       cmd->callback([a] {
         if (a->runs < 0 || a->runs > 100000)
           throw swarmform::cli::UsageError("motion-table: --runs: allowed [0, 100000]");
-        if (a->jobs < 1 || a->jobs > 1024)
-          throw swarmform::cli::UsageError("motion-table: --jobs: allowed [1, 1024]");
+        if (a->jobs < 1 || a->jobs > swarmform::experiments::kMaxJobs)
+          throw swarmform::cli::UsageError("motion-table: --jobs: allowed [1, " +
+                                           std::to_string(swarmform::experiments::kMaxJobs) + "]");
         run_table(*a);
         if (std::fflush(stdout) != 0 || std::ferror(stdout))
           throw std::runtime_error("cannot write to stdout");

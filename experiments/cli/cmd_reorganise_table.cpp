@@ -10,7 +10,6 @@
 /// Per variant: converged runs, median / p90 / max re-convergence time, and the median per-run
 /// ratio to (c). Markdown on stdout; `--csv FILE` writes one line per run.
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -104,8 +103,7 @@ int run_table(const Args& a) {
   const long runs = a.runs > 0 ? a.runs : sc.runs;
   std::vector<Row> parts(static_cast<std::size_t>(2 * runs));
   const auto t0 = std::chrono::steady_clock::now();
-  tbb::task_arena arena(a.jobs);
-  arena.execute([&] {
+  run_on_workers(a.jobs, [&] {
     tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t k) {
       parts[k] = measure(sc, static_cast<long>(k / 2), static_cast<int>(k % 2));
     });
@@ -178,8 +176,9 @@ const swarmform::cli::CommandRegistration registration{
       cmd->callback([a] {
         if (a->runs < 0 || a->runs > 100000)
           throw swarmform::cli::UsageError("reorganise-table: --runs: allowed [0, 100000]");
-        if (a->jobs < 1 || a->jobs > 1024)
-          throw swarmform::cli::UsageError("reorganise-table: --jobs: allowed [1, 1024]");
+        if (a->jobs < 1 || a->jobs > swarmform::experiments::kMaxJobs)
+          throw swarmform::cli::UsageError("reorganise-table: --jobs: allowed [1, " +
+                                           std::to_string(swarmform::experiments::kMaxJobs) + "]");
         run_table(*a);
         if (std::fflush(stdout) != 0 || std::ferror(stdout))
           throw std::runtime_error("cannot write to stdout");

@@ -8,7 +8,6 @@
 /// so every Table 3.2 bin has runs. Records are the ones `reproduce` writes for those runs
 /// (same execute_task, same seeds), computed reference-first as run_campaign does.
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -76,10 +75,9 @@ std::vector<RunRecord> run_gate_campaign(const std::vector<Scenario>& scenarios,
     if (t.reference || t.run % kStride == 0) tasks.push_back(t);
   std::vector<RunRecord> records(tasks.size());
   std::vector<double> reference(scenarios.size(), kUndefined);
-  tbb::task_arena arena(effective_jobs(jobs));
   // Phase 1: the references (their times enter the local runs' records); phase 2: the rest.
   for (const bool phase_reference : {true, false}) {
-    arena.execute([&] {
+    run_on_workers(effective_jobs(jobs), [&] {
       tbb::parallel_for(std::size_t{0}, tasks.size(), [&](std::size_t i) {
         const Task& t = tasks[i];
         if (t.reference != phase_reference) return;
@@ -158,7 +156,10 @@ const swarmform::cli::CommandRegistration registration{
         } catch (const std::invalid_argument& e) {
           throw swarmform::cli::UsageError(e.what());
         }
-        if (a->jobs < 0) throw swarmform::cli::UsageError("--jobs: must be >= 0");
+        if (a->jobs < 0 || a->jobs > swarmform::experiments::kMaxJobs)
+          throw swarmform::cli::UsageError("--jobs: allowed [0, " +
+                                           std::to_string(swarmform::experiments::kMaxJobs) +
+                                           "] (0 = all cores)");
         if (a->update && (!a->sets.empty() || !a->only.empty()))
           throw swarmform::cli::UsageError(
               "--update records the full, unmodified campaign: "

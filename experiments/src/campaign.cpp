@@ -1,6 +1,7 @@
 // The batch runner (see campaign.hpp for the determinism contract and the scheduling).
 #include "swarmform/experiments/campaign.hpp"
 
+#include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
@@ -84,6 +85,15 @@ std::string replay_command(const Scenario& sc, long run, std::uint64_t campaign_
   return cmd + " --jobs 1 --out replay-" + sc.name + "-" + std::to_string(run);
 }
 
+void run_on_workers(int jobs, const std::function<void()>& body) {
+  // More threads than cores is the user's choice: TBB's default limit is the core count, and
+  // it would run fewer threads than asked and print a warning.
+  const tbb::global_control allow(tbb::global_control::max_allowed_parallelism,
+                                  static_cast<std::size_t>(std::max(jobs, 1)));
+  tbb::task_arena arena(std::max(jobs, 1));
+  arena.execute(body);
+}
+
 int effective_jobs(int jobs) {
   if (jobs > 0) return jobs;
   const unsigned hc = std::thread::hardware_concurrency();
@@ -140,10 +150,12 @@ void run_parallel(int jobs, const std::vector<std::size_t>& order, Body&& body) 
   std::atomic<bool> stop{false};
   std::exception_ptr error;
   std::mutex error_mutex;
-  tbb::task_arena arena(jobs);
-  arena.execute([&] {
+  // No more workers than tasks: the others would only wake up to find nothing to do.
+  const int workers = static_cast<int>(std::min<std::size_t>(
+      static_cast<std::size_t>(jobs), std::max<std::size_t>(order.size(), 1)));
+  run_on_workers(jobs, [&] {
     tbb::task_group group;
-    for (int w = 0; w < jobs; ++w)
+    for (int w = 0; w < workers; ++w)
       group.run([&] {
         while (!stop.load()) {
           const std::size_t k = cursor.fetch_add(1);

@@ -94,6 +94,15 @@ std::string check_seed_text(const std::string& text) {
   return "";
 }
 
+std::string check_jobs_text(const std::string& text) {
+  int value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end || value < 1 || value > kMaxJobs)
+    return "--jobs '" + text + "' is not an integer in [1, " + std::to_string(kMaxJobs) + "]";
+  return "";
+}
+
 void resolve_trace_options(DriverOptions& o) {
   TraceOptions& t = o.campaign.trace;
   if (o.trace_dir.empty()) {

@@ -2,7 +2,6 @@
 #include "swarmform/experiments/reporting.hpp"
 
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -523,8 +522,7 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
         break;
       }
   }
-  tbb::task_arena arena(effective_jobs(opt.jobs));
-  arena.execute([&] {
+  run_on_workers(effective_jobs(opt.jobs), [&] {
     tbb::parallel_for(std::size_t{0}, strips.size(), [&](std::size_t k) {
       Strip& st = strips[k];
       const Scenario& sc = *st.sc;
@@ -589,8 +587,7 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
     std::vector<PolicyKind> kinds{sc.policy};
     if (sc.pairing == Pairing::Paired) kinds.push_back(PolicyKind::Optimal);
     std::vector<SimulationOutput> sims(kinds.size());
-    tbb::task_arena arena(effective_jobs(opt.jobs));
-    arena.execute([&] {
+    run_on_workers(effective_jobs(opt.jobs), [&] {
       tbb::parallel_for(std::size_t{0}, kinds.size(), [&](std::size_t k) {
         sims[k] = simulate_run(sc, 0, kinds[k], opt.campaign_seed);
       });

@@ -14,11 +14,14 @@
 #   orca_device, assign_device   `--input /dev/zero`: refused at 64 MiB, not read until OOM
 #   run_index, trace_runs_index  `--run 30` / `--trace-runs 0,31` of a 30-run scenario: refused
 #                    naming the range, nothing written (ran nothing and exited 0)
+#   jobs_range       `--jobs 100000`: refused naming [1, 1024], nothing written (crashed)
+#   jobs_oversubscribed  `--jobs 64` on fewer cores: runs, no TBB warning on stderr
 set(_rel_check ${CMAKE_CURRENT_LIST_DIR}/reliability_check.cmake)
 foreach(_rel_mode full_show full_list full_run full_reproduce full_movement full_merge lock
                   seed_negative seed_too_large scenario_dir scenario_device merge_no_overwrite
                   orca_magnitude orca_duplicate assign_memory movement_seed
-                  orca_device assign_device run_index trace_runs_index)
+                  orca_device assign_device run_index trace_runs_index
+                  jobs_range jobs_oversubscribed)
   add_test(NAME cli.reliability.${_rel_mode}
            COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:swarmform> -DMODE=${_rel_mode}
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_reliability/${_rel_mode}

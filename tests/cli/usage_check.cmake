@@ -45,7 +45,7 @@ if(MODE STREQUAL "errors")
   expect(2 "swarmform: error: run: The following argument was not expected: --bogus (see `swarmform run --help`)"
          ${BIN} run level-1 --bogus)
   expect(2 "swarmform: error: run: FILE is required" ${BIN} run)
-  expect(2 "swarmform: error: run: --jobs: --jobs must be >= 1" ${BIN} run level-1 --jobs 0)
+  expect(2 "swarmform: error: run: --jobs: --jobs '0' is not an integer in [1, 1024]" ${BIN} run level-1 --jobs 0)
   expect(2 "swarmform: error: movement: Could not convert: --robots = abc"
          ${BIN} movement --robots abc)
   expect(2 "swarmform: error: assign: --input is required" ${BIN} assign)

@@ -152,4 +152,14 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
 /// Number of worker threads for `jobs` (0 = hardware concurrency, at least 1).
 int effective_jobs(int jobs);
 
+/// Largest --jobs any command accepts. More threads than cores is allowed (the workers then
+/// share them; TBB is told so, and does not warn), but a count beyond this is a typo: 10^5
+/// workers crashed the process.
+inline constexpr int kMaxJobs = 1024;
+
+/// Runs `body` inside a TBB arena of `jobs` threads (1 <= jobs <= kMaxJobs, more than the
+/// cores allowed): every parallel loop of a command goes through here, so --jobs means the
+/// same everywhere.
+void run_on_workers(int jobs, const std::function<void()>& body);
+
 }  // namespace swarmform::experiments

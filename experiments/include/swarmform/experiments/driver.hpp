@@ -53,6 +53,10 @@ std::string rules_caption(std::span<const Scenario> scenarios);
 /// the message (CLI11 would wrap -1 to 2^64 - 1 and saturate larger values silently).
 std::string check_seed_text(const std::string& text);
 
+/// CLI11 check of a --jobs value: "" when `text` is a decimal integer in [1, kMaxJobs], else
+/// the message (std::stoi took "2x" as 2 and let 10^5 through).
+std::string check_jobs_text(const std::string& text);
+
 /// Binds the shared options to a CLI11 (sub)command `app` (a template so this header does not
 /// need CLI11; call it from experiments/cli).
 template <class App>
@@ -60,13 +64,7 @@ void add_campaign_options(App& app, DriverOptions& o, bool with_quick = true) {
   app.add_option("--out", o.campaign.out, "output folder (created if missing)")
       ->capture_default_str();
   app.add_option("--jobs", o.campaign.jobs, "worker threads (default: all cores)")
-      ->check([](const std::string& s) {
-        try {
-          return std::stoi(s) >= 1 ? std::string() : std::string("--jobs must be >= 1");
-        } catch (...) {
-          return std::string("--jobs must be an integer >= 1");
-        }
-      });
+      ->check(check_jobs_text);
   app.add_option("--seed", o.campaign.seed, "campaign seed, integer in [0, 2^64 - 1]")
       ->capture_default_str()
       ->check(check_seed_text);
