@@ -30,7 +30,12 @@ void run_movement(const MovementOptions& o) {
   if (o.robots < 1 || o.robots > 1000000)
     throw UsageError("--robots = " + std::to_string(o.robots) +
                      " is out of range: allowed [1, 1000000]");
-  if (o.steps < 0) throw UsageError("--steps must be >= 0 (0 = the scenario's reference length)");
+  // At most 10^9 steps (about 96 days simulated at 120 Hz, inside the 10^7 s time limit below,
+  // after which a step would do nothing: 10^14 steps used to spin for days).
+  if (o.steps < 0 || o.steps > 1000000000)
+    throw UsageError("--steps = " + std::to_string(o.steps) +
+                     " is out of range: allowed [0, 1000000000] (0 = the scenario's reference "
+                     "length)");
   const MovementScenario sc = movement_scenario(o.scenario, o.robots, o.seed);
   const long steps = o.steps > 0 ? o.steps : sc.steps;
   SimulationParams params;

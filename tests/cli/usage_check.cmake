@@ -48,6 +48,8 @@ if(MODE STREQUAL "errors")
   expect(2 "swarmform: error: run: --jobs: --jobs '0' is not an integer in [1, 1024]" ${BIN} run level-1 --jobs 0)
   expect(2 "swarmform: error: movement: Could not convert: --robots = abc"
          ${BIN} movement --robots abc)
+  expect(2 "swarmform: error: --steps = 100000000000000 is out of range: allowed [0, 1000000000]"
+         ${BIN} movement --robots 10 --steps 100000000000000)
   expect(2 "swarmform: error: assign: --input is required" ${BIN} assign)
   expect(2 "swarmform: error: --output 'bogus': allowed cost or assignment"
          ${BIN} assign --input ${WORK_DIR}/none.csv --output bogus)
