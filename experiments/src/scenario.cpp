@@ -436,14 +436,16 @@ void read_motion(const Reader& r, const SimulationParams& sim, const FormationDe
         m.speeds_mps.push_back(*v);
       }
     } else {
-      const double v = *r.number("speed_mps", 0.0, 1e6, true);
-      if (v > v_max) {
+      // One range in every message, (0, v_max] (0 used to be reported against (0, 10^6]).
+      const auto v = n->value<double>();
+      if (!v) r.fail(*n, "speed_mps", "must be a number in " + speed_range);
+      if (!(*v > 0.0 && *v <= v_max)) {
         std::ostringstream s;
         s.precision(10);
-        s << "value " << v << " is out of range, allowed " << speed_range;
+        s << "value " << *v << " is out of range, allowed " << speed_range;
         r.fail(*n, "speed_mps", s.str());
       }
-      m.speeds_mps.assign(m.waypoints.size(), v);
+      m.speeds_mps.assign(m.waypoints.size(), *v);
     }
   } else if (!m.waypoints.empty()) {
     r.fail_missing("speed_mps", "number or array of speeds in " + speed_range);
