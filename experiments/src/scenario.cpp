@@ -509,6 +509,19 @@ void read_reorganise(const Reader& r, const Scenario& sc, ReorganiseParams& g) {
               "a reorganisation excludes [motion] and faults that change the robots ([faults] "
               "remove/stop/join_fraction): allowed one of them");
   if (g.spacing_m > 0.0) {
+    // As formation.spacing_m (check_physical): robots on neighbouring new places, each up to
+    // eps from it, must not overlap; below that no run could converge after the change.
+    const double min_d =
+        2.0 * sc.simulation.robot_radius_m + 2.0 * sc.simulation.convergence.epsilon_m;
+    if (!(g.spacing_m >= min_d)) {
+      std::ostringstream s;
+      s.precision(10);
+      s << "value " << g.spacing_m << " is below the robot diameter plus margin, allowed [" << min_d
+        << ", 100] m (2 x simulation.robot_radius_m " << sc.simulation.robot_radius_m
+        << " + 2 x simulation.convergence_epsilon_m " << sc.simulation.convergence.epsilon_m
+        << ", so robots holding neighbouring places do not overlap)";
+      r.fail(*r.node("spacing_m"), "spacing_m", s.str());
+    }
     try {
       sc.local.validate(g.spacing_m);
     } catch (const std::invalid_argument& e) {

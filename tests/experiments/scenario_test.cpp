@@ -430,6 +430,24 @@ TEST(Scenario, DirectoriesAndDevicesAreNotScenarioFiles) {
   }
 }
 
+TEST(Scenario, AReorganisedSpacingBelowTheRobotsIsRefused) {
+  // formation.spacing_m must hold two robots on neighbouring places (d >= 2 r + 2 eps =
+  // 0.8 m); the new d of a reorganisation must too. 0.5 m used to pass, and every run then
+  // timed out after the change.
+  auto text = [](const std::string& d) {
+    return "name = \"t\"\n[formation]\ncolumns = 4\n[robots]\ngenerator = \"disc\"\n"
+           "count = 20\n[reorganise]\nat_s = 5.0\nspacing_m = " +
+           d + "\n";
+  };
+  EXPECT_NO_THROW(parse_scenario(text("0.8"), "ok.toml"));
+  for (const char* d : {"0.5", "0.79"}) {
+    const std::string e = error_of(text(d));
+    EXPECT_TRUE(contains(e, "bad.toml:9: key 'reorganise.spacing_m': value " + std::string(d) +
+                                " is below the robot diameter plus margin, allowed [0.8, 100] m"))
+        << e;
+  }
+}
+
 TEST(Scenario, ReorganisedShapesAreCheckedAndGetTheirRows) {
   // A [reorganise] of a non-column shape builds a new formation: it gets the same checks as
   // the file's (errors at the [reorganise] key) and, with fewer columns, more rows.
