@@ -193,10 +193,21 @@ int run_table(const Args& a) {
   for (const char* d : {"0.3", "1.0", "3.0"})
     cells.push_back({"stale publications", d + std::string(" s"),
                      std::string("stale_delay_s = ") + d + "\n", false});
-  if (!only.empty())
+  if (!only.empty()) {
+    std::vector<std::string> faults;  // the names, once each, for the message
+    for (const Cell& c : cells)
+      if (std::find(faults.begin(), faults.end(), c.fault) == faults.end())
+        faults.push_back(c.fault);
     cells.erase(std::remove_if(cells.begin(), cells.end(),
                                [&](const Cell& c) { return c.fault.rfind(only, 0) != 0; }),
                 cells.end());
+    if (cells.empty()) {  // an empty table and exit 0 hid the typo
+      std::string names;
+      for (const std::string& f : faults) names += (names.empty() ? "" : ", ") + ("'" + f + "'");
+      throw swarmform::cli::UsageError("fault-table: --only '" + only +
+                                       "' starts no fault's name (faults: " + names + ")");
+    }
+  }
 
   std::vector<Scenario> scenarios;
   for (const Cell& c : cells) {

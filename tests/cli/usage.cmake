@@ -16,6 +16,9 @@ unset(_mode)
 add_test(NAME cli.fault_table.smoke COMMAND swarmform fault-table --runs 2 --only "join" --jobs 2)
 set_tests_properties(cli.fault_table.smoke PROPERTIES LABELS "cli" TIMEOUT 120
   PASS_REGULAR_EXPRESSION "\\| join at 20 s \\| 0\\.1 \\| 2 \\| 2 \\| 2 / 2 \\|.*0 reachable runs did not converge")
+add_test(NAME cli.fault_table.only_matches_nothing COMMAND swarmform fault-table --runs 1 --only bogus)
+set_tests_properties(cli.fault_table.only_matches_nothing PROPERTIES LABELS "cli"
+  PASS_REGULAR_EXPRESSION "swarmform: error: fault-table: --only 'bogus' starts no fault's name \\(faults: 'none', 'remove at convergence'")
 add_test(NAME cli.fault_table.bad_runs COMMAND swarmform fault-table --runs 0)
 set_tests_properties(cli.fault_table.bad_runs PROPERTIES LABELS "cli"
   PASS_REGULAR_EXPRESSION "swarmform: error: fault-table: --runs: allowed \\[1, 100000\\]")
