@@ -1,6 +1,8 @@
 /// `swarmform bench-history NEW.json --csv FILE [--svg FILE]`: appends one line per benchmark
 /// (median CPU time) to the nightly history CSV and redraws the SVG trend of the last nights
 /// (reports/bench_history.hpp). Used by ci/nightly.
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -29,6 +31,21 @@ std::string today_utc() {
   return buf;
 }
 
+/// "" when `s` is a calendar date YYYY-MM-DD (the history sorts and plots by it), else why not.
+std::string date_problem(const std::string& s) {
+  const bool shape =
+      s.size() == 10 && s[4] == '-' && s[7] == '-' && std::all_of(s.begin(), s.end(), [](char c) {
+        return c == '-' || std::isdigit(static_cast<unsigned char>(c));
+      });
+  if (!shape) return "--date '" + s + "': expected YYYY-MM-DD (e.g. 2026-12-24)";
+  const std::chrono::year_month_day ymd{
+      std::chrono::year{std::stoi(s.substr(0, 4))},
+      std::chrono::month{static_cast<unsigned>(std::stoi(s.substr(5, 2)))},
+      std::chrono::day{static_cast<unsigned>(std::stoi(s.substr(8, 2)))}};
+  if (!ymd.ok()) return "--date '" + s + "': no such calendar day";
+  return "";
+}
+
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + path);
@@ -55,7 +72,15 @@ const swarmform::cli::CommandRegistration registration{
                       "history file per metric")
           ->capture_default_str();
       cmd->callback([a] {
-        if (a->nights < 1) throw swarmform::cli::UsageError("--nights: must be >= 1");
+        if (a->nights < 1 || a->nights > 100000)
+          throw swarmform::cli::UsageError("--nights: allowed [1, 100000]");
+        if (!a->date.empty())
+          if (const std::string why = date_problem(a->date); !why.empty())
+            throw swarmform::cli::UsageError(why);
+        // The commit is a CSV field: a comma, quote or line break would break every later read.
+        if (a->commit.find_first_of(",\"\r\n") != std::string::npos)
+          throw swarmform::cli::UsageError("--commit '" + a->commit +
+                                           "': must not hold a comma, a quote or a line break");
         const BenchFile night = read_benchmark_json(a->night, a->metric);
         const std::string date = a->date.empty() ? today_utc() : a->date;
         const std::string commit = !a->commit.empty()

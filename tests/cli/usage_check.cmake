@@ -50,6 +50,13 @@ if(MODE STREQUAL "errors")
          ${BIN} movement --robots abc)
   expect(2 "swarmform: error: --steps = 100000000000000 is out of range: allowed [0, 1000000000]"
          ${BIN} movement --robots 10 --steps 100000000000000)
+  # bench-history's date and commit are CSV fields of every later night: checked before use.
+  expect(2 "swarmform: error: --date '2026-02-30': no such calendar day"
+         ${BIN} bench-history night.json --csv h.csv --date 2026-02-30)
+  expect(2 "swarmform: error: --date 'yesterday': expected YYYY-MM-DD"
+         ${BIN} bench-history night.json --csv h.csv --date yesterday)
+  expect(2 "swarmform: error: --commit 'a,b': must not hold a comma"
+         ${BIN} bench-history night.json --csv h.csv --commit a,b)
   expect(2 "swarmform: error: assign: --input is required" ${BIN} assign)
   expect(2 "swarmform: error: --output 'bogus': allowed cost or assignment"
          ${BIN} assign --input ${WORK_DIR}/none.csv --output bogus)
