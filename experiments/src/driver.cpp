@@ -129,10 +129,11 @@ void resolve_trace_options(DriverOptions& o) {
   t.gzip = o.trace_gzip;
 }
 
+namespace {
+
 // A run index (--run, --trace-runs) that no given scenario has would run or trace nothing and
 // still exit 0: an error instead, naming the scenarios' ranges. An index that only some of
 // several scenarios have is valid (those run it).
-namespace {
 void check_run_index(std::span<const Scenario> scenarios, long run, bool quick,
                      const char* option) {
   std::string ranges;
@@ -159,6 +160,7 @@ void check_run_index(std::span<const Scenario> scenarios, long run, bool quick,
   throw std::invalid_argument(std::string(option) + " " + std::to_string(run) +
                               " is out of range: no scenario has that run (" + ranges + ")");
 }
+
 }  // namespace
 
 int drive(std::span<const Scenario> given, DriverOptions o, std::ostream& out) {
