@@ -222,6 +222,11 @@ std::vector<Scenario> sweep_variants(const Scenario& base, std::span<const Sweep
         root.insert("runs", toml::table{});
         rt = root["runs"].as_table();
       }
+      // Common random numbers: every grid point draws its run seeds as the base scenario does
+      // (unless the base names another seed scenario), so run I of every point starts from
+      // the same draw and the points compare run by run.
+      if (!rt->contains("seed_name"))
+        rt->insert("seed_name", base.seed_name.empty() ? base.name : base.seed_name);
       if (strata && !strata->empty()) {
         scale_strata(*strata, runs);
         rt->erase("count");

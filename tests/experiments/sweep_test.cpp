@@ -207,6 +207,32 @@ TEST(Sweep, SquareRunsRecordTheirColumns) {
   EXPECT_GT(r.steps, 0);
 }
 
+TEST(Sweep, GridPointsArePairedRunByRun) {
+  // Common random numbers: every point of a policy-parameter sweep draws run I's seed as the
+  // base scenario does, so run I starts from the same robots at every point.
+  const Scenario base = load_builtin("random-nc4");
+  const auto v =
+      variants(base, {"local.delay_unsure_s=0.3,1.2", "formation.columns=2,4"}, {.runs = 6});
+  ASSERT_EQ(v.size(), 4u);
+  const std::uint64_t campaign = 201706;
+  for (const Scenario& s : v) {
+    EXPECT_EQ(s.seed_name, "random-nc4") << s.name;
+    for (long r = 0; r < 6; ++r) {
+      EXPECT_EQ(run_seed(s, r, campaign), run_seed(v[0], r, campaign)) << s.name << " run " << r;
+      EXPECT_EQ(s.robot_count(r, run_seed(s, r, campaign)),
+                v[0].robot_count(r, run_seed(v[0], r, campaign)));
+    }
+  }
+  // Distinct names still (records, resume and merge key on them).
+  EXPECT_NE(v[0].name, v[1].name);
+  // A base that names its own seed scenario keeps it (the *-crowd built-ins pair with the
+  // faithful series).
+  const Scenario crowd = load_builtin("random-nc10-crowd");
+  ASSERT_FALSE(crowd.seed_name.empty());
+  EXPECT_EQ(variants(crowd, {"local.delay_unsure_s=0.3"}, {.runs = 2})[0].seed_name,
+            crowd.seed_name);
+}
+
 TEST(Sweep, RecordsOrderNumericallyAndRoundTrip) {
   RunRecord a, b;
   a.scenario = "s-n-1000";

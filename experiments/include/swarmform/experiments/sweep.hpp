@@ -14,6 +14,12 @@
 /// is kept as the 12-significant-digit number written into the variant's TOML, so records,
 /// names and tables show the same number.
 ///
+/// Paired grid points: every variant draws its run seeds as the base scenario does
+/// (`runs.seed_name` = the base's name, or the base's own seed_name), so run I of every point
+/// has the same start and update phases wherever the values allow it (the same robot count),
+/// and differences between points are the swept values', not the draws' (common random
+/// numbers). Sweeps of earlier releases drew per variant name.
+///
 /// Runs per grid point: `runs` (--runs R) or, when 0, the base scenario's run count. A variant
 /// whose scenario keeps robot-count strata (KEY is not n) gets its strata's runs scaled to R
 /// by largest remainder (ties to the earlier stratum); a stratum that gets 0 runs is dropped,
