@@ -17,7 +17,8 @@ const swarmform::cli::CommandRegistration registration{
     "sweep", [](CLI::App& app) {
       auto* cmd = app.add_subcommand(
           "sweep",
-          "run a scenario over a grid of parameter values (--set n=100:1000:100 --set ...)");
+          "run a scenario over a grid of parameter values (--set n=100:1000:100 --set ...); "
+          "the grid points are paired: run I starts from the same draw at every point");
       auto opts = std::make_shared<DriverOptions>();
       auto scenario = std::make_shared<std::string>("random-nc10");
       auto sets = std::make_shared<std::vector<std::string>>();

@@ -63,7 +63,7 @@ template <class App>
 void add_campaign_options(App& app, DriverOptions& o, bool with_quick = true) {
   app.add_option("--out", o.campaign.out, "output folder (created if missing)")
       ->capture_default_str();
-  app.add_option("--jobs", o.campaign.jobs, "worker threads (default: all cores)")
+  app.add_option("--jobs", o.campaign.jobs, "worker threads, 1 to 1024 (default: all cores)")
       ->check(check_jobs_text);
   app.add_option("--seed", o.campaign.seed, "campaign seed, integer in [0, 2^64 - 1]")
       ->capture_default_str()
