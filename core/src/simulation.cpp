@@ -371,6 +371,13 @@ struct Simulation::Impl {
   bool senses = false;  // the policy senses (sensing radius > 0): keep the Verlet order for it
   // (robots) step count at which r's Verlet segment was last sorted (-1: not since a rebuild)
   std::vector<long> sensing_sorted_at;
+  // (robots) step count of r's latest sensing instant (-1: none since a rebuild). The sort of
+  // that instant (sort_sensing_list) waits for the policy's first neighbours_within(r): a
+  // policy that senses nothing for r then (the local method for a robot outside the formation)
+  // costs no sort. Bits: the Verlet segment's order reaches nothing but neighbours_within,
+  // whose answers are in (distance, id) order either way, and the next rebuild starts from the
+  // index's order again.
+  std::vector<long> sensing_due_at;
   std::vector<double> select_d2;           // scratch: one Verlet segment's squared anchor distances
   std::vector<double> anchor_x, anchor_y;  // positions at the last rebuild
   double verlet_radius = 0.0;              // query radius used (reach + skin)
@@ -542,6 +549,7 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   m.move_start.resize(n + 1);
   m.previous_move_start.resize(n + 1);
   m.sensing_sorted_at.assign(n, -1);
+  m.sensing_due_at.assign(n, -1);
   const auto k = static_cast<std::size_t>(params_.orca_max_neighbours);
   m.orca_scratch.reserve(k);
   m.events.reserve(2 * n);
@@ -641,6 +649,7 @@ void Simulation::rebuild_neighbour_lists() {
   }
   m.verlet_start[n] = static_cast<std::uint32_t>(m.verlet_ids.size());
   std::fill(m.sensing_sorted_at.begin(), m.sensing_sorted_at.end(), -1L);
+  std::fill(m.sensing_due_at.begin(), m.sensing_due_at.end(), -1L);
   std::size_t longest = 0;
   for (std::size_t r = 0; r < n; ++r)
     longest = std::max<std::size_t>(longest, m.verlet_start[r + 1] - m.verlet_start[r]);
@@ -725,7 +734,9 @@ void Simulation::build_movement_lists() {
   m.move_start[n] = static_cast<std::uint32_t>(m.move_ids.size());
 }
 
-void Simulation::sort_sensing_list(std::size_t r) {
+void Simulation::sort_sensing_list(std::size_t r) const {
+  // Logically const: it reorders r's Verlet segment, which changes no answer (see
+  // Impl::sensing_due_at); called from neighbours_within at r's sensing instant.
   Impl& m = *impl_;
   m.sensing_sorted_at[r] = step_count_;
   const std::uint32_t seg = m.verlet_start[r];
@@ -785,6 +796,8 @@ void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out
   // Sorted at this step (r's sensing instant, sort_sensing_list()): the robots within the
   // sensing radius, and so within any radius up to it, are a prefix of the segment, already
   // in (distance, id) order.
+  if (m.sensing_due_at[rr] == step_count_ && m.sensing_sorted_at[rr] != step_count_)
+    sort_sensing_list(rr);  // r's sensing instant: its first query sorts the list
   const bool sorted = m.sensing_sorted_at[rr] == step_count_ && r2 <= m.sensing_sq;
   const std::uint32_t seg = m.verlet_start[rr];
   const std::size_t len = m.verlet_start[rr + 1] - seg;
@@ -887,7 +900,7 @@ void Simulation::run_policy_instants() {
   for (const PolicyEvent& e : m.events) {
     if (e.kind == 0) {
       if (m.dropout) ++m.sense_tick[static_cast<std::size_t>(e.robot)];
-      if (m.senses) sort_sensing_list(static_cast<std::size_t>(e.robot));
+      if (m.senses) m.sensing_due_at[static_cast<std::size_t>(e.robot)] = step_count_;
       policy_.sense(e.robot, ctx);
     } else {
       any_update = true;

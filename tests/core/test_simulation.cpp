@@ -125,6 +125,52 @@ class CheckingPolicy final : public GoalPolicy {
   std::vector<int> got_, want_;
 };
 
+// A policy that queries neighbours_within at the sensing instants of the robots `asks` picks
+// and folds the answers of the even robots into a hash.
+class QueryingPolicy final : public GoalPolicy {
+ public:
+  QueryingPolicy(std::vector<Place> goals, bool ask_odd)
+      : fixed_(std::move(goals)), ask_odd_(ask_odd) {}
+  double sensing_radius() const override { return 2.66; }
+  void initialise(const PolicyContext& ctx, SwarmState& s) override { fixed_.initialise(ctx, s); }
+  void sense(int r, const PolicyContext& ctx) override {
+    if (r % 2 == 1 && !ask_odd_) return;
+    ctx.neighbours_within(r, 2.66, got_);
+    if (r % 2 == 1) return;
+    ++queries;
+    for (int id : got_) even_answers = even_answers * 1000003u + static_cast<std::uint64_t>(id) + 1;
+    even_answers = even_answers * 1000003u + 7;
+  }
+  void update(int, const PolicyContext&, SwarmState&) override {}  // the fixed goals stay
+  std::uint64_t even_answers = 0;
+  long queries = 0;
+
+ private:
+  FixedGoalPolicy fixed_;
+  bool ask_odd_;
+  std::vector<int> got_;
+};
+
+TEST(Simulation, TheSensingSortWaitsForTheFirstQueryAndChangesNoAnswer) {
+  // The sort of a robot's Verlet list at its sensing instant happens at the policy's first
+  // neighbours_within of that instant, so robots the policy does not ask are not sorted. The
+  // even robots' answers (in (distance, id) order) and the run must be the same bits whether
+  // the odd robots' lists were sorted or not.
+  const FormationSpace fs = default_formation();
+  FixedRun f = fixed_run(80, 23);
+  QueryingPolicy all(f.goals, true), even(f.goals, false);
+  Simulation a(fs, SimulationParams{}, f.initial, all, 23);
+  Simulation b(fs, SimulationParams{}, f.initial, even, 23);
+  for (int s = 0; s < 1200; ++s) {
+    a.step();
+    b.step();
+  }
+  EXPECT_GT(even.queries, 40 * 99);  // 10 Hz for 10 s
+  EXPECT_EQ(all.queries, even.queries);
+  EXPECT_EQ(all.even_answers, even.even_answers);
+  EXPECT_EQ(a.state_hash(), b.state_hash());
+}
+
 TEST(Simulation, VerletQueriesAreExact) {
   const FormationSpace fs = default_formation();
   FixedRun f = fixed_run(80, 17);

@@ -85,7 +85,7 @@ class PolicyContext {
   /// injected faults only what the faults let r see: robots that take part (takes_part()),
   /// minus the observations lost to dropout at r's current sensing tick. Cost: at r's sensing
   /// instant the in-radius prefix of r's list, put in order by that instant's
-  /// sort_sensing_list(); at any other time a scan of r's Verlet list and, when the answer is
+  /// sort_sensing_list() (done by the instant's first call); at any other time a scan of r's Verlet list and, when the answer is
   /// out of order, a sort of it (insertion up to 16 entries, a branch-free rank pass beyond).
   void neighbours_within(int r, double radius_m, std::vector<int>& out) const;
   /// False for a robot that is removed, stopped or not yet joined (faults.hpp): it runs no
@@ -245,7 +245,7 @@ class Simulation {
   void build_movement_lists();
   /// Contact candidates are pairs closer than r_i + r_j + this before a move [m].
   double contact_margin_m() const;
-  void sort_sensing_list(std::size_t r);
+  void sort_sensing_list(std::size_t r) const;
   void run_policy_instants();
   void move_robots();
   void capture_frame();
