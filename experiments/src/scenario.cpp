@@ -307,22 +307,29 @@ unsigned line_of(const toml::table& root, const char* table, const char* key) {
   return t->source().begin.line;
 }
 
+/// Why a spacing d is too small for the robots, or "" when it is not: two robots at
+/// neighbouring places, each up to eps from it, must not overlap, d >= 2 r + 2 eps. Shared by
+/// formation.spacing_m and reorganise.spacing_m.
+std::string spacing_below_robots(double d, const SimulationParams& sim) {
+  const double r = sim.robot_radius_m, eps = sim.convergence.epsilon_m;
+  const double min_d = 2.0 * r + 2.0 * eps;
+  if (d >= min_d) return "";
+  std::ostringstream s;
+  s.precision(10);
+  s << "value " << d << " is below the robot diameter plus margin, allowed [" << min_d
+    << ", 100] m (2 x simulation.robot_radius_m " << r << " + 2 x simulation.convergence_epsilon_m "
+    << eps << ", so robots holding neighbouring places do not overlap)";
+  return s.str();
+}
+
 /// Cross-constraints between tables, reported at parse time with the range computed from the
 /// other values (they used to fail at run time, naming LocalParams fields and no file).
 void check_physical(const toml::table& root, const Reader& top, Scenario& sc) {
-  const double d = sc.formation.spacing_m, r = sc.simulation.robot_radius_m,
-               eps = sc.simulation.convergence.epsilon_m;
-  // Two robots at neighbouring places, each up to eps from it, must not overlap: d >= 2r + 2 eps.
-  const double min_d = 2.0 * r + 2.0 * eps;
+  const double d = sc.formation.spacing_m, r = sc.simulation.robot_radius_m;
+  if (const std::string why = spacing_below_robots(d, sc.simulation); !why.empty())
+    top.fail_at(line_of(root, "formation", "spacing_m"), "formation.spacing_m", why);
   std::ostringstream s;
   s.precision(10);
-  if (!(d >= min_d)) {
-    s << "value " << d << " is below the robot diameter plus margin, allowed [" << min_d
-      << ", 100] m (2 x simulation.robot_radius_m " << r
-      << " + 2 x simulation.convergence_epsilon_m " << eps
-      << ", so robots holding neighbouring places do not overlap)";
-    top.fail_at(line_of(root, "formation", "spacing_m"), "formation.spacing_m", s.str());
-  }
   // Algorithm 2 needs "reached" to decide one place only: reached_m < d / 2.
   const double reached = sc.local.reached_m;
   if (!(reached < 0.5 * d)) {
@@ -509,19 +516,9 @@ void read_reorganise(const Reader& r, const Scenario& sc, ReorganiseParams& g) {
               "a reorganisation excludes [motion] and faults that change the robots ([faults] "
               "remove/stop/join_fraction): allowed one of them");
   if (g.spacing_m > 0.0) {
-    // As formation.spacing_m (check_physical): robots on neighbouring new places, each up to
-    // eps from it, must not overlap; below that no run could converge after the change.
-    const double min_d =
-        2.0 * sc.simulation.robot_radius_m + 2.0 * sc.simulation.convergence.epsilon_m;
-    if (!(g.spacing_m >= min_d)) {
-      std::ostringstream s;
-      s.precision(10);
-      s << "value " << g.spacing_m << " is below the robot diameter plus margin, allowed [" << min_d
-        << ", 100] m (2 x simulation.robot_radius_m " << sc.simulation.robot_radius_m
-        << " + 2 x simulation.convergence_epsilon_m " << sc.simulation.convergence.epsilon_m
-        << ", so robots holding neighbouring places do not overlap)";
-      r.fail(*r.node("spacing_m"), "spacing_m", s.str());
-    }
+    // As formation.spacing_m: below it no run could converge after the change.
+    if (const std::string why = spacing_below_robots(g.spacing_m, sc.simulation); !why.empty())
+      r.fail(*r.node("spacing_m"), "spacing_m", why);
     try {
       sc.local.validate(g.spacing_m);
     } catch (const std::invalid_argument& e) {
