@@ -727,6 +727,126 @@ TEST(LocalCrowdSlide, SlidesOnlyWithNothingStayingBelowAndNoRoomOrALeader) {
   EXPECT_FALSE(slides(Status::Full, false, {staying, leaving}));  // one stays: blocked
 }
 
+// local-crowd rule 2, trains: a robot sliding down a border column behind a robot heading down
+// takes the place diagonally below towards the centre when a robot stands on that place and no
+// other sensed robot holds or wants it (the column inwards is pushed down instead).
+TEST(LocalCrowdSlide, ATrainInABorderColumnSpreadsIntoTheColumnInwards) {
+  LocalParams crowd;
+  crowd.crowd = true;
+  // R between rows 3 and 4 of column 0 (sliding), so the diagonal place (4, 1) is inside V_s.
+  const SelfView me = self_at({3.3, 0.0});
+  Published pressing = pub_at({2, 0});
+  pressing.crowd = 1;
+  const Neighbour above = nb(1, me, {2.4, 0.0}, pressing);
+  const Neighbour leaving = nb(2, me, {4.2, 0.0}, pub_at({5, 0}));  // heading one row down
+  const Neighbour settled = nb(3, me, {4.0, 1.0}, pub_at({4, 1}));  // stands on (4, 1)
+  auto slide_to = [&](const SelfView& at, std::vector<Neighbour> s, Status status) {
+    RobotVars self = robot(0, at.clos);
+    self.status = status;
+    EXPECT_TRUE(crowd_slide(self, at, s, kG10, crowd));
+    return self.desired;
+  };
+  EXPECT_EQ(slide_to(me, {above, leaving, settled}, Status::Moving), (Place{4, 1}));
+  // Nobody on the diagonal place: straight down, as without the rule.
+  EXPECT_EQ(slide_to(me, {above, leaving}, Status::Moving), (Place{4, 0}));
+  // The robot on (4, 1) is itself leaving it, or another robot wants it: straight down.
+  const Neighbour passing = nb(3, me, {4.0, 1.0}, pub_at({5, 1}));
+  EXPECT_EQ(slide_to(me, {above, leaving, passing}, Status::Moving), (Place{4, 0}));
+  const Neighbour wanting = nb(4, me, {3.4, 1.3}, pub_at({4, 1}));  // from (3, 1)
+  EXPECT_EQ(slide_to(me, {above, leaving, settled, wanting}, Status::Moving), (Place{4, 0}));
+  // Only a train (R follows a robot heading down): a slide for want of room stays straight.
+  EXPECT_EQ(slide_to(me, {above, settled}, Status::Full), (Place{4, 0}));
+  // Only the border columns: in column 2 a train slides straight down.
+  const SelfView inner = self_at({3.3, 2.0});
+  EXPECT_EQ(slide_to(inner,
+                     {nb(1, inner, {2.4, 2.0}, pressing), nb(2, inner, {4.2, 2.0}, pub_at({5, 2})),
+                      nb(3, inner, {4.0, 3.0}, pub_at({4, 3}))},
+                     Status::Moving),
+            (Place{4, 2}));
+  // The right border column spreads to the left.
+  const SelfView right = self_at({3.3, 9.0});
+  EXPECT_EQ(slide_to(right,
+                     {nb(1, right, {2.4, 9.0}, pressing), nb(2, right, {4.2, 9.0}, pub_at({5, 9})),
+                      nb(3, right, {4.0, 8.0}, pub_at({4, 8}))},
+                     Status::Moving),
+            (Place{4, 8}));
+}
+
+// local-crowd: the head-on lock found with campaign seed 29003 (`swarmform run random-nc4-crowd
+// --seed 29003 --run 5`: 13 robots stood still from t = 10 s to the time limit). R (robot 10)
+// wants (2, 1); robot 6, on its right and dominant by the middle-column tie-break, wants (2, 0),
+// so it must pass R. The border-column rule turns the pair into a vertical one (R's implied
+// place (2, -1) is outside), so R has no link to it and Algorithm 4 never contests (2, 1).
+TEST(LocalCrowdCrossing, ADominantClaimAcrossRContestsItsPlace) {
+  const SelfView me = self_at({2.1, 0.8}, kG4);
+  const std::vector<Neighbour> s = {nb(6, me, {1.86, 1.16}, pub_at({2, 0}, Status::Moving), kG4)};
+  Workspace ws;
+  RobotVars self = robot(10, {2, 1});
+  update_links(self, me, s, kG4, kP, ws);
+  ASSERT_EQ(ws.dominant, std::vector<int>{0});  // robot 6 is in D
+  EXPECT_EQ(self.links, (std::array<int, 4>{kNoRobot, kNoRobot, kNoRobot, kNoRobot}));
+  EXPECT_FALSE(is_contested({2, 1}, self, s, ws, RuleChoice::Engine));  // the thesis: no claim
+  LocalParams crowd;
+  crowd.crowd = true;
+  EXPECT_TRUE(crossing_claim({2, 1}, me, s, ws, kG4, crowd));
+  EXPECT_TRUE(crossing_claim({2, 2}, me, s, ws, kG4, crowd));
+  EXPECT_FALSE(crossing_claim({2, 0}, me, s, ws, kG4, crowd));  // its own p_des: Algorithm 4
+  EXPECT_FALSE(crossing_claim({3, 1}, me, s, ws, kG4, crowd));  // another row
+  // The same claim from a robot on R's left does not cross R.
+  const std::vector<Neighbour> left = {nb(6, me, {2.1, 0.2}, pub_at({2, 0}, Status::Moving), kG4)};
+  Workspace wl;
+  RobotVars other = robot(10, {2, 1});
+  update_links(other, me, left, kG4, kP, wl);
+  EXPECT_FALSE(crossing_claim({2, 1}, me, left, wl, kG4, crowd));
+  // Beyond V_s it is not seen.
+  const std::vector<Neighbour> far = {nb(6, me, {1.2, 1.9}, pub_at({2, 0}, Status::Moving), kG4)};
+  Workspace wf;
+  RobotVars third = robot(10, {2, 1});
+  update_links(third, me, far, kG4, kP, wf);
+  EXPECT_FALSE(crossing_claim({2, 1}, me, far, wf, kG4, crowd));
+  // update_goal, with the full row above as in the run (robot 8 on (1, 1)): the faithful
+  // method keeps (2, 1) for ever; local-crowd gives it up.
+  std::vector<Neighbour> scene = s;
+  scene.push_back(nb(8, me, {1.0, 1.0}, pub_at({1, 1}), kG4));
+  RobotVars faithful = robot(10, {2, 1});
+  faithful.last_row = 2;
+  Workspace w1;
+  EXPECT_EQ(update_goal(faithful, me, scene, kG4, kP, 1.0, w1), Decision::Keep);
+  EXPECT_EQ(faithful.desired, (Place{2, 1}));
+  RobotVars crowded = robot(10, {2, 1});
+  crowded.last_row = 2;
+  Workspace w2;
+  EXPECT_NE(update_goal(crowded, me, scene, kG4, crowd, 1.0, w2), Decision::Keep);
+  EXPECT_NE(crowded.desired, (Place{2, 1}));
+}
+
+// local-crowd: a robot under crowd pressure does not climb into a free place above it (Eq. 2.8's
+// vertical improvement); the faithful method and an unpressed robot do.
+TEST(LocalUpdateGoal, APressedRobotDoesNotClimb) {
+  const SelfView me = self_at({3, 2});  // left half: a robot on its left dominates it
+  auto decide = [&](const LocalParams& p, int pressure, Place& desired) {
+    Published left = pub_at({3, 1});
+    left.crowd = static_cast<std::uint8_t>(pressure);
+    const std::vector<Neighbour> s = {nb(1, me, {3.0, 1.0}, left)};
+    RobotVars self = robot(0, {3, 2});
+    Workspace ws;
+    const Decision d = update_goal(self, me, s, kG10, p, 1.0, ws);
+    desired = self.desired;
+    return d;
+  };
+  LocalParams crowd;
+  crowd.crowd = true;
+  Place desired;
+  // Nothing above, room on the right: no slide, and the pressed robot keeps its place.
+  EXPECT_EQ(decide(crowd, 1, desired), Decision::Keep);
+  EXPECT_EQ(desired, (Place{3, 2}));
+  // Without pressure, or in the faithful method, it climbs to p_top.
+  EXPECT_EQ(decide(crowd, 0, desired), Decision::ImproveVertical);
+  EXPECT_EQ(desired, (Place{2, 2}));
+  EXPECT_EQ(decide(kP, 1, desired), Decision::ImproveVertical);
+  EXPECT_EQ(desired, (Place{2, 2}));
+}
+
 TEST(LocalCrowdSlide, FaithfulMethodIgnoresCrowdBitsAndCrowdRobotsStartPressure) {
   // Without LocalParams::crowd, update_goal never slides and never publishes P.
   const SelfView me = self_at({3, 2});

@@ -448,6 +448,22 @@ bool is_contested(Place q, const RobotVars& self, std::span<const Neighbour> sen
   return false;
 }
 
+// local-crowd: a dominant robot inside V_s beside R (Left/Right quartile) whose p_des is the
+// border place of q's row on R's far side: the pair the border-column rule made vertical.
+bool crossing_claim(Place q, const SelfView& me, std::span<const Neighbour> sensed,
+                    const Workspace& ws, const Geometry& g, const LocalParams& p) {
+  const double vs = p.vision_short_m(g.spacing_m);
+  for (int n : ws.dominant) {
+    const Neighbour& k = sensed[static_cast<std::size_t>(n)];
+    if (k.distance_m > vs || !k.pub.has_desired || k.pub.desired.i != q.i) continue;
+    const Quartile side = quartile(me.f, k.f);
+    if ((side == Quartile::Right && k.pub.desired.j == 0 && q.j > 0) ||
+        (side == Quartile::Left && k.pub.desired.j == g.columns - 1 && q.j < g.columns - 1))
+      return true;
+  }
+  return false;
+}
+
 // local-crowd rule 2.
 bool crowd_slide(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
                  const Geometry& g, const LocalParams& p) {
@@ -471,6 +487,24 @@ bool crowd_slide(RobotVars& self, const SelfView& me, std::span<const Neighbour>
   const bool no_room = self.status == Status::Full || (!self.b_left && !self.b_right);
   if (!pressed || blocked || !(following || no_room)) return false;
   self.desired = {me.clos.i + 1, me.clos.j};
+  // A robot of a train down a border column (it follows a robot heading down) pushes the
+  // column inwards of it down instead, when the place diagonally below towards the centre is
+  // held by a robot standing on it (its p_des) and no other sensed robot holds or desires it:
+  // R takes that place and the robot there gives way by the thesis's rules (R dominates it
+  // from its outer side), so the train spreads into the next column.
+  const int in = inwards(me.clos.j, g);
+  if (following && in != 0 && (me.clos.j == 0 || me.clos.j == g.columns - 1)) {
+    const Place diag{me.clos.i + 1, me.clos.j + in};
+    bool settled = false, moving = false;
+    for (const Neighbour& k : sensed) {
+      if (k.distance_m > vs) continue;
+      if (k.clos == diag && k.pub.has_desired && k.pub.desired == diag)
+        settled = true;
+      else if (k.clos == diag || (k.pub.has_desired && k.pub.desired == diag))
+        moving = true;
+    }
+    if (settled && !moving) self.desired = diag;
+  }
   return true;
 }
 
@@ -824,7 +858,8 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
   // fault-free runs) this is Algorithm 4 alone.
   auto taken = [&](Place q) {
     return is_contested(q, self, sensed, ws, p.contested) ||
-           (!silent.empty() && is_blocked(q, silent, g));
+           (!silent.empty() && is_blocked(q, silent, g)) ||
+           (p.crowd && crossing_claim(q, me, sensed, ws, g, p));
   };
   if (!silent.empty() && impr.has_vertical && is_blocked(impr.vertical, silent, g)) {
     impr.has_vertical = detour_above(impr.vertical, me, sensed, silent, g);
@@ -836,7 +871,9 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
   Decision d;
   if (p.crowd && crowd_slide(self, me, sensed, g, p)) {  // local-crowd rule 2, before line 13
     d = Decision::CrowdSlide;
-  } else if (impr.has_vertical && !taken(impr.vertical)) {
+  } else if (impr.has_vertical && !taken(impr.vertical) && !(p.crowd && self.crowd > 0)) {
+    // local-crowd: a robot under crowd pressure does not climb into a hole above it; the
+    // pressed robots fill it from the side (rule 2).
     self.desired = impr.vertical;
     d = Decision::ImproveVertical;
   } else if (impr.has_horizontal && !taken(impr.horizontal)) {

@@ -250,6 +250,12 @@ inline constexpr int kCrowdMaxHops = 48;
 ///   itself heading down (its published p_des below its p_clos), and R either follows such a
 ///   robot or has no room beside it (S = FULL, or B_left = B_right = false). A column thus
 ///   moves down as one while a crowd presses, and a crowd that fits beside it never starts one.
+///   A slide in a border column that follows a robot heading down (a train) takes instead the
+///   place diagonally below towards the centre when a robot stands on it (its p_des) and no
+///   other sensed robot holds or desires it: the column inwards is pushed down and the train
+///   spreads into it.
+/// - `update_goal`: a robot with P takes no vertical improvement (Eq. 2.8's p_top); holes
+///   under a crowd are filled from the side.
 /// Returns true when R slides (its p_des is then set). Sets `self.crowd` to P (0: none).
 bool crowd_slide(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
                  const Geometry& g, const LocalParams& p);
@@ -260,6 +266,14 @@ bool crowd_slide(RobotVars& self, const SelfView& me, std::span<const Neighbour>
 /// j_right < j) or the engine's (i_top > i, j_left >= j, j_right <= j) inequalities.
 bool is_contested(Place q, const RobotVars& self, std::span<const Neighbour> sensed,
                   const Workspace& ws, RuleChoice comparisons = RuleChoice::Text);
+
+/// local-crowd (LocalParams::crowd): place q is contested by a crossing claim, a robot of D
+/// inside V_s on R's right (left) whose p_des is in q's row left (right) of q, so that one of
+/// the two must pass the other. Algorithm 4 sees such a claim only through the Left/Right
+/// link, which the border-column rule can turn into a vertical pair (solvers/local/README.md
+/// "local-crowd", the head-on lock); `update_goal` then treats q as contested.
+bool crossing_claim(Place q, const SelfView& me, std::span<const Neighbour> sensed,
+                    const Workspace& ws, const Geometry& g, const LocalParams& p);
 
 /// True when a robot standing on place q would overlap one of the silent discs (its centre is
 /// closer to q than its clearance, measured in the world as `reached` measures).
