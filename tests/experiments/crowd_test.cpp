@@ -31,3 +31,14 @@ TEST(LocalCrowd, BeatsTheFaithfulMethodOnLevel5) {
   }
   EXPECT_LT(crowd_s, faithful_s - 3.0) << "faithful " << faithful_s << " s, crowd " << crowd_s;
 }
+
+TEST(LocalCrowd, TheHeadOnLockOfSeed29003Converges) {
+  // `swarmform run random-nc4-crowd --seed 29003 --run 5` (13 robots, n_c = 4): before the
+  // crossing claims (rules.hpp, crossing_claim) two touching robots stood still from t = 10 s to
+  // the time limit, one wanting the border place on the far side of the other, which kept the
+  // place the first one stood on. Converges in under 10 s now.
+  const Scenario crowd = load_builtin("random-nc4-crowd");
+  const SimulationOutput c = simulate_run(crowd, 5, PolicyKind::Local, 29003);
+  ASSERT_TRUE(c.result.outcome.converged()) << to_string(c.result.outcome.label);
+  EXPECT_LT(c.result.outcome.convergence_time_s, 12.0);
+}
