@@ -268,10 +268,12 @@ bool is_contested(Place q, const RobotVars& self, std::span<const Neighbour> sen
                   const Workspace& ws, RuleChoice comparisons = RuleChoice::Text);
 
 /// local-crowd (LocalParams::crowd): place q is contested by a crossing claim, a robot of D
-/// inside V_s on R's right (left) whose p_des is in q's row left (right) of q, so that one of
-/// the two must pass the other. Algorithm 4 sees such a claim only through the Left/Right
-/// link, which the border-column rule can turn into a vertical pair (solvers/local/README.md
-/// "local-crowd", the head-on lock); `update_goal` then treats q as contested.
+/// inside V_s in R's Right (Left) quartile whose p_des is the border place of q's row on R's
+/// far side, column 0 (n_c - 1), q not being that place: one of the two must pass the other.
+/// Algorithm 4 would see the claim through R's Right (Left) link, but the border-column rule
+/// turns exactly these pairs into vertical ones (R's implied place is outside the formation),
+/// so R has no link to the robot (solvers/local/README.md "local-crowd", the head-on lock).
+/// `update_goal` treats q as contested. Cost: one pass over D.
 bool crossing_claim(Place q, const SelfView& me, std::span<const Neighbour> sensed,
                     const Workspace& ws, const Geometry& g, const LocalParams& p);
 
