@@ -254,8 +254,6 @@ inline constexpr int kCrowdMaxHops = 48;
 ///   place diagonally below towards the centre when a robot stands on it (its p_des) and no
 ///   other sensed robot holds or desires it: the column inwards is pushed down and the train
 ///   spreads into it.
-/// - `update_goal`: a robot with P takes no vertical improvement (Eq. 2.8's p_top); holes
-///   under a crowd are filled from the side.
 /// Returns true when R slides (its p_des is then set). Sets `self.crowd` to P (0: none).
 bool crowd_slide(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
                  const Geometry& g, const LocalParams& p);
@@ -348,6 +346,11 @@ enum class Decision : std::uint8_t {
 ///  - R gives up a p_des farther than V_s when it stands against a disc (within 1.2 times the
 ///    clearance) that lies in its straight way there (R pressed against a stopped robot walled
 ///    in by others would wait for ever), and takes p_clos as after a contested p_des.
+/// With LocalParams::crowd (local-crowd; solvers/local/README.md "local-crowd"): `crowd_slide`
+/// runs before the improvement and its slide wins; a robot with crowd pressure P takes no
+/// vertical improvement (Eq. 2.8's p_top: the pressed robots fill holes from the side); a
+/// crossing claim (`crossing_claim`) contests a candidate like Algorithm 4; and rule 1 in
+/// `backup` makes R a source of P.
 Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
                      const Geometry& g, const LocalParams& p, double t, Workspace& ws,
                      std::span<const SilentDisc> silent = {});
