@@ -298,7 +298,9 @@ const swarmform::cli::CommandRegistration registration{
       auto a = std::make_shared<Args>();
       cmd->add_option("--runs", a->runs, "runs per cell, spread over the scenario's strata")
           ->capture_default_str();
-      cmd->add_option("--jobs", a->jobs, "worker threads")->capture_default_str();
+      cmd->add_option("--jobs", a->jobs, "worker threads, 1 to 1024")
+          ->capture_default_str()
+          ->check(swarmform::experiments::check_jobs_text);
       cmd->add_option("--scenario", a->scenario, "built-in random scenario")->capture_default_str();
       cmd->add_option("--only", a->only, "only the cells whose fault name starts with this");
       cmd->add_option("--seed", a->seed, "campaign seed (the runs' seeds derive from it)")
@@ -316,9 +318,6 @@ const swarmform::cli::CommandRegistration registration{
           throw swarmform::cli::UsageError("fault-table: --runs: allowed [1, 100000]");
         if (a->time_limit_s != 0.0 && !(a->time_limit_s >= 1.0 && a->time_limit_s <= 100000.0))
           throw swarmform::cli::UsageError("fault-table: --time-limit: allowed [1, 100000] s");
-        if (a->jobs < 1 || a->jobs > swarmform::experiments::kMaxJobs)
-          throw swarmform::cli::UsageError("fault-table: --jobs: allowed [1, " +
-                                           std::to_string(swarmform::experiments::kMaxJobs) + "]");
         if (a->explain_policy != "local" && a->explain_policy != "optimal")
           throw swarmform::cli::UsageError(
               "fault-table: --explain-policy: allowed local or optimal");

@@ -24,6 +24,7 @@
 #include "command.hpp"
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/campaign.hpp"
+#include "swarmform/experiments/driver.hpp"
 #include "swarmform/experiments/reporting.hpp"
 #include "swarmform/reports/statistics.hpp"
 #include "swarmform/reports/svg.hpp"
@@ -196,16 +197,15 @@ const swarmform::cli::CommandRegistration registration{
       cmd->add_option("SCENARIO", a->scenario, "scenario file or built-in with a [motion] table")
           ->capture_default_str();
       cmd->add_option("--runs", a->runs, "runs (0 = the scenario's count)")->capture_default_str();
-      cmd->add_option("--jobs", a->jobs, "worker threads")->capture_default_str();
+      cmd->add_option("--jobs", a->jobs, "worker threads, 1 to 1024")
+          ->capture_default_str()
+          ->check(swarmform::experiments::check_jobs_text);
       cmd->add_option("--csv", a->csv, "write one line per run and policy to this file");
       cmd->add_option("--series", a->series, "write run 0's formation-error series to this file");
       cmd->add_option("--svg", a->svg, "write a figure of run 0's formation error to this file");
       cmd->callback([a] {
         if (a->runs < 0 || a->runs > 100000)
           throw swarmform::cli::UsageError("motion-table: --runs: allowed [0, 100000]");
-        if (a->jobs < 1 || a->jobs > swarmform::experiments::kMaxJobs)
-          throw swarmform::cli::UsageError("motion-table: --jobs: allowed [1, " +
-                                           std::to_string(swarmform::experiments::kMaxJobs) + "]");
         run_table(*a);
         if (std::fflush(stdout) != 0 || std::ferror(stdout))
           throw std::runtime_error("cannot write to stdout");

@@ -24,6 +24,7 @@
 #include "swarmform/core/rng.hpp"
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/campaign.hpp"
+#include "swarmform/experiments/driver.hpp"
 #include "swarmform/experiments/policies.hpp"
 #include "swarmform/reports/statistics.hpp"
 
@@ -171,14 +172,13 @@ const swarmform::cli::CommandRegistration registration{
                       "scenario file or built-in with a [reorganise] table")
           ->capture_default_str();
       cmd->add_option("--runs", a->runs, "runs (0 = the scenario's count)")->capture_default_str();
-      cmd->add_option("--jobs", a->jobs, "worker threads")->capture_default_str();
+      cmd->add_option("--jobs", a->jobs, "worker threads, 1 to 1024")
+          ->capture_default_str()
+          ->check(swarmform::experiments::check_jobs_text);
       cmd->add_option("--csv", a->csv, "write one line per run to this file");
       cmd->callback([a] {
         if (a->runs < 0 || a->runs > 100000)
           throw swarmform::cli::UsageError("reorganise-table: --runs: allowed [0, 100000]");
-        if (a->jobs < 1 || a->jobs > swarmform::experiments::kMaxJobs)
-          throw swarmform::cli::UsageError("reorganise-table: --jobs: allowed [1, " +
-                                           std::to_string(swarmform::experiments::kMaxJobs) + "]");
         run_table(*a);
         if (std::fflush(stdout) != 0 || std::ferror(stdout))
           throw std::runtime_error("cannot write to stdout");
