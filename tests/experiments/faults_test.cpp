@@ -811,14 +811,18 @@ TEST(Faults, ANeighbourOutOfSightIsKeptWhileLikelyThereThenDropped) {
 TEST(Faults, LocalMethodConvergesUnderHeavyDropout) {
   // The fault table's cell "sensing dropout, 0.8" (random-nc4, campaign seed 201706): runs
   // 95, 103, 119 and 127 (20 to 23 robots) timed out at 300 s with the sound rule alone (as
-  // 53 other runs of the 120), and converge with lost_sight_probability's default.
+  // 53 other runs of the 120), and converge with lost_sight_probability's default. Each is one
+  // trajectory: since the 1 mm contact tolerance (core/README.md) run 127 converges with the
+  // sound rule too, so the test asks that most of them fail without the default.
   const Scenario likely = nc4_under_dropout("0.8");
   const Scenario sound = nc4_under_dropout("0.8", "lost_sight_probability = 0\n");
+  int sound_failed = 0;
   for (const long run : {95L, 103L, 119L, 127L}) {
     const SimulationOutput a = simulate_run(likely, run, PolicyKind::Local, kDefaultCampaignSeed);
     EXPECT_TRUE(a.result.outcome.converged())
         << "run " << run << " (n = " << a.n << "): " << to_string(a.result.outcome.label);
     const SimulationOutput b2 = simulate_run(sound, run, PolicyKind::Local, kDefaultCampaignSeed);
-    EXPECT_FALSE(b2.result.outcome.converged()) << "run " << run;
+    sound_failed += b2.result.outcome.converged() ? 0 : 1;
   }
+  EXPECT_GE(sound_failed, 3);
 }
