@@ -752,6 +752,10 @@ void read_simulation(const Reader& r, SimulationParams& p) {
   p.orca_max_neighbours =
       static_cast<int>(r.integer("orca_max_neighbours", 1, 1000).value_or(p.orca_max_neighbours));
   p.verlet_skin_m = r.number_or("verlet_skin_m", p.verlet_skin_m, 0, 10, true);
+  p.physics.overlap_tolerance_m =
+      r.number_or("overlap_tolerance_m", p.physics.overlap_tolerance_m, 0, 0.01, true);
+  p.physics.max_iterations =
+      static_cast<int>(r.integer("overlap_max_sweeps", 1, 1000).value_or(p.physics.max_iterations));
   if (auto b = r.string("neighbour_backend", {"grid", "cgal"}))
     p.neighbour_backend = parse_neighbour_backend(*b);
   p.orca.time_horizon_s = r.number_or("time_horizon_s", p.orca.time_horizon_s, 0, 100, true);
@@ -989,11 +993,13 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   if (const toml::table* t = top.table("simulation"))
     read_simulation(
         Reader(*t, "simulation", source,
-               {"physics_rate_hz", "update_period_s", "sensing_period_s", "robot_radius_m",
-                "time_limit_s", "orca_neighbour_distance_m", "orca_max_neighbours", "verlet_skin_m",
-                "neighbour_backend", "time_horizon_s", "max_speed_mps", "preferred_speed_mps",
-                "slowdown_distance_m", "orientation_time_s", "max_angular_speed_rps",
-                "convergence_epsilon_m", "convergence_hold_s", "stall_window_s"}),
+               {"physics_rate_hz",     "update_period_s",       "sensing_period_s",
+                "robot_radius_m",      "time_limit_s",          "orca_neighbour_distance_m",
+                "orca_max_neighbours", "verlet_skin_m",         "overlap_tolerance_m",
+                "overlap_max_sweeps",  "neighbour_backend",     "time_horizon_s",
+                "max_speed_mps",       "preferred_speed_mps",   "slowdown_distance_m",
+                "orientation_time_s",  "max_angular_speed_rps", "convergence_epsilon_m",
+                "convergence_hold_s",  "stall_window_s"}),
         sc.simulation);
   if (const toml::table* t = top.table("faults"))  // after [simulation]: needs time_limit_s
     read_faults(

@@ -204,6 +204,22 @@ TEST(Scenario, OutOfRangeNamesTheAllowedRange) {
   EXPECT_TRUE(contains(c, "\"local\", \"local-crowd\", \"optimal\"")) << c;
 }
 
+TEST(Scenario, ContactResolutionKeysSetThePhysicsAndAreRangeChecked) {
+  const Scenario dflt = parse_scenario(kMinimal, "t.toml");
+  EXPECT_EQ(dflt.simulation.physics.overlap_tolerance_m, 1e-3);
+  EXPECT_EQ(dflt.simulation.physics.max_iterations, 16);
+  const Scenario old = parse_scenario(
+      kMinimal + "[simulation]\noverlap_tolerance_m = 0.0001\noverlap_max_sweeps = 4\n", "t.toml");
+  EXPECT_EQ(old.simulation.physics.overlap_tolerance_m, 1e-4);
+  EXPECT_EQ(old.simulation.physics.max_iterations, 4);
+  const std::string e = error_of(kMinimal + "[simulation]\noverlap_tolerance_m = 0.02\n");
+  EXPECT_TRUE(contains(e, "bad.toml:6: key 'simulation.overlap_tolerance_m'")) << e;
+  EXPECT_TRUE(contains(e, "(0, 0.01]")) << e;
+  const std::string z = error_of(kMinimal + "[simulation]\noverlap_max_sweeps = 0\n");
+  EXPECT_TRUE(contains(z, "simulation.overlap_max_sweeps")) << z;
+  EXPECT_TRUE(contains(z, "[1, 1000]")) << z;
+}
+
 TEST(Scenario, StructuralErrors) {
   EXPECT_TRUE(contains(error_of("name = \"t\"\n"), "key 'robots': required key missing"));
   EXPECT_TRUE(
