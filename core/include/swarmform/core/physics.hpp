@@ -20,8 +20,9 @@ namespace swarmform {
 
 /// Physics parameters.
 struct PhysicsParams {
-  /// Stop resolving when no overlap exceeds this [m], (0, 0.01]; 1 mm (0.1 mm before issue 14's
-  /// last change: the extra sweeps cost 12 % of a crowded step and moved no table cell; core/README.md).
+  /// Stop resolving when no overlap exceeds this [m], (0, 0.01]. 1 mm: one step's motion makes
+  /// mm-sized overlaps, and a finer tolerance only adds sweeps (core/README.md, "The contact
+  /// tolerance").
   double overlap_tolerance_m = 1e-3;
   int max_iterations = 16;  ///< Gauss-Seidel sweeps per step, [1, 1000]
   /// Throws std::invalid_argument naming the field and range.
