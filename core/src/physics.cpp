@@ -40,7 +40,8 @@ DirectedPose integrate_unicycle_directed(const DirectedPose& start, double v, do
 
 OverlapStats resolve_overlaps(std::span<double> xs, std::span<double> ys,
                               std::span<const double> radii, std::span<const CandidatePair> pairs,
-                              const PhysicsParams& params, std::span<const std::uint8_t> fixed) {
+                              const PhysicsParams& params, std::span<const std::uint8_t> fixed,
+                              std::vector<std::uint64_t>* touching) {
   OverlapStats stats;
   for (int sweep = 0; sweep < params.max_iterations; ++sweep) {
     double deepest = 0.0;
@@ -84,7 +85,8 @@ OverlapStats resolve_overlaps(std::span<double> xs, std::span<double> ys,
     }
     if (deepest <= params.overlap_tolerance_m) break;
   }
-  // Final measurement after resolution.
+  // Final measurement after resolution (and the touching pairs, when asked for).
+  if (touching != nullptr) touching->clear();
   for (const CandidatePair& p : pairs) {
     const auto i = static_cast<std::size_t>(p.i), j = static_cast<std::size_t>(p.j);
     const double rsum = radii[i] + radii[j];
@@ -94,6 +96,9 @@ OverlapStats resolve_overlaps(std::span<double> xs, std::span<double> ys,
       const double overlap = rsum - std::sqrt(d2);
       if (overlap > stats.deepest_after_m) stats.deepest_after_m = overlap;
     }
+    if (touching != nullptr && d2 < (rsum + kTouchMargin) * (rsum + kTouchMargin))
+      touching->push_back((static_cast<std::uint64_t>(p.i) << 32) |
+                          static_cast<std::uint32_t>(p.j));
   }
   return stats;
 }

@@ -1081,21 +1081,14 @@ void Simulation::step() {
   const std::size_t n = state_.size();
   // Physics: separate overlapping discs among the contact candidates of move_robots().
   const std::span<const CandidatePair> contact_pairs(m.pairs.data(), m.pair_count);
+  // Contacts: pairs touching now that did not touch in the previous step. The touching pairs
+  // come from the resolution's final measurement, which visits the same pairs anyway.
   const OverlapStats stats = resolve_overlaps(
       state_.x, state_.y, state_.radius, contact_pairs, params_.physics,
-      m.robot_faults ? std::span<const std::uint8_t>(m.fixed) : std::span<const std::uint8_t>());
+      m.robot_faults ? std::span<const std::uint8_t>(m.fixed) : std::span<const std::uint8_t>(),
+      &m.touching);
   m.deepest = std::max(m.deepest, stats.deepest_before_m);
   m.residual = std::max(m.residual, stats.deepest_after_m);
-  // Contacts: pairs touching now that did not touch in the previous step.
-  m.touching.clear();
-  for (const CandidatePair& p : contact_pairs) {
-    const auto i = static_cast<std::size_t>(p.i), j = static_cast<std::size_t>(p.j);
-    const double rs = state_.radius[i] + state_.radius[j];
-    const double dx = state_.x[j] - state_.x[i], dy = state_.y[j] - state_.y[i];
-    if (dx * dx + dy * dy < (rs + 1e-6) * (rs + 1e-6))
-      m.touching.push_back((static_cast<std::uint64_t>(p.i) << 32) |
-                           static_cast<std::uint32_t>(p.j));
-  }
   // Sorted pair keys: a merge walk with the previous step's list counts the new ones.
   std::sort(m.touching.begin(), m.touching.end());
   std::size_t a = 0;

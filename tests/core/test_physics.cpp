@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <vector>
 
 #include "swarmform/core/det_math.hpp"
 #include "swarmform/core/physics.hpp"
@@ -73,6 +74,34 @@ TEST(Physics, SeparatedPairsAreUntouched) {
   const OverlapStats s = resolve_overlaps(xs, ys, radii, pairs, PhysicsParams{});
   EXPECT_EQ(s.touching_pairs, 0);
   EXPECT_EQ(xs[1], 0.61);
+}
+
+TEST(Physics, TouchingPairsAreTheOnesWithinTheMarginAfterResolution) {
+  // Against brute force on the resolved positions, in the order of the pairs.
+  Rng rng(11);
+  const int n = 40;
+  std::vector<double> xs(n), ys(n), radii(n);
+  for (int k = 0; k < n; ++k)
+    xs[k] = rng.uniform(0, 3), ys[k] = rng.uniform(0, 3), radii[k] = rng.uniform(0.2, 0.4);
+  std::vector<CandidatePair> pairs;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) pairs.push_back({i, j});
+  std::vector<std::uint64_t> touching{42, 43};  // stale entries: must be cleared
+  resolve_overlaps(xs, ys, radii, pairs, PhysicsParams{}, {}, &touching);
+  std::vector<std::uint64_t> expected;
+  for (const auto& pr : pairs)
+    if (std::hypot(xs[pr.j] - xs[pr.i], ys[pr.j] - ys[pr.i]) <
+        radii[pr.i] + radii[pr.j] + kTouchMargin)
+      expected.push_back((static_cast<std::uint64_t>(pr.i) << 32) |
+                         static_cast<std::uint32_t>(pr.j));
+  EXPECT_GT(expected.size(), 20u);  // the resolution leaves many discs in contact
+  EXPECT_EQ(touching, expected);
+  // Apart by less than the margin touches; by more does not; neither is pushed.
+  std::vector<double> ax{0, 0.6 + 5e-7, 10, 10.6 + 5e-6}, ay{0, 0, 0, 0}, ar(4, 0.3);
+  const std::vector<CandidatePair> two{{0, 1}, {2, 3}};
+  resolve_overlaps(ax, ay, ar, two, PhysicsParams{}, {}, &touching);
+  EXPECT_EQ(touching, std::vector<std::uint64_t>{1});
+  EXPECT_EQ(ax[1], 0.6 + 5e-7);
 }
 
 TEST(Physics, ValidateRejects) {

@@ -116,13 +116,20 @@ struct OverlapStats {
   int touching_pairs = 0;         ///< pairs overlapping before resolution
 };
 
+/// Two discs count as touching (a contact) when their centres are closer than r_i + r_j plus
+/// this [m].
+constexpr double kTouchMargin = 1e-6;
+
 /// Separates overlapping discs among `pairs` in place (xs, ys, radii are robot columns).
 /// Coincident centres are split along +x / -x (lower id to -x) so the result stays defined.
 /// `fixed` (robots, optional): discs with a non-zero entry do not move (stopped robots,
 /// faults.hpp); the other disc of the pair takes the whole correction. Empty: all move.
+/// `touching` (optional): cleared, then given the key (i << 32) | j of every pair touching
+/// after the resolution (kTouchMargin), in the order of `pairs`; the step counts new contacts
+/// from it. Room for every pair should be reserved (it is pushed back).
 OverlapStats resolve_overlaps(std::span<double> xs, std::span<double> ys,
                               std::span<const double> radii, std::span<const CandidatePair> pairs,
-                              const PhysicsParams& params,
-                              std::span<const std::uint8_t> fixed = {});
+                              const PhysicsParams& params, std::span<const std::uint8_t> fixed = {},
+                              std::vector<std::uint64_t>* touching = nullptr);
 
 }  // namespace swarmform
