@@ -111,31 +111,4 @@ DriveControls nonholonomic_controls(Vec2 v_holonomic, Vec2 heading_dir, const Dr
   return controls_for_heading_error(e, det_atan2(e.across, e.along), params);
 }
 
-DriveControls controls_for_heading_error(const HeadingError& e, double theta,
-                                         const DriveParams& params) {
-  const double speed = e.speed;
-  if (speed == 0.0) return {0.0, 0.0};
-  const double c = e.along;   // |v| cos(theta)
-  const double s = e.across;  // |v| sin(theta)
-  const double abs_theta = std::fabs(theta);
-  if (abs_theta > params.max_angular_speed_rps * params.orientation_time_s) {
-    // The heading error cannot be closed within T: turn in place, at full rate (Eq. 2.11
-    // text) or at theta / T as the thesis's engine did.
-    if (params.turn_in_place == RuleChoice::Engine) return {0.0, theta / params.orientation_time_s};
-    return {0.0, theta < 0.0 ? -params.max_angular_speed_rps : params.max_angular_speed_rps};
-  }
-  const double omega = theta / params.orientation_time_s;
-  // Eq. 2.11 factor theta sin(theta) / (2 (1 - cos theta)) -> 1 as theta -> 0.
-  double factor;
-  if (abs_theta < 1e-4) {
-    const double t2 = theta * theta;
-    factor = 1.0 - t2 / 12.0 - t2 * t2 / 720.0;  // series, error < 1e-20
-  } else {
-    const double sin_t = s / speed, cos_t = c / speed;
-    const double one_minus_cos = sin_t * sin_t / (1.0 + cos_t);  // no cancellation near 0
-    factor = theta * sin_t / (2.0 * one_minus_cos);
-  }
-  return {speed * factor, omega};
-}
-
 }  // namespace swarmform
