@@ -871,7 +871,7 @@ Decision update_goal(RobotVars& self, const SelfView& me, std::span<const Neighb
   Decision d;
   if (p.crowd && crowd_slide(self, me, sensed, g, p)) {  // local-crowd rule 2, before line 13
     d = Decision::CrowdSlide;
-  } else if (impr.has_vertical && !taken(impr.vertical) && !(p.crowd && self.crowd > 0)) {
+  } else if (impr.has_vertical && !(p.crowd && self.crowd > 0) && !taken(impr.vertical)) {
     // local-crowd: a robot under crowd pressure does not climb into a hole above it; the
     // pressed robots fill it from the side (rule 2).
     self.desired = impr.vertical;

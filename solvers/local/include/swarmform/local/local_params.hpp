@@ -67,11 +67,11 @@ struct LocalParams {
   /// behaviour). Acts only in runs with `faults.stop_fraction` > 0: without stopped robots
   /// either value is the thesis's method, bit for bit.
   bool avoid_stopped_robots = true;
-  /// Not in the thesis (issue 13, policy.kind = "local-crowd"): the crowd rules of
-  /// rules.hpp (`backup` inwards beside the formation; crowd pressure and `crowd_slide`;
-  /// `crossing_claim`),
-  /// for crowds the border columns alone would carry down (thesis section 3.3, level 5;
-  /// solvers/local/README.md "local-crowd"). False (the default): the thesis's method.
+  /// Not in the thesis (issue 13, policy.kind = "local-crowd"): the crowd rules of rules.hpp
+  /// (`backup` inwards beside the formation; crowd pressure and `crowd_slide`;
+  /// `crossing_claim`), for crowds the border columns alone would carry down (thesis section
+  /// 3.3, level 5; solvers/local/README.md "local-crowd"). False (the default): the thesis's
+  /// method.
   bool crowd = false;
 
   /// Throws std::invalid_argument naming the field and its allowed range when a value is out
