@@ -701,13 +701,23 @@ TEST(LocalCrowdSlide, PressureIsAHopCountThatEndsAtTheCap) {
   EXPECT_GE(updates, kCrowdMaxHops / 2);  // it did circulate before the cap ended it
 }
 
+// The crowd policy's parameters and R on (3, 2) with a pressure source (P = 1) on (2, 2) above.
+struct PressedFromAbove {
+  LocalParams crowd = [] {
+    LocalParams p;
+    p.crowd = true;
+    return p;
+  }();
+  SelfView me = self_at({3, 2});
+  Neighbour above = [this] {
+    Published pressing = pub_at({2, 2});
+    pressing.crowd = 1;
+    return nb(1, me, {2, 2}, pressing);
+  }();
+};
+
 TEST(LocalCrowdSlide, SlidesOnlyWithNothingStayingBelowAndNoRoomOrALeader) {
-  LocalParams crowd;
-  crowd.crowd = true;
-  const SelfView me = self_at({3, 2});
-  Published pressing = pub_at({2, 2});
-  pressing.crowd = 1;
-  const Neighbour above = nb(1, me, {2, 2}, pressing);
+  const auto [crowd, me, above] = PressedFromAbove{};
   auto slides = [&](Status status, bool room, std::vector<Neighbour> s) {
     RobotVars self = robot(0, {3, 2});
     self.status = status;
@@ -725,6 +735,34 @@ TEST(LocalCrowdSlide, SlidesOnlyWithNothingStayingBelowAndNoRoomOrALeader) {
   EXPECT_TRUE(slides(Status::CLeft, true, {leaving}));            // follows the one below
   EXPECT_TRUE(slides(Status::Full, false, {aside}));              // not straight below
   EXPECT_FALSE(slides(Status::Full, false, {staying, leaving}));  // one stays: blocked
+}
+
+// local-crowd rule 2, a hole below: a pressed robot with room beside it still slides when
+// nobody is inside V_s in its Down quartile but the formation goes on below it (a robot in
+// that quartile beyond V_s, inside the sensing range V_l = 1.9 d).
+TEST(LocalCrowdSlide, APressedRobotFillsAHoleBelowItEvenWithRoomBeside) {
+  const auto [crowd, me, above] = PressedFromAbove{};
+  auto slides = [&](std::vector<Neighbour> s, bool pressed = true) {
+    RobotVars self = robot(0, {3, 2});
+    self.status = Status::CLeft;  // room on the left: no slide for want of room
+    self.b_left = true;
+    if (pressed) s.push_back(above);
+    const bool slid = crowd_slide(self, me, s, kG10, crowd);
+    EXPECT_EQ(self.desired, (slid ? Place{4, 2} : Place{3, 2}));
+    return slid;
+  };
+  const Neighbour diagonal = nb(2, me, {4, 3}, pub_at({4, 3}));    // sqrt(2) d: beyond V_s
+  const Neighbour two_down = nb(2, me, {4.8, 2}, pub_at({5, 2}));  // 1.8 d straight below
+  const Neighbour on_place = nb(3, me, {4, 2}, pub_at({4, 2}));    // 1 d: the place is held
+  const Neighbour beside = nb(3, me, {3.6, 3.4}, pub_at({4, 3}));  // Right quartile, 1.5 d
+  ASSERT_GT(diagonal.distance_m, kP.vision_short_m(1.4));
+  ASSERT_LT(two_down.distance_m, kP.vision_large_m(1.4));
+  EXPECT_TRUE(slides({diagonal}));
+  EXPECT_TRUE(slides({two_down}));
+  EXPECT_FALSE(slides({}));                    // nothing below: the formation's bottom
+  EXPECT_FALSE(slides({beside}));              // nothing in the Down quartile at all
+  EXPECT_FALSE(slides({diagonal, on_place}));  // the place below is held: no hole
+  EXPECT_FALSE(slides({diagonal}, false));     // no pressure: the thesis's rules
 }
 
 // local-crowd rule 2, trains: a robot sliding down a border column behind a robot heading down

@@ -471,9 +471,15 @@ bool crowd_slide(RobotVars& self, const SelfView& me, std::span<const Neighbour>
   int pressure = kCrowdMaxHops + 1;  // 1 + the smallest dominant P seen
   bool blocked = false;              // a robot straight below that stays
   bool following = false;            // a robot straight below that is heading down
+  bool near_below = false;           // a robot inside V_s in R's Down quartile
+  bool far_below = false;            // one beyond V_s (inside V_l, the sensing range)
   for (const Neighbour& k : sensed) {
-    if (k.distance_m > vs) continue;
     const Quartile q = quartile(me.f, k.f);
+    if (k.distance_m > vs) {
+      far_below = far_below || q == Quartile::Down;
+      continue;
+    }
+    near_below = near_below || q == Quartile::Down;
     if (k.pub.crowd > 0 && dominates(q, me.clos.j, g))
       pressure = std::min(pressure, k.pub.crowd + 1);
     if (q != Quartile::Down || std::abs(k.f.y - me.f.y) >= 0.5) continue;
@@ -485,7 +491,12 @@ bool crowd_slide(RobotVars& self, const SelfView& me, std::span<const Neighbour>
   const bool pressed = pressure <= kCrowdMaxHops;
   self.crowd = pressed ? static_cast<std::uint8_t>(pressure) : 0;
   const bool no_room = self.status == Status::Full || (!self.b_left && !self.b_right);
-  if (!pressed || blocked || !(following || no_room)) return false;
+  // A hole below: nobody inside V_s in R's Down quartile (a robot on the place below would be
+  // 1 d away), while the formation goes on below it (a robot in that quartile beyond V_s: on a
+  // place diagonally below, sqrt(2) d, or further). A pressed robot fills it even with room
+  // beside it; the crowd behind it follows.
+  const bool hole_below = !near_below && far_below;
+  if (!pressed || blocked || !(following || no_room || hole_below)) return false;
   self.desired = {me.clos.i + 1, me.clos.j};
   // A robot of a train down a border column (it follows a robot heading down) pushes the
   // column inwards of it down instead, when the place diagonally below towards the centre is

@@ -248,8 +248,10 @@ inline constexpr int kCrowdMaxHops = 48;
 /// - Slide: R with P slides (p_des = p_clos one row down) when nothing inside V_s stands
 ///   straight below it (Down quartile, less than d/2 to the side) except a robot that is
 ///   itself heading down (its published p_des below its p_clos), and R either follows such a
-///   robot or has no room beside it (S = FULL, or B_left = B_right = false). A column thus
-///   moves down as one while a crowd presses, and a crowd that fits beside it never starts one.
+///   robot, or has no room beside it (S = FULL, or B_left = B_right = false), or has a hole
+///   below it (no robot inside V_s in its Down quartile, one in it beyond V_s: the place
+///   below is free and the formation goes on under it). A column thus moves down as one while
+///   a crowd presses, and a crowd that fits beside it never starts one.
 ///   A slide in a border column that follows a robot heading down (a train) takes instead the
 ///   place diagonally below towards the centre when a robot stands on it (its p_des) and no
 ///   other sensed robot holds or desires it: the column inwards is pushed down and the train
