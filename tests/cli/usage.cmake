@@ -29,6 +29,18 @@ add_test(NAME cli.fault_table.bad_seed COMMAND swarmform fault-table --seed -1)
 set_tests_properties(cli.fault_table.bad_seed PROPERTIES LABELS "cli"
   PASS_REGULAR_EXPRESSION "swarmform: error: fault-table: --seed: .*not an integer in \\[0, 18446744073709551615\\]")
 
+# `swarmform fill-table` (issue 13's row-filling analysis): level 4's 30 runs of 20 robots (two
+# rows of 10) and its one optimal reference run converge, and the --robots range check.
+add_test(NAME cli.fill_table.smoke COMMAND swarmform fill-table level-4 --robots 20:20 --jobs 2)
+set_tests_properties(cli.fill_table.smoke PROPERTIES LABELS "cli" TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "\\| 20:20 \\| 30 \\| 30 \\| [0-9.]+ s \\(1\\.000\\) \\|")
+add_test(NAME cli.fill_table.bad_robots COMMAND swarmform fill-table --robots 200:100)
+set_tests_properties(cli.fill_table.bad_robots PROPERTIES LABELS "cli"
+  PASS_REGULAR_EXPRESSION "swarmform: error: fill-table: --robots '200:100': allowed MIN:MAX with 1 <= MIN <= MAX <= 100000")
+add_test(NAME cli.fill_table.no_runs COMMAND swarmform fill-table level-4 --robots 30:40)
+set_tests_properties(cli.fill_table.no_runs PROPERTIES LABELS "cli"
+  PASS_REGULAR_EXPRESSION "swarmform: error: fill-table: no run of 'level-4' has a robot count in 30:40")
+
 # `swarmform motion-table` and `reorganise-table` (issue 13): one-run smoke tests of the
 # built-ins (run 0 of each policy converges, moves or changes, and does not lose its formation).
 add_test(NAME cli.motion_table.smoke COMMAND swarmform motion-table --runs 1 --jobs 2)

@@ -7,7 +7,7 @@ if(NOT CMAKE_SCRIPT_MODE_FILE)
 endif()
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
-set(verbs "assign, bench-compare, bench-history, fault-table, list, merge, motion-table, movement, orca, reorganise-table, report, reproduce, run, science-check, show, sweep")
+set(verbs "assign, bench-compare, bench-history, fault-table, fill-table, list, merge, motion-table, movement, orca, reorganise-table, report, reproduce, run, science-check, show, sweep")
 
 # Runs ARGN, expects exit status `code` and `text` at the start of a line of stderr (code 2) or
 # anywhere in stdout (code 0).
