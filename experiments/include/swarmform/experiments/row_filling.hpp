@@ -23,6 +23,7 @@
 
 namespace swarmform::experiments {
 
+/// The row-filling times of one run, fed once per observed instant (a RunWatch); a value type.
 class RowFillTimes {
  public:
   /// `columns` n_c >= 1, `epsilon_m` > 0 (ConvergenceParams::epsilon_m); throws
@@ -48,8 +49,8 @@ class RowFillTimes {
  private:
   int columns_;
   double epsilon2_;
-  int full_rows_ = 0;
-  double in_place_since_;
+  int full_rows_ = 0;                 // rows full from the top at the last observation
+  double in_place_since_;             // in_place_since()
   std::vector<std::uint8_t> filled_;  // (rows x columns), row-major
   std::vector<double> since_;         // (rows): since_[k - 1] for rows 0..k-1
 };
