@@ -13,7 +13,8 @@
 /// scenario's one reference run). A bin that --robots cuts is left out. A milestone's ratio is the ratio the run would have had if
 /// everything below had been in place at that instant. Only pairs in which both runs converged
 /// count; a milestone is left out for runs with too few rows for it (k < 1). Markdown on
-/// stdout; `--csv FILE` writes one line per run and policy.
+/// stdout; `--csv FILE` writes one line per run and policy; a progress line on stderr unless
+/// `--quiet`.
 #include <tbb/parallel_for.h>
 
 #include <array>
@@ -23,6 +24,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,7 @@
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/campaign.hpp"
 #include "swarmform/experiments/driver.hpp"
+#include "swarmform/experiments/progress.hpp"
 #include "swarmform/experiments/row_filling.hpp"
 
 using namespace swarmform;
@@ -44,6 +47,7 @@ struct Args {
   std::string rules;   // --rules text|engine ("" = the scenario's)
   int jobs = 2;
   std::string csv;
+  bool quiet = false;  // no progress line on stderr
 };
 
 constexpr int kMilestones = 4;
@@ -140,9 +144,14 @@ int run_table(const Args& a) {
   auto optimal_of = [&](std::size_t k) -> std::size_t { return reference ? locals : locals + k; };
   std::vector<Measured> res(work.size());
   const auto t0 = std::chrono::steady_clock::now();
+  ProgressLine progress(static_cast<long>(work.size()), "simulations", a.quiet);
+  std::mutex progress_mutex;
+  long done = 0;
   run_on_workers(a.jobs, [&] {
     tbb::parallel_for(std::size_t{0}, work.size(), [&](std::size_t k) {
       res[k] = measure(sc, work[k].run, work[k].kind, a.seed);
+      std::lock_guard lock(progress_mutex);
+      progress.tick(++done);
     });
   });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -263,6 +272,7 @@ const cli::CommandRegistration registration{
           ->capture_default_str()
           ->check(check_jobs_text);
       cmd->add_option("--csv", a->csv, "write one line per run and policy to this file");
+      cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
       cmd->callback([a] { run_table(*a); });
     }};
 

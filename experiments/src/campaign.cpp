@@ -1,5 +1,6 @@
 // The batch runner (see campaign.hpp for the determinism contract and the scheduling).
 #include "swarmform/experiments/campaign.hpp"
+#include "swarmform/experiments/progress.hpp"
 
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
@@ -112,35 +113,6 @@ double estimated_cost(const Scenario& sc, long run, std::uint64_t seed) {
   const double sims = sc.pairing == Pairing::Paired ? 2.0 : 1.0;
   return sims * n * (reach + rows);
 }
-
-/// Progress line on stderr: runs done / total, rate, ETA.
-class Progress {
- public:
-  Progress(long total, bool quiet)
-      : total_(total), quiet_(quiet || total == 0), tty_(isatty(2) != 0) {
-    start_ = last_ = Clock::now();
-  }
-  void tick(long done) {
-    if (quiet_) return;
-    const auto now = Clock::now();
-    const double since = std::chrono::duration<double>(now - last_).count();
-    if (done < total_ && since < (tty_ ? 0.25 : 5.0)) return;
-    last_ = now;
-    const double el = std::chrono::duration<double>(now - start_).count();
-    const double rate = el > 0 ? done / el : 0.0;
-    const double eta = rate > 0 ? (total_ - done) / rate : 0.0;
-    std::fprintf(
-        stderr, "%sswarmform: %ld/%ld runs (%.0f%%), %.2f runs/s, elapsed %.0f s, ETA %.0f s%s",
-        tty_ ? "\r" : "", done, total_, 100.0 * done / total_, rate, el, eta, tty_ ? "   " : "\n");
-    if (tty_ && done >= total_) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  long total_;
-  bool quiet_, tty_;
-  Clock::time_point start_, last_;
-};
 
 /// Runs tasks[k] for k in `order` on `jobs` workers, longest first, via `body` (returns false
 /// to stop handing out work).
@@ -473,7 +445,7 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
   RecordAppender appender(opt.out, sweep_keys);
   std::mutex commit_mutex;
   std::vector<RunRecord> fresh;
-  Progress progress(total, opt.quiet);
+  ProgressLine progress(total, "runs", opt.quiet);
   long committed = 0;
   bool stopped = false;
   auto commit = [&](const Task& t, RunRecord r, bool record) -> bool {
