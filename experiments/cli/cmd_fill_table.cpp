@@ -170,14 +170,13 @@ int run_table(const Args& a) {
   }
   std::string text;
   char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "Row filling `%s` (campaign seed %llu, rules %s): the time from which rows 0..k-1 "
-                "stay full, mean over the pairs in which both policies converged; in brackets "
-                "the mean ratio to the run's optimal t_c (the ratio the run would have had had "
-                "it converged then)\n\n| robots | runs | converged | optimal t_c | ",
-                sc.name.c_str(), static_cast<unsigned long long>(a.seed),
-                sc.rules.describe().c_str());
-  text += buf;
+  // Built by concatenation: a scenario's name and rules description have no length limit.
+  text += "Row filling `" + sc.name + "` (campaign seed " + std::to_string(a.seed) + ", rules " +
+          sc.rules.describe() +
+          "): the time from which rows 0..k-1 stay full, mean over the pairs in which both "
+          "policies converged; in brackets the mean ratio to the run's optimal t_c (the ratio "
+          "the run would have had had it converged then)\n\n| robots | runs | converged | "
+          "optimal t_c | ";
   for (const char* m : kMilestoneNames) text += std::string(m) + " | ";
   text += "all in place | local t_c |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const reports::BinSpec& bin : bins) {
@@ -215,9 +214,8 @@ int run_table(const Args& a) {
     if (bins.size() == 1 && bin.max_robots == std::numeric_limits<int>::max())
       label = a.robots.empty() ? "all runs" : a.robots;
     const double p = static_cast<double>(pairs);
-    std::snprintf(buf, sizeof buf, "| %s | %ld | %ld | %s | ", label.c_str(), runs, pairs,
-                  pairs ? cell(opt / p, 1.0).c_str() : "-");
-    text += buf;
+    text += "| " + label + " | " + std::to_string(runs) + " | " + std::to_string(pairs) + " | " +
+            (pairs ? cell(opt / p, 1.0) : std::string("-")) + " | ";
     for (int q = 0; q < kMilestones; ++q) {
       const double c = static_cast<double>(count[q]);
       text += (count[q] ? cell(sum[q] / c, ratio[q] / c) : std::string("-")) + " | ";
