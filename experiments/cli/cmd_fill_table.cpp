@@ -180,49 +180,46 @@ int run_table(const Args& a) {
   for (const char* m : kMilestoneNames) text += std::string(m) + " | ";
   text += "all in place | local t_c |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const reports::BinSpec& bin : bins) {
-    long runs = 0, pairs = 0;
-    double opt = 0.0, local = 0.0, local_ratio = 0.0, in_place = 0.0, in_place_ratio = 0.0;
-    long in_place_count = 0;
-    std::array<double, kMilestones> sum{}, ratio{};
-    std::array<long, kMilestones> count{};
+    long runs = 0;
+    // One table cell: the mean of a time over the bin's pairs and of its ratio to the optimal
+    // t_c ("-" when no pair has it).
+    struct Mean {
+      double time = 0.0, ratio = 0.0;
+      long count = 0;
+      void add(double t, double optimal) {
+        if (!std::isfinite(t)) return;
+        ++count;
+        time += t;
+        ratio += t / optimal;
+      }
+      std::string text() const {
+        const double c = static_cast<double>(count);
+        return count ? cell(time / c, ratio / c) : std::string("-");
+      }
+    };
+    Mean optimal, local, in_place;
+    std::array<Mean, kMilestones> milestone;
     for (std::size_t k = 0; k < locals; ++k) {
       const Measured& l = res[k];
       const Measured& o = res[optimal_of(k)];
       if (l.n < bin.min_robots || l.n > bin.max_robots) continue;
       ++runs;
       if (!l.converged || !o.converged || !(o.t_c > 0.0)) continue;
-      ++pairs;
-      opt += o.t_c;
-      local += l.t_c;
-      local_ratio += l.t_c / o.t_c;
-      if (std::isfinite(
-              l.in_place)) {  // at t_c every robot is on its place: always, unless faulted
-        ++in_place_count;
-        in_place += l.in_place;
-        in_place_ratio += l.in_place / o.t_c;
-      }
+      optimal.add(o.t_c, o.t_c);
+      local.add(l.t_c, o.t_c);
+      in_place.add(l.in_place, o.t_c);  // at t_c every robot is on its place (unless faulted)
       const auto ks = milestone_rows(l.rows);
-      for (int q = 0; q < kMilestones; ++q) {
-        if (ks[q] < 1 || !std::isfinite(l.since[q])) continue;
-        ++count[q];
-        sum[q] += l.since[q];
-        ratio[q] += l.since[q] / o.t_c;
-      }
+      for (int q = 0; q < kMilestones; ++q)
+        if (ks[q] >= 1) milestone[q].add(l.since[q], o.t_c);
     }
     if (runs == 0) continue;
     std::string label = bin.label;
     if (bins.size() == 1 && bin.max_robots == std::numeric_limits<int>::max())
       label = a.robots.empty() ? "all runs" : a.robots;
-    const double p = static_cast<double>(pairs);
-    text += "| " + label + " | " + std::to_string(runs) + " | " + std::to_string(pairs) + " | " +
-            (pairs ? cell(opt / p, 1.0) : std::string("-")) + " | ";
-    for (int q = 0; q < kMilestones; ++q) {
-      const double c = static_cast<double>(count[q]);
-      text += (count[q] ? cell(sum[q] / c, ratio[q] / c) : std::string("-")) + " | ";
-    }
-    const double ip = static_cast<double>(in_place_count);
-    text += (in_place_count ? cell(in_place / ip, in_place_ratio / ip) : std::string("-")) + " | ";
-    text += (pairs ? cell(local / p, local_ratio / p) : std::string("-")) + " |\n";
+    text += "| " + label + " | " + std::to_string(runs) + " | " + std::to_string(optimal.count) +
+            " | " + optimal.text() + " | ";
+    for (const Mean& m : milestone) text += m.text() + " | ";
+    text += in_place.text() + " | " + local.text() + " |\n";
   }
   std::snprintf(buf, sizeof buf, "\n%zu simulations, %.0f s wall on %d jobs\n", work.size(), wall,
                 a.jobs);

@@ -1,12 +1,10 @@
 // The batch runner (see campaign.hpp for the determinism contract and the scheduling).
 #include "swarmform/experiments/campaign.hpp"
-#include "swarmform/experiments/progress.hpp"
 
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
-#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -22,6 +20,7 @@
 #include "swarmform/core/rng.hpp"
 #include "swarmform/experiments/initial_configuration.hpp"
 #include "swarmform/experiments/policies.hpp"
+#include "swarmform/experiments/progress.hpp"
 #include "swarmform/experiments/records_io.hpp"
 #include "swarmform/experiments/sweep.hpp"
 
