@@ -12,29 +12,16 @@
 
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "bench_commit.hpp"
+#include "swarmform/experiments/output_folder.hpp"
 
 namespace {
 constexpr const char kContextFlag[] = "--swarmform_context=";
 
-/// The CPU's model name from /proc/cpuinfo ("unknown" where the file has none, e.g. on ARM).
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) != 0) continue;
-    const auto colon = line.find(':');
-    if (colon == std::string::npos) break;
-    const auto start = line.find_first_not_of(" \t", colon + 1);
-    return start == std::string::npos ? "unknown" : line.substr(start);
-  }
-  return "unknown";
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -57,7 +44,7 @@ int main(int argc, char** argv) {
     }
     rest.push_back(argv[i]);
   }
-  if (given.count("cpu_model") == 0) benchmark::AddCustomContext("cpu_model", cpu_model());
+  if (given.count("cpu_model") == 0) benchmark::AddCustomContext("cpu_model", swarmform::experiments::cpu_model());
   if (given.count("git_commit") == 0)
     benchmark::AddCustomContext("git_commit", SWARMFORM_BENCH_GIT_COMMIT);
   int rest_argc = static_cast<int>(rest.size());

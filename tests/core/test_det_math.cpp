@@ -26,6 +26,7 @@
 
 #include "../../core/src/sleef_wide.hpp"
 #include "swarmform/core/det_math.hpp"
+#include "swarmform/core/hash.hpp"
 #include "swarmform/core/rng.hpp"
 
 namespace swarmform {
@@ -350,8 +351,8 @@ TEST(DetMath, EverySleefCinzExtensionGivesTheSameBits) {
 /// entry points) that moves any bit changes every run record, and must fail here first.
 TEST(DetMath, GoldenHashOfTheOutputs) {
   Rng rng(0x601D);
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  auto mix = [&h](double d) { h = (h ^ bits(d)) * 0x100000001b3ull; };
+  std::uint64_t h = kFnv1aOffset;
+  auto mix = [&h](double d) { h = fnv1a_step(h, bits(d)); };
   for (int i = 0; i < 200'000; ++i) {
     const double a = i % 2 ? rng.uniform(-4.0, 4.0) : random_finite(rng);
     const SinCos r = det_sincos(a);

@@ -125,6 +125,10 @@ std::string scenario_hash(const std::string& text);
 std::string version_text();
 /// The current time as ISO 8601 UTC ("2026-12-16T14:53:15Z").
 std::string utc_now();
+/// The CPU's model name: the "model name" line of /proc/cpuinfo (what `lscpu` prints on x86),
+/// "unknown" where there is none (e.g. ARM). Recorded in manifests and benchmark contexts,
+/// because absolute times are comparable only on one CPU model.
+std::string cpu_model();
 /// A manifest for this binary and machine, started now, with `scenarios` in order.
 Manifest new_manifest(std::uint64_t campaign_seed, std::span<const Scenario> scenarios,
                       std::string shard, std::vector<std::string> command_line);
