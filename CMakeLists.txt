@@ -82,7 +82,7 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 # zlib (Debian zlib1g-dev): gzip trajectory traces (experiments/trace.hpp), the PNG reader of the
-# browser test (tests/report).
+# browser test (tests/cli/report.cmake).
 find_package(ZLIB REQUIRED)
 find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
 find_library(GLPK_LIBRARY glpk REQUIRED)

@@ -1,5 +1,8 @@
-# Tests mirror the source folders: tests/core, tests/solvers, tests/experiments, tests/reports.
-# tests/cli/*.cmake add end-to-end tests of the swarmform binary; tests/bench is the benchmark.
+# Tests mirror the source folders: tests/core, tests/solvers/<solver> (assignment, dcapt, local),
+# tests/experiments, tests/reports; one file per concept, named X_test.cpp after the source it
+# tests. tests/cli/*.cmake add end-to-end tests of the binaries (and the tools they need);
+# tests/support holds the small shared fixtures; tests/bench is the benchmark, tests/fuzz the
+# fuzz targets, tests/python the Python module's tests.
 set(SWARMFORM_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 if(SWARMFORM_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -10,7 +13,7 @@ if(SWARMFORM_BUILD_TESTS)
   set(libs_experiments swarmform_experiments)
   set(libs_reports swarmform_reports nlohmann_json::nlohmann_json)
   foreach(suite core solvers experiments reports)
-    file(GLOB suite_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/*.cpp)
+    file(GLOB_RECURSE suite_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/*.cpp)
     if(suite_sources)
       add_executable(swarmform_${suite}_tests ${suite_sources})
       target_link_libraries(swarmform_${suite}_tests PRIVATE ${libs_${suite}} swarmform_build_flags

@@ -9,7 +9,7 @@ foreach(_mode merge_unfinished merge_missing merge_partial lock_deleted report_l
   add_test(NAME cli.integrity.${_mode}
            COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/integrity_check.sh $<TARGET_FILE:swarmform>
                    ${_mode} ${CMAKE_CURRENT_BINARY_DIR}/cli_integrity/${_mode}
-                   ${CMAKE_CURRENT_LIST_DIR}/../report/small.toml $<TARGET_FILE:swarmform-dev>)
+                   ${CMAKE_CURRENT_LIST_DIR}/../support/small.toml $<TARGET_FILE:swarmform-dev>)
   set_tests_properties(cli.integrity.${_mode} PROPERTIES LABELS "cli" TIMEOUT 120)
   # AddressSanitizer's shadow memory and quarantine add ~150 MB to any process: the memory
   # bound is the release binary's (100 MB); a sanitized build is held to 400 MB.

@@ -1,6 +1,6 @@
 #!/bin/sh
 # Check script of the integrity tests (issue 36), registered by tests/cli/integrity.cmake.
-# Usage: integrity_check.sh BIN MODE WORK_DIR SCENARIO(tests/report/small.toml) DEV(swarmform-dev)
+# Usage: integrity_check.sh BIN MODE WORK_DIR SCENARIO(tests/support/small.toml) DEV(swarmform-dev)
 # Each MODE reproduces one finding of issue 36 and fails (exit 1, a line on stderr) when the
 # old behaviour comes back.
 BIN="$1"; MODE="$2"; W="$3"; SMALL="$4"; DEV="$5"

@@ -8,14 +8,14 @@
 #   cli.trace.*         --trace: option errors (exit 2), gzip traces read back by `report`
 #   cli.report.campaign_page  `run` writes OUT/index.html itself after its tables (with the
 #                       players of --trace), `--no-page` writes none
-add_executable(report_png_check ${CMAKE_CURRENT_LIST_DIR}/../report/png_check.cpp)
+add_executable(report_png_check ${CMAKE_CURRENT_LIST_DIR}/report_png_check.cpp)
 target_link_libraries(report_png_check PRIVATE swarmform_experiments swarmform_build_flags ZLIB::ZLIB)
 set(_report_check ${CMAKE_CURRENT_LIST_DIR}/report_check.cmake)
 foreach(_mode page browser trace_errors trace_gzip campaign_page)
   add_test(NAME cli.report.${_mode}
            COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:swarmform> -DMODE=${_mode}
                    -DCHECK=$<TARGET_FILE:report_png_check>
-                   -DSCENARIO=${CMAKE_CURRENT_LIST_DIR}/../report/small.toml
+                   -DSCENARIO=${CMAKE_CURRENT_LIST_DIR}/../support/small.toml
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_report/${_mode}
                    -P ${_report_check})
   set_tests_properties(cli.report.${_mode} PROPERTIES LABELS "cli" TIMEOUT 120

@@ -1,5 +1,5 @@
 # Script mode (cmake -P) body of the tests in report.cmake: BIN (swarmform), CHECK
-# (report_png_check), SCENARIO (tests/report/small.toml), WORK_DIR, MODE.
+# (report_png_check), SCENARIO (tests/support/small.toml), WORK_DIR, MODE.
 
 # tests/CMakeLists.txt includes every tests/cli/*.cmake at configure time: this file is a
 # script, not a test list, so it does nothing unless run with -P.

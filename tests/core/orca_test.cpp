@@ -1,4 +1,4 @@
-/// \file test_orca.cpp
+/// \file orca_test.cpp
 /// ORCA (core/src/orca.cpp) against the RVO2 reference outputs (tests/data/oracles/README.md)
 /// plus closed-form cases and the parameter validator.
 ///

@@ -1,6 +1,6 @@
 // The local-crowd policy (issue 13) end to end: on the thesis's crowded test level it must do
 // what it was built for, beat the faithful method by a wide margin, and converge. The per-rule
-// behaviour is tested in tests/solvers/test_local_rules.cpp (LocalBackup, LocalCrowdSlide); the
+// behaviour is tested in tests/solvers/local/rules_test.cpp (LocalBackup, LocalCrowdSlide); the
 // measured 5,250-run comparison is in experiments/README.md "local-crowd".
 #include <gtest/gtest.h>
 

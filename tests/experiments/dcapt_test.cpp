@@ -1,7 +1,7 @@
 // D-CAPT (solvers/dcapt) in the campaign: the scenario keys of `[policy] kind = "d-capt"` and
 // their errors, the seven d-capt twins of the thesis scenarios (identical but for the policy),
 // and runs through the engine: convergence, trading, determinism. The trade itself is tested
-// in tests/solvers/test_dcapt_trade.cpp, the policy table in tests/solvers/test_dcapt_policy.cpp;
+// in tests/solvers/dcapt/trade_test.cpp, the policy table in tests/solvers/dcapt/dcapt_policy_test.cpp;
 // the measured 1,300-run comparison is in docs/notes/2026-12-25-d-capt.md.
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // oracle geometry through FormationSpace (mirror), and the random-series generator.
 #include <gtest/gtest.h>
 
-#include "../support/oracle_table.hpp"
+#include "../../support/oracle_table.hpp"
 
 #include <algorithm>
 #include <cmath>

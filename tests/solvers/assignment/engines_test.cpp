@@ -3,7 +3,7 @@
 // instances, the fractional-repair path, the optimality certificates, bad input, threads.
 #include <gtest/gtest.h>
 
-#include "../support/oracle_table.hpp"
+#include "../../support/oracle_table.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 // dummies (last-row-free), ties, the certificate, bad input and the memory estimates.
 #include <gtest/gtest.h>
 
-#include "../support/oracle_table.hpp"
+#include "../../support/oracle_table.hpp"
 
 #include <algorithm>
 #include <cmath>

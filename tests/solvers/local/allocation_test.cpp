@@ -2,7 +2,7 @@
 // operator new, armed only on this thread while the simulation steps.
 #include <gtest/gtest.h>
 
-#include "../support/counting_allocator.hpp"
+#include "../../support/counting_allocator.hpp"
 #include "swarmform/local/local_run.hpp"
 
 using namespace swarmform;
