@@ -16,7 +16,7 @@
 ///
 /// A label other than `converged` needs proof (design note, core/README.md "Convergence"):
 ///  - timeout: the time limit was reached;
-///  - deadlock (an early stop; the state, issue 41): for `stall_window_s` no robot moved more
+///  - deadlock (an early stop; the state, not the goals): for `stall_window_s` no robot moved more
 ///    than `still_m` from where it stood when the window began, whatever the goals, statuses
 ///    and headings do -- the swarm stands still for 20 times the method's longest delay
 ///    (d_F = 2.8 s). Goals that flip while nobody moves (robots turning in place towards a goal

@@ -23,7 +23,7 @@
 ///    BootstrapOptions::seed, the series name and the bin label, so the table is deterministic.
 ///  - A cell from fewer than kMinRuns (5) runs gets no interval and no mark ("n < 5"): a
 ///    replay of one run prints neither.
-///  - Marks (issue 41): a thesis value is marked ("†" after it in Markdown, "$^\dagger$" in
+///  - Marks: a thesis value is marked ("†" after it in Markdown, "$^\dagger$" in
 ///    LaTeX, a true/false `*_marked` CSV column) only when a two-sample test at kMarkAlpha
 ///    (5 %) rejects "ours and the thesis's estimate the same quantity", because the thesis's
 ///    value is a sample too (asking only whether it lies inside our interval marks about one

@@ -1,6 +1,6 @@
 #pragma once
 /// \file sparse.hpp
-/// The exact engine at scale (issue 40 item 2): the assignment of Eq. 2.2-2.3 for
+/// The exact engine at scale (from thousands of robots): the assignment of Eq. 2.2-2.3 for
 /// squared-distance costs c(r, p) = |q_p - p_r|^2, solved on a sparse candidate graph (each
 /// robot's nearest places), then proved optimal over EVERY robot-place pair with the dual
 /// prices, without storing the pairs: a pair whose reduced cost is negative is added, the

@@ -28,7 +28,7 @@ struct LocalParams {
   /// Tolerance added to elapsed time when comparing with a delay [s], [0, 0.01]; absorbs the
   /// rounding of instants phase + k * period so a delay of one period takes one period.
   double delay_tolerance_s = 1e-6;
-  /// Not in the thesis (issue 41): hold of a returning goal [s], [0, 10]. A robot that has
+  /// Not in the thesis: hold of a returning goal [s], [0, 10]. A robot that has
   /// stood still (moved less than 1 cm) since it adopted its p_des does not return to the
   /// p_des before it until it has held the current one this long. Breaks the goal cycles in
   /// which a group of robots turns in place for ever (each goal flips back before the drive
