@@ -5,7 +5,7 @@
 // movement step's, over all robots) call SLEEF's cinz AVX-512F (no FMA) or AVX entry point where
 // choose_lanes() picks it, whole blocks and then one zero-padded block for the tail, else SSE2
 // pairs. By SLEEF's cinz contract (the same operation sequence in every extension, its
-// `hash_cinz.txt` list) every width gives the same bits; tests/core/test_det_math.cpp checks
+// `hash_cinz.txt` list) every width gives the same bits; tests/core/det_math_test.cpp checks
 // extension against extension and span against scalar at every width, and
 // tests/cli/determinism_check.cmake checks whole run records with SWARMFORM_DET_MATH selecting
 // each width. SLEEF's own dispatching names (no ISA suffix) are never used. Lanes are

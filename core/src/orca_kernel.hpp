@@ -178,7 +178,7 @@ inline PairGeometry pair_geometry(__m128d px, __m128d py, __m128d vx, __m128d vy
 /// overlapping case is rare and stays scalar). Each lane computes both of half_plane()'s
 /// apart-case answers, the cut-off arc and the leg on w's side, with exactly its IEEE
 /// operations in the same order, and keeps the one half_plane() would take: the lines are bit
-/// for bit the scalar ones (tests/core/test_orca.cpp, "PairedLanesEqualTheScalarPath"). One
+/// for bit the scalar ones (tests/core/orca_test.cpp, "PairedLanesEqualTheScalarPath"). One
 /// sqrt and one division serve both cases (their operands are selected first). Two arcs, the
 /// common case, take an arc-only branch. Mixed lanes, a leg next to an arc, used to send both
 /// neighbours to the scalar path: 8-16 % of all pairs in the formation scenarios. Returns false

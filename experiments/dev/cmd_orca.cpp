@@ -2,7 +2,7 @@
 /// `swarmform-dev orca --input FILE`: one ORCA step (core/orca.hpp) for every agent of a table in
 /// the oracle format (tests/data/oracles/README.md), printed as `scene,agent,new_vx,new_vy`.
 ///
-/// Semantics are exactly those of the oracle test (tests/core/test_orca.cpp): rows with the
+/// Semantics are exactly those of the oracle test (tests/core/orca_test.cpp): rows with the
 /// same `scene` cell form one scene; each agent sees every other agent of its scene as a
 /// neighbour, in input order; radius, max speed, time horizon and time step are read per
 /// row (the agent's own row sets its parameters, a neighbour's row its radius). Output rows

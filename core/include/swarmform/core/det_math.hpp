@@ -20,7 +20,7 @@
 /// (`det_math_lanes()`: AVX-512F without FMA, 8 lanes, by default on AMD CPUs; AVX, 4 lanes;
 /// else SSE2, 2), a zero-padded last block for the tail: -8 % on `swarmform reproduce` against
 /// SSE2 alone (core/README.md). That relies on the cinz promise, so it is tested three ways:
-/// `tests/core/test_det_math.cpp` compares the extensions with each other (SSE2 = SSE4.1 = AVX =
+/// `tests/core/det_math_test.cpp` compares the extensions with each other (SSE2 = SSE4.1 = AVX =
 /// AVX-512-no-FMA = pure C, bit for bit) and the span forms with the scalar SSE2 calls at every
 /// width, and pins a golden hash of the outputs, so a SLEEF upgrade that moved one bit fails a
 /// test instead of silently changing records; the CLI test `cli.determinism.cpu_paths` runs
@@ -28,7 +28,7 @@
 /// (`SWARMFORM_DET_MATH`) and requires the same records, byte for byte.
 ///
 /// Accuracy, measured against a `long double` reference on 10^7 inputs per function over the
-/// whole domain by tests/core/test_det_math.cpp (SLEEF's documented bound in brackets):
+/// whole domain by tests/core/det_math_test.cpp (SLEEF's documented bound in brackets):
 ///   det_sincos: max 0.887 ulp (sin), 0.875 ulp (cos) [SLEEF u10: 1.0 ulp] for every finite
 ///               argument incl. 1e300 and DBL_MAX (SLEEF reduces huge arguments exactly,
 ///               Payne-Hanek style; small ones by Cody-Waite).

@@ -73,7 +73,7 @@ struct OrcaColumns {
 /// orca_velocity() with the neighbours given as ids into `columns`, in that order: the
 /// movement step's form, which reads each neighbour where it is instead of copying it into an
 /// OrcaNeighbour first. The same operations in the same order, so the same bits as the span
-/// form on the same neighbours (tests/core/test_orca.cpp).
+/// form on the same neighbours (tests/core/orca_test.cpp).
 Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred,
                    std::span<const int> neighbour_ids, const OrcaColumns& columns,
                    const OrcaParams& params, OrcaScratch& scratch);

@@ -4,7 +4,7 @@
 /// derive_seed(parent, label[, second label]) (rng.hpp): each purpose draws from its own
 /// stream, so adding draws to one purpose never shifts another's. The values are part of the
 /// recorded results (tests/data/golden): changing one changes every run that draws from it.
-/// A new purpose takes a new label here, distinct from all below (tests/core/test_hash.cpp).
+/// A new purpose takes a new label here, distinct from all below (tests/core/hash_test.cpp).
 ///
 /// The tree of a campaign run (experiments/campaign.hpp):
 ///   run seed  = derive_seed(derive_seed(campaign_seed, fnv1a(scenario name), scenario.seed), run)
