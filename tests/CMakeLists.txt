@@ -1,8 +1,8 @@
 # Tests mirror the source folders: tests/core, tests/solvers/<solver> (assignment, dcapt, local),
 # tests/experiments, tests/reports; one file per concept, named X_test.cpp after the source it
 # tests. tests/cli/*.cmake add end-to-end tests of the binaries (and the tools they need);
-# tests/support holds the small shared fixtures; tests/bench is the benchmark, tests/fuzz the
-# fuzz targets, tests/python the Python module's tests.
+# tests/support holds the small shared fixtures; tests/bench is the benchmark (with a CTest
+# smoke run below), tests/fuzz the fuzz targets, tests/python the Python module's tests.
 set(SWARMFORM_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 if(SWARMFORM_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -111,5 +111,12 @@ if(SWARMFORM_BUILD_BENCH)
                      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_bench_context
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/bench/context_check.cmake)
     set_tests_properties(cli.bench.context PROPERTIES LABELS "cli" TIMEOUT 120)
+    # A short smoke run of a few small benchmarks of each family (about a second): the binary
+    # and its scenes build and run; timings are ci/bench's business, not this test's.
+    add_test(NAME bench.smoke
+             COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:swarmform-bench>
+                     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/bench_smoke
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/bench/smoke_check.cmake)
+    set_tests_properties(bench.smoke PROPERTIES LABELS "bench" TIMEOUT 120)
   endif()
 endif()
