@@ -22,6 +22,8 @@ foreach(_mode page browser trace_errors trace_gzip campaign_page)
                        SKIP_REGULAR_EXPRESSION "SKIPPED:")
   if(_mode STREQUAL "browser")  # Chromium's rendering; not run under the sanitizers (see sweep.cmake)
     set_property(TEST cli.report.${_mode} APPEND PROPERTY LABELS browser)
+    # Chromium starts three times; on a loaded 2-core machine that alone took over 120 s.
+    set_tests_properties(cli.report.${_mode} PROPERTIES TIMEOUT 300)
   endif()
 endforeach()
 unset(_report_check)
