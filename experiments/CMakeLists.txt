@@ -36,10 +36,10 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/studies.inc.tmp "${study_inc}")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/studies.inc.tmp
                ${CMAKE_CURRENT_BINARY_DIR}/generated/studies.inc COPYONLY)
 
-# The report page's script and style (report/), embedded like the scenarios (src/html_report.cpp).
+# The report page's script and style (page/), embedded like the scenarios (src/page.cpp).
 set(report_inc "")
 foreach(asset js css)
-  set(f ${CMAKE_CURRENT_SOURCE_DIR}/report/report.${asset})
+  set(f ${CMAKE_CURRENT_SOURCE_DIR}/page/page.${asset})
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${f})
   file(READ ${f} content)
   string(TOUPPER ${asset} upper)

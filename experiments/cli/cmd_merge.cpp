@@ -4,7 +4,7 @@
 
 #include "command.hpp"
 #include "swarmform/experiments/builtin.hpp"
-#include "swarmform/experiments/driver.hpp"
+#include "swarmform/experiments/campaign_command.hpp"
 #include "swarmform/experiments/study.hpp"
 
 namespace {

@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "command.hpp"
-#include "swarmform/experiments/html_report.hpp"
+#include "swarmform/experiments/page.hpp"
 
 namespace {
 

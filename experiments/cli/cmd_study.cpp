@@ -6,7 +6,7 @@
 #include <string>
 
 #include "command.hpp"
-#include "swarmform/experiments/driver.hpp"
+#include "swarmform/experiments/campaign_command.hpp"
 #include "swarmform/experiments/study.hpp"
 
 namespace {

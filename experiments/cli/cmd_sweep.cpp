@@ -8,7 +8,7 @@
 
 #include "command.hpp"
 #include "swarmform/experiments/builtin.hpp"
-#include "swarmform/experiments/driver.hpp"
+#include "swarmform/experiments/campaign_command.hpp"
 #include "swarmform/experiments/sweep.hpp"
 
 namespace {

@@ -13,7 +13,7 @@
 
 #include "command.hpp"
 #include "swarmform/core/movement_scenarios.hpp"
-#include "swarmform/experiments/driver.hpp"
+#include "swarmform/experiments/campaign_command.hpp"
 
 namespace swarmform::cli {
 namespace {

@@ -12,7 +12,7 @@
 
 #include "../support/scratch_dir.hpp"
 #include "swarmform/experiments/campaign.hpp"
-#include "swarmform/experiments/driver.hpp"
+#include "swarmform/experiments/campaign_command.hpp"
 #include "swarmform/experiments/records_io.hpp"
 #include "swarmform/experiments/scenario.hpp"
 

@@ -15,8 +15,8 @@
 #include "../support/scratch_dir.hpp"
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/campaign.hpp"
+#include "swarmform/experiments/campaign_outputs.hpp"
 #include "swarmform/experiments/records_io.hpp"
-#include "swarmform/experiments/reporting.hpp"
 #include "swarmform/experiments/scenario.hpp"
 #include "swarmform/reports/statistics.hpp"
 

@@ -13,10 +13,10 @@
 
 #include "../support/scratch_dir.hpp"
 #include "swarmform/experiments/campaign.hpp"
-#include "swarmform/experiments/driver.hpp"
+#include "swarmform/experiments/campaign_command.hpp"
+#include "swarmform/experiments/campaign_outputs.hpp"
 #include "swarmform/experiments/output_folder.hpp"
 #include "swarmform/experiments/records_io.hpp"
-#include "swarmform/experiments/reporting.hpp"
 #include "swarmform/experiments/scenario.hpp"
 
 using namespace swarmform::experiments;

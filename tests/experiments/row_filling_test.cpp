@@ -12,7 +12,7 @@
 
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/campaign.hpp"
-#include "swarmform/experiments/driver.hpp"
+#include "swarmform/experiments/campaign_command.hpp"
 #include "swarmform/experiments/row_filling.hpp"
 
 using namespace swarmform;

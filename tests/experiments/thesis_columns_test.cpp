@@ -10,8 +10,8 @@
 
 #include "../support/scratch_dir.hpp"
 #include "swarmform/experiments/builtin.hpp"
-#include "swarmform/experiments/driver.hpp"
-#include "swarmform/experiments/reporting.hpp"
+#include "swarmform/experiments/campaign_command.hpp"
+#include "swarmform/experiments/campaign_outputs.hpp"
 #include "swarmform/experiments/scenario.hpp"
 
 using namespace swarmform::experiments;

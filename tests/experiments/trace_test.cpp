@@ -13,8 +13,8 @@
 
 #include "../support/scratch_dir.hpp"
 #include "swarmform/experiments/campaign.hpp"
-#include "swarmform/experiments/html_report.hpp"
 #include "swarmform/experiments/initial_configuration.hpp"
+#include "swarmform/experiments/page.hpp"
 #include "swarmform/experiments/scenario.hpp"
 #include "swarmform/experiments/trace.hpp"
 

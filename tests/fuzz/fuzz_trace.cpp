@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "swarmform/experiments/html_report.hpp"
+#include "swarmform/experiments/page.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;

@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "swarmform/core/formation.hpp"
-#include "swarmform/experiments/html_report.hpp"
+#include "swarmform/experiments/page.hpp"
 #include "swarmform/experiments/scenario.hpp"
 
 namespace {

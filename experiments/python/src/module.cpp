@@ -44,7 +44,7 @@
 
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/campaign.hpp"
-#include "swarmform/experiments/driver.hpp"
+#include "swarmform/experiments/campaign_command.hpp"
 #include "swarmform/core/policy.hpp"
 #include "swarmform/experiments/output_folder.hpp"
 #include "swarmform/experiments/policy_library.hpp"

@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "swarmform/experiments/campaign.hpp"
-#include "swarmform/experiments/driver.hpp"
+#include "swarmform/experiments/campaign_command.hpp"
 #include "swarmform/experiments/scenario.hpp"
 #include "swarmform/reports/run_record.hpp"
 

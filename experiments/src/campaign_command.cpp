@@ -1,5 +1,5 @@
-// The campaign commands' shared flow (see driver.hpp).
-#include "swarmform/experiments/driver.hpp"
+// The campaign commands' shared flow (see campaign_command.hpp).
+#include "swarmform/experiments/campaign_command.hpp"
 
 #include <unistd.h>
 
@@ -15,7 +15,7 @@
 #include <sstream>
 
 #include "swarmform/experiments/campaign.hpp"
-#include "swarmform/experiments/html_report.hpp"
+#include "swarmform/experiments/page.hpp"
 #include "swarmform/experiments/output_folder.hpp"
 #include "swarmform/experiments/records_io.hpp"
 #include "swarmform/reports/tables.hpp"

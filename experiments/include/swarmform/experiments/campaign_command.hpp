@@ -1,5 +1,5 @@
 #pragma once
-/// \file driver.hpp
+/// \file campaign_command.hpp
 /// What the campaign commands (reproduce, run, sweep, merge) share: the options common to
 /// them, their CLI binding, and "run the campaign, write the reports, print the tables".
 #include <cstdint>
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "swarmform/experiments/campaign.hpp"
-#include "swarmform/experiments/reporting.hpp"
+#include "swarmform/experiments/campaign_outputs.hpp"
 #include "swarmform/experiments/scenario.hpp"
 
 namespace swarmform::experiments {

@@ -1,5 +1,5 @@
 #pragma once
-/// \file reporting.hpp
+/// \file campaign_outputs.hpp
 /// From records to the output folder: Table 3.1 and Table 3.2 (table-3-1.{md,csv,tex},
 /// table-3-2.{md,csv,tex}) for the scenarios that feed them, a per-scenario summary
 /// (summary.md) for any campaign, and the SVG figures:

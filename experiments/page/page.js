@@ -1,4 +1,4 @@
-// swarmform report page: the records table and the trace players (experiments/html_report.hpp
+// swarmform report page: the records table and the trace players (experiments/page.hpp
 // documents the data layout and the world -> pixel mapping). Inline, no network.
 "use strict";
 

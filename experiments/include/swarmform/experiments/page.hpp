@@ -1,8 +1,8 @@
 #pragma once
-/// \file html_report.hpp
+/// \file page.hpp
 /// `swarmform report DIR`: one self-contained HTML page (DIR/index.html) of a campaign's
 /// output folder. No network and no CDN: every table, figure, record and trace is inline,
-/// with its script (experiments/report/report.js) and style (report.css).
+/// with its script (experiments/page/page.js) and style (page.css).
 ///
 /// Sections: where it came from (manifest.json: tool version, commit, build, command line,
 /// campaign seed, shard, times, CPU, host, and every scenario file verbatim), Tables 3.1 and

@@ -1,5 +1,5 @@
-// Tables, summary and figures of a campaign (see reporting.hpp).
-#include "swarmform/experiments/reporting.hpp"
+// Tables, summary and figures of a campaign (see campaign_outputs.hpp).
+#include "swarmform/experiments/campaign_outputs.hpp"
 
 #include <tbb/parallel_for.h>
 

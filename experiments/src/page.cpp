@@ -1,5 +1,5 @@
-// `swarmform report`: the self-contained HTML page (see html_report.hpp).
-#include "swarmform/experiments/html_report.hpp"
+// `swarmform report`: the self-contained HTML page (see page.hpp).
+#include "swarmform/experiments/page.hpp"
 
 #include <zlib.h>
 
@@ -26,7 +26,7 @@ namespace swarmform::experiments {
 
 namespace {
 
-// The page's script and style (experiments/report/report.{js,css}, embedded at configure
+// The page's script and style (experiments/page/page.{js,css}, embedded at configure
 // time): kReportJs, kReportCss.
 #include "report_assets.inc"
 
@@ -298,7 +298,7 @@ void put_i32(std::vector<std::uint8_t>& b, long v) {
   for (int k = 0; k < 4; ++k) b.push_back(static_cast<std::uint8_t>((u >> (8 * k)) & 0xff));
 }
 
-/// The player's data of one trace as a JS object literal (see html_report.hpp, "Data size").
+/// The player's data of one trace as a JS object literal (see page.hpp, "Data size").
 std::string trace_json(const TraceData& t, const Scenario& sc) {
   const FormationSpace space(sc.formation);
   const int nc = sc.formation.columns;
@@ -569,8 +569,9 @@ fs::path write_html_report(const fs::path& dir, const fs::path& traces, const Fo
          << wide(markdown_to_html(read_all(dir / "study.md"))) << "</section>\n";
 
   // Figures.
-  // Only the figures swarmform writes (reporting.cpp's names, for the manifest's scenarios), each
-  // as a data: image: an SVG planted in the folder is not shown, and none can run script.
+  // Only the figures swarmform writes (campaign_outputs.cpp's names, for the manifest's
+  // scenarios), each as a data: image: an SVG planted in the folder is not shown, and none can
+  // run script.
   auto ours = [&](const std::string& f) {
     for (const char* fixed : {"fig-sweep-time.svg", "fig-sweep-ratio.svg", "fig-sweep-wall.svg"})
       if (f == fixed) return true;
