@@ -75,7 +75,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.inc.tmp
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.inc.tmp
                ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.inc COPYONLY)
 
-# The two binaries share one driver (cli/command.cpp: the verb registry, the error format);
+# The two binaries share one verb registry (cli/command.cpp: the verb registry, the error format);
 # each holds the verbs of its own folder's cmd_*.cpp. swarmform: the researchers' verbs
 # (cli/); swarmform-dev: the oracle, benchmark and CI verbs (dev/).
 add_library(swarmform_cli STATIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/command.cpp)

@@ -14,7 +14,7 @@ const swarmform::cli::CommandRegistration registration{
     "merge", [](CLI::App& app) {
       auto* cmd = app.add_subcommand(
           "merge", "combine shard output folders into one (records, tables, figures)");
-      auto opts = std::make_shared<DriverOptions>();
+      auto opts = std::make_shared<CampaignCommandOptions>();
       auto dirs = std::make_shared<std::vector<std::string>>();
       auto files = std::make_shared<std::vector<std::string>>();
       cmd->add_option("DIR", *dirs, "shard output folders (each with runs.jsonl)")->required();

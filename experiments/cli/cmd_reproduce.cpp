@@ -15,12 +15,12 @@ const swarmform::cli::CommandRegistration registration{
           "reproduce",
           "run the default campaign (5 test levels x 30 runs + the random series + "
           "their optimal baselines) and print Tables 3.1 and 3.2");
-      auto opts = std::make_shared<DriverOptions>();
+      auto opts = std::make_shared<CampaignCommandOptions>();
       add_campaign_options(*cmd, *opts);
       cmd->callback([opts] {
         const std::vector<Scenario> scenarios = reproduce_scenarios();
         opts->campaign.command_line = swarmform::cli::invocation();
-        const int status = drive(scenarios, *opts, std::cout);
+        const int status = run_campaign_command(scenarios, *opts, std::cout);
         if (status != 0) throw swarmform::cli::UsageError("campaign stopped early");
       });
     }};

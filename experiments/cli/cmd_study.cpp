@@ -18,7 +18,7 @@ const swarmform::cli::CommandRegistration registration{
           "study",
           "run a study (its variants, policies, probes and table) as a campaign: "
           "`study --list` names them; the folder gets study.{md,csv,tex} and the page");
-      auto o = std::make_shared<DriverOptions>();
+      auto o = std::make_shared<CampaignCommandOptions>();
       auto name = std::make_shared<std::string>();
       auto runs = std::make_shared<std::string>();
       auto list = std::make_shared<bool>(false);

@@ -20,7 +20,7 @@ const swarmform::cli::CommandRegistration registration{
           "sweep",
           "run a scenario over a grid of parameter values (--set n=100:1000:100 --set ...); "
           "the grid points are paired: run I starts from the same draw at every point");
-      auto opts = std::make_shared<DriverOptions>();
+      auto opts = std::make_shared<CampaignCommandOptions>();
       auto scenario = std::make_shared<std::string>("random-nc10");
       auto sets = std::make_shared<std::vector<std::string>>();
       auto so = std::make_shared<SweepOptions>();
@@ -93,14 +93,14 @@ const swarmform::cli::CommandRegistration registration{
             confirm_work(w, false,
                          "sweep (" + std::to_string(points) + " points x " + std::to_string(runs) +
                              " runs)");
-            opts->yes = true;  // asked once: drive() does not ask again
+            opts->yes = true;  // asked once: run_campaign_command() does not ask again
           };
           variants = sweep_variants(base, axes, *so);
         } catch (const SweepError& e) {
           throw swarmform::cli::UsageError(e.what());
         }
         opts->campaign.command_line = swarmform::cli::invocation();
-        const int status = drive(variants, *opts, std::cout);
+        const int status = run_campaign_command(variants, *opts, std::cout);
         if (status != 0) throw swarmform::cli::UsageError("campaign stopped early");
       });
     }};

@@ -1,4 +1,4 @@
-/// The command-line driver both binaries share (command.hpp): collects the registered
+/// The verb registry both binaries share (command.hpp): collects the registered
 /// sub-commands and turns every error into one clear message and a non-zero exit status.
 #include <fcntl.h>
 #include <unistd.h>

@@ -1,7 +1,7 @@
 /// `swarmform-dev`: the developers' binary. The oracle verbs (orca, assign: one ORCA step and
 /// one assignment against the reference tables), the core's step benchmark (step-bench) and
 /// the CI gates (bench-compare, bench-history, science-check). The researchers' verbs are in
-/// `swarmform` (experiments/cli/); both share the driver in experiments/cli/command.cpp.
+/// `swarmform` (experiments/cli/); both share the verb registry in experiments/cli/command.cpp.
 #include "command.hpp"
 
 int main(int argc, char** argv) {

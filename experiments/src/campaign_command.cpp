@@ -76,7 +76,7 @@ std::string rules_caption(std::span<const Scenario> scenarios) {
 }
 
 std::string replay_command(const Scenario& sc, const reports::RunRecord& r,
-                           const DriverOptions& o) {
+                           const CampaignCommandOptions& o) {
   if (o.campaign.replay) return o.campaign.replay(sc, r.run);
   return replay_command(sc, r.run, o.campaign.seed, o.rules);
 }
@@ -84,7 +84,7 @@ std::string replay_command(const Scenario& sc, const reports::RunRecord& r,
 namespace {
 // Every record of this campaign that did not converge, with the command that replays it.
 void print_replays(std::span<const Scenario> scenarios, std::span<const reports::RunRecord> recs,
-                   const DriverOptions& o, std::ostream& out) {
+                   const CampaignCommandOptions& o, std::ostream& out) {
   bool header = false;
   for (const reports::RunRecord& r : recs) {
     if (r.converged) continue;
@@ -124,7 +124,7 @@ std::string check_jobs_text(const std::string& text) {
   return "";
 }
 
-void resolve_trace_options(DriverOptions& o) {
+void resolve_trace_options(CampaignCommandOptions& o) {
   TraceOptions& t = o.campaign.trace;
   if (o.trace_dir.empty()) {
     if (!o.trace_runs_text.empty()) throw std::invalid_argument("--trace-runs needs --trace DIR");
@@ -188,7 +188,7 @@ void check_run_index(std::span<const Scenario> scenarios, long run, bool quick,
 // Every file this campaign may write, checked before the first record: a name longer than the
 // file system allows (NAME_MAX, 255 bytes on Linux file systems) would otherwise fail after the
 // records were committed, as an unrelated "is the output folder writable?".
-void check_output_names(std::span<const Scenario> scenarios, const DriverOptions& o) {
+void check_output_names(std::span<const Scenario> scenarios, const CampaignCommandOptions& o) {
   constexpr std::size_t kNameMax = 255;
   for (const Scenario& sc : scenarios) {
     const std::string runs = std::to_string(std::max(sc.runs, 1) - 1);
@@ -220,7 +220,7 @@ void check_output_names(std::span<const Scenario> scenarios, const DriverOptions
 
 }  // namespace
 
-WorkEstimate estimate_work(std::span<const Scenario> scenarios, const DriverOptions& o) {
+WorkEstimate estimate_work(std::span<const Scenario> scenarios, const CampaignCommandOptions& o) {
   WorkEstimate w;
   w.jobs = effective_jobs(o.campaign.jobs);
   Shard shard;
@@ -269,7 +269,7 @@ void confirm_work(const WorkEstimate& w, bool yes, const std::string& what) {
                               "--yes to start it");
 }
 
-int drive(std::span<const Scenario> given, DriverOptions o, std::ostream& out) {
+int run_campaign_command(std::span<const Scenario> given, CampaignCommandOptions o, std::ostream& out) {
   const std::vector<Scenario> scenarios = apply_rules_option(given, o.rules);
   if (o.campaign.only_run >= 0)
     check_run_index(scenarios, o.campaign.only_run, o.campaign.quick, "--run");
@@ -334,7 +334,7 @@ int drive(std::span<const Scenario> given, DriverOptions o, std::ostream& out) {
 }
 
 int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Scenario> given,
-                 const DriverOptions& o, std::ostream& out) {
+                 const CampaignCommandOptions& o, std::ostream& out) {
   const std::vector<Scenario> scenarios = apply_rules_option(given, o.rules);
   const std::filesystem::path& dest = o.campaign.out;
   // Read and check everything before touching the output folder.

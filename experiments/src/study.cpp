@@ -402,19 +402,19 @@ void write_study_table(const StudyPlan& plan, std::span<const reports::RunRecord
   out << "\n" << md;
 }
 
-int run_study(const Study& study, const StudyOptions& options, DriverOptions driver,
+int run_study(const Study& study, const StudyOptions& options, CampaignCommandOptions command,
               std::ostream& out) {
   StudyPlan plan = expand_study(study, options);
-  plan.scenarios = apply_rules_option(plan.scenarios, driver.rules);
-  driver.campaign.probes = study.probes;
-  driver.campaign.probes.insert(driver.campaign.probes.end(), study.follow_ups.begin(),
-                                study.follow_ups.end());
-  driver.campaign.study = {study.name, options.runs, options.quick};
-  driver.campaign.seed = options.seed;
+  plan.scenarios = apply_rules_option(plan.scenarios, command.rules);
+  command.campaign.probes = study.probes;
+  command.campaign.probes.insert(command.campaign.probes.end(), study.follow_ups.begin(),
+                                 study.follow_ups.end());
+  command.campaign.study = {study.name, options.runs, options.quick};
+  command.campaign.seed = options.seed;
   // A variant exists only inside its study: its replay is the study's own command with --run I
   // (every variant's run I; the record is that run's).
-  driver.campaign.replay = [name = study.name, options, rules = driver.rules](const Scenario& sc,
-                                                                              long run) {
+  command.campaign.replay = [name = study.name, options, rules = command.rules](const Scenario& sc,
+                                                                                long run) {
     std::string cmd = "swarmform study " + name;
     if (options.quick) cmd += " --quick";
     if (options.runs > 0) cmd += " --runs " + std::to_string(options.runs);
@@ -422,10 +422,10 @@ int run_study(const Study& study, const StudyOptions& options, DriverOptions dri
     if (!rules.empty()) cmd += " --rules " + rules;
     return cmd + " --jobs 1 --out replay-" + sc.name + "-" + std::to_string(run);
   };
-  driver.extra_reports = [&plan](const Manifest&, std::span<const reports::RunRecord> records,
-                                 const std::filesystem::path& dir,
-                                 std::ostream& o) { write_study_table(plan, records, dir, o); };
-  return drive(plan.scenarios, std::move(driver), out);
+  command.extra_reports = [&plan](const Manifest&, std::span<const reports::RunRecord> records,
+                                  const std::filesystem::path& dir,
+                                  std::ostream& o) { write_study_table(plan, records, dir, o); };
+  return run_campaign_command(plan.scenarios, std::move(command), out);
 }
 
 void study_extra_reports(const Manifest& manifest, std::span<const reports::RunRecord> records,

@@ -134,12 +134,12 @@ long line_count(const fs::path& p) {
 }
 
 int drive_into(const fs::path& out, int jobs, const std::string& shard = "") {
-  DriverOptions d;
+  CampaignCommandOptions d;
   d.campaign = options(out, jobs);
   d.shard_text = shard;
   d.figures = false;
   std::ostringstream sink;
-  return drive(scenarios(), d, sink);
+  return run_campaign_command(scenarios(), d, sink);
 }
 
 }  // namespace
@@ -223,12 +223,12 @@ TEST(Campaign, RunOptionReplaysOneRecordExactly) {
   // computed, not recorded) and for a stratified series.
   const fs::path all = fresh_dir("run-all"), one = fresh_dir("run-one");
   ASSERT_EQ(drive_into(all, 2), 0);
-  DriverOptions d;
+  CampaignCommandOptions d;
   d.campaign = options(one, 1);
   d.campaign.only_run = 2;
   d.figures = false;
   std::ostringstream sink;
-  ASSERT_EQ(drive(scenarios(), d, sink), 0);
+  ASSERT_EQ(run_campaign_command(scenarios(), d, sink), 0);
   const auto full = read_records(all / "runs.jsonl").records;
   const auto picked = read_records(one / "runs.jsonl").records;
   ASSERT_EQ(picked.size(), 2u);  // run 2 of the level and of the series
@@ -254,7 +254,7 @@ TEST(Campaign, ShardsPlusMergeEqualOneProcess) {
   std::size_t total = 0;
   for (const auto& s : shards) total += read_records(s / "runs.jsonl").records.size();
   EXPECT_EQ(total, 14u);
-  DriverOptions d;
+  CampaignCommandOptions d;
   d.campaign = options(merged, 2);
   d.figures = false;
   std::ostringstream sink;
@@ -274,20 +274,20 @@ TEST(Campaign, MergeKeepsAScenarioWithoutRecords) {
   const std::vector<Scenario> sc = {parse_scenario(kLevel, "mini-level.toml"),
                                     parse_scenario(text, "mini-level-none.toml")};
   auto drive_quick = [&](const fs::path& out, const std::string& shard) {
-    DriverOptions d;
+    CampaignCommandOptions d;
     d.campaign = options(out, 1);
     d.campaign.quick = true;
     d.shard_text = shard;
     d.figures = false;
     std::ostringstream sink;
-    return drive(sc, d, sink);
+    return run_campaign_command(sc, d, sink);
   };
   const fs::path single = fresh_dir("none-single"), merged = fresh_dir("none-merged");
   ASSERT_EQ(drive_quick(single, ""), 0);
   std::vector<fs::path> shards = {fresh_dir("none-shard1"), fresh_dir("none-shard2")};
   ASSERT_EQ(drive_quick(shards[0], "1/2"), 0);
   ASSERT_EQ(drive_quick(shards[1], "2/2"), 0);
-  DriverOptions d;
+  CampaignCommandOptions d;
   d.campaign = options(merged, 1);
   d.figures = false;
   std::ostringstream sink;
@@ -299,12 +299,12 @@ TEST(Campaign, MergeKeepsAScenarioWithoutRecords) {
 
 TEST(Campaign, TablesCarryIntervalsAndTheCaptionNote) {
   const fs::path d = fresh_dir("caption");
-  DriverOptions o;
+  CampaignCommandOptions o;
   o.campaign = options(d, 2);
   o.figures = false;
   o.caption_note = "rules: text";
   std::ostringstream printed;
-  ASSERT_EQ(drive(scenarios(), o, printed), 0);
+  ASSERT_EQ(run_campaign_command(scenarios(), o, printed), 0);
   const std::string md31 = read(d / "table-3-1.md"), md32 = read(d / "table-3-2.md");
   // The caption's geometry is the scenario's (n_c = 4), and since the mini-level is not the
   // thesis's geometry its thesis columns are "-" with a note saying why.
@@ -332,7 +332,7 @@ TEST(Campaign, TablesCarryIntervalsAndTheCaptionNote) {
   EXPECT_NE(md32.find("B = 2000 resamples"), std::string::npos);
   EXPECT_NE(read(d / "table-3-2.csv").find(",bootstrap_resamples,bootstrap_seed,ci_level,"),
             std::string::npos);
-  // What drive() prints is what it wrote.
+  // What run_campaign_command() prints is what it wrote.
   EXPECT_NE(printed.str().find(md31), std::string::npos);
 }
 

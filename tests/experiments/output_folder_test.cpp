@@ -83,8 +83,9 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
-DriverOptions driver_options(const fs::path& out, std::uint64_t seed = kDefaultCampaignSeed) {
-  DriverOptions d;
+CampaignCommandOptions driver_options(const fs::path& out,
+                                      std::uint64_t seed = kDefaultCampaignSeed) {
+  CampaignCommandOptions d;
   d.campaign.out = out;
   d.campaign.jobs = 1;
   d.campaign.quiet = true;
@@ -93,10 +94,10 @@ DriverOptions driver_options(const fs::path& out, std::uint64_t seed = kDefaultC
   return d;
 }
 
-int drive_into(const fs::path& out, const std::vector<Scenario>& sc, DriverOptions d) {
+int drive_into(const fs::path& out, const std::vector<Scenario>& sc, CampaignCommandOptions d) {
   d.campaign.out = out;
   std::ostringstream sink;
-  return drive(sc, d, sink);
+  return run_campaign_command(sc, d, sink);
 }
 
 /// The message of the std::runtime_error `f` throws ("" when it does not throw).
@@ -174,7 +175,7 @@ TEST(FolderLock, CampaignAndMergeTakeTheLock) {
 
 TEST(Manifest, RecordsTheCampaignIdentity) {
   const fs::path d = fresh_dir("manifest");
-  DriverOptions o = driver_options(d, 42);
+  CampaignCommandOptions o = driver_options(d, 42);
   o.campaign.command_line = {"swarmform", "run", "x"};
   ASSERT_EQ(drive_into(d, both(), o), 0);
   const auto m = read_manifest(d);
@@ -201,7 +202,7 @@ TEST(Manifest, RecordsTheCampaignIdentity) {
 TEST(Manifest, ResumeWithAnotherSeedIsAnError) {
   const fs::path d = fresh_dir("resume-seed");
   ASSERT_EQ(drive_into(d, both(), driver_options(d, 1)), 0);
-  DriverOptions o = driver_options(d, 2);
+  CampaignCommandOptions o = driver_options(d, 2);
   o.campaign.resume = true;
   const std::string e = error_of([&] { drive_into(d, both(), o); });
   EXPECT_NE(e.find("campaign seed 1"), std::string::npos) << e;
@@ -216,7 +217,7 @@ TEST(Manifest, ResumeAfterEditingAScenarioIsAnError) {
   std::string edited = kLevel;
   edited.replace(edited.find("columns = 4"), 11, "columns = 2");
   const std::vector<Scenario> sc{parse_scenario(edited, "of-level.toml"), both()[1]};
-  DriverOptions o = driver_options(d);
+  CampaignCommandOptions o = driver_options(d);
   o.campaign.resume = true;
   const std::string e = error_of([&] { drive_into(d, sc, o); });
   EXPECT_NE(e.find("scenario 'of-level' was run from a different text"), std::string::npos) << e;
@@ -227,7 +228,7 @@ TEST(Manifest, ResumeOfAFolderWithoutManifestChecksTheRecords) {
   const fs::path d = fresh_dir("resume-legacy");
   ASSERT_EQ(drive_into(d, both(), driver_options(d, 1)), 0);
   fs::remove(d / kManifestFileName);
-  DriverOptions o = driver_options(d, 2);
+  CampaignCommandOptions o = driver_options(d, 2);
   o.campaign.resume = true;
   EXPECT_NE(error_of([&] { drive_into(d, both(), o); }).find("made with campaign seed 1"),
             std::string::npos);
@@ -244,7 +245,7 @@ TEST(Manifest, ResumeOfAFolderWithoutManifestChecksTheRecords) {
 
 TEST(Merge, ShardsOfDifferentSeedsAreRefused) {
   const fs::path a = fresh_dir("merge-a"), b = fresh_dir("merge-b"), out = fresh_dir("merge-out");
-  DriverOptions o = driver_options(a, 1);
+  CampaignCommandOptions o = driver_options(a, 1);
   o.shard_text = "1/2";
   ASSERT_EQ(drive_into(a, both(), o), 0);
   o.campaign.seed = 2;
@@ -263,7 +264,7 @@ TEST(Merge, ShardsOfDifferentSeedsAreRefused) {
   EXPECT_EQ(read_manifest(out)->campaign_seed, 1u);
   EXPECT_EQ(read_manifest(out)->shard, "merged");
   // An explicit --seed that disagrees is an error.
-  DriverOptions wrong = driver_options(fresh_dir("merge-out2"), 5);
+  CampaignCommandOptions wrong = driver_options(fresh_dir("merge-out2"), 5);
   wrong.seed_given = true;
   EXPECT_NE(error_of([&] { merge_shards(dirs, both(), wrong, sink); }).find("merge --seed 5"),
             std::string::npos);
@@ -278,7 +279,7 @@ TEST(Merge, NeverReplacesRecordsWithoutOverwriteAndOverwriteLeavesNoStaleOutput)
   ASSERT_EQ(drive_into(shard, level_only, driver_options(shard)), 0);
   std::ostringstream sink;
   const std::vector<fs::path> dirs{shard};
-  DriverOptions o = driver_options(old);
+  CampaignCommandOptions o = driver_options(old);
   EXPECT_NE(error_of([&] { merge_shards(dirs, level_only, o, sink); }).find("already holds"),
             std::string::npos);
   EXPECT_EQ(read(old / "runs.jsonl"), before);  // untouched
@@ -298,7 +299,7 @@ TEST(Campaign, OverwriteRemovesTheOldTables) {
   const fs::path d = fresh_dir("overwrite");
   ASSERT_EQ(drive_into(d, both(), driver_options(d)), 0);
   ASSERT_TRUE(fs::exists(d / "table-3-2.md"));
-  DriverOptions o = driver_options(d);
+  CampaignCommandOptions o = driver_options(d);
   o.campaign.overwrite = true;
   ASSERT_EQ(drive_into(d, {both()[0]}, o), 0);
   EXPECT_TRUE(fs::exists(d / "table-3-1.md"));
@@ -349,7 +350,7 @@ TEST(Campaign, AFolderWithOnlyRunsCsvIsNotTakenAsEmpty) {
   EXPECT_TRUE(holds_records(d));
   EXPECT_NE(error_of([&] { drive_into(d, both(), driver_options(d)); }).find("already holds"),
             std::string::npos);
-  DriverOptions o = driver_options(d);
+  CampaignCommandOptions o = driver_options(d);
   o.campaign.resume = true;
   EXPECT_NE(error_of([&] { drive_into(d, both(), o); }).find("holds runs.csv but no runs.jsonl"),
             std::string::npos);

@@ -61,13 +61,13 @@ TEST(ThesisColumns, TablesOfAnEditedLevelShowDashesAndSayWhy) {
   text = replaced(text, "count = 30", "count = 2");
   const Scenario edited = parse_scenario(text, "copy.toml");
   const fs::path d = swarmform::testing::scratch_dir("thesis-columns");
-  DriverOptions o;
+  CampaignCommandOptions o;
   o.campaign.out = d;
   o.campaign.quiet = true;
   o.campaign.jobs = 2;
   o.figures = false;
   std::ostringstream printed;
-  ASSERT_EQ(drive(std::span(&edited, 1), o, printed), 0);
+  ASSERT_EQ(run_campaign_command(std::span(&edited, 1), o, printed), 0);
   const std::string md = read(d / "table-3-1.md");
   EXPECT_NE(md.find("n_c = 5, d = 2 m. †: 0 of 0 tested cells (Welch's two-sample t-test, 5 %). "
                     "Thesis columns '-' for level-4: not the thesis's geometry or protocol (d = 2 "

@@ -4,7 +4,7 @@
 // scenario name, path or dict becomes an experiments::Scenario through the parser every file
 // goes through (a dict is written out as TOML text first, so it is validated exactly as a
 // file and its errors carry the same `SOURCE:LINE: key '...'` form); a campaign is
-// experiments::drive() (with out=) or run_campaign() into a temporary folder; a trace is
+// experiments::run_campaign_command() (with out=) or run_campaign() into a temporary folder; a trace is
 // simulate_run() with the TraceWriter of the CLI's --trace, read back from its CSV. Records
 // cross as the JSON lines of runs.jsonl (to_json_line), parsed by Python's json module, so
 // a record is the runs.jsonl line to the last bit.
@@ -418,7 +418,7 @@ py::list run(py::object spec, std::uint64_t seed, int jobs, std::string rules,
   std::sort(runs.begin(), runs.end());
   runs.erase(std::unique(runs.begin(), runs.end()), runs.end());
   check_runs(scenarios, runs);
-  DriverOptions o;
+  CampaignCommandOptions o;
   o.campaign.seed = seed;
   o.campaign.jobs = jobs;
   o.campaign.quick = quick;
@@ -434,11 +434,11 @@ py::list run(py::object spec, std::uint64_t seed, int jobs, std::string rules,
     o.campaign.out = out;
     run_interruptibly(
         [&](const std::atomic<bool>* cancel, std::function<void(long, long)> on_record) {
-          DriverOptions d = o;
+          CampaignCommandOptions d = o;
           d.campaign.cancel = cancel;
           d.campaign.on_record = std::move(on_record);
           std::ostringstream tables;  // the CLI prints them; here they are in the folder
-          drive(scenarios, d, tables);
+          run_campaign_command(scenarios, d, tables);
         },
         callback);
     records = selected(read_records(fs::path(out) / "runs.jsonl").records, scenarios, o.campaign);
@@ -852,7 +852,7 @@ py::list run_policy(py::object policy, py::dict scenario_dict, std::string key, 
   runs.erase(std::unique(runs.begin(), runs.end()), runs.end());
   check_runs(scenarios, runs);
   if (resume && overwrite) throw py::value_error("resume and overwrite exclude each other");
-  DriverOptions o;
+  CampaignCommandOptions o;
   o.campaign.seed = seed;
   o.campaign.jobs = 1;  // one thread: the policy's Python state is one object
   o.campaign.quick = quick;
@@ -888,7 +888,7 @@ py::list run_policy(py::object policy, py::dict scenario_dict, std::string key, 
       if (!out.empty()) {
         o.campaign.out = out;
         std::ostringstream tables_text;
-        drive(scenarios, o, tables_text);
+        run_campaign_command(scenarios, o, tables_text);
       } else {
         const std::vector<Scenario> ruled = apply_rules_option(scenarios, rules);
         confirm_work(estimate_work(ruled, o), o.yes, "this campaign");

@@ -231,7 +231,7 @@ struct CampaignResult {
 /// neither resume nor overwrite is set, or (resume) when its manifest or records were made with
 /// another campaign seed or another text of one of the scenarios. overwrite first removes
 /// every earlier output (remove_outputs). Writes manifest.json before the first record and
-/// again at the end. The caller holds the folder's FolderLock (drive() does).
+/// again at the end. The caller holds the folder's FolderLock (run_campaign_command() does).
 CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignOptions& options);
 
 /// Number of worker threads for `jobs` (0 = hardware concurrency, at least 1).

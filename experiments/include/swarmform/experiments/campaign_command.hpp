@@ -17,10 +17,10 @@
 namespace swarmform::experiments {
 
 /// Options shared by the campaign commands.
-struct DriverOptions {
+struct CampaignCommandOptions {
   CampaignOptions
       campaign;  ///< --out, --seed, --jobs, --quick, --resume, --overwrite, --quiet, --shard
-  std::string shard_text;   ///< raw --shard K/N (parsed by drive())
+  std::string shard_text;   ///< raw --shard K/N (parsed by run_campaign_command())
   bool figures = true;      ///< --no-figures turns the SVG figures off
   bool page = true;         ///< --no-page: no DIR/index.html at the end (`report DIR` writes it)
   bool seed_given = false;  ///< merge: --seed was passed (else the shards' seed is used)
@@ -29,14 +29,14 @@ struct DriverOptions {
   /// of the campaign's table scenarios (rules_caption()).
   std::string caption_note;
   std::string trace_dir;        ///< --trace DIR ("" = no traces)
-  std::string trace_runs_text;  ///< --trace-runs LIST (parsed by drive())
+  std::string trace_runs_text;  ///< --trace-runs LIST (parsed by run_campaign_command())
   double trace_rate_hz = 10.0;  ///< --trace-rate HZ
   bool trace_gzip = false;      ///< --trace-gzip
   bool yes = false;             ///< --yes: start a costly campaign without asking
   /// merge --allow-partial: merge a set with missing or unfinished shards, every caption saying
   /// "partial: K of N shards" (else such a set is refused)
   bool allow_partial = false;
-  /// Reports beyond the campaign's own (a study's table, study.hpp): called by drive() and
+  /// Reports beyond the campaign's own (a study's table, study.hpp): called by run_campaign_command() and
   /// merge_shards() after the tables and figures and before the page, with the folder's
   /// manifest, its records (canonical order) and the folder; prints to `out`. Not called for
   /// one shard of a sharded campaign. Empty: none.
@@ -63,7 +63,7 @@ struct WorkEstimate {
 
 /// The runs `scenarios` start under `o` (--quick, --run, --shard) and their estimated wall time
 /// (sum of Task::cost x kSecondsPerCostUnit / workers). --resume is not subtracted.
-WorkEstimate estimate_work(std::span<const Scenario> scenarios, const DriverOptions& o);
+WorkEstimate estimate_work(std::span<const Scenario> scenarios, const CampaignCommandOptions& o);
 
 /// "106704 runs, estimated 17.5 h on 2 workers" (s, min or h).
 std::string describe_work(const WorkEstimate& w);
@@ -77,7 +77,7 @@ void confirm_work(const WorkEstimate& w, bool yes, const std::string& what);
 /// Fills o.campaign.trace from the --trace options: --trace needs --run I (then run I is
 /// traced) or --trace-runs LIST, not both; --trace-runs/--trace-rate/--trace-gzip need --trace;
 /// the rate must be in (0, 1000] Hz. Throws std::invalid_argument naming the option.
-void resolve_trace_options(DriverOptions& o);
+void resolve_trace_options(CampaignCommandOptions& o);
 
 /// The scenarios with `rules` ("text" / "engine") as their rules profile (with_rules_profile);
 /// unchanged when `rules` is empty. Throws std::invalid_argument for another value.
@@ -85,7 +85,8 @@ std::vector<Scenario> apply_rules_option(std::span<const Scenario> scenarios,
                                          const std::string& rules);
 
 /// The command that replays record `r` of `sc` exactly (`swarmform run SRC --seed S --run I`).
-std::string replay_command(const Scenario& sc, const reports::RunRecord& r, const DriverOptions& o);
+std::string replay_command(const Scenario& sc, const reports::RunRecord& r,
+                           const CampaignCommandOptions& o);
 
 /// "Rules: engine (the thesis's engine; `--rules text` for the printed thesis)." for the table
 /// captions: the distinct RulesSpec::describe() of the scenarios that feed a table.
@@ -102,7 +103,7 @@ std::string check_jobs_text(const std::string& text);
 /// Binds the shared options to a CLI11 (sub)command `app` (a template so this header does not
 /// need CLI11; call it from experiments/cli).
 template <class App>
-void add_campaign_options(App& app, DriverOptions& o, bool with_quick = true) {
+void add_campaign_options(App& app, CampaignCommandOptions& o, bool with_quick = true) {
   app.add_option("--out", o.campaign.out, "output folder (created if missing)")
       ->capture_default_str();
   app.add_option("--jobs", o.campaign.jobs, "worker threads, 1 to 1024 (default: all cores)")
@@ -159,7 +160,8 @@ void add_campaign_options(App& app, DriverOptions& o, bool with_quick = true) {
 /// then the page OUT/index.html from them (unless --no-page; traces from --trace DIR, else
 /// OUT/traces), and prints the tables / summary to `out`. Returns the process exit status (0 ok, 1 when
 /// some run did not converge is NOT an error: status 0; 3 when stopped by the test hook).
-int drive(std::span<const Scenario> scenarios, DriverOptions options, std::ostream& out);
+int run_campaign_command(std::span<const Scenario> scenarios, CampaignCommandOptions options,
+                         std::ostream& out);
 
 /// Merges shard folders into `options.campaign.out`: reads every DIR/runs.jsonl and
 /// manifest.json, checks that overlapping records agree and that every folder has the same
@@ -169,6 +171,6 @@ int drive(std::span<const Scenario> scenarios, DriverOptions options, std::ostre
 /// is one of the inputs. `scenarios` supplies the report definitions (built-ins plus any
 /// --scenario files); a scenario text recorded in the shards' manifests replaces a built-in's.
 int merge_shards(std::span<const std::filesystem::path> dirs, std::span<const Scenario> scenarios,
-                 const DriverOptions& options, std::ostream& out);
+                 const CampaignCommandOptions& options, std::ostream& out);
 
 }  // namespace swarmform::experiments

@@ -7,7 +7,7 @@
 /// runs, its probes (per-run observers that write into the records, campaign.hpp RunProbe),
 /// its follow-up runs (probes that run further simulations from a finished run) and its table,
 /// built from the records alone. expand_study() turns it into scenarios, one per (variant,
-/// policy); run_study() runs them with drive() (driver.hpp), so a study's folder is a campaign
+/// policy); run_study() runs them with run_campaign_command() (campaign_command.hpp), so a study's folder is a campaign
 /// folder like any other: manifest.json (with a "study" entry), runs.csv, runs.jsonl, summary
 /// and figures, the page, plus the study's table study.{md,csv,tex}. Sharding, --resume and
 /// merge are the campaign's: the table is a function of the records, so a merged folder gets
@@ -158,13 +158,13 @@ StudyPlan expand_study(const Study& study, const StudyOptions& options);
 void write_study_table(const StudyPlan& plan, std::span<const reports::RunRecord> records,
                        const std::filesystem::path& dir, std::ostream& out);
 
-/// Runs a study: expand_study(), then drive() over its scenarios with its probes (the
-/// DriverOptions' --out, --jobs, --resume, --overwrite, --shard, --rules, ...), then its table
-/// (unless sharded: merge writes it), then the page. Returns drive()'s exit status.
-int run_study(const Study& study, const StudyOptions& options, DriverOptions driver,
+/// Runs a study: expand_study(), then run_campaign_command() over its scenarios with its probes (the
+/// CampaignCommandOptions' --out, --jobs, --resume, --overwrite, --shard, --rules, ...), then its table
+/// (unless sharded: merge writes it), then the page. Returns run_campaign_command()'s exit status.
+int run_study(const Study& study, const StudyOptions& options, CampaignCommandOptions command,
               std::ostream& out);
 
-/// The DriverOptions::extra_reports of `merge`: writes the study table of a folder whose
+/// The CampaignCommandOptions::extra_reports of `merge`: writes the study table of a folder whose
 /// manifest names a study (its scenarios' texts from the manifest); nothing otherwise.
 void study_extra_reports(const Manifest& manifest, std::span<const reports::RunRecord> records,
                          const std::filesystem::path& dir, std::ostream& out);
