@@ -230,4 +230,17 @@ void check_separation(const Reader& r, const std::vector<Vec2>& p,
 std::string spacing_below_robots(double d, const SimulationParams& sim);
 void check_physical(const toml::table& root, const Reader& top, Scenario& sc);
 void check_shape(const toml::table& root, const Reader& top, Scenario& sc);
+// scenario_tables.cpp
+void read_faults(const Reader& r, const SimulationParams& sim, FaultParams& f);
+void read_motion(const Reader& r, const SimulationParams& sim, const FormationDef& formation,
+                 MotionParams& m);
+void read_reorganise(const Reader& r, const Scenario& sc, ReorganiseParams& g);
+void read_formation(const Reader& r, FormationDef& f, bool& square);
+void read_shape(const Reader& r, FormationDef& f, bool square, const std::string& what);
+void read_simulation(const Reader& r, SimulationParams& p);
+void read_local(const Reader& r, local::LocalParams& p);
+void read_rules(const Reader& r, RulesSpec& rules, bool& last_row_explicit);
+void read_dcapt(const Reader& r, bool on, Scenario& sc);
+void read_plugin(const Reader& r, const toml::table* t, Scenario& sc);
+ReportSpec read_report(const Reader& r);
 }  // namespace swarmform::experiments::scenario_detail
