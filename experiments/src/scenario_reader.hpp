@@ -243,4 +243,6 @@ void read_rules(const Reader& r, RulesSpec& rules, bool& last_row_explicit);
 void read_dcapt(const Reader& r, bool on, Scenario& sc);
 void read_plugin(const Reader& r, const toml::table* t, Scenario& sc);
 ReportSpec read_report(const Reader& r);
+// scenario_generators.cpp
+void read_robots(const Reader& r, Scenario& sc);
 }  // namespace swarmform::experiments::scenario_detail
