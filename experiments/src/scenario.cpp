@@ -1,9 +1,14 @@
 // Strict TOML parsing of scenario files (scenario.hpp, format reference in
 // experiments/README.md). Design: every table is read through a `Reader` that first rejects
 // keys it does not know (naming the allowed ones), then reads each value with its type and
-// range; every message starts with "FILE:LINE: key 'table.key':". toml++ is used only here
-// (and by initial_configuration.cpp to name a region's line in an error).
+// range; every message starts with "FILE:LINE: key 'table.key':". This file holds the entry
+// points, the top-level table and the checks of the TOML text before toml++ sees it; the
+// Reader is in scenario_reader.hpp, the per-table readers in scenario_tables.cpp, the [robots]
+// generators in scenario_generators.cpp and the checks across tables in scenario_checks.cpp.
+// toml++ is used only by these files (and by initial_configuration.cpp to name a region's line
+// in an error).
 #include "swarmform/experiments/scenario.hpp"
+
 #include "scenario_reader.hpp"
 
 #include <algorithm>
