@@ -6,47 +6,23 @@
 #include <stdexcept>
 #include <string>
 
-#include "swarmform/core/det_math.hpp"
 #include "swarmform/core/rng.hpp"
+#include "swarmform/core/start_geometry.hpp"
 
 namespace swarmform {
-
-Vec2 uniform_in_disc(Rng& rng, Vec2 centre, double radius) {
-  const double rho = radius * std::sqrt(rng.uniform01());
-  const double phi = 2.0 * std::numbers::pi * rng.uniform01();
-  const SinCos d = det_sincos(phi);
-  return {centre.x + rho * d.cos, centre.y + rho * d.sin};
-}
 
 MovementScenario formation_scenario(int robots, std::uint64_t seed) {
   if (robots < 1) throw std::invalid_argument("formation scenario: robots must be >= 1");
   MovementScenario s;
-  const double radius = std::max(5.0, 0.9 * std::sqrt(static_cast<double>(robots)));
-  const Vec2 centre{0.0, -1.4};
-  constexpr double min_dist2 = 0.65 * 0.65;
+  DiscStartOptions o;
+  o.centre = {0.0, -1.4};
+  o.min_separation_m = 0.65;
+  o.radius_m = disc_radius(DiscRadiusRule::FormationBench, robots, o.min_separation_m);
+  o.sampling = DiscSampling::PolarTurn;
+  o.growth = DiscGrowth::Fixed;  // the radius rule leaves room (packing ~0.13): never hit
+  o.attempts = 100000000;
   Rng rng(seed);
-  // Rejection sampling against a coarse bucket grid so large N stays O(N).
-  const double cell = 0.65;
-  const int side = static_cast<int>(std::ceil(2.0 * radius / cell)) + 1;
-  std::vector<std::vector<int>> buckets(static_cast<std::size_t>(side) * side);
-  auto bucket_of = [&](Vec2 p, int& bx, int& by) {
-    bx = std::clamp(static_cast<int>((p.x - centre.x + radius) / cell), 0, side - 1);
-    by = std::clamp(static_cast<int>((p.y - centre.y + radius) / cell), 0, side - 1);
-  };
-  auto& pos = s.initial.positions;
-  while (static_cast<int>(pos.size()) < robots) {
-    const Vec2 p = uniform_in_disc(rng, centre, radius);
-    int bx, by;
-    bucket_of(p, bx, by);
-    bool ok = true;
-    for (int y = std::max(0, by - 1); ok && y <= std::min(side - 1, by + 1); ++y)
-      for (int x = std::max(0, bx - 1); ok && x <= std::min(side - 1, bx + 1); ++x)
-        for (int id : buckets[static_cast<std::size_t>(y) * side + x])
-          if (abs_sq(pos[static_cast<std::size_t>(id)] - p) < min_dist2) ok = false;
-    if (!ok) continue;
-    buckets[static_cast<std::size_t>(by) * side + bx].push_back(static_cast<int>(pos.size()));
-    pos.push_back(p);
-  }
+  s.initial.positions = disc_start(rng, robots, o).positions;
   for (int k = 0; k < robots; ++k) s.goals.push_back({(k % 10 - 4.5) * 1.4, -(k / 10) * 1.4});
   s.steps = robots <= 200 ? 3600 : robots <= 1000 ? 1600 : 240;
   return s;
@@ -56,13 +32,8 @@ MovementScenario circle_scenario(int robots) {
   if (robots < 1) throw std::invalid_argument("circle scenario: robots must be >= 1");
   MovementScenario s;
   const double radius = std::max(10.0, robots * 1.0 / (2.0 * std::numbers::pi));
-  for (int i = 0; i < robots; ++i) {
-    const double a = 2.0 * std::numbers::pi * i / robots;
-    const SinCos d = det_sincos(a);
-    const Vec2 p{radius * d.cos, radius * d.sin};
-    s.initial.positions.push_back(p);
-    s.goals.push_back(-p);
-  }
+  s.initial.positions = circle_start(robots, radius);
+  for (const Vec2& p : s.initial.positions) s.goals.push_back(-p);
   s.steps = robots <= 1000 ? 3600 : 800;
   return s;
 }

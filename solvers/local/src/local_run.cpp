@@ -2,14 +2,12 @@
 #include "swarmform/local/local_run.hpp"
 
 #include <chrono>
-#include <cmath>
-#include <numbers>
 #include <sstream>
-#include <stdexcept>
+#include <utility>
 
-#include "swarmform/core/det_math.hpp"
 #include "swarmform/core/rng.hpp"
 #include "swarmform/core/seed_streams.hpp"
+#include "swarmform/core/start_geometry.hpp"
 
 namespace swarmform::local {
 
@@ -30,39 +28,23 @@ FormationDef formation_of(const LocalRunSpec& spec) {
 }
 
 double disc_radius_floor(int robots, double min_separation_m) {
-  // Area needed at packing fraction 0.3 of discs of diameter min_separation_m.
-  const double area = robots * std::numbers::pi * 0.25 * min_separation_m * min_separation_m / 0.3;
-  return std::max(5.0, std::sqrt(area / std::numbers::pi));
+  return disc_radius(DiscRadiusRule::Packing030Floor5, robots, min_separation_m);
 }
 
 InitialConfiguration disc_start(const FormationSpace& formation, const LocalRunSpec& spec) {
   Rng rng(derive_seed(spec.seed, seed_stream::kLocalRunDisc));
-  const Vec2 centre = formation.to_world(1.0, 0.5 * (spec.columns - 1));
+  DiscStartOptions o;
+  o.centre = formation.to_world(1.0, 0.5 * (spec.columns - 1));
+  o.radius_m = spec.radius_m;
+  o.min_separation_m = spec.min_separation_m;
+  o.sampling = DiscSampling::PolarSigned;
+  o.growth = DiscGrowth::Fixed;
+  o.attempts = 1000000;
+  o.interleaved_headings = true;  // each robot's heading right after its position
+  DiscStart d = swarmform::disc_start(rng, spec.robots, o);
   InitialConfiguration init;
-  init.positions.reserve(static_cast<std::size_t>(spec.robots));
-  init.headings.reserve(static_cast<std::size_t>(spec.robots));
-  const double sep2 = spec.min_separation_m * spec.min_separation_m;
-  long rejected = 0;
-  while (static_cast<int>(init.positions.size()) < spec.robots) {
-    const double rad = spec.radius_m * std::sqrt(rng.uniform01());
-    const double ang = rng.uniform(-std::numbers::pi, std::numbers::pi);
-    const SinCos d = det_sincos(ang);
-    const Vec2 p{centre.x + rad * d.cos, centre.y + rad * d.sin};
-    bool ok = true;
-    for (const Vec2& q : init.positions)
-      if (abs_sq(p - q) < sep2) {
-        ok = false;
-        break;
-      }
-    if (!ok) {
-      if (++rejected > 1000000)
-        throw std::runtime_error("disc_start: cannot place " + std::to_string(spec.robots) +
-                                 " robots in radius " + std::to_string(spec.radius_m) + " m");
-      continue;
-    }
-    init.positions.push_back(p);
-    init.headings.push_back(rng.uniform(-std::numbers::pi, std::numbers::pi));
-  }
+  init.positions = std::move(d.positions);
+  init.headings = std::move(d.headings);
   return init;
 }
 

@@ -2,7 +2,9 @@
 /// \file movement_scenarios.hpp
 /// The two reference movement scenarios of shared/bench/reference-scenarios.md, shared by the
 /// benchmarks and the tests (and usable from the CLI), plus a policy that drives each robot to
-/// a fixed world point.
+/// a fixed world point. The start positions come from core/start_geometry.hpp (formation-N:
+/// disc_start() with DiscSampling::PolarTurn and DiscRadiusRule::FormationBench; circle-N:
+/// circle_start()), the one home of start geometry.
 ///  - formation-N: N robots uniform in a disc of radius max(5, 0.9 sqrt(N)) m centred at
 ///    (0, -1.4), minimum centre distance 0.65 m (rejection sampling, own RNG); robot k heads
 ///    for x = (k mod 10 - 4.5) 1.4, y = -floor(k / 10) 1.4 (arbitrary assignment, many crossings).
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "swarmform/core/simulation.hpp"
+#include "swarmform/core/start_geometry.hpp"
 
 namespace swarmform {
 
@@ -29,9 +32,6 @@ MovementScenario formation_scenario(int robots, std::uint64_t seed);
 MovementScenario circle_scenario(int robots);
 /// "formation" or "circle"; throws std::invalid_argument otherwise.
 MovementScenario movement_scenario(std::string_view name, int robots, std::uint64_t seed);
-
-/// Uniform point in the disc of radius `radius` around `centre` (inverse-CDF radius).
-Vec2 uniform_in_disc(class Rng& rng, Vec2 centre, double radius);
 
 /// Drives every robot to a fixed world point; the desired place is reported as (0, 0), so the
 /// convergence detector never fires (benchmarks run a fixed number of steps).

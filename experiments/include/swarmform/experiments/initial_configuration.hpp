@@ -12,7 +12,9 @@
 ///    diameter s, well below the ~0.55 jamming limit of random sequential placement), and
 ///    grown by 10 % whenever 2000 attempts fail to place a robot.
 /// Uniform points in a disc are drawn by rejection from the bounding square (no trigonometry,
-/// so the same bits on every libm); headings uniform in [-pi, pi) unless fixed.
+/// so the same bits on every libm); headings uniform in [-pi, pi) unless fixed. The draws are
+/// core/start_geometry.hpp's (disc_start() with its default options, fill_regions(),
+/// draw_headings()): this file only turns a scenario's [robots] keys into their options.
 #include <cstdint>
 
 #include "swarmform/core/swarm_state.hpp"

@@ -26,7 +26,9 @@ struct RandomSeriesInstance {
 /// R < 0.6 sqrt(n) m (at most 25% of the disc covered by 0.6 m discs), R is raised to that so
 /// that rejection sampling stays fast; every 20 000 consecutive rejections grow R by 5%.
 /// Points are drawn uniform in the disc by rejection from its bounding square (exact
-/// arithmetic, no trigonometry). Cost O(n) expected (grid-accelerated distance checks).
+/// arithmetic, no trigonometry). Drawn by core/start_geometry.hpp's disc_start()
+/// (DiscSampling::SquareRejectionSpan, DiscGrowth::KeepGrow, DiscRadiusRule::Packing025).
+/// Cost O(n log n) expected (ordered-grid distance checks).
 RandomSeriesInstance random_series_instance(int n, std::uint64_t seed);
 
 }  // namespace swarmform::assignment

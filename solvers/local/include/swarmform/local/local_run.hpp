@@ -33,11 +33,14 @@ FormationDef formation_of(const LocalRunSpec& spec);
 
 /// Uniform start in the disc of `spec.radius_m` around the middle of the second row, by
 /// rejection sampling with min_separation_m; headings uniform in [-pi, pi). Throws
-/// std::runtime_error when the disc cannot hold the robots (10^6 rejected draws).
+/// std::runtime_error when the disc cannot hold the robots (10^6 rejected draws). Drawn by
+/// core/start_geometry.hpp's disc_start() (DiscSampling::PolarSigned, DiscGrowth::Fixed,
+/// interleaved headings).
 InitialConfiguration disc_start(const FormationSpace& formation, const LocalRunSpec& spec);
 
 /// Smallest disc radius [m] that comfortably holds n robots at `min_separation_m`
-/// (packing fraction 0.3), never below 5 m: the lower end of the radius draw for large n.
+/// (packing fraction 0.3), never below 5 m: the lower end of the radius draw for large n
+/// (DiscRadiusRule::Packing030Floor5).
 double disc_radius_floor(int robots, double min_separation_m);
 
 /// Outcome of one run.
