@@ -8,8 +8,8 @@
 #include "toml.hpp"
 
 #include "swarmform/core/rng.hpp"
-#include "swarmform/core/start_geometry.hpp"
 #include "swarmform/core/seed_streams.hpp"
+#include "swarmform/core/start_geometry.hpp"
 
 namespace swarmform::experiments {
 namespace {
@@ -57,12 +57,11 @@ GeneratedConfiguration make_initial_configuration(const Scenario& sc, int n,
         const std::size_t g = *fill.failed_region;
         char sep[32];  // %g: 0.8, not 0.800000
         std::snprintf(sep, sizeof sep, "%g", spec.min_separation_m);
-        throw ScenarioError(sc.source + region_count_line(sc.text, g) + ": robots.region[" +
-                            std::to_string(g + 1) + "].count: the region cannot hold " +
-                            std::to_string(spec.regions[g].count) +
-                            " robots at min_separation_m = " + sep + " m (placed " +
-                            std::to_string(fill.placed_in_failed) +
-                            "; enlarge the region or lower the count)");
+        throw ScenarioError(
+            sc.source + region_count_line(sc.text, g) + ": robots.region[" + std::to_string(g + 1) +
+            "].count: the region cannot hold " + std::to_string(spec.regions[g].count) +
+            " robots at min_separation_m = " + sep + " m (placed " +
+            std::to_string(fill.placed_in_failed) + "; enlarge the region or lower the count)");
       }
       out.initial.positions = std::move(fill.positions);
       out.initial.headings = draw_headings(rng, out.initial.positions.size(), spec.heading_rad);

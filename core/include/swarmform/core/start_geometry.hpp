@@ -86,8 +86,8 @@ struct DiscStartOptions {
   double min_separation_m = 0.65;  ///< minimum centre distance of two robots [m], > 0
   DiscSampling sampling = DiscSampling::SquareRejection;  ///< how a point is drawn
   DiscGrowth growth = DiscGrowth::RestartGrow;            ///< when a robot does not fit
-  long attempts = 2000;         ///< failed draws before growing (or, Fixed, in all), >= 1
-  double growth_factor = 1.1;   ///< radius multiplier of a growth, > 1 (not used by Fixed)
+  long attempts = 2000;        ///< failed draws before growing (or, Fixed, in all), >= 1
+  double growth_factor = 1.1;  ///< radius multiplier of a growth, > 1 (not used by Fixed)
   /// Draw a heading U(-pi, pi) [rad] right after each placed robot (the local runner's order);
   /// else no headings are drawn (the caller draws them, e.g. draw_headings()).
   bool interleaved_headings = false;
@@ -95,9 +95,9 @@ struct DiscStartOptions {
 
 /// A generated start: positions, headings (when drawn) and the radius finally used.
 struct DiscStart {
-  std::vector<Vec2> positions;  ///< (robots) [m], pairwise distance >= min_separation_m
-  std::vector<double> headings; ///< (robots) [rad] with interleaved_headings, else empty
-  double radius_m = 0.0;        ///< radius after growth [m]
+  std::vector<Vec2> positions;   ///< (robots) [m], pairwise distance >= min_separation_m
+  std::vector<double> headings;  ///< (robots) [rad] with interleaved_headings, else empty
+  double radius_m = 0.0;         ///< radius after growth [m]
 };
 
 /// Places `robots` >= 0 robots in a disc by `options`, drawing from `rng`. Throws
