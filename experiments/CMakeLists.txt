@@ -36,10 +36,10 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/studies.inc.tmp "${study_inc}")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/studies.inc.tmp
                ${CMAKE_CURRENT_BINARY_DIR}/generated/studies.inc COPYONLY)
 
-# The report page's script and style (report/), embedded like the scenarios (src/html_report.cpp).
+# The report page's script and style (page/), embedded like the scenarios (src/page.cpp).
 set(report_inc "")
 foreach(asset js css)
-  set(f ${CMAKE_CURRENT_SOURCE_DIR}/report/report.${asset})
+  set(f ${CMAKE_CURRENT_SOURCE_DIR}/page/page.${asset})
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${f})
   file(READ ${f} content)
   string(TOUPPER ${asset} upper)
@@ -75,7 +75,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.inc.tmp
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.inc.tmp
                ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.inc COPYONLY)
 
-# The two binaries share one driver (cli/command.cpp: the verb registry, the error format);
+# The two binaries share one verb registry (cli/command.cpp: the verb registry, the error format);
 # each holds the verbs of its own folder's cmd_*.cpp. swarmform: the researchers' verbs
 # (cli/); swarmform-dev: the oracle, benchmark and CI verbs (dev/).
 add_library(swarmform_cli STATIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/command.cpp)
