@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <new>
 
-#include "swarmform/core/motion.hpp"
+#include "swarmform/core/moving_formation.hpp"
 #include "swarmform/core/movement_scenarios.hpp"
 #include "swarmform/core/neighbours.hpp"
 #include "swarmform/core/rng.hpp"

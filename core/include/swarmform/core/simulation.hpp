@@ -46,7 +46,7 @@
 #include "swarmform/core/drive.hpp"
 #include "swarmform/core/faults.hpp"
 #include "swarmform/core/formation.hpp"
-#include "swarmform/core/motion.hpp"
+#include "swarmform/core/moving_formation.hpp"
 #include "swarmform/core/neighbours.hpp"
 #include "swarmform/core/orca.hpp"
 #include "swarmform/core/physics.hpp"

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "swarmform/core/motion.hpp"
+#include "swarmform/core/moving_formation.hpp"
 #include "swarmform/experiments/scenario.hpp"
 #include "swarmform/reports/run_record.hpp"
 #include "swarmform/reports/statistics.hpp"

@@ -1,4 +1,4 @@
-// The moving formation (motion.hpp): the schedule against its closed form, the change times,
+// The moving formation (moving_formation.hpp): the schedule against its closed form, the change times,
 // the error summary on a series with a known answer, and whole runs whose robots follow.
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "swarmform/core/motion.hpp"
+#include "swarmform/core/moving_formation.hpp"
 #include "swarmform/core/simulation.hpp"
 
 using namespace swarmform;

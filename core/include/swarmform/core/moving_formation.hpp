@@ -1,5 +1,5 @@
 #pragma once
-/// \file motion.hpp
+/// \file moving_formation.hpp
 /// A moving formation: o(t) and b1(t) follow a schedule, and the formation error
 /// (distance of the robots to their desired places) is sampled over the run.
 ///

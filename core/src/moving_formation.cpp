@@ -1,5 +1,5 @@
-// The moving-formation schedule and its error summary (see motion.hpp for the design note).
-#include "swarmform/core/motion.hpp"
+// The moving-formation schedule and its error summary (design note: moving_formation.hpp).
+#include "swarmform/core/moving_formation.hpp"
 
 #include <algorithm>
 #include <numbers>
