@@ -1,4 +1,4 @@
-// The moving-formation schedule and its error summary (design note: moving_formation.hpp).
+// The moving-formation schedule and its error summary (see moving_formation.hpp for the design note).
 #include "swarmform/core/moving_formation.hpp"
 
 #include <algorithm>
@@ -11,7 +11,7 @@
 
 namespace swarmform {
 
-double MotionParams::path_time_s(Vec2 from) const {
+double MovingFormationParams::path_time_s(Vec2 from) const {
   double t = 0.0;
   Vec2 at = from;
   for (std::size_t k = 0; k < waypoints.size(); ++k) {
@@ -21,9 +21,11 @@ double MotionParams::path_time_s(Vec2 from) const {
   return t;
 }
 
-double MotionParams::duration(Vec2 from) const { return std::max(duration_s, path_time_s(from)); }
+double MovingFormationParams::duration(Vec2 from) const {
+  return std::max(duration_s, path_time_s(from));
+}
 
-void MotionParams::validate(double v_max) const {
+void MovingFormationParams::validate(double v_max) const {
   detail::require_range("motion.start_s", start_s, 0.0, 1e7, false);
   detail::require_range("motion.rotation_dps", rotation_dps, -90.0, 90.0, false);
   detail::require_range("motion.duration_s", duration_s, 0.0, 1e7, false);
@@ -91,7 +93,7 @@ FormationDef reorganised_formation(const FormationDef& before, const ReorganiseP
   return def;
 }
 
-FormationDef formation_at(const FormationDef& start, const MotionParams& m, double tau) {
+FormationDef formation_at(const FormationDef& start, const MovingFormationParams& m, double tau) {
   FormationDef f = start;
   const FormationPose pose = formation_pose_at(start, m, tau);
   f.origin = pose.origin;
@@ -99,7 +101,8 @@ FormationDef formation_at(const FormationDef& start, const MotionParams& m, doub
   return f;
 }
 
-FormationPose formation_pose_at(const FormationDef& start, const MotionParams& m, double tau) {
+FormationPose formation_pose_at(const FormationDef& start, const MovingFormationParams& m,
+                                double tau) {
   FormationPose f{start.origin, start.column_dir};
   tau = std::clamp(tau, 0.0, m.duration(start.origin));
   // o(t): walk the polyline; the segment in progress is interpolated.
@@ -126,7 +129,7 @@ FormationPose formation_pose_at(const FormationDef& start, const MotionParams& m
   return f;
 }
 
-std::vector<double> motion_change_times(const FormationDef& start, const MotionParams& m) {
+std::vector<double> motion_change_times(const FormationDef& start, const MovingFormationParams& m) {
   std::vector<double> out{0.0};
   double t = 0.0;
   Vec2 at = start.origin;
@@ -140,23 +143,24 @@ std::vector<double> motion_change_times(const FormationDef& start, const MotionP
   return out;
 }
 
-MotionSummary summarise_motion(const std::vector<FormationErrorSample>& series, double start_s,
-                               double end_s, const std::vector<double>& changes, double threshold_m,
-                               double spacing_m) {
-  MotionSummary s;
+MovingFormationSummary summarise_motion(const std::vector<FormationErrorSample>& series,
+                                        double start_s, double end_s,
+                                        const std::vector<double>& changes, double threshold_m,
+                                        double spacing_m) {
+  MovingFormationSummary s;
   if (!std::isfinite(start_s)) return s;
   s.start_s = start_s;
   s.end_s = end_s;
   // First sample time in [from, to) after which every sample in the interval is below the
   // threshold; NaN when the interval's last sample is not (or the interval has none).
   const auto settle_in = [&](double from, double to) {
-    double since = MotionSummary::kNaN;
+    double since = MovingFormationSummary::kNaN;
     for (const FormationErrorSample& e : series) {
       if (e.time_s < from - 1e-9 || e.time_s >= to - 1e-9) continue;
       if (e.mean_m < threshold_m) {
         if (std::isnan(since)) since = e.time_s;
       } else {
-        since = MotionSummary::kNaN;
+        since = MovingFormationSummary::kNaN;
       }
     }
     return since - from;

@@ -1,7 +1,8 @@
 // The simulation loop (see simulation.hpp for the step order and the Verlet-list contract):
 // parameters, construction, threads, the step, the run and its result. The neighbour lists are
-// in neighbour_lists.cpp, the movement step in movement_step.cpp, faults / a moving formation /
-// reorganisation in simulation_events.cpp; simulation_internal.hpp holds what they share.
+// in neighbour_lists.cpp, the movement step in movement_step.cpp, what run events may do in
+// run_event.cpp (the events: fault_event.cpp, moving_formation_event.cpp,
+// reorganise_event.cpp); simulation_internal.hpp holds what they share.
 #include "swarmform/core/simulation.hpp"
 
 #include <algorithm>
@@ -75,7 +76,8 @@ void FixedGoalPolicy::initialise(const PolicyContext& ctx, PolicyWriter& out) {
 }
 
 Simulation::Simulation(const FormationSpace& formation, const SimulationParams& params,
-                       const InitialConfiguration& initial, GoalPolicy& policy, std::uint64_t seed)
+                       const InitialConfiguration& initial, GoalPolicy& policy, std::uint64_t seed,
+                       std::vector<std::unique_ptr<RunEvent>> events)
     : formation_(formation), params_(params), policy_(policy) {
   params_.orca.time_step_s = 1.0 / params_.physics_rate_hz;
   params_.validate();
@@ -102,9 +104,6 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
     state_.heading_sin[r] = h.sin;
     state_.radius[r] = params_.robot_radius_m;
   }
-  if (params_.reorganise.any())  // the formation after the change must be valid too (validate())
-    (void)FormationSpace(
-        reorganised_formation(formation_.def(), params_.reorganise, static_cast<long>(n)));
   impl_ = std::make_unique<Impl>(params_, n);
   impl_->detector = ConvergenceDetector(params_.convergence, formation_.columns(), n);
   Impl& m = *impl_;
@@ -173,21 +172,30 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   m.pairs.resize(m.verlet_ids.capacity() + 1);
   m.touching.reserve(n * per_robot(2.0 * rad + 0.05));
   m.touching_prev.reserve(n * per_robot(2.0 * rad + 0.05));
-  setup_faults(seed);
+  m.seed = seed;
+  // Lost observations (faults.hpp): a filter of neighbours_within(), not an event.
+  m.dropout = params_.faults.dropout_probability > 0.0;
+  if (m.dropout) {
+    m.dropout_seed = derive_seed(seed, seed_stream::kDropout, seed_stream::kDropoutSub);
+    m.sense_tick.assign(n, 0);
+  }
+  // The run's events: the parameters' (in this order), then the caller's.
+  if (params_.faults.changes_robots()) m.run_events.push_back(make_fault_event(params_.faults));
+  if (params_.motion.any()) m.run_events.push_back(make_moving_formation_event(params_.motion));
+  if (params_.reorganise.any()) m.run_events.push_back(make_reorganise_event(params_.reorganise));
+  for (std::unique_ptr<RunEvent>& e : events) {
+    if (!e) throw std::invalid_argument("Simulation: a run event is null");
+    m.run_events.push_back(std::move(e));
+  }
+  RunEventActions actions(*this);
+  for (const auto& e : m.run_events) e->attach(actions);
   rebuild_neighbour_lists();
   PolicyContext ctx(*this);
   PolicyWriter out(state_, formation_);
   policy_.initialise(ctx, out);
   m.detector.goals_changed(state_);
   capture_frame();
-  m.reorganise = params_.reorganise.any();
-  if (params_.motion.any()) {
-    m.motion = true;
-    m.error_every = std::max(1L, std::lround(params_.sensing_period_s / dt_));
-    const auto max_steps = static_cast<long>(std::ceil(params_.time_limit_s / dt_ - 1e-9));
-    m.errors.reserve(static_cast<std::size_t>(max_steps / m.error_every + 2));
-    sample_formation_error();
-  }
+  for (const auto& e : m.run_events) e->start(actions);
 }
 
 Simulation::~Simulation() = default;
@@ -341,11 +349,10 @@ void Simulation::run_policy_instants() {
 void Simulation::step() {
   Impl& m = *impl_;
   if (m.finished) return;
-  if (m.robot_faults) apply_due_faults();
-  if (m.motion) advance_motion();
-  if (m.reorganise && !m.reorganised && !params_.reorganise.at_convergence &&
-      params_.reorganise.at_s <= time() + 1e-9 * dt_)
-    apply_reorganise();
+  if (!m.run_events.empty()) {  // the events act at the start of the step (run_event.hpp)
+    RunEventActions actions(*this);
+    for (const auto& e : m.run_events) e->before_step(actions);
+  }
   run_policy_instants();
   move_robots();
   // Physics: separate overlapping discs among Verlet pairs near contact.
@@ -379,45 +386,11 @@ void Simulation::step() {
     }
   }
   const double t = time();
-  if (m.motion) {
-    if (step_count_ % m.error_every == 0) sample_formation_error();
-    // The run cannot end before the motion has run (a pending or running motion, as a pending
-    // timed fault); waiting for the first convergence, the detector runs to find it.
-    const bool waiting = !m.motion_started && params_.motion.start_at_convergence;
-    if ((waiting || m.motion_done) && m.detector.observe(state_, t, policy_.settled())) {
-      if (waiting && m.detector.outcome().converged()) {
-        m.first_convergence = m.detector.outcome().convergence_time_s;
-        start_motion();  // the run goes on; the detector starts again after the motion
-      } else {
-        m.finished = true;
-      }
-    }
-  } else if (m.reorganise) {
-    // As the motion: no end before the change; at the first convergence when so configured.
-    const bool waiting = !m.reorganised && params_.reorganise.at_convergence;
-    if ((waiting || m.reorganised) && m.detector.observe(state_, t, policy_.settled())) {
-      if (waiting && m.detector.outcome().converged()) {
-        m.first_convergence = m.detector.outcome().convergence_time_s;
-        apply_reorganise();
-      } else {
-        m.finished = true;
-      }
-    }
-  } else if (!m.robot_faults) {
-    if (m.detector.observe(state_, t, policy_.settled())) m.finished = true;
-  } else if (!(m.pending[0] && !params_.faults.remove_at_convergence) && !m.pending[1] &&
-             !m.pending[2]) {
-    // With a timed fault still to come the run cannot end (its verdict would be about robots
-    // that are about to change), so the detector only runs after the last timed fault.
-    if (m.detector.observe(state_, t, policy_.settled())) {
-      if (m.pending[0] && m.detector.outcome().converged()) {
-        m.first_convergence = m.detector.outcome().convergence_time_s;
-        apply_fault(0);  // remove at convergence; the run goes on with the others
-      } else {
-        m.finished = true;
-      }
-    }
+  if (!m.run_events.empty()) {
+    RunEventActions actions(*this);
+    for (const auto& e : m.run_events) e->after_step(actions);
   }
+  end_of_step_convergence(t);
   if (m.observe_every > 0 && step_count_ % m.observe_every == 0) {
     m.last_observed = step_count_;
     m.observer(*this);
@@ -431,6 +404,26 @@ void Simulation::step() {
     capture_frame();
     ++m.next_record_time;
   }
+}
+
+void Simulation::end_of_step_convergence(double t) {
+  Impl& m = *impl_;
+  // While an event holds the end (a pending timed event, a formation still moving) the
+  // detector is not consulted: its verdict would be about a run that is about to change.
+  for (const auto& e : m.run_events)
+    if (e->holds_end()) return;
+  if (!m.detector.observe(state_, t, policy_.settled())) return;
+  bool goes_on = false;  // an event "at convergence" acts, and the run goes on
+  if (m.detector.outcome().converged()) {
+    const double t_c = m.detector.outcome().convergence_time_s;
+    RunEventActions actions(*this);
+    for (const auto& e : m.run_events)
+      if (e->waits_for_convergence()) {
+        e->at_convergence(actions, t_c);
+        goes_on = true;
+      }
+  }
+  if (!goes_on) m.finished = true;
 }
 
 SimulationResult Simulation::run(const std::function<void(double)>& progress) {
@@ -476,25 +469,9 @@ SimulationResult Simulation::result() const {
   res.deepest_penetration_m = m.deepest;
   res.residual_penetration_m = m.residual;
   res.goal_changes = m.goal_changes;
-  res.fault_time_s = m.fault_time;
-  res.first_convergence_s = m.first_convergence;
-  res.robots_taking_part = static_cast<int>(state_.size());
-  if (m.robot_faults)
-    res.robots_taking_part = static_cast<int>(std::count(m.part.begin(), m.part.end(), 1));
-  res.formation_reachable = formation_reachable();
   for (double len : state_.path_length) res.longest_path_m = std::max(res.longest_path_m, len);
   res.trajectory = m.frames;
-  res.reorganise_time_s = m.reorganise_time;
-  res.reorganise_at = m.reorganise_at;
-  if (m.motion) {
-    res.formation_error = m.errors;
-    if (m.motion_started) {
-      const double end = m.motion_start + m.motion_length;
-      res.motion = summarise_motion(m.errors, m.motion_start, end,
-                                    motion_change_times(m.motion_base, params_.motion),
-                                    params_.motion.settle_threshold_m, formation_.spacing());
-    }
-  }
+  for (const auto& e : m.run_events) e->report(*this, res.events);
   return res;
 }
 

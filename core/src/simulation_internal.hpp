@@ -1,8 +1,8 @@
 #pragma once
 // The private parts of a Simulation shared by its source files (simulation.cpp: construction,
 // the step and the run; neighbour_lists.cpp: Verlet and movement lists, neighbours_within;
-// movement_step.cpp: the movement step; simulation_events.cpp: faults, a moving formation,
-// reorganisation): Simulation::Impl, the per-chunk scratch of the threaded step and the
+// movement_step.cpp: the movement step; run_event.cpp: what run events may do; the events'
+// own files): Simulation::Impl, the per-chunk scratch of the threaded step and the
 // constants of the contact and sorting passes.
 #include <algorithm>
 #include <cstddef>
@@ -187,36 +187,22 @@ struct Simulation::Impl {
   double deepest = 0.0;
   double residual = 0.0;
 
-  // Injected faults (faults.hpp); all empty / off in a fault-free run.
-  bool robot_faults = false;         // remove, stop or join configured
-  bool dropout = false;              // dropout_probability > 0
-  std::uint64_t dropout_seed = 0;    // key of the counter-based dropout hash
-  std::vector<std::uint8_t> active;  // (robots) in the world: not removed, joined [robot_faults]
-  std::vector<std::uint8_t> part;    // (robots) takes part in policy and formation
-  std::vector<std::uint8_t> still;   // (robots) does not move: !active or stopped
-  std::vector<std::uint8_t> fixed;   // (robots) stopped: a static obstacle for the physics
+  // Robot presence (run_event.hpp Presence; RunEventActions::enable_presence()), used by the
+  // robot faults; all empty / off without it. The name says where it came from.
+  bool robot_faults = false;         // presence is on
+  std::vector<std::uint8_t> active;  // (robots) in the world: not Absent [robot_faults]
+  std::vector<std::uint8_t> part;    // (robots) takes part in policy and formation: Present
+  std::vector<std::uint8_t> still;   // (robots) does not move: Absent or Stopped
+  std::vector<std::uint8_t> fixed;   // (robots) Stopped: a static obstacle for the physics
+  // Lost observations (faults.hpp dropout; not an event: a filter of neighbours_within()).
+  bool dropout = false;                   // dropout_probability > 0
+  std::uint64_t dropout_seed = 0;         // key of the counter-based dropout hash
   std::vector<std::uint64_t> sense_tick;  // (robots) sensing instants so far [dropout]
-  std::vector<int> fault_ids[3];          // robots of each fault: 0 remove, 1 stop, 2 join
-  bool pending[3] = {false, false, false};
-  double fault_time = std::numeric_limits<double>::quiet_NaN();
-  double first_convergence = std::numeric_limits<double>::quiet_NaN();
 
-  // Moving formation (motion.hpp); all off / empty without motion.
-  bool motion = false;          // params.motion.any()
-  bool motion_started = false;  // the schedule runs (or has run)
-  bool motion_done = false;     // the schedule has reached its end
-  double motion_start = std::numeric_limits<double>::quiet_NaN();  // [s]
-  double motion_length = 0.0;                                      // duration of the motion [s]
-  FormationDef motion_base;                  // the formation when the motion started
-  FormationDef moving;                       // motion_base at the current pose (reused)
-  long error_every = 1;                      // steps between formation-error samples
-  std::vector<FormationErrorSample> errors;  // reserved once: never grows in the loop
-
-  // Reorganisation (reorganise.hpp); off without one.
-  bool reorganise = false;   // params.reorganise.any()
-  bool reorganised = false;  // the change has happened
-  double reorganise_time = std::numeric_limits<double>::quiet_NaN();
-  InitialConfiguration reorganise_at;
+  // Run events (run_event.hpp): the parameters' (faults, moving formation, reorganisation),
+  // then the caller's; empty without any.
+  std::vector<std::unique_ptr<RunEvent>> run_events;
+  std::uint64_t seed = 0;  // the constructor's seed (RunEventActions::seed())
 
   // Recorder.
   double record_period = 0.0;

@@ -185,14 +185,20 @@ SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_ki
                               std::uint64_t campaign_seed, std::vector<double> record_times,
                               const TraceOptions* trace, const RunWatch& watch, bool progress,
                               std::span<const ProbeFactory> probe_factories, int step_threads,
-                              const std::atomic<bool>* cancel) {
+                              const std::atomic<bool>* cancel,
+                              std::span<const EventFactory> event_factories) {
   const std::uint64_t seed = run_seed(sc, run, campaign_seed);
   const int n = sc.robot_count(run, seed);
   const GeneratedConfiguration config = make_initial_configuration(sc, n, seed);
   const FormationSpace space(sc.formation_for(n));
   std::unique_ptr<GoalPolicy> policy = make_policy(policy_kind, sc, seed, n);
+  std::vector<std::unique_ptr<RunEvent>> events;  // the caller's (the scenario's: the core's)
+  for (const EventFactory& f : event_factories) {
+    const ProbeRun about{sc, run, policy_kind, campaign_seed, seed, n};
+    if (auto e = f.make(about)) events.push_back(std::move(e));
+  }
   Simulation sim(space, sc.simulation, config.initial, *policy,
-                 derive_seed(seed, seed_stream::kSimulation));
+                 derive_seed(seed, seed_stream::kSimulation), std::move(events));
   sim.set_threads(step_threads);  // sequential below kParallelMinRobots robots
   if (!record_times.empty()) sim.record_at(std::move(record_times));
   std::unique_ptr<TraceWriter> writer;
@@ -257,18 +263,19 @@ std::optional<reports::FormationChange> formation_change(const Scenario& sc,
   if (!motion && !sc.simulation.reorganise.any()) return std::nullopt;
   reports::FormationChange c;
   c.kind = motion ? "motion" : "reorganise";
+  // From the event's outputs (core/moving_formation.hpp, core/reorganise.hpp).
+  const RunEventOutputs& ev = res.events;
   if (motion) {
-    const MotionSummary& m = res.motion;
-    c.time_s = m.start_s;
-    c.end_s = m.end_s;
-    c.settle_s = m.settle_s;
-    c.worst_settle_s = m.worst_settle_s;
-    c.settled_mean_m = m.settled_mean_m;
-    c.settled_max_m = m.settled_max_m;
-    c.moving_max_m = m.moving_max_m;
-    c.lost = m.lost;
+    c.time_s = ev.value("motion.start_s");
+    c.end_s = ev.value("motion.end_s");
+    c.settle_s = ev.value("motion.settle_s");
+    c.worst_settle_s = ev.value("motion.worst_settle_s");
+    c.settled_mean_m = ev.value("motion.settled_mean_m");
+    c.settled_max_m = ev.value("motion.settled_max_m");
+    c.moving_max_m = ev.value("motion.moving_max_m");
+    c.lost = ev.value("motion.lost") != 0.0;
   } else {
-    c.time_s = c.end_s = res.reorganise_time_s;
+    c.time_s = c.end_s = ev.value("reorganise.time_s");
   }
   if (res.outcome.converged() && std::isfinite(c.end_s))
     c.reconvergence_s = res.outcome.convergence_time_s - c.end_s;
@@ -298,7 +305,7 @@ void reset_peak_rss() {
 RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campaign_seed,
                        double reference_optimal_s, const TraceOptions* trace, bool own_peak_memory,
                        bool progress, std::span<const ProbeFactory> probes, int step_threads,
-                       const std::atomic<bool>* cancel) {
+                       const std::atomic<bool>* cancel, std::span<const EventFactory> events) {
   if (own_peak_memory) reset_peak_rss();
   auto t0 = Clock::now();
   RunRecord r;
@@ -311,9 +318,11 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
   const PolicyKind measured = task.reference ? PolicyKind::Optimal : sc.policy;
   r.policy = policy_label(sc, measured);
   const SimulationOutput main = simulate_run(sc, task.run, measured, campaign_seed, {}, trace, {},
-                                             progress, probes, step_threads, cancel);
+                                             progress, probes, step_threads, cancel, events);
   r.n = main.n;
-  r.probes = main.probes;
+  // The run events' outputs (the scenario's and the caller's), then the probes'.
+  r.probes = main.result.events.values;
+  r.probes.insert(r.probes.end(), main.probes.begin(), main.probes.end());
   r.columns = sc.formation_for(main.n).columns;
   r.steps = main.result.steps;
   r.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -335,8 +344,9 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
     r.optimal_time_s = reference_optimal_s;
   } else if (sc.pairing == Pairing::Paired) {
     t0 = Clock::now();
-    const SimulationOutput opt = simulate_run(sc, task.run, PolicyKind::Optimal, campaign_seed, {},
-                                              trace, {}, progress, {}, step_threads, cancel);
+    const SimulationOutput opt =
+        simulate_run(sc, task.run, PolicyKind::Optimal, campaign_seed, {}, trace, {}, progress, {},
+                     step_threads, cancel, events);
     r.paired_wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
     r.paired_steps = opt.result.steps;
     r.optimal_time_s = opt.result.outcome.converged() ? opt.result.outcome.convergence_time_s
@@ -450,6 +460,8 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
   std::vector<std::string> declared_probe_keys;
   for (const ProbeFactory& f : opt.probes)
     declared_probe_keys.insert(declared_probe_keys.end(), f.keys.begin(), f.keys.end());
+  for (const EventFactory& f : opt.events)
+    declared_probe_keys.insert(declared_probe_keys.end(), f.keys.begin(), f.keys.end());
   const std::vector<std::string> probe_keys = probe_keys_of(existing, declared_probe_keys);
   // canonical; repairs a CSV/JSONL mismatch
   write_records(opt.out, existing, sweep_keys, probe_keys);
@@ -559,7 +571,7 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
     return commit(t,
                   execute_task(scenarios[t.scenario], t, opt.seed, reports::kUndefined,
                                mine(t) ? &opt.trace : nullptr, jobs == 1, !opt.quiet, opt.probes,
-                               threads1, opt.cancel),
+                               threads1, opt.cancel, opt.events),
                   mine(t));
   });
   if (!stopped)
@@ -568,7 +580,7 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
       return commit(
           t,
           execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario], &opt.trace,
-                       jobs == 1, !opt.quiet, opt.probes, threads2, opt.cancel),
+                       jobs == 1, !opt.quiet, opt.probes, threads2, opt.cancel, opt.events),
           true);
     });
   result.computed = committed;

@@ -34,7 +34,6 @@ std::string measured_policy(const Scenario& sc, std::span<const RunRecord> recor
   return "local";
 }
 
-
 void write_file(const std::filesystem::path& path, const std::string& text, ReportOutputs& out) {
   write_file_atomic(path, text);  // a full disk leaves the old file or none, never a half one
   out.files.push_back(path);
@@ -499,9 +498,8 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
         if (!note.empty()) note += ' ';
         note += "Measured policy of " + sc->name +
                 (sc->plugin.path.rfind(kBuiltinPolicyPrefix, 0) == 0 ? ": the built-in policy "
-                                                                    : ": the plug-in ") +
-                which +
-                " in place of the local method.";
+                                                                     : ": the plug-in ") +
+                which + " in place of the local method.";
       }
       const std::vector<std::string> d = thesis_differences(*sc);
       if (d.empty()) continue;
@@ -711,10 +709,11 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
       });
     });
     std::vector<FormationErrorRun> runs;
+    std::vector<std::vector<FormationErrorSample>> series(kinds.size());
     for (std::size_t k = 0; k < kinds.size(); ++k) {
-      const double start = sims[k].result.motion.start_s;
-      runs.push_back(
-          {kinds[k], std::isfinite(start) ? start : 0.0, &sims[k].result.formation_error});
+      const double start = sims[k].result.events.value("motion.start_s");
+      series[k] = formation_error_series(sims[k].result.events);
+      runs.push_back({kinds[k], std::isfinite(start) ? start : 0.0, &series[k]});
     }
     write_file(
         opt.out / ("fig-motion-error-" + sc.name + ".svg"),

@@ -5,7 +5,7 @@
 // strata: 4 to 80 robots) with one [faults] setting and a 300 s time limit, under the local
 // method and, for the faults that change the robots, the optimal baseline (which re-solves at
 // the fault). A run counts as reachable unless stopped robots block the formation
-// (SimulationResult::formation_reachable); the re-convergence time is t_c - fault_time_s
+// (the fault event's output faults.reachable); the re-convergence time is t_c - fault_time_s
 // (from t = 0 for dropout and stale publications, which act from the start). The probe
 // `faults` records reachable, fault_time_s and, for a stop fault that did not converge, how
 // many robots hold a goal blocked by a stopped robot. Reachable runs that did not converge
@@ -27,8 +27,11 @@ class FaultProbe final : public RunProbe {
  public:
   explicit FaultProbe(const Scenario& sc) : sc_(sc) {}
   void finish(const Simulation& sim, const SimulationResult& res, ProbeValues& out) override {
-    out.emplace_back("reachable", res.formation_reachable ? 1.0 : 0.0);
-    out.emplace_back("fault_time_s", res.fault_time_s);
+    // The fault event's outputs (core/faults.hpp), under this study's older names; without a
+    // fault that changes the robots there is no event: reachable, no fault time.
+    const RunEventOutputs& ev = res.events;
+    out.emplace_back("reachable", ev.has("faults.reachable") ? ev.value("faults.reachable") : 1.0);
+    out.emplace_back("fault_time_s", ev.value("faults.time_s"));
     double blocked = reports::kUndefined;
     if (!res.outcome.converged() && sc_.simulation.faults.stop_fraction > 0.0) {
       // Is the goal of a robot taking part blocked by a stopped robot (closer than 2 r)?

@@ -27,7 +27,7 @@ double largest(const std::vector<double>& v) {
 
 StudyTable table(const StudyPlan& plan, std::span<const RunRecord> records) {
   const Scenario& sc = plan.bases.front();
-  const MotionParams& mp = sc.simulation.motion;
+  const MovingFormationParams& mp = sc.simulation.motion;
   const Scenario* local = plan.scenario(0, StudyPolicy::Local);
   StudyTable t;
   t.caption = "Moving formation `" + sc.name +

@@ -47,13 +47,12 @@ class FreshStart final : public RunProbe {
  public:
   explicit FreshStart(const ProbeRun& run) : run_(run) {}
   void finish(const Simulation&, const SimulationResult& res, ProbeValues& out) override {
-    const bool changed = std::isfinite(res.reorganise_time_s);
-    out.emplace_back("fresh_local_s", changed
-                                          ? fresh_start(run_, res.reorganise_at, PolicyKind::Local)
-                                          : reports::kUndefined);
-    out.emplace_back(
-        "fresh_optimal_s",
-        changed ? fresh_start(run_, res.reorganise_at, PolicyKind::Optimal) : reports::kUndefined);
+    const bool changed = std::isfinite(res.events.value("reorganise.time_s"));
+    const InitialConfiguration at = reorganise_poses(res.events);  // the poses at the change
+    out.emplace_back("fresh_local_s",
+                     changed ? fresh_start(run_, at, PolicyKind::Local) : reports::kUndefined);
+    out.emplace_back("fresh_optimal_s",
+                     changed ? fresh_start(run_, at, PolicyKind::Optimal) : reports::kUndefined);
   }
 
  private:

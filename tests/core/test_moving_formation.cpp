@@ -7,13 +7,34 @@
 #include <stdexcept>
 
 #include "swarmform/core/moving_formation.hpp"
+#include "swarmform/core/reorganise.hpp"
 #include "swarmform/core/simulation.hpp"
 
 using namespace swarmform;
 
 namespace {
-MotionParams path(std::vector<Vec2> wp, std::vector<double> v) {
-  MotionParams m;
+
+// The run events' outputs (core/run_event.hpp) read back as the summaries these tests check.
+[[maybe_unused]] MovingFormationSummary summary_of(const SimulationResult& r) {
+  const RunEventOutputs& e = r.events;
+  MovingFormationSummary s;
+  s.start_s = e.value("motion.start_s");
+  s.end_s = e.value("motion.end_s");
+  s.settle_s = e.value("motion.settle_s");
+  s.worst_settle_s = e.value("motion.worst_settle_s");
+  s.settled_mean_m = e.value("motion.settled_mean_m");
+  s.settled_max_m = e.value("motion.settled_max_m");
+  s.moving_max_m = e.value("motion.moving_max_m");
+  s.lost = e.value("motion.lost") != 0.0;
+  return s;
+}
+/// Without a fault event (no robot-changing fault) every formation place is reachable.
+[[maybe_unused]] bool reachable(const SimulationResult& r) {
+  return !r.events.has("faults.reachable") || r.events.value("faults.reachable") != 0.0;
+}
+
+MovingFormationParams path(std::vector<Vec2> wp, std::vector<double> v) {
+  MovingFormationParams m;
   m.waypoints = std::move(wp);
   m.speeds_mps = std::move(v);
   return m;
@@ -22,7 +43,7 @@ MotionParams path(std::vector<Vec2> wp, std::vector<double> v) {
 
 TEST(Motion, OriginFollowsThePolylineAtItsSpeeds) {
   FormationDef f;  // o = (0, 0)
-  const MotionParams m = path({{3.0, 0.0}, {3.0, 4.0}}, {0.3, 0.5});
+  const MovingFormationParams m = path({{3.0, 0.0}, {3.0, 4.0}}, {0.3, 0.5});
   EXPECT_DOUBLE_EQ(m.path_time_s(f.origin), 10.0 + 8.0);
   const FormationDef a = formation_at(f, m, 5.0);  // half-way along segment 0
   EXPECT_NEAR(a.origin.x, 1.5, 1e-12);
@@ -41,7 +62,7 @@ TEST(Motion, OriginFollowsThePolylineAtItsSpeeds) {
 
 TEST(Motion, ColumnDirectionRotatesAtTheRateUntilTheEnd) {
   FormationDef f;  // b1 = (0, 1): angle 90 degrees (x towards y)
-  MotionParams m;
+  MovingFormationParams m;
   m.rotation_dps = 5.0;
   m.duration_s = 12.0;
   for (const double tau : {0.0, 3.0, 7.5, 12.0, 30.0}) {
@@ -55,7 +76,7 @@ TEST(Motion, ColumnDirectionRotatesAtTheRateUntilTheEnd) {
 
 TEST(Motion, ChangeTimesAreStartCornersAndEnd) {
   FormationDef f;
-  MotionParams m = path({{3.0, 0.0}, {3.0, 4.0}}, {0.3, 0.5});
+  MovingFormationParams m = path({{3.0, 0.0}, {3.0, 4.0}}, {0.3, 0.5});
   const std::vector<double> c = motion_change_times(f, m);
   ASSERT_EQ(c.size(), 3u);
   EXPECT_DOUBLE_EQ(c[0], 0.0);
@@ -75,28 +96,28 @@ TEST(Motion, SummaryOfAKnownSeries) {
     if (std::fabs(t - 6.0) < 1e-9) mean = 0.5;
     s.push_back({t, mean, 3.0 * mean});
   }
-  const MotionSummary m = summarise_motion(s, 2.0, 8.0, {0.0, 4.0, 6.0}, 0.2, 1.4);
+  const MovingFormationSummary m = summarise_motion(s, 2.0, 8.0, {0.0, 4.0, 6.0}, 0.2, 1.4);
   EXPECT_NEAR(m.settle_s, 6.1 - 2.0, 1e-9);  // the jump at 6.0 restarts the settling
   EXPECT_NEAR(m.worst_settle_s, 1.0, 1e-9);  // start: 2 -> 3; corner 6 -> 6.1; end 8 -> 8
   EXPECT_NEAR(m.settled_mean_m, 0.1, 1e-12);
   EXPECT_NEAR(m.settled_max_m, 0.3, 1e-12);
   EXPECT_NEAR(m.moving_max_m, 3.0, 1e-12);
   EXPECT_FALSE(m.lost);  // 0.3 <= d/2 = 0.7
-  const MotionSummary tight = summarise_motion(s, 2.0, 8.0, {0.0, 4.0, 6.0}, 0.2, 0.5);
+  const MovingFormationSummary tight = summarise_motion(s, 2.0, 8.0, {0.0, 4.0, 6.0}, 0.2, 0.5);
   EXPECT_TRUE(tight.lost);  // 0.3 > 0.25
-  const MotionSummary never = summarise_motion(s, 2.0, 8.0, {0.0, 6.0}, 0.05, 1.4);
+  const MovingFormationSummary never = summarise_motion(s, 2.0, 8.0, {0.0, 6.0}, 0.05, 1.4);
   EXPECT_TRUE(std::isnan(never.settle_s));
   EXPECT_TRUE(never.lost);
 }
 
 TEST(Motion, ValidatorRejectsSpeedsAboveVmaxAndMismatchedLists) {
-  MotionParams m = path({{3.0, 0.0}}, {1.2});
+  MovingFormationParams m = path({{3.0, 0.0}}, {1.2});
   EXPECT_THROW(m.validate(1.1), std::invalid_argument);
   m.speeds_mps = {1.1};
   EXPECT_NO_THROW(m.validate(1.1));
   m.speeds_mps = {0.3, 0.3};
   EXPECT_THROW(m.validate(1.1), std::invalid_argument);
-  MotionParams r;
+  MovingFormationParams r;
   r.rotation_dps = 5.0;  // a rotation alone needs a duration
   EXPECT_THROW(r.validate(1.1), std::invalid_argument);
   r.rotation_dps = 120.0;
@@ -136,7 +157,7 @@ TEST(Motion, RobotsFollowAMovingRotatingFormation) {
   sp.motion.start_s = 1.0;
   Simulation sim(FormationSpace(p.def), sp, p.initial, policy, 7);
   const SimulationResult res = sim.run();
-  const MotionSummary& m = res.motion;
+  const MovingFormationSummary& m = summary_of(res);
   EXPECT_DOUBLE_EQ(m.start_s, 1.0);
   EXPECT_NEAR(m.end_s, 31.0, 1e-9);
   EXPECT_FALSE(m.lost);
@@ -159,10 +180,10 @@ TEST(Motion, RobotsFollowAMovingRotatingFormation) {
     EXPECT_LE(abs(st.position(r) - w), sp.convergence.epsilon_m + 1e-12);
   }
   // The series: one sample per sensing period from t = 0, the first at rest (error 0).
-  ASSERT_GT(res.formation_error.size(), 300u);
-  EXPECT_EQ(res.formation_error.front().time_s, 0.0);
-  EXPECT_LT(res.formation_error.front().max_m, 1e-12);
-  EXPECT_NEAR(res.formation_error[10].time_s, 1.0, 1e-9);
+  ASSERT_GT(formation_error_series(res.events).size(), 300u);
+  EXPECT_EQ(formation_error_series(res.events).front().time_s, 0.0);
+  EXPECT_LT(formation_error_series(res.events).front().max_m, 1e-12);
+  EXPECT_NEAR(formation_error_series(res.events)[10].time_s, 1.0, 1e-9);
 }
 
 TEST(Motion, StartsAtConvergenceAndIsDeterministic) {
@@ -179,11 +200,11 @@ TEST(Motion, StartsAtConvergenceAndIsDeterministic) {
   };
   const auto [res, hash] = once();
   // Already on their places: the first convergence is at t ~ 0 and the hold of 2 s ends it.
-  EXPECT_NEAR(res.first_convergence_s, 0.0, 0.02);
-  EXPECT_NEAR(res.motion.start_s, sp.convergence.hold_s, 0.02);
-  EXPECT_NEAR(res.motion.end_s - res.motion.start_s, 10.0, 1e-9);
+  EXPECT_NEAR(res.events.value("motion.first_convergence_s"), 0.0, 0.02);
+  EXPECT_NEAR(summary_of(res).start_s, sp.convergence.hold_s, 0.02);
+  EXPECT_NEAR(summary_of(res).end_s - summary_of(res).start_s, 10.0, 1e-9);
   EXPECT_TRUE(res.outcome.converged());
-  EXPECT_FALSE(res.motion.lost);
+  EXPECT_FALSE(summary_of(res).lost);
   EXPECT_EQ(once().second, hash);
 }
 

@@ -9,9 +9,10 @@
 #include <cstdlib>
 #include <new>
 
-#include "swarmform/core/moving_formation.hpp"
 #include "swarmform/core/movement_scenarios.hpp"
+#include "swarmform/core/moving_formation.hpp"
 #include "swarmform/core/neighbours.hpp"
+#include "swarmform/core/reorganise.hpp"
 #include "swarmform/core/rng.hpp"
 #include "swarmform/core/simulation.hpp"
 
@@ -348,7 +349,7 @@ TEST(Simulation, MovingFormationStepsAllocateNothing) {
   for (int s = 0; s < 1200; ++s) sim.step();  // 10 s more of motion: 100 error samples
   counting_allocator::armed = false;
   EXPECT_EQ(counting_allocator::allocations.load(), 0);
-  EXPECT_EQ(sim.result().formation_error.size(), 1u + 1800u / 12u);
+  EXPECT_EQ(formation_error_series(sim.result().events).size(), 1u + 1800u / 12u);
 }
 
 TEST(Simulation, MovingPathFormationStepsAllocateNothing) {

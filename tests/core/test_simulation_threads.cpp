@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "swarmform/core/movement_scenarios.hpp"
+#include "swarmform/core/moving_formation.hpp"
+#include "swarmform/core/reorganise.hpp"
 #include "swarmform/core/simulation.hpp"
 
 using namespace swarmform;
@@ -62,7 +64,9 @@ void expect_same(const Trace& a, const Trace& b, const char* what) {
   EXPECT_EQ(a.result.deepest_penetration_m, b.result.deepest_penetration_m) << what;
   EXPECT_EQ(a.result.residual_penetration_m, b.result.residual_penetration_m) << what;
   EXPECT_EQ(a.result.longest_path_m, b.result.longest_path_m) << what;
-  EXPECT_EQ(a.result.robots_taking_part, b.result.robots_taking_part) << what;
+  EXPECT_EQ(a.result.events.value("faults.robots_taking_part"),
+            b.result.events.value("faults.robots_taking_part"))
+      << what;
 }
 
 /// 1 thread (the sequential path) against 2, 3 and 7 chunks.
@@ -111,7 +115,7 @@ TEST(SimulationThreads, FaultsSameStateAtEveryStep) {
   p.faults.join_at_s = 3.0;
   p.faults.dropout_probability = 0.2;
   const Trace one = run(sc, p, 720, 1);
-  EXPECT_EQ(one.result.robots_taking_part, 500 - 50 - 50);
+  EXPECT_EQ(one.result.events.value("faults.robots_taking_part"), 500 - 50 - 50);
   check_thread_counts(sc, p, 720);
 }
 

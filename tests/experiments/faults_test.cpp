@@ -16,7 +16,9 @@
 #include "swarmform/assignment/optimal_policy.hpp"
 #include "swarmform/core/convergence.hpp"
 #include "swarmform/core/faults.hpp"
+#include "swarmform/core/moving_formation.hpp"
 #include "swarmform/core/physics.hpp"
+#include "swarmform/core/reorganise.hpp"
 #include "swarmform/core/rng.hpp"
 #include "swarmform/core/simulation.hpp"
 #include "swarmform/experiments/builtin.hpp"
@@ -32,6 +34,25 @@ using namespace swarmform;
 using namespace swarmform::experiments;
 
 namespace {
+
+// The run events' outputs (core/run_event.hpp) read back as the summaries these tests check.
+[[maybe_unused]] MovingFormationSummary summary_of(const SimulationResult& r) {
+  const RunEventOutputs& e = r.events;
+  MovingFormationSummary s;
+  s.start_s = e.value("motion.start_s");
+  s.end_s = e.value("motion.end_s");
+  s.settle_s = e.value("motion.settle_s");
+  s.worst_settle_s = e.value("motion.worst_settle_s");
+  s.settled_mean_m = e.value("motion.settled_mean_m");
+  s.settled_max_m = e.value("motion.settled_max_m");
+  s.moving_max_m = e.value("motion.moving_max_m");
+  s.lost = e.value("motion.lost") != 0.0;
+  return s;
+}
+/// Without a fault event (no robot-changing fault) every formation place is reachable.
+[[maybe_unused]] bool reachable(const SimulationResult& r) {
+  return !r.events.has("faults.reachable") || r.events.value("faults.reachable") != 0.0;
+}
 
 // A small explicit case: 9 robots in a loose 3 x 3 block below a 3-column formation.
 std::string scenario_text(const std::string& faults, const std::string& kind = "optimal") {
@@ -283,9 +304,9 @@ TEST(Faults, RemovedRobotsLeaveAndTheRestRefillTheFormation) {
     for (const int id : ids) EXPECT_TRUE(run.sim->takes_part(id));
   }
   ASSERT_TRUE(res.outcome.converged()) << to_string(res.outcome.label);
-  EXPECT_EQ(res.robots_taking_part, 6);
-  EXPECT_NEAR(res.fault_time_s, 2.0, 1e-9);
-  EXPECT_GT(res.outcome.convergence_time_s, res.fault_time_s);
+  EXPECT_EQ(res.events.value("faults.robots_taking_part"), 6);
+  EXPECT_NEAR(res.events.value("faults.time_s"), 2.0, 1e-9);
+  EXPECT_GT(res.outcome.convergence_time_s, res.events.value("faults.time_s"));
   EXPECT_TRUE(valid_for_participants(*run.sim));  // 6 robots: two full rows of 3
   for (int r = 0; r < 9; ++r) {
     if (!run.sim->takes_part(r)) continue;
@@ -299,17 +320,18 @@ TEST(Faults, RemovalAtConvergenceThenReconvergence) {
         scenario_text("remove_fraction = 0.34\nremove_at_convergence = true\n", kind);
     FaultRun run(text);
     const SimulationResult res = run.sim->run();
-    ASSERT_TRUE(std::isfinite(res.first_convergence_s)) << kind;
-    EXPECT_GE(res.fault_time_s, res.first_convergence_s) << kind;
+    ASSERT_TRUE(std::isfinite(res.events.value("faults.first_convergence_s"))) << kind;
+    EXPECT_GE(res.events.value("faults.time_s"), res.events.value("faults.first_convergence_s"))
+        << kind;
     ASSERT_TRUE(res.outcome.converged()) << kind << " " << to_string(res.outcome.label);
-    EXPECT_GT(res.outcome.convergence_time_s, res.fault_time_s) << kind;
-    EXPECT_EQ(res.robots_taking_part, 6) << kind;
+    EXPECT_GT(res.outcome.convergence_time_s, res.events.value("faults.time_s")) << kind;
+    EXPECT_EQ(res.events.value("faults.robots_taking_part"), 6) << kind;
     EXPECT_TRUE(valid_for_participants(*run.sim)) << kind;
     // The fault-free run converges exactly when the faulty one first did (same run until then).
     FaultRun clean(scenario_text("", kind));
     const SimulationResult c = clean.sim->run();
     ASSERT_TRUE(c.outcome.converged());
-    EXPECT_EQ(c.outcome.convergence_time_s, res.first_convergence_s) << kind;
+    EXPECT_EQ(c.outcome.convergence_time_s, res.events.value("faults.first_convergence_s")) << kind;
   }
 }
 
@@ -341,8 +363,8 @@ TEST(Faults, StoppedRobotsStayPutAreUnseenButAvoided) {
     for (const int id : ids) EXPECT_TRUE(run.sim->takes_part(id));
   }
   const SimulationResult res = run.sim->result();
-  EXPECT_EQ(res.robots_taking_part, 7);
-  if (res.formation_reachable) {
+  EXPECT_EQ(res.events.value("faults.robots_taking_part"), 7);
+  if (reachable(res)) {
     ASSERT_TRUE(res.outcome.converged()) << to_string(res.outcome.label);
     EXPECT_TRUE(valid_for_participants(*run.sim));
   }
@@ -368,7 +390,7 @@ stop_fraction = 0.2
   // Which robot stops is drawn from the seed: a seed that stops robot 0 (on place (0, 1)).
   EXPECT_TRUE(with_seed_where(text, 0, false, [](Simulation& sim, const GoalPolicy&) {
     const SimulationResult res = sim.run();
-    EXPECT_FALSE(res.formation_reachable);  // 4 robots need row 0 full: (0, 1) is blocked
+    EXPECT_FALSE(reachable(res));  // 4 robots need row 0 full: (0, 1) is blocked
     EXPECT_FALSE(res.outcome.converged());
   }));
 }
@@ -396,7 +418,7 @@ TEST(Faults, LocalMethodReconvergesAroundStoppedRobots) {
   for (long run = 0; run < 91; ++run) {
     const SimulationOutput out = simulate_run(avoid, run, PolicyKind::Local, kDefaultCampaignSeed);
     ASSERT_LE(out.n, 16);
-    if (!out.result.formation_reachable) continue;
+    if (!reachable(out.result)) continue;
     ++reachable;
     EXPECT_TRUE(out.result.outcome.converged())
         << "run " << run << " (n = " << out.n << "): " << to_string(out.result.outcome.label);
@@ -405,7 +427,7 @@ TEST(Faults, LocalMethodReconvergesAroundStoppedRobots) {
   for (long run : {55L, 73L, 87L}) {
     const SimulationOutput before =
         simulate_run(unseen, run, PolicyKind::Local, kDefaultCampaignSeed);
-    ASSERT_TRUE(before.result.formation_reachable) << run;
+    ASSERT_TRUE(reachable(before.result)) << run;
     EXPECT_FALSE(before.result.outcome.converged()) << run;
   }
 }
@@ -442,7 +464,7 @@ TEST(Faults, LocalMethodReconvergesWhereAStoppedRobotCutsARow) {
   for (const Case c :
        {Case{30, kDefaultCampaignSeed}, Case{43, kDefaultCampaignSeed}, Case{38, 9972}}) {
     const SimulationOutput out = simulate_run(sc, c.run, PolicyKind::Local, c.campaign);
-    ASSERT_TRUE(out.result.formation_reachable) << c.run;
+    ASSERT_TRUE(reachable(out.result)) << c.run;
     EXPECT_TRUE(out.result.outcome.converged())
         << "run " << c.run << " (n = " << out.n << "): " << to_string(out.result.outcome.label);
   }
@@ -463,7 +485,7 @@ TEST(Faults, LocalMethodDrivesOutOfAPocketBetweenStoppedRobots) {
   const SimulationOutput out =
       simulate_run(sc, 73, PolicyKind::Local, kDefaultCampaignSeed, {}, nullptr, count_exits);
   ASSERT_EQ(out.n, 77);
-  ASSERT_TRUE(out.result.formation_reachable);
+  ASSERT_TRUE(reachable(out.result));
   EXPECT_TRUE(out.result.outcome.converged()) << to_string(out.result.outcome.label);
   EXPECT_GE(exits, 1);
 }
@@ -493,7 +515,7 @@ stop_fraction = 0.8
   // The seed draws which robot keeps moving: robot 4.
   EXPECT_TRUE(with_seed_where(text, 4, true, [](Simulation& sim, const GoalPolicy& policy) {
     const SimulationResult res = sim.run();
-    ASSERT_TRUE(res.formation_reachable);
+    ASSERT_TRUE(reachable(res));
     EXPECT_TRUE(res.outcome.converged()) << to_string(res.outcome.label) << ", robot 4 at "
                                          << sim.state().x[4] << ", " << sim.state().y[4];
     EXPECT_TRUE(valid_for_participants(sim));
@@ -557,9 +579,9 @@ TEST(Faults, LateJoinersAreAbsentThenJoin) {
   const SimulationResult res = run.sim->run();
   EXPECT_TRUE(run.not_taking_part().empty());
   ASSERT_TRUE(res.outcome.converged()) << to_string(res.outcome.label);
-  EXPECT_NEAR(res.fault_time_s, 5.0, 1e-9);
+  EXPECT_NEAR(res.events.value("faults.time_s"), 5.0, 1e-9);
   EXPECT_GE(res.outcome.convergence_time_s, 5.0);  // no verdict before the last fault
-  EXPECT_EQ(res.robots_taking_part, 9);
+  EXPECT_EQ(res.events.value("faults.robots_taking_part"), 9);
   EXPECT_TRUE(valid_for_participants(*run.sim));
 }
 
@@ -606,7 +628,7 @@ TEST(Faults, ZeroFaultsKeepTheFaultFreeBits) {
     const SimulationOutput y = simulate_run(b, 0, b.policy, 3);
     EXPECT_EQ(x.result.steps, y.result.steps);
     EXPECT_EQ(x.result.outcome.convergence_time_s, y.result.outcome.convergence_time_s);
-    EXPECT_TRUE(std::isnan(x.result.fault_time_s));
+    EXPECT_TRUE(std::isnan(x.result.events.value("faults.time_s")));
     ASSERT_EQ(x.final_positions.size(), y.final_positions.size());
     for (std::size_t r = 0; r < x.final_positions.size(); ++r) {
       EXPECT_EQ(x.final_positions[r].x, y.final_positions[r].x);

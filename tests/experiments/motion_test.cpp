@@ -13,6 +13,8 @@
 
 #include "../support/scenario_errors.hpp"
 #include "../support/scratch_dir.hpp"
+#include "swarmform/core/moving_formation.hpp"
+#include "swarmform/core/reorganise.hpp"
 #include "swarmform/experiments/builtin.hpp"
 #include "swarmform/experiments/campaign.hpp"
 #include "swarmform/experiments/records_io.hpp"
@@ -24,6 +26,26 @@ using namespace swarmform;
 using namespace swarmform::experiments;
 
 namespace {
+
+// The run events' outputs (core/run_event.hpp) read back as the summaries these tests check.
+[[maybe_unused]] MovingFormationSummary summary_of(const SimulationResult& r) {
+  const RunEventOutputs& e = r.events;
+  MovingFormationSummary s;
+  s.start_s = e.value("motion.start_s");
+  s.end_s = e.value("motion.end_s");
+  s.settle_s = e.value("motion.settle_s");
+  s.worst_settle_s = e.value("motion.worst_settle_s");
+  s.settled_mean_m = e.value("motion.settled_mean_m");
+  s.settled_max_m = e.value("motion.settled_max_m");
+  s.moving_max_m = e.value("motion.moving_max_m");
+  s.lost = e.value("motion.lost") != 0.0;
+  return s;
+}
+/// Without a fault event (no robot-changing fault) every formation place is reachable.
+[[maybe_unused]] bool reachable(const SimulationResult& r) {
+  return !r.events.has("faults.reachable") || r.events.value("faults.reachable") != 0.0;
+}
+
 const std::string kBase = R"(name = "t"
 [robots]
 generator = "disc"
@@ -48,7 +70,7 @@ duration_s = 30.0
 settle_threshold_m = 0.25
 )",
                                      "ok.toml");
-  const MotionParams& m = sc.simulation.motion;
+  const MovingFormationParams& m = sc.simulation.motion;
   EXPECT_TRUE(m.any());
   EXPECT_FALSE(m.start_at_convergence);
   EXPECT_EQ(m.start_s, 5.0);
@@ -123,7 +145,7 @@ TEST(MotionScenario, BuiltinMeetsTheTargetOnItsQuickRuns) {
   for (const long run : sc.quick_run_indices())
     for (const PolicyKind kind : {PolicyKind::Local, PolicyKind::Optimal}) {
       const SimulationOutput out = simulate_run(sc, run, kind, kDefaultCampaignSeed);
-      const MotionSummary& m = out.result.motion;
+      const MovingFormationSummary& m = summary_of(out.result);
       ASSERT_TRUE(std::isfinite(m.start_s)) << run << to_string(kind);  // converged, then moved
       EXPECT_FALSE(m.lost) << run << to_string(kind) << " max " << m.settled_max_m;
       EXPECT_LT(m.settled_mean_m, 0.2) << run << to_string(kind);
@@ -155,8 +177,9 @@ TEST(MotionScenario, RunWritesRun0sFormationErrorFigureForBothPolicies) {
   // Every 5th sample from the motion's start to the end of the run.
   const SimulationOutput local = simulate_run(sc, 0, PolicyKind::Local, kDefaultCampaignSeed);
   std::size_t expected = 0;
-  for (std::size_t q = 0; q < local.result.formation_error.size(); q += 5)
-    expected += local.result.formation_error[q].time_s >= local.result.motion.start_s;
+  const std::vector<FormationErrorSample> series = formation_error_series(local.result.events);
+  for (std::size_t q = 0; q < series.size(); q += 5)
+    expected += series[q].time_s >= summary_of(local.result).start_s;
   const std::string one = R"(fill="#1f77b4")";  // the local mean series' colour
   std::size_t drawn = 0;
   for (std::size_t at = svg.find(one); at != std::string::npos; at = svg.find(one, at + 1)) ++drawn;
@@ -318,9 +341,9 @@ at_convergence = true
       const std::string what = std::string(to_string(c.shape)) + " " + to_string(kind);
       const SimulationOutput out = simulate_run(sc, 0, kind, kDefaultCampaignSeed);
       const SimulationResult& res = out.result;
-      ASSERT_TRUE(std::isfinite(res.reorganise_time_s)) << what;
+      ASSERT_TRUE(std::isfinite(res.events.value("reorganise.time_s"))) << what;
       ASSERT_TRUE(res.outcome.converged()) << what;
-      EXPECT_GT(res.outcome.convergence_time_s, res.reorganise_time_s) << what;
+      EXPECT_GT(res.outcome.convergence_time_s, res.events.value("reorganise.time_s")) << what;
       ASSERT_EQ(out.final_positions.size(), 12u);
       std::vector<long> taken;
       int off_the_column = 0;
@@ -352,14 +375,16 @@ TEST(ReorganiseScenario, BuiltinReconvergesAndItsComparisonRunsStartWhereItChang
   for (const PolicyKind kind : {PolicyKind::Local, PolicyKind::Optimal}) {
     const SimulationOutput out = simulate_run(sc, run, kind, kDefaultCampaignSeed);
     const SimulationResult& res = out.result;
-    ASSERT_TRUE(std::isfinite(res.reorganise_time_s)) << to_string(kind);
+    ASSERT_TRUE(std::isfinite(res.events.value("reorganise.time_s"))) << to_string(kind);
     // The change comes when the detector decides: at t_c (engine end test), or after the hold.
     const double hold =
         sc.rules.end_test == RuleChoice::Text ? sc.simulation.convergence.hold_s : 0.0;
-    EXPECT_NEAR(res.reorganise_time_s - res.first_convergence_s, hold, 1.0 / 120.0 + 1e-9);
+    EXPECT_NEAR(
+        res.events.value("reorganise.time_s") - res.events.value("reorganise.first_convergence_s"),
+        hold, 1.0 / 120.0 + 1e-9);
     ASSERT_TRUE(res.outcome.converged()) << to_string(kind);
-    EXPECT_GT(res.outcome.convergence_time_s, res.reorganise_time_s);
-    ASSERT_EQ(res.reorganise_at.positions.size(), static_cast<std::size_t>(out.n));
+    EXPECT_GT(res.outcome.convergence_time_s, res.events.value("reorganise.time_s"));
+    ASSERT_EQ(reorganise_poses(res.events).positions.size(), static_cast<std::size_t>(out.n));
     // The final positions fill the new formation: 24 robots, 6 columns -> 4 full rows.
     FormationDef def = sc.formation_for(out.n);
     def.columns = 6;
@@ -386,13 +411,15 @@ TEST(FormationChangeRecord, CampaignRecordsCarryTheChangeAndRoundTrip) {
     const SimulationOutput opt = simulate_run(sc, 0, PolicyKind::Optimal, kDefaultCampaignSeed);
     const bool motion = std::string(name) == "moving-formation";
     EXPECT_EQ(c.kind, motion ? "motion" : "reorganise");
-    const double end = motion ? local.result.motion.end_s : local.result.reorganise_time_s;
+    const double end =
+        motion ? summary_of(local.result).end_s : local.result.events.value("reorganise.time_s");
     EXPECT_EQ(c.end_s, end) << name;
     EXPECT_EQ(c.reconvergence_s, local.result.outcome.convergence_time_s - end) << name;
-    const double opt_end = motion ? opt.result.motion.end_s : opt.result.reorganise_time_s;
+    const double opt_end =
+        motion ? summary_of(opt.result).end_s : opt.result.events.value("reorganise.time_s");
     EXPECT_EQ(c.optimal_reconvergence_s, opt.result.outcome.convergence_time_s - opt_end);
     if (motion) {
-      EXPECT_EQ(c.settled_max_m, local.result.motion.settled_max_m);
+      EXPECT_EQ(c.settled_max_m, summary_of(local.result).settled_max_m);
       EXPECT_FALSE(c.lost);
     } else {
       EXPECT_TRUE(std::isnan(c.settle_s));

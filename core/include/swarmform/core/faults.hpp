@@ -29,9 +29,15 @@
 /// After a fault that changes the robots (remove, stop, join) the convergence detector starts
 /// again on the robots that remain: "converged" means they fill the formation for their count,
 /// and a run converges only after its last fault (a convergence before a pending timed fault
-/// does not end the run). SimulationResult::fault_time_s is the time of the last fault, from
-/// which the re-convergence time is measured.
+/// does not end the run). The output "faults.time_s" is the time of the last fault, from which
+/// the re-convergence time is measured.
+///
+/// Remove, stop and join are one run event (run_event.hpp, make_fault_event()), made by the
+/// Simulation from SimulationParams::faults when changes_robots(); it acts through the robots'
+/// presence (Presence::Absent, Presence::Stopped). Dropout and stale publications are not
+/// events: they filter what the policy senses at every instant.
 #include <cstdint>
+#include <memory>
 
 namespace swarmform {
 
@@ -66,6 +72,18 @@ struct FaultCounts {
 };
 /// Counts for n robots: k = floor(f n + 1/2), clamped so at least one robot is never faulty.
 FaultCounts fault_counts(const FaultParams& f, int n);
+
+class RunEvent;
+/// The run event of the robot faults of `f` (f.changes_robots() must be true; Simulation makes
+/// it from SimulationParams::faults). It draws its robots from the run's seed. Its outputs
+/// (RunEventOutputs values), every run: "faults.time_s" (the last fault that changed the
+/// robots [s]; NaN before one), "faults.first_convergence_s" (with remove_at_convergence: the
+/// convergence that triggered the removal [s]; NaN otherwise or when it never came),
+/// "faults.robots_taking_part" (robots in the formation at the end) and "faults.reachable" (0
+/// when stopped robots block formation places so that no valid end configuration of the
+/// robots taking part exists -- a place counts as blocked when a stopped robot's centre is
+/// closer than 2 r to it -- and the run cannot converge; else 1).
+std::unique_ptr<RunEvent> make_fault_event(const FaultParams& f);
 
 /// True when the observation of neighbour `neighbour` by robot `robot` at its sensing tick
 /// `tick` is lost (probability p). A pure function: a hash of its arguments.

@@ -1,7 +1,10 @@
 #pragma once
 /// \file moving_formation.hpp
 /// A moving formation: o(t) and b1(t) follow a schedule, and the formation error
-/// (distance of the robots to their desired places) is sampled over the run.
+/// (distance of the robots to their desired places) is sampled over the run. Scenario files set
+/// it in a `[motion]` table, the study `swarmform study motion` measures it; in code it is the
+/// "moving formation" (MovingFormationParams), so that "movement" keeps meaning the robot's
+/// movement step (Eq. 2.10-2.13; movement_scenarios.hpp, `swarmform-dev step-bench`).
 ///
 /// Design note.
 ///  - Schedule: the motion starts at `start_s`, or at the first convergence with
@@ -9,7 +12,8 @@
 ///    waypoints[1], ... at speeds_mps[k] on segment k (piecewise linear, stops at the last
 ///    waypoint), and b1(t) is b1(start) rotated by rotation_dps x (t - start) about o(t), up to
 ///    the motion's end start + duration(). d and n_c do not change.
-///  - The simulation recomputes its FormationSpace from the schedule at the start of every
+///  - It is a run event (run_event.hpp, make_moving_formation_event()), made by the Simulation
+///    from SimulationParams::motion. It recomputes the FormationSpace from the schedule at the start of every
 ///    physics step while the motion runs (one 2x2 inverse, no allocation) and moves every
 ///    robot's goal_x / goal_y with it; the policies' rules are untouched: the local method
 ///    reads f / clos from the current FormationSpace at each sensing instant, the optimal
@@ -26,6 +30,7 @@
 ///    the scenario author checks (experiments/README.md "Moving formation").
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "swarmform/core/formation.hpp"
@@ -34,7 +39,7 @@
 namespace swarmform {
 
 /// Motion schedule of the formation (off by default: the static formation is unchanged).
-struct MotionParams {
+struct MovingFormationParams {
   bool start_at_convergence = false;  ///< start when the swarm first converges (else start_s)
   double start_s = 0.0;               ///< start time [s], [0, 1e7]
   std::vector<Vec2> waypoints;        ///< o's successive targets, world frame [m]
@@ -55,18 +60,19 @@ struct MotionParams {
 
 /// The formation `tau` seconds after the motion started from `start` (tau clamped to
 /// [0, duration]). Pure; deterministic (det_sincos).
-FormationDef formation_at(const FormationDef& start, const MotionParams& m, double tau);
+FormationDef formation_at(const FormationDef& start, const MovingFormationParams& m, double tau);
 /// What formation_at changes: o and b1 at tau (the rest of `start` stays). The simulation sets
 /// these two in a definition it keeps, so the moving formation's steps copy no path.
 struct FormationPose {
   Vec2 origin;
   Vec2 column_dir;
 };
-FormationPose formation_pose_at(const FormationDef& start, const MotionParams& m, double tau);
+FormationPose formation_pose_at(const FormationDef& start, const MovingFormationParams& m,
+                                double tau);
 
 /// Times after the start at which the motion changes [s]: 0, each interior waypoint's arrival,
 /// and the end of the motion (ascending, distinct).
-std::vector<double> motion_change_times(const FormationDef& start, const MotionParams& m);
+std::vector<double> motion_change_times(const FormationDef& start, const MovingFormationParams& m);
 
 /// One sample of the formation error.
 struct FormationErrorSample {
@@ -76,7 +82,7 @@ struct FormationErrorSample {
 };
 
 /// What a moving formation measured (all NaN / empty when the motion never started).
-struct MotionSummary {
+struct MovingFormationSummary {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   double start_s = kNaN;  ///< when the motion started [s]
   double end_s = kNaN;    ///< when it ended [s]
@@ -94,10 +100,31 @@ struct MotionSummary {
   bool lost = true;
 };
 
+/// Former name of MovingFormationParams (the TOML section is still `[motion]`).
+using MotionParams = MovingFormationParams;
+
+class RunEvent;
+/// The run event of a moving formation `m` (m.any() must be true; Simulation makes it from
+/// SimulationParams::motion). Its outputs (RunEventOutputs), every run:
+///  - values "motion.first_convergence_s" (the convergence that started it; NaN when timed or
+///    never), "motion.start_s", "motion.end_s", "motion.settle_s", "motion.worst_settle_s",
+///    "motion.settled_mean_m", "motion.settled_max_m", "motion.moving_max_m" (the summary
+///    below, NaN when the motion never started) and "motion.lost" (1 or 0; 1 when it never
+///    started);
+///  - series "motion.error_time_s", "motion.error_mean_m", "motion.error_max_m": the formation
+///    error every sensing period from t = 0 (time ascending; bounded by the time limit).
+std::unique_ptr<RunEvent> make_moving_formation_event(const MovingFormationParams& m);
+
+struct RunEventOutputs;
+/// The formation error series of a run's event outputs (the "motion.error_*" series; empty
+/// without a moving formation).
+std::vector<FormationErrorSample> formation_error_series(const RunEventOutputs& events);
+
 /// Summary of an error series (ascending times) for a motion from `start_s` to `end_s`, with
 /// change times `changes` relative to start_s, settled threshold `threshold_m` and spacing d.
-MotionSummary summarise_motion(const std::vector<FormationErrorSample>& series, double start_s,
-                               double end_s, const std::vector<double>& changes, double threshold_m,
-                               double spacing_m);
+MovingFormationSummary summarise_motion(const std::vector<FormationErrorSample>& series,
+                                        double start_s, double end_s,
+                                        const std::vector<double>& changes, double threshold_m,
+                                        double spacing_m);
 
 }  // namespace swarmform

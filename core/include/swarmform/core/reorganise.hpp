@@ -4,25 +4,33 @@
 /// the first convergence, n_c, d and/or the shape change (o and b1 stay, except that a new
 /// path shape sets them from its points as formation.path does).
 ///
-/// Design note. At the change the simulation replaces its FormationSpace, recomputes the
+/// Design note. The reorganisation is a run event (run_event.hpp, make_reorganise_event()),
+/// made by the Simulation from SimulationParams::reorganise. At the change it replaces the
+/// FormationSpace (RunEventActions::replace_formation), recomputes the
 /// neighbour reach (the local method's V_l scales with d) and rebuilds the Verlet lists, tells
 /// the policy (GoalPolicy::formation_changed: the local method starts every robot afresh from
 /// where it stands, as at t = 0 -- its statuses C / FULL are about places of the old formation;
 /// the optimal baseline re-solves its assignment for the new formation, the optimal
 /// reassignment) and starts a new convergence detector for the new n_c. While the change is
-/// pending the run cannot end (as with a pending timed fault, faults.hpp);
-/// SimulationResult::reorganise_time_s is the change's time, from which the re-convergence
-/// time is measured, and reorganise_at the robots' poses then (the start of the comparison
-/// runs: a fresh start and the optimal policy from the same positions).
+/// pending the run cannot end (as with a pending timed fault, faults.hpp). Its outputs
+/// (RunEventOutputs), every run: the value "reorganise.time_s" (the change [s], from which the
+/// re-convergence time is measured; NaN when it never came) and
+/// "reorganise.first_convergence_s" (the convergence that triggered it; NaN when timed or never);
+/// the series "reorganise.at_x", "reorganise.at_y" [m] and "reorganise.at_heading" [rad]: the
+/// robots' poses at the change (the start of the comparison runs: a fresh start and the
+/// optimal policy from the same positions; empty when it never came). reorganise_poses()
+/// turns them back into a configuration.
 ///
 /// Allocation. The change builds one new FormationSpace, once per run: with a path shape (old
 /// or new) that copies the waypoint and segment tables, a few allocations at the change
 /// instant; the physics steps before and after it allocate nothing.
 #include <algorithm>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "swarmform/core/formation.hpp"
+#include "swarmform/core/swarm_state.hpp"
 
 namespace swarmform {
 
@@ -65,13 +73,21 @@ inline int reorganised_rows(const FormationDef& before, FormationShape shape, in
   return static_cast<int>(std::max<long>(before.rows, need));
 }
 
-/// The formation `before` becomes under `g` for up to `robots` robots: what
-/// Simulation::apply_reorganise() builds, and what the scenario reader checks. Throws
+/// The formation `before` becomes under `g` for up to `robots` robots: what the reorganisation
+/// event builds, and what the scenario reader checks. Throws
 /// std::invalid_argument when a shape parameter of `g` does not belong to the shape after the
 /// change; the result's ranges (e.g. an arc radius below n_c d / 2) are FormationDef::
 /// validate()'s, which the FormationSpace built from it calls. Copies `before` (and its path,
 /// if any): call it at the change, not per step.
 FormationDef reorganised_formation(const FormationDef& before, const ReorganiseParams& g,
                                    long robots);
+
+class RunEvent;
+struct RunEventOutputs;
+/// The run event of the reorganisation `g` (g.any() must be true; Simulation makes it from
+/// SimulationParams::reorganise). Outputs: see the design note.
+std::unique_ptr<RunEvent> make_reorganise_event(const ReorganiseParams& g);
+/// The robots' poses at the change from a run's event outputs (empty when it never came).
+InitialConfiguration reorganise_poses(const RunEventOutputs& events);
 
 }  // namespace swarmform

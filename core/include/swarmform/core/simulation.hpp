@@ -22,16 +22,16 @@
 /// instants, the overlap resolution and the convergence test stay sequential
 /// (core/README.md, "Determinism contract").
 ///
-/// Injected faults (SimulationParams::faults, faults.hpp) act at the start of the step whose
-/// time has reached theirs (robots removed, stopped, joining) or at the convergence that
-/// triggers them; with every fault off the loop takes exactly the fault-free path (the same
-/// bits; tests/experiments/faults_test.cpp and the science golden records check it).
-///
-/// A moving formation (SimulationParams::motion, motion.hpp) replaces the formation at the
-/// start of every step while it moves and moves the robots' goal positions with it; with the
-/// motion off the loop takes exactly the static path. A reorganisation
-/// (SimulationParams::reorganise, reorganise.hpp) replaces it once, at a time or at the first
-/// convergence.
+/// Run events (run_event.hpp) act at the start of a step: injected faults
+/// (SimulationParams::faults, faults.hpp: robots removed, stopped, joining at a time or at the
+/// convergence that triggers them), a moving formation (SimulationParams::motion,
+/// moving_formation.hpp: the formation replaced at the start of every step while it moves) and
+/// a reorganisation (SimulationParams::reorganise, reorganise.hpp: replaced once, at a time or
+/// at the first convergence) are made from the parameters; a caller adds its own through the
+/// constructor. Their outputs are SimulationResult::events. With no event the loop takes
+/// exactly the event-free path (the same bits; tests/experiments/faults_test.cpp and the
+/// science golden records check it). Lost observations (faults.dropout_probability) are not an
+/// event: they filter what neighbours_within() returns at every sensing instant.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -51,6 +51,7 @@
 #include "swarmform/core/orca.hpp"
 #include "swarmform/core/physics.hpp"
 #include "swarmform/core/reorganise.hpp"
+#include "swarmform/core/run_event.hpp"
 #include "swarmform/core/swarm_state.hpp"
 
 namespace swarmform {
@@ -71,7 +72,7 @@ struct SimulationParams {
   PhysicsParams physics;          ///< overlap resolution
   ConvergenceParams convergence;  ///< epsilon, hold time, failure labels
   FaultParams faults;             ///< injected faults (all off by default; faults.hpp)
-  MotionParams motion;            ///< moving formation (off by default; motion.hpp)
+  MovingFormationParams motion;   ///< moving formation, TOML [motion] (off; moving_formation.hpp)
   ReorganiseParams reorganise;    ///< change of n_c / d / shape in the run (off; reorganise.hpp)
   /// Throws std::invalid_argument naming the field and the allowed range.
   void validate() const;
@@ -255,36 +256,18 @@ struct TrajectoryFrame {
 
 /// Per-run outcome.
 struct SimulationResult {
-  RunOutcome outcome;                   ///< converged / label and convergence time
-  double end_time_s = 0.0;              ///< simulated time when the run stopped [s]
-  long steps = 0;                       ///< physics steps taken
-  long contacts = 0;                    ///< new contacts (pairs starting to touch) over the run
-  double deepest_penetration_m = 0.0;   ///< largest overlap seen before resolution [m]
-  double residual_penetration_m = 0.0;  ///< largest overlap left after resolution [m]
-  double longest_path_m = 0.0;          ///< longest distance travelled by one robot [m]
-  long goal_changes = 0;                ///< number of desired-place changes after t = 0
-  /// Time of the last injected fault that changed the robots [s]; NaN without one. The
-  /// re-convergence time is outcome.convergence_time_s - fault_time_s.
-  double fault_time_s = std::numeric_limits<double>::quiet_NaN();
-  /// With faults.remove_at_convergence or motion.start_at_convergence: the convergence that
-  /// triggered the removal or the motion [s] (NaN if
-  /// it never came).
-  double first_convergence_s = std::numeric_limits<double>::quiet_NaN();
-  int robots_taking_part = 0;  ///< robots in the formation at the end (faults.hpp)
-  /// False when stopped robots block formation places so that no valid end configuration of
-  /// the robots taking part exists (a place counts as blocked when a stopped robot's centre
-  /// is closer than 2 r to it); the run then cannot converge.
-  bool formation_reachable = true;
+  RunOutcome outcome;                       ///< converged / label and convergence time
+  double end_time_s = 0.0;                  ///< simulated time when the run stopped [s]
+  long steps = 0;                           ///< physics steps taken
+  long contacts = 0;                        ///< new contacts (pairs starting to touch) over the run
+  double deepest_penetration_m = 0.0;       ///< largest overlap seen before resolution [m]
+  double residual_penetration_m = 0.0;      ///< largest overlap left after resolution [m]
+  double longest_path_m = 0.0;              ///< longest distance travelled by one robot [m]
+  long goal_changes = 0;                    ///< number of desired-place changes after t = 0
   std::vector<TrajectoryFrame> trajectory;  ///< samples if recording was on
-  /// Moving formation only (motion.hpp): the formation error every sensing period from t = 0
-  /// (time ascending; bounded by the time limit); empty otherwise.
-  std::vector<FormationErrorSample> formation_error;
-  MotionSummary motion;  ///< moving formation only: start, end, settling, errors
-  /// Reorganisation only (reorganise.hpp): the time of the change [s] (NaN without one, or
-  /// when it never came). The re-convergence time is outcome.convergence_time_s minus it.
-  double reorganise_time_s = std::numeric_limits<double>::quiet_NaN();
-  /// Reorganisation only: the robots' positions and headings at the change (empty otherwise).
-  InitialConfiguration reorganise_at;
+  /// What the run's events reported (run_event.hpp): faults.hpp, moving_formation.hpp and
+  /// reorganise.hpp list the keys of the built-in events; empty without events.
+  RunEventOutputs events;
 };
 
 /// Fewest robots for which Simulation::set_threads() splits the step across threads. Below it
@@ -301,8 +284,12 @@ inline constexpr int kChunksPerThread = 4;
 class Simulation {
  public:
   /// Places the robots, validates parameters, draws per-robot schedule phases from `seed`.
+  /// The run's events are those the parameters configure (faults, moving formation,
+  /// reorganisation, in this order) followed by `events` (the caller's own, run_event.hpp), all
+  /// attached here.
   Simulation(const FormationSpace& formation, const SimulationParams& params,
-             const InitialConfiguration& initial, GoalPolicy& policy, std::uint64_t seed);
+             const InitialConfiguration& initial, GoalPolicy& policy, std::uint64_t seed,
+             std::vector<std::unique_ptr<RunEvent>> events = {});
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -354,7 +341,7 @@ class Simulation {
   bool is_obstacle(int r) const;
   /// Robot r's movement list: the robots the next movement step scans for r's ORCA neighbours
   /// and contact pairs, a subset of its Verlet candidates (build_movement_lists() in
-  /// simulation.cpp says which may be left out and why). For tests and diagnostics.
+  /// neighbour_lists.cpp says which may be left out and why). For tests and diagnostics.
   std::span<const int> movement_candidates(int r) const;
   /// Heap bytes reserved by the run's scratch (for the no-allocation check).
   std::size_t scratch_capacity_bytes() const;
@@ -372,14 +359,8 @@ class Simulation {
   void run_policy_instants();
   void move_robots();
   void capture_frame();
-  void setup_faults(std::uint64_t seed);
-  void apply_due_faults();
-  void apply_fault(int kind);
-  void start_motion();
-  void apply_reorganise();
-  void advance_motion();
-  void sample_formation_error();
-  bool formation_reachable() const;
+  void end_of_step_convergence(double t);
+  friend class RunEventActions;  // the events' actions (run_event.hpp)
 
   FormationSpace formation_;
   SimulationParams params_;

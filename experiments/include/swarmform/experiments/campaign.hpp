@@ -79,6 +79,19 @@ struct ProbeFactory {
   std::function<std::unique_ptr<RunProbe>(const ProbeRun&)> make;
 };
 
+/// Makes a run event (core/run_event.hpp) for each simulation of a campaign, beside the events
+/// its scenario configures ([faults], [motion], [reorganise]). Unlike a probe an event changes
+/// the run: it acts on every simulation of a task (the record's own, its paired optimal one,
+/// a reference run). Its outputs reach the record's probes (RunRecord::probes: the columns
+/// `probe.KEY` of runs.csv, the object "probes" of runs.jsonl) like those of the scenario's
+/// events.
+struct EventFactory {
+  std::string name;               ///< for messages
+  std::vector<std::string> keys;  ///< every key its events report (the CSV's probe columns)
+  /// The event of one simulation; nullptr when it does not act on that run.
+  std::function<std::unique_ptr<RunEvent>(const ProbeRun&)> make;
+};
+
 /// Options of one campaign.
 struct CampaignOptions {
   std::filesystem::path out = "results";      ///< output folder (created if missing)
@@ -110,6 +123,9 @@ struct CampaignOptions {
   /// paired optimal simulation of a record is not: a study that needs the optimal runs' own
   /// measurements runs them as a scenario of their own). Empty for run, reproduce, sweep.
   std::vector<ProbeFactory> probes;
+  /// Run events added to every simulation of the campaign (EventFactory); empty for run,
+  /// reproduce, sweep and the studies, whose events come from their scenarios.
+  std::vector<EventFactory> events;
   /// Written into manifest.json when name is not empty (a study's folder).
   StudyIdentity study;
   /// The command that replays run `run` of `scenario` (RunRecord::replay of a non-converged
@@ -195,12 +211,15 @@ inline constexpr double kRunProgressWallS = 10.0;
 /// and progress lines aside).
 /// Called after every physics step (and at t = 0) with the simulation and its goal policy.
 using RunWatch = std::function<void(const Simulation&, const GoalPolicy&)>;
-/// `cancel` (optional): see CampaignOptions::cancel (throws CampaignCancelled).
+/// `cancel` (optional): see CampaignOptions::cancel (throws CampaignCancelled). `events`: run
+/// events added to the simulation (EventFactory), after the scenario's own; their outputs and
+/// the scenario events' are SimulationOutput::result.events.
 SimulationOutput simulate_run(const Scenario& scenario, long run, PolicyKind policy,
                               std::uint64_t campaign_seed, std::vector<double> record_times = {},
                               const TraceOptions* trace = nullptr, const RunWatch& watch = {},
                               bool progress = false, std::span<const ProbeFactory> probes = {},
-                              int step_threads = 1, const std::atomic<bool>* cancel = nullptr);
+                              int step_threads = 1, const std::atomic<bool>* cancel = nullptr,
+                              std::span<const EventFactory> events = {});
 
 /// Executes one task into its record. `reference_optimal_s` is the scenario's reference time
 /// (NaN if none / not converged) for "reference"-paired local runs. With `trace` (and the
@@ -208,12 +227,15 @@ SimulationOutput simulate_run(const Scenario& scenario, long run, PolicyKind pol
 /// reset the process's peak-memory mark first, so the record's peak_memory_mb is this task's
 /// (only meaningful when no other task runs at the same time: the campaign passes jobs == 1).
 /// `progress`: see simulate_run. `probes` observe the record's own simulation (not its paired
-/// optimal one) and fill RunRecord::probes. `step_threads`, `cancel`: see simulate_run.
+/// optimal one) and fill RunRecord::probes, after the outputs of the run's events (the
+/// scenario's and `events`, which act on every simulation of the task). `step_threads`,
+/// `cancel`: see simulate_run.
 reports::RunRecord execute_task(const Scenario& scenario, const Task& task,
                                 std::uint64_t campaign_seed, double reference_optimal_s,
                                 const TraceOptions* trace = nullptr, bool own_peak_memory = false,
                                 bool progress = false, std::span<const ProbeFactory> probes = {},
-                                int step_threads = 1, const std::atomic<bool>* cancel = nullptr);
+                                int step_threads = 1, const std::atomic<bool>* cancel = nullptr,
+                                std::span<const EventFactory> events = {});
 
 /// The outcome of run_campaign().
 struct CampaignResult {

@@ -91,7 +91,7 @@ std::string formation_change_markdown(std::span<const Scenario> scenarios,
 struct FormationErrorRun {
   PolicyKind policy = PolicyKind::Local;                      ///< which policy ran
   double start_s = 0.0;                                       ///< the motion's start [s] (x origin)
-  const std::vector<FormationErrorSample>* series = nullptr;  ///< SimulationResult::formation_error
+  const std::vector<FormationErrorSample>* series = nullptr;  ///< formation_error_series()
 };
 
 /// Figure of a moving formation's error against time: mean and largest distance of

@@ -88,12 +88,18 @@ struct RunRecord {
   /// identity and the campaign's options, so same_result() does not compare it.
   std::string replay;
   /// Scenarios with [motion] or [reorganise] only: what the change measured (runs.jsonl only,
-  /// as the object "change"; runs.csv keeps its columns). Empty otherwise.
+  /// as the object "change"; runs.csv keeps its columns). Empty otherwise. Made from the
+  /// events' outputs (the same values are in `probes`); kept so that older readers of
+  /// runs.jsonl and the formation-change table keep their field.
   std::optional<FormationChange> change;
-  /// A study's probe outputs (experiments/study.hpp): (KEY, value) in the order the probes
-  /// wrote them, NaN where undefined; empty for records of run, reproduce and sweep. Written as
-  /// the object "probes" of runs.jsonl and the columns `probe.KEY` of runs.csv, only when a
-  /// record of the file has one (so other folders keep their columns).
+  /// The run's probe outputs, (KEY, value) in the order they were written, NaN where
+  /// undefined: first those of the run's events (core/run_event.hpp: "faults.*", "motion.*",
+  /// "reorganise.*" for a scenario with [faults] that change the robots, [motion] or
+  /// [reorganise], and any event the campaign adds), then those of a study's probes
+  /// (experiments/study.hpp). Empty for records of scenarios without events (reproduce's).
+  /// Written as the object "probes" of runs.jsonl and the columns `probe.KEY` of runs.csv,
+  /// only when a record of the file has one (so other folders keep their columns). A new study
+  /// or event adds keys here, not fields.
   std::vector<std::pair<std::string, double>> probes;
 
   /// The identity of a record in a campaign: (scenario, policy, run).
