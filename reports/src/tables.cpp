@@ -1,10 +1,12 @@
-// Tables 3.1 and 3.2: aggregation and Markdown / CSV / LaTeX formatting (see tables.hpp).
+// Tables 3.1 and 3.2 and the sweep table: aggregation, and their Table values (tables.hpp,
+// sweep_table.hpp; table.hpp renders them).
 #include "swarmform/reports/tables.hpp"
 
 #include <charconv>
 #include <map>
 
 #include "swarmform/reports/sweep_table.hpp"
+#include "swarmform/reports/table.hpp"
 
 #include <algorithm>
 #include <array>
@@ -17,16 +19,6 @@
 
 namespace swarmform::reports {
 
-std::string fixed(double x, int decimals, const std::string& missing) {
-  if (!std::isfinite(x)) return missing;
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
-  std::string s = buf;
-  if (s == "-0" || s.rfind("-0.", 0) == 0) {  // never print a negative zero
-    if (s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
-  }
-  return s;
-}
 
 LevelRow summarise_level(const std::string& scenario, const std::string& description,
                          const ThesisLevel& thesis, std::span<const RunRecord> records,
@@ -164,91 +156,12 @@ SeriesBlock summarise_series(const std::string& scenario, int columns,
   return block;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Tables 3.1 and 3.2 as Table values (table.hpp renders them).
+
 namespace {
 
-std::string avg_sd(double avg, double sd) {
-  if (!std::isfinite(avg)) return "-";
-  return fixed(avg, 2) + " (± " + fixed(sd, 2) + ")";
-}
-
-std::string latex_avg_sd(double avg, double sd) {
-  if (!std::isfinite(avg)) return "--";
-  return fixed(avg, 2) + " ($\\pm$ " + fixed(sd, 2) + ")";
-}
-
-std::string count_text(int tests) { return tests < 0 ? "-" : std::to_string(tests); }
-
-std::string latex_escape(const std::string& s) {
-  // Captions come from Markdown-minded text ("`--rules text`"): a `code` span becomes
-  // \texttt{...} with "--" kept as two hyphens (LaTeX would print a backtick as an opening
-  // quote and -- as an en dash).
-  std::string out;
-  bool code = false;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const char c = s[i];
-    if (c == '`') {
-      out += code ? "}" : "\\texttt{";
-      code = !code;
-      continue;
-    }
-    if (code && c == '-' && i + 1 < s.size() && s[i + 1] == '-') {
-      out += "-{}";
-      continue;
-    }
-    if (c == '&' || c == '%' || c == '_' || c == '#' || c == '$') out += '\\';
-    out += c;
-  }
-  if (code) out += '}';
-  return out;
-}
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
-/// "[low, high]" with `decimals` digits, or `missing`.
-std::string interval_text(const Interval& i, int decimals, const std::string& missing) {
-  if (!i.defined()) return missing;
-  // Appended piecewise: GCC 12's -Wrestrict misfires on "literal" + std::string (PR 105329).
-  std::string s = "[";
-  s += fixed(i.low, decimals);
-  s += ", ";
-  s += fixed(i.high, decimals);
-  s += ']';
-  return s;
-}
-
-/// Markdown mark after a thesis value our test finds incompatible with ours.
-std::string md_mark(std::optional<bool> marked) { return marked.value_or(false) ? " †" : ""; }
-
-/// LaTeX mark after the same.
-std::string tex_mark(std::optional<bool> marked) {
-  return marked.value_or(false) ? "$^\\dagger$" : "";
-}
-
-/// Marked and tested cells of a table.
-struct MarkCount {
-  int marked = 0;
-  int tested = 0;
-  void add(std::optional<bool> m) {
-    if (!m) return;
-    ++tested;
-    if (*m) ++marked;
-  }
-};
-
-/// "n < 5" where a cell has too few runs for an interval, else the interval (or `missing`).
-std::string interval_or_few(const Interval& i, int n, int decimals, const std::string& missing,
-                            const std::string& few) {
-  return n < kMinRuns ? few : interval_text(i, decimals, missing);
-}
-
+/// A true / false / empty CSV field.
 std::string csv_bool(std::optional<bool> b) {
   if (!b) return "";
   return *b ? "true" : "false";
@@ -256,16 +169,7 @@ std::string csv_bool(std::optional<bool> b) {
 
 /// %.*g text (for p-values and dof, whose magnitude varies), empty for NaN/inf.
 std::string general(double x, int digits) {
-  if (!std::isfinite(x)) return "";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-  return buf;
-}
-
-/// A p-value for reading: three decimals, "< 0.001" below.
-std::string p_text(double p, const std::string& missing, const std::string& below) {
-  if (!std::isfinite(p)) return missing;
-  return p < 0.001 ? below : fixed(p, 3);
+  return format_number(x, {NumberFormat::General, digits}, "");
 }
 
 /// "95" for 0.95: the interval level in percent.
@@ -287,25 +191,36 @@ BootstrapOptions series_bootstrap(std::span<const SeriesBlock> blocks) {
   return blocks.empty() ? BootstrapOptions{} : blocks.front().bootstrap;
 }
 
+/// Marked and tested cells of a table.
+struct MarkCount {
+  int marked = 0;
+  int tested = 0;
+  void add(std::optional<bool> m) {
+    if (!m) return;
+    ++tested;
+    if (*m) ++marked;
+  }
+};
+
 /// One Table 3.2 statistic: our value, our interval, the thesis's value, the test.
-struct Cell {
+struct Stat {
   double ours;
   const Interval& ci;
   double thesis;
   CellTest test;
 };
 
-std::array<Cell, 6> cells(const BinRow& r, double confidence) {
+std::array<Stat, 6> stats(const BinRow& r, double confidence) {
   const Summary& o = r.ours;
   const ThesisBin& t = r.spec.thesis;
-  const auto cell = [&](double ours, const Interval& ci, double thesis, BinStat stat) {
-    return Cell{ours, ci, thesis,
-                bin_cell_test(ours, ci, confidence, o.count, thesis, thesis_bin_se(t, stat))};
+  const auto stat = [&](double ours, const Interval& ci, double thesis, BinStat which) {
+    return Stat{ours, ci, thesis,
+                bin_cell_test(ours, ci, confidence, o.count, thesis, thesis_bin_se(t, which))};
   };
-  return {{cell(o.p10, r.ci.p10, t.p10, BinStat::P10), cell(o.p25, r.ci.p25, t.p25, BinStat::P25),
-           cell(o.median, r.ci.median, t.median, BinStat::Median),
-           cell(o.p75, r.ci.p75, t.p75, BinStat::P75), cell(o.p90, r.ci.p90, t.p90, BinStat::P90),
-           cell(o.mean, r.ci.mean, t.avg, BinStat::Avg)}};
+  return {{stat(o.p10, r.ci.p10, t.p10, BinStat::P10), stat(o.p25, r.ci.p25, t.p25, BinStat::P25),
+           stat(o.median, r.ci.median, t.median, BinStat::Median),
+           stat(o.p75, r.ci.p75, t.p75, BinStat::P75), stat(o.p90, r.ci.p90, t.p90, BinStat::P90),
+           stat(o.mean, r.ci.mean, t.avg, BinStat::Avg)}};
 }
 
 MarkCount level_marks(std::span<const LevelRow> rows) {
@@ -321,7 +236,7 @@ MarkCount series_marks(std::span<const SeriesBlock> blocks) {
   MarkCount m;
   for (const SeriesBlock& b : blocks)
     for (const BinRow& r : b.rows)
-      for (const Cell& c : cells(r, b.bootstrap.confidence)) m.add(c.test.marked);
+      for (const Stat& c : stats(r, b.bootstrap.confidence)) m.add(c.test.marked);
   return m;
 }
 
@@ -334,229 +249,267 @@ std::string marks_sentence(const MarkCount& m, const std::string& mark, const st
 
 constexpr std::array<const char*, 6> kStatNames{"p10", "p25", "median", "p75", "p90", "avg"};
 
+/// "n < 5": a cell from fewer than kMinRuns runs has no interval.
+const Text kFew{"n < 5", "$n < 5$"};
+
+/// A column shown only in CSV, its numbers as `f`.
+Column data_column(const std::string& key, NumberFormat f = {NumberFormat::Fixed, 4}) {
+  Column c(key);
+  c.key = key;
+  c.formats = kCsv;
+  c.csv = f;
+  return c;
+}
+constexpr NumberFormat kThesisCsv{NumberFormat::Fixed, 2};  // the thesis prints two decimals
+constexpr NumberFormat kGeneralCsv{NumberFormat::General, 6};
+
+/// A display column (Markdown, LaTeX, HTML).
+Column shown(Text name, const std::string& unit = {}, Align align = Align::Right) {
+  Column c(std::move(name), align);
+  c.unit = unit;
+  c.formats = kShown;
+  return c;
+}
+
+/// A value column with an interval column and the thesis's value beside it.
+Column compared(Text name, const std::string& unit, bool interval, bool spread = false) {
+  Column c = shown(std::move(name), unit);
+  c.interval = interval ? IntervalLayout::Column : IntervalLayout::None;
+  c.reference = true;
+  c.spread = spread;
+  return c;
+}
+
 }  // namespace
+
+Table table31(std::span<const LevelRow> rows, const std::string& caption_note,
+              const std::string& geometry, const std::string& geometry_latex) {
+  const std::string pc = percent(level_confidence(rows));
+  const MarkCount marks = level_marks(rows);
+  Table t;
+  t.caption = Text(
+      with_note("Table 3.1: Results of the test levels (ours beside the thesis's). " + geometry +
+                    " " + marks_sentence(marks, "†", "Welch's two-sample t-test"),
+                caption_note),
+      with_note("Results of the test levels, ours beside the thesis's. " + geometry_latex + " " +
+                    marks_sentence(marks, "$^\\dagger$", "Welch's two-sample $t$-test", "\\,\\%"),
+                latex_escape(caption_note)));
+  t.latex_label = "tab:test-levels";
+  t.key_columns = 1;
+  t.interval_label = Text(pc + " % CI", pc + "\\,\\% CI");
+  Column welch = shown(Text("Welch p", "Welch $p$"));
+  welch.number.digits = 3;
+  t.columns = {shown("Level", {}, Align::Left),
+               compared("Optimal", "s", false),
+               compared("Avg (SD)", "s", true, true),
+               compared("Ratio", {}, true),
+               welch,
+               shown(Text("Converged", "Conv.")),
+               shown("Description", {}, Align::Left)};
+  for (const char* k : {"level", "description"}) t.columns.push_back(data_column(k));
+  t.columns.push_back(data_column("optimal_s"));
+  t.columns.push_back(data_column("thesis_optimal_s", kThesisCsv));
+  t.columns.push_back(data_column("avg_s"));
+  t.columns.push_back(data_column("sd_s"));
+  t.columns.push_back(data_column("thesis_avg_s", kThesisCsv));
+  t.columns.push_back(data_column("thesis_sd_s", kThesisCsv));
+  t.columns.push_back(data_column("ratio"));
+  t.columns.push_back(data_column("thesis_ratio", kThesisCsv));
+  for (const char* k : {"converged", "runs", "avg_ci_low_s", "avg_ci_high_s", "ratio_ci_low",
+                        "ratio_ci_high", "thesis_avg_outside_ci", "thesis_ratio_outside_ci"})
+    t.columns.push_back(data_column(k));
+  for (const char* k : {"welch_t", "welch_dof", "welch_p", "ci_level", "ratio_welch_p"})
+    t.columns.push_back(data_column(k, kGeneralCsv));
+  for (const char* k : {"avg_marked", "ratio_marked"}) t.columns.push_back(data_column(k));
+  for (const LevelRow& r : rows) {
+    const bool few = r.converged < kMinRuns;
+    Cell optimal = Cell::number(r.optimal_s);
+    optimal.reference = r.thesis.optimal_s;
+    Cell avg = Cell::estimate(r.avg_s, r.avg_ci, few ? kFew : Text());
+    avg.sd = r.sd_s;
+    avg.reference = r.thesis.avg_s;
+    avg.reference_sd = r.thesis.sd_s;
+    avg.marked = avg_marked(r).value_or(false);
+    Cell ratio = Cell::estimate(r.ratio, r.ratio_ci, few ? kFew : Text());
+    ratio.reference = r.thesis.ratio;
+    ratio.marked = ratio_marked(r).value_or(false);
+    const Cell welch_p = std::isfinite(r.welch.p) && r.welch.p < 0.001
+                             ? Cell(Text("< 0.001", "$<$ 0.001"))
+                             : Cell::number(r.welch.p);
+    t.rows.push_back({r.scenario, optimal, avg, ratio, welch_p,
+                      std::to_string(r.converged) + "/" + std::to_string(r.runs), r.description,
+                      // CSV
+                      r.scenario, r.description, Cell::number(r.optimal_s),
+                      Cell::number(r.thesis.optimal_s), Cell::number(r.avg_s),
+                      Cell::number(r.sd_s), Cell::number(r.thesis.avg_s),
+                      Cell::number(r.thesis.sd_s), Cell::number(r.ratio),
+                      Cell::number(r.thesis.ratio), std::to_string(r.converged),
+                      std::to_string(r.runs), Cell::number(r.avg_ci.low),
+                      Cell::number(r.avg_ci.high), Cell::number(r.ratio_ci.low),
+                      Cell::number(r.ratio_ci.high),
+                      csv_bool(thesis_outside(r.avg_ci, r.thesis.avg_s)),
+                      csv_bool(thesis_outside(r.ratio_ci, r.thesis.ratio)),
+                      Cell::number(r.welch.t), Cell::number(r.welch.dof),
+                      Cell::number(r.welch.p), Cell::number(r.confidence),
+                      Cell::number(r.ratio_welch.p), csv_bool(avg_marked(r)),
+                      csv_bool(ratio_marked(r))});
+  }
+  const std::string runs = std::to_string(level_thesis_runs(rows));
+  t.notes.emplace_back(
+      pc + " % CI: Student t interval of Avg over the converged runs; of Ratio: that interval / "
+           "Optimal (Optimal is one deterministic reference run). Welch p: two-sided Welch t-test "
+           "of our Avg (SD) against the thesis's (thesis n = " +
+          runs +
+          "). †: the test rejects equal means at 5 % (Ratio: the same test with each sample "
+          "divided by its own Optimal). n < 5: fewer than 5 converged runs, no interval and no "
+          "mark.",
+      pc + "\\,\\% CI: Student $t$ interval of Avg over the converged runs; of Ratio: that "
+           "interval divided by Optimal (one deterministic reference run). Welch $p$: two-sided "
+           "Welch $t$-test of our Avg (SD) against the thesis's ($n = " +
+          runs +
+          "$). $^\\dagger$: the test rejects equal means at 5\\,\\% (Ratio: the same test with "
+          "each sample divided by its own Optimal). $n < 5$: fewer than 5 converged runs, no "
+          "interval and no mark.");
+  return t;
+}
+
+Table table32(std::span<const SeriesBlock> blocks, const std::string& caption_note,
+              const std::string& geometry, const std::string& geometry_latex) {
+  const BootstrapOptions bo = series_bootstrap(blocks);
+  const std::string pc = percent(bo.confidence);
+  const MarkCount marks = series_marks(blocks);
+  Table t;
+  t.caption = Text(
+      with_note("Table 3.2: Random testing, ratio local / optimal (ours beside the thesis's). " +
+                    geometry + " Percentiles: Hyndman-Fan type 7 (linear interpolation). " +
+                    marks_sentence(marks, "†", "two-sample z test") +
+                    " The offset between the series: experiments/README.md, \"Table 3.2's "
+                    "offset\".",
+                caption_note),
+      with_note("Random testing: ratio local / optimal, ours (thesis in parentheses), bootstrap " +
+                    pc + "\\,\\% interval below. " + geometry_latex +
+                    " Percentiles: Hyndman--Fan type 7. " +
+                    marks_sentence(marks, "$^\\dagger$", "two-sample $z$ test", "\\,\\%") +
+                    " Offset: experiments/README.md, ``Table 3.2's offset''.",
+                latex_escape(caption_note)));
+  t.latex_label = "tab:random";
+  t.latex_stacked = true;
+  t.key_columns = 2;
+  t.interval_label = Text(pc + " % CI", pc + "\\,\\% CI");
+  Column tests = compared(Text("# tests"), {}, false);
+  tests.number.digits = 0;
+  t.columns = {shown(Text("n_c", "$n_c$")), shown("No. robots", {}, Align::Left), tests};
+  for (const auto& [md, tex] : std::array<std::pair<const char*, const char*>, 6>{
+           {{"p10", "$10p^{th}$"},
+            {"p25", "$25p^{th}$"},
+            {"Median", "Median"},
+            {"p75", "$75p^{th}$"},
+            {"p90", "$90p^{th}$"},
+            {"Avg", "Avg"}}})
+    t.columns.push_back(compared(Text(md, tex), {}, true));
+  Column failed = shown("Failed");
+  failed.formats = kMarkdown | kHtml;
+  t.columns.push_back(failed);
+  for (const char* k : {"series", "columns", "bin", "min_robots", "max_robots", "tests",
+                        "thesis_tests"})
+    t.columns.push_back(data_column(k));
+  for (const char* k : kStatNames) {
+    t.columns.push_back(data_column(k));
+    t.columns.push_back(data_column(std::string("thesis_") + k, kThesisCsv));
+  }
+  t.columns.push_back(data_column("failed"));
+  for (const char* k : kStatNames) {
+    t.columns.push_back(data_column(std::string(k) + "_ci_low"));
+    t.columns.push_back(data_column(std::string(k) + "_ci_high"));
+  }
+  for (const char* k : kStatNames)
+    t.columns.push_back(data_column(std::string("thesis_") + k + "_outside_ci"));
+  t.columns.push_back(data_column("bootstrap_resamples"));
+  t.columns.push_back(data_column("bootstrap_seed"));
+  t.columns.push_back(data_column("ci_level", kGeneralCsv));
+  for (const char* k : kStatNames)
+    t.columns.push_back(data_column(std::string(k) + "_test_p", kGeneralCsv));
+  for (const char* k : kStatNames) t.columns.push_back(data_column(std::string(k) + "_marked"));
+  for (const SeriesBlock& b : blocks) {
+    if (!t.rows.empty()) t.breaks.push_back(t.rows.size());
+    for (const BinRow& r : b.rows) {
+      const ThesisBin& th = r.spec.thesis;
+      const auto st = stats(r, b.bootstrap.confidence);
+      const bool few = r.ours.count < kMinRuns;
+      std::vector<Cell> row;
+      Cell count = Cell::number(r.ours.count);
+      count.reference = th.tests < 0 ? kUndefined : th.tests;
+      row = {std::to_string(b.columns), r.spec.label, count};
+      for (const Stat& s : st) {
+        Cell c = Cell::estimate(s.ours, s.ci, few ? kFew : Text());
+        c.reference = s.thesis;
+        c.marked = s.test.marked.value_or(false);
+        row.push_back(c);
+      }
+      row.emplace_back(std::to_string(r.failed));
+      // CSV
+      const Summary& o = r.ours;
+      row.insert(row.end(), {b.scenario, std::to_string(b.columns), r.spec.label,
+                             std::to_string(r.spec.min_robots), std::to_string(r.spec.max_robots),
+                             std::to_string(o.count),
+                             th.tests < 0 ? std::string() : std::to_string(th.tests)});
+      for (const Stat& s : st) {
+        row.push_back(Cell::number(s.ours));
+        row.push_back(Cell::number(s.thesis));
+      }
+      row.emplace_back(std::to_string(r.failed));
+      for (const Stat& s : st) {
+        row.push_back(Cell::number(s.ci.low));
+        row.push_back(Cell::number(s.ci.high));
+      }
+      for (const Stat& s : st) row.emplace_back(csv_bool(thesis_outside(s.ci, s.thesis)));
+      row.emplace_back(std::to_string(b.bootstrap.resamples));
+      row.emplace_back(std::to_string(r.bootstrap_seed));
+      row.push_back(Cell::number(b.bootstrap.confidence));
+      for (const Stat& s : st) row.push_back(Cell::number(s.test.p));
+      for (const Stat& s : st) row.emplace_back(csv_bool(s.test.marked));
+      t.rows.push_back(std::move(row));
+    }
+  }
+  const std::string resamples = std::to_string(bo.resamples);
+  t.notes.emplace_back(
+      pc + " % CI: seeded percentile bootstrap of each statistic (B = " + resamples +
+          " resamples of the bin's ratios, seed from the series and bin names). †: a two-sided z "
+          "test at 5 % rejects equal values, the variance the sum of ours (from our interval) "
+          "and the thesis's, estimated from its # tests and printed percentiles (a sample "
+          "p-quantile's p (1 - p) / (n f^2), f the slope between the neighbouring printed "
+          "percentiles; the mean's SD = (p90 - p10) / 2.563, as for a normal sample) plus its "
+          "rounding. n < 5: fewer than 5 ratios, no interval and no mark. The offset between the "
+          "series is measured in experiments/README.md, \"Table 3.2's offset\".",
+      pc + "\\,\\% interval: seeded percentile bootstrap ($B = " + resamples +
+          "$ resamples, seed from the series and bin names). $^\\dagger$: a two-sided $z$ test at "
+          "5\\,\\% rejects equal values, the variance the sum of ours (from our interval) and "
+          "the thesis's, estimated from its \\# tests and printed percentiles ($p(1-p)/(n f^2)$, "
+          "$f$ the slope between the neighbouring printed percentiles; the mean's SD $= (p_{90} "
+          "- p_{10}) / 2.563$) plus its rounding. $n < 5$: fewer than 5 ratios, no interval and "
+          "no mark.");
+  return t;
+}
 
 std::string table31_markdown(std::span<const LevelRow> rows, const std::string& caption_note,
                              const std::string& geometry) {
-  const std::string pc = percent(level_confidence(rows)) + " %";
-  std::ostringstream s;
-  s << with_note("Table 3.1: Results of the test levels (ours beside the thesis's). " + geometry +
-                     " " + marks_sentence(level_marks(rows), "†", "Welch's two-sample t-test"),
-                 caption_note)
-    << "\n\n";
-  s << "| Level | Optimal [s] | thesis | Avg (SD) [s] | " << pc << " CI [s] | thesis | Ratio | "
-    << pc << " CI | thesis | Welch p | Converged | Description |\n";
-  s << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
-  for (const LevelRow& r : rows) {
-    s << "| " << r.scenario << " | " << fixed(r.optimal_s, 2) << " | "
-      << fixed(r.thesis.optimal_s, 2) << " | " << avg_sd(r.avg_s, r.sd_s) << " | "
-      << interval_or_few(r.avg_ci, r.converged, 2, "-", "n < 5") << " | "
-      << avg_sd(r.thesis.avg_s, r.thesis.sd_s) << md_mark(avg_marked(r)) << " | "
-      << fixed(r.ratio, 2) << " | " << interval_or_few(r.ratio_ci, r.converged, 2, "-", "n < 5")
-      << " | " << fixed(r.thesis.ratio, 2) << md_mark(ratio_marked(r)) << " | "
-      << p_text(r.welch.p, "-", "< 0.001") << " | " << r.converged << "/" << r.runs << " | "
-      << r.description << " |\n";
-  }
-  s << "\n"
-    << pc << " CI: Student t interval of Avg over the converged runs; of Ratio: that "
-    << "interval / Optimal (Optimal is one deterministic reference run). Welch p: two-sided "
-       "Welch t-test of our Avg (SD) against the thesis's (thesis n = "
-    << level_thesis_runs(rows)
-    << "). †: the test rejects equal means at 5 % (Ratio: the same test with each sample divided "
-       "by its own Optimal). n < 5: fewer than 5 converged runs, no interval and no mark.\n";
-  return s.str();
+  return render_markdown(table31(rows, caption_note, geometry));
 }
-
-std::string table31_csv(std::span<const LevelRow> rows) {
-  std::ostringstream s;
-  s << "level,description,optimal_s,thesis_optimal_s,avg_s,sd_s,thesis_avg_s,thesis_sd_s,ratio,"
-       "thesis_ratio,converged,runs,avg_ci_low_s,avg_ci_high_s,ratio_ci_low,ratio_ci_high,"
-       "thesis_avg_outside_ci,thesis_ratio_outside_ci,welch_t,welch_dof,welch_p,ci_level,"
-       "ratio_welch_p,avg_marked,ratio_marked\n";
-  for (const LevelRow& r : rows) {
-    s << csv_field(r.scenario) << ',' << csv_field(r.description) << ','
-      << fixed(r.optimal_s, 4, "") << ',' << fixed(r.thesis.optimal_s, 2, "") << ','
-      << fixed(r.avg_s, 4, "") << ',' << fixed(r.sd_s, 4, "") << ',' << fixed(r.thesis.avg_s, 2, "")
-      << ',' << fixed(r.thesis.sd_s, 2, "") << ',' << fixed(r.ratio, 4, "") << ','
-      << fixed(r.thesis.ratio, 2, "") << ',' << r.converged << ',' << r.runs << ','
-      << fixed(r.avg_ci.low, 4, "") << ',' << fixed(r.avg_ci.high, 4, "") << ','
-      << fixed(r.ratio_ci.low, 4, "") << ',' << fixed(r.ratio_ci.high, 4, "") << ','
-      << csv_bool(thesis_outside(r.avg_ci, r.thesis.avg_s)) << ','
-      << csv_bool(thesis_outside(r.ratio_ci, r.thesis.ratio)) << ',' << general(r.welch.t, 6) << ','
-      << general(r.welch.dof, 6) << ',' << general(r.welch.p, 6) << ',' << general(r.confidence, 6)
-      << ',' << general(r.ratio_welch.p, 6) << ',' << csv_bool(avg_marked(r)) << ','
-      << csv_bool(ratio_marked(r)) << '\n';
-  }
-  return s.str();
-}
-
+std::string table31_csv(std::span<const LevelRow> rows) { return render_csv(table31(rows)); }
 std::string table31_latex(std::span<const LevelRow> rows, const std::string& caption_note,
                           const std::string& geometry) {
-  const std::string pc = percent(level_confidence(rows)) + "\\,\\%";
-  std::ostringstream s;
-  s << "\\begin{table}[ht]\n\\centering\n\\caption{"
-    << with_note("Results of the test levels, ours beside the thesis's. " + geometry + " " +
-                     marks_sentence(level_marks(rows), "$^\\dagger$", "Welch's two-sample $t$-test",
-                                    "\\,\\%"),
-                 latex_escape(caption_note))
-    << "}\n"
-       "\\label{tab:test-levels}\n"
-       "\\begin{tabular}{lrrrrrrrrrrl}\n\\toprule\n"
-       " & \\multicolumn{2}{c}{Optimal [s]} & \\multicolumn{3}{c}{Avg (SD) [s]} & "
-       "\\multicolumn{3}{c}{Ratio} & & & \\\\\n"
-       "Level & ours & thesis & ours & "
-    << pc << " CI & thesis & ours & " << pc
-    << " CI & thesis & Welch $p$ & Conv. & Description \\\\\n"
-       "\\midrule\n";
-  for (const LevelRow& r : rows) {
-    s << latex_escape(r.scenario) << " & " << fixed(r.optimal_s, 2, "--") << " & "
-      << fixed(r.thesis.optimal_s, 2, "--") << " & " << latex_avg_sd(r.avg_s, r.sd_s) << " & "
-      << interval_or_few(r.avg_ci, r.converged, 2, "--", "$n < 5$") << " & "
-      << latex_avg_sd(r.thesis.avg_s, r.thesis.sd_s) << tex_mark(avg_marked(r)) << " & "
-      << fixed(r.ratio, 2, "--") << " & "
-      << interval_or_few(r.ratio_ci, r.converged, 2, "--", "$n < 5$") << " & "
-      << fixed(r.thesis.ratio, 2, "--") << tex_mark(ratio_marked(r)) << " & "
-      << p_text(r.welch.p, "--", "$<$ 0.001") << " & " << r.converged << "/" << r.runs << " & "
-      << latex_escape(r.description) << " \\\\\n";
-  }
-  s << "\\bottomrule\n\\end{tabular}\n"
-       "\\par\\smallskip{\\footnotesize "
-    << pc
-    << " CI: Student $t$ interval of Avg over the converged runs; of Ratio: that interval "
-       "divided by Optimal (one deterministic reference run). Welch $p$: two-sided Welch "
-       "$t$-test of our Avg (SD) against the thesis's ($n = "
-    << level_thesis_runs(rows)
-    << "$). $^\\dagger$: the test rejects equal means at 5\\,\\% (Ratio: the same test with "
-       "each sample divided by its own Optimal). $n < 5$: fewer than 5 converged runs, no "
-       "interval and no mark.}\n"
-       "\\end{table}\n";
-  return s.str();
+  return render_latex(table31(rows, caption_note, kThesisGeometry31, geometry));
 }
-
 std::string table32_markdown(std::span<const SeriesBlock> blocks, const std::string& caption_note,
                              const std::string& geometry) {
-  const BootstrapOptions bo = series_bootstrap(blocks);
-  const std::string pc = percent(bo.confidence) + " %";
-  std::ostringstream s;
-  s << with_note("Table 3.2: Random testing, ratio local / optimal (ours beside the thesis's). " +
-                     geometry + " Percentiles: Hyndman-Fan type 7 (linear interpolation). " +
-                     marks_sentence(series_marks(blocks), "†", "two-sample z test") +
-                     " The offset between the series: experiments/README.md, \"Table 3.2's "
-                     "offset\".",
-                 caption_note)
-    << "\n\n";
-  s << "| n_c | No. robots | # tests | thesis |";
-  for (const char* h : {"p10", "p25", "Median", "p75", "p90", "Avg"})
-    s << ' ' << h << " | " << pc << " CI | thesis |";
-  s << " Failed |\n|---:|---|---:|---:|";
-  for (int k = 0; k < 6; ++k) s << "---:|---:|---:|";
-  s << "---:|\n";
-  for (const SeriesBlock& b : blocks) {
-    for (const BinRow& r : b.rows) {
-      s << "| " << b.columns << " | " << r.spec.label << " | " << r.ours.count << " | "
-        << count_text(r.spec.thesis.tests) << " |";
-      for (const Cell& c : cells(r, b.bootstrap.confidence))
-        s << ' ' << fixed(c.ours, 2) << " | "
-          << interval_or_few(c.ci, r.ours.count, 2, "-", "n < 5") << " | " << fixed(c.thesis, 2)
-          << md_mark(c.test.marked) << " |";
-      s << ' ' << r.failed << " |\n";
-    }
-  }
-  s << "\n"
-    << pc << " CI: seeded percentile bootstrap of each statistic (B = " << bo.resamples
-    << " resamples of the bin's ratios, seed from the series and bin names). †: a two-sided z "
-       "test at 5 % rejects equal values, the variance the sum of ours (from our interval) and "
-       "the thesis's, estimated from its # tests and printed percentiles (a sample p-quantile's "
-       "p (1 - p) / (n f^2), f the slope between the neighbouring printed percentiles; the "
-       "mean's SD = (p90 - p10) / 2.563, as for a normal sample) plus its rounding. n < 5: "
-       "fewer than 5 ratios, no interval and no mark. The offset between the series is "
-       "measured in experiments/README.md, \"Table 3.2's offset\".\n";
-  return s.str();
+  return render_markdown(table32(blocks, caption_note, geometry));
 }
-
 std::string table32_csv(std::span<const SeriesBlock> blocks) {
-  std::ostringstream s;
-  s << "series,columns,bin,min_robots,max_robots,tests,thesis_tests,p10,thesis_p10,p25,thesis_p25,"
-       "median,thesis_median,p75,thesis_p75,p90,thesis_p90,avg,thesis_avg,failed";
-  for (const char* n : kStatNames) s << ',' << n << "_ci_low," << n << "_ci_high";
-  for (const char* n : kStatNames) s << ",thesis_" << n << "_outside_ci";
-  s << ",bootstrap_resamples,bootstrap_seed,ci_level";
-  for (const char* n : kStatNames) s << ',' << n << "_test_p";
-  for (const char* n : kStatNames) s << ',' << n << "_marked";
-  s << '\n';
-  for (const SeriesBlock& b : blocks) {
-    for (const BinRow& r : b.rows) {
-      const Summary& o = r.ours;
-      const ThesisBin& t = r.spec.thesis;
-      s << csv_field(b.scenario) << ',' << b.columns << ',' << csv_field(r.spec.label) << ','
-        << r.spec.min_robots << ',' << r.spec.max_robots << ',' << o.count << ','
-        << (t.tests < 0 ? std::string() : std::to_string(t.tests)) << ',' << fixed(o.p10, 4, "")
-        << ',' << fixed(t.p10, 2, "") << ',' << fixed(o.p25, 4, "") << ',' << fixed(t.p25, 2, "")
-        << ',' << fixed(o.median, 4, "") << ',' << fixed(t.median, 2, "") << ','
-        << fixed(o.p75, 4, "") << ',' << fixed(t.p75, 2, "") << ',' << fixed(o.p90, 4, "") << ','
-        << fixed(t.p90, 2, "") << ',' << fixed(o.mean, 4, "") << ',' << fixed(t.avg, 2, "") << ','
-        << r.failed;
-      const auto cs = cells(r, b.bootstrap.confidence);
-      for (const Cell& c : cs) s << ',' << fixed(c.ci.low, 4, "") << ',' << fixed(c.ci.high, 4, "");
-      for (const Cell& c : cs) s << ',' << csv_bool(thesis_outside(c.ci, c.thesis));
-      s << ',' << b.bootstrap.resamples << ',' << r.bootstrap_seed << ','
-        << general(b.bootstrap.confidence, 6);
-      for (const Cell& c : cs) s << ',' << general(c.test.p, 6);
-      for (const Cell& c : cs) s << ',' << csv_bool(c.test.marked);
-      s << '\n';
-    }
-  }
-  return s.str();
+  return render_csv(table32(blocks));
 }
-
 std::string table32_latex(std::span<const SeriesBlock> blocks, const std::string& caption_note,
                           const std::string& geometry) {
-  const BootstrapOptions bo = series_bootstrap(blocks);
-  const std::string pc = percent(bo.confidence) + "\\,\\%";
-  std::ostringstream s;
-  s << "\\begin{table}[ht]\n\\centering\n\\caption{"
-    << with_note(
-           "Random testing: ratio local / optimal, ours (thesis in parentheses), "
-           "bootstrap " +
-               pc + " interval below. " + geometry + " Percentiles: Hyndman--Fan type 7. " +
-               marks_sentence(series_marks(blocks), "$^\\dagger$", "two-sample $z$ test",
-                              "\\,\\%") +
-               " Offset: experiments/README.md, ``Table 3.2's offset''.",
-           latex_escape(caption_note))
-    << "}\n"
-       "\\label{tab:random}\n"
-       "\\begin{tabular}{rlrrrrrrr}\n\\toprule\n"
-       "$n_c$ & No. robots & \\# tests & $10p^{th}$ & $25p^{th}$ & Median & $75p^{th}$ & "
-       "$90p^{th}$ & Avg \\\\\n\\midrule\n";
-  bool first = true;
-  for (const SeriesBlock& b : blocks) {
-    if (!first) s << "\\midrule\n";
-    first = false;
-    for (const BinRow& r : b.rows) {
-      const ThesisBin& t = r.spec.thesis;
-      const auto cs = cells(r, b.bootstrap.confidence);
-      s << b.columns << " & " << latex_escape(r.spec.label) << " & " << r.ours.count << " ("
-        << (t.tests < 0 ? std::string("--") : std::to_string(t.tests)) << ")";
-      for (const Cell& c : cs)
-        s << " & " << fixed(c.ours, 2, "--") << " (" << fixed(c.thesis, 2, "--")
-          << tex_mark(c.test.marked) << ")";
-      s << " \\\\\n & & ";
-      for (const Cell& c : cs)
-        s << " & {\\scriptsize " << interval_or_few(c.ci, r.ours.count, 2, "--", "$n < 5$") << "}";
-      s << " \\\\\n";
-    }
-  }
-  s << "\\bottomrule\n\\end{tabular}\n"
-       "\\par\\smallskip{\\footnotesize "
-    << pc << " interval: seeded percentile bootstrap ($B = " << bo.resamples
-    << "$ resamples, seed from the series and bin names). $^\\dagger$: a two-sided $z$ test at "
-       "5\\,\\% rejects equal values, the variance the sum of ours (from our interval) and the "
-       "thesis's, estimated from its \\# tests and printed percentiles ($p(1-p)/(n f^2)$, $f$ "
-       "the slope between the neighbouring printed percentiles; the mean's SD $= (p_{90} - "
-       "p_{10}) / 2.563$) plus its rounding. $n < 5$: fewer than 5 ratios, no interval and no "
-       "mark.}\n"
-       "\\end{table}\n";
-  return s.str();
+  return render_latex(table32(blocks, caption_note, kThesisGeometry32, geometry));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -729,16 +682,9 @@ std::string terminal_markdown(std::string_view markdown, std::size_t width,
 }
 
 // ---------------------------------------------------------------------------------------------
-// The sweep report (sweep_table.hpp). Here, beside Tables 3.1 / 3.2, to share their formatting.
+// The sweep report (sweep_table.hpp). Here, beside Tables 3.1 / 3.2, to share their helpers.
 
 namespace {
-/// Shortest round-trip text of x for the CSV (empty for NaN/inf), as runs.csv.
-std::string shortest(double x) {
-  if (!std::isfinite(x)) return "";
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
-}
 /// A swept value for reading: %g with 6 digits (the values are written with 12 and are
 /// usually short: 100, 0.5, 2.8).
 std::string value_label(double v) { return general(v, 6); }
@@ -863,91 +809,102 @@ std::string sweep_caption(const SweepTable& t) {
   }
   return c;
 }
-std::string sci(double x) { return std::isfinite(x) ? general(x, 3) : "-"; }
 }  // namespace
 
+Table sweep_table(const SweepTable& s, const std::string& caption_note) {
+  const std::string pc = percent(s.confidence);
+  Table t;
+  t.caption = Text(
+      with_note("Sweep over " + sweep_caption(s) + ": " + std::to_string(s.rows.size()) +
+                    " grid points. Times: mean over the converged runs [" + pc +
+                    " % Student t interval]; wall time: mean per simulation.",
+                caption_note),
+      with_note(latex_escape("Sweep over " + sweep_caption(s)) +
+                    ". Convergence times: mean over the converged runs, " + pc +
+                    "\\,\\% Student $t$ interval below; wall time per simulation.",
+                latex_escape(caption_note)));
+  t.latex_label = "tab:sweep";
+  t.latex_stacked = true;
+  t.key_columns = s.keys.size();
+  constexpr NumberFormat kShortest{NumberFormat::Shortest, 17};
+  constexpr NumberFormat kSci{NumberFormat::General, 3};  // wall times and rates vary widely
+  for (const std::string& k : s.keys) {
+    Column c(Text(k, "\\texttt{" + latex_escape(k) + "}"));
+    c.key = k;
+    c.number = {NumberFormat::General, 6};  // the values are short: 100, 0.5, 2.8
+    c.csv = kShortest;
+    t.columns.push_back(c);
+  }
+  const auto shown_column = [&](Text name, const std::string& unit, NumberFormat f,
+                                IntervalLayout interval = IntervalLayout::None,
+                                unsigned formats = kShown) {
+    Column c(std::move(name));
+    c.unit = unit;
+    c.number = f;
+    c.interval = interval;
+    c.formats = formats;
+    t.columns.push_back(c);
+  };
+  const NumberFormat two{NumberFormat::Fixed, 2};
+  shown_column("Runs", {}, two);
+  shown_column(Text("Converged local / optimal", "Conv."), {}, two);
+  shown_column(Text("Local t_c", "Local $t_c$"), "s", two, IntervalLayout::Inline);
+  shown_column(Text("Optimal t_c", "Optimal $t_c$"), "s", two, IntervalLayout::Inline);
+  shown_column(Text("Ratio median", "Ratio med."), {}, two);
+  shown_column(Text("Ratio mean [" + pc + " %]", "Ratio mean"), {}, two, IntervalLayout::Inline);
+  shown_column("Wall local", "s", kSci);
+  shown_column(Text("Wall optimal", "Wall opt."), "s", kSci);
+  shown_column("Robot-steps/s local", {}, kSci, IntervalLayout::None, kMarkdown | kHtml);
+  shown_column("Robot-steps/s optimal", {}, kSci, IntervalLayout::None, kMarkdown | kHtml);
+  shown_column(Text("Peak memory", "Peak"), "MiB", {NumberFormat::Fixed, 0});
+  for (const char* k :
+       {"runs", "n_min", "n_max", "converged_local", "optimal_runs", "converged_optimal",
+        "local_mean_s", "local_ci_low_s", "local_ci_high_s", "optimal_mean_s", "optimal_ci_low_s",
+        "optimal_ci_high_s", "ratios", "ratio_median", "ratio_mean", "ratio_ci_low",
+        "ratio_ci_high", "local_wall_s", "optimal_wall_s", "local_robot_steps_per_s",
+        "optimal_robot_steps_per_s", "peak_memory_mb", "ci_level"})
+    t.columns.push_back(data_column(k, kShortest));
+  for (const SweepRow& r : s.rows) {
+    std::vector<Cell> row;
+    for (const double v : r.values) row.push_back(Cell::number(v));
+    const std::string conv = std::to_string(r.converged_local) + " / " +
+                             std::to_string(r.converged_optimal) +
+                             (r.optimal_runs != r.runs
+                                  ? " (of " + std::to_string(r.optimal_runs) + ")"
+                                  : std::string());
+    row.insert(row.end(),
+               {std::to_string(r.runs),
+                Text(conv, std::to_string(r.converged_local) + "/" +
+                               std::to_string(r.converged_optimal)),
+                Cell::estimate(r.local_mean_s, r.local_ci),
+                Cell::estimate(r.optimal_mean_s, r.optimal_ci), Cell::number(r.ratio_median),
+                Cell::estimate(r.ratio_mean, r.ratio_ci), Cell::number(r.local_wall_s),
+                Cell::number(r.optimal_wall_s), Cell::number(r.local_robot_steps_per_s),
+                Cell::number(r.optimal_robot_steps_per_s), Cell::number(r.peak_memory_mb),
+                // CSV
+                std::to_string(r.runs), std::to_string(r.n_min), std::to_string(r.n_max),
+                std::to_string(r.converged_local), std::to_string(r.optimal_runs),
+                std::to_string(r.converged_optimal), Cell::number(r.local_mean_s),
+                Cell::number(r.local_ci.low), Cell::number(r.local_ci.high),
+                Cell::number(r.optimal_mean_s), Cell::number(r.optimal_ci.low),
+                Cell::number(r.optimal_ci.high), std::to_string(r.ratios),
+                Cell::number(r.ratio_median), Cell::number(r.ratio_mean),
+                Cell::number(r.ratio_ci.low), Cell::number(r.ratio_ci.high),
+                Cell::number(r.local_wall_s), Cell::number(r.optimal_wall_s),
+                Cell::number(r.local_robot_steps_per_s),
+                Cell::number(r.optimal_robot_steps_per_s), Cell::number(r.peak_memory_mb),
+                Cell::number(s.confidence)});
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
 std::string sweep_markdown(const SweepTable& t, const std::string& caption_note) {
-  std::ostringstream s;
-  const std::string pc = percent(t.confidence) + " %";
-  s << with_note("Sweep over " + sweep_caption(t) + ": " + std::to_string(t.rows.size()) +
-                     " grid points. Times: mean over the converged runs [" + pc +
-                     " Student t interval]; wall time: mean per simulation.",
-                 caption_note)
-    << "\n\n|";
-  for (const std::string& k : t.keys) s << ' ' << k << " |";
-  s << " Runs | Converged local / optimal | Local t_c [s] | Optimal t_c [s] | Ratio median | "
-       "Ratio mean ["
-    << pc
-    << "] | Wall local [s] | Wall optimal [s] | Robot-steps/s local | "
-       "Robot-steps/s optimal | Peak memory [MiB] |\n|";
-  for (std::size_t k = 0; k < t.keys.size(); ++k) s << "---:|";
-  s << "---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  for (const SweepRow& r : t.rows) {
-    s << '|';
-    for (double v : r.values) s << ' ' << (std::isfinite(v) ? value_label(v) : "-") << " |";
-    s << ' ' << r.runs << " | " << r.converged_local << " / " << r.converged_optimal
-      << (r.optimal_runs != r.runs ? " (of " + std::to_string(r.optimal_runs) + ")" : "") << " | "
-      << fixed(r.local_mean_s, 2) << ' ' << interval_text(r.local_ci, 2, "") << " | "
-      << fixed(r.optimal_mean_s, 2) << ' ' << interval_text(r.optimal_ci, 2, "") << " | "
-      << fixed(r.ratio_median, 2) << " | " << fixed(r.ratio_mean, 2) << ' '
-      << interval_text(r.ratio_ci, 2, "") << " | " << sci(r.local_wall_s) << " | "
-      << sci(r.optimal_wall_s) << " | " << sci(r.local_robot_steps_per_s) << " | "
-      << sci(r.optimal_robot_steps_per_s) << " | " << fixed(r.peak_memory_mb, 0) << " |\n";
-  }
-  return s.str();
+  return render_markdown(sweep_table(t, caption_note));
 }
-
-std::string sweep_csv(const SweepTable& t) {
-  std::ostringstream s;
-  for (const std::string& k : t.keys) s << csv_field(k) << ',';
-  s << "runs,n_min,n_max,converged_local,optimal_runs,converged_optimal,local_mean_s,"
-       "local_ci_low_s,local_ci_high_s,optimal_mean_s,optimal_ci_low_s,optimal_ci_high_s,ratios,"
-       "ratio_median,ratio_mean,ratio_ci_low,ratio_ci_high,local_wall_s,optimal_wall_s,"
-       "local_robot_steps_per_s,optimal_robot_steps_per_s,peak_memory_mb,ci_level\n";
-  for (const SweepRow& r : t.rows) {
-    for (double v : r.values) s << shortest(v) << ',';
-    s << r.runs << ',' << r.n_min << ',' << r.n_max << ',' << r.converged_local << ','
-      << r.optimal_runs << ',' << r.converged_optimal << ',' << shortest(r.local_mean_s) << ','
-      << shortest(r.local_ci.low) << ',' << shortest(r.local_ci.high) << ','
-      << shortest(r.optimal_mean_s) << ',' << shortest(r.optimal_ci.low) << ','
-      << shortest(r.optimal_ci.high) << ',' << r.ratios << ',' << shortest(r.ratio_median) << ','
-      << shortest(r.ratio_mean) << ',' << shortest(r.ratio_ci.low) << ','
-      << shortest(r.ratio_ci.high) << ',' << shortest(r.local_wall_s) << ','
-      << shortest(r.optimal_wall_s) << ',' << shortest(r.local_robot_steps_per_s) << ','
-      << shortest(r.optimal_robot_steps_per_s) << ',' << shortest(r.peak_memory_mb) << ','
-      << shortest(t.confidence) << '\n';
-  }
-  return s.str();
-}
-
+std::string sweep_csv(const SweepTable& t) { return render_csv(sweep_table(t)); }
 std::string sweep_latex(const SweepTable& t, const std::string& caption_note) {
-  std::ostringstream s;
-  const std::string pc = percent(t.confidence) + "\\,\\%";
-  s << "\\begin{table}[ht]\n\\centering\n\\caption{"
-    << with_note(latex_escape("Sweep over " + sweep_caption(t)) +
-                     ". Convergence times: mean over the converged runs, " + pc +
-                     " Student $t$ interval below; wall time per simulation.",
-                 latex_escape(caption_note))
-    << "}\n\\label{tab:sweep}\n\\begin{tabular}{";
-  for (std::size_t k = 0; k < t.keys.size(); ++k) s << 'r';
-  s << "rrrrrrrrr}\n\\toprule\n";
-  for (const std::string& k : t.keys) s << "\\texttt{" << latex_escape(k) << "} & ";
-  s << "Runs & Conv. & Local $t_c$ [s] & Optimal $t_c$ [s] & Ratio med. & Ratio mean & "
-       "Wall local [s] & Wall opt. [s] & Peak [MiB] \\\\\n\\midrule\n";
-  for (const SweepRow& r : t.rows) {
-    for (double v : r.values) s << (std::isfinite(v) ? value_label(v) : "--") << " & ";
-    s << r.runs << " & " << r.converged_local << "/" << r.converged_optimal << " & "
-      << fixed(r.local_mean_s, 2, "--") << " & " << fixed(r.optimal_mean_s, 2, "--") << " & "
-      << fixed(r.ratio_median, 2, "--") << " & " << fixed(r.ratio_mean, 2, "--") << " & "
-      << sci(r.local_wall_s) << " & " << sci(r.optimal_wall_s) << " & "
-      << fixed(r.peak_memory_mb, 0, "--") << " \\\\\n";
-    for (std::size_t k = 0; k < t.keys.size(); ++k) s << " & ";
-    s << " & & {\\scriptsize " << interval_text(r.local_ci, 2, "--") << "} & {\\scriptsize "
-      << interval_text(r.optimal_ci, 2, "--") << "} & & {\\scriptsize "
-      << interval_text(r.ratio_ci, 2, "--") << "} & & & \\\\\n";
-  }
-  s << "\\bottomrule\n\\end{tabular}\n\\end{table}\n";
-  return s.str();
+  return render_latex(sweep_table(t, caption_note));
 }
 
 }  // namespace swarmform::reports

@@ -1,7 +1,7 @@
 #pragma once
 /// \file sweep_table.hpp
 /// The sweep report: one row per grid point of a `swarmform sweep`, from the records
-/// that carry swept values (RunRecord::sweep), as Markdown, CSV and LaTeX.
+/// that carry swept values (RunRecord::sweep), as a Table (table.hpp): Markdown, CSV, LaTeX, HTML.
 ///
 /// Per grid point (the records with one vector of swept values):
 ///  - runs: local-policy records (the measured runs; a sweep of an optimal-only scenario counts
@@ -25,6 +25,7 @@
 
 #include "swarmform/reports/run_record.hpp"
 #include "swarmform/reports/statistics.hpp"
+#include "swarmform/reports/table.hpp"
 
 namespace swarmform::reports {
 
@@ -62,15 +63,21 @@ struct SweepTable {
 /// first-seen order). Empty rows when no record was swept.
 SweepTable summarise_sweep(std::span<const RunRecord> records, double confidence = 0.95);
 
-/// As Markdown: a caption line naming the swept keys and their values, then the table.
+/// The sweep table as a Table (table.hpp): a caption naming the swept keys and their values
+/// (ending with `caption_note` when not empty); the keys, Runs, Converged local / optimal, the
+/// two mean convergence times and the mean ratio each with its interval inline (LaTeX: on a
+/// second line), the median ratio, wall times, robot-steps/s (Markdown and HTML only) and
+/// peak memory; the CSV columns below (CSV only). LaTeX: booktabs, label tab:sweep.
+Table sweep_table(const SweepTable& table, const std::string& caption_note = {});
+/// render_markdown(sweep_table(table, caption_note)).
 std::string sweep_markdown(const SweepTable& table, const std::string& caption_note = {});
-/// As CSV: the keys (as given), then runs, n_min, n_max, converged_local, optimal_runs,
+/// render_csv(sweep_table(table)): the keys (as given), then runs, n_min, n_max, converged_local, optimal_runs,
 /// converged_optimal, local_mean_s, local_ci_low_s, local_ci_high_s, optimal_mean_s,
 /// optimal_ci_low_s, optimal_ci_high_s, ratios, ratio_median, ratio_mean, ratio_ci_low,
 /// ratio_ci_high, local_wall_s, optimal_wall_s, local_robot_steps_per_s,
 /// optimal_robot_steps_per_s, peak_memory_mb, ci_level. Numbers in shortest round-trip form.
 std::string sweep_csv(const SweepTable& table);
-/// As a LaTeX table (booktabs).
+/// render_latex(sweep_table(table, caption_note)).
 std::string sweep_latex(const SweepTable& table, const std::string& caption_note = {});
 
 }  // namespace swarmform::reports

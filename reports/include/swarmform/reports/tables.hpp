@@ -1,7 +1,7 @@
 #pragma once
 /// \file tables.hpp
-/// Tables 3.1 and 3.2 of the thesis, ours beside the thesis's values, in Markdown, CSV and
-/// LaTeX. Aggregation is deterministic: records are filtered and their values sorted before
+/// Tables 3.1 and 3.2 of the thesis, ours beside the thesis's values, as Table values (table.hpp)
+/// rendered to Markdown, CSV, LaTeX and HTML. Aggregation is deterministic: records are filtered and their values sorted before
 /// any sum, so the tables do not depend on record order (shards, --jobs, resume).
 ///
 /// Table 3.1 (test levels): Optimal [s] = the optimal baseline's convergence time of the
@@ -63,6 +63,7 @@
 
 #include "swarmform/reports/run_record.hpp"
 #include "swarmform/reports/statistics.hpp"
+#include "swarmform/reports/table.hpp"
 
 namespace swarmform::reports {
 
@@ -196,19 +197,31 @@ inline constexpr const char* kThesisGeometry31Latex = "$n_c = 10$, $d = 140$ cm.
 inline constexpr const char* kThesisGeometry32 = "d = 1.4 m.";
 inline constexpr const char* kThesisGeometry32Latex = "$d = 140$ cm.";
 
-/// Table 3.1 as a GitHub Markdown table: a caption line (with `geometry`, and ending with
-/// `caption_note` when not empty), the table, and a legend line for the intervals and the †
-/// mark.
+/// Table 3.1 as a Table (table.hpp): a caption (with `geometry`, or `geometry_latex` in LaTeX,
+/// and ending with `caption_note` when not empty); the columns Level, Optimal [s] and the
+/// thesis's, Avg (SD) [s] with its interval and the thesis's (marked), Ratio likewise, Welch p,
+/// Converged, Description; the CSV columns above (CSV only); a legend note for the intervals
+/// and the † mark. LaTeX: booktabs, label tab:test-levels, a group header over each value.
+Table table31(std::span<const LevelRow> rows, const std::string& caption_note = {},
+              const std::string& geometry = kThesisGeometry31,
+              const std::string& geometry_latex = kThesisGeometry31Latex);
+/// Table 3.2 as a Table: per bin n_c, No. robots, # tests (the thesis's beside), p10, p25,
+/// Median, p75, p90, Avg each with its interval and the thesis's value (marked), Failed
+/// (Markdown and HTML only); the CSV columns above; a rule between the series; LaTeX stacked
+/// ("ours (thesis)", the intervals on a second line), label tab:random.
+Table table32(std::span<const SeriesBlock> blocks, const std::string& caption_note = {},
+              const std::string& geometry = kThesisGeometry32,
+              const std::string& geometry_latex = kThesisGeometry32Latex);
+
+/// render_markdown(table31(rows, caption_note, geometry)).
 std::string table31_markdown(std::span<const LevelRow> rows, const std::string& caption_note = {},
                              const std::string& geometry = kThesisGeometry31);
-/// Table 3.1 as CSV (header + one line per level; empty field for undefined; columns above).
+/// render_csv(table31(rows)): header + one line per level; empty field for undefined.
 std::string table31_csv(std::span<const LevelRow> rows);
-/// Table 3.1 as a LaTeX table (booktabs); `caption_note` ends the \caption when not empty;
-/// `geometry` is LaTeX.
+/// render_latex(table31(rows, caption_note, ..., geometry)); `geometry` is LaTeX.
 std::string table31_latex(std::span<const LevelRow> rows, const std::string& caption_note = {},
                           const std::string& geometry = kThesisGeometry31Latex);
-/// Table 3.2 as a GitHub Markdown table (caption line with `geometry` and `caption_note`,
-/// table, legend).
+/// render_markdown(table32(blocks, caption_note, geometry)).
 std::string table32_markdown(std::span<const SeriesBlock> blocks,
                              const std::string& caption_note = {},
                              const std::string& geometry = kThesisGeometry32);
@@ -220,14 +233,10 @@ std::string table32_markdown(std::span<const SeriesBlock> blocks,
 /// the one wide table.
 std::string terminal_markdown(std::string_view markdown, std::size_t width = 120,
                               std::size_t key_columns = 2);
-/// Table 3.2 as CSV (columns above).
+/// render_csv(table32(blocks)).
 std::string table32_csv(std::span<const SeriesBlock> blocks);
-/// Table 3.2 as a LaTeX table (booktabs; each bin a value line and an interval line);
-/// `geometry` is LaTeX.
+/// render_latex(table32(blocks, caption_note, ..., geometry)); `geometry` is LaTeX.
 std::string table32_latex(std::span<const SeriesBlock> blocks, const std::string& caption_note = {},
                           const std::string& geometry = kThesisGeometry32Latex);
-
-/// Fixed-point text of x with `decimals` digits, or `missing` when x is NaN/inf.
-std::string fixed(double x, int decimals, const std::string& missing = "-");
 
 }  // namespace swarmform::reports
