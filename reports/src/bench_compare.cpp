@@ -3,6 +3,7 @@
 // "real_time", "time_unit", <counters>...}, ...]}. Times are converted to ns so files written
 // with different --benchmark_time_unit compare correctly.
 #include "swarmform/reports/bench_compare.hpp"
+#include "swarmform/reports/table.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -259,22 +260,22 @@ std::string bench_comparison_markdown(const std::vector<BenchComparison>& rows,
         << format("%g", options.max_slowdown_pct) << " % and p < " << format("%g", options.alpha);
   out << (metric_higher_is_better(options.metric) ? " (higher is better)" : " (lower is better)")
       << "\n\n";
-  out << "| benchmark | reps base | reps new | median base | median new | change % | p | "
-         "verdict |\n";
-  out << "|---|---:|---:|---:|---:|---:|---:|---|\n";
+  Table t;
+  t.columns = {{"benchmark", Align::Left}, "reps base", "reps new", "median base", "median new",
+               "change %", "p", {"verdict", Align::Left}};
   int regressions = 0, improvements = 0;
   for (const BenchComparison& c : rows) {
     const bool both = c.base_count > 0 && c.new_count > 0;
-    out << "| " << c.name << " | " << c.base_count << " | " << c.new_count << " | "
-        << (c.base_count > 0 ? sig4(c.base_median) : "") << " | "
-        << (c.new_count > 0 ? sig4(c.new_median) : "") << " | "
-        << (both ? format("%+.2f", c.change_pct) : "") << " | " << (both ? format("%.2g", c.p) : "")
-        << " | "
-        << (c.verdict == BenchVerdict::Regression ? "**regression**" : to_string(c.verdict))
-        << " |\n";
+    t.rows.push_back({c.name, std::to_string(c.base_count), std::to_string(c.new_count),
+                      c.base_count > 0 ? sig4(c.base_median) : "",
+                      c.new_count > 0 ? sig4(c.new_median) : "",
+                      both ? format("%+.2f", c.change_pct) : "", both ? format("%.2g", c.p) : "",
+                      c.verdict == BenchVerdict::Regression ? std::string("**regression**")
+                                                            : std::string(to_string(c.verdict))});
     regressions += c.verdict == BenchVerdict::Regression;
     improvements += c.verdict == BenchVerdict::Improvement;
   }
+  out << render_markdown(t);
   out << "\n"
       << rows.size() << " benchmarks: " << regressions << " regression(s), " << improvements
       << " improvement(s)\n";

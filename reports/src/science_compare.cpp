@@ -1,5 +1,6 @@
 // The science gate (science_compare.hpp).
 #include "swarmform/reports/science_compare.hpp"
+#include "swarmform/reports/table.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -130,20 +131,22 @@ std::string science_markdown(const ScienceComparison& result, const ScienceOptio
       << format("%g", options.alpha) << " and |shift| > " << format("%g", options.min_shift_pct)
       << " % (or converged share changed by > " << format("%g", 100.0 * options.min_converged_shift)
       << " points, p < " << format("%g", options.alpha) << ")\n\n";
-  out << "| cell | records differ | runs golden | runs new | converged golden | converged new | "
-         "median golden | median new | shift % | p | converged p | verdict |\n";
-  out << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+  Table t;
+  t.columns = {{"cell", Align::Left}, "records differ", "runs golden", "runs new",
+               "converged golden", "converged new", "median golden", "median new", "shift %",
+               "p", "converged p", {"verdict", Align::Left}};
   int moved = 0;
   for (const CellShift& c : result.cells) {
     moved += c.moved;
     if (changed_only && c.differing == 0 && !c.moved && c.golden_runs == c.new_runs) continue;
-    out << "| " << c.cell.label << " | " << c.differing << " | " << c.golden_runs << " | "
-        << c.new_runs << " | " << c.golden_values << " | " << c.new_values << " | "
-        << format("%.4g", c.golden_median) << " | " << format("%.4g", c.new_median) << " | "
-        << format("%+.2f", c.shift_pct) << " | " << format("%.2g", c.p) << " | "
-        << format("%.2g", c.converged_p) << " | " << (c.moved ? "**moved**" : "within noise")
-        << " |\n";
+    t.rows.push_back({c.cell.label, std::to_string(c.differing), std::to_string(c.golden_runs),
+                      std::to_string(c.new_runs), std::to_string(c.golden_values),
+                      std::to_string(c.new_values), format("%.4g", c.golden_median),
+                      format("%.4g", c.new_median), format("%+.2f", c.shift_pct),
+                      format("%.2g", c.p), format("%.2g", c.converged_p),
+                      c.moved ? "**moved**" : "within noise"});
   }
+  out << render_markdown(t);
   out << "\n"
       << moved << " of " << result.cells.size() << " cells moved significantly"
       << (moved > 0 ? ": fail.\n" : ": pass (records changed, distributions did not).\n");

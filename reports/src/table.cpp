@@ -81,6 +81,10 @@ std::string latex_escape(const std::string& s) {
       case '\\':
         out += "\\textbackslash{}";
         break;
+      case '\n':
+      case '\r':
+        out += ' ';  // a blank line would end the paragraph (an error inside a tabular)
+        break;
       default:
         out += c;
     }

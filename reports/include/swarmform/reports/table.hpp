@@ -21,7 +21,7 @@
 /// to the report page, which renders it with render_html().
 ///
 /// Escaping, per format: Markdown cells escape '|' and '\' with '\' and turn line breaks into
-/// spaces; LaTeX escapes & % $ # _ { } ~ ^ \ and types a Markdown `code` span as \texttt (its
+/// spaces; LaTeX escapes & % $ # _ { } ~ ^ \, turns line breaks into spaces and types a Markdown `code` span as \texttt (its
 /// "--" kept as two hyphens); HTML escapes & < > " and types a `code` span as <code>; CSV
 /// quotes a field holding ',', '"' or a line break, doubling its '"'. A Text may carry its
 /// own LaTeX source (Text::latex), used verbatim.
@@ -164,8 +164,9 @@ Table table_from_json(const std::string& text, const std::string& source);
 std::string fixed(double x, int decimals, const std::string& missing = "-");
 /// x as `format` prints it; `missing` when x is NaN/inf.
 std::string format_number(double x, const NumberFormat& format, const std::string& missing);
-/// `s` for LaTeX text: & % $ # _ { } ~ ^ \ escaped, a `code` span as \texttt{...} with "--"
-/// written "-{}-" (LaTeX would print a backtick as a quote and -- as an en dash).
+/// `s` for LaTeX text: & % $ # _ { } ~ ^ \ escaped, line breaks as spaces, a `code` span as
+/// \texttt{...} with "--" written "-{}-" (LaTeX would print a backtick as a quote and -- as an
+/// en dash).
 std::string latex_escape(const std::string& s);
 /// `s` safe in one Markdown table cell: '|' and '\' escaped with '\', line breaks as spaces.
 std::string markdown_cell(const std::string& s);
