@@ -21,6 +21,7 @@
 #include "swarmform/experiments/output_folder.hpp"
 #include "swarmform/experiments/records_io.hpp"
 #include "swarmform/experiments/scenario.hpp"
+#include "swarmform/reports/table.hpp"
 
 namespace swarmform::experiments {
 
@@ -63,29 +64,7 @@ std::string read_maybe_gzip(const fs::path& p) {
   return out;
 }
 
-std::string html_escape(const std::string& s) {
-  std::string o;
-  o.reserve(s.size());
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        o += "&amp;";
-        break;
-      case '<':
-        o += "&lt;";
-        break;
-      case '>':
-        o += "&gt;";
-        break;
-      case '"':
-        o += "&quot;";
-        break;
-      default:
-        o += c;
-    }
-  }
-  return o;
-}
+using reports::html_escape;
 
 std::string base64(const std::vector<std::uint8_t>& bytes);
 
@@ -205,64 +184,14 @@ std::string base64(const std::vector<std::uint8_t>& bytes) {
 /// `html` inside a box that scrolls sideways, so a wide table never widens the page (360 px).
 std::string wide(const std::string& html) { return "<div class=\"wide\">\n" + html + "</div>\n"; }
 
-/// Markdown as written by the table writers (pipe tables and plain lines) to HTML.
-std::string markdown_to_html(const std::string& md) {
-  std::ostringstream o;
-  std::istringstream in(md);
-  std::string line;
-  bool in_table = false, header = true;
-  auto cells = [](const std::string& row) {
-    std::vector<std::string> out;
-    std::string cur;
-    for (std::size_t k = 1; k < row.size(); ++k) {
-      if (row[k] == '\\' && k + 1 < row.size() && row[k + 1] == '|') {
-        cur += '|';
-        ++k;
-      } else if (row[k] == '|') {
-        out.push_back(cur);
-        cur.clear();
-      } else {
-        cur += row[k];
-      }
-    }
-    for (std::string& c : out) {
-      const auto a = c.find_first_not_of(' '), b = c.find_last_not_of(' ');
-      c = a == std::string::npos ? std::string() : c.substr(a, b - a + 1);
-    }
-    return out;
-  };
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (!line.empty() && line[0] == '|') {
-      if (!in_table) {
-        o << "<table class=\"data\">\n";
-        in_table = true;
-        header = true;
-      }
-      if (line.find("---") != std::string::npos &&
-          line.find_first_not_of("|-: ") == std::string::npos)
-        continue;  // the separator row
-      o << "<tr>";
-      for (const std::string& c : cells(line))
-        o << (header ? "<th>" : "<td>") << html_escape(c) << (header ? "</th>" : "</td>");
-      o << "</tr>\n";
-      header = false;
-      continue;
-    }
-    if (in_table) {
-      o << "</table>\n";
-      in_table = false;
-    }
-    if (line.empty()) continue;
-    std::size_t hashes = 0;
-    while (hashes < line.size() && line[hashes] == '#') ++hashes;
-    if (hashes > 0 && hashes < 5)
-      o << "<h4>" << html_escape(line.substr(std::min(line.size(), hashes + 1))) << "</h4>\n";
-    else
-      o << "<p>" << html_escape(line) << "</p>\n";
-  }
-  if (in_table) o << "</table>\n";
-  return o.str();
+/// The table NAME.json of `dir` (its value, reports/table.hpp) as HTML; a folder written before
+/// the table values (NAME.md only) shows its Markdown as preformatted text; "" when neither.
+std::string table_html(const fs::path& dir, const std::string& name) {
+  const fs::path json = dir / (name + ".json"), md = dir / (name + ".md");
+  if (fs::exists(json))
+    return wide(reports::render_html(reports::table_from_json(read_all(json), json.string())));
+  if (fs::exists(md)) return wide("<pre>" + html_escape(read_all(md)) + "</pre>\n");
+  return {};
 }
 
 double field(const std::string& text, const fs::path& p, std::size_t line, const char* name) {
@@ -543,30 +472,31 @@ fs::path write_html_report(const fs::path& dir, const fs::path& traces, const Fo
   // Tables.
   page << "<section id=\"tables\"><h2>Tables</h2>\n";
   bool any_table = false;
-  for (const char* name : {"table-3-1.md", "table-3-2.md"})
-    if (fs::exists(dir / name)) {
-      page << wide(markdown_to_html(read_all(dir / name)));
-      any_table = true;
-    }
-  if (!any_table && fs::exists(dir / "summary.md"))
-    page << wide(markdown_to_html(read_all(dir / "summary.md")));
-  if (!any_table && !fs::exists(dir / "summary.md")) page << "<p>No tables in this folder.</p>\n";
+  for (const char* name : {"table-3-1", "table-3-2"}) {
+    const std::string html = table_html(dir, name);
+    page << html;
+    any_table = any_table || !html.empty();
+  }
+  if (!any_table) {
+    const std::string html = table_html(dir, "summary");
+    page << (html.empty() ? std::string("<p>No tables in this folder.</p>\n") : html);
+  }
   page << "</section>\n";
 
-  // The sweep table (sweep.md of a `sweep` folder: intervals, wall time, robot-steps/s).
-  if (fs::exists(dir / "sweep.md"))
+  // The sweep table (sweep.json of a `sweep` folder: intervals, wall time, robot-steps/s).
+  if (const std::string html = table_html(dir, "sweep"); !html.empty())
     page << "<section id=\"sweep\"><h2>Sweep</h2>\n<p class=\"dim\">sweep.md (also sweep.csv, "
             "sweep.tex): one row per grid point.</p>\n"
-         << wide(markdown_to_html(read_all(dir / "sweep.md"))) << "</section>\n";
+         << html << "</section>\n";
 
-  // A study's table (study.md of a `swarmform study NAME` folder, experiments/study.hpp).
-  if (fs::exists(dir / "study.md"))
+  // A study's table (study.json of a `swarmform study NAME` folder, experiments/study.hpp).
+  if (const std::string html = table_html(dir, "study"); !html.empty())
     page << "<section id=\"study\"><h2>Study"
          << (manifest && !manifest->study.name.empty() ? " " + html_escape(manifest->study.name)
                                                        : std::string())
          << "</h2>\n<p class=\"dim\">study.md (also study.csv, study.tex): the study's table, "
             "built from the records (runs.jsonl).</p>\n"
-         << wide(markdown_to_html(read_all(dir / "study.md"))) << "</section>\n";
+         << html << "</section>\n";
 
   // Figures.
   // Only the figures swarmform writes (reporting.cpp's names, for the manifest's scenarios), each

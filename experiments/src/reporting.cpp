@@ -140,18 +140,6 @@ std::vector<std::string> thesis_differences(const Scenario& sc) {
   return d;
 }
 
-std::string markdown_cell(const std::string& text) {
-  std::string o;
-  for (const char c : text) {
-    if (c == '|' || c == '\\') o += '\\';  // a bare | would end the cell
-    if (c == '\n' || c == '\r')
-      o += ' ';  // a newline would end the row
-    else
-      o += c;
-  }
-  return o;
-}
-
 namespace {
 
 /// Fewer values than this get "n < 5" instead of an interval (a bootstrap of 4 values has 256
@@ -159,26 +147,46 @@ namespace {
 constexpr std::size_t kMinIntervalValues = 5;
 
 /// "v [lo, hi]" (2 decimals), "v (n < 5)" or "-" for no values.
-std::string with_interval(double v, const reports::Interval& ci, std::size_t n) {
-  if (n == 0) return "-";
-  if (n < kMinIntervalValues) return reports::fixed(v, 2) + " (n < 5)";
-  return reports::fixed(v, 2) + " [" + reports::fixed(ci.low, 2) + ", " +
-         reports::fixed(ci.high, 2) + "]";
+reports::Cell with_interval(double v, const reports::Interval& ci, std::size_t n) {
+  if (n == 0) return reports::Cell("-");
+  return reports::Cell::estimate(v, ci, n < kMinIntervalValues ? "(n < 5)" : "");
+}
+
+reports::Column column(const char* name, const char* unit = "",
+                       reports::Align align = reports::Align::Right,
+                       reports::IntervalLayout interval = reports::IntervalLayout::None) {
+  reports::Column c(name, align);
+  c.unit = unit;
+  c.interval = interval;
+  c.formats = reports::kMarkdown | reports::kHtml;
+  return c;
 }
 
 }  // namespace
 
-std::string summary_markdown(std::span<const Scenario> scenarios,
+reports::Table summary_table(std::span<const Scenario> scenarios,
                              std::span<const RunRecord> records) {
   // The statistics of the thesis tables for any scenario: percentiles with seeded bootstrap
   // intervals (as Table 3.2), the converged share with its Wilson interval, and the count the
   // statistics are over (only converged runs have a time, only converged pairs a ratio).
-  std::ostringstream s;
-  s << "| Scenario | Policy | Runs | Converged [95 % CI] | Time median [95 % CI] [s] | "
-       "Time p10 [95 % CI] [s] | Time p25 [95 % CI] [s] | Time p75 [95 % CI] [s] | "
-       "Time p90 [95 % CI] [s] | Time avg (SD) [s] | "
-       "Times over | Optimal median [s] | Ratio median [95 % CI] | Ratio over | Description |\n";
-  s << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|---|\n";
+  using reports::Align;
+  constexpr auto kInline = reports::IntervalLayout::Inline;
+  reports::Table t;
+  t.columns = {column("Scenario", "", Align::Left),
+               column("Policy", "", Align::Left),
+               column("Runs"),
+               column("Converged [95 % CI]"),
+               column("Time median [95 % CI]", "s", Align::Right, kInline),
+               column("Time p10 [95 % CI]", "s", Align::Right, kInline),
+               column("Time p25 [95 % CI]", "s", Align::Right, kInline),
+               column("Time p75 [95 % CI]", "s", Align::Right, kInline),
+               column("Time p90 [95 % CI]", "s", Align::Right, kInline),
+               column("Time avg (SD)", "s"),
+               column("Times over", "", Align::Left),
+               column("Optimal median", "s"),
+               column("Ratio median [95 % CI]", "", Align::Right, kInline),
+               column("Ratio over", "", Align::Left),
+               column("Description", "", Align::Left)};
   reports::BootstrapOptions boot;
   boot.resamples = 1000;  // Monte Carlo error of a bound ~3 %: enough for a summary
   for (const Scenario& sc : scenarios) {
@@ -198,7 +206,7 @@ std::string summary_markdown(std::span<const Scenario> scenarios,
       if (runs == 0) continue;
       for (auto* v : {&times, &opt, &ratio}) std::sort(v->begin(), v->end());
       const std::uint64_t salt = reports::name_hash(sc.name) ^ reports::name_hash(policy);
-      const reports::Summary t = reports::summarise(times), q = reports::summarise(ratio);
+      const reports::Summary ts = reports::summarise(times), q = reports::summarise(ratio);
       const reports::SummaryIntervals tci =
           reports::bootstrap_summary(times, salt ^ reports::name_hash("time"), boot);
       const reports::SummaryIntervals qci =
@@ -209,41 +217,45 @@ std::string summary_markdown(std::span<const Scenario> scenarios,
                                      reports::fixed(100.0 * share.low, 0) + ", " +
                                      reports::fixed(100.0 * share.high, 0) + "] %";
       const std::size_t nt = times.size(), nq = ratio.size();
-      s << "| " << sc.name << " | " << policy << " | " << runs << " | " << share_text << " | "
-        << with_interval(t.median, tci.median, nt) << " | " << with_interval(t.p10, tci.p10, nt)
-        << " | " << with_interval(t.p25, tci.p25, nt) << " | " << with_interval(t.p75, tci.p75, nt)
-        << " | " << with_interval(t.p90, tci.p90, nt) << " | "
-        << (nt == 0 ? std::string("-")
-                    : reports::fixed(reports::mean(times), 2) + " (± " +
-                          (nt < 2 ? std::string("n < 2")
-                                  : reports::fixed(reports::sample_sd(times), 2)) +
-                          ")")
-        << " | over " << nt << " converged of " << runs << " | "
-        << (opt.empty() ? std::string("-")
-                        : reports::fixed(reports::percentile_sorted(opt, 0.5), 2))
-        << " | " << with_interval(q.median, qci.median, nq) << " | "
-        << (nq == 0 && sc.pairing == Pairing::None
-                ? std::string("-")
-                : "over " + std::to_string(nq) + " pairs both converged of " + std::to_string(runs))
-        << " | " << markdown_cell(sc.description) << " |\n";
+      t.rows.push_back(
+          {sc.name, policy, std::to_string(runs), share_text,
+           with_interval(ts.median, tci.median, nt), with_interval(ts.p10, tci.p10, nt),
+           with_interval(ts.p25, tci.p25, nt), with_interval(ts.p75, tci.p75, nt),
+           with_interval(ts.p90, tci.p90, nt),
+           nt == 0 ? std::string("-")
+                   : reports::fixed(reports::mean(times), 2) + " (± " +
+                         (nt < 2 ? std::string("n < 2")
+                                 : reports::fixed(reports::sample_sd(times), 2)) +
+                         ")",
+           "over " + std::to_string(nt) + " converged of " + std::to_string(runs),
+           opt.empty() ? reports::Cell("-")
+                       : reports::Cell::number(reports::percentile_sorted(opt, 0.5)),
+           with_interval(q.median, qci.median, nq),
+           nq == 0 && sc.pairing == Pairing::None
+               ? std::string("-")
+               : "over " + std::to_string(nq) + " pairs both converged of " + std::to_string(runs),
+           sc.description});
     }
   }
   // The records' baseline differs from the file's: say so under the table.
-  bool first_note = true;
   for (const Scenario& sc : scenarios) {
     if (sc.baseline_note.empty() ||
         (sc.pairing == Pairing::None && sc.policy != PolicyKind::Optimal))
       continue;
-    s << (first_note ? "\n" : "") << "Baseline of " << sc.name << ": " << sc.baseline_note << ".\n";
-    first_note = false;
+    t.notes.emplace_back("Baseline of " + sc.name + ": " + sc.baseline_note + ".");
   }
-  return s.str();
+  return t;
 }
 
-std::string formation_change_markdown(std::span<const Scenario> scenarios,
+std::string summary_markdown(std::span<const Scenario> scenarios,
+                             std::span<const RunRecord> records) {
+  return reports::render_markdown(summary_table(scenarios, records));
+}
+
+reports::Table formation_change_table(std::span<const Scenario> scenarios,
                                       std::span<const RunRecord> records) {
-  std::ostringstream s;
-  bool any = false;
+  using reports::Align;
+  reports::Table t;
   const auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.empty() ? reports::kUndefined : reports::percentile_sorted(v, 0.5);
@@ -251,14 +263,25 @@ std::string formation_change_markdown(std::span<const Scenario> scenarios,
   const auto largest = [](const std::vector<double>& v) {
     return v.empty() ? reports::kUndefined : *std::max_element(v.begin(), v.end());
   };
+  const auto digits = [](reports::Column c, int d) {
+    c.number.digits = d;
+    return c;
+  };
+  t.columns = {column("Scenario", "", Align::Left),
+               column("Change", "", Align::Left),
+               column("Policy", "", Align::Left),
+               column("Runs"),
+               column("Changed"),
+               column("Settled"),
+               column("Lost"),
+               column("Settle median", "s"),
+               digits(column("Mean error after settling", "m"), 3),
+               digits(column("Largest error after settling", "m"), 3),
+               digits(column("Largest error moving", "m"), 3),
+               column("Re-convergence median", "s"),
+               column("Optimal re-convergence median", "s")};
   for (const Scenario& sc : scenarios) {
     if (!sc.simulation.motion.any() && !sc.simulation.reorganise.any()) continue;
-    if (!any)
-      s << "| Scenario | Change | Policy | Runs | Changed | Settled | Lost | Settle median [s] | "
-           "Mean error after settling [m] | Largest error after settling [m] | Largest error "
-           "moving [m] | Re-convergence median [s] | Optimal re-convergence median [s] |\n"
-           "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-    any = true;
     for (const std::string& policy : {std::string("optimal"), measured_policy(sc, records)}) {
       int runs = 0, changed = 0, settled = 0, lost = 0;
       std::vector<double> settle, mean_err, max_err, moving, reconv, opt_reconv;
@@ -282,19 +305,30 @@ std::string formation_change_markdown(std::span<const Scenario> scenarios,
       }
       if (runs == 0) continue;
       const bool motion = sc.simulation.motion.any();
-      const auto cell = [&](double v, int digits) {
-        return motion ? reports::fixed(v, digits) : std::string("-");
+      // A reorganisation has no settling: "-" (not a missing number).
+      const auto cell = [&](double v) {
+        return motion ? reports::Cell::number(v) : reports::Cell("-");
       };
-      s << "| " << sc.name << " | " << (motion ? "motion" : "reorganise") << " | " << policy
-        << " | " << runs << " | " << changed << " | "
-        << (motion ? std::to_string(settled) : std::string("-")) << " | "
-        << (motion ? std::to_string(lost) : std::string("-")) << " | " << cell(median(settle), 2)
-        << " | " << cell(reports::mean(mean_err), 3) << " | " << cell(largest(max_err), 3) << " | "
-        << cell(largest(moving), 3) << " | " << reports::fixed(median(reconv), 2) << " | "
-        << reports::fixed(median(opt_reconv), 2) << " |\n";
+      t.rows.push_back({sc.name, motion ? "motion" : "reorganise", policy, std::to_string(runs),
+                        std::to_string(changed),
+                        motion ? std::to_string(settled) : std::string("-"),
+                        motion ? std::to_string(lost) : std::string("-"), cell(median(settle)),
+                        cell(reports::mean(mean_err)), cell(largest(max_err)),
+                        cell(largest(moving)), reports::Cell::number(median(reconv)),
+                        reports::Cell::number(median(opt_reconv))});
     }
   }
-  return any ? s.str() : std::string();
+  return t;
+}
+
+std::string formation_change_markdown(std::span<const Scenario> scenarios,
+                                      std::span<const RunRecord> records) {
+  const reports::Table t = formation_change_table(scenarios, records);
+  // No scenario with [motion] or [reorganise]: no table (not an empty one).
+  bool any = false;
+  for (const Scenario& sc : scenarios)
+    any = any || sc.simulation.motion.any() || sc.simulation.reorganise.any();
+  return any ? reports::render_markdown(t) : std::string();
 }
 
 namespace {
@@ -339,10 +373,12 @@ void write_sweep_report(std::span<const Scenario> scenarios, std::span<const Run
              (note.empty() ? "" : " " + note);
       break;
     }
-  out.sweep_markdown = reports::sweep_markdown(table, note);
+  const reports::Table shown = reports::sweep_table(table, note);
+  out.sweep_markdown = reports::render_markdown(shown);
   write_file(opt.out / "sweep.md", out.sweep_markdown, out);
-  write_file(opt.out / "sweep.csv", with_csv_note(opt, reports::sweep_csv(table)), out);
-  write_file(opt.out / "sweep.tex", reports::sweep_latex(table, note), out);
+  write_file(opt.out / "sweep.csv", with_csv_note(opt, reports::render_csv(shown)), out);
+  write_file(opt.out / "sweep.tex", reports::render_latex(shown), out);
+  write_file(opt.out / "sweep.json", reports::to_json(shown), out);
   if (!opt.figures) return;
 
   // x: the first swept key; one series per policy and per combination of the other keys.
@@ -472,10 +508,11 @@ std::string formation_error_svg(const std::string& title, std::span<const Format
 ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const RunRecord> records,
                             const ReportOptions& opt) {
   ReportOutputs out;
-  out.summary_markdown = summary_markdown(scenarios, records);
-  if (!opt.csv_note.empty())
-    out.summary_markdown = "*" + opt.csv_note + "*\n\n" + out.summary_markdown;
+  reports::Table summary = summary_table(scenarios, records);
+  if (!opt.csv_note.empty()) summary.caption = "*" + opt.csv_note + "*";
+  out.summary_markdown = reports::render_markdown(summary);
   write_file(opt.out / "summary.md", out.summary_markdown, out);
+  write_file(opt.out / "summary.json", reports::to_json(summary), out);
   write_sweep_report(scenarios, records, opt, out);
   out.change_markdown = formation_change_markdown(scenarios, records);
   if (!out.change_markdown.empty())
@@ -529,16 +566,14 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
         opt.confidence));
   if (!level_rows.empty()) {
     const std::string note31 = with(thesis_note(levels), opt.caption_note);
-    std::vector<reports::LevelRow> md_rows = level_rows;  // the CSV and LaTeX escape their own way
-    for (reports::LevelRow& row : md_rows) row.description = markdown_cell(row.description);
-    out.table31_markdown =
-        reports::table31_markdown(md_rows, note31, geometry_sentence(levels, true, false));
+    const reports::Table t31 =
+        reports::table31(level_rows, note31, geometry_sentence(levels, true, false),
+                         geometry_sentence(levels, true, true));
+    out.table31_markdown = reports::render_markdown(t31);
     write_file(opt.out / "table-3-1.md", out.table31_markdown, out);
-    write_file(opt.out / "table-3-1.csv", with_csv_note(opt, reports::table31_csv(level_rows)),
-               out);
-    write_file(opt.out / "table-3-1.tex",
-               reports::table31_latex(level_rows, note31, geometry_sentence(levels, true, true)),
-               out);
+    write_file(opt.out / "table-3-1.csv", with_csv_note(opt, reports::render_csv(t31)), out);
+    write_file(opt.out / "table-3-1.tex", reports::render_latex(t31), out);
+    write_file(opt.out / "table-3-1.json", reports::to_json(t31), out);
   }
   // Table 3.2.
   const auto series = feeding(scenarios, ReportTable::Table32);
@@ -552,12 +587,14 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
   }
   if (!blocks.empty()) {
     const std::string note32 = with(thesis_note(series), opt.caption_note);
-    out.table32_markdown =
-        reports::table32_markdown(blocks, note32, geometry_sentence(series, false, false));
+    const reports::Table t32 =
+        reports::table32(blocks, note32, geometry_sentence(series, false, false),
+                         geometry_sentence(series, false, true));
+    out.table32_markdown = reports::render_markdown(t32);
     write_file(opt.out / "table-3-2.md", out.table32_markdown, out);
-    write_file(opt.out / "table-3-2.csv", with_csv_note(opt, reports::table32_csv(blocks)), out);
-    write_file(opt.out / "table-3-2.tex",
-               reports::table32_latex(blocks, note32, geometry_sentence(series, false, true)), out);
+    write_file(opt.out / "table-3-2.csv", with_csv_note(opt, reports::render_csv(t32)), out);
+    write_file(opt.out / "table-3-2.tex", reports::render_latex(t32), out);
+    write_file(opt.out / "table-3-2.json", reports::to_json(t32), out);
   }
   if (!opt.figures) return out;
 

@@ -185,102 +185,6 @@ std::string with_overrides(const std::string& text, const std::string& source,
   return out;
 }
 
-// ---- tables -----------------------------------------------------------------------------
-
-std::string study_markdown(const StudyTable& t) {
-  std::string s;
-  if (!t.caption.empty()) s += t.caption + "\n\n";
-  auto line = [&](const std::vector<std::string>& cells) {
-    s += "|";
-    for (const std::string& c : cells) s += " " + c + " |";
-    s += "\n";
-  };
-  line(t.columns);
-  s += "|";
-  for (std::size_t k = 0; k < t.columns.size(); ++k) s += "---|";
-  s += "\n";
-  for (const auto& r : t.rows) line(r);
-  if (!t.notes.empty()) {
-    s += "\n";
-    for (const std::string& n : t.notes) s += n + "\n";
-  }
-  return s;
-}
-
-std::string study_csv(const StudyTable& t) {
-  auto cell = [](const std::string& c) {
-    if (c.find_first_of(",\"\n") == std::string::npos) return c;
-    std::string o = "\"";
-    for (const char ch : c) o += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-    return o + "\"";
-  };
-  std::string s;
-  auto line = [&](const std::vector<std::string>& cells) {
-    for (std::size_t k = 0; k < cells.size(); ++k) s += (k ? "," : "") + cell(cells[k]);
-    s += "\n";
-  };
-  line(t.columns);
-  for (const auto& r : t.rows) line(r);
-  return s;
-}
-
-std::string study_latex(const StudyTable& t) {
-  auto esc = [](const std::string& in) {
-    std::string o;
-    for (const char c : in) {
-      switch (c) {
-        case '&':
-          o += "\\&";
-          break;
-        case '%':
-          o += "\\%";
-          break;
-        case '$':
-          o += "\\$";
-          break;
-        case '#':
-          o += "\\#";
-          break;
-        case '_':
-          o += "\\_";
-          break;
-        case '{':
-          o += "\\{";
-          break;
-        case '}':
-          o += "\\}";
-          break;
-        case '~':
-          o += "\\textasciitilde{}";
-          break;
-        case '^':
-          o += "\\textasciicircum{}";
-          break;
-        case '\\':
-          o += "\\textbackslash{}";
-          break;
-        case '`':
-          break;  // Markdown code marks: not LaTeX
-        default:
-          o += c;
-      }
-    }
-    return o;
-  };
-  std::string s = "\\begin{table}[ht]\n\\centering\n\\small\n\\begin{tabular}{";
-  for (std::size_t k = 0; k < t.columns.size(); ++k) s += k < 2 ? "l" : "r";
-  s += "}\n\\hline\n";
-  auto line = [&](const std::vector<std::string>& cells) {
-    for (std::size_t k = 0; k < cells.size(); ++k) s += (k ? " & " : "") + esc(cells[k]);
-    s += " \\\\\n";
-  };
-  line(t.columns);
-  s += "\\hline\n";
-  for (const auto& r : t.rows) line(r);
-  s += "\\hline\n\\end{tabular}\n\\caption{" + esc(t.caption) + "}\n\\end{table}\n";
-  return s;
-}
-
 // ---- plans ------------------------------------------------------------------------------
 
 const Scenario* StudyPlan::scenario(std::size_t variant, StudyPolicy policy) const {
@@ -394,11 +298,13 @@ StudyPlan expand_study(const Study& study, const StudyOptions& options) {
 
 void write_study_table(const StudyPlan& plan, std::span<const reports::RunRecord> records,
                        const std::filesystem::path& dir, std::ostream& out) {
-  const StudyTable t = plan.study->table(plan, records);
-  const std::string md = study_markdown(t);
+  StudyTable t = plan.study->table(plan, records);
+  t.latex_frame = reports::LatexFrame::Plain;
+  const std::string md = reports::render_markdown(t);
   write_file_atomic(dir / "study.md", md);
-  write_file_atomic(dir / "study.csv", study_csv(t));
-  write_file_atomic(dir / "study.tex", study_latex(t));
+  write_file_atomic(dir / "study.csv", reports::render_csv(t));
+  write_file_atomic(dir / "study.tex", reports::render_latex(t));
+  write_file_atomic(dir / "study.json", reports::to_json(t));
   out << "\n" << md;
 }
 

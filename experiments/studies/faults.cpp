@@ -114,6 +114,8 @@ std::pair<std::string, std::string> split_label(const std::string& label) {
   return {label.substr(0, comma), label.substr(comma + 2)};
 }
 
+using reports::Align;
+
 StudyTable table(const StudyPlan& plan, std::span<const RunRecord> records) {
   StudyTable t;
   t.caption = "Fault injection on `random-nc4` (campaign seed " +
@@ -121,8 +123,8 @@ StudyTable table(const StudyPlan& plan, std::span<const RunRecord> records) {
               "): success and re-convergence time (t_c - fault time; from t = 0 for dropout and "
               "stale publications) per fault and intensity; a run counts as reachable unless "
               "stopped robots block the formation.";
-  t.columns = {"fault",
-               "intensity",
+  t.columns = {{"fault", Align::Left},
+               {"intensity", Align::Left},
                "runs",
                "reachable",
                "local converged",

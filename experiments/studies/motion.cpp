@@ -25,6 +25,8 @@ double largest(const std::vector<double>& v) {
   return v.empty() ? reports::kUndefined : *std::max_element(v.begin(), v.end());
 }
 
+using reports::Align;
+
 StudyTable table(const StudyPlan& plan, std::span<const RunRecord> records) {
   const Scenario& sc = plan.bases.front();
   const MotionParams& mp = sc.simulation.motion;
@@ -36,8 +38,8 @@ StudyTable table(const StudyPlan& plan, std::span<const RunRecord> records) {
               " deg/s" +
               (mp.speeds_mps.empty() ? std::string()
                                      : ", first speed " + fixed(mp.speeds_mps.front(), 2) + " m/s");
-  t.columns = {"policy",
-               "runs",
+  t.columns = {{"policy", Align::Left},
+               {"runs", Align::Left},
                "moved",
                "settled",
                "lost",

@@ -64,6 +64,8 @@ constexpr const char* kVariantNames[4] = {
     "(a) local, going on through the change", "(b) local, fresh start at the change",
     "(c) optimal, fresh start at the change", "(d) optimal, going on (re-solves at the change)"};
 
+using reports::Align;
+
 StudyTable table(const StudyPlan& plan, std::span<const RunRecord> records) {
   const Scenario& sc = plan.bases.front();
   const ReorganiseParams& g = sc.simulation.reorganise;
@@ -97,7 +99,7 @@ StudyTable table(const StudyPlan& plan, std::span<const RunRecord> records) {
               " runs, change " + (g.at_convergence ? "at the first convergence" : "at a time") +
               " into shape " + to_string(to.shape) + ", n_c = " + std::to_string(to.columns) +
               ", d = " + fixed(to.spacing_m, 2) + " m";
-  t.columns = {"variant", "runs changed", "converged",          "re-convergence median [s]",
+  t.columns = {{"variant", Align::Left}, {"runs changed", Align::Left}, "converged",          "re-convergence median [s]",
                "p90",     "max",          "median ratio to (c)"};
   for (int v = 0; v < 4; ++v) {
     long changed = 0, conv = 0;

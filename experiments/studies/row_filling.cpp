@@ -69,6 +69,8 @@ std::string cell(double mean_s, double mean_ratio) {
   return buf;
 }
 
+using reports::Align;
+
 StudyTable table(const StudyPlan& plan, std::span<const RunRecord> records) {
   const Scenario& sc = plan.bases.front();
   const Scenario* measured = plan.scenario(0, StudyPolicy::Local);
@@ -88,7 +90,7 @@ StudyTable table(const StudyPlan& plan, std::span<const RunRecord> records) {
               "): the time from which rows 0..k-1 stay full, mean over the pairs in which both "
               "policies converged; in brackets the mean ratio to the run's optimal t_c (the "
               "ratio the run would have had had it converged then)";
-  t.columns = {"robots", "runs", "converged", "optimal t_c"};
+  t.columns = {{"robots", Align::Left}, {"runs", Align::Left}, "converged", "optimal t_c"};
   for (const char* m : kMilestoneNames) t.columns.push_back(m);
   t.columns.push_back("all in place");
   t.columns.push_back("local t_c");
@@ -127,7 +129,7 @@ StudyTable table(const StudyPlan& plan, std::span<const RunRecord> records) {
         if (ks[q] >= 1) milestone[q].add(StudyPlan::probe(*l, kMilestoneKeys[q]), ot);
     }
     if (runs == 0) continue;
-    std::vector<std::string> row = {bin.label, std::to_string(runs), std::to_string(opt_mean.count),
+    std::vector<reports::Cell> row = {bin.label, std::to_string(runs), std::to_string(opt_mean.count),
                                     opt_mean.text()};
     for (const Mean& m : milestone) row.push_back(m.text());
     row.push_back(in_place.text());

@@ -23,13 +23,15 @@ constexpr const char* kShapes[] = {"shape-arc-nc10",  "shape-arc-nc4",  "shape-p
                                    "shape-path-nc10", "shape-path-nc4", "shape-wedge-nc10",
                                    "shape-wedge-nc4"};
 
+using reports::Align;
+
 StudyTable table(const StudyPlan& plan, std::span<const RunRecord> records) {
   StudyTable t;
   t.caption = "Formation shapes (campaign seed " + std::to_string(plan.options.seed) +
               "): ratio = local convergence time / optimal convergence time of the same run, "
               "percentiles by linear interpolation over the converged local runs of each "
               "robot-count stratum.";
-  t.columns = {"Scenario", "robots", "runs", "converged", "ratio p10", "p25",
+  t.columns = {{"Scenario", Align::Left}, {"robots", Align::Left}, "runs", "converged", "ratio p10", "p25",
                "median",   "p75",    "p90",  "avg",       "max"};
   std::vector<std::size_t> order(plan.variants.size());
   for (std::size_t v = 0; v < order.size(); ++v) order[v] = v;

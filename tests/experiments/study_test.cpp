@@ -127,18 +127,21 @@ TEST(StudyExpansion, QuickAndFirstRuns) {
 }
 
 TEST(StudyTable, RendersMarkdownCsvLatex) {
+  // A study's table is a reports::Table: its first column names the row (left), the others
+  // hold numbers (right, the default); study.tex is the plain frame (write_study_table).
   StudyTable t;
   t.caption = "Caption `x`";
-  t.columns = {"a", "b_c"};
+  t.columns = {{"a", swarmform::reports::Align::Left}, "b_c"};
   t.rows = {{"1, 2", "say \"hi\""}, {"3", "50%"}};
   t.notes = {"note"};
-  EXPECT_EQ(study_markdown(t),
-            "Caption `x`\n\n| a | b_c |\n|---|---|\n| 1, 2 | say \"hi\" |\n| 3 | 50% |\n\nnote\n");
-  EXPECT_EQ(study_csv(t), "a,b_c\n\"1, 2\",\"say \"\"hi\"\"\"\n3,50%\n");
-  const std::string tex = study_latex(t);
-  EXPECT_NE(tex.find("a & b\\_c \\\\"), std::string::npos) << tex;
-  EXPECT_NE(tex.find("3 & 50\\% \\\\"), std::string::npos) << tex;
-  EXPECT_NE(tex.find("\\caption{Caption x}"), std::string::npos) << tex;
+  t.latex_frame = swarmform::reports::LatexFrame::Plain;
+  EXPECT_EQ(swarmform::reports::render_markdown(t),
+            "Caption `x`\n\n| a | b_c |\n|---|---:|\n| 1, 2 | say \"hi\" |\n| 3 | 50% |\n\nnote\n");
+  EXPECT_EQ(swarmform::reports::render_csv(t), "a,b_c\n\"1, 2\",\"say \"\"hi\"\"\"\n3,50%\n");
+  EXPECT_EQ(swarmform::reports::render_latex(t),
+            "\\begin{table}[ht]\n\\centering\n\\small\n\\begin{tabular}{lr}\n\\hline\n"
+            "a & b\\_c \\\\\n\\hline\n1, 2 & say \"hi\" \\\\\n3 & 50\\% \\\\\n\\hline\n"
+            "\\end{tabular}\n\\caption{Caption \\texttt{x}}\n\\end{table}\n");
 }
 
 /// Counts the steps it saw and writes them with a fixed second key.

@@ -2,7 +2,7 @@
 /// \file reporting.hpp
 /// From records to the output folder: Table 3.1 and Table 3.2 (table-3-1.{md,csv,tex},
 /// table-3-2.{md,csv,tex}) for the scenarios that feed them, a per-scenario summary
-/// (summary.md) for any campaign, and the SVG figures:
+/// (summary.md) for any campaign, each table's value as NAME.json for the report page, and the SVG figures:
 ///  - fig-3-1-LEVEL.svg: initial / at the optimal convergence time / end of the local method's
 ///    run 0 of each test level (re-simulated deterministically, so identical to its record);
 ///  - fig-3-2-ratio-SERIES.svg: box plot of the ratio per bin;
@@ -24,6 +24,7 @@
 #include "swarmform/experiments/scenario.hpp"
 #include "swarmform/reports/run_record.hpp"
 #include "swarmform/reports/statistics.hpp"
+#include "swarmform/reports/table.hpp"
 
 namespace swarmform::experiments {
 
@@ -64,26 +65,29 @@ struct ReportOutputs {
   std::vector<std::filesystem::path> files;  ///< files written, in order
 };
 
-/// `text` safe inside one Markdown table cell: '|' and '\\' escaped with '\\', line breaks
-/// replaced by spaces (a scenario description must not end the cell or the row).
-std::string markdown_cell(const std::string& text);
-
 /// The x-axis label of a sweep figure: "robots n" for n, else the key with its unit from the
 /// key's suffix ("simulation.time_limit_s [s]", "formation.spacing_m [m]"), or the bare key.
 std::string sweep_axis_label(const std::string& key);
 
-/// Per-scenario summary, as a Markdown table: runs; converged share with its Wilson 95 %
+/// Per-scenario summary, as a table (reports/table.hpp; Markdown and HTML only): runs; converged share with its Wilson 95 %
 /// interval; median and p10/p25/p75/p90 of the convergence time over the converged runs, each
 /// with a seeded bootstrap 95 % interval (statistics.hpp), "n < 5" instead of an interval below
 /// 5 values; mean (SD); the count the times are over ("over 1 converged of 20"); median optimal
 /// time; median ratio with its interval over the pairs where both converged (and that count).
+reports::Table summary_table(std::span<const Scenario> scenarios,
+                             std::span<const reports::RunRecord> records);
+/// render_markdown(summary_table(...)): summary.md.
 std::string summary_markdown(std::span<const Scenario> scenarios,
                              std::span<const reports::RunRecord> records);
 
 /// Moving formation / reorganisation: per scenario with [motion] or [reorganise]
 /// and policy, from the records' FormationChange: runs, changed, settled, lost, median settling
 /// time, mean and largest error after settling, largest error moving, median re-convergence of
-/// the run and of its paired optimal run. "" when no scenario has either table.
+/// the run and of its paired optimal run (Markdown and HTML only).
+reports::Table formation_change_table(std::span<const Scenario> scenarios,
+                                      std::span<const reports::RunRecord> records);
+/// render_markdown(formation_change_table(...)) (formation-change.md); "" when no scenario has
+/// [motion] or [reorganise].
 std::string formation_change_markdown(std::span<const Scenario> scenarios,
                                       std::span<const reports::RunRecord> records);
 

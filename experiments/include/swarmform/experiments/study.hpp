@@ -9,7 +9,8 @@
 /// built from the records alone. expand_study() turns it into scenarios, one per (variant,
 /// policy); run_study() runs them with drive() (driver.hpp), so a study's folder is a campaign
 /// folder like any other: manifest.json (with a "study" entry), runs.csv, runs.jsonl, summary
-/// and figures, the page, plus the study's table study.{md,csv,tex}. Sharding, --resume and
+/// and figures, the page, plus the study's table study.{md,csv,tex} (and study.json, the
+/// table value the page renders). Sharding, --resume and
 /// merge are the campaign's: the table is a function of the records, so a merged folder gets
 /// the table of one process.
 ///
@@ -29,6 +30,7 @@
 #include "swarmform/experiments/driver.hpp"
 #include "swarmform/experiments/scenario.hpp"
 #include "swarmform/reports/run_record.hpp"
+#include "swarmform/reports/table.hpp"
 
 namespace swarmform::experiments {
 
@@ -78,19 +80,11 @@ enum class RunChoice {
   First,   ///< runs 0..R-1 (runs.count raised to R when R is larger; unstratified bases only)
 };
 
-/// A study's table: rendered to Markdown, CSV and LaTeX (study.{md,csv,tex}).
-struct StudyTable {
-  std::string caption;                         ///< one paragraph above the table
-  std::vector<std::string> columns;            ///< header cells
-  std::vector<std::vector<std::string>> rows;  ///< cells (text, as shown)
-  std::vector<std::string> notes;              ///< lines below the table
-};
-/// Caption, blank line, the pipe table, then the notes (one per line, after a blank line).
-std::string study_markdown(const StudyTable& t);
-/// The header and the rows (RFC 4180 quoting); the caption and notes are not in it.
-std::string study_csv(const StudyTable& t);
-/// A `table` environment with the caption and a `tabular` of the cells (LaTeX-escaped).
-std::string study_latex(const StudyTable& t);
+/// A study's table: a reports::Table (table.hpp) of text cells, written to study.{md,csv,tex}
+/// by its renderers in the plain LaTeX frame (LatexFrame::Plain: no package needed), and to
+/// study.json for the report page. Its first columns name the row (Align::Left), the others
+/// hold numbers (Align::Right, the default).
+using StudyTable = reports::Table;
 
 /// Options of one study invocation (the CLI's --runs, --quick, --seed).
 struct StudyOptions {
@@ -153,8 +147,8 @@ const Study& find_study(const std::string& name);
 /// key for a bad override, or --runs for a count the base cannot take).
 StudyPlan expand_study(const Study& study, const StudyOptions& options);
 
-/// Builds the table from `records` and writes DIR/study.{md,csv,tex} atomically; prints the
-/// Markdown to `out`.
+/// Builds the table from `records` and writes DIR/study.{md,csv,tex,json} atomically; prints
+/// the Markdown to `out`.
 void write_study_table(const StudyPlan& plan, std::span<const reports::RunRecord> records,
                        const std::filesystem::path& dir, std::ostream& out);
 
