@@ -213,9 +213,9 @@ std::size_t width_of(const std::vector<Slot>& s, std::size_t j) {
 /// The strings of one format.
 struct Style {
   bool latex;
-  std::string missing;      // an undefined number
-  std::string pm_open;      // before the spread
-  std::string mark;         // after a marked reference
+  std::string missing;  // an undefined number
+  std::string pm_open;  // before the spread
+  std::string mark;     // after a marked reference
 };
 
 Style style_of(const Table& t, bool latex) {
@@ -427,8 +427,8 @@ std::string render_latex(const Table& t) {
   {
     std::vector<std::string> cells;
     for (const Slot& x : s)
-      cells.push_back(header_text(t, t.columns[x.column], x.part, true,
-                                  grouped && width_of(s, x.column) > 1));
+      cells.push_back(
+          header_text(t, t.columns[x.column], x.part, true, grouped && width_of(s, x.column) > 1));
     out += latex_row(cells);
   }
   out += booktabs ? "\\midrule\n" : "\\hline\n";
@@ -452,10 +452,9 @@ std::string render_latex(const Table& t) {
     for (std::size_t k = t.key_columns; k < s.size(); ++k) {
       const Column& c = t.columns[s[k].column];
       const Cell& x = row[s[k].column];
-      const std::string text =
-          c.interval != IntervalLayout::None && x.is_value
-              ? "{\\scriptsize " + interval_of(x, c, st, st.missing) + "}"
-              : std::string();
+      const std::string text = c.interval != IntervalLayout::None && x.is_value
+                                   ? "{\\scriptsize " + interval_of(x, c, st, st.missing) + "}"
+                                   : std::string();
       if (k > t.key_columns) line += " &";
       if (!text.empty() || k == t.key_columns) line += ' ';
       line += text;
@@ -729,8 +728,8 @@ Table table_from_json(const std::string& text, const std::string& source) {
     if (!n.is_array()) rd.fail("notes is not an array");
     for (const Json& x : n) t.notes.push_back(rd.text(x, "note"));
   }
-  t.key_columns = static_cast<std::size_t>(rd.integer(
-      j, "key_columns", "table", 0, static_cast<long>(t.columns.size()), 0));
+  t.key_columns = static_cast<std::size_t>(
+      rd.integer(j, "key_columns", "table", 0, static_cast<long>(t.columns.size()), 0));
   t.latex_label = rd.str(j, "latex_label", "table");
   const std::string frame = rd.str(j, "latex_frame", "table");
   if (!frame.empty() && frame != "booktabs" && frame != "plain")

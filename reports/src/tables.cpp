@@ -19,7 +19,6 @@
 
 namespace swarmform::reports {
 
-
 LevelRow summarise_level(const std::string& scenario, const std::string& description,
                          const ThesisLevel& thesis, std::span<const RunRecord> records,
                          double confidence) {
@@ -336,36 +335,34 @@ Table table31(std::span<const LevelRow> rows, const std::string& caption_note,
     const Cell welch_p = std::isfinite(r.welch.p) && r.welch.p < 0.001
                              ? Cell(Text("< 0.001", "$<$ 0.001"))
                              : Cell::number(r.welch.p);
-    t.rows.push_back({r.scenario, optimal, avg, ratio, welch_p,
-                      std::to_string(r.converged) + "/" + std::to_string(r.runs), r.description,
-                      // CSV
-                      r.scenario, r.description, Cell::number(r.optimal_s),
-                      Cell::number(r.thesis.optimal_s), Cell::number(r.avg_s),
-                      Cell::number(r.sd_s), Cell::number(r.thesis.avg_s),
-                      Cell::number(r.thesis.sd_s), Cell::number(r.ratio),
-                      Cell::number(r.thesis.ratio), std::to_string(r.converged),
-                      std::to_string(r.runs), Cell::number(r.avg_ci.low),
-                      Cell::number(r.avg_ci.high), Cell::number(r.ratio_ci.low),
-                      Cell::number(r.ratio_ci.high),
-                      csv_bool(thesis_outside(r.avg_ci, r.thesis.avg_s)),
-                      csv_bool(thesis_outside(r.ratio_ci, r.thesis.ratio)),
-                      Cell::number(r.welch.t), Cell::number(r.welch.dof),
-                      Cell::number(r.welch.p), Cell::number(r.confidence),
-                      Cell::number(r.ratio_welch.p), csv_bool(avg_marked(r)),
-                      csv_bool(ratio_marked(r))});
+    t.rows.push_back(
+        {r.scenario, optimal, avg, ratio, welch_p,
+         std::to_string(r.converged) + "/" + std::to_string(r.runs), r.description,
+         // CSV
+         r.scenario, r.description, Cell::number(r.optimal_s), Cell::number(r.thesis.optimal_s),
+         Cell::number(r.avg_s), Cell::number(r.sd_s), Cell::number(r.thesis.avg_s),
+         Cell::number(r.thesis.sd_s), Cell::number(r.ratio), Cell::number(r.thesis.ratio),
+         std::to_string(r.converged), std::to_string(r.runs), Cell::number(r.avg_ci.low),
+         Cell::number(r.avg_ci.high), Cell::number(r.ratio_ci.low), Cell::number(r.ratio_ci.high),
+         csv_bool(thesis_outside(r.avg_ci, r.thesis.avg_s)),
+         csv_bool(thesis_outside(r.ratio_ci, r.thesis.ratio)), Cell::number(r.welch.t),
+         Cell::number(r.welch.dof), Cell::number(r.welch.p), Cell::number(r.confidence),
+         Cell::number(r.ratio_welch.p), csv_bool(avg_marked(r)), csv_bool(ratio_marked(r))});
   }
   const std::string runs = std::to_string(level_thesis_runs(rows));
   t.notes.emplace_back(
-      pc + " % CI: Student t interval of Avg over the converged runs; of Ratio: that interval / "
-           "Optimal (Optimal is one deterministic reference run). Welch p: two-sided Welch t-test "
-           "of our Avg (SD) against the thesis's (thesis n = " +
+      pc +
+          " % CI: Student t interval of Avg over the converged runs; of Ratio: that interval / "
+          "Optimal (Optimal is one deterministic reference run). Welch p: two-sided Welch t-test "
+          "of our Avg (SD) against the thesis's (thesis n = " +
           runs +
           "). †: the test rejects equal means at 5 % (Ratio: the same test with each sample "
           "divided by its own Optimal). n < 5: fewer than 5 converged runs, no interval and no "
           "mark.",
-      pc + "\\,\\% CI: Student $t$ interval of Avg over the converged runs; of Ratio: that "
-           "interval divided by Optimal (one deterministic reference run). Welch $p$: two-sided "
-           "Welch $t$-test of our Avg (SD) against the thesis's ($n = " +
+      pc +
+          "\\,\\% CI: Student $t$ interval of Avg over the converged runs; of Ratio: that "
+          "interval divided by Optimal (one deterministic reference run). Welch $p$: two-sided "
+          "Welch $t$-test of our Avg (SD) against the thesis's ($n = " +
           runs +
           "$). $^\\dagger$: the test rejects equal means at 5\\,\\% (Ratio: the same test with "
           "each sample divided by its own Optimal). $n < 5$: fewer than 5 converged runs, no "
@@ -399,19 +396,19 @@ Table table32(std::span<const SeriesBlock> blocks, const std::string& caption_no
   Column tests = compared(Text("# tests"), {}, false);
   tests.number.digits = 0;
   t.columns = {shown(Text("n_c", "$n_c$")), shown("No. robots", {}, Align::Left), tests};
-  for (const auto& [md, tex] : std::array<std::pair<const char*, const char*>, 6>{
-           {{"p10", "$10p^{th}$"},
-            {"p25", "$25p^{th}$"},
-            {"Median", "Median"},
-            {"p75", "$75p^{th}$"},
-            {"p90", "$90p^{th}$"},
-            {"Avg", "Avg"}}})
+  for (const auto& [md, tex] :
+       std::array<std::pair<const char*, const char*>, 6>{{{"p10", "$10p^{th}$"},
+                                                           {"p25", "$25p^{th}$"},
+                                                           {"Median", "Median"},
+                                                           {"p75", "$75p^{th}$"},
+                                                           {"p90", "$90p^{th}$"},
+                                                           {"Avg", "Avg"}}})
     t.columns.push_back(compared(Text(md, tex), {}, true));
   Column failed = shown("Failed");
   failed.formats = kMarkdown | kHtml;
   t.columns.push_back(failed);
-  for (const char* k : {"series", "columns", "bin", "min_robots", "max_robots", "tests",
-                        "thesis_tests"})
+  for (const char* k :
+       {"series", "columns", "bin", "min_robots", "max_robots", "tests", "thesis_tests"})
     t.columns.push_back(data_column(k));
   for (const char* k : kStatNames) {
     t.columns.push_back(data_column(k));
@@ -504,9 +501,7 @@ std::string table32_markdown(std::span<const SeriesBlock> blocks, const std::str
                              const std::string& geometry) {
   return render_markdown(table32(blocks, caption_note, geometry));
 }
-std::string table32_csv(std::span<const SeriesBlock> blocks) {
-  return render_csv(table32(blocks));
-}
+std::string table32_csv(std::span<const SeriesBlock> blocks) { return render_csv(table32(blocks)); }
 std::string table32_latex(std::span<const SeriesBlock> blocks, const std::string& caption_note,
                           const std::string& geometry) {
   return render_latex(table32(blocks, caption_note, kThesisGeometry32, geometry));
@@ -814,15 +809,15 @@ std::string sweep_caption(const SweepTable& t) {
 Table sweep_table(const SweepTable& s, const std::string& caption_note) {
   const std::string pc = percent(s.confidence);
   Table t;
-  t.caption = Text(
-      with_note("Sweep over " + sweep_caption(s) + ": " + std::to_string(s.rows.size()) +
-                    " grid points. Times: mean over the converged runs [" + pc +
-                    " % Student t interval]; wall time: mean per simulation.",
-                caption_note),
-      with_note(latex_escape("Sweep over " + sweep_caption(s)) +
-                    ". Convergence times: mean over the converged runs, " + pc +
-                    "\\,\\% Student $t$ interval below; wall time per simulation.",
-                latex_escape(caption_note)));
+  t.caption =
+      Text(with_note("Sweep over " + sweep_caption(s) + ": " + std::to_string(s.rows.size()) +
+                         " grid points. Times: mean over the converged runs [" + pc +
+                         " % Student t interval]; wall time: mean per simulation.",
+                     caption_note),
+           with_note(latex_escape("Sweep over " + sweep_caption(s)) +
+                         ". Convergence times: mean over the converged runs, " + pc +
+                         "\\,\\% Student $t$ interval below; wall time per simulation.",
+                     latex_escape(caption_note)));
   t.latex_label = "tab:sweep";
   t.latex_stacked = true;
   t.key_columns = s.keys.size();
@@ -857,43 +852,56 @@ Table sweep_table(const SweepTable& s, const std::string& caption_note) {
   shown_column("Robot-steps/s local", {}, kSci, IntervalLayout::None, kMarkdown | kHtml);
   shown_column("Robot-steps/s optimal", {}, kSci, IntervalLayout::None, kMarkdown | kHtml);
   shown_column(Text("Peak memory", "Peak"), "MiB", {NumberFormat::Fixed, 0});
-  for (const char* k :
-       {"runs", "n_min", "n_max", "converged_local", "optimal_runs", "converged_optimal",
-        "local_mean_s", "local_ci_low_s", "local_ci_high_s", "optimal_mean_s", "optimal_ci_low_s",
-        "optimal_ci_high_s", "ratios", "ratio_median", "ratio_mean", "ratio_ci_low",
-        "ratio_ci_high", "local_wall_s", "optimal_wall_s", "local_robot_steps_per_s",
-        "optimal_robot_steps_per_s", "peak_memory_mb", "ci_level"})
+  for (const char* k : {"runs",
+                        "n_min",
+                        "n_max",
+                        "converged_local",
+                        "optimal_runs",
+                        "converged_optimal",
+                        "local_mean_s",
+                        "local_ci_low_s",
+                        "local_ci_high_s",
+                        "optimal_mean_s",
+                        "optimal_ci_low_s",
+                        "optimal_ci_high_s",
+                        "ratios",
+                        "ratio_median",
+                        "ratio_mean",
+                        "ratio_ci_low",
+                        "ratio_ci_high",
+                        "local_wall_s",
+                        "optimal_wall_s",
+                        "local_robot_steps_per_s",
+                        "optimal_robot_steps_per_s",
+                        "peak_memory_mb",
+                        "ci_level"})
     t.columns.push_back(data_column(k, kShortest));
   for (const SweepRow& r : s.rows) {
     std::vector<Cell> row;
     for (const double v : r.values) row.push_back(Cell::number(v));
-    const std::string conv = std::to_string(r.converged_local) + " / " +
-                             std::to_string(r.converged_optimal) +
-                             (r.optimal_runs != r.runs
-                                  ? " (of " + std::to_string(r.optimal_runs) + ")"
-                                  : std::string());
-    row.insert(row.end(),
-               {std::to_string(r.runs),
-                Text(conv, std::to_string(r.converged_local) + "/" +
-                               std::to_string(r.converged_optimal)),
-                Cell::estimate(r.local_mean_s, r.local_ci),
-                Cell::estimate(r.optimal_mean_s, r.optimal_ci), Cell::number(r.ratio_median),
-                Cell::estimate(r.ratio_mean, r.ratio_ci), Cell::number(r.local_wall_s),
-                Cell::number(r.optimal_wall_s), Cell::number(r.local_robot_steps_per_s),
-                Cell::number(r.optimal_robot_steps_per_s), Cell::number(r.peak_memory_mb),
-                // CSV
-                std::to_string(r.runs), std::to_string(r.n_min), std::to_string(r.n_max),
-                std::to_string(r.converged_local), std::to_string(r.optimal_runs),
-                std::to_string(r.converged_optimal), Cell::number(r.local_mean_s),
-                Cell::number(r.local_ci.low), Cell::number(r.local_ci.high),
-                Cell::number(r.optimal_mean_s), Cell::number(r.optimal_ci.low),
-                Cell::number(r.optimal_ci.high), std::to_string(r.ratios),
-                Cell::number(r.ratio_median), Cell::number(r.ratio_mean),
-                Cell::number(r.ratio_ci.low), Cell::number(r.ratio_ci.high),
-                Cell::number(r.local_wall_s), Cell::number(r.optimal_wall_s),
-                Cell::number(r.local_robot_steps_per_s),
-                Cell::number(r.optimal_robot_steps_per_s), Cell::number(r.peak_memory_mb),
-                Cell::number(s.confidence)});
+    const std::string conv =
+        std::to_string(r.converged_local) + " / " + std::to_string(r.converged_optimal) +
+        (r.optimal_runs != r.runs ? " (of " + std::to_string(r.optimal_runs) + ")" : std::string());
+    row.insert(
+        row.end(),
+        {std::to_string(r.runs),
+         Text(conv, std::to_string(r.converged_local) + "/" + std::to_string(r.converged_optimal)),
+         Cell::estimate(r.local_mean_s, r.local_ci), Cell::estimate(r.optimal_mean_s, r.optimal_ci),
+         Cell::number(r.ratio_median), Cell::estimate(r.ratio_mean, r.ratio_ci),
+         Cell::number(r.local_wall_s), Cell::number(r.optimal_wall_s),
+         Cell::number(r.local_robot_steps_per_s), Cell::number(r.optimal_robot_steps_per_s),
+         Cell::number(r.peak_memory_mb),
+         // CSV
+         std::to_string(r.runs), std::to_string(r.n_min), std::to_string(r.n_max),
+         std::to_string(r.converged_local), std::to_string(r.optimal_runs),
+         std::to_string(r.converged_optimal), Cell::number(r.local_mean_s),
+         Cell::number(r.local_ci.low), Cell::number(r.local_ci.high),
+         Cell::number(r.optimal_mean_s), Cell::number(r.optimal_ci.low),
+         Cell::number(r.optimal_ci.high), std::to_string(r.ratios), Cell::number(r.ratio_median),
+         Cell::number(r.ratio_mean), Cell::number(r.ratio_ci.low), Cell::number(r.ratio_ci.high),
+         Cell::number(r.local_wall_s), Cell::number(r.optimal_wall_s),
+         Cell::number(r.local_robot_steps_per_s), Cell::number(r.optimal_robot_steps_per_s),
+         Cell::number(r.peak_memory_mb), Cell::number(s.confidence)});
     t.rows.push_back(std::move(row));
   }
   return t;

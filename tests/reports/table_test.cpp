@@ -161,7 +161,7 @@ TEST(Table, EscapersByFormat) {
 }
 
 TEST(Table, NumberFormats) {
-  EXPECT_EQ(format_number(1.005, {NumberFormat::Fixed, 2}, "-"), "1.00");  // binary 1.005 < 1.005
+  EXPECT_EQ(format_number(1.005, {NumberFormat::Fixed, 2}, "-"), "1.00");    // binary 1.005 < 1.005
   EXPECT_EQ(format_number(-0.0001, {NumberFormat::Fixed, 2}, "-"), "0.00");  // no "-0.00"
   EXPECT_EQ(format_number(12345.678, {NumberFormat::General, 3}, "-"), "1.23e+04");
   EXPECT_EQ(format_number(0.1, {NumberFormat::Shortest, 17}, ""), "0.1");
@@ -209,7 +209,7 @@ TEST(Table, MalformedJsonNamesTheFileAndTheField) {
       "{\"caption\": {\"text\": \"\"}, \"columns\": [{\"name\": {\"text\": \"a\"}}], "
       "\"rows\": [[]]}");
   EXPECT_NE(short_row.find("row 0"), std::string::npos) << short_row;
-  const std::string bad_break = message(
-      "{\"caption\": {\"text\": \"\"}, \"columns\": [], \"rows\": [], \"breaks\": [3]}");
+  const std::string bad_break =
+      message("{\"caption\": {\"text\": \"\"}, \"columns\": [], \"rows\": [], \"breaks\": [3]}");
   EXPECT_NE(bad_break.find("break"), std::string::npos) << bad_break;
 }

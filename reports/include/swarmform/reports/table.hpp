@@ -39,12 +39,12 @@ namespace swarmform::reports {
 
 /// Output formats, as bits of Column::formats.
 enum Format : unsigned {
-  kMarkdown = 1u,                         ///< GitHub pipe table (.md)
-  kCsv = 2u,                              ///< RFC 4180 (.csv)
-  kLatex = 4u,                            ///< booktabs `table` environment (.tex)
-  kHtml = 8u,                             ///< the report page
-  kShown = kMarkdown | kLatex | kHtml,    ///< the formats for reading
-  kEvery = kShown | kCsv,                 ///< all four
+  kMarkdown = 1u,                       ///< GitHub pipe table (.md)
+  kCsv = 2u,                            ///< RFC 4180 (.csv)
+  kLatex = 4u,                          ///< booktabs `table` environment (.tex)
+  kHtml = 8u,                           ///< the report page
+  kShown = kMarkdown | kLatex | kHtml,  ///< the formats for reading
+  kEvery = kShown | kCsv,               ///< all four
 };
 
 /// Horizontal alignment of a column's cells (Markdown "---" / "---:", LaTeX l / r, HTML).
@@ -81,20 +81,20 @@ enum class IntervalLayout : unsigned char {
 
 /// One column.
 struct Column {
-  std::string key;               ///< CSV header; empty: name.text
-  Text name;                     ///< header (Markdown, HTML; LaTeX: name.latex or escaped)
-  std::string unit;              ///< e.g. "s": " [s]" after the name; empty: none
-  Align align = Align::Right;    ///< cells' alignment
-  unsigned formats = kEvery;     ///< where the column appears (Format bits)
-  NumberFormat number;           ///< values in Markdown, LaTeX and HTML
+  std::string key;             ///< CSV header; empty: name.text
+  Text name;                   ///< header (Markdown, HTML; LaTeX: name.latex or escaped)
+  std::string unit;            ///< e.g. "s": " [s]" after the name; empty: none
+  Align align = Align::Right;  ///< cells' alignment
+  unsigned formats = kEvery;   ///< where the column appears (Format bits)
+  NumberFormat number;         ///< values in Markdown, LaTeX and HTML
   NumberFormat csv{NumberFormat::Fixed, 4};  ///< values in CSV
-  bool spread = false;           ///< a value (and its reference) prints "v (± sd)"
+  bool spread = false;                       ///< a value (and its reference) prints "v (± sd)"
   IntervalLayout interval = IntervalLayout::None;  ///< its cells' intervals
-  bool reference = false;        ///< its cells' references (Table::reference_label), marked
+  bool reference = false;  ///< its cells' references (Table::reference_label), marked
   Column() = default;
   Column(Text n, Align a = Align::Right) : name(std::move(n)), align(a) {}  // NOLINT
-  Column(const char* n) : name(n) {}                                          // NOLINT
-  Column(std::string n) : name(std::move(n)) {}                               // NOLINT
+  Column(const char* n) : name(n) {}                                        // NOLINT
+  Column(std::string n) : name(std::move(n)) {}                             // NOLINT
 };
 
 /// One cell: a text, or a value with what its column shows of it.
@@ -109,9 +109,9 @@ struct Cell {
   double reference_sd = kUndefined;  ///< its spread (Column::spread)
   bool marked = false;               ///< the mark, after the reference (else after the value)
   Cell() = default;
-  Cell(Text t) : text(std::move(t)) {}          // NOLINT: a text cell
-  Cell(std::string t) : text(std::move(t)) {}   // NOLINT
-  Cell(const char* t) : text(t) {}              // NOLINT
+  Cell(Text t) : text(std::move(t)) {}         // NOLINT: a text cell
+  Cell(std::string t) : text(std::move(t)) {}  // NOLINT
+  Cell(const char* t) : text(t) {}             // NOLINT
   /// A value cell holding x (NaN: missing).
   static Cell number(double x);
   /// A value cell: x with its interval (or the note in its place when not empty).
@@ -126,20 +126,20 @@ enum class LatexFrame : unsigned char {
 
 /// A table.
 struct Table {
-  Text caption;                           ///< one paragraph above the table; may be empty
-  std::vector<Column> columns;            ///< in order
-  std::vector<std::vector<Cell>> rows;    ///< each as many cells as columns
-  std::vector<std::size_t> breaks;        ///< rows with a rule above them (LaTeX \midrule)
-  std::vector<Text> notes;                ///< lines below the table
-  std::size_t key_columns = 0;            ///< leading columns naming a row (LaTeX stacked lines)
-  std::string latex_label;                ///< \label{...}; empty: none
+  Text caption;                         ///< one paragraph above the table; may be empty
+  std::vector<Column> columns;          ///< in order
+  std::vector<std::vector<Cell>> rows;  ///< each as many cells as columns
+  std::vector<std::size_t> breaks;      ///< rows with a rule above them (LaTeX \midrule)
+  std::vector<Text> notes;              ///< lines below the table
+  std::size_t key_columns = 0;          ///< leading columns naming a row (LaTeX stacked lines)
+  std::string latex_label;              ///< \label{...}; empty: none
   LatexFrame latex_frame = LatexFrame::Booktabs;  ///< see LatexFrame
-  bool latex_stacked = false;             ///< LaTeX: "value (reference)", intervals below
+  bool latex_stacked = false;                     ///< LaTeX: "value (reference)", intervals below
   Text interval_label{"95 % CI", "95\\,\\% CI"};  ///< header of an interval column
-  Text reference_label{"thesis"};         ///< header of a reference column
-  Text value_label{"ours"};               ///< LaTeX: header of a value under its group
-  Text mark{" †", "$^\\dagger$"};         ///< printed after a marked reference
-  Text missing{"-", "--"};                ///< an undefined number (CSV: empty)
+  Text reference_label{"thesis"};                 ///< header of a reference column
+  Text value_label{"ours"};                       ///< LaTeX: header of a value under its group
+  Text mark{" †", "$^\\dagger$"};                 ///< printed after a marked reference
+  Text missing{"-", "--"};                        ///< an undefined number (CSV: empty)
 };
 
 /// The Markdown table: caption and a blank line (if any), the pipe table, then a blank line
