@@ -1,5 +1,5 @@
 /// `swarmform report DIR [--traces TRACES]`: writes DIR/index.html, one self-contained page of
-/// the output folder (experiments/html_report.hpp): provenance, tables, figures, records and a
+/// the output folder (experiments/page.hpp): provenance, tables, figures, records and a
 /// player for every trace in TRACES (default DIR/traces).
 #include <cstdio>
 

@@ -4,7 +4,7 @@
 //
 // Chromium took SHOTk of index.html#t=Tk (the player alone, its canvas at the page's top-left
 // corner). For every robot of the trace's sample at Tk this computes where the page must draw
-// it, from the world -> pixel mapping documented in experiments/html_report.hpp (computed here
+// it, from the world -> pixel mapping documented in experiments/page.hpp (computed here
 // on its own: world box of every sample and drawn place, padded, scaled to fit, centred), and
 // checks that the screenshot's pixel there has the documented colour of the robot's status.
 // It also checks that the two frames differ: enough robots moved between T1 and T2, and the

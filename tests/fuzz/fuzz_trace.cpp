@@ -1,4 +1,4 @@
-// libFuzzer target: the trace reader behind `swarmform report` (read_trace, html_report.cpp),
+// libFuzzer target: the trace reader behind `swarmform report` (read_trace, experiments/src/page.cpp),
 // plain and gzip (issue 36). Each input is written as a trace file and read back; the first
 // byte picks plain or gzip, so both readers see every shape. A trace may only be refused with
 // std::runtime_error, and never take more memory than kMaxTraceBytes allows (-rss_limit_mb).

@@ -191,7 +191,7 @@ SeriesBlock summarise_series(const std::string& scenario, int columns,
                              const BootstrapOptions& bootstrap = {});
 
 /// The geometry sentence of the captions, computed from the scenarios by the caller
-/// (experiments/reporting.cpp); the defaults are the thesis's.
+/// (experiments/src/campaign_outputs.cpp); the defaults are the thesis's.
 inline constexpr const char* kThesisGeometry31 = "n_c = 10, d = 1.4 m.";
 inline constexpr const char* kThesisGeometry31Latex = "$n_c = 10$, $d = 140$ cm.";
 inline constexpr const char* kThesisGeometry32 = "d = 1.4 m.";
