@@ -1,5 +1,5 @@
 // Study `motion`: a moving formation's error and settling time (experiments/README.md "Moving
-// formation"; core/motion.hpp).
+// formation"; core/moving_formation.hpp).
 //
 // The runs of the built-in `moving-formation` (--runs R: runs 0..R-1, default its 20) under
 // the local method and the optimal baseline. Per policy: how many runs started moving

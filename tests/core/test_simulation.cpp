@@ -337,7 +337,7 @@ SimulationParams moving_params() {
 }  // namespace
 
 TEST(Simulation, MovingFormationStepsAllocateNothing) {
-  // The moving formation (motion.hpp) recomputes the formation and samples the error every
+  // The moving formation (moving_formation.hpp) recomputes the formation and samples the error every
   // sensing period: into a series reserved at construction, so the steps allocate nothing.
   const MovementScenario sc = formation_scenario(60, 2);
   WorldGoalPolicy policy(sc.goals);
