@@ -18,7 +18,7 @@ namespace swarmform::detail {
 
 /// Requires lo < v (open) or lo <= v (closed) and v <= hi, and v finite. The field is a view
 /// and becomes a string only on failure: validators run in the step loop (a moving formation
-/// builds a FormationSpace every step, moving_formation.hpp) and must not allocate when they pass.
+/// builds a FormationSpace every step, motion.hpp) and must not allocate when they pass.
 inline void require_range(std::string_view field, double v, double lo, double hi, bool lo_open,
                           bool hi_open = false) {
   const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);

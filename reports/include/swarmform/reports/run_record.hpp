@@ -20,7 +20,7 @@ namespace swarmform::reports {
 /// Not-a-number: marks an undefined time or ratio (written as an empty CSV field / JSON null).
 inline constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
 
-/// What a moving formation or a reorganisation measured in one run (core/moving_formation.hpp,
+/// What a moving formation or a reorganisation measured in one run (core/motion.hpp,
 /// core/reorganise.hpp). NaN where undefined (e.g. the change never came: no first convergence).
 struct FormationChange {
   std::string kind;                     ///< "motion" or "reorganise"
