@@ -7,7 +7,10 @@
 // robots). A race on a shared column or a reduction in completion order shows up as a hash
 // that differs at some step.
 #include <gtest/gtest.h>
+
 #include <tbb/global_control.h>
+#include <bit>
+#include <cstdint>
 
 #include <cstdint>
 #include <stdexcept>
@@ -64,9 +67,14 @@ void expect_same(const Trace& a, const Trace& b, const char* what) {
   EXPECT_EQ(a.result.deepest_penetration_m, b.result.deepest_penetration_m) << what;
   EXPECT_EQ(a.result.residual_penetration_m, b.result.residual_penetration_m) << what;
   EXPECT_EQ(a.result.longest_path_m, b.result.longest_path_m) << what;
-  EXPECT_EQ(a.result.events.value("faults.robots_taking_part"),
-            b.result.events.value("faults.robots_taking_part"))
-      << what;
+  // The events' outputs (faults.robots_taking_part, ...), bit for bit (NaN equals NaN).
+  ASSERT_EQ(a.result.events.values.size(), b.result.events.values.size()) << what;
+  for (std::size_t k = 0; k < a.result.events.values.size(); ++k) {
+    EXPECT_EQ(a.result.events.values[k].first, b.result.events.values[k].first) << what;
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(a.result.events.values[k].second),
+              std::bit_cast<std::uint64_t>(b.result.events.values[k].second))
+        << what << ": " << a.result.events.values[k].first;
+  }
 }
 
 /// 1 thread (the sequential path) against 2, 3 and 7 chunks.

@@ -50,7 +50,7 @@ namespace {
   return s;
 }
 /// Without a fault event (no robot-changing fault) every formation place is reachable.
-[[maybe_unused]] bool reachable(const SimulationResult& r) {
+[[maybe_unused]] bool formation_reachable(const SimulationResult& r) {
   return !r.events.has("faults.reachable") || r.events.value("faults.reachable") != 0.0;
 }
 
@@ -364,7 +364,7 @@ TEST(Faults, StoppedRobotsStayPutAreUnseenButAvoided) {
   }
   const SimulationResult res = run.sim->result();
   EXPECT_EQ(res.events.value("faults.robots_taking_part"), 7);
-  if (reachable(res)) {
+  if (formation_reachable(res)) {
     ASSERT_TRUE(res.outcome.converged()) << to_string(res.outcome.label);
     EXPECT_TRUE(valid_for_participants(*run.sim));
   }
@@ -390,7 +390,7 @@ stop_fraction = 0.2
   // Which robot stops is drawn from the seed: a seed that stops robot 0 (on place (0, 1)).
   EXPECT_TRUE(with_seed_where(text, 0, false, [](Simulation& sim, const GoalPolicy&) {
     const SimulationResult res = sim.run();
-    EXPECT_FALSE(reachable(res));  // 4 robots need row 0 full: (0, 1) is blocked
+    EXPECT_FALSE(formation_reachable(res));  // 4 robots need row 0 full: (0, 1) is blocked
     EXPECT_FALSE(res.outcome.converged());
   }));
 }
@@ -418,7 +418,7 @@ TEST(Faults, LocalMethodReconvergesAroundStoppedRobots) {
   for (long run = 0; run < 91; ++run) {
     const SimulationOutput out = simulate_run(avoid, run, PolicyKind::Local, kDefaultCampaignSeed);
     ASSERT_LE(out.n, 16);
-    if (!reachable(out.result)) continue;
+    if (!formation_reachable(out.result)) continue;
     ++reachable;
     EXPECT_TRUE(out.result.outcome.converged())
         << "run " << run << " (n = " << out.n << "): " << to_string(out.result.outcome.label);
@@ -427,7 +427,7 @@ TEST(Faults, LocalMethodReconvergesAroundStoppedRobots) {
   for (long run : {55L, 73L, 87L}) {
     const SimulationOutput before =
         simulate_run(unseen, run, PolicyKind::Local, kDefaultCampaignSeed);
-    ASSERT_TRUE(reachable(before.result)) << run;
+    ASSERT_TRUE(formation_reachable(before.result)) << run;
     EXPECT_FALSE(before.result.outcome.converged()) << run;
   }
 }
@@ -464,7 +464,7 @@ TEST(Faults, LocalMethodReconvergesWhereAStoppedRobotCutsARow) {
   for (const Case c :
        {Case{30, kDefaultCampaignSeed}, Case{43, kDefaultCampaignSeed}, Case{38, 9972}}) {
     const SimulationOutput out = simulate_run(sc, c.run, PolicyKind::Local, c.campaign);
-    ASSERT_TRUE(reachable(out.result)) << c.run;
+    ASSERT_TRUE(formation_reachable(out.result)) << c.run;
     EXPECT_TRUE(out.result.outcome.converged())
         << "run " << c.run << " (n = " << out.n << "): " << to_string(out.result.outcome.label);
   }
@@ -485,7 +485,7 @@ TEST(Faults, LocalMethodDrivesOutOfAPocketBetweenStoppedRobots) {
   const SimulationOutput out =
       simulate_run(sc, 73, PolicyKind::Local, kDefaultCampaignSeed, {}, nullptr, count_exits);
   ASSERT_EQ(out.n, 77);
-  ASSERT_TRUE(reachable(out.result));
+  ASSERT_TRUE(formation_reachable(out.result));
   EXPECT_TRUE(out.result.outcome.converged()) << to_string(out.result.outcome.label);
   EXPECT_GE(exits, 1);
 }
@@ -515,7 +515,7 @@ stop_fraction = 0.8
   // The seed draws which robot keeps moving: robot 4.
   EXPECT_TRUE(with_seed_where(text, 4, true, [](Simulation& sim, const GoalPolicy& policy) {
     const SimulationResult res = sim.run();
-    ASSERT_TRUE(reachable(res));
+    ASSERT_TRUE(formation_reachable(res));
     EXPECT_TRUE(res.outcome.converged()) << to_string(res.outcome.label) << ", robot 4 at "
                                          << sim.state().x[4] << ", " << sim.state().y[4];
     EXPECT_TRUE(valid_for_participants(sim));

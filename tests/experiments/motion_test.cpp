@@ -42,7 +42,7 @@ namespace {
   return s;
 }
 /// Without a fault event (no robot-changing fault) every formation place is reachable.
-[[maybe_unused]] bool reachable(const SimulationResult& r) {
+[[maybe_unused]] bool formation_reachable(const SimulationResult& r) {
   return !r.events.has("faults.reachable") || r.events.value("faults.reachable") != 0.0;
 }
 
