@@ -141,6 +141,9 @@ inline void order_by_distance(int* ids, std::size_t len, double* d2, double* idd
 /// (the same bits); insertion compares integer keys: a squared distance is finite and >= +0,
 /// and such doubles order as their bit patterns, so (distance, id) is one integer comparison
 /// chain with no NaN branches. `near` is scratch for len entries.
+/// S is the stride of xs and ys in doubles: 1 for the swarm's columns, 4 for the movement
+/// step's packed copy (Kinematics): id's coordinates are xs[S id], ys[S id].
+template <std::size_t S = 1>
 inline void sort_by_distance(int* ids, std::size_t len, const double* xs, const double* ys,
                              double px, double py, Near* near) {
   if (len <= kRankSortMax) {
@@ -148,8 +151,8 @@ inline void sort_by_distance(int* ids, std::size_t len, const double* xs, const 
     alignas(16) double idd[kRankSortMax + 1];
     for (std::size_t c = 0; c < len; ++c) {
       const int id = ids[c];
-      const double dx = xs[id] - px;
-      const double dy = ys[id] - py;
+      const double dx = xs[S * static_cast<std::size_t>(id)] - px;
+      const double dy = ys[S * static_cast<std::size_t>(id)] - py;
       d2[c] = dx * dx + dy * dy;
       idd[c] = static_cast<double>(id);
     }
@@ -158,8 +161,8 @@ inline void sort_by_distance(int* ids, std::size_t len, const double* xs, const 
   }
   for (std::size_t c = 0; c < len; ++c) {
     const int id = ids[c];
-    const double dx = xs[id] - px;
-    const double dy = ys[id] - py;
+    const double dx = xs[S * static_cast<std::size_t>(id)] - px;
+    const double dy = ys[S * static_cast<std::size_t>(id)] - py;
     const Near e{std::bit_cast<std::uint64_t>(dx * dx + dy * dy), id};
     std::size_t q = c;
     while (q > 0 && nearer(e, near[q - 1])) {

@@ -25,6 +25,8 @@ namespace {
 /// (distance, id) order. Branch-free: "id > r" and "in order" are coin flips a branch would
 /// mispredict. This is the per-pair form, for swarms of mixed radii; scan_segment_uniform is the
 /// usual case.
+/// xs, ys: stride S as in sort_by_distance.
+template <std::size_t S>
 inline void scan_segment(const int* ids, std::size_t len, const double* xs, const double* ys,
                          const double* radii, std::size_t r, Vec2 p, double contact_margin,
                          double orca_d2, CandidatePair* pairs, std::size_t& pair_count,
@@ -36,8 +38,8 @@ inline void scan_segment(const int* ids, std::size_t len, const double* xs, cons
   const int self = static_cast<int>(r);
   for (std::size_t c = 0; c < len; ++c) {
     const int id = ids[c];
-    const double dx = xs[id] - p.x;
-    const double dy = ys[id] - p.y;
+    const double dx = xs[S * static_cast<std::size_t>(id)] - p.x;
+    const double dy = ys[S * static_cast<std::size_t>(id)] - p.y;
     const double d2 = dx * dx + dy * dy;
     const double reach = radii[r] + radii[id] + contact_margin;
     pairs[count] = {self, id};
@@ -59,6 +61,8 @@ inline void scan_segment(const int* ids, std::size_t len, const double* xs, cons
 /// exact below 2^53), so the candidates, the count and the order flag are the same as
 /// scan_segment's; the pass is 38 instructions per entry in scalar form and 49 % of
 /// move_robots' samples in `reproduce` (perf).
+/// xs, ys: stride S as in sort_by_distance.
+template <std::size_t S>
 inline void scan_segment_uniform(const int* ids, std::size_t len, const double* xs,
                                  const double* ys, std::size_t r, Vec2 p, double reach_sq,
                                  double orca_d2, CandidatePair* pairs, std::size_t& pair_count,
@@ -75,9 +79,10 @@ inline void scan_segment_uniform(const int* ids, std::size_t len, const double* 
   std::size_t c = 0;
   for (; c + 2 <= len; c += 2) {
     const int i0 = ids[c], i1 = ids[c + 1];
+    const std::size_t o0 = S * static_cast<std::size_t>(i0), o1 = S * static_cast<std::size_t>(i1);
     const __m128d id = _mm_cvtepi32_pd(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(ids + c)));
-    const __m128d dx = _mm_sub_pd(_mm_loadh_pd(_mm_load_sd(xs + i0), xs + i1), px);
-    const __m128d dy = _mm_sub_pd(_mm_loadh_pd(_mm_load_sd(ys + i0), ys + i1), py);
+    const __m128d dx = _mm_sub_pd(_mm_loadh_pd(_mm_load_sd(xs + o0), xs + o1), px);
+    const __m128d dy = _mm_sub_pd(_mm_loadh_pd(_mm_load_sd(ys + o0), ys + o1), py);
     const __m128d d2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
     const int contact =
         _mm_movemask_pd(_mm_and_pd(_mm_cmpgt_pd(id, self_d), _mm_cmplt_pd(d2, reach)));
@@ -101,8 +106,8 @@ inline void scan_segment_uniform(const int* ids, std::size_t len, const double* 
   bool out = _mm_movemask_pd(unordered) != 0;
   if (c < len) {  // an odd length: the last entry in scalar form, against lane 1
     const int i = ids[c];
-    const double dx = xs[i] - p.x;
-    const double dy = ys[i] - p.y;
+    const double dx = xs[S * static_cast<std::size_t>(i)] - p.x;
+    const double dy = ys[S * static_cast<std::size_t>(i)] - p.y;
     const double d2 = dx * dx + dy * dy;
     const double last_d2 = _mm_cvtsd_f64(_mm_unpackhi_pd(prev_d2, prev_d2));
     const double last_id = _mm_cvtsd_f64(_mm_unpackhi_pd(prev_id, prev_id));
@@ -121,7 +126,10 @@ void Simulation::move_robots() {
   // One chunk's compute pass. The lambda captures only `this` and declares every local itself,
   // so its locals stay locals: capturing the function's locals by reference made them loads
   // through the closure (+2.3 % instructions at formation-200, callgrind).
-  const auto move_chunk = [this](std::size_t chunk) {
+  // S = 1: neighbours are read from the columns; S = 4: from the packed copy Impl::kin.
+  // flatten: with two instantiations GCC stopped inlining the ORCA solver and the rank sort
+  // into the columns pass (+1.8 % instructions at formation-200, callgrind).
+  const auto move_chunk = [this]<std::size_t S>(std::size_t chunk) __attribute__((flatten)) {
     Impl& m = *impl_;
     const std::size_t n = state_.size();
     const double orca_d2 = params_.orca_neighbour_distance_m * params_.orca_neighbour_distance_m;
@@ -137,6 +145,10 @@ void Simulation::move_robots() {
     CandidatePair* const pairs = m.pairs.data();
     const double contact_margin = contact_margin_m();
     const OrcaColumns columns{xs, ys, vxs, vys, radii};
+    // Where a neighbour's position is read (stride S doubles per robot).
+    const double* const gx = S == 1 ? xs : &m.kin.data()->x;
+    const double* const gy = S == 1 ? ys : &m.kin.data()->y;
+    const Kinematics* const kin = m.kin.data();
     // Every robot the same radius (the usual case): the contact reach is one constant, and the
     // scan need not load the neighbour's radius. (r + r) + margin is the per-pair expression's
     // value for equal radii, so the candidates are the same; -1 means "per pair".
@@ -165,6 +177,14 @@ void Simulation::move_robots() {
     preferred_velocities(xs + b, ys + b, state_.goal_x.data() + b, state_.goal_y.data() + b, count,
                          params_.drive, m.pref_x.data() + b, m.pref_y.data() + b);
     for (std::size_t r = b; r < e; ++r) {
+      if constexpr (S == 4) {
+        // The neighbours of the robot kPrefetchAhead ahead: their cache lines are on the way
+        // while this robot's are used (the loads by id were the pass's stalls).
+        if (r + kPrefetchAhead < e)
+          for (std::uint32_t q = start[r + kPrefetchAhead], qe = start[r + kPrefetchAhead + 1];
+               q < qe; ++q)
+            __builtin_prefetch(kin + ids[q]);
+      }
       const Vec2 p{xs[r], ys[r]};
       const Vec2 v_pref{m.pref_x[r], m.pref_y[r]};
       // The ORCA neighbourhood: the k nearest within the ORCA distance, ties by smaller id, in
@@ -187,14 +207,14 @@ void Simulation::move_robots() {
       std::size_t within = 0;
       bool out_of_order = false;
       if (uniform_reach_sq >= 0.0)
-        scan_segment_uniform(ids + seg, len, xs, ys, r, p, uniform_reach_sq, orca_d2, pairs,
-                             pair_count, within, out_of_order);
+        scan_segment_uniform<S>(ids + seg, len, gx, gy, r, p, uniform_reach_sq, orca_d2, pairs,
+                                pair_count, within, out_of_order);
       else
-        scan_segment(ids + seg, len, xs, ys, radii, r, p, contact_margin, orca_d2, pairs,
-                     pair_count, within, out_of_order);
+        scan_segment<S>(ids + seg, len, gx, gy, radii, r, p, contact_margin, orca_d2, pairs,
+                        pair_count, within, out_of_order);
       // The scan stores no distances: recomputing them costs less, for the 17-34 % of lists
       // that need the sort.
-      if (out_of_order) sort_by_distance(ids + seg, len, xs, ys, p.x, p.y, near);
+      if (out_of_order) sort_by_distance<S>(ids + seg, len, gx, gy, p.x, p.y, near);
       // Sorted, so the entries within the ORCA distance are a prefix of `within` entries.
       if (still && still[r]) {  // its pairs are collected above; it has no controls
         m.err_speed[r] = 0.0;   // |v_cf| = 0: controls (0, 0), as the drive gives
@@ -215,13 +235,32 @@ void Simulation::move_robots() {
       // the certificate until ORCA returns its v_pref again (a guess that costs only time, never
       // bits: both ways give the same velocity).
       Vec2 v_cf = v_pref;
-      if (!try_certificate[r] ||
-          !orca_detail::preferred_is_certainly_allowed(
-              p, velocity, radius, v_pref, found, orca_detail::column_neighbour(orca_ids, columns),
-              params_.orca, uniform_R)) {
-        v_cf = orca_detail::orca_velocity_columns(p, velocity, radius, v_pref, orca_ids, columns,
-                                                  params_.orca, scratch.orca);
-        try_certificate[r] = v_cf.x == v_pref.x && v_cf.y == v_pref.y;
+      if constexpr (S == 1) {
+        if (!try_certificate[r] ||
+            !orca_detail::preferred_is_certainly_allowed(
+                p, velocity, radius, v_pref, found,
+                orca_detail::column_neighbour(orca_ids, columns), params_.orca, uniform_R)) {
+          v_cf = orca_detail::orca_velocity_columns(p, velocity, radius, v_pref, orca_ids, columns,
+                                                    params_.orca, scratch.orca);
+          try_certificate[r] = v_cf.x == v_pref.x && v_cf.y == v_pref.y;
+        }
+      } else {
+        // The same neighbours with the same values as column_neighbour's; with equal radii
+        // radius[0] is every neighbour's radius, and reading it saves a fifth column.
+        const int* const nb = ids + seg;
+        const bool uniform = m.uniform_radius;
+        const auto neighbour = [nb, kin, radii, uniform](std::size_t c) {
+          const auto k = static_cast<std::size_t>(nb[c]);
+          const Kinematics& q = kin[k];
+          return OrcaNeighbour{{q.x, q.y}, {q.vx, q.vy}, uniform ? radii[0] : radii[k]};
+        };
+        if (!try_certificate[r] ||
+            !orca_detail::preferred_is_certainly_allowed(p, velocity, radius, v_pref, found,
+                                                         neighbour, params_.orca, uniform_R)) {
+          v_cf = orca_detail::orca_velocity_of(p, velocity, radius, v_pref, found, neighbour,
+                                               params_.orca, scratch.orca);
+          try_certificate[r] = v_cf.x == v_pref.x && v_cf.y == v_pref.y;
+        }
       }
       const HeadingError e =
           heading_error_of(v_cf, Vec2{state_.heading_cos[r], state_.heading_sin[r]});
@@ -288,9 +327,13 @@ void Simulation::move_robots() {
     }
   };
   Impl& m = *impl_;
-  // Compute: every robot reads the current columns and writes its own entries of the scratch
-  // columns, chunk by chunk (Impl::for_chunks; one chunk without threads).
-  m.for_chunks(move_chunk);
+  if (m.kin_current) {  // packed at the start of the step (step(), Impl::pack)
+    m.for_chunks([&move_chunk](std::size_t c) { move_chunk.template operator()<4>(c); });
+  } else {
+    // Compute: every robot reads the current columns and writes its own entries of the scratch
+    // columns, chunk by chunk (Impl::for_chunks; one chunk without threads).
+    m.for_chunks([&move_chunk](std::size_t c) { move_chunk.template operator()<1>(c); });
+  }
   CandidatePair* const pairs = m.pairs.data();
   // The contact candidates in robot order: the chunks' ranges moved down, in chunk order.
   std::size_t pair_count = m.chunk[0].pair_count;
@@ -300,6 +343,7 @@ void Simulation::move_robots() {
     pair_count += k.pair_count;
   }
   // ... then commits: integrate every robot over the step (each chunk its own robots).
+  m.kin_current = false;  // the integration moves the robots
   m.for_chunks(integrate_chunk);
   m.pair_count = pair_count;
 }

@@ -158,11 +158,16 @@ void Simulation::sort_sensing_list(std::size_t r) const {
   const std::uint32_t seg = m.verlet_start[r];
   const std::size_t len = m.verlet_start[r + 1] - seg;
   int* const ids = m.verlet_ids.data() + seg;
-  const double* const xs = state_.x.data();
-  const double* const ys = state_.y.data();
-  const double px = xs[r], py = ys[r];
+  // Neighbour reads from the packed copy when it is current (the same values; Impl::kin).
+  const std::size_t stride = m.kin_current ? 4 : 1;
+  const double* const xs = m.kin_current ? &m.kin.data()->x : state_.x.data();
+  const double* const ys = m.kin_current ? &m.kin.data()->y : state_.y.data();
+  const double px = state_.x[r], py = state_.y[r];
   if (len > kRankSortMax) {  // beyond the packing bound's usual lists: sort all of it
-    sort_by_distance(ids, len, xs, ys, px, py, m.near.data());
+    if (m.kin_current)
+      sort_by_distance<4>(ids, len, xs, ys, px, py, m.near.data());
+    else
+      sort_by_distance<1>(ids, len, xs, ys, px, py, m.near.data());
     return;
   }
   // The policy reads only the robots within its sensing radius, nearest first
@@ -180,8 +185,8 @@ void Simulation::sort_sensing_list(std::size_t r) const {
   int last_id = -1;
   for (std::size_t c = 0; c < len; ++c) {
     const int id = ids[c];
-    const double dx = xs[static_cast<std::size_t>(id)] - px;
-    const double dy = ys[static_cast<std::size_t>(id)] - py;
+    const double dx = xs[stride * static_cast<std::size_t>(id)] - px;
+    const double dy = ys[stride * static_cast<std::size_t>(id)] - py;
     const double e = dx * dx + dy * dy;
     const bool inside = e <= m.sensing_sq;
     d2[in] = e;

@@ -225,6 +225,10 @@ void Simulation::set_threads(int threads, std::size_t min_robots, int chunks_per
 
 std::size_t Simulation::step_chunks() const { return impl_->chunks; }
 
+void Simulation::set_packed_min_robots(std::size_t min_robots) {
+  impl_->packed_min_robots = min_robots;
+}
+
 void Simulation::size_chunk_scratch() {
   Impl& m = *impl_;
   const std::size_t n = state_.size();
@@ -245,6 +249,7 @@ void Simulation::size_chunk_scratch() {
       const std::size_t robots = m.chunk_begin(c + 1, n) - m.chunk_begin(c, n);
       k.verlet.reserve(robots * bound);
       k.moves.reserve(robots * bound);
+      k.events.reserve(2 * robots);  // at most a sensing and an update instant per robot
     }
   }
 }
@@ -294,17 +299,35 @@ void Simulation::run_policy_instants() {
   m.events.clear();
   // Robots that do not take part (faults) keep their schedule's phase but get no instants.
   const std::uint8_t* const part = m.robot_faults ? m.part.data() : nullptr;
-  for (const int ri : m.phase_order) {
-    const auto r = static_cast<std::size_t>(ri);
-    if (m.next_sense_s[r] <= due) {
-      if (!part || part[r]) m.events.push_back({m.next_sense_s[r], 0, static_cast<int>(r)});
-      m.next_sense_s[r] += params_.sensing_period_s;
+  // The due instants in phase order. Threaded, chunk c walks its share of phase_order (a
+  // permutation: each robot's schedule is written by one chunk) into its own list, and the
+  // lists are concatenated in chunk order: the same events in the same order as one walk. (The
+  // walk reads two columns in phase order, i.e. at random ids: 6 % of a 10,000-robot step's
+  // samples when it was sequential, perf; docs/notes/2026-12-25-scale.md.)
+  const std::size_t n = m.phase_order.size();
+  m.for_chunks([this, &m, n, due, part](std::size_t chunk) {
+    std::vector<PolicyEvent>& events = m.chunks > 1 ? m.chunk[chunk].events : m.events;
+    if (m.chunks > 1) events.clear();
+    const double sensing_period = params_.sensing_period_s;
+    const double update_period = params_.update_period_s;
+    double* const next_sense = m.next_sense_s.data();
+    double* const next_update = state_.next_update_s.data();
+    const int* const order = m.phase_order.data();
+    for (std::size_t k = m.chunk_begin(chunk, n), e = m.chunk_begin(chunk + 1, n); k < e; ++k) {
+      const auto r = static_cast<std::size_t>(order[k]);
+      if (next_sense[r] <= due) {
+        if (!part || part[r]) events.push_back({next_sense[r], 0, static_cast<int>(r)});
+        next_sense[r] += sensing_period;
+      }
+      if (next_update[r] <= due) {
+        if (!part || part[r]) events.push_back({next_update[r], 1, static_cast<int>(r)});
+        next_update[r] += update_period;
+      }
     }
-    if (state_.next_update_s[r] <= due) {
-      if (!part || part[r]) m.events.push_back({state_.next_update_s[r], 1, static_cast<int>(r)});
-      state_.next_update_s[r] += params_.update_period_s;
-    }
-  }
+  });
+  if (m.chunks > 1)
+    for (const StepChunk& k : m.chunk)
+      m.events.insert(m.events.end(), k.events.begin(), k.events.end());
   if (m.events.empty()) return;
   const auto earlier = [](const PolicyEvent& a, const PolicyEvent& b) {
     if (a.instant != b.instant) return a.instant < b.instant;
@@ -353,6 +376,9 @@ void Simulation::step() {
     RunEventActions actions(*this);
     for (const auto& e : m.run_events) e->before_step(actions);
   }
+  // From here to the integration in move_robots() no position or velocity changes (the policy
+  // writes goals only): the sensing sorts and the movement pass read the packed copy.
+  if (state_.size() >= m.packed_min_robots) m.pack(state_);
   run_policy_instants();
   move_robots();
   // Physics: separate overlapping discs among Verlet pairs near contact.
@@ -491,13 +517,13 @@ std::size_t Simulation::scratch_capacity_bytes() const {
     chunks += k.query.capacity() * 4 + k.select_d2.capacity() * 8 +
               k.near.capacity() * sizeof(Near) + k.orca.lines.capacity() * sizeof(OrcaLine) +
               k.orca.projected.capacity() * sizeof(OrcaLine) + k.verlet.capacity() * 4 +
-              k.moves.capacity() * 4;
+              k.moves.capacity() * 4 + k.events.capacity() * sizeof(PolicyEvent);
   return chunks + m.verlet_start.capacity() * 4 + m.verlet_ids.capacity() * 4 +
          m.move_start.capacity() * 4 + m.move_ids.capacity() * 4 +
          m.previous_move_start.capacity() * 4 + m.previous_move_ids.capacity() * 4 +
          m.near.capacity() * sizeof(Near) + m.pairs.capacity() * sizeof(CandidatePair) +
          m.touching.capacity() * 8 + m.touching_prev.capacity() * 8 +
-         m.events.capacity() * sizeof(PolicyEvent);
+         m.events.capacity() * sizeof(PolicyEvent) + m.kin.capacity() * sizeof(Kinematics);
 }
 
 std::uint64_t Simulation::state_hash() const {

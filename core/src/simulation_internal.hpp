@@ -29,6 +29,15 @@ struct Near {
   std::uint64_t d2_bits;  // bit pattern of the squared distance [m^2] (finite, >= +0)
   int id;
 };
+/// One robot's position and velocity side by side, the movement step's packed copy of the
+/// columns x, y, vx, vy (Impl::kin): a neighbour read by id then touches one cache line, not
+/// four. The same values as the columns, so the same bits.
+struct alignas(32) Kinematics {
+  double x, y;    // position [m]
+  double vx, vy;  // velocity [m/s]
+};
+/// Robots ahead whose neighbours the packed movement pass prefetches.
+constexpr std::size_t kPrefetchAhead = 2;
 /// (distance, id) order: the nearer first, ties by the smaller id.
 inline bool nearer(const Near& a, const Near& b) {
   return a.d2_bits < b.d2_bits || (a.d2_bits == b.d2_bits && a.id < b.id);
@@ -57,6 +66,9 @@ struct StepChunk {
   // Threaded rebuild only: the chunk's Verlet and movement segments, CSR with offsets
   // relative to the chunk, before they are copied into the shared arrays.
   std::vector<int> verlet, moves;
+  // Threaded step only: the policy instants due in the chunk's share of Impl::phase_order, in
+  // that order, before they are concatenated in chunk order (run_policy_instants()).
+  std::vector<PolicyEvent> events;
   std::size_t pair_begin = 0;  // the chunk writes its contact candidates from pairs[pair_begin]
   std::size_t pair_count = 0;  // ... this many
   std::size_t longest = 0;     // longest Verlet segment of the chunk's robots
@@ -153,6 +165,25 @@ struct Simulation::Impl {
   bool uniform_radius = false;  // every robot has radius[0] (radii are set once, at construction)
   std::size_t pair_count = 0;   // contact candidates in pairs[0 .. pair_count)
   std::vector<Near> near;       // sort_sensing_list's: one robot's Verlet candidates (longest list)
+  // (robots) the movement step's packed copy of x, y, vx, vy, written at the start of every
+  // move_robots() when the swarm has at least packed_min_robots robots (empty otherwise). Why:
+  // movement lists name neighbours in no memory order, and beyond the L2 cache every
+  // neighbour read from four columns was four cache misses (a 50,000-robot run spent ~75 % of
+  // the movement pass's samples on those loads, perf; docs/notes/2026-12-25-scale.md).
+  std::vector<Kinematics> kin;
+  std::size_t packed_min_robots = kPackedMinRobots;
+  bool kin_current = false;  // kin holds the current columns (from pack() to the integration)
+  /// Copies x, y, vx, vy into kin, chunk by chunk; kin is then complete before anyone reads it.
+  void pack(const SwarmState& s) {
+    const std::size_t n = s.size();
+    kin.resize(n);  // once: the size never changes
+    for_chunks([this, &s, n](std::size_t c) {
+      Kinematics* const out = kin.data();
+      for (std::size_t r = chunk_begin(c, n), e = chunk_begin(c + 1, n); r < e; ++r)
+        out[r] = {s.x[r], s.y[r], s.vx[r], s.vy[r]};
+    });
+    kin_current = true;
+  }
   std::vector<double> next_speed, next_turn;
   // The drive and the arc as passes over the robots (issue 14): per robot the products of
   // Eq. 2.11 (|v_cf|, dot and det with the heading), then every heading error in one det_atan2
