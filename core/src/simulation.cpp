@@ -96,6 +96,15 @@ struct Near {
   std::uint64_t d2_bits;  // bit pattern of the squared distance [m^2] (finite, >= +0)
   int id;
 };
+/// One robot's position and velocity side by side, the movement step's packed copy of the
+/// columns x, y, vx, vy (Impl::kin): a neighbour read by id then touches one cache line, not
+/// four. The same values as the columns, so the same bits.
+struct alignas(32) Kinematics {
+  double x, y;    // position [m]
+  double vx, vy;  // velocity [m/s]
+};
+/// Robots ahead whose neighbours the packed movement pass prefetches.
+constexpr std::size_t kPrefetchAhead = 2;
 /// (distance, id) order: the nearer first, ties by the smaller id.
 inline bool nearer(const Near& a, const Near& b) {
   return a.d2_bits < b.d2_bits || (a.d2_bits == b.d2_bits && a.id < b.id);
@@ -227,6 +236,9 @@ inline void order_by_distance(int* ids, std::size_t len, double* d2, double* idd
 /// (the same bits); insertion compares integer keys: a squared distance is finite and >= +0,
 /// and such doubles order as their bit patterns, so (distance, id) is one integer comparison
 /// chain with no NaN branches. `near` is scratch for len entries.
+/// S is the stride of xs and ys in doubles: 1 for the swarm's columns, 4 for the movement
+/// step's packed copy (Kinematics): id's coordinates are xs[S id], ys[S id].
+template <std::size_t S = 1>
 inline void sort_by_distance(int* ids, std::size_t len, const double* xs, const double* ys,
                              double px, double py, Near* near) {
   if (len <= kRankSortMax) {
@@ -234,8 +246,8 @@ inline void sort_by_distance(int* ids, std::size_t len, const double* xs, const 
     alignas(16) double idd[kRankSortMax + 1];
     for (std::size_t c = 0; c < len; ++c) {
       const int id = ids[c];
-      const double dx = xs[id] - px;
-      const double dy = ys[id] - py;
+      const double dx = xs[S * static_cast<std::size_t>(id)] - px;
+      const double dy = ys[S * static_cast<std::size_t>(id)] - py;
       d2[c] = dx * dx + dy * dy;
       idd[c] = static_cast<double>(id);
     }
@@ -244,8 +256,8 @@ inline void sort_by_distance(int* ids, std::size_t len, const double* xs, const 
   }
   for (std::size_t c = 0; c < len; ++c) {
     const int id = ids[c];
-    const double dx = xs[id] - px;
-    const double dy = ys[id] - py;
+    const double dx = xs[S * static_cast<std::size_t>(id)] - px;
+    const double dy = ys[S * static_cast<std::size_t>(id)] - py;
     const Near e{std::bit_cast<std::uint64_t>(dx * dx + dy * dy), id};
     std::size_t q = c;
     while (q > 0 && nearer(e, near[q - 1])) {
@@ -263,6 +275,8 @@ inline void sort_by_distance(int* ids, std::size_t len, const double* xs, const 
 /// (distance, id) order. Branch-free: "id > r" and "in order" are coin flips a branch would
 /// mispredict. This is the per-pair form, for swarms of mixed radii; scan_segment_uniform is the
 /// usual case.
+/// xs, ys: stride S as in sort_by_distance.
+template <std::size_t S>
 inline void scan_segment(const int* ids, std::size_t len, const double* xs, const double* ys,
                          const double* radii, std::size_t r, Vec2 p, double contact_margin,
                          double orca_d2, CandidatePair* pairs, std::size_t& pair_count,
@@ -274,8 +288,8 @@ inline void scan_segment(const int* ids, std::size_t len, const double* xs, cons
   const int self = static_cast<int>(r);
   for (std::size_t c = 0; c < len; ++c) {
     const int id = ids[c];
-    const double dx = xs[id] - p.x;
-    const double dy = ys[id] - p.y;
+    const double dx = xs[S * static_cast<std::size_t>(id)] - p.x;
+    const double dy = ys[S * static_cast<std::size_t>(id)] - p.y;
     const double d2 = dx * dx + dy * dy;
     const double reach = radii[r] + radii[id] + contact_margin;
     pairs[count] = {self, id};
@@ -297,6 +311,8 @@ inline void scan_segment(const int* ids, std::size_t len, const double* xs, cons
 /// exact below 2^53), so the candidates, the count and the order flag are the same as
 /// scan_segment's; the pass is 38 instructions per entry in scalar form and 49 % of
 /// move_robots' samples in `reproduce` (perf).
+/// xs, ys: stride S as in sort_by_distance.
+template <std::size_t S>
 inline void scan_segment_uniform(const int* ids, std::size_t len, const double* xs,
                                  const double* ys, std::size_t r, Vec2 p, double reach_sq,
                                  double orca_d2, CandidatePair* pairs, std::size_t& pair_count,
@@ -313,9 +329,10 @@ inline void scan_segment_uniform(const int* ids, std::size_t len, const double* 
   std::size_t c = 0;
   for (; c + 2 <= len; c += 2) {
     const int i0 = ids[c], i1 = ids[c + 1];
+    const std::size_t o0 = S * static_cast<std::size_t>(i0), o1 = S * static_cast<std::size_t>(i1);
     const __m128d id = _mm_cvtepi32_pd(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(ids + c)));
-    const __m128d dx = _mm_sub_pd(_mm_loadh_pd(_mm_load_sd(xs + i0), xs + i1), px);
-    const __m128d dy = _mm_sub_pd(_mm_loadh_pd(_mm_load_sd(ys + i0), ys + i1), py);
+    const __m128d dx = _mm_sub_pd(_mm_loadh_pd(_mm_load_sd(xs + o0), xs + o1), px);
+    const __m128d dy = _mm_sub_pd(_mm_loadh_pd(_mm_load_sd(ys + o0), ys + o1), py);
     const __m128d d2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
     const int contact =
         _mm_movemask_pd(_mm_and_pd(_mm_cmpgt_pd(id, self_d), _mm_cmplt_pd(d2, reach)));
@@ -339,8 +356,8 @@ inline void scan_segment_uniform(const int* ids, std::size_t len, const double* 
   bool out = _mm_movemask_pd(unordered) != 0;
   if (c < len) {  // an odd length: the last entry in scalar form, against lane 1
     const int i = ids[c];
-    const double dx = xs[i] - p.x;
-    const double dy = ys[i] - p.y;
+    const double dx = xs[S * static_cast<std::size_t>(i)] - p.x;
+    const double dy = ys[S * static_cast<std::size_t>(i)] - p.y;
     const double d2 = dx * dx + dy * dy;
     const double last_d2 = _mm_cvtsd_f64(_mm_unpackhi_pd(prev_d2, prev_d2));
     const double last_id = _mm_cvtsd_f64(_mm_unpackhi_pd(prev_id, prev_id));
@@ -370,6 +387,9 @@ struct StepChunk {
   // Threaded rebuild only: the chunk's Verlet and movement segments, CSR with offsets
   // relative to the chunk, before they are copied into the shared arrays.
   std::vector<int> verlet, moves;
+  // Threaded step only: the policy instants due in the chunk's share of Impl::phase_order, in
+  // that order, before they are concatenated in chunk order (run_policy_instants()).
+  std::vector<PolicyEvent> events;
   std::size_t pair_begin = 0;  // the chunk writes its contact candidates from pairs[pair_begin]
   std::size_t pair_count = 0;  // ... this many
   std::size_t longest = 0;     // longest Verlet segment of the chunk's robots
@@ -464,6 +484,13 @@ struct Simulation::Impl {
   bool uniform_radius = false;  // every robot has radius[0] (radii are set once, at construction)
   std::size_t pair_count = 0;   // contact candidates in pairs[0 .. pair_count)
   std::vector<Near> near;       // sort_sensing_list's: one robot's Verlet candidates (longest list)
+  // (robots) the movement step's packed copy of x, y, vx, vy, written at the start of every
+  // move_robots() when the swarm has at least packed_min_robots robots (empty otherwise). Why:
+  // movement lists name neighbours in no memory order, and beyond the L2 cache every
+  // neighbour read from four columns was four cache misses (a 50,000-robot run spent ~75 % of
+  // the movement pass's samples on those loads, perf; docs/notes/2026-12-25-scale.md).
+  std::vector<Kinematics> kin;
+  std::size_t packed_min_robots = kPackedMinRobots;
   std::vector<double> next_speed, next_turn;
   // The drive and the arc as passes over the robots (issue 14): per robot the products of
   // Eq. 2.11 (|v_cf|, dot and det with the heading), then every heading error in one det_atan2
@@ -685,6 +712,10 @@ void Simulation::set_threads(int threads, std::size_t min_robots, int chunks_per
 
 std::size_t Simulation::step_chunks() const { return impl_->chunks; }
 
+void Simulation::set_packed_min_robots(std::size_t min_robots) {
+  impl_->packed_min_robots = min_robots;
+}
+
 void Simulation::size_chunk_scratch() {
   Impl& m = *impl_;
   const std::size_t n = state_.size();
@@ -705,6 +736,7 @@ void Simulation::size_chunk_scratch() {
       const std::size_t robots = m.chunk_begin(c + 1, n) - m.chunk_begin(c, n);
       k.verlet.reserve(robots * bound);
       k.moves.reserve(robots * bound);
+      k.events.reserve(2 * robots);  // at most a sensing and an update instant per robot
     }
   }
 }
@@ -1026,17 +1058,34 @@ void Simulation::run_policy_instants() {
   m.events.clear();
   // Robots that do not take part (faults) keep their schedule's phase but get no instants.
   const std::uint8_t* const part = m.robot_faults ? m.part.data() : nullptr;
-  for (const int ri : m.phase_order) {
-    const auto r = static_cast<std::size_t>(ri);
-    if (m.next_sense_s[r] <= due) {
-      if (!part || part[r]) m.events.push_back({m.next_sense_s[r], 0, static_cast<int>(r)});
-      m.next_sense_s[r] += params_.sensing_period_s;
+  // The due instants in phase order. Threaded, chunk c walks its share of phase_order (a
+  // permutation: each robot's schedule is written by one chunk) into its own list, and the
+  // lists are concatenated in chunk order: the same events in the same order as one walk. (The
+  // walk reads two columns in phase order, i.e. at random ids: 6 % of a 10,000-robot step's
+  // samples when it was sequential, perf; docs/notes/2026-12-25-scale.md.)
+  const std::size_t n = m.phase_order.size();
+  m.for_chunks([this, &m, n, due, part](std::size_t chunk) {
+    std::vector<PolicyEvent>& events = m.chunks > 1 ? m.chunk[chunk].events : m.events;
+    if (m.chunks > 1) events.clear();
+    const double sensing_period = params_.sensing_period_s;
+    const double update_period = params_.update_period_s;
+    double* const next_sense = m.next_sense_s.data();
+    double* const next_update = state_.next_update_s.data();
+    const int* const order = m.phase_order.data();
+    for (std::size_t k = m.chunk_begin(chunk, n), e = m.chunk_begin(chunk + 1, n); k < e; ++k) {
+      const auto r = static_cast<std::size_t>(order[k]);
+      if (next_sense[r] <= due) {
+        if (!part || part[r]) events.push_back({next_sense[r], 0, static_cast<int>(r)});
+        next_sense[r] += sensing_period;
+      }
+      if (next_update[r] <= due) {
+        if (!part || part[r]) events.push_back({next_update[r], 1, static_cast<int>(r)});
+        next_update[r] += update_period;
+      }
     }
-    if (state_.next_update_s[r] <= due) {
-      if (!part || part[r]) m.events.push_back({state_.next_update_s[r], 1, static_cast<int>(r)});
-      state_.next_update_s[r] += params_.update_period_s;
-    }
-  }
+  });
+  if (m.chunks > 1)
+    for (const StepChunk& k : m.chunk) m.events.insert(m.events.end(), k.events.begin(), k.events.end());
   if (m.events.empty()) return;
   const auto earlier = [](const PolicyEvent& a, const PolicyEvent& b) {
     if (a.instant != b.instant) return a.instant < b.instant;
@@ -1082,7 +1131,8 @@ void Simulation::move_robots() {
   // One chunk's compute pass. The lambda captures only `this` and declares every local itself,
   // so its locals stay locals: capturing the function's locals by reference made them loads
   // through the closure (+2.3 % instructions at formation-200, callgrind).
-  const auto move_chunk = [this](std::size_t chunk) {
+  // S = 1: neighbours are read from the columns; S = 4: from the packed copy Impl::kin.
+  const auto move_chunk = [this]<std::size_t S>(std::size_t chunk) {
     Impl& m = *impl_;
     const std::size_t n = state_.size();
     const double orca_d2 = params_.orca_neighbour_distance_m * params_.orca_neighbour_distance_m;
@@ -1098,6 +1148,10 @@ void Simulation::move_robots() {
     CandidatePair* const pairs = m.pairs.data();
     const double contact_margin = contact_margin_m();
     const OrcaColumns columns{xs, ys, vxs, vys, radii};
+    // Where a neighbour's position is read (stride S doubles per robot).
+    const double* const gx = S == 1 ? xs : &m.kin.data()->x;
+    const double* const gy = S == 1 ? ys : &m.kin.data()->y;
+    const Kinematics* const kin = m.kin.data();
     // Every robot the same radius (the usual case): the contact reach is one constant, and the
     // scan need not load the neighbour's radius. (r + r) + margin is the per-pair expression's
     // value for equal radii, so the candidates are the same; -1 means "per pair".
@@ -1126,6 +1180,14 @@ void Simulation::move_robots() {
     preferred_velocities(xs + b, ys + b, state_.goal_x.data() + b, state_.goal_y.data() + b, count,
                          params_.drive, m.pref_x.data() + b, m.pref_y.data() + b);
     for (std::size_t r = b; r < e; ++r) {
+      if constexpr (S == 4) {
+        // The neighbours of the robot kPrefetchAhead ahead: their cache lines are on the way
+        // while this robot's are used (the loads by id were the pass's stalls).
+        if (r + kPrefetchAhead < e)
+          for (std::uint32_t q = start[r + kPrefetchAhead], qe = start[r + kPrefetchAhead + 1];
+               q < qe; ++q)
+            __builtin_prefetch(kin + ids[q]);
+      }
       const Vec2 p{xs[r], ys[r]};
       const Vec2 v_pref{m.pref_x[r], m.pref_y[r]};
       // The ORCA neighbourhood: the k nearest within the ORCA distance, ties by smaller id, in
@@ -1148,14 +1210,14 @@ void Simulation::move_robots() {
       std::size_t within = 0;
       bool out_of_order = false;
       if (uniform_reach_sq >= 0.0)
-        scan_segment_uniform(ids + seg, len, xs, ys, r, p, uniform_reach_sq, orca_d2, pairs,
-                             pair_count, within, out_of_order);
+        scan_segment_uniform<S>(ids + seg, len, gx, gy, r, p, uniform_reach_sq, orca_d2, pairs,
+                                pair_count, within, out_of_order);
       else
-        scan_segment(ids + seg, len, xs, ys, radii, r, p, contact_margin, orca_d2, pairs,
-                     pair_count, within, out_of_order);
+        scan_segment<S>(ids + seg, len, gx, gy, radii, r, p, contact_margin, orca_d2, pairs,
+                        pair_count, within, out_of_order);
       // The scan stores no distances: recomputing them costs less, for the 17-34 % of lists
       // that need the sort.
-      if (out_of_order) sort_by_distance(ids + seg, len, xs, ys, p.x, p.y, near);
+      if (out_of_order) sort_by_distance<S>(ids + seg, len, gx, gy, p.x, p.y, near);
       // Sorted, so the entries within the ORCA distance are a prefix of `within` entries.
       if (still && still[r]) {  // its pairs are collected above; it has no controls
         m.err_speed[r] = 0.0;   // |v_cf| = 0: controls (0, 0), as the drive gives
@@ -1176,13 +1238,32 @@ void Simulation::move_robots() {
       // the certificate until ORCA returns its v_pref again (a guess that costs only time, never
       // bits: both ways give the same velocity).
       Vec2 v_cf = v_pref;
-      if (!try_certificate[r] ||
-          !orca_detail::preferred_is_certainly_allowed(
-              p, velocity, radius, v_pref, found, orca_detail::column_neighbour(orca_ids, columns),
-              params_.orca, uniform_R)) {
-        v_cf = orca_detail::orca_velocity_columns(p, velocity, radius, v_pref, orca_ids, columns,
-                                                  params_.orca, scratch.orca);
-        try_certificate[r] = v_cf.x == v_pref.x && v_cf.y == v_pref.y;
+      if constexpr (S == 1) {
+        if (!try_certificate[r] ||
+            !orca_detail::preferred_is_certainly_allowed(
+                p, velocity, radius, v_pref, found,
+                orca_detail::column_neighbour(orca_ids, columns), params_.orca, uniform_R)) {
+          v_cf = orca_detail::orca_velocity_columns(p, velocity, radius, v_pref, orca_ids,
+                                                    columns, params_.orca, scratch.orca);
+          try_certificate[r] = v_cf.x == v_pref.x && v_cf.y == v_pref.y;
+        }
+      } else {
+        // The same neighbours with the same values as column_neighbour's; with equal radii
+        // radius[0] is every neighbour's radius, and reading it saves a fifth column.
+        const int* const nb = ids + seg;
+        const bool uniform = m.uniform_radius;
+        const auto neighbour = [nb, kin, radii, uniform](std::size_t c) {
+          const auto k = static_cast<std::size_t>(nb[c]);
+          const Kinematics& q = kin[k];
+          return OrcaNeighbour{{q.x, q.y}, {q.vx, q.vy}, uniform ? radii[0] : radii[k]};
+        };
+        if (!try_certificate[r] ||
+            !orca_detail::preferred_is_certainly_allowed(p, velocity, radius, v_pref, found,
+                                                         neighbour, params_.orca, uniform_R)) {
+          v_cf = orca_detail::orca_velocity_of(p, velocity, radius, v_pref, found, neighbour,
+                                               params_.orca, scratch.orca);
+          try_certificate[r] = v_cf.x == v_pref.x && v_cf.y == v_pref.y;
+        }
       }
       const HeadingError e =
           heading_error_of(v_cf, Vec2{state_.heading_cos[r], state_.heading_sin[r]});
@@ -1249,9 +1330,21 @@ void Simulation::move_robots() {
     }
   };
   Impl& m = *impl_;
-  // Compute: every robot reads the current columns and writes its own entries of the scratch
-  // columns, chunk by chunk (Impl::for_chunks; one chunk without threads).
-  m.for_chunks(move_chunk);
+  const std::size_t n = state_.size();
+  if (n >= m.packed_min_robots) {
+    // The packed copy of the columns, chunk by chunk, complete before any robot reads it.
+    m.kin.resize(n);  // once: the size never changes
+    m.for_chunks([this, &m, n](std::size_t chunk) {
+      Kinematics* const kin = m.kin.data();
+      for (std::size_t r = m.chunk_begin(chunk, n), e = m.chunk_begin(chunk + 1, n); r < e; ++r)
+        kin[r] = {state_.x[r], state_.y[r], state_.vx[r], state_.vy[r]};
+    });
+    m.for_chunks([&move_chunk](std::size_t c) { move_chunk.template operator()<4>(c); });
+  } else {
+    // Compute: every robot reads the current columns and writes its own entries of the scratch
+    // columns, chunk by chunk (Impl::for_chunks; one chunk without threads).
+    m.for_chunks([&move_chunk](std::size_t c) { move_chunk.template operator()<1>(c); });
+  }
   CandidatePair* const pairs = m.pairs.data();
   // The contact candidates in robot order: the chunks' ranges moved down, in chunk order.
   std::size_t pair_count = m.chunk[0].pair_count;
@@ -1655,13 +1748,13 @@ std::size_t Simulation::scratch_capacity_bytes() const {
     chunks += k.query.capacity() * 4 + k.select_d2.capacity() * 8 +
               k.near.capacity() * sizeof(Near) + k.orca.lines.capacity() * sizeof(OrcaLine) +
               k.orca.projected.capacity() * sizeof(OrcaLine) + k.verlet.capacity() * 4 +
-              k.moves.capacity() * 4;
+              k.moves.capacity() * 4 + k.events.capacity() * sizeof(PolicyEvent);
   return chunks + m.verlet_start.capacity() * 4 + m.verlet_ids.capacity() * 4 +
          m.move_start.capacity() * 4 + m.move_ids.capacity() * 4 +
          m.previous_move_start.capacity() * 4 + m.previous_move_ids.capacity() * 4 +
          m.near.capacity() * sizeof(Near) + m.pairs.capacity() * sizeof(CandidatePair) +
          m.touching.capacity() * 8 + m.touching_prev.capacity() * 8 +
-         m.events.capacity() * sizeof(PolicyEvent);
+         m.events.capacity() * sizeof(PolicyEvent) + m.kin.capacity() * sizeof(Kinematics);
 }
 
 std::uint64_t Simulation::state_hash() const {

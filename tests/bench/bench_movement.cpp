@@ -10,12 +10,15 @@
 // thread says nothing about a parallel step); ns_per_robot_step = wall time / (N x steps). The
 // speed-up is the ratio of the /1 and /2 medians of one run (docs/notes/
 // 2026-12-25-threaded-step.md).
+// BM_MovementStepLayout/formation/<N>/<columns|packed>: BM_MovementStep with the neighbours read
+// from the columns or from the packed copy (Simulation::set_packed_min_robots; the same bits).
 // BM_NeighbourBuildQuery/<grid|cgal>/<scenario>/<N>: build the index over the start positions
 // and answer one radius query (3.3 m: ORCA distance + skin) per robot.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
 #include <chrono>
+#include <cstdint>
 #include <ctime>
 #include <string>
 
@@ -34,7 +37,8 @@ double thread_cpu_s() {
 }
 
 void movement_step(benchmark::State& state, const std::string& scenario, int robots,
-                   int max_neighbours, NeighbourBackend backend = NeighbourBackend::Grid) {
+                   int max_neighbours, NeighbourBackend backend = NeighbourBackend::Grid,
+                   std::size_t packed_min_robots = kPackedMinRobots) {
   const MovementScenario sc = movement_scenario(scenario, robots, 1);
   const FormationSpace fs{FormationDef{}};
   SimulationParams p;
@@ -47,6 +51,7 @@ void movement_step(benchmark::State& state, const std::string& scenario, int rob
     state.PauseTiming();
     WorldGoalPolicy policy(sc.goals);
     auto sim = std::make_unique<Simulation>(fs, p, sc.initial, policy, 1);
+    sim->set_packed_min_robots(packed_min_robots);
     state.ResumeTiming();
     const double t0 = thread_cpu_s();
     for (long s = 0; s < sc.steps; ++s) sim->step();
@@ -137,6 +142,18 @@ int register_all() {
             ->Unit(benchmark::kMicrosecond);
     }
   }
+  // The movement step's two layouts for neighbour reads (Simulation::set_packed_min_robots):
+  // from the columns and from the packed copy, single thread, the same bits.
+  for (int n : {10000, 50000})
+    for (const char* layout : {"columns", "packed"}) {
+      const std::size_t min = std::string(layout) == "packed" ? 0 : SIZE_MAX;
+      benchmark::RegisterBenchmark(
+          ("BM_MovementStepLayout/formation/" + std::to_string(n) + "/" + layout).c_str(),
+          [=](benchmark::State& st) {
+            movement_step(st, "formation", n, 10, NeighbourBackend::Grid, min);
+          })
+          ->Unit(benchmark::kMillisecond);
+    }
   for (int n : {10000})
     for (int threads : {1, 2})
       benchmark::RegisterBenchmark(

@@ -160,3 +160,59 @@ TEST(SimulationThreads, SmallSwarmsStaySequentialAndBadCountsAreRejected) {
   EXPECT_THROW(sim.set_threads(2, 0, 0), std::invalid_argument);
   EXPECT_THROW(sim.set_threads(2, 0, 65), std::invalid_argument);
 }
+
+namespace {
+
+/// The state hash after every step with the movement step reading neighbours from the packed
+/// copy (packed_min_robots 0) or from the columns (SIZE_MAX), on `threads` threads.
+Trace run_layout(const MovementScenario& sc, const SimulationParams& p, long steps, bool packed,
+                 int threads) {
+  WorldGoalPolicy policy(sc.goals);
+  Simulation sim(default_formation(), p, sc.initial, policy, 11);
+  sim.set_packed_min_robots(packed ? 0 : SIZE_MAX);
+  sim.set_threads(threads, 0, 1);
+  Trace t;
+  for (long s = 0; s < steps; ++s) {
+    sim.step();
+    t.hashes.push_back(sim.state_hash());
+  }
+  t.result = sim.result();
+  return t;
+}
+
+}  // namespace
+
+TEST(SimulationLayout, PackedNeighbourReadsSameStateAtEveryStep) {
+  // The packed copy (Simulation::set_packed_min_robots) is a memory layout only: against the
+  // columns (the path every record so far was made with) on a crowd with contacts and
+  // rebuilds, an antipodal crossing (ORCA's LP on most robots) and faults (stopped robots:
+  // one-sided pushes; removed and joining ones), sequential and on three chunks.
+  const tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 3);
+  SimulationParams faults;
+  faults.faults.remove_fraction = 0.1;
+  faults.faults.remove_at_s = 1.0;
+  faults.faults.stop_fraction = 0.1;
+  faults.faults.stop_at_s = 2.0;
+  faults.faults.join_fraction = 0.1;
+  faults.faults.join_at_s = 3.0;
+  faults.faults.dropout_probability = 0.2;
+  const MovementScenario crowd = formation_scenario(600, 3);
+  const MovementScenario circle = movement_scenario("circle", 400, 5);
+  const MovementScenario faulty = formation_scenario(500, 4);
+  struct Case {
+    const MovementScenario* sc;
+    SimulationParams p;
+    long steps;
+    const char* what;
+  };
+  for (const Case& c : {Case{&crowd, SimulationParams{}, 600, "formation-600"},
+                        Case{&circle, SimulationParams{}, circle.steps, "circle-400"},
+                        Case{&faulty, faults, 720, "faults"}}) {
+    const Trace columns = run_layout(*c.sc, c.p, c.steps, false, 1);
+    EXPECT_GT(columns.result.contacts, 0) << c.what;
+    for (int threads : {1, 3}) {
+      const Trace packed = run_layout(*c.sc, c.p, c.steps, true, threads);
+      expect_same(columns, packed, c.what);
+    }
+  }
+}

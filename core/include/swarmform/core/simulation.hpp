@@ -297,6 +297,12 @@ inline constexpr std::size_t kParallelMinRobots = 2000;
 /// thread; the chunks are consecutive id ranges, so their number changes no bit.
 inline constexpr int kChunksPerThread = 4;
 
+/// Fewest robots for which the movement step reads neighbours from a packed copy of the
+/// columns x, y, vx, vy (one cache line per neighbour instead of four) rather than from the
+/// columns: below it the columns fit the L2 cache and the copy would be pure cost. Changes no
+/// bit (docs/notes/2026-12-25-scale.md has the measurements).
+inline constexpr std::size_t kPackedMinRobots = 16384;
+
 /// One run: owns its SwarmState and scratch; the definitions are shared read-only.
 class Simulation {
  public:
@@ -321,6 +327,10 @@ class Simulation {
                    int chunks_per_thread = kChunksPerThread);
   /// Chunks the step is split into (1 = sequential), as set_threads() chose.
   std::size_t step_chunks() const;
+  /// The movement step reads neighbours from a packed copy of the columns when the swarm has
+  /// at least `min_robots` robots (default kPackedMinRobots; 0 = always, SIZE_MAX = never).
+  /// Changes no result, only the memory layout the step reads; call between steps.
+  void set_packed_min_robots(std::size_t min_robots);
   /// Records a frame every `period_s` (and the first and last) into the result.
   void record_trajectory(double period_s);
   /// Records a frame exactly at these times (e.g. the optimal convergence time).
