@@ -491,6 +491,18 @@ struct Simulation::Impl {
   // the movement pass's samples on those loads, perf; docs/notes/2026-12-25-scale.md).
   std::vector<Kinematics> kin;
   std::size_t packed_min_robots = kPackedMinRobots;
+  bool kin_current = false;  // kin holds the current columns (from pack() to the integration)
+  /// Copies x, y, vx, vy into kin, chunk by chunk; kin is then complete before anyone reads it.
+  void pack(const SwarmState& s) {
+    const std::size_t n = s.size();
+    kin.resize(n);  // once: the size never changes
+    for_chunks([this, &s, n](std::size_t c) {
+      Kinematics* const out = kin.data();
+      for (std::size_t r = chunk_begin(c, n), e = chunk_begin(c + 1, n); r < e; ++r)
+        out[r] = {s.x[r], s.y[r], s.vx[r], s.vy[r]};
+    });
+    kin_current = true;
+  }
   std::vector<double> next_speed, next_turn;
   // The drive and the arc as passes over the robots (issue 14): per robot the products of
   // Eq. 2.11 (|v_cf|, dot and det with the heading), then every heading error in one det_atan2
@@ -925,11 +937,16 @@ void Simulation::sort_sensing_list(std::size_t r) const {
   const std::uint32_t seg = m.verlet_start[r];
   const std::size_t len = m.verlet_start[r + 1] - seg;
   int* const ids = m.verlet_ids.data() + seg;
-  const double* const xs = state_.x.data();
-  const double* const ys = state_.y.data();
-  const double px = xs[r], py = ys[r];
+  // Neighbour reads from the packed copy when it is current (the same values; Impl::kin).
+  const std::size_t stride = m.kin_current ? 4 : 1;
+  const double* const xs = m.kin_current ? &m.kin.data()->x : state_.x.data();
+  const double* const ys = m.kin_current ? &m.kin.data()->y : state_.y.data();
+  const double px = state_.x[r], py = state_.y[r];
   if (len > kRankSortMax) {  // beyond the packing bound's usual lists: sort all of it
-    sort_by_distance(ids, len, xs, ys, px, py, m.near.data());
+    if (m.kin_current)
+      sort_by_distance<4>(ids, len, xs, ys, px, py, m.near.data());
+    else
+      sort_by_distance<1>(ids, len, xs, ys, px, py, m.near.data());
     return;
   }
   // The policy reads only the robots within its sensing radius, nearest first
@@ -947,8 +964,8 @@ void Simulation::sort_sensing_list(std::size_t r) const {
   int last_id = -1;
   for (std::size_t c = 0; c < len; ++c) {
     const int id = ids[c];
-    const double dx = xs[static_cast<std::size_t>(id)] - px;
-    const double dy = ys[static_cast<std::size_t>(id)] - py;
+    const double dx = xs[stride * static_cast<std::size_t>(id)] - px;
+    const double dy = ys[stride * static_cast<std::size_t>(id)] - py;
     const double e = dx * dx + dy * dy;
     const bool inside = e <= m.sensing_sq;
     d2[in] = e;
@@ -1330,15 +1347,7 @@ void Simulation::move_robots() {
     }
   };
   Impl& m = *impl_;
-  const std::size_t n = state_.size();
-  if (n >= m.packed_min_robots) {
-    // The packed copy of the columns, chunk by chunk, complete before any robot reads it.
-    m.kin.resize(n);  // once: the size never changes
-    m.for_chunks([this, &m, n](std::size_t chunk) {
-      Kinematics* const kin = m.kin.data();
-      for (std::size_t r = m.chunk_begin(chunk, n), e = m.chunk_begin(chunk + 1, n); r < e; ++r)
-        kin[r] = {state_.x[r], state_.y[r], state_.vx[r], state_.vy[r]};
-    });
+  if (m.kin_current) {  // packed at the start of the step (step(), Impl::pack)
     m.for_chunks([&move_chunk](std::size_t c) { move_chunk.template operator()<4>(c); });
   } else {
     // Compute: every robot reads the current columns and writes its own entries of the scratch
@@ -1354,6 +1363,7 @@ void Simulation::move_robots() {
     pair_count += k.pair_count;
   }
   // ... then commits: integrate every robot over the step (each chunk its own robots).
+  m.kin_current = false;  // the integration moves the robots
   m.for_chunks(integrate_chunk);
   m.pair_count = pair_count;
 }
@@ -1366,6 +1376,9 @@ void Simulation::step() {
   if (m.reorganise && !m.reorganised && !params_.reorganise.at_convergence &&
       params_.reorganise.at_s <= time() + 1e-9 * dt_)
     apply_reorganise();
+  // From here to the integration in move_robots() no position or velocity changes (the policy
+  // writes goals only): the sensing sorts and the movement pass read the packed copy.
+  if (state_.size() >= m.packed_min_robots) m.pack(state_);
   run_policy_instants();
   move_robots();
   // Physics: separate overlapping discs among Verlet pairs near contact.
