@@ -1149,7 +1149,9 @@ void Simulation::move_robots() {
   // so its locals stay locals: capturing the function's locals by reference made them loads
   // through the closure (+2.3 % instructions at formation-200, callgrind).
   // S = 1: neighbours are read from the columns; S = 4: from the packed copy Impl::kin.
-  const auto move_chunk = [this]<std::size_t S>(std::size_t chunk) {
+  // flatten: with two instantiations GCC stopped inlining the ORCA solver and the rank sort
+  // into the columns pass (+1.8 % instructions at formation-200, callgrind).
+  const auto move_chunk = [this]<std::size_t S>(std::size_t chunk) __attribute__((flatten)) {
     Impl& m = *impl_;
     const std::size_t n = state_.size();
     const double orca_d2 = params_.orca_neighbour_distance_m * params_.orca_neighbour_distance_m;
