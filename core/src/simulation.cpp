@@ -1102,7 +1102,8 @@ void Simulation::run_policy_instants() {
     }
   });
   if (m.chunks > 1)
-    for (const StepChunk& k : m.chunk) m.events.insert(m.events.end(), k.events.begin(), k.events.end());
+    for (const StepChunk& k : m.chunk)
+      m.events.insert(m.events.end(), k.events.begin(), k.events.end());
   if (m.events.empty()) return;
   const auto earlier = [](const PolicyEvent& a, const PolicyEvent& b) {
     if (a.instant != b.instant) return a.instant < b.instant;
@@ -1262,8 +1263,8 @@ void Simulation::move_robots() {
             !orca_detail::preferred_is_certainly_allowed(
                 p, velocity, radius, v_pref, found,
                 orca_detail::column_neighbour(orca_ids, columns), params_.orca, uniform_R)) {
-          v_cf = orca_detail::orca_velocity_columns(p, velocity, radius, v_pref, orca_ids,
-                                                    columns, params_.orca, scratch.orca);
+          v_cf = orca_detail::orca_velocity_columns(p, velocity, radius, v_pref, orca_ids, columns,
+                                                    params_.orca, scratch.orca);
           try_certificate[r] = v_cf.x == v_pref.x && v_cf.y == v_pref.y;
         }
       } else {
