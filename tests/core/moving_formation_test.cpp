@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "../support/event_outputs.hpp"
 #include "swarmform/core/moving_formation.hpp"
 #include "swarmform/core/reorganise.hpp"
 #include "swarmform/core/simulation.hpp"
@@ -14,24 +15,8 @@ using namespace swarmform;
 
 namespace {
 
-// The run events' outputs (core/run_event.hpp) read back as the summaries these tests check.
-[[maybe_unused]] MovingFormationSummary summary_of(const SimulationResult& r) {
-  const RunEventOutputs& e = r.events;
-  MovingFormationSummary s;
-  s.start_s = e.value("motion.start_s");
-  s.end_s = e.value("motion.end_s");
-  s.settle_s = e.value("motion.settle_s");
-  s.worst_settle_s = e.value("motion.worst_settle_s");
-  s.settled_mean_m = e.value("motion.settled_mean_m");
-  s.settled_max_m = e.value("motion.settled_max_m");
-  s.moving_max_m = e.value("motion.moving_max_m");
-  s.lost = e.value("motion.lost") != 0.0;
-  return s;
-}
-/// Without a fault event (no robot-changing fault) every formation place is reachable.
-[[maybe_unused]] bool reachable(const SimulationResult& r) {
-  return !r.events.has("faults.reachable") || r.events.value("faults.reachable") != 0.0;
-}
+using test_support::formation_reachable;
+using test_support::summary_of;
 
 MovingFormationParams path(std::vector<Vec2> wp, std::vector<double> v) {
   MovingFormationParams m;

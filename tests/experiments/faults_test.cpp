@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "../support/scenario_errors.hpp"
+#include "../support/event_outputs.hpp"
 #include "swarmform/assignment/optimal_policy.hpp"
 #include "swarmform/core/convergence.hpp"
 #include "swarmform/core/faults.hpp"
@@ -35,24 +36,8 @@ using namespace swarmform::experiments;
 
 namespace {
 
-// The run events' outputs (core/run_event.hpp) read back as the summaries these tests check.
-[[maybe_unused]] MovingFormationSummary summary_of(const SimulationResult& r) {
-  const RunEventOutputs& e = r.events;
-  MovingFormationSummary s;
-  s.start_s = e.value("motion.start_s");
-  s.end_s = e.value("motion.end_s");
-  s.settle_s = e.value("motion.settle_s");
-  s.worst_settle_s = e.value("motion.worst_settle_s");
-  s.settled_mean_m = e.value("motion.settled_mean_m");
-  s.settled_max_m = e.value("motion.settled_max_m");
-  s.moving_max_m = e.value("motion.moving_max_m");
-  s.lost = e.value("motion.lost") != 0.0;
-  return s;
-}
-/// Without a fault event (no robot-changing fault) every formation place is reachable.
-[[maybe_unused]] bool formation_reachable(const SimulationResult& r) {
-  return !r.events.has("faults.reachable") || r.events.value("faults.reachable") != 0.0;
-}
+using test_support::formation_reachable;
+using test_support::summary_of;
 
 // A small explicit case: 9 robots in a loose 3 x 3 block below a 3-column formation.
 std::string scenario_text(const std::string& faults, const std::string& kind = "optimal") {
