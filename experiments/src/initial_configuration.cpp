@@ -42,7 +42,8 @@ GeneratedConfiguration make_initial_configuration(const Scenario& sc, int n,
   GeneratedConfiguration out;
   switch (spec.generator) {
     case GeneratorKind::Explicit: {
-      Rng rng(derive_seed(0, seed_stream::kFixedHeadings));  // fixed: the same headings every run
+      // Fixed: the same headings in every run and campaign seed; per run: from the run's seed.
+      Rng rng(derive_seed(spec.headings_per_run ? run_seed : 0, seed_stream::kFixedHeadings));
       out.initial.positions = spec.positions;
       out.initial.headings = draw_headings(rng, spec.positions.size(), spec.heading_rad);
       return out;
@@ -64,7 +65,12 @@ GeneratedConfiguration make_initial_configuration(const Scenario& sc, int n,
             std::to_string(fill.placed_in_failed) + "; enlarge the region or lower the count)");
       }
       out.initial.positions = std::move(fill.positions);
-      out.initial.headings = draw_headings(rng, out.initial.positions.size(), spec.heading_rad);
+      if (spec.headings_per_run) {  // the layout stays the scenario's; the headings the run's
+        Rng run_rng(derive_seed(run_seed, seed_stream::kFixedHeadings));
+        out.initial.headings = draw_headings(run_rng, out.initial.positions.size(), spec.heading_rad);
+      } else {
+        out.initial.headings = draw_headings(rng, out.initial.positions.size(), spec.heading_rad);
+      }
       return out;
     }
     case GeneratorKind::Disc: {

@@ -127,7 +127,8 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   const toml::table* robots = top.table("robots");
   if (!robots) top.fail_missing("robots", "[robots] table");
   read_robots(Reader(*robots, "robots", source,
-                     {"generator", "count", "min_separation_m", "heading_rad", "layout_seed",
+                     {"generator", "count", "min_separation_m", "heading_rad", "heading_draw",
+                      "layout_seed",
                       "positions", "region", "radius_min_m", "radius_max_m", "centre", "strata",
                       "fit_radius", "uniform_area"}),
               sc);

@@ -87,6 +87,18 @@ void read_robots(const Reader& r, Scenario& sc) {
   rb.min_separation_m =
       r.number_or("min_separation_m", std::max(rb.min_separation_m, 2 * radius), 2 * radius, 100);
   rb.heading_rad = r.number("heading_rad", -10, 10);
+  // Explicit and regions starts draw their headings once unless asked to draw them per run;
+  // the disc generator draws everything per run, so the key means nothing there.
+  if (const auto draw = r.string("heading_draw", {"fixed", "per-run"})) {
+    if (rb.generator == GeneratorKind::Disc)
+      r.fail(*r.node("heading_draw"), "heading_draw",
+             "only allowed with generator = \"explicit\" or \"regions\" (disc starts draw "
+             "their headings per run)");
+    if (rb.heading_rad)
+      r.fail(*r.node("heading_draw"), "heading_draw",
+             "not allowed with heading_rad (every robot has that heading)");
+    rb.headings_per_run = *draw == "per-run";
+  }
   if (auto c = r.integer("count", 1, 100000)) rb.count = static_cast<int>(*c);
   rb.fit_radius = r.boolean("fit_radius").value_or(rb.fit_radius);
   rb.uniform_area = r.boolean("uniform_area").value_or(rb.uniform_area);

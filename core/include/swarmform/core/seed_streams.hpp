@@ -34,7 +34,9 @@ inline constexpr std::uint64_t kDiscStart = 0xD15C;
 inline constexpr std::uint64_t kRobotCount = 0xC0C0;
 /// Generator "regions": positions and headings from the scenario's layout_seed (experiments).
 inline constexpr std::uint64_t kLayout = 0x1E7E1;
-/// Generator "explicit": the fixed headings, derive_seed(0, kFixedHeadings) (experiments).
+/// Generators "explicit" and "regions" with `heading_draw = "per-run"`: derive_seed(run seed,
+/// kFixedHeadings); "explicit" otherwise: the fixed headings, derive_seed(0, kFixedHeadings)
+/// (experiments).
 inline constexpr std::uint64_t kFixedHeadings = 0xE1;
 /// solvers/local's own runner (local_run.hpp): the start disc from the spec's seed.
 inline constexpr std::uint64_t kLocalRunDisc = 0x1D15C;

@@ -61,6 +61,10 @@ struct RobotsSpec {
   double min_separation_m = 0.8;  ///< minimum centre distance between robots [m], >= 2 r
   std::optional<double>
       heading_rad;                  ///< fixed heading [rad]; empty = uniform in [-pi, pi) per robot
+  /// Explicit, Regions: the uniform headings (heading_rad empty) are drawn once for the
+  /// scenario, the same in every run and campaign seed (false, the default), or from each run's
+  /// own seed (true, TOML `heading_draw = "per-run"`), as the disc generator always does.
+  bool headings_per_run = false;
   std::uint64_t layout_seed = 1;    ///< Regions: seed of the layout (the same for every run)
   std::vector<Vec2> positions;      ///< Explicit: the positions [m]
   std::vector<Region> regions;      ///< Regions: the regions, counts summing to `count`
