@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -17,6 +18,13 @@ namespace swarmform {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The event's value keys ("faults.*"), in the order report() writes them; the one place that
+// spells them (fault_outputs() reads them back).
+constexpr std::string_view kTime = "faults.time_s";
+constexpr std::string_view kFirstConvergence = "faults.first_convergence_s";
+constexpr std::string_view kTakingPart = "faults.robots_taking_part";
+constexpr std::string_view kReachable = "faults.reachable";
 
 class FaultEvent final : public RunEvent {
  public:
@@ -64,10 +72,10 @@ class FaultEvent final : public RunEvent {
     int taking_part = 0;
     for (std::size_t r = 0; r < sim.state().size(); ++r)
       taking_part += sim.takes_part(static_cast<int>(r)) ? 1 : 0;
-    out.add("faults.time_s", time_);
-    out.add("faults.first_convergence_s", first_convergence_);
-    out.add("faults.robots_taking_part", taking_part);
-    out.add("faults.reachable", reachable(sim) ? 1.0 : 0.0);
+    out.add(std::string(kTime), time_);
+    out.add(std::string(kFirstConvergence), first_convergence_);
+    out.add(std::string(kTakingPart), taking_part);
+    out.add(std::string(kReachable), reachable(sim) ? 1.0 : 0.0);
   }
 
  private:
@@ -152,6 +160,17 @@ class FaultEvent final : public RunEvent {
 
 std::unique_ptr<RunEvent> make_fault_event(const FaultParams& f) {
   return std::make_unique<FaultEvent>(f);
+}
+
+FaultOutputs fault_outputs(const RunEventOutputs& events) {
+  FaultOutputs o;
+  if (!events.has(kReachable)) return o;  // every report() writes every key
+  o.reported = true;
+  o.time_s = events.value(kTime);
+  o.first_convergence_s = events.value(kFirstConvergence);
+  o.robots_taking_part = static_cast<int>(events.value(kTakingPart));
+  o.reachable = events.value(kReachable) != 0.0;
+  return o;
 }
 
 }  // namespace swarmform

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -15,6 +16,28 @@ namespace swarmform {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The event's value keys ("motion.*"), in the order report() writes them; the one place that
+// spells them (moving_formation_outputs() reads them back).
+constexpr std::string_view kFirstConvergence = "motion.first_convergence_s";
+constexpr std::string_view kLost = "motion.lost";
+// The series keys (formation_error_series() reads them back).
+constexpr std::string_view kErrorTime = "motion.error_time_s";
+constexpr std::string_view kErrorMean = "motion.error_mean_m";
+constexpr std::string_view kErrorMax = "motion.error_max_m";
+struct SummaryField {
+  std::string_view key;
+  double MovingFormationSummary::*member;
+};
+constexpr SummaryField kSummaryFields[] = {
+    {"motion.start_s", &MovingFormationSummary::start_s},
+    {"motion.end_s", &MovingFormationSummary::end_s},
+    {"motion.settle_s", &MovingFormationSummary::settle_s},
+    {"motion.worst_settle_s", &MovingFormationSummary::worst_settle_s},
+    {"motion.settled_mean_m", &MovingFormationSummary::settled_mean_m},
+    {"motion.settled_max_m", &MovingFormationSummary::settled_max_m},
+    {"motion.moving_max_m", &MovingFormationSummary::moving_max_m},
+};
 
 class MovingFormationEvent final : public RunEvent {
  public:
@@ -65,24 +88,18 @@ class MovingFormationEvent final : public RunEvent {
     if (started_)
       s = summarise_motion(errors_, start_, start_ + length_, motion_change_times(base_, m_),
                            m_.settle_threshold_m, sim.formation().spacing());
-    out.add("motion.first_convergence_s", first_convergence_);
-    out.add("motion.start_s", s.start_s);
-    out.add("motion.end_s", s.end_s);
-    out.add("motion.settle_s", s.settle_s);
-    out.add("motion.worst_settle_s", s.worst_settle_s);
-    out.add("motion.settled_mean_m", s.settled_mean_m);
-    out.add("motion.settled_max_m", s.settled_max_m);
-    out.add("motion.moving_max_m", s.moving_max_m);
-    out.add("motion.lost", s.lost ? 1.0 : 0.0);
+    out.add(std::string(kFirstConvergence), first_convergence_);
+    for (const SummaryField& f : kSummaryFields) out.add(std::string(f.key), s.*f.member);
+    out.add(std::string(kLost), s.lost ? 1.0 : 0.0);
     std::vector<double> t, mean, max;
     for (const FormationErrorSample& e : errors_) {
       t.push_back(e.time_s);
       mean.push_back(e.mean_m);
       max.push_back(e.max_m);
     }
-    out.add_series("motion.error_time_s", std::move(t));
-    out.add_series("motion.error_mean_m", std::move(mean));
-    out.add_series("motion.error_max_m", std::move(max));
+    out.add_series(std::string(kErrorTime), std::move(t));
+    out.add_series(std::string(kErrorMean), std::move(mean));
+    out.add_series(std::string(kErrorMax), std::move(max));
   }
 
  private:
@@ -127,13 +144,26 @@ std::unique_ptr<RunEvent> make_moving_formation_event(const MovingFormationParam
 }
 
 std::vector<FormationErrorSample> formation_error_series(const RunEventOutputs& events) {
-  const auto t = events.series_of("motion.error_time_s");
-  const auto mean = events.series_of("motion.error_mean_m");
-  const auto max = events.series_of("motion.error_max_m");
+  const auto t = events.series_of(kErrorTime);
+  const auto mean = events.series_of(kErrorMean);
+  const auto max = events.series_of(kErrorMax);
   std::vector<FormationErrorSample> out;
   for (std::size_t q = 0; q < t.size() && q < mean.size() && q < max.size(); ++q)
     out.push_back({t[q], mean[q], max[q]});
   return out;
+}
+
+MovingFormationOutputs moving_formation_outputs(const RunEventOutputs& events) {
+  MovingFormationOutputs o;
+  o.reported = events.has(kLost);  // every report() writes every key
+  o.first_convergence_s = events.value(kFirstConvergence);
+  for (const SummaryField& f : kSummaryFields) o.summary.*f.member = events.value(f.key);
+  o.summary.lost = events.value(kLost) != 0.0;  // NaN (no event) reads as lost, the default
+  return o;
+}
+
+MovingFormationSummary moving_formation_summary(const RunEventOutputs& events) {
+  return moving_formation_outputs(events).summary;
 }
 
 }  // namespace swarmform

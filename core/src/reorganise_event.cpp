@@ -1,6 +1,7 @@
 // Reorganisation as a run event (reorganise.hpp design note; run_event.hpp): the formation is
 // replaced once, at a time or at the first convergence.
 #include <limits>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -12,6 +13,14 @@ namespace swarmform {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The event's keys ("reorganise.*"), in the order report() writes them; the one place that
+// spells them (reorganise_outputs() and reorganise_poses() read them back).
+constexpr std::string_view kTime = "reorganise.time_s";
+constexpr std::string_view kFirstConvergence = "reorganise.first_convergence_s";
+constexpr std::string_view kAtX = "reorganise.at_x";
+constexpr std::string_view kAtY = "reorganise.at_y";
+constexpr std::string_view kAtHeading = "reorganise.at_heading";
 
 class ReorganiseEvent final : public RunEvent {
  public:
@@ -38,11 +47,11 @@ class ReorganiseEvent final : public RunEvent {
   }
 
   void report(const Simulation& /*sim*/, RunEventOutputs& out) const override {
-    out.add("reorganise.time_s", time_);
-    out.add("reorganise.first_convergence_s", first_convergence_);
-    out.add_series("reorganise.at_x", at_x_);
-    out.add_series("reorganise.at_y", at_y_);
-    out.add_series("reorganise.at_heading", at_heading_);
+    out.add(std::string(kTime), time_);
+    out.add(std::string(kFirstConvergence), first_convergence_);
+    out.add_series(std::string(kAtX), at_x_);
+    out.add_series(std::string(kAtY), at_y_);
+    out.add_series(std::string(kAtHeading), at_heading_);
   }
 
  private:
@@ -72,12 +81,20 @@ std::unique_ptr<RunEvent> make_reorganise_event(const ReorganiseParams& g) {
 
 InitialConfiguration reorganise_poses(const RunEventOutputs& events) {
   InitialConfiguration c;
-  const auto x = events.series_of("reorganise.at_x");
-  const auto y = events.series_of("reorganise.at_y");
-  const auto h = events.series_of("reorganise.at_heading");
+  const auto x = events.series_of(kAtX);
+  const auto y = events.series_of(kAtY);
+  const auto h = events.series_of(kAtHeading);
   for (std::size_t r = 0; r < x.size() && r < y.size(); ++r) c.positions.push_back({x[r], y[r]});
   c.headings.assign(h.begin(), h.end());
   return c;
+}
+
+ReorganiseOutputs reorganise_outputs(const RunEventOutputs& events) {
+  ReorganiseOutputs o;
+  o.reported = events.has(kTime);  // every report() writes every key
+  o.time_s = events.value(kTime);
+  o.first_convergence_s = events.value(kFirstConvergence);
+  return o;
 }
 
 }  // namespace swarmform

@@ -17,6 +17,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "swarmform/core/moving_formation.hpp"
+#include "swarmform/core/reorganise.hpp"
 #include "swarmform/core/rng.hpp"
 #include "swarmform/core/seed_streams.hpp"
 #include "swarmform/experiments/initial_configuration.hpp"
@@ -263,19 +265,20 @@ std::optional<reports::FormationChange> formation_change(const Scenario& sc,
   if (!motion && !sc.simulation.reorganise.any()) return std::nullopt;
   reports::FormationChange c;
   c.kind = motion ? "motion" : "reorganise";
-  // From the event's outputs (core/moving_formation.hpp, core/reorganise.hpp).
-  const RunEventOutputs& ev = res.events;
+  // From the event's outputs, read by core's typed readers (core/moving_formation.hpp,
+  // core/reorganise.hpp).
   if (motion) {
-    c.time_s = ev.value("motion.start_s");
-    c.end_s = ev.value("motion.end_s");
-    c.settle_s = ev.value("motion.settle_s");
-    c.worst_settle_s = ev.value("motion.worst_settle_s");
-    c.settled_mean_m = ev.value("motion.settled_mean_m");
-    c.settled_max_m = ev.value("motion.settled_max_m");
-    c.moving_max_m = ev.value("motion.moving_max_m");
-    c.lost = ev.value("motion.lost") != 0.0;
+    const MovingFormationSummary m = moving_formation_summary(res.events);
+    c.time_s = m.start_s;
+    c.end_s = m.end_s;
+    c.settle_s = m.settle_s;
+    c.worst_settle_s = m.worst_settle_s;
+    c.settled_mean_m = m.settled_mean_m;
+    c.settled_max_m = m.settled_max_m;
+    c.moving_max_m = m.moving_max_m;
+    c.lost = m.lost;
   } else {
-    c.time_s = c.end_s = ev.value("reorganise.time_s");
+    c.time_s = c.end_s = reorganise_outputs(res.events).time_s;
   }
   if (res.outcome.converged() && std::isfinite(c.end_s))
     c.reconvergence_s = res.outcome.convergence_time_s - c.end_s;

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "swarmform/core/moving_formation.hpp"
 #include "swarmform/experiments/campaign.hpp"
 #include "swarmform/experiments/initial_configuration.hpp"
 #include "swarmform/experiments/output_folder.hpp"
@@ -748,7 +749,7 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
     std::vector<FormationErrorRun> runs;
     std::vector<std::vector<FormationErrorSample>> series(kinds.size());
     for (std::size_t k = 0; k < kinds.size(); ++k) {
-      const double start = sims[k].result.events.value("motion.start_s");
+      const double start = moving_formation_summary(sims[k].result.events).start_s;
       series[k] = formation_error_series(sims[k].result.events);
       runs.push_back({kinds[k], std::isfinite(start) ? start : 0.0, &series[k]});
     }

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "swarmform/core/faults.hpp"
 #include "swarmform/experiments/study.hpp"
 #include "swarmform/experiments/sweep.hpp"
 
@@ -29,9 +30,9 @@ class FaultProbe final : public RunProbe {
   void finish(const Simulation& sim, const SimulationResult& res, ProbeValues& out) override {
     // The fault event's outputs (core/faults.hpp), under this study's older names; without a
     // fault that changes the robots there is no event: reachable, no fault time.
-    const RunEventOutputs& ev = res.events;
-    out.emplace_back("reachable", ev.has("faults.reachable") ? ev.value("faults.reachable") : 1.0);
-    out.emplace_back("fault_time_s", ev.value("faults.time_s"));
+    const FaultOutputs ev = fault_outputs(res.events);
+    out.emplace_back("reachable", ev.reachable ? 1.0 : 0.0);
+    out.emplace_back("fault_time_s", ev.time_s);
     double blocked = reports::kUndefined;
     if (!res.outcome.converged() && sc_.simulation.faults.stop_fraction > 0.0) {
       // Is the goal of a robot taking part blocked by a stopped robot (closer than 2 r)?

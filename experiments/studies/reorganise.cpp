@@ -15,6 +15,7 @@
 #include <cmath>
 #include <memory>
 
+#include "swarmform/core/reorganise.hpp"
 #include "swarmform/core/rng.hpp"
 #include "swarmform/core/seed_streams.hpp"
 #include "swarmform/experiments/policies.hpp"
@@ -47,7 +48,7 @@ class FreshStart final : public RunProbe {
  public:
   explicit FreshStart(const ProbeRun& run) : run_(run) {}
   void finish(const Simulation&, const SimulationResult& res, ProbeValues& out) override {
-    const bool changed = std::isfinite(res.events.value("reorganise.time_s"));
+    const bool changed = std::isfinite(reorganise_outputs(res.events).time_s);
     const InitialConfiguration at = reorganise_poses(res.events);  // the poses at the change
     out.emplace_back("fresh_local_s",
                      changed ? fresh_start(run_, at, PolicyKind::Local) : reports::kUndefined);

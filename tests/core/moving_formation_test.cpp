@@ -185,7 +185,7 @@ TEST(Motion, StartsAtConvergenceAndIsDeterministic) {
   };
   const auto [res, hash] = once();
   // Already on their places: the first convergence is at t ~ 0 and the hold of 2 s ends it.
-  EXPECT_NEAR(res.events.value("motion.first_convergence_s"), 0.0, 0.02);
+  EXPECT_NEAR(moving_formation_outputs(res.events).first_convergence_s, 0.0, 0.02);
   EXPECT_NEAR(summary_of(res).start_s, sp.convergence.hold_s, 0.02);
   EXPECT_NEAR(summary_of(res).end_s - summary_of(res).start_s, 10.0, 1e-9);
   EXPECT_TRUE(res.outcome.converged());

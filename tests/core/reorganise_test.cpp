@@ -65,7 +65,7 @@ TEST(Reorganise, AtATimeTheRobotsFillTheNewFormation) {
   Simulation sim(FormationSpace(def), p, init, policy, 5);
   const SimulationResult res = sim.run();
   EXPECT_EQ(policy.changes, 1);
-  EXPECT_NEAR(res.events.value("reorganise.time_s"), 1.0, sim.dt());
+  EXPECT_NEAR(reorganise_outputs(res.events).time_s, 1.0, sim.dt());
   ASSERT_EQ(reorganise_poses(res.events).positions.size(), 6u);
   // Nobody had a reason to move before the change: the poses then are the start's.
   for (std::size_t r = 0; r < 6; ++r)
@@ -73,7 +73,7 @@ TEST(Reorganise, AtATimeTheRobotsFillTheNewFormation) {
   EXPECT_EQ(sim.formation().columns(), 2);
   EXPECT_EQ(sim.formation().spacing(), 2.0);
   ASSERT_TRUE(res.outcome.converged());
-  EXPECT_GT(res.outcome.convergence_time_s, res.events.value("reorganise.time_s"));
+  EXPECT_GT(res.outcome.convergence_time_s, reorganise_outputs(res.events).time_s);
   // Converged = every robot within epsilon of its place in the NEW formation (3 rows of 2).
   const SwarmState& st = sim.state();
   for (std::size_t r = 0; r < st.size(); ++r) {
@@ -93,10 +93,10 @@ TEST(Reorganise, AtConvergenceWaitsForTheFirstOne) {
   Simulation sim(FormationSpace(def), p, on_places(def, 6), policy, 5);
   const SimulationResult res = sim.run();
   // On their places from the start: converged at ~0, the hold of 2 s ends it, then the change.
-  EXPECT_NEAR(res.events.value("reorganise.first_convergence_s"), 0.0, 0.02);
-  EXPECT_NEAR(res.events.value("reorganise.time_s"), p.convergence.hold_s, 0.02);
+  EXPECT_NEAR(reorganise_outputs(res.events).first_convergence_s, 0.0, 0.02);
+  EXPECT_NEAR(reorganise_outputs(res.events).time_s, p.convergence.hold_s, 0.02);
   ASSERT_TRUE(res.outcome.converged());
-  EXPECT_GT(res.outcome.convergence_time_s, res.events.value("reorganise.time_s"));
+  EXPECT_GT(res.outcome.convergence_time_s, reorganise_outputs(res.events).time_s);
   EXPECT_EQ(sim.formation().columns(), 6);
 }
 
@@ -183,7 +183,7 @@ TEST(Reorganise, AtATimeTheRobotsFillTheNewShape) {
   EXPECT_EQ(policy.changes, 1);
   EXPECT_EQ(sim.formation().shape(), FormationShape::Wedge);
   ASSERT_TRUE(res.outcome.converged());
-  EXPECT_GT(res.outcome.convergence_time_s, res.events.value("reorganise.time_s"));
+  EXPECT_GT(res.outcome.convergence_time_s, reorganise_outputs(res.events).time_s);
   // Independent: the wedge's places, from a definition built here.
   FormationDef wedge = def;
   wedge.shape = FormationShape::Wedge;

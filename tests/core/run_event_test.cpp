@@ -1,13 +1,20 @@
 // Run events (run_event.hpp): a caller's own event, constructed here, acts at its time through
 // RunEventActions, holds the end of the run until then, reports its outputs into the result,
 // and an event "at convergence" fires at the convergence the same run without it reports.
+// The built-in events' typed readers (moving_formation_outputs(), fault_outputs(),
+// reorganise_outputs()) return what the event wrote under its documented keys.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <memory>
+#include <string>
 #include <string_view>
 #include <vector>
 
+#include "swarmform/core/faults.hpp"
+#include "swarmform/core/moving_formation.hpp"
+#include "swarmform/core/reorganise.hpp"
 #include "swarmform/core/run_event.hpp"
 #include "swarmform/core/simulation.hpp"
 
@@ -161,4 +168,151 @@ TEST(RunEvent, NullEventIsRejected) {
   events.push_back(nullptr);
   EXPECT_THROW(Simulation(fs, SimulationParams{}, on_places(fs), policy, 1, std::move(events)),
                std::invalid_argument);
+}
+
+namespace {
+
+// The value a run's events wrote under `key`, found by a scan of the raw (key, value) list
+// (not RunEventOutputs::value()); NaN when absent. Keys are the ones the headers document.
+double written(const RunEventOutputs& e, std::string_view key) {
+  for (const auto& [k, v] : e.values)
+    if (k == key) return v;
+  return std::nan("");
+}
+// Number of values under "PREFIX.".
+int count_prefix(const RunEventOutputs& e, std::string_view prefix) {
+  int n = 0;
+  for (const auto& kv : e.values) n += kv.first.rfind(prefix, 0) == 0 ? 1 : 0;
+  return n;
+}
+// Same bits (NaN included).
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+}  // namespace
+
+TEST(RunEventOutputs, MovingFormationReaderReturnsWhatTheEventWrote) {
+  const FormationSpace fs(three_columns());
+  SimulationParams p;
+  p.time_limit_s = 60.0;
+  p.motion.waypoints = {{3.0, 0.0}};
+  p.motion.speeds_mps = {0.3};
+  p.motion.start_s = 1.0;
+  FixedGoalPolicy policy(first_places(fs));
+  Simulation sim(fs, p, on_places(fs), policy, 3);
+  const SimulationResult res = sim.run();
+  const MovingFormationOutputs o = moving_formation_outputs(res.events);
+  ASSERT_TRUE(o.reported);
+  // Every value the event wrote (moving_formation.hpp's list of keys), read back bit for bit.
+  EXPECT_EQ(count_prefix(res.events, "motion."), 9);
+  const MovingFormationSummary& m = o.summary;
+  EXPECT_TRUE(same_bits(o.first_convergence_s, written(res.events, "motion.first_convergence_s")));
+  EXPECT_TRUE(same_bits(m.start_s, written(res.events, "motion.start_s")));
+  EXPECT_TRUE(same_bits(m.end_s, written(res.events, "motion.end_s")));
+  EXPECT_TRUE(same_bits(m.settle_s, written(res.events, "motion.settle_s")));
+  EXPECT_TRUE(same_bits(m.worst_settle_s, written(res.events, "motion.worst_settle_s")));
+  EXPECT_TRUE(same_bits(m.settled_mean_m, written(res.events, "motion.settled_mean_m")));
+  EXPECT_TRUE(same_bits(m.settled_max_m, written(res.events, "motion.settled_max_m")));
+  EXPECT_TRUE(same_bits(m.moving_max_m, written(res.events, "motion.moving_max_m")));
+  EXPECT_EQ(m.lost, written(res.events, "motion.lost") != 0.0);
+  // The values are this run's: timed at 1 s (no convergence started it), 10 s along 3 m at
+  // 0.3 m/s, and the summary is the one its own error series gives.
+  EXPECT_TRUE(std::isnan(o.first_convergence_s));
+  EXPECT_NEAR(m.start_s, 1.0, 1e-9);
+  EXPECT_NEAR(m.end_s, 11.0, 1e-9);
+  const MovingFormationSummary again = summarise_motion(
+      formation_error_series(res.events), m.start_s, m.end_s,
+      motion_change_times(fs.def(), p.motion), p.motion.settle_threshold_m, fs.spacing());
+  EXPECT_TRUE(same_bits(m.settle_s, again.settle_s));
+  EXPECT_TRUE(same_bits(m.worst_settle_s, again.worst_settle_s));
+  EXPECT_TRUE(same_bits(m.settled_mean_m, again.settled_mean_m));
+  EXPECT_TRUE(same_bits(m.settled_max_m, again.settled_max_m));
+  EXPECT_TRUE(same_bits(m.moving_max_m, again.moving_max_m));
+  EXPECT_EQ(m.lost, again.lost);
+  EXPECT_TRUE(std::isfinite(m.settle_s));
+  EXPECT_FALSE(m.lost);
+  // moving_formation_summary() is the same summary.
+  EXPECT_TRUE(same_bits(moving_formation_summary(res.events).settle_s, m.settle_s));
+}
+
+TEST(RunEventOutputs, FaultReaderReturnsWhatTheEventWrote) {
+  const FormationSpace fs(three_columns());
+  SimulationParams p;
+  p.time_limit_s = 10.0;
+  p.faults.remove_fraction = 0.34;  // k = floor(0.34 x 6 + 1/2) = 2 robots, removed at 1 s
+  p.faults.remove_at_s = 1.0;
+  FixedGoalPolicy policy(first_places(fs));
+  Simulation sim(fs, p, on_places(fs), policy, 5);
+  const SimulationResult res = sim.run();
+  const FaultOutputs o = fault_outputs(res.events);
+  ASSERT_TRUE(o.reported);
+  EXPECT_EQ(count_prefix(res.events, "faults."), 4);
+  EXPECT_TRUE(same_bits(o.time_s, written(res.events, "faults.time_s")));
+  EXPECT_TRUE(same_bits(o.first_convergence_s, written(res.events, "faults.first_convergence_s")));
+  EXPECT_EQ(o.robots_taking_part, written(res.events, "faults.robots_taking_part"));
+  EXPECT_EQ(o.reachable, written(res.events, "faults.reachable") != 0.0);
+  // This run's values: removed at 1 s, not at a convergence, 6 - 2 robots left.
+  EXPECT_NEAR(o.time_s, 1.0, 1e-9);
+  EXPECT_TRUE(std::isnan(o.first_convergence_s));
+  int taking_part = 0;
+  for (int r = 0; r < 6; ++r) taking_part += sim.takes_part(r) ? 1 : 0;
+  EXPECT_EQ(taking_part, 4);
+  EXPECT_EQ(o.robots_taking_part, taking_part);
+  EXPECT_TRUE(o.reachable);  // nothing stopped, nothing blocks a place
+}
+
+TEST(RunEventOutputs, ReorganiseReaderReturnsWhatTheEventWrote) {
+  const FormationSpace fs(three_columns());
+  SimulationParams p;
+  p.time_limit_s = 60.0;
+  p.reorganise.at_s = 1.0;
+  p.reorganise.columns = 2;
+  FixedGoalPolicy policy(first_places(fs));
+  Simulation sim(fs, p, on_places(fs), policy, 5);
+  const SimulationResult res = sim.run();
+  const ReorganiseOutputs o = reorganise_outputs(res.events);
+  ASSERT_TRUE(o.reported);
+  EXPECT_EQ(count_prefix(res.events, "reorganise."), 2);
+  EXPECT_TRUE(same_bits(o.time_s, written(res.events, "reorganise.time_s")));
+  EXPECT_TRUE(
+      same_bits(o.first_convergence_s, written(res.events, "reorganise.first_convergence_s")));
+  EXPECT_NEAR(o.time_s, 1.0, 1e-9);
+  EXPECT_TRUE(std::isnan(o.first_convergence_s));
+  EXPECT_EQ(sim.formation().columns(), 2);
+}
+
+TEST(RunEventOutputs, ReadersGiveTheDefaultsOfARunWithoutTheEvent) {
+  // A run with no event: nothing reported, the readers give an event-free run's values.
+  const FormationSpace fs(three_columns());
+  FixedGoalPolicy policy(first_places(fs));
+  Simulation sim(fs, SimulationParams{}, on_places(fs), policy, 1);
+  const SimulationResult res = sim.run();
+  ASSERT_TRUE(res.events.values.empty());
+  const MovingFormationOutputs m = moving_formation_outputs(res.events);
+  EXPECT_FALSE(m.reported);
+  EXPECT_TRUE(std::isnan(m.first_convergence_s));
+  EXPECT_TRUE(std::isnan(m.summary.start_s));
+  EXPECT_TRUE(std::isnan(m.summary.end_s));
+  EXPECT_TRUE(m.summary.lost);
+  const FaultOutputs f = fault_outputs(res.events);
+  EXPECT_FALSE(f.reported);
+  EXPECT_TRUE(f.reachable);
+  EXPECT_TRUE(std::isnan(f.time_s));
+  EXPECT_EQ(f.robots_taking_part, -1);
+  const ReorganiseOutputs g = reorganise_outputs(res.events);
+  EXPECT_FALSE(g.reported);
+  EXPECT_TRUE(std::isnan(g.time_s));
+  // A fault event's "not reachable" (0) reads as false; a moving formation that settled
+  // ("lost" 0) as not lost.
+  RunEventOutputs hand;
+  hand.add("faults.time_s", 2.5);
+  hand.add("faults.first_convergence_s", std::nan(""));
+  hand.add("faults.robots_taking_part", 7);
+  hand.add("faults.reachable", 0.0);
+  hand.add("motion.lost", 0.0);
+  const FaultOutputs h = fault_outputs(hand);
+  EXPECT_TRUE(h.reported);
+  EXPECT_FALSE(h.reachable);
+  EXPECT_EQ(h.time_s, 2.5);
+  EXPECT_EQ(h.robots_taking_part, 7);
+  EXPECT_FALSE(moving_formation_summary(hand).lost);
 }

@@ -123,7 +123,7 @@ TEST(SimulationThreads, FaultsSameStateAtEveryStep) {
   p.faults.join_at_s = 3.0;
   p.faults.dropout_probability = 0.2;
   const Trace one = run(sc, p, 720, 1);
-  EXPECT_EQ(one.result.events.value("faults.robots_taking_part"), 500 - 50 - 50);
+  EXPECT_EQ(fault_outputs(one.result.events).robots_taking_part, 500 - 50 - 50);
   check_thread_counts(sc, p, 720);
 }
 

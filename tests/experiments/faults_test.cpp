@@ -289,9 +289,9 @@ TEST(Faults, RemovedRobotsLeaveAndTheRestRefillTheFormation) {
     for (const int id : ids) EXPECT_TRUE(run.sim->takes_part(id));
   }
   ASSERT_TRUE(res.outcome.converged()) << to_string(res.outcome.label);
-  EXPECT_EQ(res.events.value("faults.robots_taking_part"), 6);
-  EXPECT_NEAR(res.events.value("faults.time_s"), 2.0, 1e-9);
-  EXPECT_GT(res.outcome.convergence_time_s, res.events.value("faults.time_s"));
+  EXPECT_EQ(fault_outputs(res.events).robots_taking_part, 6);
+  EXPECT_NEAR(fault_outputs(res.events).time_s, 2.0, 1e-9);
+  EXPECT_GT(res.outcome.convergence_time_s, fault_outputs(res.events).time_s);
   EXPECT_TRUE(valid_for_participants(*run.sim));  // 6 robots: two full rows of 3
   for (int r = 0; r < 9; ++r) {
     if (!run.sim->takes_part(r)) continue;
@@ -305,18 +305,18 @@ TEST(Faults, RemovalAtConvergenceThenReconvergence) {
         scenario_text("remove_fraction = 0.34\nremove_at_convergence = true\n", kind);
     FaultRun run(text);
     const SimulationResult res = run.sim->run();
-    ASSERT_TRUE(std::isfinite(res.events.value("faults.first_convergence_s"))) << kind;
-    EXPECT_GE(res.events.value("faults.time_s"), res.events.value("faults.first_convergence_s"))
+    ASSERT_TRUE(std::isfinite(fault_outputs(res.events).first_convergence_s)) << kind;
+    EXPECT_GE(fault_outputs(res.events).time_s, fault_outputs(res.events).first_convergence_s)
         << kind;
     ASSERT_TRUE(res.outcome.converged()) << kind << " " << to_string(res.outcome.label);
-    EXPECT_GT(res.outcome.convergence_time_s, res.events.value("faults.time_s")) << kind;
-    EXPECT_EQ(res.events.value("faults.robots_taking_part"), 6) << kind;
+    EXPECT_GT(res.outcome.convergence_time_s, fault_outputs(res.events).time_s) << kind;
+    EXPECT_EQ(fault_outputs(res.events).robots_taking_part, 6) << kind;
     EXPECT_TRUE(valid_for_participants(*run.sim)) << kind;
     // The fault-free run converges exactly when the faulty one first did (same run until then).
     FaultRun clean(scenario_text("", kind));
     const SimulationResult c = clean.sim->run();
     ASSERT_TRUE(c.outcome.converged());
-    EXPECT_EQ(c.outcome.convergence_time_s, res.events.value("faults.first_convergence_s")) << kind;
+    EXPECT_EQ(c.outcome.convergence_time_s, fault_outputs(res.events).first_convergence_s) << kind;
   }
 }
 
@@ -348,7 +348,7 @@ TEST(Faults, StoppedRobotsStayPutAreUnseenButAvoided) {
     for (const int id : ids) EXPECT_TRUE(run.sim->takes_part(id));
   }
   const SimulationResult res = run.sim->result();
-  EXPECT_EQ(res.events.value("faults.robots_taking_part"), 7);
+  EXPECT_EQ(fault_outputs(res.events).robots_taking_part, 7);
   if (formation_reachable(res)) {
     ASSERT_TRUE(res.outcome.converged()) << to_string(res.outcome.label);
     EXPECT_TRUE(valid_for_participants(*run.sim));
@@ -564,9 +564,9 @@ TEST(Faults, LateJoinersAreAbsentThenJoin) {
   const SimulationResult res = run.sim->run();
   EXPECT_TRUE(run.not_taking_part().empty());
   ASSERT_TRUE(res.outcome.converged()) << to_string(res.outcome.label);
-  EXPECT_NEAR(res.events.value("faults.time_s"), 5.0, 1e-9);
+  EXPECT_NEAR(fault_outputs(res.events).time_s, 5.0, 1e-9);
   EXPECT_GE(res.outcome.convergence_time_s, 5.0);  // no verdict before the last fault
-  EXPECT_EQ(res.events.value("faults.robots_taking_part"), 9);
+  EXPECT_EQ(fault_outputs(res.events).robots_taking_part, 9);
   EXPECT_TRUE(valid_for_participants(*run.sim));
 }
 
@@ -613,7 +613,7 @@ TEST(Faults, ZeroFaultsKeepTheFaultFreeBits) {
     const SimulationOutput y = simulate_run(b, 0, b.policy, 3);
     EXPECT_EQ(x.result.steps, y.result.steps);
     EXPECT_EQ(x.result.outcome.convergence_time_s, y.result.outcome.convergence_time_s);
-    EXPECT_TRUE(std::isnan(x.result.events.value("faults.time_s")));
+    EXPECT_TRUE(std::isnan(fault_outputs(x.result.events).time_s));
     ASSERT_EQ(x.final_positions.size(), y.final_positions.size());
     for (std::size_t r = 0; r < x.final_positions.size(); ++r) {
       EXPECT_EQ(x.final_positions[r].x, y.final_positions[r].x);

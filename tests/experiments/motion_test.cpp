@@ -326,9 +326,9 @@ at_convergence = true
       const std::string what = std::string(to_string(c.shape)) + " " + to_string(kind);
       const SimulationOutput out = simulate_run(sc, 0, kind, kDefaultCampaignSeed);
       const SimulationResult& res = out.result;
-      ASSERT_TRUE(std::isfinite(res.events.value("reorganise.time_s"))) << what;
+      ASSERT_TRUE(std::isfinite(reorganise_outputs(res.events).time_s)) << what;
       ASSERT_TRUE(res.outcome.converged()) << what;
-      EXPECT_GT(res.outcome.convergence_time_s, res.events.value("reorganise.time_s")) << what;
+      EXPECT_GT(res.outcome.convergence_time_s, reorganise_outputs(res.events).time_s) << what;
       ASSERT_EQ(out.final_positions.size(), 12u);
       std::vector<long> taken;
       int off_the_column = 0;
@@ -360,15 +360,15 @@ TEST(ReorganiseScenario, BuiltinReconvergesAndItsComparisonRunsStartWhereItChang
   for (const PolicyKind kind : {PolicyKind::Local, PolicyKind::Optimal}) {
     const SimulationOutput out = simulate_run(sc, run, kind, kDefaultCampaignSeed);
     const SimulationResult& res = out.result;
-    ASSERT_TRUE(std::isfinite(res.events.value("reorganise.time_s"))) << to_string(kind);
+    ASSERT_TRUE(std::isfinite(reorganise_outputs(res.events).time_s)) << to_string(kind);
     // The change comes when the detector decides: at t_c (engine end test), or after the hold.
     const double hold =
         sc.rules.end_test == RuleChoice::Text ? sc.simulation.convergence.hold_s : 0.0;
     EXPECT_NEAR(
-        res.events.value("reorganise.time_s") - res.events.value("reorganise.first_convergence_s"),
+        reorganise_outputs(res.events).time_s - reorganise_outputs(res.events).first_convergence_s,
         hold, 1.0 / 120.0 + 1e-9);
     ASSERT_TRUE(res.outcome.converged()) << to_string(kind);
-    EXPECT_GT(res.outcome.convergence_time_s, res.events.value("reorganise.time_s"));
+    EXPECT_GT(res.outcome.convergence_time_s, reorganise_outputs(res.events).time_s);
     ASSERT_EQ(reorganise_poses(res.events).positions.size(), static_cast<std::size_t>(out.n));
     // The final positions fill the new formation: 24 robots, 6 columns -> 4 full rows.
     FormationDef def = sc.formation_for(out.n);
@@ -397,11 +397,11 @@ TEST(FormationChangeRecord, CampaignRecordsCarryTheChangeAndRoundTrip) {
     const bool motion = std::string(name) == "moving-formation";
     EXPECT_EQ(c.kind, motion ? "motion" : "reorganise");
     const double end =
-        motion ? summary_of(local.result).end_s : local.result.events.value("reorganise.time_s");
+        motion ? summary_of(local.result).end_s : reorganise_outputs(local.result.events).time_s;
     EXPECT_EQ(c.end_s, end) << name;
     EXPECT_EQ(c.reconvergence_s, local.result.outcome.convergence_time_s - end) << name;
     const double opt_end =
-        motion ? summary_of(opt.result).end_s : opt.result.events.value("reorganise.time_s");
+        motion ? summary_of(opt.result).end_s : reorganise_outputs(opt.result.events).time_s;
     EXPECT_EQ(c.optimal_reconvergence_s, opt.result.outcome.convergence_time_s - opt_end);
     if (motion) {
       EXPECT_EQ(c.settled_max_m, summary_of(local.result).settled_max_m);

@@ -1,6 +1,8 @@
 #pragma once
-// The run events' outputs (core/run_event.hpp) read back as the summaries the faults, motion
-// and moving-formation tests check; shared so the key names are spelled in one test place.
+// The run events' outputs (core/run_event.hpp) as the summaries the faults, motion and
+// moving-formation tests check, through core's typed readers (moving_formation_summary(),
+// fault_outputs()), so no test spells an event's key.
+#include "swarmform/core/faults.hpp"
 #include "swarmform/core/moving_formation.hpp"
 #include "swarmform/core/simulation.hpp"
 
@@ -8,22 +10,12 @@ namespace swarmform::test_support {
 
 /// The moving-formation event's outputs ("motion.*") as a MovingFormationSummary.
 inline MovingFormationSummary summary_of(const SimulationResult& r) {
-  const RunEventOutputs& e = r.events;
-  MovingFormationSummary s;
-  s.start_s = e.value("motion.start_s");
-  s.end_s = e.value("motion.end_s");
-  s.settle_s = e.value("motion.settle_s");
-  s.worst_settle_s = e.value("motion.worst_settle_s");
-  s.settled_mean_m = e.value("motion.settled_mean_m");
-  s.settled_max_m = e.value("motion.settled_max_m");
-  s.moving_max_m = e.value("motion.moving_max_m");
-  s.lost = e.value("motion.lost") != 0.0;
-  return s;
+  return moving_formation_summary(r.events);
 }
 
 /// Without a fault event (no robot-changing fault) every formation place is reachable.
 inline bool formation_reachable(const SimulationResult& r) {
-  return !r.events.has("faults.reachable") || r.events.value("faults.reachable") != 0.0;
+  return fault_outputs(r.events).reachable;
 }
 
 }  // namespace swarmform::test_support

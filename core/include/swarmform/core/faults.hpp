@@ -37,6 +37,7 @@
 /// presence (Presence::Absent, Presence::Stopped). Dropout and stale publications are not
 /// events: they filter what the policy senses at every instant.
 #include <cstdint>
+#include <limits>
 #include <memory>
 
 namespace swarmform {
@@ -84,6 +85,22 @@ class RunEvent;
 /// robots taking part exists -- a place counts as blocked when a stopped robot's centre is
 /// closer than 2 r to it -- and the run cannot converge; else 1).
 std::unique_ptr<RunEvent> make_fault_event(const FaultParams& f);
+
+struct RunEventOutputs;
+/// What the fault event reported, typed: the "faults.*" values read back by the code that
+/// writes them (fault_event.cpp), so that no reader spells a key.
+struct FaultOutputs {
+  /// false: the run had no fault event (no fault that changes the robots); the fields below
+  /// keep their defaults, those of a fault-free run.
+  bool reported = false;
+  double time_s = std::numeric_limits<double>::quiet_NaN();  ///< the last fault [s]; NaN: none
+  /// The convergence that triggered the removal [s]; NaN otherwise or when it never came.
+  double first_convergence_s = std::numeric_limits<double>::quiet_NaN();
+  int robots_taking_part = -1;  ///< robots in the formation at the end; -1 without the event
+  bool reachable = true;        ///< false when stopped robots block formation places
+};
+/// The fault event's values of a run's event outputs (defaults without one). O(values x 4).
+FaultOutputs fault_outputs(const RunEventOutputs& events);
 
 /// True when the observation of neighbour `neighbour` by robot `robot` at its sensing tick
 /// `tick` is lost (probability p). A pure function: a hash of its arguments.

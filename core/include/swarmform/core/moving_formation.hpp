@@ -120,6 +120,21 @@ struct RunEventOutputs;
 /// without a moving formation).
 std::vector<FormationErrorSample> formation_error_series(const RunEventOutputs& events);
 
+/// What the moving-formation event reported, typed: the "motion.*" values read back by the
+/// code that writes them (moving_formation_event.cpp), so that no reader spells a key.
+struct MovingFormationOutputs {
+  bool reported = false;  ///< false: the run had no moving-formation event (all below default)
+  /// The convergence that started the motion [s]; NaN when timed or never.
+  double first_convergence_s = MovingFormationSummary::kNaN;
+  MovingFormationSummary summary;  ///< the summary the event computed (NaN / lost if none)
+};
+/// The moving-formation event's values of a run's event outputs (defaults without one).
+/// O(values x 9).
+MovingFormationOutputs moving_formation_outputs(const RunEventOutputs& events);
+/// moving_formation_outputs(events).summary: what the records' `change` object and the
+/// moving-formation table show.
+MovingFormationSummary moving_formation_summary(const RunEventOutputs& events);
+
 /// Summary of an error series (ascending times) for a motion from `start_s` to `end_s`, with
 /// change times `changes` relative to start_s, settled threshold `threshold_m` and spacing d.
 MovingFormationSummary summarise_motion(const std::vector<FormationErrorSample>& series,

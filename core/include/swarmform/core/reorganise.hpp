@@ -25,6 +25,7 @@
 /// or new) that copies the waypoint and segment tables, a few allocations at the change
 /// instant; the physics steps before and after it allocate nothing.
 #include <algorithm>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -89,5 +90,18 @@ struct RunEventOutputs;
 std::unique_ptr<RunEvent> make_reorganise_event(const ReorganiseParams& g);
 /// The robots' poses at the change from a run's event outputs (empty when it never came).
 InitialConfiguration reorganise_poses(const RunEventOutputs& events);
+
+/// What the reorganisation event reported, typed: the "reorganise.*" values read back by the
+/// code that writes them (reorganise_event.cpp), so that no reader spells a key.
+struct ReorganiseOutputs {
+  bool reported = false;  ///< false: the run had no reorganisation event
+  /// The change [s]; NaN when it never came (or without the event).
+  double time_s = std::numeric_limits<double>::quiet_NaN();
+  /// The convergence that triggered it [s]; NaN when timed or never.
+  double first_convergence_s = std::numeric_limits<double>::quiet_NaN();
+};
+/// The reorganisation event's values of a run's event outputs (defaults without one).
+/// O(values x 2).
+ReorganiseOutputs reorganise_outputs(const RunEventOutputs& events);
 
 }  // namespace swarmform
