@@ -184,25 +184,25 @@ std::vector<Task> plan_tasks(std::span<const Scenario> scenarios, bool quick) {
 }
 
 SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_kind,
-                              std::uint64_t campaign_seed, std::vector<double> record_times,
-                              const TraceOptions* trace, const RunWatch& watch, bool progress,
-                              std::span<const ProbeFactory> probe_factories, int step_threads,
-                              const std::atomic<bool>* cancel,
-                              std::span<const EventFactory> event_factories) {
+                              std::uint64_t campaign_seed, const SimulateOptions& options) {
+  const TraceOptions* const trace = options.trace;
+  const RunWatch& watch = options.watch;
+  const bool progress = options.progress;
+  const std::atomic<bool>* const cancel = options.cancel;
   const std::uint64_t seed = run_seed(sc, run, campaign_seed);
   const int n = sc.robot_count(run, seed);
   const GeneratedConfiguration config = make_initial_configuration(sc, n, seed);
   const FormationSpace space(sc.formation_for(n));
   std::unique_ptr<GoalPolicy> policy = make_policy(policy_kind, sc, seed, n);
   std::vector<std::unique_ptr<RunEvent>> events;  // the caller's (the scenario's: the core's)
-  for (const EventFactory& f : event_factories) {
+  for (const EventFactory& f : options.events) {
     const ProbeRun about{sc, run, policy_kind, campaign_seed, seed, n};
     if (auto e = f.make(about)) events.push_back(std::move(e));
   }
   Simulation sim(space, sc.simulation, config.initial, *policy,
                  derive_seed(seed, seed_stream::kSimulation), std::move(events));
-  sim.set_threads(step_threads);  // sequential below kParallelMinRobots robots
-  if (!record_times.empty()) sim.record_at(std::move(record_times));
+  sim.set_threads(options.step_threads);  // sequential below kParallelMinRobots robots
+  if (!options.record_times.empty()) sim.record_at(options.record_times);
   std::unique_ptr<TraceWriter> writer;
   if (trace && trace->traces(run)) {
     writer = std::make_unique<TraceWriter>(trace_path(*trace, sc.name, run, to_string(policy_kind)),
@@ -211,7 +211,7 @@ SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_ki
   }
   std::vector<std::unique_ptr<RunProbe>> probes;
   std::vector<RunProbe*> stepping;
-  for (const ProbeFactory& f : probe_factories) {
+  for (const ProbeFactory& f : options.probes) {
     const ProbeRun about{sc, run, policy_kind, campaign_seed, seed, n};
     if (auto p = f.make(about)) {
       if (p->wants_steps()) stepping.push_back(p.get());
@@ -306,10 +306,8 @@ void reset_peak_rss() {
 }  // namespace
 
 RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campaign_seed,
-                       double reference_optimal_s, const TraceOptions* trace, bool own_peak_memory,
-                       bool progress, std::span<const ProbeFactory> probes, int step_threads,
-                       const std::atomic<bool>* cancel, std::span<const EventFactory> events) {
-  if (own_peak_memory) reset_peak_rss();
+                       double reference_optimal_s, const TaskOptions& options) {
+  if (options.own_peak_memory) reset_peak_rss();
   auto t0 = Clock::now();
   RunRecord r;
   r.sweep = sc.sweep;
@@ -320,8 +318,14 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
   r.baseline = sc.pairing == Pairing::None && sc.policy != PolicyKind::Optimal ? "" : sc.baseline;
   const PolicyKind measured = task.reference ? PolicyKind::Optimal : sc.policy;
   r.policy = policy_label(sc, measured);
-  const SimulationOutput main = simulate_run(sc, task.run, measured, campaign_seed, {}, trace, {},
-                                             progress, probes, step_threads, cancel, events);
+  // The record's own simulation; its paired optimal one below takes the same without the probes.
+  SimulateOptions run_options{.trace = options.trace,
+                              .progress = options.progress,
+                              .probes = options.probes,
+                              .step_threads = options.step_threads,
+                              .cancel = options.cancel,
+                              .events = options.events};
+  const SimulationOutput main = simulate_run(sc, task.run, measured, campaign_seed, run_options);
   r.n = main.n;
   // The run events' outputs (the scenario's and the caller's), then the probes'.
   r.probes = main.result.events.values;
@@ -347,9 +351,9 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
     r.optimal_time_s = reference_optimal_s;
   } else if (sc.pairing == Pairing::Paired) {
     t0 = Clock::now();
+    run_options.probes = {};
     const SimulationOutput opt =
-        simulate_run(sc, task.run, PolicyKind::Optimal, campaign_seed, {}, trace, {}, progress, {},
-                     step_threads, cancel, events);
+        simulate_run(sc, task.run, PolicyKind::Optimal, campaign_seed, run_options);
     r.paired_wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
     r.paired_steps = opt.result.steps;
     r.optimal_time_s = opt.result.outcome.converged() ? opt.result.outcome.convergence_time_s
@@ -573,18 +577,28 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
     // --run I with I > 0) is not traced: it is not a run this command was asked for.
     return commit(t,
                   execute_task(scenarios[t.scenario], t, opt.seed, reports::kUndefined,
-                               mine(t) ? &opt.trace : nullptr, jobs == 1, !opt.quiet, opt.probes,
-                               threads1, opt.cancel, opt.events),
+                               {.trace = mine(t) ? &opt.trace : nullptr,
+                                .own_peak_memory = jobs == 1,
+                                .progress = !opt.quiet,
+                                .probes = opt.probes,
+                                .step_threads = threads1,
+                                .cancel = opt.cancel,
+                                .events = opt.events}),
                   mine(t));
   });
   if (!stopped)
     run_parallel(jobs, phase2, [&](std::size_t k) {
       const Task& t = tasks[k];
-      return commit(
-          t,
-          execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario], &opt.trace,
-                       jobs == 1, !opt.quiet, opt.probes, threads2, opt.cancel, opt.events),
-          true);
+      return commit(t,
+                    execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario],
+                                 {.trace = &opt.trace,
+                                  .own_peak_memory = jobs == 1,
+                                  .progress = !opt.quiet,
+                                  .probes = opt.probes,
+                                  .step_threads = threads2,
+                                  .cancel = opt.cancel,
+                                  .events = opt.events}),
+                    true);
     });
   result.computed = committed;
   result.stopped = stopped;

@@ -694,7 +694,7 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
           if (std::abs(s.time() - at[k]) < half_step) status_at[k] = status_end;
       };
       const SimulationOutput sim =
-          simulate_run(sc, 0, sc.policy, opt.campaign_seed, at, nullptr, watch);
+          simulate_run(sc, 0, sc.policy, opt.campaign_seed, {.record_times = at, .watch = watch});
       std::vector<reports::Snapshot> panels;
       const auto& frames = sim.result.trajectory;
       auto positions_at = [&](double t) -> std::vector<Vec2> {

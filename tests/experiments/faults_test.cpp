@@ -468,7 +468,7 @@ TEST(Faults, LocalMethodDrivesOutOfAPocketBetweenStoppedRobots) {
       exits = local->decisions().pocket_exits;
   };
   const SimulationOutput out =
-      simulate_run(sc, 73, PolicyKind::Local, kDefaultCampaignSeed, {}, nullptr, count_exits);
+      simulate_run(sc, 73, PolicyKind::Local, kDefaultCampaignSeed, {.watch = count_exits});
   ASSERT_EQ(out.n, 77);
   ASSERT_TRUE(formation_reachable(out.result));
   EXPECT_TRUE(out.result.outcome.converged()) << to_string(out.result.outcome.label);

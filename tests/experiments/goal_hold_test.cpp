@@ -72,7 +72,7 @@ TEST(GoalHold, AConstructedGoalCycleJamDeadlocksWithoutTheHoldAndConvergesWithIt
       last = std::move(now);
     };
     const SimulationOutput o =
-        simulate_run(off, run, PolicyKind::Local, kDefaultCampaignSeed, {}, nullptr, watch);
+        simulate_run(off, run, PolicyKind::Local, kDefaultCampaignSeed, {.watch = watch});
     if (o.result.outcome.label == RunLabel::Deadlock) {
       ++deadlocks_off;
       EXPECT_NEAR(o.result.end_time_s, 120.0, 0.5) << run;  // two 60 s windows, then the stop

@@ -180,9 +180,11 @@ TEST(RowFillTimes, OnRealRunsTheMilestonesComeInRowOrderAndNoLaterThanConvergenc
       for (const PolicyKind kind : {PolicyKind::Local, PolicyKind::Optimal}) {
         const int n = sc.robot_count(c.run, run_seed(sc, c.run, kDefaultCampaignSeed));
         RowFillTimes fill(sc.formation_for(n).columns, sc.simulation.convergence.epsilon_m);
-        const SimulationOutput watched = simulate_run(
-            sc, c.run, kind, kDefaultCampaignSeed, {}, nullptr,
-            [&](const Simulation& s, const GoalPolicy&) { fill.observe(s.time(), s.state()); });
+        const SimulationOutput watched =
+            simulate_run(sc, c.run, kind, kDefaultCampaignSeed,
+                         {.watch = [&](const Simulation& s, const GoalPolicy&) {
+                           fill.observe(s.time(), s.state());
+                         }});
         const SimulationOutput plain = simulate_run(sc, c.run, kind, kDefaultCampaignSeed);
         ASSERT_TRUE(watched.result.outcome.converged()) << c.scenario;
         EXPECT_EQ(watched.result.outcome.convergence_time_s,

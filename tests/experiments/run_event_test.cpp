@@ -90,7 +90,7 @@ TEST(RunEventCampaign, CustomEventFiresAtItsTimeAndReachesTheRecords) {
       }
     };
     const PolicyKind kind = r.policy == "optimal" ? PolicyKind::Optimal : sc.policy;
-    (void)simulate_run(sc, r.run, kind, marked.seed, {}, nullptr, watch);
+    (void)simulate_run(sc, r.run, kind, marked.seed, {.watch = watch});
     EXPECT_EQ(probe(r, "mark.mean_x_m"), watched) << k;
     // An event that only reads changes nothing else of the record; the run cannot end before
     // it (it holds the end), and level-1 takes longer than 1.25 s anyway.

@@ -52,13 +52,14 @@ TEST(Trace, RecordIdenticalWithAndWithoutTrace) {
   trace.runs = {1};
   const Task task{0, 1, false, 0.0, 1};
   const reports::RunRecord plain = execute_task(sc, task, 99, reports::kUndefined);
-  const reports::RunRecord traced = execute_task(sc, task, 99, reports::kUndefined, &trace);
+  const reports::RunRecord traced =
+      execute_task(sc, task, 99, reports::kUndefined, {.trace = &trace});
   EXPECT_TRUE(reports::same_result(plain, traced));
   // A paired run traces both simulations.
   EXPECT_TRUE(fs::exists(trace.dir / "trace-mini-run1-local.csv"));
   EXPECT_TRUE(fs::exists(trace.dir / "trace-mini-run1-optimal.csv"));
   // Run 0 is not in the list: nothing written for it.
-  execute_task(sc, Task{0, 0, false, 0.0, 0}, 99, reports::kUndefined, &trace);
+  execute_task(sc, Task{0, 0, false, 0.0, 0}, 99, reports::kUndefined, {.trace = &trace});
   EXPECT_FALSE(fs::exists(trace.dir / "trace-mini-run0-local.csv"));
 }
 
@@ -68,7 +69,7 @@ TEST(Trace, RowsFollowTheDocumentedFormat) {
   trace.dir = fresh_dir("format");
   trace.runs = {0};
   trace.rate_hz = 5.0;  // every 24th step at 120 Hz
-  const SimulationOutput out = simulate_run(sc, 0, PolicyKind::Local, 7, {}, &trace);
+  const SimulationOutput out = simulate_run(sc, 0, PolicyKind::Local, 7, {.trace = &trace});
   const TraceData t = read_trace(trace.dir / "trace-mini-run0-local.csv");
   ASSERT_EQ(t.robots, 7);
   EXPECT_EQ(t.scenario, "trace-mini");
@@ -92,7 +93,7 @@ TEST(Trace, RowsFollowTheDocumentedFormat) {
     EXPECT_LT(t.status[last], 8) << "the local method publishes a status";
   }
   // The optimal policy has no status: code 8 (empty field).
-  simulate_run(sc, 0, PolicyKind::Optimal, 7, {}, &trace);
+  simulate_run(sc, 0, PolicyKind::Optimal, 7, {.trace = &trace});
   const TraceData o = read_trace(trace.dir / "trace-mini-run0-optimal.csv");
   for (const int s : o.status) EXPECT_EQ(s, 8);
 }
@@ -104,8 +105,8 @@ TEST(Trace, GzipReadsBackTheSameSamples) {
   gz.dir = fresh_dir("gzip");
   plain.runs = gz.runs = {0};
   gz.gzip = true;
-  simulate_run(sc, 0, PolicyKind::Local, 3, {}, &plain);
-  simulate_run(sc, 0, PolicyKind::Local, 3, {}, &gz);
+  simulate_run(sc, 0, PolicyKind::Local, 3, {.trace = &plain});
+  simulate_run(sc, 0, PolicyKind::Local, 3, {.trace = &gz});
   const fs::path gz_file = gz.dir / "trace-mini-run0-local.csv.gz";
   std::ifstream in(gz_file, std::ios::binary);
   ASSERT_EQ(in.get(), 0x1f);

@@ -613,7 +613,7 @@ py::dict trace(py::object spec, long run, std::uint64_t seed, double rate_hz, st
   t.rate_hz = rate_hz;
   run_interruptibly(
       [&](const std::atomic<bool>* cancel, std::function<void(long, long)> on_record) {
-        simulate_run(sc, run, kind, seed, {}, &t, {}, !quiet, {}, 1, cancel);
+        simulate_run(sc, run, kind, seed, {.trace = &t, .progress = !quiet, .cancel = cancel});
         on_record(1, 1);
       },
       callback);

@@ -197,45 +197,71 @@ struct SimulationOutput {
 /// interval between its lines [s] (long single runs; campaign --quiet turns it off).
 inline constexpr double kRunProgressWallS = 10.0;
 
-/// Simulates run `run` of `scenario` under `policy`. `record_times` (optional) are recorded as
-/// trajectory frames (for the Figure 3.1 snapshots). `trace` (optional) writes the run's
-/// trajectory file (trace.hpp); it only reads the state, so the result is the same with and
-/// without it. `watch` (optional; not together with a trace: one observer per simulation)
-/// sees every step read-only, e.g. the snapshot figures' robot statuses. With `progress`, a
-/// simulation that has taken more than kRunProgressWallS of wall time prints a line every
-/// kRunProgressWallS on stderr ("swarmform: NAME run I (POLICY): t = 120 of 600 s simulated,
-/// 30 s wall"). `probes` (a study's) observe the run and fill SimulationOutput::probes; a
-/// probe that wants steps excludes a trace. `step_threads`: threads inside the step
-/// (Simulation::set_threads; the campaign passes step_threads_for()), no effect on the result.
-/// Pure function of its arguments (the trace file
-/// and progress lines aside).
 /// Called after every physics step (and at t = 0) with the simulation and its goal policy.
 using RunWatch = std::function<void(const Simulation&, const GoalPolicy&)>;
-/// `cancel` (optional): see CampaignOptions::cancel (throws CampaignCancelled). `events`: run
-/// events added to the simulation (EventFactory), after the scenario's own; their outputs and
-/// the scenario events' are SimulationOutput::result.events.
-SimulationOutput simulate_run(const Scenario& scenario, long run, PolicyKind policy,
-                              std::uint64_t campaign_seed, std::vector<double> record_times = {},
-                              const TraceOptions* trace = nullptr, const RunWatch& watch = {},
-                              bool progress = false, std::span<const ProbeFactory> probes = {},
-                              int step_threads = 1, const std::atomic<bool>* cancel = nullptr,
-                              std::span<const EventFactory> events = {});
 
-/// Executes one task into its record. `reference_optimal_s` is the scenario's reference time
-/// (NaN if none / not converged) for "reference"-paired local runs. With `trace` (and the
-/// task's run among trace->runs) every simulation of the task is traced. `own_peak_memory`:
-/// reset the process's peak-memory mark first, so the record's peak_memory_mb is this task's
-/// (only meaningful when no other task runs at the same time: the campaign passes jobs == 1).
-/// `progress`: see simulate_run. `probes` observe the record's own simulation (not its paired
-/// optimal one) and fill RunRecord::probes, after the outputs of the run's events (the
-/// scenario's and `events`, which act on every simulation of the task). `step_threads`,
-/// `cancel`: see simulate_run.
+/// What simulate_run() does beside the run itself. The defaults are a plain run: no frames,
+/// no trace, no watch, no progress lines, no probes, one thread in the step, no cancel, no
+/// events beyond the scenario's. None of them changes the result (SimulationOutput) except
+/// `probes` (they fill SimulationOutput::probes) and `events` (they act on the run).
+struct SimulateOptions {
+  /// Times [s] recorded as trajectory frames (SimulationResult::trajectory; Figure 3.1's
+  /// snapshots); empty: none.
+  std::vector<double> record_times{};
+  /// Writes the run's trajectory file (trace.hpp) when trace->traces(run); it only reads the
+  /// state. Null: no trace.
+  const TraceOptions* trace = nullptr;
+  /// Sees every step read-only (e.g. the snapshot figures' robot statuses); not together
+  /// with a trace (one observer per simulation). Empty: none.
+  RunWatch watch{};
+  /// A simulation that has taken more than kRunProgressWallS of wall time prints a line every
+  /// kRunProgressWallS on stderr ("swarmform: NAME run I (POLICY): t = 120 of 600 s simulated,
+  /// 30 s wall"); campaign --quiet turns it off.
+  bool progress = false;
+  /// A study's probes: they observe the run and fill SimulationOutput::probes; a probe that
+  /// wants steps excludes a trace.
+  std::span<const ProbeFactory> probes{};
+  /// Threads inside the step (Simulation::set_threads; the campaign passes
+  /// step_threads_for()), >= 1; no effect on the result.
+  int step_threads = 1;
+  /// CampaignOptions::cancel: set, the run stops by throwing CampaignCancelled. Null: no stop.
+  const std::atomic<bool>* cancel = nullptr;
+  /// Run events added to the simulation (EventFactory), after the scenario's own; their
+  /// outputs and the scenario events' are SimulationOutput::result.events.
+  std::span<const EventFactory> events{};
+};
+
+/// Simulates run `run` of `scenario` under `policy` (with `options`, SimulateOptions). Pure
+/// function of its arguments (the trace file and progress lines aside). Throws
+/// std::invalid_argument for a trace together with a watch or a probe of every step.
+SimulationOutput simulate_run(const Scenario& scenario, long run, PolicyKind policy,
+                              std::uint64_t campaign_seed, const SimulateOptions& options = {});
+
+/// What execute_task() does beside the task itself; the defaults as SimulateOptions'.
+struct TaskOptions {
+  /// With the task's run among trace->runs every simulation of the task is traced. Null: none.
+  const TraceOptions* trace = nullptr;
+  /// Reset the process's peak-memory mark first, so the record's peak_memory_mb is this
+  /// task's (only meaningful when no other task runs at the same time: the campaign sets it
+  /// when jobs == 1).
+  bool own_peak_memory = false;
+  bool progress = false;  ///< progress lines: SimulateOptions::progress
+  /// Observe the record's own simulation (not its paired optimal one) and fill
+  /// RunRecord::probes, after the outputs of the run's events.
+  std::span<const ProbeFactory> probes{};
+  int step_threads = 1;                       ///< SimulateOptions::step_threads
+  const std::atomic<bool>* cancel = nullptr;  ///< SimulateOptions::cancel
+  /// Run events (EventFactory) acting on every simulation of the task (the record's, its
+  /// paired optimal one), after the scenario's own.
+  std::span<const EventFactory> events{};
+};
+
+/// Executes one task into its record (with `options`, TaskOptions). `reference_optimal_s` is
+/// the scenario's reference time (NaN if none / not converged) for "reference"-paired local
+/// runs.
 reports::RunRecord execute_task(const Scenario& scenario, const Task& task,
                                 std::uint64_t campaign_seed, double reference_optimal_s,
-                                const TraceOptions* trace = nullptr, bool own_peak_memory = false,
-                                bool progress = false, std::span<const ProbeFactory> probes = {},
-                                int step_threads = 1, const std::atomic<bool>* cancel = nullptr,
-                                std::span<const EventFactory> events = {});
+                                const TaskOptions& options = {});
 
 /// The outcome of run_campaign().
 struct CampaignResult {
