@@ -158,7 +158,15 @@ reports::Column column(const char* name, const char* unit = "",
   reports::Column c(name, align);
   c.unit = unit;
   c.interval = interval;
-  c.formats = reports::kMarkdown | reports::kHtml;
+  c.formats = reports::kShown;  // Markdown, LaTeX and the page; CSV has data columns of its own
+  return c;
+}
+
+/// A column shown only in CSV (a number at 4 decimals, or a text), header `key`.
+reports::Column data_column(const char* key) {
+  reports::Column c(key);
+  c.key = key;
+  c.formats = reports::kCsv;
   return c;
 }
 
@@ -187,6 +195,40 @@ reports::Table summary_table(std::span<const Scenario> scenarios,
                column("Ratio median [95 % CI]", "", Align::Right, kInline),
                column("Ratio over", "", Align::Left),
                column("Description", "", Align::Left)};
+  // The CSV: the key columns, then the numbers behind the display cells (an undefined
+  // number, or an interval not shown (n < 5), is an empty field).
+  t.columns[0].key = "scenario";
+  t.columns[1].key = "policy";
+  t.columns[2].key = "runs";
+  for (std::size_t j = 0; j < 3; ++j) t.columns[j].formats = reports::kEvery;
+  for (const char* key : {"converged",
+                          "converged_ci_low",
+                          "converged_ci_high",
+                          "time_median_s",
+                          "time_median_ci_low_s",
+                          "time_median_ci_high_s",
+                          "time_p10_s",
+                          "time_p10_ci_low_s",
+                          "time_p10_ci_high_s",
+                          "time_p25_s",
+                          "time_p25_ci_low_s",
+                          "time_p25_ci_high_s",
+                          "time_p75_s",
+                          "time_p75_ci_low_s",
+                          "time_p75_ci_high_s",
+                          "time_p90_s",
+                          "time_p90_ci_low_s",
+                          "time_p90_ci_high_s",
+                          "time_avg_s",
+                          "time_sd_s",
+                          "times_over",
+                          "optimal_median_s",
+                          "ratio_median",
+                          "ratio_median_ci_low",
+                          "ratio_median_ci_high",
+                          "ratio_over",
+                          "description"})
+    t.columns.push_back(data_column(key));
   reports::BootstrapOptions boot;
   boot.resamples = 1000;  // Monte Carlo error of a bound ~3 %: enough for a summary
   for (const Scenario& sc : scenarios) {
@@ -217,6 +259,15 @@ reports::Table summary_table(std::span<const Scenario> scenarios,
                                      reports::fixed(100.0 * share.low, 0) + ", " +
                                      reports::fixed(100.0 * share.high, 0) + "] %";
       const std::size_t nt = times.size(), nq = ratio.size();
+      const auto num = [](double x) { return reports::Cell::number(x); };
+      // A value and its interval for the CSV, as with_interval() shows them.
+      const auto csv_estimate = [&](std::vector<reports::Cell>& row, double v,
+                                    const reports::Interval& ci, std::size_t n) {
+        const bool shown = n >= kMinIntervalValues;
+        row.push_back(num(n == 0 ? reports::kUndefined : v));
+        row.push_back(num(shown ? ci.low : reports::kUndefined));
+        row.push_back(num(shown ? ci.high : reports::kUndefined));
+      };
       t.rows.push_back(
           {sc.name, policy, std::to_string(runs), share_text,
            with_interval(ts.median, tci.median, nt), with_interval(ts.p10, tci.p10, nt),
@@ -235,6 +286,22 @@ reports::Table summary_table(std::span<const Scenario> scenarios,
                ? std::string("-")
                : "over " + std::to_string(nq) + " pairs both converged of " + std::to_string(runs),
            sc.description});
+      std::vector<reports::Cell>& row = t.rows.back();
+      row.push_back(std::to_string(conv));
+      row.push_back(num(share.low));
+      row.push_back(num(share.high));
+      csv_estimate(row, ts.median, tci.median, nt);
+      csv_estimate(row, ts.p10, tci.p10, nt);
+      csv_estimate(row, ts.p25, tci.p25, nt);
+      csv_estimate(row, ts.p75, tci.p75, nt);
+      csv_estimate(row, ts.p90, tci.p90, nt);
+      row.push_back(num(nt == 0 ? reports::kUndefined : reports::mean(times)));
+      row.push_back(num(nt < 2 ? reports::kUndefined : reports::sample_sd(times)));
+      row.push_back(std::to_string(nt));
+      row.push_back(num(opt.empty() ? reports::kUndefined : reports::percentile_sorted(opt, 0.5)));
+      csv_estimate(row, q.median, qci.median, nq);
+      row.push_back(std::to_string(nq));
+      row.push_back(sc.description);
     }
   }
   // The records' baseline differs from the file's: say so under the table.
@@ -280,6 +347,25 @@ reports::Table formation_change_table(std::span<const Scenario> scenarios,
                digits(column("Largest error moving", "m"), 3),
                column("Re-convergence median", "s"),
                column("Optimal re-convergence median", "s")};
+  // Every column in CSV too, under a key with its unit; a reorganisation's "-" (no settling)
+  // stays a text there, an undefined number is an empty field.
+  const char* const keys[] = {"scenario",
+                              "change",
+                              "policy",
+                              "runs",
+                              "changed",
+                              "settled",
+                              "lost",
+                              "settle_median_s",
+                              "settled_mean_error_m",
+                              "settled_max_error_m",
+                              "moving_max_error_m",
+                              "reconvergence_median_s",
+                              "optimal_reconvergence_median_s"};
+  for (std::size_t j = 0; j < t.columns.size(); ++j) {
+    t.columns[j].key = keys[j];
+    t.columns[j].formats = reports::kEvery;
+  }
   for (const Scenario& sc : scenarios) {
     if (!sc.simulation.motion.any() && !sc.simulation.reorganise.any()) continue;
     for (const std::string& policy : {std::string("optimal"), measured_policy(sc, records)}) {
@@ -512,11 +598,18 @@ ReportOutputs write_reports(std::span<const Scenario> scenarios, std::span<const
   if (!opt.csv_note.empty()) summary.caption = "*" + opt.csv_note + "*";
   out.summary_markdown = reports::render_markdown(summary);
   write_file(opt.out / "summary.md", out.summary_markdown, out);
+  write_file(opt.out / "summary.csv", with_csv_note(opt, reports::render_csv(summary)), out);
+  write_file(opt.out / "summary.tex", reports::render_latex(summary), out);
   write_file(opt.out / "summary.json", reports::to_json(summary), out);
   write_sweep_report(scenarios, records, opt, out);
   out.change_markdown = formation_change_markdown(scenarios, records);
-  if (!out.change_markdown.empty())
+  if (!out.change_markdown.empty()) {
+    const reports::Table change = formation_change_table(scenarios, records);
     write_file(opt.out / "formation-change.md", out.change_markdown, out);
+    write_file(opt.out / "formation-change.csv", with_csv_note(opt, reports::render_csv(change)),
+               out);
+    write_file(opt.out / "formation-change.tex", reports::render_latex(change), out);
+  }
 
   // Thesis columns only for scenarios with the thesis's geometry and protocol; the others get
   // "-" there and a caption note naming what differs.

@@ -218,8 +218,10 @@ void remove_outputs(const std::filesystem::path& dir) {
                       name == "summary.md" || name == "index.html" ||
                       name.rfind("table-3-", 0) == 0 || name == "sweep.md" || name == "sweep.csv" ||
                       name == "sweep.tex" || name == "formation-change.md" ||
-                      name == "study.md" || name == "study.csv" || name == "study.tex" ||
-                      name == "summary.json" || name == "sweep.json" || name == "study.json" ||
+                      name == "formation-change.csv" || name == "formation-change.tex" ||
+                      name == "summary.csv" || name == "summary.tex" || name == "study.md" ||
+                      name == "study.csv" || name == "study.tex" || name == "summary.json" ||
+                      name == "sweep.json" || name == "study.json" ||
                       (name.rfind("fig-", 0) == 0 && ends(".svg"));
     if (ours) doomed.push_back(e.path());
   }

@@ -59,7 +59,8 @@ struct ReportOutputs {
   std::string table32_markdown;  ///< empty when no scenario feeds Table 3.2
   std::string summary_markdown;  ///< per-scenario summary (every campaign)
   std::string sweep_markdown;    ///< sweep report; empty unless records are swept
-  /// Moving formation / reorganisation table (formation-change.md); empty unless a scenario
+  /// Moving formation / reorganisation table (formation-change.md, also .csv and .tex); empty
+  /// unless a scenario
   /// has [motion] or [reorganise].
   std::string change_markdown;
   std::vector<std::filesystem::path> files;  ///< files written, in order
@@ -69,7 +70,8 @@ struct ReportOutputs {
 /// key's suffix ("simulation.time_limit_s [s]", "formation.spacing_m [m]"), or the bare key.
 std::string sweep_axis_label(const std::string& key);
 
-/// Per-scenario summary, as a table (reports/table.hpp; Markdown and HTML only): runs; converged share with its Wilson 95 %
+/// Per-scenario summary, as a table (reports/table.hpp; summary.{md,csv,tex} and the page; the
+/// CSV has its numbers as data columns, experiments/REFERENCE.md): runs; converged share with its Wilson 95 %
 /// interval; median and p10/p25/p75/p90 of the convergence time over the converged runs, each
 /// with a seeded bootstrap 95 % interval (statistics.hpp), "n < 5" instead of an interval below
 /// 5 values; mean (SD); the count the times are over ("over 1 converged of 20"); median optimal
@@ -83,7 +85,8 @@ std::string summary_markdown(std::span<const Scenario> scenarios,
 /// Moving formation / reorganisation: per scenario with [motion] or [reorganise]
 /// and policy, from the records' FormationChange: runs, changed, settled, lost, median settling
 /// time, mean and largest error after settling, largest error moving, median re-convergence of
-/// the run and of its paired optimal run (Markdown and HTML only).
+/// the run and of its paired optimal run (formation-change.{md,csv,tex}; every column in every
+/// format).
 reports::Table formation_change_table(std::span<const Scenario> scenarios,
                                       std::span<const reports::RunRecord> records);
 /// render_markdown(formation_change_table(...)) (formation-change.md); "" when no scenario has
