@@ -7,6 +7,7 @@
 
 #include "swarmform/reports/sweep_table.hpp"
 #include "swarmform/reports/table.hpp"
+#include "tables_detail.hpp"
 
 #include <algorithm>
 #include <array>
@@ -18,6 +19,7 @@
 #include "swarmform/core/rng.hpp"
 
 namespace swarmform::reports {
+using namespace tables_detail;
 
 LevelRow summarise_level(const std::string& scenario, const std::string& description,
                          const ThesisLevel& thesis, std::span<const RunRecord> records,
@@ -166,18 +168,6 @@ std::string csv_bool(std::optional<bool> b) {
   return *b ? "true" : "false";
 }
 
-/// %.*g text (for p-values and dof, whose magnitude varies), empty for NaN/inf.
-std::string general(double x, int digits) {
-  return format_number(x, {NumberFormat::General, digits}, "");
-}
-
-/// "95" for 0.95: the interval level in percent.
-std::string percent(double confidence) { return general(100.0 * confidence, 6); }
-
-std::string with_note(const std::string& caption, const std::string& note) {
-  return note.empty() ? caption : caption + " " + note;
-}
-
 double level_confidence(std::span<const LevelRow> rows) {
   return rows.empty() ? 0.95 : rows.front().confidence;
 }
@@ -251,14 +241,6 @@ constexpr std::array<const char*, 6> kStatNames{"p10", "p25", "median", "p75", "
 /// "n < 5": a cell from fewer than kMinRuns runs has no interval.
 const Text kFew{"n < 5", "$n < 5$"};
 
-/// A column shown only in CSV, its numbers as `f`.
-Column data_column(const std::string& key, NumberFormat f = {NumberFormat::Fixed, 4}) {
-  Column c(key);
-  c.key = key;
-  c.formats = kCsv;
-  c.csv = f;
-  return c;
-}
 constexpr NumberFormat kThesisCsv{NumberFormat::Fixed, 2};  // the thesis prints two decimals
 constexpr NumberFormat kGeneralCsv{NumberFormat::General, 6};
 
