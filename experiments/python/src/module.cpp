@@ -54,12 +54,13 @@
 #include "toml.hpp"  // experiments/src: the library's one configuration of toml++
 
 #include "build_info.inc"  // kToolVersion, kGitCommit, kBuildType (experiments/CMakeLists.txt)
+#include "module_internal.hpp"
 
 namespace py = pybind11;
 namespace fs = std::filesystem;
 using namespace swarmform::experiments;
 
-namespace {
+namespace swarmform_python {
 
 // ---------------------------------------------------------------------------------------
 // TOML <-> Python
@@ -351,24 +352,6 @@ py::list records_list(const std::vector<RunRecord>& records) {
   return out;
 }
 
-/// A temporary folder for a campaign without out=, removed on every way out.
-struct TempFolder {
-  fs::path path;
-  TempFolder() {
-    std::string pattern = (fs::temp_directory_path() / "swarmform-py-XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr)
-      throw std::runtime_error("cannot make a temporary folder in " +
-                               fs::temp_directory_path().string());
-    path = pattern;
-  }
-  ~TempFolder() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  TempFolder(const TempFolder&) = delete;
-  TempFolder& operator=(const TempFolder&) = delete;
-};
-
 /// Checks the run indices against the scenarios as the CLI checks --run: an index no scenario
 /// has is an error naming the ranges.
 void check_runs(const std::vector<Scenario>& scenarios, const std::vector<long>& runs) {
@@ -640,40 +623,6 @@ struct ActivePolicy {
 };
 ActivePolicy* g_active = nullptr;
 
-/// Read-only handles passed to Python, valid during one hook (then `valid` is false).
-struct PyView {
-  const swarmform::plugin::View* view = nullptr;
-  const char* hook = "";
-  const swarmform::plugin::View& get() const {
-    if (!view)
-      throw std::runtime_error("a swarmform view is valid only during the hook it was given to");
-    return *view;
-  }
-};
-
-void check_robot(const PyView& v, int r) {
-  if (r < 0 || r >= v.get().robots())
-    throw py::index_error("robot " + std::to_string(r) + " is out of range [0, " +
-                          std::to_string(v.get().robots()) + ")");
-}
-
-/// What the updating robot knows (swarmform_sensed), copied for Python.
-struct PySensed {
-  swarmform_robot self{};
-  py::list neighbours;
-  double sensed_at = 0.0;
-};
-
-/// The run's constants for Policy.start().
-struct PySetup {
-  int robots = 0;
-  double robot_radius_m = 0, vision_short_m = 0, vision_large_m = 0, update_period_s = 0,
-         sensing_period_s = 0, max_speed_mps = 0, time_limit_s = 0;
-  swarmform_formation formation{};
-  std::string scenario;
-  py::dict options;
-};
-
 [[noreturn]] void python_failed(py::error_already_set& e) {
   if (g_active && !g_active->error) g_active->error.emplace(std::move(e));
   throw std::runtime_error("the Python policy raised an exception");
@@ -909,7 +858,9 @@ py::list run_policy(py::object policy, py::dict scenario_dict, std::string key, 
   return records_list(selected(records, scenarios, o.campaign));
 }
 
-}  // namespace
+}  // namespace swarmform_python
+
+using namespace swarmform_python;
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "swarmform's engine (see the swarmform package for the documented functions)";
