@@ -1,5 +1,5 @@
 # The Python module `swarmform` (README.md here is its manual): a pure-Python package
-# (swarmform/) around one pybind11 extension, swarmform._core (src/module.cpp), which links the
+# (swarmform/) around one pybind11 extension, swarmform._core (src/module.cpp and its parts), which links the
 # engine's own libraries. Laid out in the build tree as BUILD/python/swarmform/, so
 # `PYTHONPATH=build/release/python python3 -c "import swarmform"` works without installing;
 # `cmake --install` puts the same package into the prefix's Python path
@@ -9,7 +9,10 @@ set(package_dir ${PROJECT_BINARY_DIR}/python/swarmform)
 # pybind11 adds -flto unless the project decides; the engine's libraries are not LTO objects,
 # so it buys nothing here and its serial LTRANS step prints a linker warning.
 set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
-pybind11_add_module(swarmform_python MODULE ${CMAKE_CURRENT_SOURCE_DIR}/src/module.cpp)
+pybind11_add_module(swarmform_python MODULE ${CMAKE_CURRENT_SOURCE_DIR}/src/module.cpp
+                    ${CMAKE_CURRENT_SOURCE_DIR}/src/python_scenarios.cpp
+                    ${CMAKE_CURRENT_SOURCE_DIR}/src/python_runs.cpp
+                    ${CMAKE_CURRENT_SOURCE_DIR}/src/python_policy.cpp)
 set_target_properties(swarmform_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${package_dir})
