@@ -60,11 +60,7 @@ namespace py = pybind11;
 namespace fs = std::filesystem;
 using namespace swarmform::experiments;
 
-namespace swarmform_python {
-
-}  // namespace swarmform_python
-
-using namespace swarmform_python;
+using namespace swarmform_python;  // module_internal.hpp: the parts the bindings call
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "swarmform's engine (see the swarmform package for the documented functions)";
