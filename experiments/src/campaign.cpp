@@ -269,14 +269,15 @@ std::optional<reports::FormationChange> formation_change(const Scenario& sc,
   // core/reorganise.hpp).
   if (motion) {
     const MovingFormationSummary m = moving_formation_summary(res.events);
-    c.time_s = m.start_s;
-    c.end_s = m.end_s;
-    c.settle_s = m.settle_s;
-    c.worst_settle_s = m.worst_settle_s;
-    c.settled_mean_m = m.settled_mean_m;
-    c.settled_max_m = m.settled_max_m;
-    c.moving_max_m = m.moving_max_m;
-    c.lost = m.lost;
+    c = {.kind = c.kind,
+         .time_s = m.start_s,
+         .end_s = m.end_s,
+         .settle_s = m.settle_s,
+         .worst_settle_s = m.worst_settle_s,
+         .settled_mean_m = m.settled_mean_m,
+         .settled_max_m = m.settled_max_m,
+         .moving_max_m = m.moving_max_m,
+         .lost = m.lost};
   } else {
     c.time_s = c.end_s = reorganise_outputs(res.events).time_s;
   }
@@ -571,19 +572,22 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
   // Threads inside each run's step when a phase has fewer runs than workers (campaign.hpp).
   const int threads1 = step_threads_for(jobs, phase1.size());
   const int threads2 = step_threads_for(jobs, phase2.size());
+  const auto task_options = [&](const TraceOptions* trace, int step_threads) {
+    return TaskOptions{.trace = trace,
+                       .own_peak_memory = jobs == 1,
+                       .progress = !opt.quiet,
+                       .probes = opt.probes,
+                       .step_threads = step_threads,
+                       .cancel = opt.cancel,
+                       .events = opt.events};
+  };
   run_parallel(jobs, phase1, [&](std::size_t k) {
     const Task& t = tasks[k];
     // A reference computed only because a local run needs it (another shard owns it, or
     // --run I with I > 0) is not traced: it is not a run this command was asked for.
     return commit(t,
                   execute_task(scenarios[t.scenario], t, opt.seed, reports::kUndefined,
-                               {.trace = mine(t) ? &opt.trace : nullptr,
-                                .own_peak_memory = jobs == 1,
-                                .progress = !opt.quiet,
-                                .probes = opt.probes,
-                                .step_threads = threads1,
-                                .cancel = opt.cancel,
-                                .events = opt.events}),
+                               task_options(mine(t) ? &opt.trace : nullptr, threads1)),
                   mine(t));
   });
   if (!stopped)
@@ -591,13 +595,7 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
       const Task& t = tasks[k];
       return commit(t,
                     execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario],
-                                 {.trace = &opt.trace,
-                                  .own_peak_memory = jobs == 1,
-                                  .progress = !opt.quiet,
-                                  .probes = opt.probes,
-                                  .step_threads = threads2,
-                                  .cancel = opt.cancel,
-                                  .events = opt.events}),
+                                 task_options(&opt.trace, threads2)),
                     true);
     });
   result.computed = committed;

@@ -188,18 +188,27 @@ int count_prefix(const RunEventOutputs& e, std::string_view prefix) {
 // Same bits (NaN included).
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+// Six robots on their places (FixedGoalPolicy) under `p`, run to the end.
+struct SixOnPlaces {
+  FormationSpace fs{three_columns()};
+  FixedGoalPolicy policy{first_places(fs)};
+  Simulation sim;
+  SimulationResult res;
+  SixOnPlaces(const SimulationParams& p, std::uint64_t seed)
+      : sim(fs, p, on_places(fs), policy, seed), res(sim.run()) {}
+};
+
 }  // namespace
 
 TEST(RunEventOutputs, MovingFormationReaderReturnsWhatTheEventWrote) {
-  const FormationSpace fs(three_columns());
   SimulationParams p;
   p.time_limit_s = 60.0;
   p.motion.waypoints = {{3.0, 0.0}};
   p.motion.speeds_mps = {0.3};
   p.motion.start_s = 1.0;
-  FixedGoalPolicy policy(first_places(fs));
-  Simulation sim(fs, p, on_places(fs), policy, 3);
-  const SimulationResult res = sim.run();
+  const SixOnPlaces run(p, 3);
+  const FormationSpace& fs = run.fs;
+  const SimulationResult& res = run.res;
   const MovingFormationOutputs o = moving_formation_outputs(res.events);
   ASSERT_TRUE(o.reported);
   // Every value the event wrote (moving_formation.hpp's list of keys), read back bit for bit.
@@ -235,14 +244,12 @@ TEST(RunEventOutputs, MovingFormationReaderReturnsWhatTheEventWrote) {
 }
 
 TEST(RunEventOutputs, FaultReaderReturnsWhatTheEventWrote) {
-  const FormationSpace fs(three_columns());
   SimulationParams p;
   p.time_limit_s = 10.0;
   p.faults.remove_fraction = 0.34;  // k = floor(0.34 x 6 + 1/2) = 2 robots, removed at 1 s
   p.faults.remove_at_s = 1.0;
-  FixedGoalPolicy policy(first_places(fs));
-  Simulation sim(fs, p, on_places(fs), policy, 5);
-  const SimulationResult res = sim.run();
+  const SixOnPlaces run(p, 5);
+  const SimulationResult& res = run.res;
   const FaultOutputs o = fault_outputs(res.events);
   ASSERT_TRUE(o.reported);
   EXPECT_EQ(count_prefix(res.events, "faults."), 4);
@@ -254,21 +261,19 @@ TEST(RunEventOutputs, FaultReaderReturnsWhatTheEventWrote) {
   EXPECT_NEAR(o.time_s, 1.0, 1e-9);
   EXPECT_TRUE(std::isnan(o.first_convergence_s));
   int taking_part = 0;
-  for (int r = 0; r < 6; ++r) taking_part += sim.takes_part(r) ? 1 : 0;
+  for (int r = 0; r < 6; ++r) taking_part += run.sim.takes_part(r) ? 1 : 0;
   EXPECT_EQ(taking_part, 4);
   EXPECT_EQ(o.robots_taking_part, taking_part);
   EXPECT_TRUE(o.reachable);  // nothing stopped, nothing blocks a place
 }
 
 TEST(RunEventOutputs, ReorganiseReaderReturnsWhatTheEventWrote) {
-  const FormationSpace fs(three_columns());
   SimulationParams p;
   p.time_limit_s = 60.0;
   p.reorganise.at_s = 1.0;
   p.reorganise.columns = 2;
-  FixedGoalPolicy policy(first_places(fs));
-  Simulation sim(fs, p, on_places(fs), policy, 5);
-  const SimulationResult res = sim.run();
+  const SixOnPlaces run(p, 5);
+  const SimulationResult& res = run.res;
   const ReorganiseOutputs o = reorganise_outputs(res.events);
   ASSERT_TRUE(o.reported);
   EXPECT_EQ(count_prefix(res.events, "reorganise."), 2);
@@ -277,15 +282,13 @@ TEST(RunEventOutputs, ReorganiseReaderReturnsWhatTheEventWrote) {
       same_bits(o.first_convergence_s, written(res.events, "reorganise.first_convergence_s")));
   EXPECT_NEAR(o.time_s, 1.0, 1e-9);
   EXPECT_TRUE(std::isnan(o.first_convergence_s));
-  EXPECT_EQ(sim.formation().columns(), 2);
+  EXPECT_EQ(run.sim.formation().columns(), 2);
 }
 
 TEST(RunEventOutputs, ReadersGiveTheDefaultsOfARunWithoutTheEvent) {
   // A run with no event: nothing reported, the readers give an event-free run's values.
-  const FormationSpace fs(three_columns());
-  FixedGoalPolicy policy(first_places(fs));
-  Simulation sim(fs, SimulationParams{}, on_places(fs), policy, 1);
-  const SimulationResult res = sim.run();
+  const SixOnPlaces run(SimulationParams{}, 1);
+  const SimulationResult& res = run.res;
   ASSERT_TRUE(res.events.values.empty());
   const MovingFormationOutputs m = moving_formation_outputs(res.events);
   EXPECT_FALSE(m.reported);

@@ -244,22 +244,17 @@ TEST(CampaignOutputs, FormationChangeCsvReadsBackAsItsMarkdown) {
   const std::vector<Scenario> scenarios{m, g};
   const reports::Table t = formation_change_table(scenarios, records);
   const auto md = markdown_rows(formation_change_markdown(scenarios, records));
-  const auto csv = csv_rows(reports::render_csv(t));
+  const std::string csv_text = reports::render_csv(t);
+  const auto csv = csv_rows(csv_text);
   ASSERT_EQ(md.size(), 4u);
   ASSERT_EQ(csv.size(), md.size());
-  const char* keys[] = {"scenario",
-                        "change",
-                        "policy",
-                        "runs",
-                        "changed",
-                        "settled",
-                        "lost",
-                        "settle_median_s",
-                        "settled_mean_error_m",
-                        "settled_max_error_m",
-                        "moving_max_error_m",
-                        "reconvergence_median_s",
-                        "optimal_reconvergence_median_s"};
+  // The header: every column under its key (experiments/REFERENCE.md), in the table's order.
+  ASSERT_EQ(csv_text.substr(0, csv_text.find('\n')),
+            "scenario,change,policy,runs,changed,settled,lost,settle_median_s,"
+            "settled_mean_error_m,settled_max_error_m,moving_max_error_m,reconvergence_median_s,"
+            "optimal_reconvergence_median_s");
+  std::vector<std::string> keys;
+  for (const reports::Column& c : t.columns) keys.push_back(c.key);
   for (std::size_t r = 0; r < md.size(); ++r) {
     ASSERT_EQ(md[r].size(), 13u);
     ASSERT_EQ(csv[r].size(), 13u);
