@@ -17,6 +17,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "swarmform/core/moving_formation.hpp"
+#include "swarmform/core/reorganise.hpp"
 #include "swarmform/core/rng.hpp"
 #include "swarmform/core/seed_streams.hpp"
 #include "swarmform/experiments/initial_configuration.hpp"
@@ -182,25 +184,25 @@ std::vector<Task> plan_tasks(std::span<const Scenario> scenarios, bool quick) {
 }
 
 SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_kind,
-                              std::uint64_t campaign_seed, std::vector<double> record_times,
-                              const TraceOptions* trace, const RunWatch& watch, bool progress,
-                              std::span<const ProbeFactory> probe_factories, int step_threads,
-                              const std::atomic<bool>* cancel,
-                              std::span<const EventFactory> event_factories) {
+                              std::uint64_t campaign_seed, const SimulateOptions& options) {
+  const TraceOptions* const trace = options.trace;
+  const RunWatch& watch = options.watch;
+  const bool progress = options.progress;
+  const std::atomic<bool>* const cancel = options.cancel;
   const std::uint64_t seed = run_seed(sc, run, campaign_seed);
   const int n = sc.robot_count(run, seed);
   const GeneratedConfiguration config = make_initial_configuration(sc, n, seed);
   const FormationSpace space(sc.formation_for(n));
   std::unique_ptr<GoalPolicy> policy = make_policy(policy_kind, sc, seed, n);
   std::vector<std::unique_ptr<RunEvent>> events;  // the caller's (the scenario's: the core's)
-  for (const EventFactory& f : event_factories) {
+  for (const EventFactory& f : options.events) {
     const ProbeRun about{sc, run, policy_kind, campaign_seed, seed, n};
     if (auto e = f.make(about)) events.push_back(std::move(e));
   }
   Simulation sim(space, sc.simulation, config.initial, *policy,
                  derive_seed(seed, seed_stream::kSimulation), std::move(events));
-  sim.set_threads(step_threads);  // sequential below kParallelMinRobots robots
-  if (!record_times.empty()) sim.record_at(std::move(record_times));
+  sim.set_threads(options.step_threads);  // sequential below kParallelMinRobots robots
+  if (!options.record_times.empty()) sim.record_at(options.record_times);
   std::unique_ptr<TraceWriter> writer;
   if (trace && trace->traces(run)) {
     writer = std::make_unique<TraceWriter>(trace_path(*trace, sc.name, run, to_string(policy_kind)),
@@ -209,7 +211,7 @@ SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_ki
   }
   std::vector<std::unique_ptr<RunProbe>> probes;
   std::vector<RunProbe*> stepping;
-  for (const ProbeFactory& f : probe_factories) {
+  for (const ProbeFactory& f : options.probes) {
     const ProbeRun about{sc, run, policy_kind, campaign_seed, seed, n};
     if (auto p = f.make(about)) {
       if (p->wants_steps()) stepping.push_back(p.get());
@@ -263,19 +265,21 @@ std::optional<reports::FormationChange> formation_change(const Scenario& sc,
   if (!motion && !sc.simulation.reorganise.any()) return std::nullopt;
   reports::FormationChange c;
   c.kind = motion ? "motion" : "reorganise";
-  // From the event's outputs (core/moving_formation.hpp, core/reorganise.hpp).
-  const RunEventOutputs& ev = res.events;
+  // From the event's outputs, read by core's typed readers (core/moving_formation.hpp,
+  // core/reorganise.hpp).
   if (motion) {
-    c.time_s = ev.value("motion.start_s");
-    c.end_s = ev.value("motion.end_s");
-    c.settle_s = ev.value("motion.settle_s");
-    c.worst_settle_s = ev.value("motion.worst_settle_s");
-    c.settled_mean_m = ev.value("motion.settled_mean_m");
-    c.settled_max_m = ev.value("motion.settled_max_m");
-    c.moving_max_m = ev.value("motion.moving_max_m");
-    c.lost = ev.value("motion.lost") != 0.0;
+    const MovingFormationSummary m = moving_formation_summary(res.events);
+    c = {.kind = c.kind,
+         .time_s = m.start_s,
+         .end_s = m.end_s,
+         .settle_s = m.settle_s,
+         .worst_settle_s = m.worst_settle_s,
+         .settled_mean_m = m.settled_mean_m,
+         .settled_max_m = m.settled_max_m,
+         .moving_max_m = m.moving_max_m,
+         .lost = m.lost};
   } else {
-    c.time_s = c.end_s = ev.value("reorganise.time_s");
+    c.time_s = c.end_s = reorganise_outputs(res.events).time_s;
   }
   if (res.outcome.converged() && std::isfinite(c.end_s))
     c.reconvergence_s = res.outcome.convergence_time_s - c.end_s;
@@ -303,10 +307,8 @@ void reset_peak_rss() {
 }  // namespace
 
 RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campaign_seed,
-                       double reference_optimal_s, const TraceOptions* trace, bool own_peak_memory,
-                       bool progress, std::span<const ProbeFactory> probes, int step_threads,
-                       const std::atomic<bool>* cancel, std::span<const EventFactory> events) {
-  if (own_peak_memory) reset_peak_rss();
+                       double reference_optimal_s, const TaskOptions& options) {
+  if (options.own_peak_memory) reset_peak_rss();
   auto t0 = Clock::now();
   RunRecord r;
   r.sweep = sc.sweep;
@@ -317,8 +319,14 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
   r.baseline = sc.pairing == Pairing::None && sc.policy != PolicyKind::Optimal ? "" : sc.baseline;
   const PolicyKind measured = task.reference ? PolicyKind::Optimal : sc.policy;
   r.policy = policy_label(sc, measured);
-  const SimulationOutput main = simulate_run(sc, task.run, measured, campaign_seed, {}, trace, {},
-                                             progress, probes, step_threads, cancel, events);
+  // The record's own simulation; its paired optimal one below takes the same without the probes.
+  SimulateOptions run_options{.trace = options.trace,
+                              .progress = options.progress,
+                              .probes = options.probes,
+                              .step_threads = options.step_threads,
+                              .cancel = options.cancel,
+                              .events = options.events};
+  const SimulationOutput main = simulate_run(sc, task.run, measured, campaign_seed, run_options);
   r.n = main.n;
   // The run events' outputs (the scenario's and the caller's), then the probes'.
   r.probes = main.result.events.values;
@@ -344,9 +352,9 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
     r.optimal_time_s = reference_optimal_s;
   } else if (sc.pairing == Pairing::Paired) {
     t0 = Clock::now();
+    run_options.probes = {};
     const SimulationOutput opt =
-        simulate_run(sc, task.run, PolicyKind::Optimal, campaign_seed, {}, trace, {}, progress, {},
-                     step_threads, cancel, events);
+        simulate_run(sc, task.run, PolicyKind::Optimal, campaign_seed, run_options);
     r.paired_wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
     r.paired_steps = opt.result.steps;
     r.optimal_time_s = opt.result.outcome.converged() ? opt.result.outcome.convergence_time_s
@@ -564,24 +572,31 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
   // Threads inside each run's step when a phase has fewer runs than workers (campaign.hpp).
   const int threads1 = step_threads_for(jobs, phase1.size());
   const int threads2 = step_threads_for(jobs, phase2.size());
+  const auto task_options = [&](const TraceOptions* trace, int step_threads) {
+    return TaskOptions{.trace = trace,
+                       .own_peak_memory = jobs == 1,
+                       .progress = !opt.quiet,
+                       .probes = opt.probes,
+                       .step_threads = step_threads,
+                       .cancel = opt.cancel,
+                       .events = opt.events};
+  };
   run_parallel(jobs, phase1, [&](std::size_t k) {
     const Task& t = tasks[k];
     // A reference computed only because a local run needs it (another shard owns it, or
     // --run I with I > 0) is not traced: it is not a run this command was asked for.
     return commit(t,
                   execute_task(scenarios[t.scenario], t, opt.seed, reports::kUndefined,
-                               mine(t) ? &opt.trace : nullptr, jobs == 1, !opt.quiet, opt.probes,
-                               threads1, opt.cancel, opt.events),
+                               task_options(mine(t) ? &opt.trace : nullptr, threads1)),
                   mine(t));
   });
   if (!stopped)
     run_parallel(jobs, phase2, [&](std::size_t k) {
       const Task& t = tasks[k];
-      return commit(
-          t,
-          execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario], &opt.trace,
-                       jobs == 1, !opt.quiet, opt.probes, threads2, opt.cancel, opt.events),
-          true);
+      return commit(t,
+                    execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario],
+                                 task_options(&opt.trace, threads2)),
+                    true);
     });
   result.computed = committed;
   result.stopped = stopped;
