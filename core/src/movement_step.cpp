@@ -231,6 +231,7 @@ void Simulation::move_robots() {
       const std::span<const int> orca_ids(ids + seg, found);
       const Vec2 velocity = state_.velocity(r);
       const double radius = state_.radius[r];
+      const Vec2 heading{state_.heading_cos[r], state_.heading_sin[r]};  // the engine's set turns
       // A robot that ORCA constrained in the last step is likely constrained again: it skips
       // the certificate until ORCA returns its v_pref again (a guess that costs only time, never
       // bits: both ways give the same velocity).
@@ -241,7 +242,7 @@ void Simulation::move_robots() {
                 p, velocity, radius, v_pref, found,
                 orca_detail::column_neighbour(orca_ids, columns), params_.orca, uniform_R)) {
           v_cf = orca_detail::orca_velocity_columns(p, velocity, radius, v_pref, orca_ids, columns,
-                                                    params_.orca, scratch.orca);
+                                                    params_.orca, scratch.orca, heading);
           try_certificate[r] = v_cf.x == v_pref.x && v_cf.y == v_pref.y;
         }
       } else {
@@ -258,12 +259,11 @@ void Simulation::move_robots() {
             !orca_detail::preferred_is_certainly_allowed(p, velocity, radius, v_pref, found,
                                                          neighbour, params_.orca, uniform_R)) {
           v_cf = orca_detail::orca_velocity_of(p, velocity, radius, v_pref, found, neighbour,
-                                               params_.orca, scratch.orca);
+                                               params_.orca, scratch.orca, heading);
           try_certificate[r] = v_cf.x == v_pref.x && v_cf.y == v_pref.y;
         }
       }
-      const HeadingError e =
-          heading_error_of(v_cf, Vec2{state_.heading_cos[r], state_.heading_sin[r]});
+      const HeadingError e = heading_error_of(v_cf, heading);
       m.err_speed[r] = e.speed;
       m.err_along[r] = e.along;
       m.err_across[r] = e.across;

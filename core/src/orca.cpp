@@ -38,17 +38,18 @@ void OrcaScratch::reserve(std::size_t max_neighbours) {
 
 Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred,
                    std::span<const OrcaNeighbour> neighbours, const OrcaParams& params,
-                   OrcaScratch& scratch) {
+                   OrcaScratch& scratch, Vec2 heading) {
   return orca_detail::orca_velocity_of(
       position, velocity, radius_m, preferred, neighbours.size(),
-      [&](std::size_t c) -> const OrcaNeighbour& { return neighbours[c]; }, params, scratch);
+      [&](std::size_t c) -> const OrcaNeighbour& { return neighbours[c]; }, params, scratch,
+      heading);
 }
 
 Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred,
                    std::span<const int> neighbour_ids, const OrcaColumns& columns,
-                   const OrcaParams& params, OrcaScratch& scratch) {
+                   const OrcaParams& params, OrcaScratch& scratch, Vec2 heading) {
   return orca_detail::orca_velocity_columns(position, velocity, radius_m, preferred, neighbour_ids,
-                                            columns, params, scratch);
+                                            columns, params, scratch, heading);
 }
 
 }  // namespace swarmform

@@ -39,6 +39,16 @@
 ///    violation is the largest": the bisectors between line i and each earlier line j become
 ///    half-planes, and we optimise in the direction of line i's inward normal.
 ///
+/// 5. The engine's velocity set (OrcaParams::velocity_set = Engine; houskan/swarm
+///    `PrecomputePAHV`, `CalculateAllowedVelocities`, `GetOptimalHolonomicVelocity`). P is a
+///    nonagon inscribed in the v_max circle, vertices at heading + 20 + 40 k degrees, turned
+///    with the heading. Its nine edges go first in the line list and are hard: the 2-D LP meets
+///    them before any half-plane (the disc stays, redundant, as the 1-D LP's first clip), and
+///    the fallback keeps them as they are and forms bisectors only between half-planes, as
+///    RVO2's linearProgram3 does with obstacle lines. The engine clips the polygon by the
+///    half-planes one by one and returns the point of the clipped polygon nearest v_pref (zero
+///    when it becomes empty): the same optimum over the same set.
+///
 /// Choices where the paper is vague (all as in RVO2, checked against its outputs):
 ///  - A point exactly on a line counts as satisfying it (violation test is "> 0").
 ///  - Ties on the leg choice (w exactly along p) go to the right leg.
@@ -364,16 +374,19 @@ inline std::size_t solve_2d(const OrcaLine* lines, std::size_t n, double radius,
 }
 
 /// Least-violation fallback from line `first_failed` on (design note item 4). `result` enters
-/// as the 2-D LP's partial optimum and leaves as the velocity minimising the largest violation.
+/// as the 2-D LP's partial optimum and leaves as the velocity minimising the largest violation
+/// of lines[hard..n); lines[0..hard) (the engine's velocity set, item 5) are kept as they are.
 inline void solve_least_violation(const OrcaLine* lines, std::size_t n, std::size_t first_failed,
-                                  double radius, std::vector<OrcaLine>& projected, Vec2& result) {
-  double worst = 0.0;  // largest violation of the current result over lines[0..i)
-  for (std::size_t i = first_failed; i < n; ++i) {
+                                  std::size_t hard, double radius,
+                                  std::vector<OrcaLine>& projected, Vec2& result) {
+  double worst = 0.0;  // largest violation of the current result over lines[hard..i)
+  for (std::size_t i = std::max(first_failed, hard); i < n; ++i) {
     const OrcaLine& li = lines[i];
     if (violation(li, result) <= worst) continue;
-    // Half-planes "line j is violated no more than line i", for every earlier line j.
-    projected.clear();
-    for (std::size_t j = 0; j < i; ++j) {
+    // Half-planes "line j is violated no more than line i", for every earlier line j, after
+    // the hard lines.
+    projected.assign(lines, lines + hard);
+    for (std::size_t j = hard; j < i; ++j) {
       const OrcaLine& lj = lines[j];
       const double d = det(li.direction, lj.direction);
       Vec2 point;
@@ -399,6 +412,42 @@ inline void solve_least_violation(const OrcaLine* lines, std::size_t n, std::siz
 /// v_pref clears by at least this times the magnitudes involved (m/s), a million times the
 /// rounding error of the half-plane and violation arithmetic (a few dozen ulps of them).
 constexpr double kCertificateMargin = 1e-9;
+
+/// Unit normals of the engine's velocity-set edges relative to the heading: cos, sin of 40 j
+/// degrees, j = 0..8 (edge j's midpoint is at heading + 40 j; its ends at +-20), mirror
+/// symmetric about the heading so that mirrored scenes give mirrored velocities.
+constexpr double kEdgeNormals[kVelocitySetEdges][2] = {
+    {1.0, 0.0},
+    {0.766044443118978, 0.6427876096865393},
+    {0.17364817766693041, 0.984807753012208},
+    {-0.5, 0.8660254037844387},
+    {-0.9396926207859083, 0.3420201433256689},
+    {-0.9396926207859083, -0.3420201433256689},
+    {-0.5, -0.8660254037844387},
+    {0.17364817766693041, -0.984807753012208},
+    {0.766044443118978, -0.6427876096865393}};
+/// cos 20 degrees: the nonagon's inscribed radius over its circumscribed one.
+constexpr double kInscribed = 0.9396926207859083;
+
+/// The nine edges of the engine's velocity set for an agent with unit `heading`, counter-
+/// clockwise (the inside on each line's left): edge j through v_max cos 20 n_j, along n_j
+/// turned by +90 degrees, n_j the heading turned by 40 j degrees.
+inline void velocity_set_edges(Vec2 heading, double v_max, OrcaLine* out) {
+  const double foot = v_max * kInscribed;
+  for (std::size_t j = 0; j < kVelocitySetEdges; ++j) {
+    const Vec2 n = rotate(heading, kEdgeNormals[j][0], kEdgeNormals[j][1]);
+    out[j] = {foot * n, {-n.y, n.x}};
+  }
+}
+
+/// The radius of the disc centred at 0 that lies inside P: v_max for the disc, the nonagon's
+/// inscribed radius less a relative margin for the engine's set (a v_pref within it satisfies
+/// every edge by far more than rounding, so the LP returns it bit for bit).
+inline double inner_speed(const OrcaParams& params) {
+  return params.velocity_set == RuleChoice::Engine
+             ? params.max_speed_mps * (kInscribed * (1.0 - kCertificateMargin))
+             : params.max_speed_mps;
+}
 
 #if defined(__SSE2__)
 /// The certificate's bound for neighbours of combined radius R (two lanes): K^2 with
@@ -449,8 +498,8 @@ template <class NeighbourAt>
 [[gnu::always_inline]] inline bool preferred_is_certainly_allowed(
     Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred, std::size_t n,
     NeighbourAt neighbour, const OrcaParams& params, double uniform_R = -1.0) {
-  const double v_max = params.max_speed_mps;
-  if (!(abs_sq(preferred) <= v_max * v_max)) return false;  // solve_2d would scale it
+  const double v_in = inner_speed(params);
+  if (!(abs_sq(preferred) <= v_in * v_in)) return false;  // solve_2d would scale or clip it
 #if defined(__SSE2__)
   const double inv_tau = 1.0 / params.time_horizon_s;
   const __m128d it = _mm_set1_pd(inv_tau);
@@ -500,17 +549,20 @@ template <class NeighbourAt>
 [[gnu::always_inline]] inline Vec2 orca_velocity_of(Vec2 position, Vec2 velocity, double radius_m,
                                                     Vec2 preferred, std::size_t n,
                                                     NeighbourAt neighbour, const OrcaParams& params,
-                                                    OrcaScratch& scratch) {
+                                                    OrcaScratch& scratch, Vec2 heading) {
   const double inv_tau = 1.0 / params.time_horizon_s;
   const double v_max = params.max_speed_mps;
+  // The engine's velocity set: its edges first, hard (design note item 5); none for the disc.
+  const std::size_t hard = params.velocity_set == RuleChoice::Engine ? kVelocitySetEdges : 0;
 
   const auto scalar = [&](const OrcaNeighbour& nb) {
     return half_plane(nb.position - position, velocity - nb.velocity, radius_m + nb.radius_m,
                       velocity, inv_tau, params.time_step_s);
   };
   // Sized up front (no allocation once reserved), then every element is overwritten.
-  scratch.lines.resize(n);
-  OrcaLine* out = scratch.lines.data();
+  scratch.lines.resize(hard + n);
+  if (hard != 0) velocity_set_edges(heading, v_max, scratch.lines.data());
+  OrcaLine* out = scratch.lines.data() + hard;
   std::size_t j = 0;
 #if defined(__SSE2__)
   for (; j + 2 <= n; j += 2) {
@@ -523,12 +575,12 @@ template <class NeighbourAt>
 #endif
   for (; j < n; ++j) out[j] = scalar(neighbour(j));
 
-  const OrcaLine* lines = out;
+  const OrcaLine* lines = scratch.lines.data();
   Vec2 result;
-  const std::size_t failed = solve_2d(lines, n, v_max, preferred, false, result);
-  if (failed < n) {
+  const std::size_t failed = solve_2d(lines, hard + n, v_max, preferred, false, result);
+  if (failed < hard + n) {
     if (params.infeasible == RuleChoice::Engine) return {0.0, 0.0};  // the engine waits
-    solve_least_violation(lines, n, failed, v_max, scratch.projected, result);
+    solve_least_violation(lines, hard + n, failed, hard, v_max, scratch.projected, result);
   }
   return result;
 }
@@ -550,9 +602,9 @@ inline auto column_neighbour(std::span<const int> neighbour_ids, const OrcaColum
                                                          std::span<const int> neighbour_ids,
                                                          const OrcaColumns& columns,
                                                          const OrcaParams& params,
-                                                         OrcaScratch& scratch) {
+                                                         OrcaScratch& scratch, Vec2 heading) {
   return orca_velocity_of(position, velocity, radius_m, preferred, neighbour_ids.size(),
-                          column_neighbour(neighbour_ids, columns), params, scratch);
+                          column_neighbour(neighbour_ids, columns), params, scratch, heading);
 }
 
 }  // namespace swarmform::orca_detail

@@ -240,7 +240,8 @@ void Simulation::size_chunk_scratch() {
   const std::size_t longest = std::max(bound, m.near.size());
   for (std::size_t c = 0; c < m.chunks; ++c) {
     StepChunk& k = m.chunk[c];
-    k.orca.reserve(static_cast<std::size_t>(params_.orca_max_neighbours));
+    k.orca.reserve(static_cast<std::size_t>(params_.orca_max_neighbours) +
+                   (params_.orca.velocity_set == RuleChoice::Engine ? kVelocitySetEdges : 0));
     if (k.near.size() < longest) k.near.resize(longest);
     if (k.select_d2.size() < longest) k.select_d2.resize(longest);
     // Absent robots (faults) stay in the index: a query may then return any robot.

@@ -116,13 +116,14 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   if (const toml::table* t = top.table("rules"))
     read_rules(Reader(*t, "rules", source,
                       {"profile", "contested", "turn_in_place", "infeasible_orca", "end_test",
-                       "optimal_last_row"}),
+                       "optimal_last_row", "velocity_set"}),
                sc.rules, last_row_explicit);
   else
     sc.rules = RulesSpec{};
   sc.local.contested = sc.rules.contested;
   sc.simulation.drive.turn_in_place = sc.rules.turn_in_place;
   sc.simulation.orca.infeasible = sc.rules.infeasible_orca;
+  sc.simulation.orca.velocity_set = sc.rules.velocity_set;
   sc.simulation.convergence.end_test = sc.rules.end_test;
   const toml::table* robots = top.table("robots");
   if (!robots) top.fail_missing("robots", "[robots] table");
@@ -529,6 +530,9 @@ std::string RulesSpec::describe() const {
   add("infeasible_orca", infeasible_orca);
   add("end_test", end_test);
   add("optimal_last_row", optimal_last_row);
+  // Outside the profiles: named only when it is not the disc.
+  if (velocity_set != RuleChoice::Text)
+    diff += (diff.empty() ? "" : ", ") + std::string("velocity_set = engine");
   return diff.empty() ? out : out + " (" + diff + ")";
 }
 

@@ -7,6 +7,7 @@
 /// paper's randomized-free incremental 2-D linear program; when the half-planes have no
 /// common point, the velocity that minimises the largest violation (a 3-D LP projected to 2-D).
 /// The semantics match the RVO2 reference library to float rounding (oracle test).
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -24,6 +25,15 @@ struct OrcaParams {
   /// ORCA paper's 3-D LP), so jammed robots creep. Engine (houskan/swarm
   /// `GetCollisionFreeVelocity`): zero velocity, the robot waits.
   RuleChoice infeasible = RuleChoice::Text;
+  /// The set of allowed velocities P. Text (thesis Eq. 2.13, RVO2): the disc |v| <= v_max.
+  /// Engine (houskan/swarm `PrecomputePAHV`, `CalculateAllowedVelocities`): the convex nonagon
+  /// whose vertices lie on that circle at the agent's heading + 20, 60, ..., 180, ..., -20
+  /// degrees (an edge across straight ahead, a vertex straight behind; inscribed radius
+  /// v_max cos 20 deg = 1.034 m/s at v_max 1.1), turned with the agent's heading. The LP is
+  /// then solved over its nine edges as hard constraints (RVO2's obstacle lines); the engine
+  /// clips the nonagon by the half-planes and takes the point nearest v_pref, the same set and
+  /// the same objective.
+  RuleChoice velocity_set = RuleChoice::Text;
   /// Throws std::invalid_argument naming the field and range when invalid (or NaN).
   void validate() const;
 };
@@ -43,22 +53,29 @@ struct OrcaLine {
 
 /// Reusable scratch for orca_velocity(); reserve once, then no allocation per call.
 struct OrcaScratch {
-  std::vector<OrcaLine> lines;      ///< the agent half-planes of the current call
+  /// The constraints of the current call: with velocity_set = Engine the nonagon's nine edges
+  /// first (kVelocitySetEdges), then the agent half-planes in neighbour order.
+  std::vector<OrcaLine> lines;
   std::vector<OrcaLine> projected;  ///< fallback's projected lines
-  /// Reserves room for `max_neighbours` constraints.
+  /// Reserves room for `max_neighbours` constraints (add kVelocitySetEdges for the engine's
+  /// velocity set).
   void reserve(std::size_t max_neighbours);
 };
+
+/// Edges of the engine's velocity set (OrcaParams::velocity_set = Engine): a nonagon.
+inline constexpr std::size_t kVelocitySetEdges = 9;
 
 /// The new velocity of an agent at `position` with `velocity`, `radius_m` and preferred velocity
 /// `preferred` [m/s], given its neighbours. Cost O(k) expected for k neighbours (O(k^2) in the
 /// fallback); about 0.1 us for k = 10 (tests/bench/bench_orca.cpp). Allocates nothing when
-/// `scratch` has room for all neighbours. Expects params.validate() to have passed and finite
+/// `scratch` has room for all constraints. Expects params.validate() to have passed and finite
 /// inputs (not re-checked: hot path, no exceptions); `neighbours` must not contain the agent
-/// itself. The result lies in the disc |v| <= max_speed_mps (up to rounding); after the call
-/// scratch.lines holds the agent's half-planes, in neighbour order.
+/// itself. `heading` is the agent's unit heading, read only by velocity_set = Engine (the
+/// nonagon turns with it). The result lies in the allowed set P (up to rounding); after the
+/// call scratch.lines holds the constraints (OrcaScratch::lines).
 Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred,
                    std::span<const OrcaNeighbour> neighbours, const OrcaParams& params,
-                   OrcaScratch& scratch);
+                   OrcaScratch& scratch, Vec2 heading = {1.0, 0.0});
 
 /// The neighbours' columns of a structure-of-arrays swarm [m, m/s, m]: neighbour id k is at
 /// (x[k], y[k]) with velocity (vx[k], vy[k]) and radius radius[k].
@@ -76,6 +93,6 @@ struct OrcaColumns {
 /// form on the same neighbours (tests/core/orca_test.cpp).
 Vec2 orca_velocity(Vec2 position, Vec2 velocity, double radius_m, Vec2 preferred,
                    std::span<const int> neighbour_ids, const OrcaColumns& columns,
-                   const OrcaParams& params, OrcaScratch& scratch);
+                   const OrcaParams& params, OrcaScratch& scratch, Vec2 heading = {1.0, 0.0});
 
 }  // namespace swarmform

@@ -146,6 +146,10 @@ struct RulesSpec {
   RuleChoice infeasible_orca = kDefaultRulesProfile;   ///< no collision-free velocity (OrcaParams)
   RuleChoice end_test = kDefaultRulesProfile;          ///< convergence end test (ConvergenceParams)
   RuleChoice optimal_last_row = kDefaultRulesProfile;  ///< engine: "centred" baseline
+  /// ORCA's allowed velocities (OrcaParams::velocity_set): the disc ("text") or the engine's
+  /// nonagon turned with the heading ("engine"). Measured, not adopted: "text" in both
+  /// profiles unless the key is given (docs/notes/2026-12-25-fidelity-2-velocity-set.md).
+  RuleChoice velocity_set = RuleChoice::Text;
   /// "engine" or "text", with the choices that differ from the profile, e.g.
   /// "text (end_test = engine)": for table captions and logs.
   std::string describe() const;
