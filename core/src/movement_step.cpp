@@ -138,8 +138,10 @@ void Simulation::move_robots() {
     // columns alone, and would otherwise reload every vector's data pointer in the inner loop.
     const double* const xs = state_.x.data();
     const double* const ys = state_.y.data();
-    const double* const vxs = state_.vx.data();
-    const double* const vys = state_.vy.data();
+    // ORCA's velocities: the driven ones, or the previous step's ORCA outputs (engine).
+    const bool holonomic = !m.hol_x.empty();
+    const double* const vxs = holonomic ? m.hol_x.data() : state_.vx.data();
+    const double* const vys = holonomic ? m.hol_y.data() : state_.vy.data();
     const double* const radii = state_.radius.data();
     // Room for every Verlet entry (at most one pair each), sized at rebuild.
     CandidatePair* const pairs = m.pairs.data();
@@ -220,6 +222,7 @@ void Simulation::move_robots() {
         m.err_speed[r] = 0.0;   // |v_cf| = 0: controls (0, 0), as the drive gives
         m.err_along[r] = 0.0;
         m.err_across[r] = 0.0;
+        if (holonomic) m.next_hol_x[r] = m.next_hol_y[r] = 0.0;
         continue;
       }
       const std::size_t found = std::min(within, max_k);
@@ -229,7 +232,7 @@ void Simulation::move_robots() {
       // of them (orca_kernel.hpp), and the half-planes and the LP, which would return v_pref bit
       // for bit, are skipped.
       const std::span<const int> orca_ids(ids + seg, found);
-      const Vec2 velocity = state_.velocity(r);
+      const Vec2 velocity{vxs[r], vys[r]};
       const double radius = state_.radius[r];
       const Vec2 heading{state_.heading_cos[r], state_.heading_sin[r]};  // the engine's set turns
       // A robot that ORCA constrained in the last step is likely constrained again: it skips
@@ -262,6 +265,10 @@ void Simulation::move_robots() {
                                                params_.orca, scratch.orca, heading);
           try_certificate[r] = v_cf.x == v_pref.x && v_cf.y == v_pref.y;
         }
+      }
+      if (holonomic) {
+        m.next_hol_x[r] = v_cf.x;
+        m.next_hol_y[r] = v_cf.y;
       }
       const HeadingError e = heading_error_of(v_cf, heading);
       m.err_speed[r] = e.speed;
@@ -333,6 +340,11 @@ void Simulation::move_robots() {
     // Compute: every robot reads the current columns and writes its own entries of the scratch
     // columns, chunk by chunk (Impl::for_chunks; one chunk without threads).
     m.for_chunks([&move_chunk](std::size_t c) { move_chunk.template operator()<1>(c); });
+  }
+  // Every robot has written its ORCA output (engine velocities): the next step reads them.
+  if (!m.hol_x.empty()) {
+    m.hol_x.swap(m.next_hol_x);
+    m.hol_y.swap(m.next_hol_y);
   }
   CandidatePair* const pairs = m.pairs.data();
   // The contact candidates in robot order: the chunks' ranges moved down, in chunk order.

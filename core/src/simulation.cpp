@@ -123,7 +123,7 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   std::vector<double> phases(n);
   for (std::size_t r = 0; r < n; ++r) {
     Rng rng(derive_seed(seed, r, seed_stream::kSchedulePhase));
-    const double phase = rng.uniform01();
+    const double phase = params_.update_phase == RuleChoice::Engine ? 0.5 : rng.uniform01();
     phases[r] = phase;
     state_.next_update_s[r] = phase * params_.update_period_s;
     m.next_sense_s[r] = phase * params_.sensing_period_s;
@@ -141,6 +141,9 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   // Size every scratch once.
   m.next_speed.resize(n);
   m.next_turn.resize(n);
+  if (params_.orca.velocities == RuleChoice::Engine)
+    for (std::vector<double>* column : {&m.hol_x, &m.hol_y, &m.next_hol_x, &m.next_hol_y})
+      column->assign(n, 0.0);
   for (std::vector<double>* column :
        {&m.err_speed, &m.err_along, &m.err_across, &m.theta, &m.end_heading, &m.end_sin, &m.end_cos,
         &m.pref_x, &m.pref_y, &m.chord_heading, &m.chord_sin, &m.chord_cos, &m.chord_x, &m.chord_y})

@@ -173,18 +173,26 @@ struct Simulation::Impl {
   std::vector<Kinematics> kin;
   std::size_t packed_min_robots = kPackedMinRobots;
   bool kin_current = false;  // kin holds the current columns (from pack() to the integration)
-  /// Copies x, y, vx, vy into kin, chunk by chunk; kin is then complete before anyone reads it.
+  /// Copies x, y and ORCA's velocity columns (vx, vy, or hol_x, hol_y) into kin, chunk by
+  /// chunk; kin is then complete before anyone reads it.
   void pack(const SwarmState& s) {
     const std::size_t n = s.size();
     kin.resize(n);  // once: the size never changes
-    for_chunks([this, &s, n](std::size_t c) {
+    const double* const vx = hol_x.empty() ? s.vx.data() : hol_x.data();
+    const double* const vy = hol_y.empty() ? s.vy.data() : hol_y.data();
+    for_chunks([this, &s, n, vx, vy](std::size_t c) {
       Kinematics* const out = kin.data();
       for (std::size_t r = chunk_begin(c, n), e = chunk_begin(c + 1, n); r < e; ++r)
-        out[r] = {s.x[r], s.y[r], s.vx[r], s.vy[r]};
+        out[r] = {s.x[r], s.y[r], vx[r], vy[r]};
     });
     kin_current = true;
   }
   std::vector<double> next_speed, next_turn;
+  // (robots) ORCA's velocities with OrcaParams::velocities = Engine: every robot's ORCA output
+  // of the previous step [m/s] (the engine's HolonomicVelocity; zero at the start), read by the
+  // movement step; next_hol_* written by it and swapped in after its compute pass. Empty with
+  // the text reading (ORCA then reads the state's vx, vy).
+  std::vector<double> hol_x, hol_y, next_hol_x, next_hol_y;
   // The drive and the arc as passes over the robots (issue 14): per robot the products of
   // Eq. 2.11 (|v_cf|, dot and det with the heading), then every heading error in one det_atan2
   // pass, the controls and end headings, every end direction in one det_sincos pass.

@@ -116,7 +116,7 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   if (const toml::table* t = top.table("rules"))
     read_rules(Reader(*t, "rules", source,
                       {"profile", "contested", "turn_in_place", "infeasible_orca", "end_test",
-                       "optimal_last_row", "velocity_set"}),
+                       "optimal_last_row", "velocity_set", "orca_velocities", "update_phase"}),
                sc.rules, last_row_explicit);
   else
     sc.rules = RulesSpec{};
@@ -124,6 +124,8 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   sc.simulation.drive.turn_in_place = sc.rules.turn_in_place;
   sc.simulation.orca.infeasible = sc.rules.infeasible_orca;
   sc.simulation.orca.velocity_set = sc.rules.velocity_set;
+  sc.simulation.orca.velocities = sc.rules.orca_velocities;
+  sc.simulation.update_phase = sc.rules.update_phase;
   sc.simulation.convergence.end_test = sc.rules.end_test;
   const toml::table* robots = top.table("robots");
   if (!robots) top.fail_missing("robots", "[robots] table");
@@ -530,9 +532,14 @@ std::string RulesSpec::describe() const {
   add("infeasible_orca", infeasible_orca);
   add("end_test", end_test);
   add("optimal_last_row", optimal_last_row);
-  // Outside the profiles: named only when it is not the disc.
-  if (velocity_set != RuleChoice::Text)
-    diff += (diff.empty() ? "" : ", ") + std::string("velocity_set = engine");
+  // Outside the profiles (measured, not adopted): named only when not at today's behaviour.
+  auto add_outside = [&](const char* name, RuleChoice c) {
+    if (c != RuleChoice::Text)
+      diff += (diff.empty() ? "" : ", ") + std::string(name) + " = " + std::string(to_string(c));
+  };
+  add_outside("velocity_set", velocity_set);
+  add_outside("orca_velocities", orca_velocities);
+  add_outside("update_phase", update_phase);
   return diff.empty() ? out : out + " (" + diff + ")";
 }
 

@@ -366,6 +366,8 @@ void read_rules(const Reader& r, RulesSpec& rules, bool& last_row_explicit) {
   rules.optimal_last_row = choice("optimal_last_row").value_or(profile);
   // Not part of either profile (measured, not adopted): the disc unless asked for.
   rules.velocity_set = choice("velocity_set").value_or(RuleChoice::Text);
+  rules.orca_velocities = choice("orca_velocities").value_or(RuleChoice::Text);
+  rules.update_phase = choice("update_phase").value_or(RuleChoice::Text);
 }
 
 // kind = "d-capt": D-CAPT (solvers/dcapt), a table of the published interface linked in, run

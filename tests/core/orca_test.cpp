@@ -586,5 +586,77 @@ TEST(Orca, CertificateImpliesThePreferredVelocityBitForBit) {
   EXPECT_GT(certified_scenes, feasible_arc_scenes * 99 / 100);
 }
 
+// The engine's velocity set (OrcaParams::velocity_set = Engine): a nonagon inscribed in the
+// v_max circle, vertices at heading + 20 + 40 k degrees. Hand-worked with v_max = 1.1 m/s:
+// inscribed radius 1.1 cos 20 = 1.033662 m/s, edge j's outward normal at heading + 40 j.
+TEST(OrcaVelocitySet, NonagonProjectsOntoTheEdgeAndTurnsWithTheHeading) {
+  OrcaScratch scratch;
+  OrcaParams disc, nonagon;
+  nonagon.velocity_set = RuleChoice::Engine;
+  const double deg = std::acos(-1.0) / 180.0;
+  // Heading +x, v_pref = (0, 1.08) at 90 degrees: inside the disc, outside the nonagon's edge
+  // 2 (normal n at 80 degrees, foot 1.033662): projected onto it, v - (v.n - foot) n.
+  const Vec2 pref{0.0, 1.08};
+  const Vec2 on_disc = orca_velocity({0, 0}, {0, 0}, 0.3, pref, {}, disc, scratch, {1, 0});
+  EXPECT_EQ(on_disc.x, pref.x);
+  EXPECT_EQ(on_disc.y, pref.y);
+  const Vec2 n{std::cos(80 * deg), std::sin(80 * deg)};
+  const double foot = 1.1 * std::cos(20 * deg);
+  const Vec2 expected = pref - (dot(pref, n) - foot) * n;  // (-0.005197, 1.050526)
+  const Vec2 got = orca_velocity({0, 0}, {0, 0}, 0.3, pref, {}, nonagon, scratch, {1, 0});
+  EXPECT_NEAR(got.x, expected.x, 1e-12);
+  EXPECT_NEAR(got.y, expected.y, 1e-12);
+  // Heading +y: 90 degrees is straight ahead, edge 0's midpoint: (0, 1.1 cos 20).
+  const Vec2 ahead = orca_velocity({0, 0}, {0, 0}, 0.3, pref, {}, nonagon, scratch, {0, 1});
+  EXPECT_NEAR(ahead.x, 0.0, 1e-12);
+  EXPECT_NEAR(ahead.y, foot, 1e-12);
+  // Mirrored heading, mirrored answer: heading +x, v_pref (0, -1.08).
+  const Vec2 mirror = orca_velocity({0, 0}, {0, 0}, 0.3, {0, -1.08}, {}, nonagon, scratch, {1, 0});
+  EXPECT_NEAR(mirror.x, got.x, 1e-15);
+  EXPECT_NEAR(mirror.y, -got.y, 1e-15);
+  // Straight behind is a vertex on the circle: (-1.2, 0) goes to (-1.1, 0), as on the disc.
+  const Vec2 back = orca_velocity({0, 0}, {0, 0}, 0.3, {-1.2, 0}, {}, nonagon, scratch, {1, 0});
+  EXPECT_NEAR(back.x, -1.1, 1e-12);
+  EXPECT_NEAR(back.y, 0.0, 1e-12);
+  // The edges lead the constraint list.
+  ASSERT_EQ(scratch.lines.size(), kVelocitySetEdges);
+  // The certificate must not wave through a v_pref outside the nonagon (1.08 > 1.0337) but
+  // may one inside it.
+  const auto none = [](std::size_t) { return OrcaNeighbour{}; };
+  EXPECT_FALSE(orca_detail::preferred_is_certainly_allowed({0, 0}, {0, 0}, 0.3, pref, 0, none,
+                                                           nonagon));
+  EXPECT_TRUE(orca_detail::preferred_is_certainly_allowed({0, 0}, {0, 0}, 0.3, {0, 1.0}, 0, none,
+                                                          nonagon));
+}
+
+// A half-plane the disc can meet but the nonagon cannot. B overlaps A from below: A at 0, B at
+// (0, -0.01), both at rest, R = 0.6, dt = 0.27 s: u = (0.59 / 0.27)(0, 1), A's half-plane is
+// v_y >= 0.295 / 0.27 = 1.0926 m/s. The disc (reach 1.1 along +y) meets it at (0, 1.0926); the
+// nonagon with heading +x reaches only 1.1 sin 100 = 1.0833 along +y (its vertex at 100
+// degrees), so the set is empty: the engine waits (zero); the least-violation fallback keeps
+// the nonagon hard and returns that vertex.
+TEST(OrcaVelocitySet, EmptyOnlyForTheNonagon) {
+  OrcaScratch scratch;
+  OrcaParams disc;
+  disc.time_step_s = 0.27;
+  OrcaParams nonagon = disc;
+  nonagon.velocity_set = RuleChoice::Engine;
+  const OrcaNeighbour b{{0, -0.01}, {0, 0}, 0.3};
+  const Vec2 d = orca_velocity({0, 0}, {0, 0}, 0.3, {0, 0}, {&b, 1}, disc, scratch, {1, 0});
+  EXPECT_NEAR(d.x, 0.0, 1e-12);
+  EXPECT_NEAR(d.y, 0.295 / 0.27, 1e-12);
+  const Vec2 least = orca_velocity({0, 0}, {0, 0}, 0.3, {0, 0}, {&b, 1}, nonagon, scratch, {1, 0});
+  const double deg = std::acos(-1.0) / 180.0;
+  EXPECT_NEAR(least.x, 1.1 * std::cos(100 * deg), 1e-9);
+  EXPECT_NEAR(least.y, 1.1 * std::sin(100 * deg), 1e-9);
+  nonagon.infeasible = RuleChoice::Engine;
+  const Vec2 wait = orca_velocity({0, 0}, {0, 0}, 0.3, {0, 0}, {&b, 1}, nonagon, scratch, {1, 0});
+  EXPECT_EQ(wait.x, 0.0);
+  EXPECT_EQ(wait.y, 0.0);
+  disc.infeasible = RuleChoice::Engine;  // the disc's set is not empty: no wait
+  const Vec2 d2 = orca_velocity({0, 0}, {0, 0}, 0.3, {0, 0}, {&b, 1}, disc, scratch, {1, 0});
+  EXPECT_EQ(d2.y, d.y);
+}
+
 }  // namespace
 }  // namespace swarmform

@@ -34,6 +34,12 @@ struct OrcaParams {
   /// clips the nonagon by the half-planes and takes the point nearest v_pref, the same set and
   /// the same objective.
   RuleChoice velocity_set = RuleChoice::Text;
+  /// Which velocities the half-planes are built from (read by the movement step, not by
+  /// orca_velocity(), which takes them as given). Text (thesis Eq. 2.12: v_A, v_B are the
+  /// robots' velocities): the velocities the robots drive, speed x heading, zero while a robot
+  /// turns in place. Engine (houskan/swarm `GetCollisionFreeVelocity`): every robot's ORCA
+  /// output of the previous step (`HolonomicVelocity`), its own and its neighbours'.
+  RuleChoice velocities = RuleChoice::Text;
   /// Throws std::invalid_argument naming the field and range when invalid (or NaN).
   void validate() const;
 };

@@ -67,6 +67,11 @@ struct SimulationParams {
   int orca_max_neighbours = 10;            ///< ... and at most this many, nearest first, [1, 1000]
   double verlet_skin_m = 0.3;              ///< Verlet-list safety margin [m], > 0
   NeighbourBackend neighbour_backend = NeighbourBackend::Grid;  ///< spatial index
+  /// The robots' schedule phases. Text: a seeded uniform phase per robot in [0, period) (the
+  /// run-to-run noise). Engine (houskan/swarm `BeginPlay`: `SetTimer(0.1 s, first after
+  /// 0.05 s)` for every robot of the map): one phase, half a period, for all; the robots then
+  /// update at the same instants in id order, and the run seed changes nothing else.
+  RuleChoice update_phase = RuleChoice::Text;
   OrcaParams orca;                ///< tau, v_max (time_step is set from physics_rate_hz)
   DriveParams drive;              ///< V, K, T, omega_max
   PhysicsParams physics;          ///< overlap resolution

@@ -150,6 +150,12 @@ struct RulesSpec {
   /// nonagon turned with the heading ("engine"). Measured, not adopted: "text" in both
   /// profiles unless the key is given (docs/notes/2026-12-25-fidelity-2-velocity-set.md).
   RuleChoice velocity_set = RuleChoice::Text;
+  /// ORCA's input velocities (OrcaParams::velocities): the driven ones ("text") or the previous
+  /// step's ORCA outputs ("engine"). Measured, not adopted (as velocity_set).
+  RuleChoice orca_velocities = RuleChoice::Text;
+  /// Schedule phases (SimulationParams::update_phase): seeded per robot ("text") or one for
+  /// all ("engine"). Measured, not adopted (as velocity_set).
+  RuleChoice update_phase = RuleChoice::Text;
   /// "engine" or "text", with the choices that differ from the profile, e.g.
   /// "text (end_test = engine)": for table captions and logs.
   std::string describe() const;
