@@ -122,8 +122,11 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   m.next_sense_s.resize(n);
   std::vector<double> phases(n);
   for (std::size_t r = 0; r < n; ++r) {
-    Rng rng(derive_seed(seed, r, seed_stream::kSchedulePhase));
-    const double phase = params_.update_phase == RuleChoice::Engine ? 0.5 : rng.uniform01();
+    // Engine: robot 0's draw for every robot, one phase per run (the frame timing of the
+    // engine's shared timer start, which the run seed stands for).
+    const bool shared = params_.update_phase == RuleChoice::Engine;
+    Rng rng(derive_seed(seed, shared ? 0 : r, seed_stream::kSchedulePhase));
+    const double phase = rng.uniform01();
     phases[r] = phase;
     state_.next_update_s[r] = phase * params_.update_period_s;
     m.next_sense_s[r] = phase * params_.sensing_period_s;

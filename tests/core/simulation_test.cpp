@@ -294,11 +294,51 @@ TEST(Simulation, ScheduleIsTenHertzPerRobot) {
   for (int c : policy.counts) EXPECT_EQ(c, 100);
 }
 
+// update_phase = Engine: every robot gets robot 0's seeded phase (one per run), so all robots
+// share their first update instant; the text reading draws one per robot.
+TEST(Simulation, EngineUpdatePhaseIsRobotZerosForEveryRobot) {
+  const FormationSpace fs = default_formation();
+  FixedRun f = fixed_run(12, 7);
+  FixedGoalPolicy policy(f.goals);
+  SimulationParams text, engine;
+  engine.update_phase = RuleChoice::Engine;
+  const Simulation a(fs, text, f.initial, policy, 7);
+  const Simulation b(fs, engine, f.initial, policy, 7);
+  const double first = a.state().next_update_s[0];
+  EXPECT_GT(first, 0.0);
+  EXPECT_LT(first, text.update_period_s);
+  bool text_differs = false;
+  for (std::size_t r = 0; r < 12; ++r) {
+    EXPECT_EQ(b.state().next_update_s[r], first) << r;
+    text_differs = text_differs || a.state().next_update_s[r] != first;
+  }
+  EXPECT_TRUE(text_differs);
+}
+
 TEST(Simulation, NoHeapAllocationPerStepAfterWarmUp) {
   const MovementScenario sc = formation_scenario(200, 1);
   WorldGoalPolicy policy(sc.goals);
   Simulation sim(default_formation(), SimulationParams{}, sc.initial, policy, 1);
   for (int s = 0; s < 600; ++s) sim.step();  // warm-up: scratch grows to its working size
+  counting_allocator::allocations = 0;
+  counting_allocator::armed = true;
+  for (int s = 0; s < 1200; ++s) sim.step();
+  counting_allocator::armed = false;
+  EXPECT_EQ(counting_allocator::allocations.load(), 0);
+}
+
+// The engine's movement choices on (velocity set, ORCA on the previous outputs, one phase):
+// the nonagon's edges fit the reserved ORCA scratch and the velocity columns are swapped.
+TEST(Simulation, NoHeapAllocationPerStepWithTheEngineMovementChoices) {
+  const MovementScenario sc = formation_scenario(200, 1);
+  WorldGoalPolicy policy(sc.goals);
+  SimulationParams p;
+  p.orca.velocity_set = RuleChoice::Engine;
+  p.orca.velocities = RuleChoice::Engine;
+  p.orca.infeasible = RuleChoice::Engine;
+  p.update_phase = RuleChoice::Engine;
+  Simulation sim(default_formation(), p, sc.initial, policy, 1);
+  for (int s = 0; s < 600; ++s) sim.step();
   counting_allocator::allocations = 0;
   counting_allocator::armed = true;
   for (int s = 0; s < 1200; ++s) sim.step();
