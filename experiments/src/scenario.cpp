@@ -532,12 +532,12 @@ std::string RulesSpec::describe() const {
   add("infeasible_orca", infeasible_orca);
   add("end_test", end_test);
   add("optimal_last_row", optimal_last_row);
+  add("velocity_set", velocity_set);
   // Outside the profiles (measured, not adopted): named only when not at today's behaviour.
   auto add_outside = [&](const char* name, RuleChoice c) {
     if (c != RuleChoice::Text)
       diff += (diff.empty() ? "" : ", ") + std::string(name) + " = " + std::string(to_string(c));
   };
-  add_outside("velocity_set", velocity_set);
   add_outside("orca_velocities", orca_velocities);
   add_outside("update_phase", update_phase);
   return diff.empty() ? out : out + " (" + diff + ")";

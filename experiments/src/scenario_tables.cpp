@@ -364,8 +364,8 @@ void read_rules(const Reader& r, RulesSpec& rules, bool& last_row_explicit) {
   rules.end_test = choice("end_test").value_or(profile);
   last_row_explicit = r.has("optimal_last_row");
   rules.optimal_last_row = choice("optimal_last_row").value_or(profile);
-  // Not part of either profile (measured, not adopted): the disc unless asked for.
-  rules.velocity_set = choice("velocity_set").value_or(RuleChoice::Text);
+  rules.velocity_set = choice("velocity_set").value_or(profile);
+  // Not part of either profile (measured, not adopted): today's behaviour unless asked for.
   rules.orca_velocities = choice("orca_velocities").value_or(RuleChoice::Text);
   rules.update_phase = choice("update_phase").value_or(RuleChoice::Text);
 }

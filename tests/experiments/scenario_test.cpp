@@ -289,6 +289,21 @@ TEST(Scenario, RulesProfilesSetEveryChoiceAndKeysOverrideOne) {
   EXPECT_EQ(t.simulation.convergence.end_test, RuleChoice::Engine);
   EXPECT_EQ(t.baseline, "row-major");
   EXPECT_EQ(t.rules.describe(), "text (end_test = engine)");
+  // The velocity set follows the profile; ORCA's inputs and the update phase are in neither
+  // profile (text unless given) and named in the description only when set.
+  EXPECT_EQ(d.simulation.orca.velocity_set, RuleChoice::Engine);
+  EXPECT_EQ(t.simulation.orca.velocity_set, RuleChoice::Text);
+  EXPECT_EQ(d.simulation.orca.velocities, RuleChoice::Text);
+  EXPECT_EQ(d.simulation.update_phase, RuleChoice::Text);
+  const Scenario x = parse_scenario(
+      kMinimal + "[rules]\nvelocity_set = \"text\"\norca_velocities = \"engine\"\n" +
+          "update_phase = \"engine\"\n",
+      "t.toml");
+  EXPECT_EQ(x.simulation.orca.velocity_set, RuleChoice::Text);
+  EXPECT_EQ(x.simulation.orca.velocities, RuleChoice::Engine);
+  EXPECT_EQ(x.simulation.update_phase, RuleChoice::Engine);
+  EXPECT_EQ(x.rules.describe(),
+            "engine (velocity_set = text, orca_velocities = engine, update_phase = engine)");
   // An explicit other baseline wins over the engine profile's centred one ...
   const Scenario b = parse_scenario(kMinimal + "[policy]\nbaseline = \"bottleneck\"\n", "t.toml");
   EXPECT_EQ(b.baseline, "bottleneck");

@@ -147,14 +147,15 @@ struct RulesSpec {
   RuleChoice end_test = kDefaultRulesProfile;          ///< convergence end test (ConvergenceParams)
   RuleChoice optimal_last_row = kDefaultRulesProfile;  ///< engine: "centred" baseline
   /// ORCA's allowed velocities (OrcaParams::velocity_set): the disc ("text") or the engine's
-  /// nonagon turned with the heading ("engine"). Measured, not adopted: "text" in both
-  /// profiles unless the key is given (docs/notes/2026-12-25-fidelity-2-velocity-set.md).
-  RuleChoice velocity_set = RuleChoice::Text;
+  /// nonagon turned with the heading ("engine"); set by the profile
+  /// (docs/notes/2026-12-25-fidelity-2-velocity-set.md).
+  RuleChoice velocity_set = kDefaultRulesProfile;
   /// ORCA's input velocities (OrcaParams::velocities): the driven ones ("text") or the previous
-  /// step's ORCA outputs ("engine"). Measured, not adopted (as velocity_set).
+  /// step's ORCA outputs ("engine"). Measured, not adopted: "text" in both profiles unless the
+  /// key is given (docs/notes/2026-12-25-fidelity-2-velocity-set.md).
   RuleChoice orca_velocities = RuleChoice::Text;
   /// Schedule phases (SimulationParams::update_phase): seeded per robot ("text") or one for
-  /// all ("engine"). Measured, not adopted (as velocity_set).
+  /// all ("engine"). Measured, not adopted (as orca_velocities).
   RuleChoice update_phase = RuleChoice::Text;
   /// "engine" or "text", with the choices that differ from the profile, e.g.
   /// "text (end_test = engine)": for table captions and logs.
