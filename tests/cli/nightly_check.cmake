@@ -212,9 +212,10 @@ elseif(MODE STREQUAL "science_identical")
   expect(0 ARGS science-check --golden ${GOLDEN} --only level-2 --jobs 2
          EXPECT "11 golden records; 0 differ" "identical")
 elseif(MODE STREQUAL "science_planted")
-  # A planted change of one rule constant (V_s, Eq. 2.4): the level-2 cell moves.
+  # A planted change of one rule constant (V_s, Eq. 2.4): the level-2 cell moves. 1.05, not
+  # 1.1: with the engine profile's ORCA nonagon 1.1 shifts level 2 by +8 % only (p = 0.14).
   expect(1 ARGS science-check --golden ${GOLDEN} --only level-2 --jobs 2
-                --set local.vision_short_d=1.1
+                --set local.vision_short_d=1.05
          EXPECT "3.1 level-2 local t_c \\| 10 \\|[^\n]*\\*\\*moved\\*\\*" "cells moved significantly: fail")
 elseif(MODE STREQUAL "science_no_golden")
   expect(2 ARGS science-check --golden ${WORK_DIR}/none --only level-2

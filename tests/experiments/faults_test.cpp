@@ -508,15 +508,16 @@ stop_fraction = 0.8
   }));
 }
 
-// random-nc4 as the fault table runs it under dropout p, plus `local` ([local] keys), with the
-// campaign's run seeds (its name, as fault-table).
-Scenario nc4_under_dropout(const std::string& p, const std::string& local = "") {
+// random-nc4 as the fault table runs it under dropout p, plus `local` ([local] keys) and `rules`
+// ([rules] keys), with the campaign's run seeds (its name, as fault-table).
+Scenario nc4_under_dropout(const std::string& p, const std::string& local = "",
+                           const std::string& rules = "") {
   const BuiltinScenario* b = find_builtin("random-nc4");
   if (b == nullptr) throw std::logic_error("random-nc4 is not built in");
   Scenario sc = parse_scenario(
       with_override(std::string(b->text), "builtin:random-nc4", "simulation.time_limit_s", 300.0) +
           "\n[faults]\ndropout_probability = " + p + "\n" +
-          (local.empty() ? "" : "[local]\n" + local),
+          (local.empty() ? "" : "[local]\n" + local) + (rules.empty() ? "" : "[rules]\n" + rules),
       "builtin:random-nc4");
   sc.name = "random-nc4";
   return sc;
@@ -820,14 +821,21 @@ TEST(Faults, LocalMethodConvergesUnderHeavyDropout) {
   // 95, 103, 119 and 127 (20 to 23 robots) timed out at 300 s with the sound rule alone (as
   // 53 other runs of the 120), and converge with lost_sight_probability's default. Each is one
   // trajectory: since the 1 mm contact tolerance (core/README.md) run 127 converges with the
-  // sound rule too, so the test asks that most of them fail without the default.
-  const Scenario likely = nc4_under_dropout("0.8");
-  const Scenario sound = nc4_under_dropout("0.8", "lost_sight_probability = 0\n");
+  // sound rule too, so the test asks that most of them fail without the default. The runs were
+  // found with ORCA's disc: the pair is compared there (`velocity_set = "text"`); under the
+  // engine profile's nonagon (docs/notes/2026-12-25-fidelity-2-velocity-set.md) the default
+  // must converge too, while only 2 of the 4 trajectories fail with the sound rule alone.
+  const std::string disc = "velocity_set = \"text\"\n";
+  const Scenario likely = nc4_under_dropout("0.8", "", disc);
+  const Scenario sound = nc4_under_dropout("0.8", "lost_sight_probability = 0\n", disc);
+  const Scenario nonagon = nc4_under_dropout("0.8");
   int sound_failed = 0;
   for (const long run : {95L, 103L, 119L, 127L}) {
-    const SimulationOutput a = simulate_run(likely, run, PolicyKind::Local, kDefaultCampaignSeed);
-    EXPECT_TRUE(a.result.outcome.converged())
-        << "run " << run << " (n = " << a.n << "): " << to_string(a.result.outcome.label);
+    for (const Scenario* sc : {&likely, &nonagon}) {
+      const SimulationOutput a = simulate_run(*sc, run, PolicyKind::Local, kDefaultCampaignSeed);
+      EXPECT_TRUE(a.result.outcome.converged())
+          << "run " << run << " (n = " << a.n << "): " << to_string(a.result.outcome.label);
+    }
     const SimulationOutput b2 = simulate_run(sound, run, PolicyKind::Local, kDefaultCampaignSeed);
     sound_failed += b2.result.outcome.converged() ? 0 : 1;
   }
