@@ -377,8 +377,8 @@ inline std::size_t solve_2d(const OrcaLine* lines, std::size_t n, double radius,
 /// as the 2-D LP's partial optimum and leaves as the velocity minimising the largest violation
 /// of lines[hard..n); lines[0..hard) (the engine's velocity set, item 5) are kept as they are.
 inline void solve_least_violation(const OrcaLine* lines, std::size_t n, std::size_t first_failed,
-                                  std::size_t hard, double radius,
-                                  std::vector<OrcaLine>& projected, Vec2& result) {
+                                  std::size_t hard, double radius, std::vector<OrcaLine>& projected,
+                                  Vec2& result) {
   double worst = 0.0;  // largest violation of the current result over lines[hard..i)
   for (std::size_t i = std::max(first_failed, hard); i < n; ++i) {
     const OrcaLine& li = lines[i];
@@ -416,16 +416,15 @@ constexpr double kCertificateMargin = 1e-9;
 /// Unit normals of the engine's velocity-set edges relative to the heading: cos, sin of 40 j
 /// degrees, j = 0..8 (edge j's midpoint is at heading + 40 j; its ends at +-20), mirror
 /// symmetric about the heading so that mirrored scenes give mirrored velocities.
-constexpr double kEdgeNormals[kVelocitySetEdges][2] = {
-    {1.0, 0.0},
-    {0.766044443118978, 0.6427876096865393},
-    {0.17364817766693041, 0.984807753012208},
-    {-0.5, 0.8660254037844387},
-    {-0.9396926207859083, 0.3420201433256689},
-    {-0.9396926207859083, -0.3420201433256689},
-    {-0.5, -0.8660254037844387},
-    {0.17364817766693041, -0.984807753012208},
-    {0.766044443118978, -0.6427876096865393}};
+constexpr double kEdgeNormals[kVelocitySetEdges][2] = {{1.0, 0.0},
+                                                       {0.766044443118978, 0.6427876096865393},
+                                                       {0.17364817766693041, 0.984807753012208},
+                                                       {-0.5, 0.8660254037844387},
+                                                       {-0.9396926207859083, 0.3420201433256689},
+                                                       {-0.9396926207859083, -0.3420201433256689},
+                                                       {-0.5, -0.8660254037844387},
+                                                       {0.17364817766693041, -0.984807753012208},
+                                                       {0.766044443118978, -0.6427876096865393}};
 /// cos 20 degrees: the nonagon's inscribed radius over its circumscribed one.
 constexpr double kInscribed = 0.9396926207859083;
 

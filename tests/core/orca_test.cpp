@@ -623,10 +623,10 @@ TEST(OrcaVelocitySet, NonagonProjectsOntoTheEdgeAndTurnsWithTheHeading) {
   // The certificate must not wave through a v_pref outside the nonagon (1.08 > 1.0337) but
   // may one inside it.
   const auto none = [](std::size_t) { return OrcaNeighbour{}; };
-  EXPECT_FALSE(orca_detail::preferred_is_certainly_allowed({0, 0}, {0, 0}, 0.3, pref, 0, none,
-                                                           nonagon));
-  EXPECT_TRUE(orca_detail::preferred_is_certainly_allowed({0, 0}, {0, 0}, 0.3, {0, 1.0}, 0, none,
-                                                          nonagon));
+  EXPECT_FALSE(
+      orca_detail::preferred_is_certainly_allowed({0, 0}, {0, 0}, 0.3, pref, 0, none, nonagon));
+  EXPECT_TRUE(
+      orca_detail::preferred_is_certainly_allowed({0, 0}, {0, 0}, 0.3, {0, 1.0}, 0, none, nonagon));
 }
 
 // A half-plane the disc can meet but the nonagon cannot. B overlaps A from below: A at 0, B at

@@ -295,10 +295,10 @@ TEST(Scenario, RulesProfilesSetEveryChoiceAndKeysOverrideOne) {
   EXPECT_EQ(t.simulation.orca.velocity_set, RuleChoice::Text);
   EXPECT_EQ(d.simulation.orca.velocities, RuleChoice::Text);
   EXPECT_EQ(d.simulation.update_phase, RuleChoice::Text);
-  const Scenario x = parse_scenario(
-      kMinimal + "[rules]\nvelocity_set = \"text\"\norca_velocities = \"engine\"\n" +
-          "update_phase = \"engine\"\n",
-      "t.toml");
+  const Scenario x =
+      parse_scenario(kMinimal + "[rules]\nvelocity_set = \"text\"\norca_velocities = \"engine\"\n" +
+                         "update_phase = \"engine\"\n",
+                     "t.toml");
   EXPECT_EQ(x.simulation.orca.velocity_set, RuleChoice::Text);
   EXPECT_EQ(x.simulation.orca.velocities, RuleChoice::Engine);
   EXPECT_EQ(x.simulation.update_phase, RuleChoice::Engine);
