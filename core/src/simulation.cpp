@@ -122,7 +122,10 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   m.next_sense_s.resize(n);
   std::vector<double> phases(n);
   for (std::size_t r = 0; r < n; ++r) {
-    Rng rng(derive_seed(seed, r, seed_stream::kSchedulePhase));
+    // Engine: robot 0's draw for every robot, one phase per run (the frame timing of the
+    // engine's shared timer start, which the run seed stands for).
+    const bool shared = params_.update_phase == RuleChoice::Engine;
+    Rng rng(derive_seed(seed, shared ? 0 : r, seed_stream::kSchedulePhase));
     const double phase = rng.uniform01();
     phases[r] = phase;
     state_.next_update_s[r] = phase * params_.update_period_s;
@@ -141,6 +144,9 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   // Size every scratch once.
   m.next_speed.resize(n);
   m.next_turn.resize(n);
+  if (params_.orca.velocities == RuleChoice::Engine)
+    for (std::vector<double>* column : {&m.hol_x, &m.hol_y, &m.next_hol_x, &m.next_hol_y})
+      column->assign(n, 0.0);
   for (std::vector<double>* column :
        {&m.err_speed, &m.err_along, &m.err_across, &m.theta, &m.end_heading, &m.end_sin, &m.end_cos,
         &m.pref_x, &m.pref_y, &m.chord_heading, &m.chord_sin, &m.chord_cos, &m.chord_x, &m.chord_y})
@@ -240,7 +246,8 @@ void Simulation::size_chunk_scratch() {
   const std::size_t longest = std::max(bound, m.near.size());
   for (std::size_t c = 0; c < m.chunks; ++c) {
     StepChunk& k = m.chunk[c];
-    k.orca.reserve(static_cast<std::size_t>(params_.orca_max_neighbours));
+    k.orca.reserve(static_cast<std::size_t>(params_.orca_max_neighbours) +
+                   (params_.orca.velocity_set == RuleChoice::Engine ? kVelocitySetEdges : 0));
     if (k.near.size() < longest) k.near.resize(longest);
     if (k.select_d2.size() < longest) k.select_d2.resize(longest);
     // Absent robots (faults) stay in the index: a query may then return any robot.
