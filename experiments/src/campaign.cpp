@@ -95,6 +95,17 @@ int step_threads_for(int jobs, std::size_t runs) {
       1, jobs / static_cast<int>(std::min<std::size_t>(runs, static_cast<std::size_t>(jobs))));
 }
 
+int StepThreadShare::threads() const {
+  return step_threads_for(jobs_, unfinished_.load(std::memory_order_relaxed));
+}
+
+void StepThreadShare::run_finished() {
+  // Never below zero: a phase's runs finish once each.
+  std::size_t left = unfinished_.load(std::memory_order_relaxed);
+  while (left > 0 && !unfinished_.compare_exchange_weak(left, left - 1)) {
+  }
+}
+
 int effective_jobs(int jobs) {
   if (jobs > 0) return jobs;
   const unsigned hc = std::thread::hardware_concurrency();
@@ -138,7 +149,16 @@ void run_parallel(int jobs, const std::vector<std::size_t>& order, Body&& body) 
       }
     }
   };
-  run_on_workers(jobs, [&] {
+  // One TBB worker more than `jobs` may exist, never more than `jobs` at work: the campaign's
+  // arena holds `jobs` threads, and the runs in flight ask for `jobs` step threads together at
+  // most (StepThreadShare). Why the spare one: a campaign worker that finds no run left
+  // returns to TBB's pool and may join a running run's step arena, but when that worker is
+  // this thread it waits in group.wait() below and cannot; without a spare, a run left alone
+  // would then find no free thread to take its second chunk of work.
+  const tbb::global_control spare(tbb::global_control::max_allowed_parallelism,
+                                  static_cast<std::size_t>(std::max(jobs, 1)) + 1);
+  tbb::task_arena campaign_arena(std::max(jobs, 1));
+  campaign_arena.execute([&] {
     // One worker: this thread does the work. As a task it could be taken by the arena's TBB
     // worker while this thread sat in wait(), and the run's own step arena
     // (Simulation::set_threads) would then find no free thread under the jobs limit.
@@ -201,7 +221,10 @@ SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_ki
   }
   Simulation sim(space, sc.simulation, config.initial, *policy,
                  derive_seed(seed, seed_stream::kSimulation), std::move(events));
-  sim.set_threads(options.step_threads);  // sequential below kParallelMinRobots robots
+  // Sequential below kParallelMinRobots robots; a paired run's second simulation starts with
+  // what the share gives by then.
+  int step_threads = std::max(options.step_threads, options.share ? options.share->threads() : 1);
+  sim.set_threads(step_threads);
   if (!options.record_times.empty()) sim.record_at(options.record_times);
   std::unique_ptr<TraceWriter> writer;
   if (trace && trace->traces(run)) {
@@ -230,11 +253,16 @@ SimulationOutput simulate_run(const Scenario& sc, long run, PolicyKind policy_ki
   }
   SimulationOutput out;
   out.n = static_cast<int>(config.initial.positions.size());
-  if (progress || cancel) {
+  const StepThreadShare* const share = options.share;
+  if (progress || cancel || share) {
     const auto start = Clock::now();
     double next_line = kRunProgressWallS;
     out.result = sim.run([&](double t) {
       if (cancel && cancel->load(std::memory_order_relaxed)) throw CampaignCancelled();
+      if (share && share->threads() > step_threads) {  // other runs of the phase have finished
+        step_threads = share->threads();
+        sim.set_threads(step_threads);
+      }
       if (!progress) return;
       const double wall = std::chrono::duration<double>(Clock::now() - start).count();
       if (wall < next_line) return;
@@ -324,6 +352,7 @@ RunRecord execute_task(const Scenario& sc, const Task& task, std::uint64_t campa
                               .progress = options.progress,
                               .probes = options.probes,
                               .step_threads = options.step_threads,
+                              .share = options.share,
                               .cancel = options.cancel,
                               .events = options.events};
   const SimulationOutput main = simulate_run(sc, task.run, measured, campaign_seed, run_options);
@@ -569,15 +598,16 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
     }
     return true;
   };
-  // Threads inside each run's step when a phase has fewer runs than workers (campaign.hpp).
-  const int threads1 = step_threads_for(jobs, phase1.size());
-  const int threads2 = step_threads_for(jobs, phase2.size());
-  const auto task_options = [&](const TraceOptions* trace, int step_threads) {
+  // Threads inside each run's step: a phase's runs share the workers, and the last ones in
+  // flight take those the others freed (StepThreadShare, campaign.hpp).
+  StepThreadShare share1(jobs, phase1.size()), share2(jobs, phase2.size());
+  const auto task_options = [&](const TraceOptions* trace, const StepThreadShare& share) {
     return TaskOptions{.trace = trace,
                        .own_peak_memory = jobs == 1,
                        .progress = !opt.quiet,
                        .probes = opt.probes,
-                       .step_threads = step_threads,
+                       .step_threads = share.threads(),
+                       .share = &share,
                        .cancel = opt.cancel,
                        .events = opt.events};
   };
@@ -585,18 +615,18 @@ CampaignResult run_campaign(std::span<const Scenario> scenarios, const CampaignO
     const Task& t = tasks[k];
     // A reference computed only because a local run needs it (another shard owns it, or
     // --run I with I > 0) is not traced: it is not a run this command was asked for.
-    return commit(t,
-                  execute_task(scenarios[t.scenario], t, opt.seed, reports::kUndefined,
-                               task_options(mine(t) ? &opt.trace : nullptr, threads1)),
-                  mine(t));
+    RunRecord r = execute_task(scenarios[t.scenario], t, opt.seed, reports::kUndefined,
+                               task_options(mine(t) ? &opt.trace : nullptr, share1));
+    share1.run_finished();
+    return commit(t, std::move(r), mine(t));
   });
   if (!stopped)
     run_parallel(jobs, phase2, [&](std::size_t k) {
       const Task& t = tasks[k];
-      return commit(t,
-                    execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario],
-                                 task_options(&opt.trace, threads2)),
-                    true);
+      RunRecord r = execute_task(scenarios[t.scenario], t, opt.seed, reference[t.scenario],
+                                 task_options(&opt.trace, share2));
+      share2.run_finished();
+      return commit(t, std::move(r), true);
     });
   result.computed = committed;
   result.stopped = stopped;

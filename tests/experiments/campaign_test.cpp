@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../support/scratch_dir.hpp"
@@ -178,6 +181,106 @@ TEST(Campaign, StepThreadsRule) {
   EXPECT_EQ(step_threads_for(8, 1), 8);
   EXPECT_EQ(step_threads_for(7, 2), 3);
   EXPECT_EQ(step_threads_for(4, 0), 1);
+}
+
+TEST(Campaign, StepThreadShareGrowsAsRunsFinish) {
+  StepThreadShare two(2, 2);
+  EXPECT_EQ(two.threads(), 1);
+  two.run_finished();
+  EXPECT_EQ(two.threads(), 2);  // the run left alone gets both workers
+  two.run_finished();
+  two.run_finished();  // one call too many: never below zero runs
+  EXPECT_EQ(two.threads(), 1);  // step_threads_for(2, 0)
+  StepThreadShare eight(8, 650);
+  for (int k = 0; k < 647; ++k) eight.run_finished();
+  EXPECT_EQ(eight.threads(), 2);  // three left: floor(8 / 3)
+  eight.run_finished();
+  EXPECT_EQ(eight.threads(), 4);
+  eight.run_finished();
+  EXPECT_EQ(eight.threads(), 8);
+}
+
+namespace {
+/// Records the step's chunk count at the first step and its largest over the run; the long
+/// run's probe holds its simulation at step 2 until the short run's probe has finished, so the
+/// short run is over before the long one reaches its first one-second check.
+using swarmform::kChunksPerThread;
+using swarmform::Simulation;
+using swarmform::SimulationResult;
+struct ChunkProbe final : RunProbe {
+  ChunkProbe(bool waits, std::atomic<bool>& short_done) : waits(waits), short_done(short_done) {}
+  bool wants_steps() const override { return true; }
+  void step(const Simulation& sim) override {
+    if (first == 0) first = sim.step_chunks();
+    most = std::max(most, sim.step_chunks());
+    if (waits && ++calls == 3)  // t = 0, then after steps 1 and 2
+      while (!short_done.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  void finish(const Simulation&, const SimulationResult&, ProbeValues& out) override {
+    out.emplace_back("first_chunks", static_cast<double>(first));
+    out.emplace_back("most_chunks", static_cast<double>(most));
+    if (!waits) short_done = true;
+  }
+  bool waits;
+  std::atomic<bool>& short_done;
+  std::size_t first = 0, most = 0;
+  int calls = 0;
+};
+
+Scenario large_local(const std::string& name, double time_limit_s) {
+  return parse_scenario("name = \"" + name + R"("
+[formation]
+spacing_m = 1.4
+columns = "square"
+[robots]
+generator = "disc"
+count = 2400
+radius_min_m = 1.0
+radius_max_m = 1.0
+fit_radius = true
+min_separation_m = 0.8
+[policy]
+kind = "local"
+pairing = "none"
+[simulation]
+time_limit_s = )" + std::to_string(time_limit_s) + R"(
+[runs]
+count = 1
+)",
+                        name + ".toml");
+}
+}  // namespace
+
+TEST(Campaign, RunLeftAloneTakesTheFreedWorkers) {
+  // Two 2,400-robot runs on --jobs 2 start on one step thread each; once the short one has
+  // finished, the long one re-splits its step over both workers at its next one-second check
+  // (StepThreadShare). Its record is the --jobs 1 record.
+  const std::vector<Scenario> scs{large_local("long", 3.0), large_local("short", 0.5)};
+  std::atomic<bool> short_done{false};
+  CampaignOptions o = options(fresh_dir("left-alone-2"), 2);
+  o.probes.push_back({"chunks", {"first_chunks", "most_chunks"}, [&](const ProbeRun& about) {
+                        return std::make_unique<ChunkProbe>(about.scenario.name == "long",
+                                                            short_done);
+                      }});
+  const CampaignResult res = run_campaign(scs, o);
+  ASSERT_EQ(res.records.size(), 2u);
+  for (const auto& r : res.records) {
+    const auto value = [&](const std::string& key) {
+      for (const auto& [k, v] : r.probes)
+        if (k == key) return v;
+      return -1.0;
+    };
+    EXPECT_EQ(value("first_chunks"), 1.0) << r.scenario;  // two runs: one thread each
+    if (r.scenario == "long")
+      EXPECT_EQ(value("most_chunks"), 2.0 * kChunksPerThread);  // both threads, 4 chunks each
+    else
+      EXPECT_EQ(value("most_chunks"), 1.0);
+  }
+  // The same records without the probe on --jobs 1 and 2.
+  const fs::path one = fresh_dir("left-alone-j1"), two = fresh_dir("left-alone-j2");
+  run_campaign(scs, options(one, 1));
+  run_campaign(scs, options(two, 2));
+  EXPECT_EQ(deterministic_jsonl(one), deterministic_jsonl(two));
 }
 
 TEST(Campaign, OneLargeRunGivesTheSameRecordOnEveryJobCount) {

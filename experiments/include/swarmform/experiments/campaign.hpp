@@ -200,6 +200,28 @@ inline constexpr double kRunProgressWallS = 10.0;
 /// Called after every physics step (and at t = 0) with the simulation and its goal policy.
 using RunWatch = std::function<void(const Simulation&, const GoalPolicy&)>;
 
+/// The workers of one campaign phase, shared among the steps of its runs while they run. A
+/// run polls threads() once per simulated second and re-splits its step
+/// (Simulation::set_threads) when the answer grew, so the last runs of a phase take the
+/// workers the finished ones freed: a sweep's largest run, started beside the second largest
+/// on one step thread, gets both threads of `--jobs 2` once that one has finished.
+/// threads() = step_threads_for(jobs, runs not yet finished); it never falls within a phase,
+/// and the runs in flight never ask for more than `jobs` threads together. Records do not
+/// depend on it (the core's determinism contract). Thread-safe; O(1).
+class StepThreadShare {
+ public:
+  /// `jobs` workers (>= 1) shared by a phase of `runs` runs.
+  StepThreadShare(int jobs, std::size_t runs) : jobs_(jobs), unfinished_(runs) {}
+  /// Threads a run of the phase may use inside its step now (>= 1).
+  int threads() const;
+  /// One run of the phase has finished (called once per run, after its last simulation).
+  void run_finished();
+
+ private:
+  int jobs_;
+  std::atomic<std::size_t> unfinished_;
+};
+
 /// What simulate_run() does beside the run itself. The defaults are a plain run: no frames,
 /// no trace, no watch, no progress lines, no probes, one thread in the step, no cancel, no
 /// events beyond the scenario's. None of them changes the result (SimulationOutput) except
@@ -224,6 +246,9 @@ struct SimulateOptions {
   /// Threads inside the step (Simulation::set_threads; the campaign passes
   /// step_threads_for()), >= 1; no effect on the result.
   int step_threads = 1;
+  /// With a share, the run starts on step_threads and takes share->threads() threads
+  /// whenever that grew, checked once per simulated second. Null: step_threads throughout.
+  const StepThreadShare* share = nullptr;
   /// CampaignOptions::cancel: set, the run stops by throwing CampaignCancelled. Null: no stop.
   const std::atomic<bool>* cancel = nullptr;
   /// Run events added to the simulation (EventFactory), after the scenario's own; their
@@ -250,6 +275,7 @@ struct TaskOptions {
   /// RunRecord::probes, after the outputs of the run's events.
   std::span<const ProbeFactory> probes{};
   int step_threads = 1;                       ///< SimulateOptions::step_threads
+  const StepThreadShare* share = nullptr;     ///< SimulateOptions::share
   const std::atomic<bool>* cancel = nullptr;  ///< SimulateOptions::cancel
   /// Run events (EventFactory) acting on every simulation of the task (the record's, its
   /// paired optimal one), after the scenario's own.
