@@ -35,6 +35,51 @@ void OrcaWaits::observe(const Simulation& sim) {
   text.infeasible = RuleChoice::Text;
   const double orca_d2 = p.orca_neighbour_distance_m * p.orca_neighbour_distance_m;
   const auto max_k = static_cast<std::size_t>(p.orca_max_neighbours);
+  // A uniform grid of cells as wide as the ORCA distance over the robots that ORCA sees (taking
+  // part, or a stopped robot's disc): every neighbour within the distance is in the 3 x 3
+  // cells around a robot's own. The candidates are then sorted by (distance, id), so the
+  // grid changes only the cost (O(n) per call instead of O(n^2)), not the answer.
+  double min_x = 0, min_y = 0, max_x = 0, max_y = 0;
+  bool first = true;
+  for (std::size_t j = 0; j < n; ++j) {
+    if (!sim.takes_part(static_cast<int>(j)) && !sim.is_obstacle(static_cast<int>(j))) continue;
+    min_x = first ? s.x[j] : std::min(min_x, s.x[j]);
+    max_x = first ? s.x[j] : std::max(max_x, s.x[j]);
+    min_y = first ? s.y[j] : std::min(min_y, s.y[j]);
+    max_y = first ? s.y[j] : std::max(max_y, s.y[j]);
+    first = false;
+  }
+  cell_size_ = p.orca_neighbour_distance_m;
+  const auto cell_of = [this](double v, double lo) {
+    return static_cast<long>(std::floor((v - lo) / cell_size_));
+  };
+  // Cells at least as wide as the ORCA distance, wider when a far-off robot would make more
+  // cells than 16 per robot (the 3 x 3 neighbourhood still holds every neighbour).
+  for (;;) {
+    grid_w_ = first ? 1 : cell_of(max_x, min_x) + 1;
+    grid_h_ = first ? 1 : cell_of(max_y, min_y) + 1;
+    if (static_cast<double>(grid_w_) * static_cast<double>(grid_h_) <=
+        16.0 * static_cast<double>(n) + 1024.0)
+      break;
+    cell_size_ *= 2.0;
+  }
+  const auto cells = static_cast<std::size_t>(grid_w_ * grid_h_);
+  cell_start_.assign(cells + 1, 0);
+  cell_ids_.resize(n);
+  for (int pass = 0; pass < 2; ++pass) {  // count, then place (a counting sort by cell)
+    if (pass == 1) {
+      for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+      cell_fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!sim.takes_part(static_cast<int>(j)) && !sim.is_obstacle(static_cast<int>(j))) continue;
+      const auto c = static_cast<std::size_t>(cell_of(s.y[j], min_y) * grid_w_ + cell_of(s.x[j], min_x));
+      if (pass == 0)
+        ++cell_start_[c + 1];
+      else
+        cell_ids_[cell_fill_[c]++] = static_cast<std::uint32_t>(j);
+    }
+  }
   long waits = 0, empties = 0, mismatches = 0;
   for (std::size_t r = 0; r < n; ++r) {
     const int id = static_cast<int>(r);
@@ -55,13 +100,18 @@ void OrcaWaits::observe(const Simulation& sim) {
     // ties by smaller id (movement_step.cpp), distances as it computes them.
     const Vec2 pos{s.x[r], s.y[r]};
     cand_.clear();
-    for (std::size_t j = 0; j < n; ++j) {
-      if (j == r || (!sim.takes_part(static_cast<int>(j)) && !sim.is_obstacle(static_cast<int>(j))))
-        continue;
-      const double dx = s.x[j] - pos.x, dy = s.y[j] - pos.y;
-      const double d2 = dx * dx + dy * dy;
-      if (d2 <= orca_d2) cand_.emplace_back(d2, static_cast<int>(j));
-    }
+    const long cx = cell_of(pos.x, min_x), cy = cell_of(pos.y, min_y);
+    for (long gy = std::max(cy - 1, 0L); gy <= std::min(cy + 1, grid_h_ - 1); ++gy)
+      for (long gx = std::max(cx - 1, 0L); gx <= std::min(cx + 1, grid_w_ - 1); ++gx) {
+        const auto cell = static_cast<std::size_t>(gy * grid_w_ + gx);
+        for (std::uint32_t q = cell_start_[cell]; q < cell_start_[cell + 1]; ++q) {
+          const std::size_t j = cell_ids_[q];
+          if (j == r) continue;
+          const double dx = s.x[j] - pos.x, dy = s.y[j] - pos.y;
+          const double d2 = dx * dx + dy * dy;
+          if (d2 <= orca_d2) cand_.emplace_back(d2, static_cast<int>(j));
+        }
+      }
     const std::size_t found = std::min(cand_.size(), max_k);
     std::partial_sort(cand_.begin(), cand_.begin() + static_cast<std::ptrdiff_t>(found),
                       cand_.end());

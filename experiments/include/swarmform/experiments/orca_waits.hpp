@@ -13,7 +13,7 @@
 /// - **empty sets**: robot-steps whose ORCA constraints have no common point inside the
 ///   allowed velocity set, recomputed from the state the movement step reads (positions,
 ///   driven velocities, headings): the k nearest robots within the ORCA distance by
-///   (distance, id), found by brute force, and core's orca_velocity() asked with
+///   (distance, id), found over a grid of its own (not the core's lists), and core's orca_velocity() asked with
 ///   infeasible = engine (zero means "no feasible velocity or the optimum is 0") and, when it
 ///   answers zero, with infeasible = text (a non-zero least-violation velocity tells the two
 ///   apart). The feasible set does not depend on v_pref, so the goal updates of the next step
@@ -37,8 +37,8 @@ namespace swarmform::experiments {
 class OrcaWaits {
  public:
   /// Observes `sim` at its current time: at t = 0 (no step taken yet) only the empty sets are
-  /// counted. Cost O(n^2) per call for n robots (brute-force neighbours) plus one or two ORCA
-  /// solves per robot; allocates only on the first call and when the neighbour count grows.
+  /// counted. Cost O(n) per call for n robots of roughly even density (a grid of cells as wide as the
+  /// ORCA distance) plus one or two ORCA solves per robot; allocates only on the first call and when the neighbour count grows.
   void observe(const Simulation& sim);
 
   /// What the observations up to time `end_s` [s] amount to (end_s: the run's t_c, or its end
@@ -71,6 +71,11 @@ class OrcaWaits {
   std::vector<std::pair<double, int>> cand_;  // scratch: (squared distance, id)
   std::vector<OrcaNeighbour> near_;           // scratch: the ORCA neighbours
   OrcaScratch scratch_;
+  double cell_size_ = 3.0;                 // the grid's cell width [m] (the ORCA distance)
+  long grid_w_ = 1, grid_h_ = 1;           // cells across, down
+  std::vector<std::uint32_t> cell_start_;  // (cells + 1) first entry of each cell in cell_ids_
+  std::vector<std::uint32_t> cell_fill_;   // (cells) scratch of the counting sort
+  std::vector<std::uint32_t> cell_ids_;    // robot ids by cell
 };
 
 /// Probe keys, in the order the probe writes them.
@@ -81,7 +86,7 @@ inline constexpr const char* kOrcaWaitKeys[] = {
     "orca_waits.mismatch_robot_steps"};
 
 /// A ProbeFactory (campaign.hpp) that observes every simulation with OrcaWaits and writes
-/// kOrcaWaitKeys into the record's probes. Costs the O(n^2) per step above.
+/// kOrcaWaitKeys into the record's probes. Costs OrcaWaits::observe() per step.
 ProbeFactory orca_waits_probe();
 
 }  // namespace swarmform::experiments
