@@ -5,6 +5,7 @@
 /// empty sets recomputed from the state), one CSV row per run on stdout. A diagnostic for
 /// tracing Table 3.2's offset run by run (docs/notes/2026-12-25-fidelity-2-table-3-2-trace.md);
 /// it observes the runs only, so the records are those of the campaign.
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -30,12 +31,13 @@ struct OrcaWaitsOptions {
   int jobs = 1;
 };
 
-/// "%.17g" so that a script reads back the record's bits; "nan" for undefined values.
+/// The shortest text that reads back as the same double, as runs.csv and runs.jsonl write
+/// numbers (records_io.cpp), so a row compares with the record as text; "nan" when undefined.
 std::string number(double x) {
   if (!std::isfinite(x)) return "nan";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
 }
 
 void run_orca_waits(const OrcaWaitsOptions& o) {

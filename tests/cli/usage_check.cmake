@@ -9,7 +9,7 @@ endif()
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
 set(verbs "list, merge, report, reproduce, run, show, study, sweep")
-set(dev_verbs "assign, bench-compare, bench-history, orca, science-check, step-bench")
+set(dev_verbs "assign, bench-compare, bench-history, orca, orca-waits, science-check, step-bench")
 
 # Runs ARGN, expects exit status `code` and `text` at the start of a line of stderr (code 2) or
 # anywhere in stdout (code 0).
