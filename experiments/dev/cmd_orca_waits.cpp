@@ -26,8 +26,8 @@ namespace {
 struct OrcaWaitsOptions {
   std::string scenario;
   std::uint64_t seed = experiments::kDefaultCampaignSeed;
-  std::string rules;          ///< "" (the file's), "text" or "engine"
-  std::string robots = "";    ///< "MIN:MAX": only runs with MIN <= n <= MAX; "": every run
+  std::string rules;        ///< "" (the file's), "text" or "engine"
+  std::string robots = "";  ///< "MIN:MAX": only runs with MIN <= n <= MAX; "": every run
   int jobs = 1;
 };
 
@@ -69,7 +69,8 @@ void run_orca_waits(const OrcaWaitsOptions& o) {
                                              experiments::TaskOptions{.probes = probes});
     });
   });
-  std::string out = "scenario,rules,campaign_seed,run,n,label,convergence_time_s,optimal_time_s,ratio";
+  std::string out =
+      "scenario,rules,campaign_seed,run,n,label,convergence_time_s,optimal_time_s,ratio";
   for (const char* key : experiments::kOrcaWaitKeys) {
     out += ',';
     out += key;
@@ -88,8 +89,7 @@ void run_orca_waits(const OrcaWaitsOptions& o) {
     out.pop_back();
     // This scenario's own events come first in the probes; ours are the last keys.
     const std::size_t ours = std::size(experiments::kOrcaWaitKeys);
-    for (std::size_t k = r.probes.size() - ours; k < r.probes.size(); ++k)
-    {
+    for (std::size_t k = r.probes.size() - ours; k < r.probes.size(); ++k) {
       out += ',';
       out += number(r.probes[k].second);
     }

@@ -1,5 +1,5 @@
 // OrcaWaits (orca_waits.hpp): the waits read off the drive's output, the empty ORCA sets
-// recomputed from the state by brute force. The two are kept independent on purpose: the
+// recomputed from the state over a grid of its own. The two are kept independent on purpose: the
 // recomputation shares only orca_velocity() with the movement step, not its neighbour lists,
 // its certificate or its column form, so their agreement under the engine's wait checks both.
 #include "swarmform/experiments/orca_waits.hpp"
@@ -73,7 +73,8 @@ void OrcaWaits::observe(const Simulation& sim) {
     }
     for (std::size_t j = 0; j < n; ++j) {
       if (!sim.takes_part(static_cast<int>(j)) && !sim.is_obstacle(static_cast<int>(j))) continue;
-      const auto c = static_cast<std::size_t>(cell_of(s.y[j], min_y) * grid_w_ + cell_of(s.x[j], min_x));
+      const auto c =
+          static_cast<std::size_t>(cell_of(s.y[j], min_y) * grid_w_ + cell_of(s.x[j], min_x));
       if (pass == 0)
         ++cell_start_[c + 1];
       else
@@ -124,9 +125,11 @@ void OrcaWaits::observe(const Simulation& sim) {
     const Vec2 heading{s.heading_cos[r], s.heading_sin[r]};
     const Vec2 v_pref = preferred_velocity(pos, {s.goal_x[r], s.goal_y[r]}, p.drive);
     bool empty = false;
-    const Vec2 v = orca_velocity(pos, velocity, s.radius[r], v_pref, near_, engine, scratch_, heading);
+    const Vec2 v =
+        orca_velocity(pos, velocity, s.radius[r], v_pref, near_, engine, scratch_, heading);
     if (v.x == 0.0 && v.y == 0.0) {
-      const Vec2 w = orca_velocity(pos, velocity, s.radius[r], v_pref, near_, text, scratch_, heading);
+      const Vec2 w =
+          orca_velocity(pos, velocity, s.radius[r], v_pref, near_, text, scratch_, heading);
       empty = !(w.x == 0.0 && w.y == 0.0);
     }
     empty_prev_[r] = empty ? 1 : 0;

@@ -61,13 +61,13 @@ class OrcaWaits {
   struct WaitRun {
     long first = 0, last = 0;
   };
-  bool defined_ = true;                   // false for orca_velocities = engine
-  long steps_seen_ = -1;                  // step count of the last observation
-  std::vector<long> wait_per_step_;       // [k]: waits in step k ([0] = 0)
-  std::vector<long> empty_per_step_;      // [k]: empty sets of the state after step k
-  std::vector<long> mismatch_per_step_;   // [k]: wait in step k != empty set after step k - 1
-  std::vector<std::uint8_t> empty_prev_;  // (robots) empty set at the previous observation
-  std::vector<std::vector<WaitRun>> runs_;  // (robots) its runs of waits, in time order
+  bool defined_ = true;                       // false for orca_velocities = engine
+  long steps_seen_ = -1;                      // step count of the last observation
+  std::vector<long> wait_per_step_;           // [k]: waits in step k ([0] = 0)
+  std::vector<long> empty_per_step_;          // [k]: empty sets of the state after step k
+  std::vector<long> mismatch_per_step_;       // [k]: wait in step k != empty set after step k - 1
+  std::vector<std::uint8_t> empty_prev_;      // (robots) empty set at the previous observation
+  std::vector<std::vector<WaitRun>> runs_;    // (robots) its runs of waits, in time order
   std::vector<std::pair<double, int>> cand_;  // scratch: (squared distance, id)
   std::vector<OrcaNeighbour> near_;           // scratch: the ORCA neighbours
   OrcaScratch scratch_;
@@ -79,11 +79,13 @@ class OrcaWaits {
 };
 
 /// Probe keys, in the order the probe writes them.
-inline constexpr const char* kOrcaWaitKeys[] = {
-    "orca_waits.wait_robot_s",       "orca_waits.empty_set_robot_s",
-    "orca_waits.wait_last_quarter_robot_s", "orca_waits.waited_robots",
-    "orca_waits.longest_wait_s",     "orca_waits.last_wait_s",
-    "orca_waits.mismatch_robot_steps"};
+inline constexpr const char* kOrcaWaitKeys[] = {"orca_waits.wait_robot_s",
+                                                "orca_waits.empty_set_robot_s",
+                                                "orca_waits.wait_last_quarter_robot_s",
+                                                "orca_waits.waited_robots",
+                                                "orca_waits.longest_wait_s",
+                                                "orca_waits.last_wait_s",
+                                                "orca_waits.mismatch_robot_steps"};
 
 /// A ProbeFactory (campaign.hpp) that observes every simulation with OrcaWaits and writes
 /// kOrcaWaitKeys into the record's probes. Costs OrcaWaits::observe() per step.
