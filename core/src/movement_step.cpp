@@ -356,8 +356,30 @@ void Simulation::move_robots() {
   }
   // ... then commits: integrate every robot over the step (each chunk its own robots).
   m.kin_current = false;  // the integration moves the robots
+  const bool sweep = params_.contact_response == RuleChoice::Engine;
+  if (sweep) {
+    std::copy(state_.x.begin(), state_.x.end(), m.sweep_x0.begin());
+    std::copy(state_.y.begin(), state_.y.end(), m.sweep_y0.begin());
+  }
   m.for_chunks(integrate_chunk);
   m.pair_count = pair_count;
+  if (sweep) {
+    // The engine's swept moves, one robot after the other (a serial pass: the order is the
+    // behaviour). Speed and velocity stay the commanded ones, as the engine's movement
+    // component sets Velocity before its sweep; the path length counts the distance moved.
+    std::copy(state_.x.begin(), state_.x.end(), m.sweep_px.begin());
+    std::copy(state_.y.begin(), state_.y.end(), m.sweep_py.begin());
+    sweep_and_slide(state_.x, state_.y, state_.radius, m.sweep_x0, m.sweep_y0,
+                                    std::span<const CandidatePair>(pairs, pair_count), m.sweep,
+                                    m.robot_faults ? std::span<const std::uint8_t>(m.fixed)
+                                                   : std::span<const std::uint8_t>());
+    for (std::size_t r = 0, n = state_.size(); r < n; ++r) {
+      if (state_.x[r] == m.sweep_px[r] && state_.y[r] == m.sweep_py[r]) continue;
+      const Vec2 from{m.sweep_x0[r], m.sweep_y0[r]};
+      state_.path_length[r] += abs(Vec2{state_.x[r], state_.y[r]} - from) -
+                               abs(Vec2{m.sweep_px[r], m.sweep_py[r]} - from);
+    }
+  }
 }
 
 }  // namespace swarmform

@@ -1,5 +1,6 @@
 #include "swarmform/core/physics.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "swarmform/core/det_math.hpp"
@@ -101,6 +102,93 @@ OverlapStats resolve_overlaps(std::span<double> xs, std::span<double> ys,
                           static_cast<std::uint32_t>(p.j));
   }
   return stats;
+}
+
+namespace {
+
+/// Earliest t in [0, 1] at which a disc moving from p along d first touches the disc at q
+/// (centre distance R), or a value > 1 for none. Touching or overlapping at t = 0 blocks only
+/// a move towards q (d . (p - q) < 0).
+double first_contact(Vec2 p, Vec2 d, Vec2 q, double R) {
+  const Vec2 w = p - q;
+  const double a = dot(d, d), half_b = dot(d, w), c = dot(w, w) - R * R;
+  if (half_b >= 0.0 || a == 0.0) return 2.0;  // not approaching
+  if (c <= 0.0) return 0.0;                   // in contact already, moving in
+  const double disc = half_b * half_b - a * c;
+  if (disc < 0.0) return 2.0;  // the line passes by
+  const double t = (-half_b - std::sqrt(disc)) / a;
+  return t < 0.0 ? 0.0 : t;
+}
+
+}  // namespace
+
+long sweep_and_slide(std::span<double> xs, std::span<double> ys, std::span<const double> radii,
+                     std::span<const double> start_x, std::span<const double> start_y,
+                     std::span<const CandidatePair> pairs, SweepScratch& s,
+                     std::span<const std::uint8_t> fixed) {
+  const std::size_t n = xs.size();
+  // Both directions of every candidate pair, robot by robot (pairs keep their order).
+  if (s.start.size() < n + 1) s.start.resize(n + 1);
+  if (s.fill.size() < n) s.fill.resize(n);
+  if (s.ids.size() < 2 * pairs.size()) s.ids.resize(2 * pairs.size());
+  std::fill(s.start.begin(), s.start.begin() + static_cast<std::ptrdiff_t>(n + 1), 0);
+  for (const CandidatePair& p : pairs) {
+    ++s.start[static_cast<std::size_t>(p.i) + 1];
+    ++s.start[static_cast<std::size_t>(p.j) + 1];
+  }
+  for (std::size_t r = 0; r < n; ++r) s.start[r + 1] += s.start[r];
+  std::copy(s.start.begin(), s.start.begin() + static_cast<std::ptrdiff_t>(n), s.fill.begin());
+  for (const CandidatePair& p : pairs) {
+    s.ids[static_cast<std::size_t>(s.fill[static_cast<std::size_t>(p.i)]++)] = p.j;
+    s.ids[static_cast<std::size_t>(s.fill[static_cast<std::size_t>(p.j)]++)] = p.i;
+  }
+  long hits = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    const Vec2 from{start_x[r], start_y[r]};
+    const Vec2 to{xs[r], ys[r]};
+    if (!fixed.empty() && fixed[r]) continue;
+    const int b = s.start[r], e = s.start[r + 1];
+    if (b == e || (to.x == from.x && to.y == from.y)) continue;  // nothing to meet, or no move
+    // Partner j's position now: final if it moved already (lower id), else its start.
+    const auto at = [&](std::size_t j) {
+      return j < r ? Vec2{xs[j], ys[j]} : Vec2{start_x[j], start_y[j]};
+    };
+    // Earliest contact along a segment; ties by the order of the list (robot order).
+    const auto sweep = [&](Vec2 p, Vec2 d, Vec2& normal) {
+      double best = 2.0;
+      for (int k = b; k < e; ++k) {
+        const auto j = static_cast<std::size_t>(s.ids[static_cast<std::size_t>(k)]);
+        const Vec2 q = at(j);
+        const double t = first_contact(p, d, q, radii[r] + radii[j]);
+        if (t < best) {
+          best = t;
+          normal = p + t * d - q;
+        }
+      }
+      return best;
+    };
+    Vec2 d = to - from, normal{};
+    const double t1 = sweep(from, d, normal);
+    if (t1 > 1.0) continue;  // free: the planned end stands
+    ++hits;
+    Vec2 p = from + t1 * d;
+    // The rest of the move projected on the contact's tangent (UE SlideAlongSurface).
+    const double len = abs(normal);
+    if (len > 0.0) {
+      const Vec2 nrm = normal / len;
+      const Vec2 rest = (1.0 - t1) * d;
+      const Vec2 slide = rest - dot(rest, nrm) * nrm;
+      if (slide.x != 0.0 || slide.y != 0.0) {
+        Vec2 normal2{};
+        const double t2 = sweep(p, slide, normal2);
+        if (t2 <= 1.0) ++hits;
+        p = p + std::min(t2, 1.0) * slide;
+      }
+    }
+    xs[r] = p.x;
+    ys[r] = p.y;
+  }
+  return hits;
 }
 
 }  // namespace swarmform

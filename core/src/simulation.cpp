@@ -152,6 +152,12 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
         &m.pref_x, &m.pref_y, &m.chord_heading, &m.chord_sin, &m.chord_cos, &m.chord_x, &m.chord_y})
     column->resize(n);
   m.chord_ids.resize(n);
+  if (params_.contact_response == RuleChoice::Engine) {
+    for (std::vector<double>* column : {&m.sweep_x0, &m.sweep_y0, &m.sweep_px, &m.sweep_py})
+      column->resize(n);
+    m.sweep.start.resize(n + 1);
+    m.sweep.fill.resize(n);
+  }
   m.try_certificate.assign(n, 1);
   m.anchor_x.resize(n);
   m.anchor_y.resize(n);

@@ -210,6 +210,10 @@ struct Simulation::Impl {
   // (robots) 1: try ORCA's feasibility certificate first (ORCA returned v_pref last time).
   std::vector<std::uint8_t> try_certificate;
   std::vector<CandidatePair> pairs;
+  // Engine contact response (SimulationParams::contact_response): positions before the move
+  // and planned ends (robots; allocated only when on) and the sweep's candidate lists.
+  std::vector<double> sweep_x0, sweep_y0, sweep_px, sweep_py;
+  SweepScratch sweep;
   std::vector<std::uint64_t> touching, touching_prev;
 
   // Schedules.

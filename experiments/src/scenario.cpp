@@ -116,7 +116,8 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   if (const toml::table* t = top.table("rules"))
     read_rules(Reader(*t, "rules", source,
                       {"profile", "contested", "turn_in_place", "infeasible_orca", "end_test",
-                       "optimal_last_row", "velocity_set", "orca_velocities", "update_phase"}),
+                       "optimal_last_row", "velocity_set", "orca_velocities", "update_phase",
+                       "contact_response"}),
                sc.rules, last_row_explicit);
   else
     sc.rules = RulesSpec{};
@@ -126,6 +127,7 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
   sc.simulation.orca.velocity_set = sc.rules.velocity_set;
   sc.simulation.orca.velocities = sc.rules.orca_velocities;
   sc.simulation.update_phase = sc.rules.update_phase;
+  sc.simulation.contact_response = sc.rules.contact_response;
   sc.simulation.convergence.end_test = sc.rules.end_test;
   const toml::table* robots = top.table("robots");
   if (!robots) top.fail_missing("robots", "[robots] table");
@@ -541,6 +543,7 @@ std::string RulesSpec::describe() const {
   };
   add_outside("orca_velocities", orca_velocities);
   add_outside("update_phase", update_phase);
+  add_outside("contact_response", contact_response);
   return diff.empty() ? out : out + " (" + diff + ")";
 }
 

@@ -368,6 +368,7 @@ void read_rules(const Reader& r, RulesSpec& rules, bool& last_row_explicit) {
   // Not part of either profile (measured, not adopted): today's behaviour unless asked for.
   rules.orca_velocities = choice("orca_velocities").value_or(RuleChoice::Text);
   rules.update_phase = choice("update_phase").value_or(RuleChoice::Text);
+  rules.contact_response = choice("contact_response").value_or(RuleChoice::Text);
 }
 
 // kind = "d-capt": D-CAPT (solvers/dcapt), a table of the published interface linked in, run

@@ -161,3 +161,62 @@ TEST(Physics, ChordDirectionFormEqualsTheComputingForm) {
   EXPECT_GT(chords, 1500);  // most draws are on the chord branch, some on the arc
   EXPECT_LT(chords, 2000);
 }
+
+// The engine's contact response (sweep_and_slide), hand-worked. Robot 0 at (0, 0) plans the
+// move (1, 0); robot 1 stands at (1, 0.36); R = 0.6. Contact where (t - 1)^2 + 0.36^2 = 0.36,
+// t = 1 - 0.48 = 0.52, at (0.52, 0); normal n = ((0.52, 0) - (1, 0.36)) / 0.6 = (-0.8, -0.6).
+// The rest (0.48, 0) minus its normal part (-0.384) n slides to (0.1728, -0.2304): the end is
+// (0.6928, -0.2304), 0.6655 m from robot 1, which is not moved. The text response would move
+// robot 0 to (1, 0), 0.36 m from robot 1, then push both apart.
+TEST(Physics, SweepStopsAtTheContactAndSlidesAlongIt) {
+  std::vector<double> xs{1.0, 1.0}, ys{0.0, 0.36};
+  const std::vector<double> x0{0.0, 1.0}, y0{0.0, 0.36}, radii{0.3, 0.3};
+  const std::vector<CandidatePair> pairs{{0, 1}};
+  SweepScratch scratch;
+  EXPECT_EQ(sweep_and_slide(xs, ys, radii, x0, y0, pairs, scratch), 1);
+  EXPECT_NEAR(xs[0], 0.6928, 1e-12);
+  EXPECT_NEAR(ys[0], -0.2304, 1e-12);
+  EXPECT_EQ(xs[1], 1.0);
+  EXPECT_EQ(ys[1], 0.36);
+  EXPECT_GT(std::hypot(xs[0] - 1.0, ys[0] - 0.36), 0.6);
+}
+
+// Head-on: the slide has no tangential part, so the robot stops at the contact (0.6, 0);
+// a move away from a touching partner is free; a pair that never meets is untouched.
+TEST(Physics, SweepHeadOnStopsMovingAwayIsFree) {
+  const std::vector<double> radii{0.3, 0.3};
+  const std::vector<CandidatePair> pairs{{0, 1}};
+  SweepScratch scratch;
+  {
+    std::vector<double> xs{1.0, 1.2}, ys{0.0, 0.0};
+    const std::vector<double> x0{0.0, 1.2}, y0{0.0, 0.0};
+    EXPECT_EQ(sweep_and_slide(xs, ys, radii, x0, y0, pairs, scratch), 1);
+    EXPECT_NEAR(xs[0], 0.6, 1e-12);
+    EXPECT_EQ(ys[0], 0.0);
+  }
+  {
+    std::vector<double> xs{-0.5, 0.6}, ys{0.0, 0.0};  // touching at the start, 0 moves away
+    const std::vector<double> x0{0.0, 0.6}, y0{0.0, 0.0};
+    EXPECT_EQ(sweep_and_slide(xs, ys, radii, x0, y0, pairs, scratch), 0);
+    EXPECT_EQ(xs[0], -0.5);
+  }
+  {
+    std::vector<double> xs{1.0, 1.0}, ys{0.0, 0.7};  // passes 0.7 m from robot 1
+    const std::vector<double> x0{0.0, 1.0}, y0{0.0, 0.7};
+    EXPECT_EQ(sweep_and_slide(xs, ys, radii, x0, y0, pairs, scratch), 0);
+    EXPECT_EQ(xs[0], 1.0);
+  }
+}
+
+// Id order: robot 0 moves first and meets robot 1 at its start; robot 1 then meets robot 0 at
+// its final place. Both plan to swap places along x (2 m apart, moves of 1.5 m): robot 0
+// stops at x = 1.4 (0.6 short of robot 1's start 2.0); robot 1 then stops 0.6 short of 1.4.
+TEST(Physics, SweepMovesRobotsOneAfterTheOtherInIdOrder) {
+  std::vector<double> xs{1.5, 0.5}, ys{0.0, 0.0};
+  const std::vector<double> x0{0.0, 2.0}, y0{0.0, 0.0}, radii{0.3, 0.3};
+  const std::vector<CandidatePair> pairs{{0, 1}};
+  SweepScratch scratch;
+  EXPECT_EQ(sweep_and_slide(xs, ys, radii, x0, y0, pairs, scratch), 2);
+  EXPECT_NEAR(xs[0], 1.4, 1e-12);
+  EXPECT_NEAR(xs[1], 2.0, 1e-12);
+}

@@ -132,4 +132,30 @@ OverlapStats resolve_overlaps(std::span<double> xs, std::span<double> ys,
                               const PhysicsParams& params, std::span<const std::uint8_t> fixed = {},
                               std::vector<std::uint64_t>* touching = nullptr);
 
+/// Scratch of sweep_and_slide(): every robot's contact candidates in both directions (CSR).
+/// Sized on first use and when the candidate count grows, like the candidate list itself.
+struct SweepScratch {
+  std::vector<int> start;  ///< (robots + 1) offsets into `ids`
+  std::vector<int> fill;   ///< (robots) write cursor while building
+  std::vector<int> ids;    ///< the other robot of each candidate pair, per robot
+};
+
+/// The engine's contact response (houskan/swarm `URobotMovementComponent::TickComponent`:
+/// `SafeMoveUpdatedComponent` with sweep, then `SlideAlongSurface` on a blocking hit), the
+/// `[rules] contact_response = "engine"` choice. Robots move one after the other in id order
+/// (the engine's robots tick one after the other in a frame). Robot r sweeps its disc along
+/// the straight segment from (start_x, start_y)[r] to its planned end (xs, ys)[r] against
+/// every candidate partner, at its final position if it moved already (lower id), else at its
+/// start: it stops at the first contact (centre distance = r_r + r_j), then moves the rest of
+/// the segment projected on the contact's tangent, swept again; a second contact ends the
+/// move there (the engine's two-wall adjustment is not modelled). The partner is never moved.
+/// A pair already touching or overlapping blocks only a move towards the partner (as the
+/// engine's depenetrating sweep lets a body move out). On return (xs, ys) hold the final
+/// positions. Returns the number of blocking contacts met. `fixed` discs (optional) do not
+/// move. Cost: O(robots + candidate pairs); allocation only when `scratch` must grow.
+long sweep_and_slide(std::span<double> xs, std::span<double> ys, std::span<const double> radii,
+                     std::span<const double> start_x, std::span<const double> start_y,
+                     std::span<const CandidatePair> pairs, SweepScratch& scratch,
+                     std::span<const std::uint8_t> fixed = {});
+
 }  // namespace swarmform

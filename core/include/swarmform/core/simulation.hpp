@@ -72,6 +72,13 @@ struct SimulationParams {
   /// 0.05 s)` for every robot of the map): one phase, half a period, for all; the robots then
   /// update at the same instants in id order, and the run seed changes nothing else.
   RuleChoice update_phase = RuleChoice::Text;
+  /// What happens when a move would make two discs overlap. Text: every robot takes its full
+  /// move, then overlapping pairs are pushed apart, half the overlap each (resolve_overlaps).
+  /// Engine (houskan/swarm `URobotMovementComponent`: a swept move, then `SlideAlongSurface`):
+  /// robots move one after the other in id order, each stops at its first contact and slides
+  /// along it; the partner is not pushed (sweep_and_slide; the push stays as the safety net
+  /// for overlaps that exist before a move).
+  RuleChoice contact_response = RuleChoice::Text;
   OrcaParams orca;                ///< tau, v_max (time_step is set from physics_rate_hz)
   DriveParams drive;              ///< V, K, T, omega_max
   PhysicsParams physics;          ///< overlap resolution

@@ -161,6 +161,10 @@ struct RulesSpec {
   /// Schedule phases (SimulationParams::update_phase): seeded per robot ("text") or one for
   /// all ("engine"). Measured, not adopted (as orca_velocities).
   RuleChoice update_phase = RuleChoice::Text;
+  /// Contact response (SimulationParams::contact_response): push both apart ("text") or the
+  /// engine's swept move that stops and slides, no push ("engine"). Measured, not adopted (as
+  /// orca_velocities; docs/notes/2026-12-25-fidelity-2-movement.md).
+  RuleChoice contact_response = RuleChoice::Text;
   /// "engine" or "text", with the choices that differ from the profile, e.g.
   /// "text (end_test = engine)": for table captions and logs.
   std::string describe() const;
