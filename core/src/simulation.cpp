@@ -182,6 +182,8 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   m.chunk.resize(1);
   size_chunk_scratch();
   m.pairs.resize(m.verlet_ids.capacity() + 1);
+  // Both directions of every contact candidate (sweep_and_slide); grows only with the pairs.
+  if (params_.contact_response == RuleChoice::Engine) m.sweep.ids.resize(2 * m.pairs.size());
   m.touching.reserve(n * per_robot(2.0 * rad + 0.05));
   m.touching_prev.reserve(n * per_robot(2.0 * rad + 0.05));
   m.seed = seed;

@@ -337,6 +337,7 @@ TEST(Simulation, NoHeapAllocationPerStepWithTheEngineMovementChoices) {
   p.orca.velocities = RuleChoice::Engine;
   p.orca.infeasible = RuleChoice::Engine;
   p.update_phase = RuleChoice::Engine;
+  p.contact_response = RuleChoice::Engine;
   Simulation sim(default_formation(), p, sc.initial, policy, 1);
   for (int s = 0; s < 600; ++s) sim.step();
   counting_allocator::allocations = 0;

@@ -110,6 +110,19 @@ TEST(SimulationThreads, CircleCrossingSameStateAtEveryStep) {
   check_thread_counts(sc, SimulationParams{}, sc.steps);
 }
 
+TEST(SimulationThreads, EngineContactResponseSameStateAtEveryStep) {
+  // The engine's swept moves (contact_response = Engine) are one serial pass in id order over
+  // the candidates, which every chunking gathers in the same order. Invariant: a sweep stops at
+  // the contact, so no pair ever overlaps by more than rounding (the push never acts).
+  const MovementScenario sc = movement_scenario("circle", 400, 5);
+  SimulationParams p;
+  p.contact_response = RuleChoice::Engine;
+  const Trace one = run(sc, p, sc.steps, 1);
+  EXPECT_GT(one.result.contacts, 0);
+  EXPECT_LT(one.result.deepest_penetration_m, 1e-9);
+  check_thread_counts(sc, p, sc.steps);
+}
+
 TEST(SimulationThreads, FaultsSameStateAtEveryStep) {
   // Removed robots (absent from the lists), stopped ones (static discs: one-sided pushes),
   // late joiners and dropout, all inside the run.
