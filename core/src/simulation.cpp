@@ -152,6 +152,12 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
         &m.pref_x, &m.pref_y, &m.chord_heading, &m.chord_sin, &m.chord_cos, &m.chord_x, &m.chord_y})
     column->resize(n);
   m.chord_ids.resize(n);
+  if (params_.contact_response == RuleChoice::Engine) {
+    for (std::vector<double>* column : {&m.sweep_x0, &m.sweep_y0, &m.sweep_px, &m.sweep_py})
+      column->resize(n);
+    m.sweep.start.resize(n + 1);
+    m.sweep.fill.resize(n);
+  }
   m.try_certificate.assign(n, 1);
   m.anchor_x.resize(n);
   m.anchor_y.resize(n);
@@ -176,6 +182,8 @@ Simulation::Simulation(const FormationSpace& formation, const SimulationParams& 
   m.chunk.resize(1);
   size_chunk_scratch();
   m.pairs.resize(m.verlet_ids.capacity() + 1);
+  // Both directions of every contact candidate (sweep_and_slide); grows only with the pairs.
+  if (params_.contact_response == RuleChoice::Engine) m.sweep.ids.resize(2 * m.pairs.size());
   m.touching.reserve(n * per_robot(2.0 * rad + 0.05));
   m.touching_prev.reserve(n * per_robot(2.0 * rad + 0.05));
   m.seed = seed;
