@@ -227,7 +227,9 @@ struct ChunkProbe final : RunProbe {
   int calls = 0;
 };
 
-Scenario large_local(const std::string& name, double time_limit_s) {
+/// A one-run scenario of 2,400 robots (above kParallelMinRobots) in a crowded disc, square
+/// formation, local policy with `pairing`, `time_limit_s` simulated.
+Scenario large_disc(const std::string& name, const std::string& pairing, double time_limit_s) {
   return parse_scenario("name = \"" + name + R"("
 [formation]
 spacing_m = 1.4
@@ -241,7 +243,7 @@ fit_radius = true
 min_separation_m = 0.8
 [policy]
 kind = "local"
-pairing = "none"
+pairing = ")" + pairing + R"("
 [simulation]
 time_limit_s = )" + std::to_string(time_limit_s) + R"(
 [runs]
@@ -255,7 +257,7 @@ TEST(Campaign, RunLeftAloneTakesTheFreedWorkers) {
   // Two 2,400-robot runs on --jobs 2 start on one step thread each; once the short one has
   // finished, the long one re-splits its step over both workers at its next one-second check
   // (StepThreadShare). Its record is the --jobs 1 record.
-  const std::vector<Scenario> scs{large_local("long", 3.0), large_local("short", 0.5)};
+  const std::vector<Scenario> scs{large_disc("long", "none", 3.0), large_disc("short", "none", 0.5)};
   std::atomic<bool> short_done{false};
   CampaignOptions o = options(fresh_dir("left-alone-2"), 2);
   o.probes.push_back({"chunks", {"first_chunks", "most_chunks"}, [&](const ProbeRun& about) {
@@ -287,26 +289,7 @@ TEST(Campaign, OneLargeRunGivesTheSameRecordOnEveryJobCount) {
   // One paired run of 2,400 robots (above kParallelMinRobots): with --jobs 2 and 3 both of its
   // simulations split the step across the workers (step_threads_for), and the record is the
   // --jobs 1 record. 3 s simulated: the crowd's first contacts and Verlet rebuilds included.
-  const Scenario sc = parse_scenario(R"(name = "one-large"
-[formation]
-spacing_m = 1.4
-columns = "square"
-[robots]
-generator = "disc"
-count = 2400
-radius_min_m = 1.0
-radius_max_m = 1.0
-fit_radius = true
-min_separation_m = 0.8
-[policy]
-kind = "local"
-pairing = "paired"
-[simulation]
-time_limit_s = 3.0
-[runs]
-count = 1
-)",
-                                     "one-large.toml");
+  const Scenario sc = large_disc("one-large", "paired", 3.0);
   std::string first;
   for (int jobs : {1, 2, 3}) {
     const fs::path dir = fresh_dir("one-large-" + std::to_string(jobs));
