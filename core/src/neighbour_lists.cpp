@@ -150,9 +150,10 @@ void Simulation::build_movement_lists() {
     m.move_start[n] = static_cast<std::uint32_t>(m.move_ids.size());
 }
 
-void Simulation::sort_sensing_list(std::size_t r) const {
+std::size_t Simulation::sort_sensing_list(std::size_t r, Near* scratch) const {
   // Logically const: it reorders r's Verlet segment, which changes no answer (see
-  // Impl::sensing_due_at); called from neighbours_within at r's sensing instant.
+  // Impl::sensing_due_at); called from neighbours_within at r's sensing instant, or for every
+  // sensing robot of a step before its concurrent instants (policy_instants.cpp).
   Impl& m = *impl_;
   m.sensing_sorted_at[r] = step_count_;
   const std::uint32_t seg = m.verlet_start[r];
@@ -165,10 +166,17 @@ void Simulation::sort_sensing_list(std::size_t r) const {
   const double px = state_.x[r], py = state_.y[r];
   if (len > kRankSortMax) {  // beyond the packing bound's usual lists: sort all of it
     if (m.kin_current)
-      sort_by_distance<4>(ids, len, xs, ys, px, py, m.near.data());
+      sort_by_distance<4>(ids, len, xs, ys, px, py, scratch);
     else
-      sort_by_distance<1>(ids, len, xs, ys, px, py, m.near.data());
-    return;
+      sort_by_distance<1>(ids, len, xs, ys, px, py, scratch);
+    std::size_t inside = 0;
+    while (inside < len) {
+      const auto k = stride * static_cast<std::size_t>(ids[inside]);
+      const double dx = xs[k] - px, dy = ys[k] - py;
+      if (dx * dx + dy * dy > m.sensing_sq) break;
+      ++inside;
+    }
+    return inside;
   }
   // The policy reads only the robots within its sensing radius, nearest first
   // (neighbours_within): those go to the front in (distance, id) order, the rest follow in
@@ -178,7 +186,7 @@ void Simulation::sort_sensing_list(std::size_t r) const {
   // a prefix (most lists at most instants: 12 steps since r's last instant).
   alignas(16) double d2[kRankSortMax + 1];
   alignas(16) double idd[kRankSortMax + 1];
-  Near* const beyond = m.near.data();
+  Near* const beyond = scratch;
   std::size_t in = 0, out = 0;
   bool changed = false;
   double last_d2 = -1.0;
@@ -199,9 +207,10 @@ void Simulation::sort_sensing_list(std::size_t r) const {
     in += inside ? 1 : 0;
     out += inside ? 0 : 1;
   }
-  if (!changed) return;
+  if (!changed) return in;
   rank_by_distance(ids, in, d2, idd);
   for (std::size_t q = 0; q < out; ++q) ids[in + q] = beyond[q].id;
+  return in;
 }
 
 void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out) const {
@@ -218,7 +227,7 @@ void Simulation::neighbours_within(int r, double radius_m, std::vector<int>& out
   // sensing radius, and so within any radius up to it, are a prefix of the segment, already
   // in (distance, id) order.
   if (m.sensing_due_at[rr] == step_count_ && m.sensing_sorted_at[rr] != step_count_)
-    sort_sensing_list(rr);  // r's sensing instant: its first query sorts the list
+    sort_sensing_list(rr, impl_->near.data());  // r's sensing instant: its first query sorts it
   const bool sorted = m.sensing_sorted_at[rr] == step_count_ && r2 <= m.sensing_sq;
   const std::uint32_t seg = m.verlet_start[rr];
   const std::size_t len = m.verlet_start[rr + 1] - seg;

@@ -240,6 +240,8 @@ void Simulation::set_threads(int threads, std::size_t min_robots, int chunks_per
 
 std::size_t Simulation::step_chunks() const { return impl_->chunks; }
 
+long Simulation::concurrent_instant_steps() const { return impl_->concurrent_steps; }
+
 void Simulation::set_packed_min_robots(std::size_t min_robots) {
   impl_->packed_min_robots = min_robots;
 }
@@ -268,6 +270,14 @@ void Simulation::size_chunk_scratch() {
       k.events.reserve(2 * robots);  // at most a sensing and an update instant per robot
     }
   }
+  if (m.chunks > 1 && m.hazard.size() != n) {  // concurrent instants (policy_instants.cpp)
+    m.jobs.reserve(2 * n);
+    m.by_level.reserve(2 * n);
+    m.level_start.reserve(2 * n + 2);
+    m.hazard.assign(n, {});
+    m.sensing_inside.assign(n, 0);
+  }
+  m.lane_other.assign(m.chunks, 0);
 }
 
 void Simulation::record_trajectory(double period_s) {

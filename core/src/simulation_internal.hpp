@@ -221,6 +221,51 @@ struct Simulation::Impl {
   std::vector<int> phase_order;  // (robots) ids by (schedule phase, id)
   std::vector<PolicyEvent> events;
 
+  // Concurrent instants (policy_instants.cpp, GoalPolicy::begin_concurrent_instants); sized by
+  // size_chunk_scratch() when the step is threaded, empty otherwise.
+  struct InstantJob {
+    int robot;
+    bool sense, update;  // r's sensing instant, then its update instant
+    std::uint32_t level;  // runs after every job of a lower level, beside those of its own
+    int goal_i, goal_j;   // r's desired place before the step's instants (update jobs)
+  };
+  std::vector<InstantJob> jobs;            // this step's, in the one-by-one order
+  std::vector<std::uint32_t> by_level;     // job indices by (level, one-by-one order)
+  std::vector<std::uint32_t> level_start;  // by_level[level_start[l] ..) are level l + 1's
+  // Per robot, this step's hazards (valid when stamp == the step count): the level of its
+  // latest update job (its publication and goal written) and sensing job (its capture
+  // written), and the highest level of a sensing job that read it.
+  struct Hazard {
+    long stamp = -1;
+    std::uint32_t wrote = 0, captured = 0, read = 0;
+  };
+  std::vector<Hazard> hazard;                // (robots)
+  std::vector<std::uint32_t> sensing_inside;  // (robots) in-radius prefix of r's sorted segment
+  std::vector<long> lane_other;              // (chunks) other robots' goals a lane's writer set
+  long concurrent_steps = 0;                 // steps whose instants ran concurrently
+  /// Runs f(part, begin, end) for `count` items split into min(chunks, count / min_part)
+  /// contiguous parts (at least one), part p on [count p / parts, count (p + 1) / parts): in
+  /// this thread for one part, else one task per part in the run's arena. Part p always gets
+  /// the same items, whichever thread runs it.
+  template <class F>
+  void for_parts(std::size_t count, std::size_t min_part, F&& f) {
+    const std::size_t parts = std::max<std::size_t>(
+        1, std::min(chunks, min_part > 0 ? count / min_part : count));
+    if (parts == 1) {
+      f(std::size_t{0}, std::size_t{0}, count);
+      return;
+    }
+    arena->execute([&] {
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, parts, 1),
+          [&](const tbb::blocked_range<std::size_t>& range) {
+            for (std::size_t p = range.begin(); p != range.end(); ++p)
+              f(p, count * p / parts, count * (p + 1) / parts);
+          },
+          tbb::simple_partitioner());
+    });
+  }
+
   ConvergenceDetector detector;
   bool finished = false;
 

@@ -29,10 +29,14 @@ bool arrived(Status s) { return s == Status::Full || is_c(s); }
 
 }  // namespace
 
-void LocalPolicy::make_visible(std::size_t r, const Published& pub, double t) {
+void LocalPolicy::make_visible(std::size_t r, const Published& pub, double t,
+                               long* lane_settled) {
   if (part_[r]) {
-    settled_count_ -= arrived(front_[r].status) ? 1 : 0;
-    settled_count_ += arrived(pub.status) ? 1 : 0;
+    const int change = (arrived(pub.status) ? 1 : 0) - (arrived(front_[r].status) ? 1 : 0);
+    if (lane_settled)
+      *lane_settled += change;
+    else
+      settled_count_ = static_cast<std::size_t>(static_cast<long>(settled_count_) + change);
   }
   front_[r] = pub;
   if (ring_ > 0) {
@@ -118,6 +122,8 @@ void LocalPolicy::initialise(const PolicyContext& ctx, PolicyWriter& out) {
   paired_ = !retain_captures_ && ctx.params().sensing_period_s == ctx.params().update_period_s;
   capture_.clear();
   capture_.reserve(bound);
+  capture_bound_ = bound;
+  lanes_.clear();  // sized again for this bound at the first concurrent step
   capture_robot_ = -1;
   capture_used_ = true;
   // Keeping neighbours in range needs lost observations to act on: only under dropout.
@@ -253,8 +259,6 @@ void LocalPolicy::formation_changed(const PolicyContext& ctx, PolicyWriter& out)
 }
 
 void LocalPolicy::sense(int r, const PolicyContext& ctx) {
-  const FormationSpace& fs = ctx.formation();
-  const SwarmState& st = ctx.state();
   std::vector<Neighbour>* target = &sensed_[static_cast<std::size_t>(r)];
   if (paired_) {
     if (!capture_used_ && capture_robot_ != r)  // tied instants: keep the unused capture
@@ -263,9 +267,17 @@ void LocalPolicy::sense(int r, const PolicyContext& ctx) {
     capture_used_ = false;
     target = &capture_;
   }
-  auto& out = *target;
+  capture_into(static_cast<std::size_t>(r), ctx, *target, ids_, fresh_);
+}
+
+void LocalPolicy::capture_into(std::size_t rr, const PolicyContext& ctx,
+                               std::vector<Neighbour>& out, std::vector<int>& ids,
+                               std::vector<Remembered>& fresh) {
+  const FormationSpace& fs = ctx.formation();
+  const SwarmState& st = ctx.state();
+  const int r = static_cast<int>(rr);
   out.clear();
-  const Vec2 p = st.position(static_cast<std::size_t>(r));
+  const Vec2 p = st.position(rr);
   // A robot outside the formation only heads for p_clos (update()): its capture would be
   // read by nobody. Paired, its update comes at this same instant, before any movement, so
   // whether it has joined is decided here as update() will decide it; remembering needs
@@ -273,8 +285,8 @@ void LocalPolicy::sense(int r, const PolicyContext& ctx) {
   if (paired_ && !remembering_ &&
       !joined(self_view(fs, p), fs, spacing_m_, params_.vision_short_m(spacing_m_)))
     return;
-  ctx.neighbours_within(r, sensing_radius(), ids_);
-  for (int id : ids_) {  // sorted by (distance, id)
+  ctx.neighbours_within(r, sensing_radius(), ids);
+  for (int id : ids) {  // sorted by (distance, id)
     const auto k = static_cast<std::size_t>(id);
     const Vec2 q = st.position(k);
     // Filled in place (capacity reserved: no allocation). A Neighbour built on the stack and
@@ -287,7 +299,7 @@ void LocalPolicy::sense(int r, const PolicyContext& ctx) {
     fs.locate(q, nb.f, nb.clos);
     nb.pub = seen(k, ctx.time());
   }
-  if (remembering_) remember(out, static_cast<std::size_t>(r), ctx.time(), ctx);
+  if (remembering_) remember(out, rr, ctx.time(), ctx, fresh);
 }
 
 const std::vector<Neighbour>& LocalPolicy::sensed(int r) const {
@@ -295,17 +307,17 @@ const std::vector<Neighbour>& LocalPolicy::sensed(int r) const {
 }
 
 void LocalPolicy::remember(std::vector<Neighbour>& out, std::size_t r, double t,
-                           const PolicyContext& ctx) {
+                           const PolicyContext& ctx, std::vector<Remembered>& fresh) {
   // `out` holds this instant's observations; add the remembered ones of neighbours
   // missing now that were observed within the memory or cannot have left V_l since
   // (keep_neighbours_in_range), as observed then (capped at the
   // reserved size: no allocation), in the (distance, id) order of a fresh capture.
   auto& mem = memory_[r];
-  fresh_.clear();
+  fresh.clear();
   const SwarmState& st = ctx.state();
   const Vec2 here = st.position(r);
   for (const Neighbour& nb : out)
-    fresh_.push_back({nb, t, st.position(static_cast<std::size_t>(nb.id))});
+    fresh.push_back({nb, t, st.position(static_cast<std::size_t>(nb.id))});
   const double period = ctx.params().sensing_period_s;
   // From the counts before this instant's (the loop below adds to them).
   const long likely_instants = likely_there_instants(r, period);
@@ -319,20 +331,20 @@ void LocalPolicy::remember(std::vector<Neighbour>& out, std::size_t r, double t,
     const bool observed_now =
         std::any_of(out.begin(), out.end(), [&](const Neighbour& nb) { return nb.id == m.nb.id; });
     if (in_range) (observed_now ? sighted_[r] : missed_[r]) += 1.0;
-    if (observed_now || fresh_.size() == fresh_.capacity()) continue;
+    if (observed_now || fresh.size() == capture_bound_) continue;
     if (!recent && !in_range) {
       // Instants since it was last observed (ages are whole sensing periods up to rounding).
       if (std::lround(age / period) > likely_instants) continue;
     }
-    fresh_.push_back(m);
+    fresh.push_back(m);
   }
-  std::sort(fresh_.begin(), fresh_.end(), [](const Remembered& a, const Remembered& b) {
+  std::sort(fresh.begin(), fresh.end(), [](const Remembered& a, const Remembered& b) {
     return a.nb.distance_m < b.nb.distance_m ||
            (a.nb.distance_m == b.nb.distance_m && a.nb.id < b.nb.id);
   });
   out.clear();
-  for (const Remembered& m : fresh_) out.push_back(m.nb);
-  mem.assign(fresh_.begin(), fresh_.end());
+  for (const Remembered& m : fresh) out.push_back(m.nb);
+  mem.assign(fresh.begin(), fresh.end());
 }
 
 double LocalPolicy::measured_loss_rate(int r) const {
@@ -357,53 +369,67 @@ long LocalPolicy::likely_there_instants(std::size_t r, double period_s) const {
 
 void LocalPolicy::update(int r, const PolicyContext& ctx, PolicyWriter& out) {
   const auto rr = static_cast<std::size_t>(r);
+  const bool own = paired_ && capture_robot_ == r;  // r's capture is the shared one
+  if (own) capture_used_ = true;
+  if (!decide(r, ctx, out, own ? capture_ : sensed_[rr], ws_, counts_)) return;
+  if (visibility_ == Visibility::AfterUpdate) {
+    make_visible(rr, vars_[rr].publish(), ctx.time());
+  } else {
+    back_[rr] = vars_[rr].publish();
+    dirty_.push_back(r);
+  }
+}
+
+bool LocalPolicy::decide(int r, const PolicyContext& ctx, PolicyWriter& out,
+                         const std::vector<Neighbour>& sensed, Workspace& ws,
+                         DecisionCounts& counts) {
+  const auto rr = static_cast<std::size_t>(r);
   const FormationSpace& fs = ctx.formation();
   const SwarmState& state = ctx.state();
   RobotVars& v = vars_[rr];
   const SelfView me = self_view(fs, state.position(rr));
-  const bool own = paired_ && capture_robot_ == r;  // r's capture is the shared one
-  if (own) capture_used_ = true;
   if (!joined(me, fs, spacing_m_, params_.vision_short_m(spacing_m_))) {
     // Not in the formation yet: head for p_clos. A robot that had joined and was pushed
     // out keeps its p_des (and publishes nothing new) until it is back.
-    ++counts_.outside;
+    ++counts.outside;
     if (!stopped_.empty()) {  // a pocket of stopped robots can hold a robot outside too
       const std::span<const SilentDisc> silent = sense_stopped(rr, ctx);
       const Place want = v.has_desired ? v.desired : me.clos;
       const Vec2 here = state.position(rr);
       if (exiting_[rr] || pocket_exit(here, fs.to_world(want), silent)) {
         drive_out_of_pockets(rr, want, here, silent, fs, state, out);
-        return;
+        return false;
       }
     }
     if (!v.has_desired && state.goal(rr) != me.clos) out.set_goal(r, me.clos);
-    return;
+    return false;
   }
   if (!v.has_desired) {
     v.has_desired = true;
     v.desired = me.clos;
   }
-  const auto& sensed = own ? capture_ : sensed_[rr];
+  // The stopped robots' scratch (silent_, pocket_grid_) is the policy's own: with stopped
+  // robots there are no concurrent instants (begin_concurrent_instants()).
   const std::span<const SilentDisc> silent =
       stopped_.empty() ? std::span<const SilentDisc>{} : sense_stopped(rr, ctx);
-  switch (update_goal(v, me, sensed, geometry_, params_, ctx.time(), ws_, silent)) {
+  switch (update_goal(v, me, sensed, geometry_, params_, ctx.time(), ws, silent)) {
     case Decision::ImproveVertical:
-      ++counts_.improve_vertical;
+      ++counts.improve_vertical;
       break;
     case Decision::ImproveHorizontal:
-      ++counts_.improve_horizontal;
+      ++counts.improve_horizontal;
       break;
     case Decision::Keep:
-      ++counts_.keep;
+      ++counts.keep;
       break;
     case Decision::Closest:
-      ++counts_.closest;
+      ++counts.closest;
       break;
     case Decision::Backup:
-      ++counts_.backup;
+      ++counts.backup;
       break;
     case Decision::CrowdSlide:
-      ++counts_.crowd_slide;
+      ++counts.crowd_slide;
       break;
   }
   if (stopped_.empty()) {
@@ -411,11 +437,67 @@ void LocalPolicy::update(int r, const PolicyContext& ctx, PolicyWriter& out) {
   } else {
     drive_out_of_pockets(rr, v.desired, state.position(rr), silent, fs, state, out);
   }
+  return true;
+}
+
+bool LocalPolicy::begin_concurrent_instants(int lanes, const PolicyContext&) {
+  if (!stopped_.empty() || lanes < 1) return false;
+  // A paired capture its update has not used yet (never at a step's start: both instants of
+  // a robot fall in one step) would move to its robot's buffer at the next robot's sensing.
+  if (!capture_used_ && capture_robot_ >= 0)
+    sensed_[static_cast<std::size_t>(capture_robot_)].assign(capture_.begin(), capture_.end());
+  capture_robot_ = -1;
+  capture_used_ = true;
+  const auto wanted = static_cast<std::size_t>(lanes);
+  if (lanes_.size() < wanted) {
+    const std::size_t had = lanes_.size();
+    lanes_.resize(wanted);
+    for (std::size_t l = had; l < wanted; ++l) {
+      Lane& lane = lanes_[l];
+      lane.ids.reserve(capture_bound_);
+      lane.ws.classified.reserve(capture_bound_);
+      lane.ws.dominant.reserve(capture_bound_);
+      lane.capture.reserve(capture_bound_);
+      if (remembering_) lane.fresh.reserve(capture_bound_);
+      if (visibility_ == Visibility::EndOfStep) lane.dirty.reserve(vars_.size());
+    }
+  }
+  return true;
+}
+
+void LocalPolicy::concurrent_instant(int r, bool sense, bool update, const PolicyContext& ctx,
+                                     PolicyWriter& out, int lane) {
+  Lane& l = lanes_[static_cast<std::size_t>(lane)];
+  const auto rr = static_cast<std::size_t>(r);
+  // Both instants in one call under one schedule: the capture is read by this update only.
+  std::vector<Neighbour>& capture = sense && update && paired_ ? l.capture : sensed_[rr];
+  if (sense) capture_into(rr, ctx, capture, l.ids, l.fresh);
+  if (!update || !decide(r, ctx, out, capture, l.ws, l.counts)) return;
   if (visibility_ == Visibility::AfterUpdate) {
-    make_visible(rr, v.publish(), ctx.time());
+    make_visible(rr, vars_[rr].publish(), ctx.time(), &l.settled);
   } else {
-    back_[rr] = v.publish();
-    dirty_.push_back(r);
+    back_[rr] = vars_[rr].publish();
+    l.dirty.push_back(r);
+  }
+}
+
+void LocalPolicy::end_concurrent_instants(const PolicyContext&) {
+  for (Lane& l : lanes_) {
+    DecisionCounts& c = counts_;
+    c.improve_vertical += l.counts.improve_vertical;
+    c.improve_horizontal += l.counts.improve_horizontal;
+    c.keep += l.counts.keep;
+    c.closest += l.counts.closest;
+    c.backup += l.counts.backup;
+    c.crowd_slide += l.counts.crowd_slide;
+    c.outside += l.counts.outside;
+    c.pocket_exits += l.counts.pocket_exits;
+    l.counts = DecisionCounts{};
+    settled_count_ = static_cast<std::size_t>(static_cast<long>(settled_count_) + l.settled);
+    l.settled = 0;
+    // EndOfStep: the order of dirty_ reaches nothing (each entry publishes its own robot).
+    dirty_.insert(dirty_.end(), l.dirty.begin(), l.dirty.end());
+    l.dirty.clear();
   }
 }
 

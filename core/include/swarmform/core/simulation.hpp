@@ -91,6 +91,9 @@ struct SimulationParams {
 };
 
 class Simulation;
+namespace step_detail {
+struct Near;  // the step's sorting scratch entry (core/src/simulation_internal.hpp)
+}
 
 /// What a goal policy may read during sense() / update(). Valid only during the call.
 class PolicyContext {
@@ -219,6 +222,35 @@ class GoalPolicy {
     (void)ctx;
     (void)out;
   }
+  /// Concurrent instants (optional; speed at scale, the same bits). Asked at a threaded step
+  /// (Simulation::set_threads) with at least kConcurrentMinInstants due instants, before any of
+  /// them runs: true runs this step's instants through concurrent_instant() on the step's
+  /// threads, false (the default) one by one through sense() and update(). The instants are
+  /// dealt into `lanes` >= 2 lanes; the calls of one lane never overlap, so a policy gives each
+  /// lane its own scratch. True is a promise, the concurrency contract:
+  ///  - sense(r) reads, besides r's own state, only the state (publications, goals) of robots
+  ///    within sensing_radius() of r, and writes only r's capture;
+  ///  - update(r) reads only r's own state and capture, and writes only r's state and, through
+  ///    its writer, r's goal.
+  /// The simulation then runs every instant after each earlier instant it depends on under the
+  /// contract and before each later one that depends on it, so each instant sees exactly what
+  /// it sees one by one: the same bits for any number of threads (core/README.md, "Determinism
+  /// contract"). A writer that changes another robot's goal breaks the contract
+  /// (std::logic_error).
+  virtual bool begin_concurrent_instants(int lanes, const PolicyContext& ctx) {
+    (void)lanes;
+    (void)ctx;
+    return false;
+  }
+  /// Robot r's due instants of this step, in lane `lane` (0 <= lane < lanes): its sensing
+  /// instant if `sense`, then its update instant if `update`, with no other robot's instant
+  /// between them in the one-by-one order. Called only between begin_concurrent_instants()
+  /// returning true and end_concurrent_instants(); the default throws std::logic_error.
+  virtual void concurrent_instant(int r, bool sense, bool update, const PolicyContext& ctx,
+                                  PolicyWriter& out, int lane);
+  /// After the step's concurrent instants, before end_of_updates(): fold what the lanes kept
+  /// (counts, lists) into the policy's own state.
+  virtual void end_concurrent_instants(const PolicyContext& ctx) { (void)ctx; }
   /// Called after an injected fault changed which robots take part (PolicyContext::
   /// takes_part()): robots removed or stopped, or robots that joined late (now at their
   /// entry position). Not called in fault-free runs. May call out.set_goal().
@@ -292,6 +324,11 @@ inline constexpr std::size_t kParallelMinRobots = 2000;
 /// thread; the chunks are consecutive id ranges, so their number changes no bit.
 inline constexpr int kChunksPerThread = 4;
 
+/// Fewest due instants in a threaded step for which the simulation offers its policy to run
+/// them concurrently (GoalPolicy::begin_concurrent_instants). Fewer run one by one: the
+/// dependency pass and the fork-joins would cost more than they save.
+inline constexpr std::size_t kConcurrentMinInstants = 256;
+
 /// Fewest robots for which the movement step reads neighbours from a packed copy of the
 /// columns x, y, vx, vy (one cache line per neighbour instead of four) rather than from the
 /// columns: below it the columns fit the L2 cache and the copy would be pure cost. Changes no
@@ -317,7 +354,8 @@ class Simulation {
   /// fork-join of a parallel pass costs more than it saves; see kParallelMinRobots). The
   /// robots are split into min(threads x chunks_per_thread, robots) chunks of consecutive ids;
   /// neighbour lists, preferred velocities, ORCA, the drive and the integration run chunk by
-  /// chunk in a TBB arena of `threads` threads; the policy's instants, the overlap resolution
+  /// chunk in a TBB arena of `threads` threads, and so do the policy's instants when the policy
+  /// takes them concurrently (GoalPolicy::begin_concurrent_instants); the overlap resolution
   /// (Gauss-Seidel in pair order) and the convergence test stay sequential. Changes no bit of
   /// any result (the determinism contract in this file's header). threads in [1, 1024],
   /// chunks_per_thread in [1, 64]; throws std::invalid_argument otherwise. Call between steps;
@@ -326,6 +364,9 @@ class Simulation {
                    int chunks_per_thread = kChunksPerThread);
   /// Chunks the step is split into (1 = sequential), as set_threads() chose.
   std::size_t step_chunks() const;
+  /// Steps so far whose policy instants ran concurrently (GoalPolicy::begin_concurrent_instants)
+  /// (tests, diagnostics).
+  long concurrent_instant_steps() const;
   /// The movement step reads neighbours from a packed copy of the columns when the swarm has
   /// at least `min_robots` robots (default kPackedMinRobots; 0 = always, SIZE_MAX = never).
   /// Changes no result, only the memory layout the step reads; call between steps.
@@ -377,8 +418,13 @@ class Simulation {
   void build_movement_lists();
   /// Contact candidates are pairs closer than r_i + r_j + this before a move [m].
   double contact_margin_m() const;
-  void sort_sensing_list(std::size_t r) const;
+  // Sorts r's Verlet segment for its sensing instant with `scratch` (room for the longest
+  // segment); returns how many of its robots lie within the sensing radius (the prefix).
+  std::size_t sort_sensing_list(std::size_t r, step_detail::Near* scratch) const;
   void run_policy_instants();
+  // This step's due instants (Impl::events) through the policy's concurrent_instant(); false
+  // (nothing run) when the policy declines. Counts the goal changes into `changed`.
+  bool run_concurrent_instants(bool& changed);
   void move_robots();
   void capture_frame();
   void end_of_step_convergence(double t);

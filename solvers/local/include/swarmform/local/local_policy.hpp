@@ -83,6 +83,20 @@ class LocalPolicy final : public GoalPolicy {
   /// from where it stands, as at t = 0 (its statuses were about the old places); the decision
   /// counts carry on. Validates the parameters for the new d (std::invalid_argument).
   void formation_changed(const PolicyContext& ctx, PolicyWriter& out) override;
+  /// Concurrent instants (GoalPolicy::begin_concurrent_instants): taken at every threaded step
+  /// of a run in which no robot has stopped (the pockets' scratch is the policy's own); each
+  /// lane gets its own query, rules and capture scratch, counts and publication list, folded
+  /// in end_concurrent_instants(). The contract holds: sense(r) reads the publications of the
+  /// robots neighbours_within() returns, update(r) only r's variables and capture. Sized at the
+  /// first call for `lanes` (allocates then, never later).
+  bool begin_concurrent_instants(int lanes, const PolicyContext& ctx) override;
+  /// sense() and/or update() of robot r on lane `lane`'s scratch. A robot's sensing and
+  /// update instants in one call (the thesis's one schedule) share the lane's capture, as the
+  /// one-by-one calls share `capture_`; apart, the capture goes through r's own buffer.
+  void concurrent_instant(int r, bool sense, bool update, const PolicyContext& ctx,
+                          PolicyWriter& out, int lane) override;
+  /// Adds the lanes' decision counts, settled counts and (EndOfStep) publications.
+  void end_concurrent_instants(const PolicyContext& ctx) override;
   /// Every robot's visible status is C or FULL (the engine's end test). O(1): a counter kept
   /// up to date at every publication.
   bool settled() const override { return settled_count_ == taking_part_; }
@@ -169,6 +183,19 @@ class LocalPolicy final : public GoalPolicy {
   std::vector<int> ids_;               // neighbour query scratch
   Workspace ws_;                       // Algorithm 3 scratch
   DecisionCounts counts_;
+  std::size_t capture_bound_ = 0;      // neighbours a capture has room for (initialise())
+  // Concurrent instants: one lane's own scratch and results (the members above are the
+  // one-by-one calls' lane), folded into the policy's by end_concurrent_instants().
+  struct Lane {
+    std::vector<int> ids;
+    Workspace ws;
+    std::vector<Remembered> fresh;
+    std::vector<Neighbour> capture;
+    std::vector<int> dirty;  // EndOfStep publications of the lane
+    DecisionCounts counts;
+    long settled = 0;  // change of settled_count_
+  };
+  std::vector<Lane> lanes_;
   std::size_t settled_count_ = 0;   // robots taking part whose front_ status is C or FULL
   std::size_t taking_part_ = 0;     // robots taking part (all of them without faults)
   std::vector<std::uint8_t> part_;  // (robots) takes part (PolicyContext::takes_part)
@@ -179,12 +206,20 @@ class LocalPolicy final : public GoalPolicy {
   std::vector<double> hist_t_;       // (robots x ring_) [s]
   std::vector<std::size_t> hist_n_;  // (robots) publications recorded so far
 
-  void make_visible(std::size_t r, const Published& pub,
-                    double t);  // front_[r] = pub, keeps the count and the ring
+  // front_[r] = pub, keeps the ring and the settled count (settled_count_, or a lane's change
+  // of it when `lane_settled` is given).
+  void make_visible(std::size_t r, const Published& pub, double t, long* lane_settled = nullptr);
+  // What sense() does once the capture's buffer is chosen, on the given scratch.
+  void capture_into(std::size_t r, const PolicyContext& ctx, std::vector<Neighbour>& out,
+                    std::vector<int>& ids, std::vector<Remembered>& fresh);
+  // Algorithm 3 for robot r on `sensed` (update()'s body up to the publication); false when r
+  // is outside the formation and publishes nothing.
+  bool decide(int r, const PolicyContext& ctx, PolicyWriter& out,
+              const std::vector<Neighbour>& sensed, Workspace& ws, DecisionCounts& counts);
   void start_robot(std::size_t r, const PolicyContext& ctx, PolicyWriter& out);
   const Published& seen(std::size_t k, double t) const;  // k's publication as seen at t
-  void remember(std::vector<Neighbour>& out, std::size_t r, double t,
-                const PolicyContext& ctx);      // out (r's capture) += r's remembered neighbours
+  void remember(std::vector<Neighbour>& out, std::size_t r, double t, const PolicyContext& ctx,
+                std::vector<Remembered>& fresh);  // out (r's capture) += remembered neighbours
   void find_stopped(const PolicyContext& ctx);  // stopped_ and silent_'s capacity
   // With stopped robots: sets r's goal to `want` (p_des; p_clos outside the formation), or to
   // the way out of a pocket (pocket_exit, then way_round's legs) while r drives there.
