@@ -13,6 +13,7 @@
 // (solvers/local/README.md, "Performance").
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <vector>
 
 #include "swarmform/core/rng.hpp"
@@ -74,3 +75,63 @@ void BM_LocalUpdate(benchmark::State& bench) {
 }  // namespace
 
 BENCHMARK(BM_LocalUpdate)->Arg(200)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
+namespace {
+
+// BM_LocalStep/<N>/<threads>: one physics step of the local method's whole run (policy
+// instants, neighbour lists, movement, contacts, convergence test) with `threads` threads
+// inside the step (Simulation::set_threads; the instants concurrent, GoalPolicy::
+// begin_concurrent_instants), in s per robot-step. The square formation of the scaling
+// sweep (n_c = ceil(sqrt(N)), d = 1.4 m) from its constant-density disc start, the engine's
+// tied schedule (every robot senses and updates in one step of twelve) or the text's random
+// phases (N/12 robots per step). Each iteration is twelve steps, one update period, from 5 s
+// into the run, so every robot updates once per iteration; the run goes on across iterations.
+void local_step(benchmark::State& bench, RuleChoice phase) {
+  const int n = static_cast<int>(bench.range(0));
+  const int threads = static_cast<int>(bench.range(1));
+  LocalRunSpec spec;
+  spec.robots = n;
+  spec.columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  spec.seed = 7;
+  spec.min_separation_m = 0.8;
+  spec.radius_m = 0.5 * std::sqrt(static_cast<double>(n) / 0.35);  // scaling-square's disc
+  const FormationSpace fs(formation_of(spec));
+  SimulationParams sim;
+  sim.update_phase = phase;
+  LocalPolicy policy(spec.local, spec.spacing_m);
+  Simulation s(fs, sim, disc_start(fs, spec), policy,
+               derive_seed(spec.seed, seed_stream::kLocalRunSimulation));
+  s.set_threads(threads);
+  while (s.time() < 5.0) s.step();
+  const long concurrent_before = s.concurrent_instant_steps();
+  for (auto _ : bench) {
+    for (int k = 0; k < 12; ++k) s.step();
+  }
+  bench.SetItemsProcessed(bench.iterations() * 12 * n);
+  bench.counters["concurrent_steps"] = static_cast<double>(s.concurrent_instant_steps() -
+                                                           concurrent_before) /
+                                       static_cast<double>(bench.iterations());
+  bench.counters["s_per_robot_step"] =
+      benchmark::Counter(static_cast<double>(bench.iterations()) * 12 * n,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_LocalStep(benchmark::State& bench) { local_step(bench, RuleChoice::Engine); }
+void BM_LocalStepRandomPhases(benchmark::State& bench) { local_step(bench, RuleChoice::Text); }
+
+}  // namespace
+
+BENCHMARK(BM_LocalStep)
+    ->ArgNames({"robots", "threads"})
+    ->Args({10000, 1})
+    ->Args({10000, 2})
+    ->Args({50000, 1})
+    ->Args({50000, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_LocalStepRandomPhases)
+    ->ArgNames({"robots", "threads"})
+    ->Args({10000, 1})
+    ->Args({10000, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
