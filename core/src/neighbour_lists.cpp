@@ -186,7 +186,8 @@ std::size_t Simulation::sort_sensing_list(std::size_t r, Near* scratch) const {
   // a prefix (most lists at most instants: 12 steps since r's last instant).
   alignas(16) double d2[kRankSortMax + 1];
   alignas(16) double idd[kRankSortMax + 1];
-  Near* const beyond = scratch;
+  // On the stack, not in `scratch`: concurrent instants sort different robots' segments at once.
+  int beyond[kRankSortMax + 1];
   std::size_t in = 0, out = 0;
   bool changed = false;
   double last_d2 = -1.0;
@@ -199,7 +200,7 @@ std::size_t Simulation::sort_sensing_list(std::size_t r, Near* scratch) const {
     const bool inside = e <= m.sensing_sq;
     d2[in] = e;
     idd[in] = static_cast<double>(id);
-    beyond[out].id = id;
+    beyond[out] = id;
     // Inside after an outside entry, or before the last inside one in (distance, id) order.
     changed |= inside & ((out > 0) | (e < last_d2) | ((e == last_d2) & (id < last_id)));
     last_d2 = inside ? e : last_d2;
@@ -209,7 +210,7 @@ std::size_t Simulation::sort_sensing_list(std::size_t r, Near* scratch) const {
   }
   if (!changed) return in;
   rank_by_distance(ids, in, d2, idd);
-  for (std::size_t q = 0; q < out; ++q) ids[in + q] = beyond[q].id;
+  for (std::size_t q = 0; q < out; ++q) ids[in + q] = beyond[q];
   return in;
 }
 

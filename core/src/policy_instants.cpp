@@ -3,6 +3,8 @@
 // and update(), or, when the policy takes them concurrently, level by level on the step's
 // threads (run_concurrent_instants).
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -104,16 +106,21 @@ void Simulation::run_policy_instants() {
 }
 
 bool Simulation::run_concurrent_instants(bool& changed) {
-  // Why levels: under the concurrency contract (GoalPolicy::begin_concurrent_instants) robot
-  // r's sensing instant depends on the earlier update instants of the robots it senses (their
-  // publications) and of r (its capture); r's update instant on r's sensing instant, on r's
-  // earlier update, and on every earlier sensing instant that read r (it must still see r's
-  // old publication). Jobs (a robot's instants that follow each other in the one-by-one order)
-  // get levels: one more than the highest level of a job they depend on. Jobs of one level
-  // touch disjoint state, so they run in any order and on any thread; levels run in order.
-  // Each instant then reads exactly what it reads one by one. Positions do not change during
-  // the instants, so "the robots r senses" is the in-radius prefix of r's sorted Verlet
-  // segment (a superset of what faults let r see: a dependency too many costs only order).
+  // Why levels: under the concurrency contract (GoalPolicy::begin_concurrent_instants) a
+  // sensing instant of robot a and an update instant of robot b != a touch the same state only
+  // when a and b are within the sensing radius of each other (a reads b's publication); two
+  // sensing instants, or two updates of different robots, never do; and a robot's own instants
+  // always do. Jobs (a robot's instants that follow each other in the one-by-one order) get
+  // levels: one more than the highest level of an earlier job they may conflict with. Jobs of
+  // one level conflict with none of their level, so they run in any order, on any thread;
+  // levels run in order. Each instant then reads exactly what it reads one by one. Positions
+  // do not change during the instants. "May conflict" is decided on a grid of cells at least
+  // the sensing radius wide: robots within that radius lie in the same or adjacent cells, so a
+  // job looks at the earlier jobs of the other kind in its 3 x 3 cells and takes those within
+  // the radius (a robot's own jobs at distance 0 among them). The radius is taken a millionth
+  // larger than the policy's: a superset of the real conflicts, whose extra orderings cost only
+  // parallelism, never bits. A cell whose highest level is no more than what the job already
+  // has is skipped: it cannot raise the level.
   Impl& m = *impl_;
   const int lanes = static_cast<int>(m.chunks);
   PolicyContext ctx(*this);
@@ -126,63 +133,70 @@ bool Simulation::run_concurrent_instants(bool& changed) {
                        m.events[k + 1].robot == e.robot;
     const auto r = static_cast<std::size_t>(e.robot);
     m.jobs.push_back({e.robot, e.kind == 0, e.kind == 1 || fused, 0, state_.goal_i[r],
-                      state_.goal_j[r]});
+                      state_.goal_j[r], -1, -1});
     if (fused) ++k;
   }
-  // Every sensing robot's sort of its instant, on the step's threads (each robot's segment is
-  // its own; chunk p's scratch). neighbours_within() then finds the segments sorted.
-  m.for_parts(m.jobs.size(), 64, [&](std::size_t p, std::size_t begin, std::size_t end) {
-    Near* const scratch = m.chunk[p].near.data();
-    for (std::size_t k = begin; k < end; ++k) {
-      const Impl::InstantJob& j = m.jobs[k];
-      if (!j.sense) continue;
-      const auto r = static_cast<std::size_t>(j.robot);
-      if (m.senses) {
-        m.sensing_due_at[r] = step_count_;
-        m.sensing_inside[r] = static_cast<std::uint32_t>(sort_sensing_list(r, scratch));
-      } else {
-        m.sensing_inside[r] = 0;
-      }
-    }
-  });
-  // Levels, in the one-by-one order. Until the first update job no publication has changed,
-  // so the sensing jobs before it (every one of them at level 1) read nothing that was
-  // written: instead of marking each robot they read, one floor says every later update
-  // job comes after level 1.
-  const auto hz = [&m, this](std::size_t r) -> Impl::Hazard& {
-    Impl::Hazard& h = m.hazard[r];
-    if (h.stamp != step_count_) h = {step_count_, 0, 0, 0};
-    return h;
+  // Levels, in the one-by-one order.
+  if (++m.level_stamp == 0) {  // after 2^32 concurrent steps: start the stamps again
+    std::fill(m.level_cells.begin(), m.level_cells.end(), Impl::LevelCell{});
+    m.level_stamp = 1;
+  }
+  const std::size_t mask = m.level_cells.size() - 1;
+  const double inv_side = 1.0 / std::max(m.reach * (1.0 + 1e-9), 1e-3);
+  const auto cell_of = [inv_side](double v) {
+    // Clamped far beyond any swarm: the cast stays defined, and clamped robots share cells.
+    return static_cast<std::int64_t>(std::floor(std::clamp(v * inv_side, -1e12, 1e12)));
   };
-  std::uint32_t top = 0, floor = 0;
-  bool written = false;
-  for (Impl::InstantJob& j : m.jobs) {
-    const auto r = static_cast<std::size_t>(j.robot);
-    const std::uint32_t seg = m.verlet_start[r];
-    std::uint32_t level = 0;
-    Impl::Hazard& self = hz(r);
-    if (j.sense) {
-      level = std::max({level, self.wrote, self.captured});
-      if (written)
-        for (std::uint32_t c = 0; c < m.sensing_inside[r]; ++c)
-          level = std::max(level, hz(static_cast<std::size_t>(m.verlet_ids[seg + c])).wrote);
+  const auto slot = [mask](std::int64_t cx, std::int64_t cy) {
+    const auto h = static_cast<std::uint64_t>(cx) * 0x9E3779B97F4A7C15ULL ^
+                   static_cast<std::uint64_t>(cy) * 0xC2B2AE3D27D4EB4FULL;
+    return static_cast<std::size_t>((h ^ (h >> 29)) & mask);
+  };
+  const double reach_sq = m.reach * m.reach * (1.0 + 1e-6);
+  const double* const xs = state_.x.data();
+  const double* const ys = state_.y.data();
+  // The highest level among the jobs of the chain from `head` within the radius of (x, y).
+  const auto chain_max = [&](std::int32_t head, std::int32_t Impl::InstantJob::*next, double x,
+                             double y, std::uint32_t level, std::uint32_t cap) {
+    for (std::int32_t i = head; i >= 0 && level < cap; i = m.jobs[static_cast<std::size_t>(i)].*next) {
+      const Impl::InstantJob& o = m.jobs[static_cast<std::size_t>(i)];
+      if (o.level <= level) continue;
+      const auto q = static_cast<std::size_t>(o.robot);
+      const double dx = xs[q] - x, dy = ys[q] - y;
+      if (dx * dx + dy * dy <= reach_sq) level = o.level;
     }
-    if (j.update) level = std::max({level, self.read, floor, self.wrote, j.sense ? 0u : self.captured});
-    ++level;
-    if (j.sense) {
-      self.captured = level;
-      if (written) {
-        for (std::uint32_t c = 0; c < m.sensing_inside[r]; ++c) {
-          Impl::Hazard& h = hz(static_cast<std::size_t>(m.verlet_ids[seg + c]));
-          h.read = std::max(h.read, level);
-        }
-      } else {
-        floor = std::max(floor, level);
+    return level;
+  };
+  std::uint32_t top = 0;
+  for (std::size_t k = 0; k < m.jobs.size(); ++k) {
+    Impl::InstantJob& j = m.jobs[k];
+    const auto r = static_cast<std::size_t>(j.robot);
+    const double x = xs[r], y = ys[r];
+    const std::int64_t cx = cell_of(x), cy = cell_of(y);
+    std::uint32_t level = 0;
+    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        const Impl::LevelCell& c = m.level_cells[slot(cx + dx, cy + dy)];
+        if (c.stamp != m.level_stamp) continue;
+        if (j.sense && c.wrote > level)  // publications it reads
+          level = chain_max(c.wrote_head, &Impl::InstantJob::next_wrote, x, y, level, c.wrote);
+        if (j.update && c.read > level)  // readers of its old publication
+          level = chain_max(c.read_head, &Impl::InstantJob::next_read, x, y, level, c.read);
       }
+    }
+    ++level;
+    Impl::LevelCell& own = m.level_cells[slot(cx, cy)];
+    if (own.stamp != m.level_stamp) own = {m.level_stamp, 0, 0, -1, -1};
+    const auto self = static_cast<std::int32_t>(k);
+    if (j.sense) {
+      own.read = std::max(own.read, level);
+      j.next_read = own.read_head;
+      own.read_head = self;
     }
     if (j.update) {
-      self.wrote = level;
-      written = true;
+      own.wrote = std::max(own.wrote, level);
+      j.next_wrote = own.wrote_head;
+      own.wrote_head = self;
     }
     j.level = level;
     top = std::max(top, level);
@@ -204,11 +218,24 @@ bool Simulation::run_concurrent_instants(bool& changed) {
   std::uint32_t begin = 0;
   for (std::uint32_t l = 1; l <= top; ++l) {
     const std::uint32_t end = m.level_start[l];
-    m.for_parts(end - begin, 32, [&](std::size_t p, std::size_t b, std::size_t e) {
+    // Parts of at least 8 jobs: a joined robot's instants take 1-3 us, and a part is one task
+    // (measured: 32 left a 10,000-robot step's levels, about 150 jobs each, on one thread).
+    m.for_parts(end - begin, 8, [&](std::size_t p, std::size_t b, std::size_t e) {
       PolicyWriter out(state_, formation_);
       for (std::size_t q = begin + b; q < begin + e; ++q) {
         const Impl::InstantJob& j = m.jobs[m.by_level[q]];
-        if (j.sense && m.dropout) ++m.sense_tick[static_cast<std::size_t>(j.robot)];
+        const auto r = static_cast<std::size_t>(j.robot);
+        if (j.sense) {  // what the one-by-one loop does at a sensing instant
+          if (m.dropout) ++m.sense_tick[r];
+          if (m.senses) {
+            m.sensing_due_at[r] = step_count_;
+            // A segment beyond the rank sort's bound sorts through scratch: the part's own,
+            // now (neighbours_within() would use the run's one). Shorter ones sort on the stack
+            // at the policy's first query, as one by one.
+            if (m.verlet_start[r + 1] - m.verlet_start[r] > kRankSortMax)
+              sort_sensing_list(r, m.chunk[p].near.data());
+          }
+        }
         out.set_updating(j.robot);
         policy_.concurrent_instant(j.robot, j.sense, j.update, ctx, out, static_cast<int>(p));
       }

@@ -270,12 +270,15 @@ void Simulation::size_chunk_scratch() {
       k.events.reserve(2 * robots);  // at most a sensing and an update instant per robot
     }
   }
-  if (m.chunks > 1 && m.hazard.size() != n) {  // concurrent instants (policy_instants.cpp)
+  if (m.chunks > 1 && m.level_cells.empty()) {  // concurrent instants (policy_instants.cpp)
     m.jobs.reserve(2 * n);
     m.by_level.reserve(2 * n);
     m.level_start.reserve(2 * n + 2);
-    m.hazard.assign(n, {});
-    m.sensing_inside.assign(n, 0);
+    // About two slots per robot updating in a step of the thesis's schedule (n / 12), from
+    // 1,024 to 65,536: few collisions, and a table that stays in the cache.
+    std::size_t slots = 1024;
+    while (slots < n / 6 && slots < 65536) slots *= 2;
+    m.level_cells.assign(slots, {});
   }
   m.lane_other.assign(m.chunks, 0);
 }

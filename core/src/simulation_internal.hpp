@@ -228,19 +228,26 @@ struct Simulation::Impl {
     bool sense, update;  // r's sensing instant, then its update instant
     std::uint32_t level;  // runs after every job of a lower level, beside those of its own
     int goal_i, goal_j;   // r's desired place before the step's instants (update jobs)
+    // The levels' pass: the earlier job with a sensing (an update) part in the same slot of
+    // the spatial table, -1 for none.
+    std::int32_t next_read, next_wrote;
   };
   std::vector<InstantJob> jobs;            // this step's, in the one-by-one order
   std::vector<std::uint32_t> by_level;     // job indices by (level, one-by-one order)
   std::vector<std::uint32_t> level_start;  // by_level[level_start[l] ..) are level l + 1's
-  // Per robot, this step's hazards (valid when stamp == the step count): the level of its
-  // latest update job (its publication and goal written) and sensing job (its capture
-  // written), and the highest level of a sensing job that read it.
-  struct Hazard {
-    long stamp = -1;
-    std::uint32_t wrote = 0, captured = 0, read = 0;
+  // The levels' spatial table: for cells of side >= the sensing radius (hashed into
+  // level_cells.size() slots, a power of two), the highest level of a job with a sensing part
+  // (`read`) and with an update part (`wrote`) in the slot so far, and the latest such job
+  // (the head of a chain through InstantJob::next_read / next_wrote); valid when stamp is this
+  // step's level_stamp. A hash collision only lengthens a chain: conflicts are decided by
+  // distance.
+  struct LevelCell {
+    std::uint32_t stamp = 0;
+    std::uint32_t read = 0, wrote = 0;
+    std::int32_t read_head = -1, wrote_head = -1;
   };
-  std::vector<Hazard> hazard;                // (robots)
-  std::vector<std::uint32_t> sensing_inside;  // (robots) in-radius prefix of r's sorted segment
+  std::vector<LevelCell> level_cells;
+  std::uint32_t level_stamp = 0;
   std::vector<long> lane_other;              // (chunks) other robots' goals a lane's writer set
   long concurrent_steps = 0;                 // steps whose instants ran concurrently
   /// Runs f(part, begin, end) for `count` items split into min(chunks, count / min_part)

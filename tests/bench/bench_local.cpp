@@ -84,8 +84,9 @@ namespace {
 // begin_concurrent_instants), in s per robot-step. The square formation of the scaling
 // sweep (n_c = ceil(sqrt(N)), d = 1.4 m) from its constant-density disc start, the engine's
 // tied schedule (every robot senses and updates in one step of twelve) or the text's random
-// phases (N/12 robots per step). Each iteration is twelve steps, one update period, from 5 s
-// into the run, so every robot updates once per iteration; the run goes on across iterations.
+// phases (N/12 robots per step). Each iteration is twelve steps, one update period, so every
+// robot updates once per iteration; a fixed 24 iterations from 5 s into the run (5-7.4 s), so
+// that every thread count measures the same steps (the cost of a step grows as robots join).
 void local_step(benchmark::State& bench, RuleChoice phase) {
   const int n = static_cast<int>(bench.range(0));
   const int threads = static_cast<int>(bench.range(1));
@@ -127,11 +128,15 @@ BENCHMARK(BM_LocalStep)
     ->Args({10000, 2})
     ->Args({50000, 1})
     ->Args({50000, 2})
+    ->Iterations(24)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_LocalStepRandomPhases)
     ->ArgNames({"robots", "threads"})
     ->Args({10000, 1})
     ->Args({10000, 2})
+    ->Args({50000, 1})
+    ->Args({50000, 2})
+    ->Iterations(24)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
