@@ -218,8 +218,8 @@ bool Simulation::run_concurrent_instants(bool& changed) {
   std::uint32_t begin = 0;
   for (std::uint32_t l = 1; l <= top; ++l) {
     const std::uint32_t end = m.level_start[l];
-    // Parts of at least 8 jobs: a joined robot's instants take 1-3 us, and a part is one task
-    // (measured: 32 left a 10,000-robot step's levels, about 150 jobs each, on one thread).
+    // Parts of at least 8 jobs: a joined robot's instants take 1-3 us, and a part is one task.
+    // A 10,000-robot step of the text's schedule has about 830 jobs in 5-6 levels.
     m.for_parts(end - begin, 8, [&](std::size_t p, std::size_t b, std::size_t e) {
       PolicyWriter out(state_, formation_);
       for (std::size_t q = begin + b; q < begin + e; ++q) {
