@@ -117,11 +117,13 @@ Scenario parse_table(const toml::table& root, const std::string& text, const std
     read_rules(Reader(*t, "rules", source,
                       {"profile", "contested", "turn_in_place", "infeasible_orca", "end_test",
                        "optimal_last_row", "velocity_set", "orca_velocities", "update_phase",
-                       "contact_response"}),
+                       "contact_response", "link_reset", "strategy_update"}),
                sc.rules, last_row_explicit);
   else
     sc.rules = RulesSpec{};
   sc.local.contested = sc.rules.contested;
+  sc.local.link_reset = sc.rules.link_reset;
+  sc.local.strategy_update = sc.rules.strategy_update;
   sc.simulation.drive.turn_in_place = sc.rules.turn_in_place;
   sc.simulation.orca.infeasible = sc.rules.infeasible_orca;
   sc.simulation.orca.velocity_set = sc.rules.velocity_set;
@@ -544,6 +546,8 @@ std::string RulesSpec::describe() const {
   add_outside("orca_velocities", orca_velocities);
   add_outside("update_phase", update_phase);
   add_outside("contact_response", contact_response);
+  add_outside("link_reset", link_reset);
+  add_outside("strategy_update", strategy_update);
   return diff.empty() ? out : out + " (" + diff + ")";
 }
 

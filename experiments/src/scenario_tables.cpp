@@ -369,6 +369,8 @@ void read_rules(const Reader& r, RulesSpec& rules, bool& last_row_explicit) {
   rules.orca_velocities = choice("orca_velocities").value_or(RuleChoice::Text);
   rules.update_phase = choice("update_phase").value_or(RuleChoice::Text);
   rules.contact_response = choice("contact_response").value_or(RuleChoice::Text);
+  rules.link_reset = choice("link_reset").value_or(RuleChoice::Text);
+  rules.strategy_update = choice("strategy_update").value_or(RuleChoice::Text);
 }
 
 // kind = "d-capt": D-CAPT (solvers/dcapt), a table of the published interface linked in, run

@@ -186,6 +186,19 @@ void update_links(RobotVars& self, const SelfView& me, std::span<const Neighbour
     const Neighbour* n = find_neighbour(sensed, link);
     if (n == nullptr || n->distance_m > vs) link = kNoRobot;
   }
+  if (p.link_reset == RuleChoice::Engine) {
+    // The engine's start of an update (LocalParams::link_reset): a Top/Down link is kept only
+    // if its robot's p_des lies in R's p_des row, a Left/Right link only if in R's p_des column.
+    for (int q = 0; q < 4; ++q) {
+      const Neighbour* n = find_neighbour(sensed, self.links[q]);
+      if (n == nullptr) continue;
+      const bool vertical = q == idx(Quartile::Top) || q == idx(Quartile::Down);
+      const bool same = self.has_desired && n->pub.has_desired &&
+                        (vertical ? n->pub.desired.i == self.desired.i
+                                  : n->pub.desired.j == self.desired.j);
+      if (!same) self.links[q] = kNoRobot;
+    }
+  }
   ws.classified.resize(sensed.size());
   ws.dominant.clear();
   ws.potential = {false, false, false, false};
@@ -306,9 +319,11 @@ void update_indicators(RobotVars& self, const SelfView& me, std::span<const Neig
 Improvement improve(RobotVars& self, const SelfView& me, std::span<const Neighbour> sensed,
                     const Workspace& ws, const Geometry& g, const LocalParams& p, double t) {
   Improvement out;
+  // Engine (LocalParams::strategy_update): the d_M timer survives lapses of the wish.
+  const bool engine_m = p.strategy_update == RuleChoice::Engine;
   if (!self.has_desired ||
       distance_to_place(me, self.desired, g) >= p.improve_distance_d * g.spacing_m) {
-    self.strategy_since = kTimerOff;
+    if (!engine_m) self.strategy_since = kTimerOff;
     return out;
   }
   if (self.b_top) {
@@ -317,7 +332,7 @@ Improvement improve(RobotVars& self, const SelfView& me, std::span<const Neighbo
   }
   // Horizontal moves only in a row that is not known to be full (README "Improve").
   if (self.status == Status::Full) {
-    self.strategy_since = kTimerOff;
+    if (!engine_m) self.strategy_since = kTimerOff;
     return out;
   }
   const Neighbour* down = find_neighbour(sensed, self.links[idx(Quartile::Down)]);
@@ -347,10 +362,15 @@ Improvement improve(RobotVars& self, const SelfView& me, std::span<const Neighbo
         out.direction = order[1];
       }
     }
-  } else {
+  } else if (!engine_m) {
     self.strategy_since = kTimerOff;
   }
   if (out.has_horizontal) out.horizontal = side_place(me.clos, out.direction);
+  // Engine: M follows the proposal, whether or not Algorithm 4 lets R take the place.
+  if (engine_m && out.has_horizontal) {
+    self.strategy = out.direction;
+    self.strategy_since = kTimerOff;
+  }
   return out;
 }
 

@@ -165,6 +165,13 @@ struct RulesSpec {
   /// engine's swept move that stops and slides, no push ("engine"). Measured, not adopted (as
   /// orca_velocities; docs/notes/2026-12-25-fidelity-2-movement.md).
   RuleChoice contact_response = RuleChoice::Text;
+  /// Link reset (LocalParams::link_reset): links persist ("text") or the engine's reset at
+  /// every update ("engine"). Measured, not adopted (as orca_velocities;
+  /// docs/notes/2026-12-25-fidelity-2-goal-side.md).
+  RuleChoice link_reset = RuleChoice::Text;
+  /// Movement strategy M (LocalParams::strategy_update): set on adoption ("text") or on the
+  /// proposal ("engine"). Measured, not adopted (as link_reset).
+  RuleChoice strategy_update = RuleChoice::Text;
   /// "engine" or "text", with the choices that differ from the profile, e.g.
   /// "text (end_test = engine)": for table captions and logs.
   std::string describe() const;

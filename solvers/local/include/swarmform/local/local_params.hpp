@@ -39,6 +39,19 @@ struct LocalParams {
   /// dominant Left-link has j_left > j, or a dominant Right-link has j_right < j (as printed).
   /// Engine: i_top > i, j_left >= j, j_right <= j (houskan/swarm `IsLocationConflicted`).
   RuleChoice contested = RuleChoice::Text;
+  /// When a robot's links (Algorithm 1) are dropped. Text (Algorithm 3 line 1 as printed): a
+  /// link lasts until its robot leaves V_s or fails Eq. 2.6. Engine (houskan/swarm
+  /// `UpdateGoalLocation`, as written): at every update a Top/Down link is also dropped unless
+  /// its robot's published p_des is in R's p_des row, a Left/Right link unless it is in R's
+  /// p_des column (the axes look swapped, so nearly every link is dropped), and the links are
+  /// made again from the capture, which then needs the other robot's consent (Algorithm 1 with
+  /// no own link). O(1) per link.
+  RuleChoice link_reset = RuleChoice::Text;
+  /// When the movement strategy M (Eq. 2.8) is set. Text: when a side place is adopted (M is
+  /// "the last action taken"). Engine (houskan/swarm `GetImprovedLocation`): when a side place
+  /// is proposed, before Algorithm 4 checks it, and the d_M timer is reset only when the side
+  /// of M is wished or the other side is taken (not when the wish lapses).
+  RuleChoice strategy_update = RuleChoice::Text;
   /// Tie-break of Eq. 2.5 for two robots whose closest places are both in the middle column
   /// and that see each other sideways: Eq. 2.5 makes each dominate the other (the middle column
   /// is dominated by Left and Right), which can lock the pair into swapping goals for ever
