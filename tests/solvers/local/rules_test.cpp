@@ -292,6 +292,48 @@ TEST(LocalLinks, UpdateLinksClearsOutsideVsAndWrongQuartileAndFillsD) {
   EXPECT_FALSE(ws.potential[static_cast<int>(Quartile::Down)]);
 }
 
+// The engine's link reset (LocalParams::link_reset): R at (3, 2) holds a Left-link to the far
+// robot 2 (1.0 d, which links back to R); robot 1 (0.9 d, nearer) is linked to robot 9.
+// Printed Algorithm 1: R's own link exists and robot 1 is closer, so R links to 1 (nearest
+// first), though 1 does not link back. Engine: the link to 2 is dropped first (its p_des column
+// 1 is not R's column 2), so R has no link when it tries 1 (not approved: 1's Right-link is 9)
+// and then 2 (approved: 2's Right-link is R).
+TEST(LocalLinks, EngineLinkResetNeedsTheOtherRobotsConsent) {
+  const SelfView me = self_at({3, 2});
+  Published p1 = pub_at({3, 1});
+  p1.links[static_cast<int>(Quartile::Right)] = 9;
+  Published p2 = pub_at({3, 1});
+  p2.links[static_cast<int>(Quartile::Right)] = 0;
+  const std::vector<Neighbour> sensed = {nb(1, me, {3, 1.1}, p1), nb(2, me, {3, 1.0}, p2)};
+  for (RuleChoice c : {RuleChoice::Text, RuleChoice::Engine}) {
+    RobotVars self = robot(0, {3, 2});
+    self.links[static_cast<int>(Quartile::Left)] = 2;
+    LocalParams p;
+    p.link_reset = c;
+    Workspace ws;
+    update_links(self, me, sensed, kG10, p, ws);
+    EXPECT_EQ(self.links[static_cast<int>(Quartile::Left)], c == RuleChoice::Text ? 1 : 2);
+  }
+  // A Top/Down link whose robot desires a place in R's p_des row survives the engine's reset
+  // (the engine's test as written): robot 3 above R desires R's own place (3, 2). Robot 4,
+  // nearer in the Top quartile, links down to robot 9. With the link to 3 kept, R has a link
+  // when it tries 4, and 4 is closer: R links to 4. Had the reset dropped it, R would have no
+  // link when trying 4 (rejected, no consent) and would link to 3 again (no Down-link).
+  const std::vector<Neighbour> above = {nb(4, me, {2.4, 2.0}, [] {
+                                          Published q = pub_at({2, 2});
+                                          q.links[static_cast<int>(Quartile::Down)] = 9;
+                                          return q;
+                                        }()),
+                                        nb(3, me, {2.2, 2.3}, pub_at({3, 2}))};
+  RobotVars self = robot(0, {3, 2});
+  self.links[static_cast<int>(Quartile::Top)] = 3;
+  LocalParams p;
+  p.link_reset = RuleChoice::Engine;
+  Workspace ws;
+  update_links(self, me, above, kG10, p, ws);
+  EXPECT_EQ(self.links[static_cast<int>(Quartile::Top)], 4);
+}
+
 // -------------------------------------------------------------------------------- Algorithm 2
 TEST(LocalStatus, MovingUntilReached) {
   RobotVars self = robot(0, {3, 2});
@@ -566,6 +608,42 @@ TEST(LocalImprove, AgainstStrategyWaitsDm) {
   const Improvement h = improve(self, me, {}, ws, kG10, kP, 1.1);         // d_M = 0.1 s later
   ASSERT_TRUE(h.has_horizontal);
   EXPECT_EQ(h.direction, Strategy::Left);
+}
+
+// The engine's movement strategy (LocalParams::strategy_update): M follows the proposal, and
+// the d_M timer is not reset when the wish lapses.
+TEST(LocalImprove, EngineStrategyFollowsTheProposalAndDmSurvivesALapse) {
+  const SelfView me = self_at({3, 2});
+  for (RuleChoice c : {RuleChoice::Text, RuleChoice::Engine}) {
+    LocalParams p;
+    p.strategy_update = c;
+    RobotVars self = robot(0, {3, 2});
+    self.status = Status::CLeft;
+    self.b_left = true;
+    Workspace ws;
+    ws.potential[static_cast<int>(Quartile::Right)] = true;
+    const Improvement h = improve(self, me, {}, ws, kG10, p, 1.0);
+    ASSERT_TRUE(h.has_horizontal);
+    EXPECT_EQ(h.direction, Strategy::Left);
+    // Text: M is set only when update_goal adopts the place; engine: already by the proposal.
+    EXPECT_EQ(self.strategy, c == RuleChoice::Text ? Strategy::Default : Strategy::Left);
+  }
+  for (RuleChoice c : {RuleChoice::Text, RuleChoice::Engine}) {
+    LocalParams p;
+    p.strategy_update = c;
+    RobotVars self = robot(0, {3, 2});
+    self.status = Status::CLeft;
+    self.b_left = true;
+    self.strategy = Strategy::Right;
+    Workspace wish;
+    wish.potential[static_cast<int>(Quartile::Right)] = true;
+    const Workspace lapse;
+    EXPECT_FALSE(improve(self, me, {}, wish, kG10, p, 1.0).has_horizontal);   // wish starts
+    EXPECT_FALSE(improve(self, me, {}, lapse, kG10, p, 1.1).has_horizontal);  // lapses
+    // Wished again 0.2 s after it started: text starts d_M afresh, the engine's timer ran on.
+    const Improvement h = improve(self, me, {}, wish, kG10, p, 1.2);
+    EXPECT_EQ(h.has_horizontal, c == RuleChoice::Engine);
+  }
 }
 
 // ------------------------------------------------------------------------------------ Eq. 2.9
