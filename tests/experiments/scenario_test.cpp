@@ -304,6 +304,16 @@ TEST(Scenario, RulesProfilesSetEveryChoiceAndKeysOverrideOne) {
   EXPECT_EQ(x.simulation.update_phase, RuleChoice::Engine);
   EXPECT_EQ(x.rules.describe(),
             "engine (velocity_set = text, orca_velocities = engine, update_phase = engine)");
+  // The engine's link reset and movement strategy: in neither profile, passed to the local rules.
+  EXPECT_EQ(d.local.link_reset, RuleChoice::Text);
+  EXPECT_EQ(d.local.strategy_update, RuleChoice::Text);
+  const Scenario l = parse_scenario(
+      kMinimal + "[rules]\nlink_reset = \"engine\"\nstrategy_update = \"engine\"\n", "t.toml");
+  EXPECT_EQ(l.local.link_reset, RuleChoice::Engine);
+  EXPECT_EQ(l.local.strategy_update, RuleChoice::Engine);
+  EXPECT_EQ(l.rules.describe(), "engine (link_reset = engine, strategy_update = engine)");
+  EXPECT_THROW(parse_scenario(kMinimal + "[rules]\nlink_reset = \"both\"\n", "t.toml"),
+               ScenarioError);
   // An explicit other baseline wins over the engine profile's centred one ...
   const Scenario b = parse_scenario(kMinimal + "[policy]\nbaseline = \"bottleneck\"\n", "t.toml");
   EXPECT_EQ(b.baseline, "bottleneck");
