@@ -355,9 +355,12 @@ Improvement improve(RobotVars& self, const SelfView& me, std::span<const Neighbo
       out.has_horizontal = true;
       out.direction = order[1];
     } else {
-      // d_M: choosing against M needs the wish to last d_M.
+      // d_M: choosing against M needs the wish to last d_M. Engine: not when that side is
+      // free and the Down-link makes space (GetImprovedLocation's waiver).
+      const bool waived =
+          engine_m && make_space && (order[1] == Strategy::Left ? self.b_left : self.b_right);
       if (self.strategy_since == kTimerOff) self.strategy_since = t;
-      if (elapsed(self.strategy_since, t, p.delay_strategy_s, p)) {
+      if (waived || elapsed(self.strategy_since, t, p.delay_strategy_s, p)) {
         out.has_horizontal = true;
         out.direction = order[1];
       }

@@ -644,6 +644,21 @@ TEST(LocalImprove, EngineStrategyFollowsTheProposalAndDmSurvivesALapse) {
     const Improvement h = improve(self, me, {}, wish, kG10, p, 1.2);
     EXPECT_EQ(h.has_horizontal, c == RuleChoice::Engine);
   }
+  // The engine's waiver: against M = Right, the left side free and the Down-link C (make
+  // space): the engine goes left at once, the printed rule waits d_M.
+  for (RuleChoice c : {RuleChoice::Text, RuleChoice::Engine}) {
+    LocalParams p;
+    p.strategy_update = c;
+    RobotVars self = robot(0, {3, 2});
+    self.status = Status::CLeft;
+    self.b_left = true;
+    self.strategy = Strategy::Right;
+    self.links[static_cast<int>(Quartile::Down)] = 1;
+    const std::vector<Neighbour> s = {nb(1, me, {4, 2}, pub_at({4, 2}, Status::CLeft))};
+    const Workspace ws;
+    const Improvement h = improve(self, me, s, ws, kG10, p, 1.0);
+    EXPECT_EQ(h.has_horizontal, c == RuleChoice::Engine);
+  }
 }
 
 // ------------------------------------------------------------------------------------ Eq. 2.9

@@ -49,8 +49,9 @@ struct LocalParams {
   RuleChoice link_reset = RuleChoice::Text;
   /// When the movement strategy M (Eq. 2.8) is set. Text: when a side place is adopted (M is
   /// "the last action taken"). Engine (houskan/swarm `GetImprovedLocation`): when a side place
-  /// is proposed, before Algorithm 4 checks it, and the d_M timer is reset only when the side
-  /// of M is wished or the other side is taken (not when the wish lapses).
+  /// is proposed, before Algorithm 4 checks it; the d_M timer is reset only when the side of
+  /// M is wished or the other side is taken (not when the wish lapses), and d_M is waived when
+  /// the other side is free (B_left / B_right) and the Down-link makes space (status C).
   RuleChoice strategy_update = RuleChoice::Text;
   /// Tie-break of Eq. 2.5 for two robots whose closest places are both in the middle column
   /// and that see each other sideways: Eq. 2.5 makes each dominate the other (the middle column
