@@ -193,9 +193,9 @@ void update_links(RobotVars& self, const SelfView& me, std::span<const Neighbour
       const Neighbour* n = find_neighbour(sensed, self.links[q]);
       if (n == nullptr) continue;
       const bool vertical = q == idx(Quartile::Top) || q == idx(Quartile::Down);
-      const bool same = self.has_desired && n->pub.has_desired &&
-                        (vertical ? n->pub.desired.i == self.desired.i
-                                  : n->pub.desired.j == self.desired.j);
+      const bool same =
+          self.has_desired && n->pub.has_desired &&
+          (vertical ? n->pub.desired.i == self.desired.i : n->pub.desired.j == self.desired.j);
       if (!same) self.links[q] = kNoRobot;
     }
   }

@@ -319,11 +319,9 @@ TEST(LocalLinks, EngineLinkResetNeedsTheOtherRobotsConsent) {
   // nearer in the Top quartile, links down to robot 9. With the link to 3 kept, R has a link
   // when it tries 4, and 4 is closer: R links to 4. Had the reset dropped it, R would have no
   // link when trying 4 (rejected, no consent) and would link to 3 again (no Down-link).
-  const std::vector<Neighbour> above = {nb(4, me, {2.4, 2.0}, [] {
-                                          Published q = pub_at({2, 2});
-                                          q.links[static_cast<int>(Quartile::Down)] = 9;
-                                          return q;
-                                        }()),
+  Published p4 = pub_at({2, 2});
+  p4.links[static_cast<int>(Quartile::Down)] = 9;
+  const std::vector<Neighbour> above = {nb(4, me, {2.4, 2.0}, p4),
                                         nb(3, me, {2.2, 2.3}, pub_at({3, 2}))};
   RobotVars self = robot(0, {3, 2});
   self.links[static_cast<int>(Quartile::Top)] = 3;
