@@ -87,6 +87,9 @@ namespace {
 // phases (N/12 robots per step). Each iteration is twelve steps, one update period, so every
 // robot updates once per iteration; a fixed 24 iterations from 5 s into the run (5-7.4 s), so
 // that every thread count measures the same steps (the cost of a step grows as robots join).
+// 10,000 robots only: a 50,000-robot set-up (5 s simulated) would add minutes to every
+// ci/nightly repetition; the 50,000-robot figures of docs/notes/2026-12-25-scale-sweep.md
+// were taken with ->Args({50000, T}) added by hand.
 void local_step(benchmark::State& bench, RuleChoice phase) {
   const int n = static_cast<int>(bench.range(0));
   const int threads = static_cast<int>(bench.range(1));
@@ -126,8 +129,6 @@ BENCHMARK(BM_LocalStep)
     ->ArgNames({"robots", "threads"})
     ->Args({10000, 1})
     ->Args({10000, 2})
-    ->Args({50000, 1})
-    ->Args({50000, 2})
     ->Iterations(24)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
@@ -135,8 +136,6 @@ BENCHMARK(BM_LocalStepRandomPhases)
     ->ArgNames({"robots", "threads"})
     ->Args({10000, 1})
     ->Args({10000, 2})
-    ->Args({50000, 1})
-    ->Args({50000, 2})
     ->Iterations(24)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
