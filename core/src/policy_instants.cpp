@@ -70,13 +70,13 @@ void Simulation::run_policy_instants() {
   PolicyWriter out(state_, formation_);
   bool changed = false;
   bool any_update = false;
-  const bool concurrent = m.chunks > 1 && m.events.size() >= kConcurrentMinInstants &&
-                          run_concurrent_instants(changed);
+  const bool concurrent =
+      m.chunks > 1 && m.events.size() >= kConcurrentMinInstants && run_concurrent_instants(changed);
   if (concurrent)
     any_update = std::any_of(m.jobs.begin(), m.jobs.end(),
                              [](const Impl::InstantJob& j) { return j.update; });
-  for (const PolicyEvent& e : concurrent ? std::span<const PolicyEvent>{}
-                                         : std::span<const PolicyEvent>(m.events)) {
+  for (const PolicyEvent& e :
+       concurrent ? std::span<const PolicyEvent>{} : std::span<const PolicyEvent>(m.events)) {
     if (e.kind == 0) {
       if (m.dropout) ++m.sense_tick[static_cast<std::size_t>(e.robot)];
       if (m.senses) m.sensing_due_at[static_cast<std::size_t>(e.robot)] = step_count_;
@@ -158,7 +158,8 @@ bool Simulation::run_concurrent_instants(bool& changed) {
   // The highest level among the jobs of the chain from `head` within the radius of (x, y).
   const auto chain_max = [&](std::int32_t head, std::int32_t Impl::InstantJob::*next, double x,
                              double y, std::uint32_t level, std::uint32_t cap) {
-    for (std::int32_t i = head; i >= 0 && level < cap; i = m.jobs[static_cast<std::size_t>(i)].*next) {
+    for (std::int32_t i = head; i >= 0 && level < cap;
+         i = m.jobs[static_cast<std::size_t>(i)].*next) {
       const Impl::InstantJob& o = m.jobs[static_cast<std::size_t>(i)];
       if (o.level <= level) continue;
       const auto q = static_cast<std::size_t>(o.robot);

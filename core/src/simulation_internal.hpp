@@ -225,7 +225,7 @@ struct Simulation::Impl {
   // size_chunk_scratch() when the step is threaded, empty otherwise.
   struct InstantJob {
     int robot;
-    bool sense, update;  // r's sensing instant, then its update instant
+    bool sense, update;   // r's sensing instant, then its update instant
     std::uint32_t level;  // runs after every job of a lower level, beside those of its own
     int goal_i, goal_j;   // r's desired place before the step's instants (update jobs)
     // The levels' pass: the earlier job with a sensing (an update) part in the same slot of
@@ -248,16 +248,16 @@ struct Simulation::Impl {
   };
   std::vector<LevelCell> level_cells;
   std::uint32_t level_stamp = 0;
-  std::vector<long> lane_other;              // (chunks) other robots' goals a lane's writer set
-  long concurrent_steps = 0;                 // steps whose instants ran concurrently
+  std::vector<long> lane_other;  // (chunks) other robots' goals a lane's writer set
+  long concurrent_steps = 0;     // steps whose instants ran concurrently
   /// Runs f(part, begin, end) for `count` items split into min(chunks, count / min_part)
   /// contiguous parts (at least one), part p on [count p / parts, count (p + 1) / parts): in
   /// this thread for one part, else one task per part in the run's arena. Part p always gets
   /// the same items, whichever thread runs it.
   template <class F>
   void for_parts(std::size_t count, std::size_t min_part, F&& f) {
-    const std::size_t parts = std::max<std::size_t>(
-        1, std::min(chunks, min_part > 0 ? count / min_part : count));
+    const std::size_t parts =
+        std::max<std::size_t>(1, std::min(chunks, min_part > 0 ? count / min_part : count));
     if (parts == 1) {
       f(std::size_t{0}, std::size_t{0}, count);
       return;

@@ -112,9 +112,9 @@ void local_step(benchmark::State& bench, RuleChoice phase) {
     for (int k = 0; k < 12; ++k) s.step();
   }
   bench.SetItemsProcessed(bench.iterations() * 12 * n);
-  bench.counters["concurrent_steps"] = static_cast<double>(s.concurrent_instant_steps() -
-                                                           concurrent_before) /
-                                       static_cast<double>(bench.iterations());
+  bench.counters["concurrent_steps"] =
+      static_cast<double>(s.concurrent_instant_steps() - concurrent_before) /
+      static_cast<double>(bench.iterations());
   bench.counters["s_per_robot_step"] =
       benchmark::Counter(static_cast<double>(bench.iterations()) * 12 * n,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);

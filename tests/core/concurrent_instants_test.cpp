@@ -51,7 +51,8 @@ class RelayPolicy final : public GoalPolicy {
     if (!offer_) return false;
     lane_ids_.resize(static_cast<std::size_t>(lanes));
     lane_same_.resize(static_cast<std::size_t>(lanes), 0);
-    if (calls_.size() < static_cast<std::size_t>(lanes)) calls_.resize(static_cast<std::size_t>(lanes), 0);
+    if (calls_.size() < static_cast<std::size_t>(lanes))
+      calls_.resize(static_cast<std::size_t>(lanes), 0);
     return true;
   }
   void concurrent_instant(int r, bool sense, bool update, const PolicyContext& ctx,

@@ -29,8 +29,7 @@ bool arrived(Status s) { return s == Status::Full || is_c(s); }
 
 }  // namespace
 
-void LocalPolicy::make_visible(std::size_t r, const Published& pub, double t,
-                               long* lane_settled) {
+void LocalPolicy::make_visible(std::size_t r, const Published& pub, double t, long* lane_settled) {
   if (part_[r]) {
     const int change = (arrived(pub.status) ? 1 : 0) - (arrived(front_[r].status) ? 1 : 0);
     if (lane_settled)
@@ -244,7 +243,8 @@ void LocalPolicy::drive_out_of_pockets(std::size_t r, Place want, Vec2 here,
       ++counts_.pocket_exits;
     }
   }
-  out.set_goal(static_cast<int>(r), want);  // p_des, and its world position unless R is on its way out
+  out.set_goal(static_cast<int>(r),
+               want);  // p_des, and its world position unless R is on its way out
   if (exiting_[r]) out.set_world_goal(static_cast<int>(r), exit_[r]);
 }
 

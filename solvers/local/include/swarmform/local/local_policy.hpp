@@ -183,7 +183,7 @@ class LocalPolicy final : public GoalPolicy {
   std::vector<int> ids_;               // neighbour query scratch
   Workspace ws_;                       // Algorithm 3 scratch
   DecisionCounts counts_;
-  std::size_t capture_bound_ = 0;      // neighbours a capture has room for (initialise())
+  std::size_t capture_bound_ = 0;  // neighbours a capture has room for (initialise())
   // Concurrent instants: one lane's own scratch and results (the members above are the
   // one-by-one calls' lane), folded into the policy's by end_concurrent_instants().
   struct Lane {
@@ -220,7 +220,7 @@ class LocalPolicy final : public GoalPolicy {
   const Published& seen(std::size_t k, double t) const;  // k's publication as seen at t
   void remember(std::vector<Neighbour>& out, std::size_t r, double t, const PolicyContext& ctx,
                 std::vector<Remembered>& fresh);  // out (r's capture) += remembered neighbours
-  void find_stopped(const PolicyContext& ctx);  // stopped_ and silent_'s capacity
+  void find_stopped(const PolicyContext& ctx);    // stopped_ and silent_'s capacity
   // With stopped robots: sets r's goal to `want` (p_des; p_clos outside the formation), or to
   // the way out of a pocket (pocket_exit, then way_round's legs) while r drives there.
   void drive_out_of_pockets(std::size_t r, Place want, Vec2 here,
