@@ -123,19 +123,17 @@ void local_step(benchmark::State& bench, RuleChoice phase) {
 void BM_LocalStep(benchmark::State& bench) { local_step(bench, RuleChoice::Engine); }
 void BM_LocalStepRandomPhases(benchmark::State& bench) { local_step(bench, RuleChoice::Text); }
 
+// Both schedules on the same arguments: 10,000 robots, one and two threads, 24 iterations.
+void local_step_args(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"robots", "threads"})
+      ->Args({10000, 1})
+      ->Args({10000, 2})
+      ->Iterations(24)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+}
+
 }  // namespace
 
-BENCHMARK(BM_LocalStep)
-    ->ArgNames({"robots", "threads"})
-    ->Args({10000, 1})
-    ->Args({10000, 2})
-    ->Iterations(24)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_LocalStepRandomPhases)
-    ->ArgNames({"robots", "threads"})
-    ->Args({10000, 1})
-    ->Args({10000, 2})
-    ->Iterations(24)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_LocalStep)->Apply(local_step_args);
+BENCHMARK(BM_LocalStepRandomPhases)->Apply(local_step_args);
